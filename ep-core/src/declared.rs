@@ -1,0 +1,94 @@
+//! What `#[euler_poincare]` emits besides [`LiePoisson`]: the declaration's metadata (algebra,
+//! structure constants, representations, names) and direct evaluations of the declared
+//! Lagrangian, so that tools (the CLI, reconstruction, stability analysis, the generated
+//! self-tests) can work with any declared system without knowing its type.
+
+use crate::{Error, LiePoisson};
+
+/// One advected quantity of a declared system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdvectedInfo {
+    /// Its name in the declaration, e.g. `"gamma"`.
+    pub name: &'static str,
+    /// Its components, e.g. `["g1", "g2", "g3"]`.
+    pub components: &'static [&'static str],
+    /// The representation's name: `"vector"`, `"adjoint"` or `"explicit"`.
+    pub rep_name: &'static str,
+    /// The nonzero entries `(i, r, s, value)` of the representation matrices:
+    /// `rho(e_i)[r][s] = value`.
+    pub rep: &'static [(usize, usize, usize, f64)],
+}
+
+/// How the macro inverted the Legendre map `mu = dl/dxi`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegendreInversion {
+    /// The Hessian in xi is diagonal and independent of xi: `xi` is a closed-form expression.
+    Explicit,
+    /// The Hessian is independent of xi but not diagonal: a generated LU solve at run time.
+    LinearSolve,
+    /// The Lagrangian is not quadratic in xi: Newton's method at run time on the generated
+    /// Hessian (the Jacobian stays exact through the implicit-function theorem).
+    Newton,
+}
+
+/// Static description of a declared system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SystemInfo {
+    /// The struct's name.
+    pub name: &'static str,
+    /// `"so3"`, `"se3"`, `"so31"`, `"poincare"` or `"declared"`.
+    pub algebra: &'static str,
+    /// Basis names in order.
+    pub basis: &'static [&'static str],
+    /// The nonzero structure constants `(i, j, k, c_ij^k)`, `[e_i, e_j] = sum_k c_ij^k e_k`
+    /// (exact rationals, stored as the nearest f64).
+    pub structure_constants: &'static [(usize, usize, usize, f64)],
+    /// Velocity component names (xi), basis order.
+    pub velocity: &'static [&'static str],
+    /// Momentum component names (mu), basis order.
+    pub momentum: &'static [&'static str],
+    /// The advected quantities in declaration order.
+    pub advected: &'static [AdvectedInfo],
+    /// The struct's `f64` fields (the parameters), declaration order.
+    pub parameters: &'static [&'static str],
+    /// State component names: momenta, then advected components.
+    pub state: &'static [&'static str],
+    /// Declared invariant names.
+    pub conserved: &'static [&'static str],
+    /// How the Legendre map is inverted.
+    pub legendre: LegendreInversion,
+    /// The derived equations in readable Unicode.
+    pub equations_unicode: &'static str,
+    /// The reduced Lagrangian as declared, in readable Unicode.
+    pub lagrangian_unicode: &'static str,
+}
+
+/// Implemented by `#[euler_poincare]` beside [`LiePoisson`].
+pub trait EulerPoincare<const N: usize>: LiePoisson<N> {
+    /// The declaration's metadata.
+    fn info(&self) -> &'static SystemInfo;
+
+    /// The reduced Lagrangian `l(xi, a)` as declared (not derived), for checks.
+    fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64;
+
+    /// The Legendre map `mu = dl/dxi (xi, a)`.
+    fn momentum(&self, xi: &[f64], a: &[f64]) -> Vec<f64>;
+
+    /// `ad*_xi mu` from the structure constants.
+    fn ad_star(&self, xi: &[f64], mu: &[f64]) -> Vec<f64>;
+
+    /// The parameters (the struct's `f64` fields) with their current values.
+    fn parameters(&self) -> Vec<(&'static str, f64)>;
+
+    /// Set a parameter by name; [`Error::UnknownParameter`] for a name that is not a field.
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), Error>;
+}
+
+/// `[xi, eta]` from a table of structure constants.
+pub fn bracket(structure_constants: &[(usize, usize, usize, f64)], xi: &[f64], eta: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; xi.len()];
+    for &(i, j, k, c) in structure_constants {
+        out[k] += c * xi[i] * eta[j];
+    }
+    out
+}

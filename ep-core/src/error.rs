@@ -1,0 +1,140 @@
+//! The one error type of the runtime. Nothing in ep-core panics on user input: every invalid
+//! setting and every numerical failure comes back as an [`Error`].
+
+/// Everything that can go wrong when setting up or running a simulation. **Pinned** (variants
+/// may be added).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A setting of the [`Simulation`](crate::Simulation) builder (or of a system) is out of its
+    /// domain, e.g. `dt <= 0`, `t_end` NaN, a non-finite initial state, `rtol <= 0`.
+    #[error("invalid setting `{name}` = {value}: {reason}")]
+    InvalidSetting {
+        /// The setting, e.g. `"dt"`.
+        name: &'static str,
+        /// The offending value, formatted.
+        value: String,
+        /// What holds instead, e.g. `"must be finite and > 0"`.
+        reason: String,
+    },
+
+    /// The state became NaN or infinite (overflow) during the run.
+    #[error("the state became non-finite at t = {t} (step {step})")]
+    NonFiniteState {
+        /// Time at the start of the failing step.
+        t: f64,
+        /// Index of the failing step (the first step is 1).
+        step: usize,
+    },
+
+    /// Newton's method on the implicit stage equations did not converge.
+    #[error(
+        "Newton iteration did not converge at t = {t} (step {step}, h = {h}): residual {residual:e} after {iterations} iterations"
+    )]
+    NewtonDidNotConverge {
+        /// Time at the start of the failing step.
+        t: f64,
+        /// Index of the failing step (the first step is 1).
+        step: usize,
+        /// The step size that was attempted.
+        h: f64,
+        /// Max-norm of the stage residual at the last iterate.
+        residual: f64,
+        /// Iterations performed.
+        iterations: usize,
+    },
+
+    /// An adaptive method needed a step smaller than its floor (the problem is too stiff or
+    /// singular for the requested tolerance).
+    #[error("step size {h:e} fell below its floor {min:e} at t = {t}")]
+    StepSizeTooSmall {
+        /// Time where the step failed.
+        t: f64,
+        /// The rejected step size.
+        h: f64,
+        /// The floor.
+        min: f64,
+    },
+
+    /// The run needed more steps than the configured maximum.
+    #[error("the run exceeded {max_steps} steps at t = {t}")]
+    TooManySteps {
+        /// Time reached.
+        t: f64,
+        /// The configured maximum.
+        max_steps: usize,
+    },
+
+    /// A named parameter does not exist on a system.
+    #[error("unknown parameter `{name}`")]
+    UnknownParameter {
+        /// The name given.
+        name: String,
+    },
+
+    /// A linear system met during a run is singular (e.g. a Legendre map that is not
+    /// invertible at the current state).
+    #[error("singular {what} at t = {t}")]
+    Singular {
+        /// What was being solved.
+        what: &'static str,
+        /// Time.
+        t: f64,
+    },
+
+    /// A state given as an equilibrium is not one: the right-hand side there exceeds the
+    /// tolerance (see [`stability`](crate::stability)).
+    #[error("not an equilibrium: |f(x)| = {residual:e} exceeds the tolerance {tolerance:e}")]
+    NotAnEquilibrium {
+        /// Max-norm of the right-hand side at the state.
+        residual: f64,
+        /// The tolerance it was held to.
+        tolerance: f64,
+    },
+
+    /// A one-parameter family has the same linear stability at both ends of the searched
+    /// interval, so there is no loss of stability to bracket.
+    #[error(
+        "no change of stability on [{from}, {to}]: {} at both ends (largest real parts {re_from:e}, {re_to:e})",
+        stability_word(.unstable)
+    )]
+    NoStabilityChange {
+        /// The first end of the interval.
+        from: f64,
+        /// The other end.
+        to: f64,
+        /// Whether both ends are unstable (else both are spectrally stable).
+        unstable: bool,
+        /// Largest real part of the spectrum at `from`.
+        re_from: f64,
+        /// Largest real part of the spectrum at `to`.
+        re_to: f64,
+    },
+
+    /// An iterative numerical algorithm (e.g. the Schur decomposition) did not converge.
+    #[error("{what} did not converge")]
+    NoConvergence {
+        /// What was being computed.
+        what: &'static str,
+    },
+}
+
+impl Error {
+    /// Shorthand for [`Error::InvalidSetting`].
+    pub fn invalid(name: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+        Error::InvalidSetting {
+            name,
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// The word for [`Error::NoStabilityChange`]'s message.
+fn stability_word(unstable: &bool) -> &'static str {
+    if *unstable {
+        "unstable"
+    } else {
+        "spectrally stable"
+    }
+}

@@ -1,0 +1,109 @@
+//! The fixed-step driver shared by RK4 and the Gauss–Legendre methods.
+//!
+//! Time grid: `n` steps, `t_k = t0 + k*h` computed by multiplication (no accumulated sum, so the
+//! grid does not drift), and the last step shortened so that it lands on `t_end` exactly and
+//! never overshoots it. When `(t_end - t0)/h` is within `1e-10` (relative) of an integer, that
+//! integer is the step count, so `t_end = 100, h = 0.1` takes 1000 full steps rather than 1000
+//! steps and a sliver.
+
+use nalgebra::SVector;
+
+use super::compensated::Compensated;
+use super::{FixedStepper, RunConfig};
+use crate::trajectory::Recorder;
+use crate::{Error, Stats, Trajectory, VectorField};
+
+/// Relative distance from an integer within which `(t_end - t0)/h` counts as that integer.
+const SNAP: f64 = 1e-10;
+
+/// The number of steps of size (at most) `h` from `t0` to `t_end`, or `TooManySteps`.
+pub(crate) fn step_count(t0: f64, t_end: f64, h: f64, max_steps: usize) -> Result<usize, Error> {
+    if t_end <= t0 {
+        return Ok(0);
+    }
+    let ratio = (t_end - t0) / h;
+    // Checked in floating point first, so a huge ratio cannot saturate the cast below.
+    if !(ratio <= max_steps as f64 + 1.0) {
+        return Err(Error::TooManySteps { t: t0, max_steps });
+    }
+    let nearest = ratio.round();
+    // Capped at a quarter step so that a snapped count can never put t_{n-1} past t_end.
+    let snap = (SNAP * ratio.max(1.0)).min(0.25);
+    let n = if (ratio - nearest).abs() <= snap {
+        nearest
+    } else {
+        ratio.ceil()
+    };
+    let n = (n as usize).max(1);
+    if n > max_steps {
+        return Err(Error::TooManySteps { t: t0, max_steps });
+    }
+    Ok(n)
+}
+
+/// Run a fixed-step method over `[t0, t_end]` and record the trajectory.
+pub(crate) fn run<F, S, const N: usize>(
+    field: &F,
+    stepper: &mut S,
+    cfg: &RunConfig<N>,
+    h: f64,
+    stats: &mut Stats,
+) -> Result<Trajectory<N>, Error>
+where
+    F: VectorField<N> + ?Sized,
+    S: FixedStepper<N>,
+{
+    let n = step_count(cfg.t0, cfg.t_end, h, cfg.max_steps)?;
+    let mut rec = Recorder::new(cfg.method, cfg.record_every, cfg.t0, cfg.x0, Some(n));
+    let mut x = Compensated::new(cfg.x0);
+    for k in 1..=n {
+        let t = if k == 1 {
+            cfg.t0
+        } else {
+            cfg.t0 + (k - 1) as f64 * h
+        };
+        let last = k == n;
+        let (t_next, hk) = if last {
+            (cfg.t_end, cfg.t_end - t)
+        } else {
+            (cfg.t0 + k as f64 * h, h)
+        };
+        let increment = stepper.step(field, t, hk, x.value(), k, stats)?;
+        x.add(&increment);
+        if !x.is_finite() {
+            return Err(Error::NonFiniteState { t, step: k });
+        }
+        stats.steps = k;
+        rec.offer(k, t_next, x.value(), last);
+    }
+    Ok(rec.finish(*stats))
+}
+
+/// Whether every component is finite.
+#[inline]
+pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_snap_to_integers_and_round_up_otherwise() {
+        assert_eq!(step_count(0.0, 100.0, 0.1, usize::MAX), Ok(1000));
+        assert_eq!(step_count(0.0, 1.0, 0.3, usize::MAX), Ok(4));
+        assert_eq!(step_count(0.0, 0.05, 0.1, usize::MAX), Ok(1));
+        assert_eq!(step_count(2.0, 2.0, 0.1, usize::MAX), Ok(0));
+        assert_eq!(step_count(0.0, 1e-12, 0.1, usize::MAX), Ok(1));
+        assert!(matches!(
+            step_count(0.0, 1.0, 1e-300, 1000),
+            Err(Error::TooManySteps { .. })
+        ));
+        assert!(matches!(
+            step_count(0.0, 1.0, 1e-3, 999),
+            Err(Error::TooManySteps { .. })
+        ));
+        assert_eq!(step_count(0.0, 1.0, 1e-3, 1000), Ok(1000));
+    }
+}

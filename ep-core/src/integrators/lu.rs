@@ -1,0 +1,153 @@
+//! LU factorization with partial pivoting of small static matrices, real or complex.
+//!
+//! The implicit methods factor one `N x N` Newton matrix per eigenvalue class per step and then
+//! solve with it once per Newton iteration. A hand-written static LU keeps that free of heap
+//! allocation, works identically for `f64` and `Complex<f64>` (the complex-conjugate eigenvalue
+//! pair of the Gauss matrices), and reports a singular matrix as an error instead of producing
+//! infinities.
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use nalgebra::{Complex, SMatrix, SVector, Scalar};
+
+/// The scalars the LU works over: `f64` and `Complex<f64>`.
+pub(crate) trait LuScalar:
+    Scalar
+    + Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    const ZERO: Self;
+    const ONE: Self;
+    /// The size used to choose pivots (`|re| + |im|` for complex numbers; cheap and adequate).
+    fn pivot_size(self) -> f64;
+}
+
+impl LuScalar for f64 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    #[inline(always)]
+    fn pivot_size(self) -> f64 {
+        self.abs()
+    }
+}
+
+impl LuScalar for Complex<f64> {
+    const ZERO: Self = Complex::new(0.0, 0.0);
+    const ONE: Self = Complex::new(1.0, 0.0);
+    #[inline(always)]
+    fn pivot_size(self) -> f64 {
+        self.re.abs() + self.im.abs()
+    }
+}
+
+/// `P A = L U`, stored compactly: `L` (unit diagonal) below, `U` on and above the diagonal.
+/// The diagonal of `U` is stored inverted, so solves multiply instead of divide.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Lu<T: LuScalar, const N: usize> {
+    lu: SMatrix<T, N, N>,
+    perm: [usize; N],
+}
+
+impl<T: LuScalar, const N: usize> Lu<T, N> {
+    /// Factor `a`; `None` if a pivot is zero or not finite (singular or non-finite matrix).
+    #[inline]
+    pub(crate) fn factor(mut a: SMatrix<T, N, N>) -> Option<Self> {
+        let mut perm = [0usize; N];
+        for (i, p) in perm.iter_mut().enumerate() {
+            *p = i;
+        }
+        for k in 0..N {
+            // Pivot: the largest entry of column k on or below the diagonal.
+            let mut p = k;
+            let mut best = a[(k, k)].pivot_size();
+            for i in k + 1..N {
+                let s = a[(i, k)].pivot_size();
+                if s > best {
+                    best = s;
+                    p = i;
+                }
+            }
+            if !(best > 0.0 && best.is_finite()) {
+                return None;
+            }
+            if p != k {
+                a.swap_rows(p, k);
+                perm.swap(p, k);
+            }
+            let inv = T::ONE / a[(k, k)];
+            a[(k, k)] = inv;
+            for i in k + 1..N {
+                let l = a[(i, k)] * inv;
+                a[(i, k)] = l;
+                for j in k + 1..N {
+                    let u = a[(k, j)];
+                    a[(i, j)] = a[(i, j)] - l * u;
+                }
+            }
+        }
+        Some(Lu { lu: a, perm })
+    }
+
+    /// Solve `A x = b`.
+    #[inline]
+    pub(crate) fn solve(&self, b: &SVector<T, N>) -> SVector<T, N> {
+        let mut x = SVector::<T, N>::from_fn(|i, _| b[self.perm[i]]);
+        // Forward substitution with the unit lower triangle.
+        for i in 1..N {
+            let mut s = x[i];
+            for j in 0..i {
+                s = s - self.lu[(i, j)] * x[j];
+            }
+            x[i] = s;
+        }
+        // Back substitution with the upper triangle (inverted diagonal).
+        for i in (0..N).rev() {
+            let mut s = x[i];
+            for j in i + 1..N {
+                s = s - self.lu[(i, j)] * x[j];
+            }
+            x[i] = s * self.lu[(i, i)];
+        }
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn real_solve_matches_inverse() {
+        let a = SMatrix::<f64, 4, 4>::new(
+            0.0, 2.0, 1.0, -1.0, //
+            3.0, 1.0, 0.5, 2.0, //
+            1.0, -1.0, 4.0, 0.0, //
+            2.0, 0.0, 1.0, 5.0,
+        );
+        let b = SVector::<f64, 4>::new(1.0, -2.0, 0.5, 3.0);
+        let x = Lu::factor(a).unwrap().solve(&b);
+        assert!((a * x - b).amax() < 1e-14);
+    }
+
+    #[test]
+    fn complex_solve() {
+        let c = |re, im| Complex::new(re, im);
+        let a = SMatrix::<Complex<f64>, 2, 2>::new(c(1.0, 2.0), c(0.0, -1.0), c(3.0, 0.5), c(-2.0, 1.0));
+        let b = SVector::<Complex<f64>, 2>::new(c(1.0, 0.0), c(0.0, 1.0));
+        let x = Lu::factor(a).unwrap().solve(&b);
+        let r = a * x - b;
+        assert!(r.iter().all(|z| z.norm() < 1e-14));
+    }
+
+    #[test]
+    fn singular_and_non_finite_are_none() {
+        let a = SMatrix::<f64, 2, 2>::new(1.0, 2.0, 2.0, 4.0);
+        assert!(Lu::factor(a).is_none());
+        let a = SMatrix::<f64, 2, 2>::new(f64::NAN, 0.0, 0.0, 1.0);
+        assert!(Lu::factor(a).is_none());
+    }
+}

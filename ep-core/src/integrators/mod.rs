@@ -1,0 +1,62 @@
+//! The integrators behind [`Simulation`](crate::Simulation).
+//!
+//! Every integrator works on nalgebra static vectors and matrices (`SVector<f64, N>`,
+//! `SMatrix<f64, N, N>`) and allocates nothing inside a step; only the trajectory's buffers grow.
+//! The simulation dispatches on the [`Method`](crate::Method) once, before the loop, so each step
+//! loop is monomorphized for its method and its system.
+//!
+//! - `fixed`: the fixed-step driver (step count, exact `t_end`, recording, finiteness checks)
+//!   shared by the explicit and implicit fixed-step methods;
+//! - `rk4`: classical Runge–Kutta;
+//! - `dopri5` and `controller`: adaptive Dormand–Prince 5(4) with Hairer's PI controller and
+//!   initial-step heuristic;
+//! - `tableau`: Gauss–Legendre coefficients and the eigen-decomposition of their matrix `A`;
+//! - `collocation` and `newton`: the Gauss–Legendre steppers and their simplified Newton
+//!   iteration;
+//! - `lu`: small static LU factorizations (real and complex);
+//! - `compensated`: Kahan summation of the state update, used by every method.
+
+pub(crate) mod collocation;
+pub(crate) mod compensated;
+pub(crate) mod controller;
+pub(crate) mod dopri5;
+pub(crate) mod fixed;
+pub(crate) mod lu;
+pub(crate) mod newton;
+pub(crate) mod rk4;
+pub mod tableau;
+
+use nalgebra::SVector;
+
+use crate::{Error, Stats, VectorField};
+
+/// Everything a run needs, validated by [`Simulation::run`](crate::Simulation::run) before any
+/// integrator sees it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RunConfig<const N: usize> {
+    pub(crate) method: crate::Method,
+    pub(crate) x0: SVector<f64, N>,
+    pub(crate) t0: f64,
+    pub(crate) t_end: f64,
+    /// The fixed step, or the first step of an adaptive method (`None`: chosen automatically).
+    pub(crate) dt: Option<f64>,
+    pub(crate) rtol: f64,
+    pub(crate) atol: f64,
+    pub(crate) record_every: usize,
+    pub(crate) max_steps: usize,
+    pub(crate) newton: newton::NewtonSettings,
+}
+
+/// One step of a fixed-step method: from `x` at time `t`, return the increment `x_{n+1} - x_n`
+/// (the driver adds it with compensated summation). `step` is the 1-based index, for errors.
+pub(crate) trait FixedStepper<const N: usize> {
+    fn step<F: VectorField<N> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        step: usize,
+        stats: &mut Stats,
+    ) -> Result<SVector<f64, N>, Error>;
+}

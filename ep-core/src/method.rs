@@ -1,0 +1,157 @@
+//! The integration methods a [`Simulation`](crate::Simulation) can use.
+//!
+//! `Method` is a plain `Copy` enum rather than a trait object so that the simulation can dispatch
+//! on it once, outside the step loop, and every loop is monomorphized for its method and system.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::Error;
+
+/// An integration method. **Pinned.**
+///
+/// | method | order | kind | preserves quadratic invariants |
+/// |---|---|---|---|
+/// | [`Rk4`](Method::Rk4) | 4 | explicit, fixed step | no (drifts) |
+/// | [`Dopri5`](Method::Dopri5) | 5(4) | explicit, adaptive | no (drifts, but to tolerance) |
+/// | [`ImplicitMidpoint`](Method::ImplicitMidpoint) | 2 | implicit, fixed step | yes |
+/// | [`Gauss4`](Method::Gauss4) | 4 | implicit, fixed step | yes |
+/// | [`Gauss6`](Method::Gauss6) | 6 | implicit, fixed step | yes |
+///
+/// The implicit methods are Gauss–Legendre collocation with 1, 2 and 3 stages. They are
+/// symplectic and keep every quadratic invariant (the Casimir `|Pi|^2` of a rigid body, the
+/// energy of a free rigid body) to round-off, which is why they are the methods of choice for
+/// Lie–Poisson systems.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Classical fourth-order Runge–Kutta, fixed step.
+    Rk4,
+    /// Dormand–Prince 5(4), adaptive step with a PI controller (Hairer's DOPRI5).
+    Dopri5,
+    /// Implicit midpoint rule (1-stage Gauss–Legendre), order 2.
+    ImplicitMidpoint,
+    /// 2-stage Gauss–Legendre collocation, order 4.
+    Gauss4,
+    /// 3-stage Gauss–Legendre collocation, order 6.
+    Gauss6,
+}
+
+impl Method {
+    /// Every method, in a stable order (the order of [`Method::name`] in error messages).
+    pub const ALL: [Method; 5] = [
+        Method::Rk4,
+        Method::Dopri5,
+        Method::ImplicitMidpoint,
+        Method::Gauss4,
+        Method::Gauss6,
+    ];
+
+    /// The method's name as the command line spells it: `"rk4"`, `"dopri5"`,
+    /// `"implicit-midpoint"`, `"gauss4"`, `"gauss6"`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Method::Rk4 => "rk4",
+            Method::Dopri5 => "dopri5",
+            Method::ImplicitMidpoint => "implicit-midpoint",
+            Method::Gauss4 => "gauss4",
+            Method::Gauss6 => "gauss6",
+        }
+    }
+
+    /// The classical order of accuracy (for `Dopri5` the order of the propagated solution, 5).
+    pub const fn order(self) -> u32 {
+        match self {
+            Method::Rk4 => 4,
+            Method::Dopri5 => 5,
+            Method::ImplicitMidpoint => 2,
+            Method::Gauss4 => 4,
+            Method::Gauss6 => 6,
+        }
+    }
+
+    /// Whether each step solves the implicit stage equations by Newton's method.
+    pub const fn is_implicit(self) -> bool {
+        matches!(self, Method::ImplicitMidpoint | Method::Gauss4 | Method::Gauss6)
+    }
+
+    /// Whether the step size is chosen automatically from `rtol`/`atol`.
+    pub const fn is_adaptive(self) -> bool {
+        matches!(self, Method::Dopri5)
+    }
+
+    /// Whether the method keeps quadratic invariants exactly (up to round-off).
+    pub const fn preserves_quadratic_invariants(self) -> bool {
+        self.is_implicit()
+    }
+
+    /// The valid names, comma separated, for error messages.
+    fn valid_names() -> String {
+        Method::ALL
+            .iter()
+            .map(|m| m.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = Error;
+
+    /// Parse a name as printed by [`Method::name`] (ASCII case-insensitive; `_` is accepted for
+    /// `-`, and `midpoint` for `implicit-midpoint`).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let wanted = s.trim().to_ascii_lowercase().replace('_', "-");
+        if wanted == "midpoint" {
+            return Ok(Method::ImplicitMidpoint);
+        }
+        Method::ALL
+            .iter()
+            .copied()
+            .find(|m| m.name() == wanted)
+            .ok_or_else(|| {
+                Error::invalid(
+                    "method",
+                    format!("{s:?}"),
+                    format!("unknown method; valid: {}", Method::valid_names()),
+                )
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for m in Method::ALL {
+            assert_eq!(m.name().parse::<Method>(), Ok(m));
+            assert_eq!(m.to_string(), m.name());
+        }
+        assert_eq!("Implicit_Midpoint".parse::<Method>(), Ok(Method::ImplicitMidpoint));
+    }
+
+    #[test]
+    fn unknown_name_lists_the_valid_ones() {
+        let err = "euler".parse::<Method>().unwrap_err();
+        let msg = err.to_string();
+        for m in Method::ALL {
+            assert!(msg.contains(m.name()), "{msg}");
+        }
+        assert!(matches!(err, Error::InvalidSetting { name: "method", .. }));
+    }
+
+    #[test]
+    fn classification() {
+        assert_eq!(Method::ALL.map(Method::order), [4, 5, 2, 4, 6]);
+        assert!(Method::Gauss6.is_implicit() && !Method::Gauss6.is_adaptive());
+        assert!(Method::Dopri5.is_adaptive() && !Method::Dopri5.is_implicit());
+        assert!(!Method::Rk4.is_implicit() && !Method::Rk4.is_adaptive());
+    }
+}

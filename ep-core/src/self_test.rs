@@ -1,0 +1,137 @@
+//! The checks behind the `#[cfg(test)]` module that `#[euler_poincare]` emits beside each system
+//! (unless `self_tests = false`). They run in the user's crate under `cargo test`, at seeded
+//! pseudo-random states, and test the generated code against the declaration itself:
+//!
+//! - the generated Jacobian against central finite differences of the generated right-hand side;
+//! - `<ad*_xi mu, eta> = <mu, [xi, eta]>` for the generated `ad*` against the bracket table;
+//! - the Legendre map and its inverse: `dl/dxi (xi(mu, a), a) = mu`;
+//! - the energy identity `h = <mu, xi> - l(xi, a)` with `l` evaluated as declared;
+//! - energy and declared invariants constant along a short `Gauss6` run.
+//!
+//! Each check returns a message describing the first failure, so the generated test can panic
+//! with it. Hidden from the docs: only generated code calls this.
+
+use crate::declared::bracket;
+use crate::{EulerPoincare, Method, Simulation};
+use nalgebra::SVector;
+
+/// A small deterministic generator (SplitMix64), so self-tests are reproducible without a
+/// dependency.
+#[derive(Debug, Clone)]
+pub struct SplitMix(u64);
+
+impl SplitMix {
+    /// Seeded generator.
+    pub fn new(seed: u64) -> Self {
+        SplitMix(seed)
+    }
+
+    /// Next uniform value in `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+fn close(a: f64, b: f64, rel: f64, abs: f64) -> bool {
+    (a - b).abs() <= abs + rel * a.abs().max(b.abs())
+}
+
+/// A random state with components in `[-1, 1]`, away from zero-measure special points.
+pub fn random_state<const N: usize>(rng: &mut SplitMix) -> SVector<f64, N> {
+    SVector::<f64, N>::from_fn(|_, _| rng.uniform(-1.0, 1.0))
+}
+
+/// Run every check on `system` at `samples` random states. `Err` describes the first failure.
+pub fn check_all<S, const N: usize>(system: &S, seed: u64, samples: usize) -> Result<(), String>
+where
+    S: EulerPoincare<N>,
+{
+    let info = system.info();
+    let n = info.basis.len();
+    let mut rng = SplitMix::new(seed);
+    for sample in 0..samples {
+        let x: SVector<f64, N> = random_state(&mut rng);
+        let mu: Vec<f64> = x.iter().take(n).copied().collect();
+        let a: Vec<f64> = x.iter().skip(n).copied().collect();
+        let xi = system.velocity(&x);
+
+        // Jacobian against central differences (relative step).
+        let jac = system.jacobian(&x);
+        for k in 0..N {
+            let h = 1e-6 * x[k].abs().max(1.0);
+            let mut xp = x;
+            let mut xm = x;
+            xp[k] += h;
+            xm[k] -= h;
+            let fd = (system.rhs(&xp) - system.rhs(&xm)) / (2.0 * h);
+            for i in 0..N {
+                if !close(jac[(i, k)], fd[i], 1e-6, 1e-6) {
+                    return Err(format!(
+                        "sample {sample}: Jacobian entry d{}/d{} = {} but central differences give {}",
+                        info.state[i], info.state[k], jac[(i, k)], fd[i]
+                    ));
+                }
+            }
+        }
+
+        // <ad*_xi mu, eta> = <mu, [xi, eta]>.
+        let eta: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let ad = system.ad_star(&xi, &mu);
+        let lhs: f64 = ad.iter().zip(&eta).map(|(p, q)| p * q).sum();
+        let br = bracket(info.structure_constants, &xi, &eta);
+        let rhs: f64 = mu.iter().zip(&br).map(|(p, q)| p * q).sum();
+        if !close(lhs, rhs, 1e-12, 1e-12) {
+            return Err(format!("sample {sample}: <ad*_xi mu, eta> = {lhs} but <mu, [xi, eta]> = {rhs}"));
+        }
+
+        // The Legendre map inverts the velocity: dl/dxi(xi(mu, a), a) = mu.
+        let back = system.momentum(&xi, &a);
+        for i in 0..n {
+            if !close(back[i], mu[i], 1e-10, 1e-10) {
+                return Err(format!(
+                    "sample {sample}: dl/d{} at the derived velocity is {} but the momentum {} is {}",
+                    info.velocity[i], back[i], info.momentum[i], mu[i]
+                ));
+            }
+        }
+
+        // Energy identity.
+        let pairing: f64 = mu.iter().zip(&xi).map(|(p, q)| p * q).sum();
+        let h_expected = pairing - system.lagrangian(&xi, &a);
+        let h = system.energy(&x);
+        if !close(h, h_expected, 1e-10, 1e-10) {
+            return Err(format!("sample {sample}: energy() = {h} but <mu, xi> - l = {h_expected}"));
+        }
+    }
+
+    // Conservation along a short Gauss6 run.
+    let x0: SVector<f64, N> = random_state(&mut rng);
+    let traj = Simulation::new(system, x0)
+        .method(Method::Gauss6)
+        .dt(0.01)
+        .t_end(1.0)
+        .run()
+        .map_err(|e| format!("Gauss6 run failed: {e}"))?;
+    let e0 = system.energy(&x0);
+    let c0 = system.conserved(&x0);
+    for x in traj.states() {
+        let e = system.energy(x);
+        if !close(e, e0, 1e-9, 1e-11) {
+            return Err(format!("energy drifted from {e0} to {e} along a Gauss6 run"));
+        }
+        for (k, c) in system.conserved(x).iter().enumerate() {
+            if !close(*c, c0[k], 1e-9, 1e-11) {
+                return Err(format!(
+                    "invariant `{}` drifted from {} to {c} along a Gauss6 run",
+                    info.conserved[k], c0[k]
+                ));
+            }
+        }
+    }
+    Ok(())
+}

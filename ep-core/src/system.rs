@@ -1,0 +1,130 @@
+//! The two traits every system is integrated through.
+//!
+//! [`LiePoisson`] is what `#[euler_poincare]` generates: the reduced equations in momentum form,
+//! `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)` with `xi = xi(mu, a)`, together with their exact
+//! Jacobian, the energy and the declared invariants. [`VectorField`] is what the integrators take:
+//! any autonomous or time-dependent field `dx/dt = f(t, x)`, optionally with an exact Jacobian.
+//! Every `LiePoisson` system is a `VectorField` through a blanket impl, so hand-written and
+//! time-dependent systems are integrated by exactly the same code as generated ones.
+//!
+//! The method names of `VectorField` (`derivative`, `exact_jacobian`) deliberately differ from
+//! those of `LiePoisson` (`rhs`, `jacobian`), so that calling `system.jacobian(&x)` stays
+//! unambiguous with both traits in scope through the prelude.
+
+use nalgebra::{SMatrix, SVector};
+
+/// Reduced Euler–Poincaré equations in Lie–Poisson (momentum) form. **Pinned.**
+///
+/// The state is `x = (mu_1..mu_n, a_1..)`: the momenta in basis order, then each advected
+/// quantity's components in declaration order (see DESIGN.md, "Conventions").
+pub trait LiePoisson<const N: usize> {
+    /// The right-hand side `dx/dt`.
+    fn rhs(&self, x: &SVector<f64, N>) -> SVector<f64, N>;
+    /// The exact Jacobian `d rhs / d x` (symbolic for generated systems).
+    fn jacobian(&self, x: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+    /// The energy `h(mu, a) = <mu, xi> - l(xi, a)`.
+    fn energy(&self, x: &SVector<f64, N>) -> f64;
+    /// The declared invariants, in declaration order.
+    fn conserved(&self, x: &SVector<f64, N>) -> Vec<f64>;
+    /// Names of the declared invariants, in declaration order.
+    fn conserved_names(&self) -> &'static [&'static str];
+    /// The velocity `xi(mu, a)`, the inverse of the Legendre map.
+    fn velocity(&self, x: &SVector<f64, N>) -> Vec<f64>;
+    /// The derived Euler–Poincaré equations in LaTeX.
+    fn equations_latex(&self) -> &'static str;
+}
+
+/// A vector field `dx/dt = f(t, x)` on `R^N`, autonomous or time-dependent.
+///
+/// Implicit integrators use [`VectorField::exact_jacobian`] when it returns `Some`; otherwise they
+/// fall back to a forward finite-difference Jacobian, which costs `N` extra evaluations per
+/// factorization and is accurate only to about `sqrt(eps)`, so Newton converges more slowly. Give
+/// an exact Jacobian whenever you can.
+pub trait VectorField<const N: usize> {
+    /// The derivative `f(t, x)`.
+    fn derivative(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// The exact Jacobian `df/dx` at `(t, x)`, if this field has one.
+    fn exact_jacobian(&self, _t: f64, _x: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
+        None
+    }
+}
+
+impl<S, const N: usize> VectorField<N> for S
+where
+    S: LiePoisson<N> + ?Sized,
+{
+    #[inline]
+    fn derivative(&self, _t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+        self.rhs(x)
+    }
+
+    #[inline]
+    fn exact_jacobian(&self, _t: f64, x: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
+        Some(self.jacobian(x))
+    }
+}
+
+/// A vector field given by a closure, for quick experiments and tests.
+///
+/// ```
+/// use ep_core::prelude::*;
+/// use ep_core::FnField;
+/// // dx/dt = -x, with its exact Jacobian.
+/// let decay = FnField::new(|_t, x: &SVector<f64, 1>| -x)
+///     .with_jacobian(|_t, _x: &SVector<f64, 1>| SMatrix::<f64, 1, 1>::new(-1.0));
+/// let traj = Simulation::new(&decay, SVector::<f64, 1>::new(1.0))
+///     .method(Method::Gauss4)
+///     .dt(0.01)
+///     .t_end(1.0)
+///     .run()
+///     .unwrap();
+/// assert!((traj.last()[0] - (-1.0f64).exp()).abs() < 1e-10);
+/// ```
+pub struct FnField<F> {
+    f: F,
+}
+
+impl<F> FnField<F> {
+    /// A field `dx/dt = f(t, x)` without an exact Jacobian.
+    pub fn new(f: F) -> Self {
+        FnField { f }
+    }
+
+    /// Attach an exact Jacobian `(t, x) -> df/dx`.
+    pub fn with_jacobian<J>(self, jacobian: J) -> FnFieldWithJacobian<F, J> {
+        FnFieldWithJacobian {
+            f: self.f,
+            jacobian,
+        }
+    }
+}
+
+impl<F, const N: usize> VectorField<N> for FnField<F>
+where
+    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+{
+    fn derivative(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+        (self.f)(t, x)
+    }
+}
+
+/// A closure field with an exact Jacobian; see [`FnField::with_jacobian`].
+pub struct FnFieldWithJacobian<F, J> {
+    f: F,
+    jacobian: J,
+}
+
+impl<F, J, const N: usize> VectorField<N> for FnFieldWithJacobian<F, J>
+where
+    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    J: Fn(f64, &SVector<f64, N>) -> SMatrix<f64, N, N>,
+{
+    fn derivative(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+        (self.f)(t, x)
+    }
+
+    fn exact_jacobian(&self, t: f64, x: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
+        Some((self.jacobian)(t, x))
+    }
+}

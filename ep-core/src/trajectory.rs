@@ -1,0 +1,189 @@
+//! The result of a run: the recorded times and states, and what the run cost.
+
+use std::fmt;
+use std::time::Duration;
+
+use nalgebra::SVector;
+
+use crate::Method;
+
+/// What a run cost. Counters are totals over the run, including rejected steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Evaluations of the right-hand side `f(t, x)` (finite-difference Jacobians included).
+    pub evaluations: usize,
+    /// Jacobians formed (exact or by finite differences), one per implicit step.
+    pub jacobian_evaluations: usize,
+    /// Jacobians formed by finite differences (the slow path, see
+    /// [`VectorField`](crate::VectorField)); included in `jacobian_evaluations`.
+    pub finite_difference_jacobians: usize,
+    /// LU factorizations of Newton matrices (real and complex counted alike).
+    pub factorizations: usize,
+    /// Steps rejected by the adaptive controller.
+    pub rejections: usize,
+    /// Newton iterations on the stage equations, summed over all steps.
+    pub newton_iterations: usize,
+    /// The largest number of Newton iterations any single step needed.
+    pub max_newton_iterations_per_step: usize,
+    /// Wall-clock time of the run.
+    pub wall_time: Duration,
+}
+
+impl Stats {
+    /// Accepted steps per second of wall time (0 for an instantaneous run).
+    pub fn steps_per_second(&self) -> f64 {
+        let secs = self.wall_time.as_secs_f64();
+        if secs > 0.0 {
+            self.steps as f64 / secs
+        } else {
+            0.0
+        }
+    }
+}
+
+impl fmt::Display for Stats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} steps, {} evaluations, {} rejections",
+            self.steps, self.evaluations, self.rejections
+        )?;
+        if self.jacobian_evaluations > 0 {
+            write!(
+                f,
+                ", {} jacobians ({} by finite differences), {} newton iterations (max {} per step)",
+                self.jacobian_evaluations,
+                self.finite_difference_jacobians,
+                self.newton_iterations,
+                self.max_newton_iterations_per_step
+            )?;
+        }
+        write!(f, ", {:.3?}", self.wall_time)
+    }
+}
+
+/// The recorded states of a run: the initial state, every `record_every`-th accepted step, and
+/// always the final state. **Pinned** (`times`, `states`, `last`, `stats`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory<const N: usize> {
+    method: Method,
+    times: Vec<f64>,
+    states: Vec<SVector<f64, N>>,
+    stats: Stats,
+}
+
+impl<const N: usize> Trajectory<N> {
+    /// The recorded times, increasing; the first is `t0`, the last is exactly `t_end`.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// The recorded states, one per entry of [`times`](Self::times).
+    pub fn states(&self) -> &[SVector<f64, N>] {
+        &self.states
+    }
+
+    /// The final state (at `t_end`).
+    pub fn last(&self) -> &SVector<f64, N> {
+        // A trajectory always holds at least the initial state (see `Recorder::new`).
+        &self.states[self.states.len() - 1]
+    }
+
+    /// The final time (`t_end`).
+    pub fn last_time(&self) -> f64 {
+        self.times[self.times.len() - 1]
+    }
+
+    /// The initial state.
+    pub fn first(&self) -> &SVector<f64, N> {
+        &self.states[0]
+    }
+
+    /// What the run cost.
+    pub fn stats(&self) -> &Stats {
+        &self.stats
+    }
+
+    /// The method that produced this trajectory.
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// Number of recorded states (at least 1).
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Always `false`: the initial state is always recorded.
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    /// Mutable statistics, for the simulation to stamp the wall time.
+    pub(crate) fn stats_mut(&mut self) -> &mut Stats {
+        &mut self.stats
+    }
+
+    /// `(t, x)` pairs in order.
+    pub fn iter(&self) -> impl Iterator<Item = (f64, &SVector<f64, N>)> {
+        self.times.iter().copied().zip(self.states.iter())
+    }
+}
+
+/// Builds a [`Trajectory`] while a run proceeds, applying the `record_every` rule in one place
+/// so every integrator records the same way.
+pub(crate) struct Recorder<const N: usize> {
+    every: usize,
+    traj: Trajectory<N>,
+}
+
+/// Upper bound on the entries reserved up front, so that a huge step count cannot trigger a
+/// giant allocation before the run has even started.
+const MAX_RESERVE: usize = 1 << 16;
+
+impl<const N: usize> Recorder<N> {
+    /// Start recording at `(t0, x0)`; `expected_steps` (if known) sizes the buffers.
+    pub(crate) fn new(
+        method: Method,
+        every: usize,
+        t0: f64,
+        x0: SVector<f64, N>,
+        expected_steps: Option<usize>,
+    ) -> Self {
+        let cap = expected_steps
+            .map(|n| n / every + 2)
+            .unwrap_or(64)
+            .min(MAX_RESERVE);
+        let mut times = Vec::with_capacity(cap);
+        let mut states = Vec::with_capacity(cap);
+        times.push(t0);
+        states.push(x0);
+        Recorder {
+            every,
+            traj: Trajectory {
+                method,
+                times,
+                states,
+                stats: Stats::default(),
+            },
+        }
+    }
+
+    /// Offer the state after accepted step `step` (1-based); kept when `step` is a multiple of
+    /// `record_every` or `last` is set.
+    #[inline]
+    pub(crate) fn offer(&mut self, step: usize, t: f64, x: &SVector<f64, N>, last: bool) {
+        if last || step % self.every == 0 {
+            self.traj.times.push(t);
+            self.traj.states.push(*x);
+        }
+    }
+
+    /// Finish with the run's statistics.
+    pub(crate) fn finish(mut self, stats: Stats) -> Trajectory<N> {
+        self.traj.stats = stats;
+        self.traj
+    }
+}

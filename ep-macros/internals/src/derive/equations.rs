@@ -1,0 +1,94 @@
+//! The Lie–Poisson right-hand side `F(mu, a, xi)`, its partial derivatives, the energy and ad*.
+
+use super::{Legendre, Symbols};
+use crate::model::SystemDecl;
+use crate::symbolic::{Expr, Pool};
+
+/// The derived equations, velocity kept as symbols.
+pub struct Equations {
+    /// `(ad*_xi mu + sum_q dl/da_q ◇ a_q, -xi.a_q ...)`, state order.
+    pub rhs: Vec<Expr>,
+    /// `∂F/∂x` at fixed xi.
+    pub drhs_dx: Vec<Vec<Expr>>,
+    /// `∂F/∂xi`.
+    pub drhs_dxi: Vec<Vec<Expr>>,
+    /// `<mu, xi> - l(xi, a)`.
+    pub energy: Expr,
+    /// `ad*_xi mu`.
+    pub ad_star: Vec<Expr>,
+}
+
+pub fn equations(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr, _legendre: &Legendre) -> Equations {
+    let n = syms.velocity.len();
+    let c = &decl.algebra.structure;
+
+    // (ad*_xi mu)_j = sum_{i,k} xi^i c_ij^k mu_k
+    let ad_star: Vec<Expr> = (0..n)
+        .map(|j| {
+            let mut terms = Vec::new();
+            for i in 0..n {
+                for k in 0..n {
+                    let cijk = c[i][j][k];
+                    if !cijk.is_zero() {
+                        let t = pool.mul(syms.velocity[i], syms.momentum[k]);
+                        terms.push(pool.scale(cijk, t));
+                    }
+                }
+            }
+            pool.sum(&terms)
+        })
+        .collect();
+
+    let mut dmu = ad_star.clone();
+    let mut da = Vec::new();
+    let mut offset = 0;
+    for q in &decl.advected {
+        let d = q.components.len();
+        let a: Vec<Expr> = syms.advected[offset..offset + d].to_vec();
+        // b = ∂l/∂a at fixed xi; (b ◇ a)_j = -b^T rho(e_j) a
+        let b: Vec<Expr> = a.iter().map(|&s| pool.diff(l, s)).collect();
+        for (j, dmu_j) in dmu.iter_mut().enumerate() {
+            let rho = &q.rep[j];
+            let mut terms = vec![*dmu_j];
+            for r in 0..d {
+                for s in 0..d {
+                    if !rho[r][s].is_zero() {
+                        let t = pool.mul(b[r], a[s]);
+                        terms.push(pool.scale(-rho[r][s], t));
+                    }
+                }
+            }
+            *dmu_j = pool.sum(&terms);
+        }
+        // (da/dt)_r = -(xi.a)_r = -sum_i xi^i (rho(e_i) a)_r
+        for r in 0..d {
+            let mut terms = Vec::new();
+            for i in 0..n {
+                for s in 0..d {
+                    let v = q.rep[i][r][s];
+                    if !v.is_zero() {
+                        let t = pool.mul(syms.velocity[i], a[s]);
+                        terms.push(pool.scale(-v, t));
+                    }
+                }
+            }
+            da.push(pool.sum(&terms));
+        }
+        offset += d;
+    }
+
+    let rhs: Vec<Expr> = dmu.into_iter().chain(da).collect();
+    let state = syms.state();
+    let drhs_dx = rhs
+        .iter()
+        .map(|&f| state.iter().map(|&s| pool.diff(f, s)).collect())
+        .collect();
+    let drhs_dxi = rhs
+        .iter()
+        .map(|&f| syms.velocity.iter().map(|&v| pool.diff(f, v)).collect())
+        .collect();
+    let pairing: Vec<Expr> = (0..n).map(|i| pool.mul(syms.momentum[i], syms.velocity[i])).collect();
+    let pairing = pool.sum(&pairing);
+    let energy = pool.sub(pairing, l);
+    Equations { rhs, drhs_dx, drhs_dxi, energy, ad_star }
+}

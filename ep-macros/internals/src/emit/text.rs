@@ -1,0 +1,135 @@
+//! The derived equations as text: LaTeX for `equations_latex()` and readable Unicode for the
+//! CLI and the docs. Momentum equations are printed with the velocity kept as its own symbols
+//! (`ṗ1 = p2·w3 − p3·w2 + …`, i.e. the seed's `Π̇ = Π × Ω + …` in components), followed by the
+//! Legendre map and its inverse.
+
+use crate::derive::{Derived, Inverse};
+use crate::model::SystemDecl;
+use crate::symbolic::{print, Expr, Pool};
+
+const GREEK: &[&str] = &[
+    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu", "nu",
+    "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi", "omega", "Gamma", "Delta", "Theta", "Lambda",
+    "Xi", "Pi", "Sigma", "Upsilon", "Phi", "Psi", "Omega",
+];
+
+/// Split `chi12` into `("chi", "12")` and `m_a` into `("m", "a")`.
+fn split_subscript(name: &str) -> (&str, &str) {
+    if let Some((base, sub)) = name.split_once('_') {
+        if !base.is_empty() && !sub.is_empty() {
+            return (base, sub);
+        }
+    }
+    let cut = name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+    if cut == 0 {
+        (name, "")
+    } else {
+        name.split_at(cut)
+    }
+}
+
+/// LaTeX for a symbol name: Greek letter names become letters, trailing digits subscripts.
+pub fn latex_name(name: &str) -> String {
+    let (base, sub) = split_subscript(name);
+    let base = if GREEK.contains(&base) {
+        format!("\\{base}")
+    } else if base.chars().count() > 1 {
+        format!("\\mathrm{{{base}}}")
+    } else {
+        base.to_string()
+    };
+    if sub.is_empty() {
+        base
+    } else {
+        format!("{base}_{{{sub}}}")
+    }
+}
+
+/// LaTeX of an expression.
+pub fn latex(pool: &Pool, e: Expr) -> String {
+    print::latex(pool, e, &latex_name)
+}
+
+/// Unicode of an expression (symbols as written).
+pub fn unicode(pool: &Pool, e: Expr) -> String {
+    print::unicode(pool, e, &|s: &str| s.to_string())
+}
+
+fn state_names(decl: &SystemDecl) -> Vec<String> {
+    decl.momentum
+        .iter()
+        .map(ToString::to_string)
+        .chain(decl.advected.iter().flat_map(|q| q.components.iter().map(ToString::to_string)))
+        .collect()
+}
+
+/// The EP equations in LaTeX (an `aligned` block).
+pub fn equations_latex(decl: &SystemDecl, d: &Derived) -> String {
+    let mut lines = Vec::new();
+    if decl.advected.is_empty() {
+        lines.push(r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi}".to_string());
+    } else {
+        lines.push(
+            r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a, \qquad \dot a = -\xi \cdot a"
+                .to_string(),
+        );
+    }
+    lines.push(format!("l &= {}", latex(&d.pool, d.lagrangian)));
+    for (i, v) in decl.velocity.iter().enumerate() {
+        lines.push(format!(
+            r"{} &= \frac{{\partial l}}{{\partial {}}} = {}",
+            latex_name(&decl.momentum[i].to_string()),
+            latex_name(&v.to_string()),
+            latex(&d.pool, d.legendre.momentum_map[i])
+        ));
+    }
+    match &d.legendre.inverse {
+        Inverse::Explicit(xi) => {
+            for (i, v) in decl.velocity.iter().enumerate() {
+                lines.push(format!("{} &= {}", latex_name(&v.to_string()), latex(&d.pool, xi[i])));
+            }
+        }
+        Inverse::Solve { .. } => lines.push(r"\xi &: \text{solved from } \mu = \partial l / \partial \xi \text{ at run time}".to_string()),
+    }
+    for (k, name) in state_names(decl).iter().enumerate() {
+        lines.push(format!(r"\dot{{{}}} &= {}", latex_name(name), latex(&d.pool, d.rhs[k])));
+    }
+    format!("\\begin{{aligned}}\n{}\n\\end{{aligned}}", lines.join(" \\\\\n"))
+}
+
+/// The EP equations in readable Unicode, one per line.
+pub fn equations_unicode(decl: &SystemDecl, d: &Derived) -> String {
+    let mut lines = Vec::new();
+    lines.push(format!("l = {}", unicode(&d.pool, d.lagrangian)));
+    for (i, v) in decl.velocity.iter().enumerate() {
+        lines.push(format!("{} = ∂l/∂{} = {}", decl.momentum[i], v, unicode(&d.pool, d.legendre.momentum_map[i])));
+    }
+    match &d.legendre.inverse {
+        Inverse::Explicit(xi) => {
+            for (i, v) in decl.velocity.iter().enumerate() {
+                lines.push(format!("{} = {}", v, unicode(&d.pool, xi[i])));
+            }
+        }
+        Inverse::Solve { quadratic: true } => lines.push("ξ solved from μ = ∂l/∂ξ at run time (linear solve)".to_string()),
+        Inverse::Solve { quadratic: false } => lines.push("ξ solved from μ = ∂l/∂ξ at run time (Newton)".to_string()),
+    }
+    for (k, name) in state_names(decl).iter().enumerate() {
+        lines.push(format!("d{}/dt = {}", name, unicode(&d.pool, d.rhs[k])));
+    }
+    lines.join("\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn latex_names() {
+        assert_eq!(latex_name("p1"), "p_{1}");
+        assert_eq!(latex_name("chi3"), "\\chi_{3}");
+        assert_eq!(latex_name("Gamma"), "\\Gamma");
+        assert_eq!(latex_name("m_a"), "m_{a}");
+        assert_eq!(latex_name("mass"), "\\mathrm{mass}");
+        assert_eq!(latex_name("g"), "g");
+    }
+}

@@ -1,0 +1,1 @@
+//! Physical systems for ep, and the logic of the `ep` command-line program.
