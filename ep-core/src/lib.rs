@@ -16,12 +16,15 @@ pub use ep_macros::euler_poincare;
 
 pub mod diagnostics;
 pub mod error;
+pub mod groups;
 pub mod declared;
 pub mod integrators;
 #[doc(hidden)]
 pub mod self_test;
 pub mod method;
+pub mod reconstruction;
 pub mod simulation;
+pub mod stability;
 pub mod system;
 pub mod trajectory;
 

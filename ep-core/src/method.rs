@@ -71,7 +71,10 @@ impl Method {
 
     /// Whether each step solves the implicit stage equations by Newton's method.
     pub const fn is_implicit(self) -> bool {
-        matches!(self, Method::ImplicitMidpoint | Method::Gauss4 | Method::Gauss6)
+        matches!(
+            self,
+            Method::ImplicitMidpoint | Method::Gauss4 | Method::Gauss6
+        )
     }
 
     /// Whether the step size is chosen automatically from `rtol`/`atol`.
@@ -134,7 +137,10 @@ mod tests {
             assert_eq!(m.name().parse::<Method>(), Ok(m));
             assert_eq!(m.to_string(), m.name());
         }
-        assert_eq!("Implicit_Midpoint".parse::<Method>(), Ok(Method::ImplicitMidpoint));
+        assert_eq!(
+            "Implicit_Midpoint".parse::<Method>(),
+            Ok(Method::ImplicitMidpoint)
+        );
     }
 
     #[test]

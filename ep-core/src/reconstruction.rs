@@ -107,8 +107,18 @@ where
 
     /// Lift recorded samples `(times[n], states[n])`; the times must increase strictly
     /// (checked when a reconstruction runs).
-    pub fn from_samples(field: &'a F, times: &'a [f64], states: &'a [SVector<f64, N>], scheme: Scheme) -> Self {
-        Reconstruction { field, times, states, scheme }
+    pub fn from_samples(
+        field: &'a F,
+        times: &'a [f64],
+        states: &'a [SVector<f64, N>],
+        scheme: Scheme,
+    ) -> Self {
+        Reconstruction {
+            field,
+            times,
+            states,
+            scheme,
+        }
     }
 
     /// The attitude `R(t_n)` in SO(3) for `dR/dt = R hat(omega(x))`, one per sample, starting
@@ -132,16 +142,19 @@ where
         W: Fn(&SVector<f64, N>) -> SVector<f64, 6>,
     {
         let hat6 = |x: &SVector<f64, N>| {
-            let v = xi(x);
-            se3::hat(&Vector3::new(v[0], v[1], v[2]), &Vector3::new(v[3], v[4], v[5]))
+            let (w, v) = split6(&xi(x));
+            se3::hat(&w, &v)
         };
         self.run(
             hat6,
             |a| {
-                let v = se3::vee(a);
-                Some(se3::exp(&Vector3::new(v[0], v[1], v[2]), &Vector3::new(v[3], v[4], v[5])))
+                let (w, v) = split6(&se3::vee(a));
+                Some(se3::exp(&w, &v))
             },
-            expm::cayley,
+            |a| {
+                let (w, v) = split6(&se3::vee(a));
+                Some(se3::cayley(&w, &v))
+            },
             g0,
         )
     }
@@ -152,7 +165,12 @@ where
     where
         W: Fn(&SVector<f64, N>) -> SVector<f64, 10>,
     {
-        self.run(|x| groups::poincare::hat(&xi(x)), expm::expm, expm::cayley, g0)
+        self.run(
+            |x| groups::poincare::hat(&xi(x)),
+            expm::expm,
+            expm::cayley,
+            g0,
+        )
     }
 
     /// The general case: the algebra given by `K` basis matrices of size `D`, `xi(x)` its
@@ -166,11 +184,22 @@ where
     where
         W: Fn(&SVector<f64, N>) -> SVector<f64, K>,
     {
-        self.run(|x| groups::combine(basis, &xi(x)), expm::expm, expm::cayley, g0)
+        self.run(
+            |x| groups::combine(basis, &xi(x)),
+            expm::expm,
+            expm::cayley,
+            g0,
+        )
     }
 
     /// The common loop, with algebra elements as `D x D` matrices.
-    fn run<X, E, C, const D: usize>(&self, xi: X, exp: E, cay: C, g0: &SMatrix<f64, D, D>) -> Result<Vec<SMatrix<f64, D, D>>, Error>
+    fn run<X, E, C, const D: usize>(
+        &self,
+        xi: X,
+        exp: E,
+        cay: C,
+        g0: &SMatrix<f64, D, D>,
+    ) -> Result<Vec<SMatrix<f64, D, D>>, Error>
     where
         X: Fn(&SVector<f64, N>) -> SMatrix<f64, D, D>,
         E: Fn(&SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>>,
@@ -199,7 +228,10 @@ where
                         return Err(non_finite);
                     }
                     if self.scheme == Scheme::CayleyMidpoint {
-                        cay(&a).ok_or(Error::Singular { what: "Cayley transform I - h xi / 2", t: t0 })?
+                        cay(&a).ok_or(Error::Singular {
+                            what: "Cayley transform I - h xi / 2",
+                            t: t0,
+                        })?
                     } else {
                         exp(&a).ok_or(non_finite.clone())?
                     }
@@ -210,7 +242,8 @@ where
                     f_left = Some(f1);
                     let [xa, xb] = GAUSS.map(|c| hermite(c, h, x0, &f0, x1, &f1));
                     let (a1, a2) = (xi(&xa), xi(&xb));
-                    let omega = (a1 + a2) * (0.5 * h) + groups::commutator(&a1, &a2) * (SQRT3_12 * h * h);
+                    let omega =
+                        (a1 + a2) * (0.5 * h) + groups::commutator(&a1, &a2) * (SQRT3_12 * h * h);
                     if !finite(&omega) {
                         return Err(non_finite);
                     }
@@ -235,7 +268,10 @@ where
                 "need as many states as times, and at least one",
             ));
         }
-        if let Some(w) = times.windows(2).find(|w| !(w[1] > w[0]) || !w[1].is_finite()) {
+        if let Some(w) = times
+            .windows(2)
+            .find(|w| !w[0].is_finite() || !w[1].is_finite() || w[1] <= w[0])
+        {
             return Err(Error::invalid(
                 "times",
                 format!("{} then {}", w[0], w[1]),
@@ -243,10 +279,22 @@ where
             ));
         }
         if !g0.iter().all(|v| v.is_finite()) {
-            return Err(Error::invalid("g0", "a non-finite matrix", "the initial group element must be finite"));
+            return Err(Error::invalid(
+                "g0",
+                "a non-finite matrix",
+                "the initial group element must be finite",
+            ));
         }
         Ok(())
     }
+}
+
+/// The rotation and translation parts `(w, v)` of an se(3) coordinate vector.
+fn split6(xi: &SVector<f64, 6>) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        Vector3::new(xi[0], xi[1], xi[2]),
+        Vector3::new(xi[3], xi[4], xi[5]),
+    )
 }
 
 /// `sqrt(3) / 12`, the Magnus commutator coefficient.
@@ -267,7 +315,10 @@ fn hermite<const N: usize>(
     f1: &SVector<f64, N>,
 ) -> SVector<f64, N> {
     let (c2, c3) = (c * c, c * c * c);
-    x0 * (2.0 * c3 - 3.0 * c2 + 1.0) + f0 * ((c3 - 2.0 * c2 + c) * h) + x1 * (3.0 * c2 - 2.0 * c3) + f1 * ((c3 - c2) * h)
+    x0 * (2.0 * c3 - 3.0 * c2 + 1.0)
+        + f0 * ((c3 - 2.0 * c2 + c) * h)
+        + x1 * (3.0 * c2 - 2.0 * c3)
+        + f1 * ((c3 - c2) * h)
 }
 
 /// The spatial angular momentum `R Pi` (constant for the free rigid body).

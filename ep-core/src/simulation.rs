@@ -1,1 +1,271 @@
-//! (in progress)
+//! The [`Simulation`] builder: one place that validates every setting and then hands a
+//! monomorphized step loop to the chosen integrator.
+
+use std::time::Instant;
+
+use nalgebra::SVector;
+
+use crate::integrators::collocation::Collocation;
+use crate::integrators::newton::{NewtonSettings, DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE};
+use crate::integrators::rk4::Rk4;
+use crate::integrators::tableau::GaussTableau;
+use crate::integrators::{dopri5, fixed, RunConfig};
+use crate::{Error, Method, Stats, Trajectory, VectorField};
+
+/// Default relative tolerance of the adaptive method.
+pub const DEFAULT_RTOL: f64 = 1e-8;
+/// Default absolute tolerance of the adaptive method.
+pub const DEFAULT_ATOL: f64 = 1e-10;
+/// Default cap on the number of steps (attempted steps for the adaptive method), so that a
+/// mistaken `dt` fails fast instead of running for hours.
+pub const DEFAULT_MAX_STEPS: usize = 1_000_000_000;
+
+/// Integrate a [`VectorField`] from an initial state. **Pinned.**
+///
+/// Settings are checked when [`run`](Simulation::run) is called, all at once, and any that is
+/// out of its domain is an [`Error::InvalidSetting`]; nothing panics on user input.
+///
+/// ```
+/// use ep_core::prelude::*;
+/// use ep_core::FnField;
+///
+/// // A harmonic oscillator x'' = -x as a first-order system, with its exact Jacobian.
+/// let osc = FnField::new(|_t, x: &SVector<f64, 2>| SVector::<f64, 2>::new(x[1], -x[0]))
+///     .with_jacobian(|_t, _x: &SVector<f64, 2>| SMatrix::<f64, 2, 2>::new(0.0, 1.0, -1.0, 0.0));
+/// let traj = Simulation::new(&osc, SVector::<f64, 2>::new(1.0, 0.0))
+///     .method(Method::ImplicitMidpoint)
+///     .dt(0.01)
+///     .t_end(10.0)
+///     .record_every(100)
+///     .run()?;
+/// // Every 100th step plus the initial state: t = 0, 1, ..., 10.
+/// assert_eq!(traj.times().len(), 11);
+/// assert_eq!(traj.last_time(), 10.0);
+/// // The implicit midpoint rule keeps the quadratic invariant x^2 + v^2 to round-off.
+/// let x = traj.last();
+/// assert!((x.norm_squared() - 1.0).abs() < 1e-13);
+/// // ... while its phase error is second order: |x(10) - cos 10| ~ 10 h^2 / 24.
+/// assert!((x[0] - 10f64.cos()).abs() < 1e-3);
+/// assert_eq!(traj.stats().steps, 1000);
+/// # Ok::<(), ep_core::Error>(())
+/// ```
+pub struct Simulation<'a, F: ?Sized, const N: usize> {
+    field: &'a F,
+    x0: SVector<f64, N>,
+    method: Method,
+    t0: f64,
+    t_end: Option<f64>,
+    dt: Option<f64>,
+    rtol: f64,
+    atol: f64,
+    record_every: usize,
+    max_steps: usize,
+    newton_tolerance: f64,
+    max_newton_iterations: usize,
+}
+
+// By hand: a derive would require `F: Clone`, which a `dyn VectorField` is not.
+impl<F: ?Sized, const N: usize> Clone for Simulation<'_, F, N> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<F: ?Sized, const N: usize> Copy for Simulation<'_, F, N> {}
+
+impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
+    /// A simulation of `field` from `x0` at `t0 = 0`, with [`Method::Gauss4`] by default (fourth
+    /// order and structure preserving). `t_end` must be set; `dt` too for fixed-step methods.
+    pub fn new(field: &'a F, x0: SVector<f64, N>) -> Self {
+        Simulation {
+            field,
+            x0,
+            method: Method::Gauss4,
+            t0: 0.0,
+            t_end: None,
+            dt: None,
+            rtol: DEFAULT_RTOL,
+            atol: DEFAULT_ATOL,
+            record_every: 1,
+            max_steps: DEFAULT_MAX_STEPS,
+            newton_tolerance: DEFAULT_TOLERANCE,
+            max_newton_iterations: DEFAULT_MAX_ITERATIONS,
+        }
+    }
+
+    /// The integration method.
+    pub fn method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
+
+    /// The step size of a fixed-step method (required there), or the first step of an adaptive
+    /// one (optional; chosen by Hairer's heuristic otherwise). Must be finite and `> 0`.
+    pub fn dt(mut self, dt: f64) -> Self {
+        self.dt = Some(dt);
+        self
+    }
+
+    /// The start time (default 0), for time-dependent fields.
+    pub fn t0(mut self, t0: f64) -> Self {
+        self.t0 = t0;
+        self
+    }
+
+    /// The end time; the last recorded time equals it exactly. `t_end == t0` is a valid
+    /// zero-length run.
+    pub fn t_end(mut self, t_end: f64) -> Self {
+        self.t_end = Some(t_end);
+        self
+    }
+
+    /// Relative and absolute tolerance of an adaptive method (defaults [`DEFAULT_RTOL`],
+    /// [`DEFAULT_ATOL`]); ignored by fixed-step methods but still validated.
+    pub fn tolerance(mut self, rtol: f64, atol: f64) -> Self {
+        self.rtol = rtol;
+        self.atol = atol;
+        self
+    }
+
+    /// Keep the state of every `k`-th accepted step (default 1); the initial and the final
+    /// state are always kept.
+    pub fn record_every(mut self, k: usize) -> Self {
+        self.record_every = k;
+        self
+    }
+
+    /// Cap on the number of steps ([`DEFAULT_MAX_STEPS`] by default); a fixed-step run that
+    /// would need more fails before it starts, with [`Error::TooManySteps`].
+    pub fn max_steps(mut self, n: usize) -> Self {
+        self.max_steps = n;
+        self
+    }
+
+    /// Relative tolerance of the Newton iteration of the implicit methods: converged when the
+    /// correction is at most `tol * |state|_inf` (default `4 eps`, i.e. round-off, which is what
+    /// keeps quadratic invariants exact). Larger values trade invariants for speed.
+    pub fn newton_tolerance(mut self, tol: f64) -> Self {
+        self.newton_tolerance = tol;
+        self
+    }
+
+    /// Cap on Newton iterations per step (default 100); exceeding it is
+    /// [`Error::NewtonDidNotConverge`].
+    pub fn max_newton_iterations(mut self, n: usize) -> Self {
+        self.max_newton_iterations = n;
+        self
+    }
+
+    /// Check every setting and build the run's configuration.
+    fn validate(&self) -> Result<RunConfig<N>, Error> {
+        if !self.t0.is_finite() {
+            return Err(Error::invalid("t0", self.t0, "must be finite"));
+        }
+        let t_end = self
+            .t_end
+            .ok_or_else(|| Error::invalid("t_end", "unset", "must be set with .t_end(..)"))?;
+        if !t_end.is_finite() {
+            return Err(Error::invalid("t_end", t_end, "must be finite"));
+        }
+        if t_end < self.t0 {
+            return Err(Error::invalid(
+                "t_end",
+                t_end,
+                format!("must be >= t0 = {}", self.t0),
+            ));
+        }
+        if let Some(i) = self.x0.iter().position(|v| !v.is_finite()) {
+            return Err(Error::invalid(
+                "x0",
+                format!("component {i} = {}", self.x0[i]),
+                "the initial state must be finite",
+            ));
+        }
+        match self.dt {
+            Some(dt) if !(dt.is_finite() && dt > 0.0) => {
+                return Err(Error::invalid("dt", dt, "must be finite and > 0"));
+            }
+            None if !self.method.is_adaptive() => {
+                return Err(Error::invalid(
+                    "dt",
+                    "unset",
+                    format!("the fixed-step method {} needs .dt(..)", self.method),
+                ));
+            }
+            _ => {}
+        }
+        if !(self.rtol.is_finite() && self.rtol > 0.0) {
+            return Err(Error::invalid("rtol", self.rtol, "must be finite and > 0"));
+        }
+        if !(self.atol.is_finite() && self.atol > 0.0) {
+            return Err(Error::invalid("atol", self.atol, "must be finite and > 0"));
+        }
+        if self.record_every == 0 {
+            return Err(Error::invalid("record_every", 0, "must be >= 1"));
+        }
+        if self.max_steps == 0 {
+            return Err(Error::invalid("max_steps", 0, "must be >= 1"));
+        }
+        if !(self.newton_tolerance.is_finite() && self.newton_tolerance > 0.0) {
+            return Err(Error::invalid(
+                "newton_tolerance",
+                self.newton_tolerance,
+                "must be finite and > 0",
+            ));
+        }
+        if self.max_newton_iterations == 0 {
+            return Err(Error::invalid("max_newton_iterations", 0, "must be >= 1"));
+        }
+        Ok(RunConfig {
+            method: self.method,
+            x0: self.x0,
+            t0: self.t0,
+            t_end,
+            dt: self.dt,
+            rtol: self.rtol,
+            atol: self.atol,
+            record_every: self.record_every,
+            max_steps: self.max_steps,
+            newton: NewtonSettings {
+                tolerance: self.newton_tolerance,
+                max_iterations: self.max_newton_iterations,
+            },
+        })
+    }
+
+    /// Validate the settings and integrate. **Pinned.**
+    ///
+    /// Errors: [`Error::InvalidSetting`] for any setting out of its domain (before any step is
+    /// taken); [`Error::NonFiniteState`] when the state overflows; [`Error::NewtonDidNotConverge`]
+    /// or [`Error::Singular`] when an implicit step cannot be solved; [`Error::StepSizeTooSmall`]
+    /// when the adaptive method hits its step floor; [`Error::TooManySteps`].
+    pub fn run(&self) -> Result<Trajectory<N>, Error> {
+        let cfg = self.validate()?;
+        let start = Instant::now();
+        let mut stats = Stats::default();
+        // Dispatch once: each arm runs a loop monomorphized for its stepper and field.
+        let mut traj = match cfg.method {
+            Method::Rk4 => fixed::run(self.field, &mut Rk4, &cfg, fixed_dt(&cfg), &mut stats),
+            Method::Dopri5 => dopri5::run(self.field, &cfg, &mut stats),
+            Method::ImplicitMidpoint => {
+                let mut s = Collocation::<N, 1>::new(GaussTableau::cached_midpoint(), cfg.newton);
+                fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)
+            }
+            Method::Gauss4 => {
+                let mut s = Collocation::<N, 2>::new(GaussTableau::cached_gauss4(), cfg.newton);
+                fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)
+            }
+            Method::Gauss6 => {
+                let mut s = Collocation::<N, 3>::new(GaussTableau::cached_gauss6(), cfg.newton);
+                fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)
+            }
+        }?;
+        traj.stats_mut().wall_time = start.elapsed();
+        Ok(traj)
+    }
+}
+
+/// The validated step of a fixed-step method (`validate` guarantees it is set).
+fn fixed_dt<const N: usize>(cfg: &RunConfig<N>) -> f64 {
+    cfg.dt.unwrap_or(f64::NAN)
+}

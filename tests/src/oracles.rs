@@ -182,3 +182,70 @@ mod tests {
         }
     }
 }
+
+/// Kirchhoff's equations for a rigid body in ideal fluid (Lamb, *Hydrodynamics*, §126; Holm,
+/// Marsden & Ratiu 1998), diagonal added-mass and inertia: `Omega_i = Pi_i / I_i`,
+/// `v_i = P_i / m_i`, `dPi/dt = Pi × Omega + P × v`, `dP/dt = P × Omega`. State `(Pi, P)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kirchhoff {
+    pub i1: f64,
+    pub i2: f64,
+    pub i3: f64,
+    pub m1: f64,
+    pub m2: f64,
+    pub m3: f64,
+}
+
+impl Kirchhoff {
+    fn split(&self, x: &SVector<f64, 6>) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let pi = Vector3::new(x[0], x[1], x[2]);
+        let p = Vector3::new(x[3], x[4], x[5]);
+        let w = Vector3::new(pi[0] / self.i1, pi[1] / self.i2, pi[2] / self.i3);
+        let v = Vector3::new(p[0] / self.m1, p[1] / self.m2, p[2] / self.m3);
+        (pi, p, w, v)
+    }
+}
+
+impl LiePoisson<6> for Kirchhoff {
+    fn rhs(&self, x: &SVector<f64, 6>) -> SVector<f64, 6> {
+        let (pi, p, w, v) = self.split(x);
+        let dpi = pi.cross(&w) + p.cross(&v);
+        let dp = p.cross(&w);
+        SVector::<f64, 6>::new(dpi[0], dpi[1], dpi[2], dp[0], dp[1], dp[2])
+    }
+
+    fn jacobian(&self, x: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
+        let (pi, p, w, v) = self.split(x);
+        let ii = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(1.0 / self.i1, 1.0 / self.i2, 1.0 / self.i3));
+        let mi = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(1.0 / self.m1, 1.0 / self.m2, 1.0 / self.m3));
+        let mut j = SMatrix::<f64, 6, 6>::zeros();
+        j.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(&w) + hat(&pi) * ii));
+        j.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-hat(&v) + hat(&p) * mi));
+        j.fixed_view_mut::<3, 3>(3, 0).copy_from(&(hat(&p) * ii));
+        j.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-hat(&w)));
+        j
+    }
+
+    fn energy(&self, x: &SVector<f64, 6>) -> f64 {
+        let (pi, p, w, v) = self.split(x);
+        0.5 * (pi.dot(&w) + p.dot(&v))
+    }
+
+    fn conserved(&self, x: &SVector<f64, 6>) -> Vec<f64> {
+        let (pi, p, _, _) = self.split(x);
+        vec![p.norm_squared(), pi.dot(&p)]
+    }
+
+    fn conserved_names(&self) -> &'static [&'static str] {
+        &["impulse_norm", "impulse_dot_momentum"]
+    }
+
+    fn velocity(&self, x: &SVector<f64, 6>) -> Vec<f64> {
+        let (_, _, w, v) = self.split(x);
+        vec![w[0], w[1], w[2], v[0], v[1], v[2]]
+    }
+
+    fn equations_latex(&self) -> &'static str {
+        r"\dot\Pi = \Pi \times \Omega + P \times v, \quad \dot P = P \times \Omega"
+    }
+}

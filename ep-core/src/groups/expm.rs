@@ -25,7 +25,9 @@ const THETA: [f64; 5] = [
 /// (The unit test `pade_coefficients_match_the_factorial_formula` recomputes them exactly.)
 pub(crate) const B3: [f64; 4] = [120.0, 60.0, 12.0, 1.0];
 pub(crate) const B5: [f64; 6] = [30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0];
-pub(crate) const B7: [f64; 8] = [17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0];
+pub(crate) const B7: [f64; 8] = [
+    17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0,
+];
 pub(crate) const B9: [f64; 10] = [
     17643225600.0,
     8821612800.0,
@@ -57,7 +59,9 @@ pub(crate) const B13: [f64; 14] = [
 
 /// The 1-norm (largest column sum of absolute values), the norm Higham's bounds are stated in.
 pub fn norm1<const D: usize>(a: &SMatrix<f64, D, D>) -> f64 {
-    (0..D).map(|j| a.column(j).iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
+    (0..D)
+        .map(|j| a.column(j).iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
 }
 
 /// `exp(a)`, accurate to a small multiple of the unit round-off relative to `|exp(a)|` for
@@ -112,14 +116,19 @@ fn pade13<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> 
     let a2 = a * a;
     let a4 = a2 * a2;
     let a6 = a4 * a2;
-    let u_inner = a6 * (a6 * b[13] + a4 * b[11] + a2 * b[9]) + a6 * b[7] + a4 * b[5] + a2 * b[3] + id * b[1];
+    let u_inner =
+        a6 * (a6 * b[13] + a4 * b[11] + a2 * b[9]) + a6 * b[7] + a4 * b[5] + a2 * b[3] + id * b[1];
     let u = a * u_inner;
-    let v = a6 * (a6 * b[12] + a4 * b[10] + a2 * b[8]) + a6 * b[6] + a4 * b[4] + a2 * b[2] + id * b[0];
+    let v =
+        a6 * (a6 * b[12] + a4 * b[10] + a2 * b[8]) + a6 * b[6] + a4 * b[4] + a2 * b[2] + id * b[0];
     pade_quotient(&u, &v)
 }
 
 /// `(v - u)^{-1} (v + u)`, the Padé quotient `q_m(A)^{-1} p_m(A)`.
-fn pade_quotient<const D: usize>(u: &SMatrix<f64, D, D>, v: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
+fn pade_quotient<const D: usize>(
+    u: &SMatrix<f64, D, D>,
+    v: &SMatrix<f64, D, D>,
+) -> Option<SMatrix<f64, D, D>> {
     solve(&(v - u), &(v + u))
 }
 
@@ -212,6 +221,10 @@ mod tests {
         let x = SMatrix::<f64, 3, 2>::new(1.0, -1.0, 2.0, 0.5, -3.0, 4.0);
         let got = solve(&m, &(m * x)).unwrap();
         assert!((got - x).abs().max() < 1e-14);
-        assert!(solve(&SMatrix::<f64, 2, 2>::new(1.0, 2.0, 2.0, 4.0), &SMatrix::<f64, 2, 1>::new(1.0, 1.0)).is_none());
+        assert!(solve(
+            &SMatrix::<f64, 2, 2>::new(1.0, 2.0, 2.0, 4.0),
+            &SMatrix::<f64, 2, 1>::new(1.0, 1.0)
+        )
+        .is_none());
     }
 }

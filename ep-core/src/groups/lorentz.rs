@@ -21,7 +21,8 @@ pub fn metric() -> Matrix4<f64> {
 pub fn hat(xi: &SVector<f64, 6>) -> Matrix4<f64> {
     let j = Vector3::new(xi[0], xi[1], xi[2]);
     let mut m = Matrix4::zeros();
-    m.fixed_view_mut::<3, 3>(1, 1).copy_from(&super::so3::hat(&j));
+    m.fixed_view_mut::<3, 3>(1, 1)
+        .copy_from(&super::so3::hat(&j));
     for i in 0..3 {
         m[(0, i + 1)] = xi[3 + i];
         m[(i + 1, 0)] = xi[3 + i];

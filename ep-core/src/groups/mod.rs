@@ -22,7 +22,10 @@ pub use expm::{cayley, expm};
 use nalgebra::SMatrix;
 
 /// The commutator `[a, b] = a b - b a`, the bracket of a matrix Lie algebra.
-pub fn commutator<const D: usize>(a: &SMatrix<f64, D, D>, b: &SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
+pub fn commutator<const D: usize>(
+    a: &SMatrix<f64, D, D>,
+    b: &SMatrix<f64, D, D>,
+) -> SMatrix<f64, D, D> {
     a * b - b * a
 }
 

@@ -50,6 +50,17 @@ pub fn exp(w: &Vector3<f64>, v: &Vector3<f64>) -> Matrix4<f64> {
     compose(&r, &(vv * v))
 }
 
+/// The Cayley transform `(I - A/2)^{-1} (I + A/2)` of `A = [[hat w, v], [0, 0]]` in closed
+/// form: `[[cay(hat w), (I - W/2)^{-1} v], [0, 1]]` with
+/// `(I - W/2)^{-1} = I + 4 / (4 + |w|^2) (W/2 + W^2/4)` (from `W^3 = -|w|^2 W`). The rotation
+/// block is [`so3::cayley`], orthogonal to round-off, which a general LU solve is not quite.
+pub fn cayley(w: &Vector3<f64>, v: &Vector3<f64>) -> Matrix4<f64> {
+    let k = so3::hat(w);
+    let c = 4.0 / (4.0 + w.norm_squared());
+    let inv = Matrix3::identity() + (k * 0.5 + k * k * 0.25) * c;
+    compose(&so3::cayley(w), &(inv * v))
+}
+
 /// The affine matrix `[[r, x], [0, 1]]`.
 pub fn compose(r: &Matrix3<f64>, x: &Vector3<f64>) -> Matrix4<f64> {
     let mut g = Matrix4::identity();

@@ -40,7 +40,8 @@ pub(crate) fn rodrigues_coefficients(theta2: f64) -> (f64, f64, f64) {
         let t2 = theta2;
         let a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0)));
         let b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
-        let c = (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0 * (1.0 - t2 / 110.0)))) / 6.0;
+        let c =
+            (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0 * (1.0 - t2 / 110.0)))) / 6.0;
         (a, b, c)
     } else {
         let t = theta2.sqrt();
@@ -120,7 +121,9 @@ pub fn align(from: &Vector3<f64>, to: &Vector3<f64>) -> Option<Matrix3<f64>> {
     }
     // Half-turn about the unit vector orthogonal to `a` built from the coordinate axis least
     // aligned with it: it takes `a` to `-a`, which is within a right angle of `b`.
-    let k = (0..3).min_by(|&i, &j| a[i].abs().total_cmp(&a[j].abs())).unwrap_or(0);
+    let k = (0..3)
+        .min_by(|&i, &j| a[i].abs().total_cmp(&a[j].abs()))
+        .unwrap_or(0);
     let e = Vector3::ith(k, 1.0);
     let o = e - a * a.dot(&e);
     let half_turn = exp(&(o / o.norm() * std::f64::consts::PI));

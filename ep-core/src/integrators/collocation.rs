@@ -20,7 +20,7 @@
 //! within a few ulps of the converged one; that keeps quadratic invariants to round-off without
 //! spending `s` more evaluations per step.
 
-use nalgebra::{Complex, SMatrix, SVector};
+use nalgebra::{Complex, SVector};
 
 use super::lu::Lu;
 use super::newton::{self, Monitor, NewtonSettings, Verdict};
@@ -34,6 +34,11 @@ pub(crate) struct Collocation<const N: usize, const S: usize> {
     settings: NewtonSettings,
     /// The previous step's stage increments and step size, for the starting guess.
     previous: Option<([SVector<f64, N>; S], f64)>,
+    /// `I - h λ J` for the real eigenvalue, refactored in place every step (if the tableau has
+    /// one).
+    real_lu: Lu<f64, N>,
+    /// `I - h λ J` for the representative of the complex pair (if the tableau has one).
+    pair_lu: Lu<Complex<f64>, N>,
 }
 
 impl<const N: usize, const S: usize> Collocation<N, S> {
@@ -42,6 +47,8 @@ impl<const N: usize, const S: usize> Collocation<N, S> {
             tableau,
             settings,
             previous: None,
+            real_lu: Lu::empty(),
+            pair_lu: Lu::empty(),
         }
     }
 
@@ -69,11 +76,30 @@ impl<const N: usize, const S: usize> Collocation<N, S> {
     }
 }
 
-/// The Newton matrices of one step, factored: `I - h λ J` for the real eigenvalue and for the
-/// representative of the complex pair (whichever the tableau has).
-struct Factors<const N: usize> {
-    real: Option<Lu<f64, N>>,
-    pair: Option<Lu<Complex<f64>, N>>,
+/// `max_i |v_i|`, NaN if any component is NaN (nalgebra's `amax` skips NaNs, which would let a
+/// NaN stage pass as converged).
+#[inline(always)]
+fn max_abs<const N: usize>(v: &SVector<f64, N>) -> f64 {
+    let mut m = 0.0f64;
+    for x in v.iter() {
+        let a = x.abs();
+        if a > m {
+            m = a;
+        } else if a.is_nan() {
+            return f64::NAN;
+        }
+    }
+    m
+}
+
+/// `max(a, b)` that keeps a NaN from either side (`f64::max` drops it).
+#[inline(always)]
+fn nan_max(a: f64, b: f64) -> f64 {
+    if b > a || b.is_nan() {
+        b
+    } else {
+        a
+    }
 }
 
 #[cold]
@@ -109,25 +135,28 @@ impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
     ) -> Result<SVector<f64, N>, Error> {
         let tab = &self.tableau;
         let j = newton::jacobian(field, t, x, stats);
-        let identity = SMatrix::<f64, N, N>::identity();
-        let factors = Factors {
-            real: match &tab.real {
-                Some(m) => Some(Lu::factor(identity - j * (h * m.lambda)).ok_or_else(|| singular(t))?),
-                None => None,
-            },
-            pair: match &tab.pair {
-                Some(m) => {
-                    let hl = m.lambda * h;
-                    let mat = SMatrix::<Complex<f64>, N, N>::from_fn(|r, c| {
-                        let d = if r == c { 1.0 } else { 0.0 };
-                        Complex::new(d, 0.0) - hl * j[(r, c)]
-                    });
-                    Some(Lu::factor(mat).ok_or_else(|| singular(t))?)
-                }
-                None => None,
-            },
-        };
-        stats.factorizations += usize::from(factors.real.is_some()) + usize::from(factors.pair.is_some());
+        if let Some(m) = &tab.real {
+            let hl = h * m.lambda;
+            let ok = self.real_lu.refactor(|r, c| {
+                let d = if r == c { 1.0 } else { 0.0 };
+                d - hl * j[(r, c)]
+            });
+            if !ok {
+                return Err(singular(t));
+            }
+            stats.factorizations += 1;
+        }
+        if let Some(m) = &tab.pair {
+            let hl = m.lambda * h;
+            let ok = self.pair_lu.refactor(|r, c| {
+                let d = if r == c { 1.0 } else { 0.0 };
+                Complex::new(d, 0.0) - hl * j[(r, c)]
+            });
+            if !ok {
+                return Err(singular(t));
+            }
+            stats.factorizations += 1;
+        }
 
         let times: [f64; S] = std::array::from_fn(|i| t + tab.c()[i] * h);
         let a = tab.a();
@@ -155,7 +184,7 @@ impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
                 for jj in 0..S {
                     acc += f[jj] * (h * a[i][jj]);
                 }
-                residual = residual.max(acc.amax());
+                residual = nan_max(residual, max_abs(&acc));
                 g[i] = acc;
             }
             if !residual.is_finite() {
@@ -164,30 +193,28 @@ impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
             }
             // Solve (I - h A⊗J) ΔZ = G through the eigen-decomposition of A.
             let mut dz = [SVector::<f64, N>::zeros(); S];
-            if let (Some(m), Some(lu)) = (&tab.real, &factors.real) {
+            if let Some(m) = &tab.real {
                 let mut rhs = SVector::<f64, N>::zeros();
-                for i in 0..S {
-                    rhs += g[i] * m.tinv_row[i];
+                for (gi, &c) in g.iter().zip(&m.tinv_row) {
+                    rhs += gi * c;
                 }
-                let w = lu.solve(&rhs);
-                for i in 0..S {
-                    dz[i] += w * m.t_col[i];
+                let w = self.real_lu.solve(&rhs);
+                for (dzi, &c) in dz.iter_mut().zip(&m.t_col) {
+                    *dzi += w * c;
                 }
             }
-            if let (Some(m), Some(lu)) = (&tab.pair, &factors.pair) {
+            if let Some(m) = &tab.pair {
                 let mut rhs = SVector::<Complex<f64>, N>::zeros();
-                for i in 0..S {
-                    let c = m.tinv_row[i];
-                    for r in 0..N {
-                        rhs[r] += c * g[i][r];
+                for (gi, &c) in g.iter().zip(&m.tinv_row) {
+                    for (acc, &v) in rhs.iter_mut().zip(gi.iter()) {
+                        *acc += c * v;
                     }
                 }
-                let w = lu.solve(&rhs);
-                for i in 0..S {
-                    let c = m.t_col[i];
-                    for r in 0..N {
+                let w = self.pair_lu.solve(&rhs);
+                for (dzi, &c) in dz.iter_mut().zip(&m.t_col) {
+                    for (d, wr) in dzi.iter_mut().zip(w.iter()) {
                         // The conjugate partner contributes the conjugate: 2 Re(c w).
-                        dz[i][r] += 2.0 * (c.re * w[r].re - c.im * w[r].im);
+                        *d += 2.0 * (c.re * wr.re - c.im * wr.im);
                     }
                 }
             }
@@ -195,8 +222,8 @@ impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
             let mut z_size = 0.0f64;
             for i in 0..S {
                 z[i] += dz[i];
-                step_size = step_size.max(dz[i].amax());
-                z_size = z_size.max(z[i].amax());
+                step_size = nan_max(step_size, max_abs(&dz[i]));
+                z_size = nan_max(z_size, max_abs(&z[i]));
             }
             let scale = x_scale.max(z_size).max(f64::MIN_POSITIVE);
             match monitor.judge(step_size / scale) {

@@ -70,7 +70,10 @@ mod tests {
         // fl(0.1) * 1e7 in exact arithmetic is 1000000.0000000000555..., whose nearest double
         // is 1e6 exactly.
         let exact = 1.0e6;
-        assert!((plain - exact).abs() > 1e-6, "plain sum unexpectedly accurate: {plain}");
+        assert!(
+            (plain - exact).abs() > 1e-6,
+            "plain sum unexpectedly accurate: {plain}"
+        );
         assert!((comp.value()[0] - exact).abs() <= f64::EPSILON * exact);
     }
 }

@@ -23,7 +23,7 @@ pub(crate) fn step_count(t0: f64, t_end: f64, h: f64, max_steps: usize) -> Resul
     }
     let ratio = (t_end - t0) / h;
     // Checked in floating point first, so a huge ratio cannot saturate the cast below.
-    if !(ratio <= max_steps as f64 + 1.0) {
+    if ratio.is_nan() || ratio > max_steps as f64 + 1.0 {
         return Err(Error::TooManySteps { t: t0, max_steps });
     }
     let nearest = ratio.round();

@@ -20,14 +20,12 @@ pub(crate) trait LuScalar:
     + Div<Output = Self>
     + Neg<Output = Self>
 {
-    const ZERO: Self;
     const ONE: Self;
     /// The size used to choose pivots (`|re| + |im|` for complex numbers; cheap and adequate).
     fn pivot_size(self) -> f64;
 }
 
 impl LuScalar for f64 {
-    const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
     #[inline(always)]
     fn pivot_size(self) -> f64 {
@@ -36,7 +34,6 @@ impl LuScalar for f64 {
 }
 
 impl LuScalar for Complex<f64> {
-    const ZERO: Self = Complex::new(0.0, 0.0);
     const ONE: Self = Complex::new(1.0, 0.0);
     #[inline(always)]
     fn pivot_size(self) -> f64 {
@@ -53,11 +50,33 @@ pub(crate) struct Lu<T: LuScalar, const N: usize> {
 }
 
 impl<T: LuScalar, const N: usize> Lu<T, N> {
+    /// Storage for a factorization, to be filled by [`Lu::refactor`]. Steppers keep one per
+    /// Newton matrix and refactor it in place every step, so no matrix is moved around.
+    pub(crate) fn empty() -> Self {
+        Lu {
+            lu: SMatrix::from_element(T::ONE),
+            perm: std::array::from_fn(|i| i),
+        }
+    }
+
     /// Factor `a`; `None` if a pivot is zero or not finite (singular or non-finite matrix).
+    #[cfg(test)]
+    pub(crate) fn factor(a: SMatrix<T, N, N>) -> Option<Self> {
+        let mut lu = Self::empty();
+        lu.refactor(|i, j| a[(i, j)]).then_some(lu)
+    }
+
+    /// Factor the matrix with entries `entry(i, j)` in place; `false` if a pivot is zero or not
+    /// finite (singular or non-finite matrix), in which case the storage must not be used.
     #[inline]
-    pub(crate) fn factor(mut a: SMatrix<T, N, N>) -> Option<Self> {
-        let mut perm = [0usize; N];
-        for (i, p) in perm.iter_mut().enumerate() {
+    pub(crate) fn refactor(&mut self, entry: impl Fn(usize, usize) -> T) -> bool {
+        let a = &mut self.lu;
+        for j in 0..N {
+            for i in 0..N {
+                a[(i, j)] = entry(i, j);
+            }
+        }
+        for (i, p) in self.perm.iter_mut().enumerate() {
             *p = i;
         }
         for k in 0..N {
@@ -72,45 +91,47 @@ impl<T: LuScalar, const N: usize> Lu<T, N> {
                 }
             }
             if !(best > 0.0 && best.is_finite()) {
-                return None;
+                return false;
             }
             if p != k {
                 a.swap_rows(p, k);
-                perm.swap(p, k);
+                self.perm.swap(p, k);
             }
             let inv = T::ONE / a[(k, k)];
             a[(k, k)] = inv;
             for i in k + 1..N {
-                let l = a[(i, k)] * inv;
-                a[(i, k)] = l;
-                for j in k + 1..N {
-                    let u = a[(k, j)];
+                a[(i, k)] = a[(i, k)] * inv;
+            }
+            // Rank-one update of the trailing block, column by column (column-major storage).
+            for j in k + 1..N {
+                let u = a[(k, j)];
+                for i in k + 1..N {
+                    let l = a[(i, k)];
                     a[(i, j)] = a[(i, j)] - l * u;
                 }
             }
         }
-        Some(Lu { lu: a, perm })
+        true
     }
 
     /// Solve `A x = b`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn solve(&self, b: &SVector<T, N>) -> SVector<T, N> {
         let mut x = SVector::<T, N>::from_fn(|i, _| b[self.perm[i]]);
-        // Forward substitution with the unit lower triangle.
-        for i in 1..N {
-            let mut s = x[i];
-            for j in 0..i {
-                s = s - self.lu[(i, j)] * x[j];
+        // Forward substitution with the unit lower triangle, column-oriented.
+        for j in 0..N {
+            let xj = x[j];
+            for i in j + 1..N {
+                x[i] = x[i] - self.lu[(i, j)] * xj;
             }
-            x[i] = s;
         }
-        // Back substitution with the upper triangle (inverted diagonal).
-        for i in (0..N).rev() {
-            let mut s = x[i];
-            for j in i + 1..N {
-                s = s - self.lu[(i, j)] * x[j];
+        // Back substitution with the upper triangle (inverted diagonal), column-oriented.
+        for j in (0..N).rev() {
+            let xj = x[j] * self.lu[(j, j)];
+            x[j] = xj;
+            for i in 0..j {
+                x[i] = x[i] - self.lu[(i, j)] * xj;
             }
-            x[i] = s * self.lu[(i, i)];
         }
         x
     }
@@ -136,7 +157,12 @@ mod tests {
     #[test]
     fn complex_solve() {
         let c = |re, im| Complex::new(re, im);
-        let a = SMatrix::<Complex<f64>, 2, 2>::new(c(1.0, 2.0), c(0.0, -1.0), c(3.0, 0.5), c(-2.0, 1.0));
+        let a = SMatrix::<Complex<f64>, 2, 2>::new(
+            c(1.0, 2.0),
+            c(0.0, -1.0),
+            c(3.0, 0.5),
+            c(-2.0, 1.0),
+        );
         let b = SVector::<Complex<f64>, 2>::new(c(1.0, 0.0), c(0.0, 1.0));
         let x = Lu::factor(a).unwrap().solve(&b);
         let r = a * x - b;

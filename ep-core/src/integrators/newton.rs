@@ -168,7 +168,8 @@ mod tests {
 
     #[test]
     fn finite_differences_approximate_the_jacobian() {
-        let f = FnField::new(|_t, x: &SVector<f64, 2>| SVector::<f64, 2>::new(x[0] * x[1], x[0].sin()));
+        let f =
+            FnField::new(|_t, x: &SVector<f64, 2>| SVector::<f64, 2>::new(x[0] * x[1], x[0].sin()));
         let x = SVector::<f64, 2>::new(0.7, -1.3);
         let mut stats = Stats::default();
         let j = jacobian(&f, 0.0, &x, &mut stats);

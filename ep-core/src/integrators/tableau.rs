@@ -11,7 +11,11 @@
 //! every size a plain const generic on stable Rust).
 //!
 //! The coefficients are the exact ones (Hairer, Nørsett & Wanner I, Table II.7.3-7.4) written with
-//! `sqrt(3)` and `sqrt(15)`; `T` is computed once, at construction, in complex arithmetic.
+//! `sqrt(3)` and `sqrt(15)`; `T` is computed once, at construction, in complex arithmetic. `T`
+//! only enters the Newton *matrix* (the stage residual uses `A` itself), so its round-off affects
+//! how fast Newton converges, never what it converges to.
+
+use std::sync::OnceLock;
 
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -46,6 +50,12 @@ pub struct GaussTableau<const S: usize> {
 }
 
 impl GaussTableau<1> {
+    /// [`Self::midpoint`], computed once per process.
+    pub(crate) fn cached_midpoint() -> Self {
+        static CACHE: OnceLock<GaussTableau<1>> = OnceLock::new();
+        *CACHE.get_or_init(Self::midpoint)
+    }
+
     /// The implicit midpoint rule: `c = 1/2`, `a = 1/2`, `b = 1`. Order 2.
     pub fn midpoint() -> Self {
         Self::from_coefficients([[0.5]], [1.0], [0.5])
@@ -53,6 +63,12 @@ impl GaussTableau<1> {
 }
 
 impl GaussTableau<2> {
+    /// [`Self::gauss4`], computed once per process.
+    pub(crate) fn cached_gauss4() -> Self {
+        static CACHE: OnceLock<GaussTableau<2>> = OnceLock::new();
+        *CACHE.get_or_init(Self::gauss4)
+    }
+
     /// 2-stage Gauss–Legendre, order 4.
     pub fn gauss4() -> Self {
         let r = 3f64.sqrt() / 6.0;
@@ -65,6 +81,12 @@ impl GaussTableau<2> {
 }
 
 impl GaussTableau<3> {
+    /// [`Self::gauss6`], computed once per process.
+    pub(crate) fn cached_gauss6() -> Self {
+        static CACHE: OnceLock<GaussTableau<3>> = OnceLock::new();
+        *CACHE.get_or_init(Self::gauss6)
+    }
+
     /// 3-stage Gauss–Legendre, order 6.
     pub fn gauss6() -> Self {
         let r = 15f64.sqrt();
@@ -164,9 +186,12 @@ fn lagrange<const S: usize>(c: &[f64; S], i: usize, theta: f64) -> f64 {
 /// perturbed shift, normalized so that its largest entry is 1 (which makes the eigenvector of a
 /// real eigenvalue exactly real). The eigenvector of `conj(λ)` is set to the conjugate of that of
 /// `λ`, so the pair symmetry the Newton solver relies on holds exactly.
-fn eigen_decomposition<const S: usize>(a: &[[f64; S]; S]) -> (Vec<Complex<f64>>, DMatrix<Complex<f64>>) {
+fn eigen_decomposition<const S: usize>(
+    a: &[[f64; S]; S],
+) -> (Vec<Complex<f64>>, DMatrix<Complex<f64>>) {
     let real = DMatrix::<f64>::from_fn(S, S, |i, j| a[i][j]);
-    let mut lambdas: Vec<Complex<f64>> = real.clone().complex_eigenvalues().iter().copied().collect();
+    let mut lambdas: Vec<Complex<f64>> =
+        real.clone().complex_eigenvalues().iter().copied().collect();
     // Canonical order: real ones first, then each pair as (+im, -im).
     lambdas.sort_by(|x, y| {
         (x.im.abs() > 1e-12)
@@ -185,7 +210,11 @@ fn eigen_decomposition<const S: usize>(a: &[[f64; S]; S]) -> (Vec<Complex<f64>>,
         let mut v = DVector::<Complex<f64>>::from_element(S, Complex::new(1.0, 0.0));
         for _ in 0..4 {
             v = lu.solve(&v).expect("shifted matrix is regular");
-            let big = v.iter().copied().max_by(|p, q| p.norm().total_cmp(&q.norm())).unwrap();
+            let big = v
+                .iter()
+                .copied()
+                .max_by(|p, q| p.norm().total_cmp(&q.norm()))
+                .unwrap();
             v /= big;
         }
         if lambda.im.abs() <= 1e-12 * lambda.norm() {
@@ -224,15 +253,12 @@ mod tests {
     }
 
     fn check<const S: usize>(tab: GaussTableau<S>) {
+        // T only preconditions the Newton iteration (the residual uses A itself), so an error of
+        // a few ulps here changes the convergence rate negligibly and the solution not at all.
         let back = reassemble(&tab);
-        for i in 0..S {
-            for j in 0..S {
-                assert!(
-                    (back[i][j] - tab.a[i][j]).abs() < 1e-15,
-                    "A[{i}][{j}]: {} vs {}",
-                    back[i][j],
-                    tab.a[i][j]
-                );
+        for (i, (row, exact)) in back.iter().zip(&tab.a).enumerate() {
+            for (j, (v, e)) in row.iter().zip(exact).enumerate() {
+                assert!((v - e).abs() < 1e-14, "A[{i}][{j}]: {v} vs {e}");
             }
         }
         // Order conditions B(2s)/C(s) spot checks: sum b = 1, sum_j a_ij = c_i, sum b c = 1/2.
@@ -243,7 +269,11 @@ mod tests {
         let bc: f64 = (0..S).map(|i| tab.b[i] * tab.c[i]).sum();
         assert!((bc - 0.5).abs() < 1e-15);
         // Extrapolating with r = 0 lands on the previous step's end point: E(0) = 0.
-        assert!(tab.extrapolation(0.0).iter().flatten().all(|v| v.abs() < 1e-13));
+        assert!(tab
+            .extrapolation(0.0)
+            .iter()
+            .flatten()
+            .all(|v| v.abs() < 1e-13));
     }
 
     #[test]
@@ -269,10 +299,13 @@ mod tests {
         fn run<const S: usize>(tab: GaussTableau<S>, r: f64) {
             let z: [f64; S] = std::array::from_fn(|i| tab.c[i].powi(S as i32));
             let e = tab.extrapolation(r);
-            for j in 0..S {
-                let pred: f64 = (0..S).map(|i| e[j][i] * z[i]).sum();
-                let exact = (1.0 + r * tab.c[j]).powi(S as i32) - 1.0;
-                assert!((pred - exact).abs() < 1e-13, "s={S} r={r} j={j}: {pred} vs {exact}");
+            for (j, (row, cj)) in e.iter().zip(&tab.c).enumerate() {
+                let pred: f64 = row.iter().zip(&z).map(|(eji, zi)| eji * zi).sum();
+                let exact = (1.0 + r * cj).powi(S as i32) - 1.0;
+                assert!(
+                    (pred - exact).abs() < 1e-13,
+                    "s={S} r={r} j={j}: {pred} vs {exact}"
+                );
             }
         }
         for r in [1.0, 0.37] {

@@ -61,9 +61,7 @@ pub const BUILTINS: &[Builtin] = &[
     },
     Builtin {
         name: "poincare",
-        basis: &[
-            "J1", "J2", "J3", "K1", "K2", "K3", "P0", "P1", "P2", "P3",
-        ],
+        basis: &["J1", "J2", "J3", "K1", "K2", "K3", "P0", "P1", "P2", "P3"],
         matrices: poincare_matrices,
         vector: poincare_vector,
         vector_space: "R^{3,1} (translations act by zero)",
@@ -90,7 +88,11 @@ impl Builtin {
         Ok(Algebra {
             name: self.name.to_string(),
             span,
-            basis: self.basis.iter().map(|b| syn::Ident::new(b, span)).collect(),
+            basis: self
+                .basis
+                .iter()
+                .map(|b| syn::Ident::new(b, span))
+                .collect(),
             structure,
             matrices: Some(matrices),
         })
@@ -107,7 +109,9 @@ pub fn structure_from_matrices(mats: &[Matrix]) -> Result<Vec<Vec<Vec<Rational>>
             match linalg::express_in_basis(mats, &comm) {
                 Solve::Solution(x) => c[i][j] = x,
                 Solve::NotInSpan => {
-                    return Err(format!("the commutator of matrices {i} and {j} is not in the span"))
+                    return Err(format!(
+                        "the commutator of matrices {i} and {j} is not in the span"
+                    ))
                 }
                 Solve::Overflow => return Err("overflow".into()),
             }
@@ -233,7 +237,11 @@ mod tests {
     }
 
     fn computed(name: &str) -> Vec<Vec<Vec<Rational>>> {
-        lookup(name).unwrap().algebra(Span::call_site()).unwrap().structure
+        lookup(name)
+            .unwrap()
+            .algebra(Span::call_site())
+            .unwrap()
+            .structure
     }
 
     #[test]
@@ -289,12 +297,27 @@ mod tests {
             let alg = b.algebra(Span::call_site()).unwrap();
             let vector = (b.vector)();
             assert_eq!(vector.len(), alg.dim());
-            assert_eq!(rep_failure(&alg.structure, &vector), Ok(None), "{} vector", b.name);
+            assert_eq!(
+                rep_failure(&alg.structure, &vector),
+                Ok(None),
+                "{} vector",
+                b.name
+            );
             let adjoint = adjoint_rep(&alg.structure);
-            assert_eq!(rep_failure(&alg.structure, &adjoint), Ok(None), "{} adjoint", b.name);
+            assert_eq!(
+                rep_failure(&alg.structure, &adjoint),
+                Ok(None),
+                "{} adjoint",
+                b.name
+            );
             // The defining matrices are a representation too (a faithful one).
             let defining = (b.matrices)();
-            assert_eq!(rep_failure(&alg.structure, &defining), Ok(None), "{} defining", b.name);
+            assert_eq!(
+                rep_failure(&alg.structure, &defining),
+                Ok(None),
+                "{} defining",
+                b.name
+            );
         }
     }
 
@@ -320,7 +343,10 @@ mod tests {
 
     #[test]
     fn basis_names_are_pinned() {
-        assert_eq!(lookup("so31").unwrap().basis, ["J1", "J2", "J3", "K1", "K2", "K3"]);
+        assert_eq!(
+            lookup("so31").unwrap().basis,
+            ["J1", "J2", "J3", "K1", "K2", "K3"]
+        );
         assert_eq!(lookup("poincare").unwrap().basis.len(), 10);
         assert_eq!(lookup("se3").unwrap().basis[3], "e4");
         assert!(lookup("so4").is_none());

@@ -81,8 +81,9 @@ fn edit_distance(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
-/// The candidate closest to `name`, if it is close enough to be a plausible typo: a
-/// case-insensitive match, or an edit distance of at most one third of the length (at least 1).
+/// The candidate closest to `name`, if it is close enough to be a plausible typo (a
+/// case-insensitive match, or an edit distance of at most one third of the length, at least 1)
+/// and no other candidate is as close: `e4` among `e1, e2, e3` suggests nothing.
 pub fn closest<'a, I>(name: &str, candidates: I) -> Option<&'a str>
 where
     I: IntoIterator<Item = &'a str>,
@@ -90,6 +91,7 @@ where
     let lower = name.to_lowercase();
     let limit = (name.chars().count() / 3).max(1);
     let mut best: Option<(usize, &'a str)> = None;
+    let mut tied = false;
     for c in candidates {
         if c == name {
             continue;
@@ -99,11 +101,19 @@ where
         } else {
             edit_distance(name, c)
         };
-        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
-            best = Some((d, c));
+        if d > limit {
+            continue;
+        }
+        match best {
+            Some((bd, _)) if d > bd => {}
+            Some((bd, b)) if d == bd => tied |= b != c,
+            _ => {
+                best = Some((d, c));
+                tied = false;
+            }
         }
     }
-    best.map(|(_, c)| c)
+    best.filter(|_| !tied).map(|(_, c)| c)
 }
 
 /// `"; did you mean `x`?"` or nothing.
@@ -151,9 +161,21 @@ mod tests {
     fn suggestions() {
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(closest("w4", ["w1", "p1", "g1"]), Some("w1"));
-        assert_eq!(closest("Lagrangian", ["lagrangian", "velocity"]), Some("lagrangian"));
+        assert_eq!(
+            closest("e4", ["e1", "e2", "e3"]),
+            None,
+            "a tie suggests nothing"
+        );
+        assert_eq!(closest("ww3", ["w1", "w2", "w3"]), Some("w3"));
+        assert_eq!(
+            closest("Lagrangian", ["lagrangian", "velocity"]),
+            Some("lagrangian")
+        );
         assert_eq!(closest("zzz", ["velocity", "momentum"]), None);
-        assert_eq!(did_you_mean("momentun", ["momentum"]), "; did you mean `momentum`?");
+        assert_eq!(
+            did_you_mean("momentun", ["momentum"]),
+            "; did you mean `momentum`?"
+        );
         assert_eq!(list(&["a", "b", "c"]), "`a`, `b` and `c`");
     }
 }

@@ -12,16 +12,56 @@
 //!   Lie–Poisson right-hand side, Jacobian, energy, invariant proofs);
 //! - [`emit`]: the generated impl blocks.
 //!
+//! Supporting modules: [`builtins`] (the built-in algebras and representations as matrices),
+//! [`linalg`] (exact matrix arithmetic), [`ctxt`] (the error context that collects every
+//! error), [`stub`] (the output for a rejected declaration).
+//!
 //! Every failure is a `syn::Error` carrying the span of the user's offending tokens.
 
+pub mod builtins;
+pub mod check;
+pub mod ctxt;
+pub mod derive;
+pub mod emit;
+pub mod linalg;
+pub mod model;
+pub mod parse;
 pub mod rational;
+pub mod stub;
 pub mod symbolic;
+
+pub use stub::{error_output, error_output_with_len};
 
 use proc_macro2::TokenStream;
 
 /// Expand `#[euler_poincare(attr)] item`.
+///
+/// On any error the output is the item unchanged, one `compile_error!` per independent
+/// mistake, and stub impls (see [`stub`]), so that the user sees only the errors.
 pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
-    let _ = attr;
-    let msg = "#[euler_poincare] is being built";
-    quote::quote! { ::core::compile_error!(#msg); #item }
+    let parsed: syn::Item = match syn::parse2(item.clone()) {
+        Ok(parsed) => parsed,
+        Err(err) => {
+            let err = err.to_compile_error();
+            return quote::quote! { #item #err };
+        }
+    };
+    let cx = ctxt::Ctxt::new();
+    let raw = parse::parse_attr(&cx, attr);
+    let len = check::state_len_hint(&raw);
+    let decl = check::build(&cx, raw, &parsed);
+    if let Err(errors) = cx.finish() {
+        return stub::error_output_item(&parsed, errors, len);
+    }
+    let Some(decl) = decl else {
+        let err = syn::Error::new(
+            proc_macro2::Span::call_site(),
+            "internal error in #[euler_poincare]: the checks failed without a message",
+        );
+        return stub::error_output_item(&parsed, err, len);
+    };
+    match derive::derive(&decl) {
+        Ok(derived) => emit::emit(&decl, derived),
+        Err(err) => stub::error_output_with_len(&decl.item, err, Some(decl.state_len())),
+    }
 }

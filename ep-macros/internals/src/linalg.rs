@@ -114,11 +114,12 @@ pub fn express_in_basis(basis: &[Matrix], target: &Matrix) -> Solve {
                 continue;
             }
             let f = a[i][c];
-            for j in 0..=n {
-                let Some(v) = f.checked_mul(a[r][j]).and_then(|t| a[i][j].checked_sub(t)) else {
+            let pivot_row = a[r].clone();
+            for (x, p) in a[i].iter_mut().zip(&pivot_row) {
+                let Some(v) = f.checked_mul(*p).and_then(|t| x.checked_sub(t)) else {
                     return Solve::Overflow;
                 };
-                a[i][j] = v;
+                *x = v;
             }
         }
         pivots.push(c);

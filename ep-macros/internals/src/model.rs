@@ -260,7 +260,12 @@ impl SystemDecl {
 
     /// N, the length of the state x = (mu, a).
     pub fn state_len(&self) -> usize {
-        self.momentum.len() + self.advected.iter().map(|a| a.components.len()).sum::<usize>()
+        self.momentum.len()
+            + self
+                .advected
+                .iter()
+                .map(|a| a.components.len())
+                .sum::<usize>()
     }
 
     /// The position in the state x of a momentum or advected component; `None` for velocities

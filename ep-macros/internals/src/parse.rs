@@ -12,7 +12,7 @@ use syn::parse::{ParseStream, Parser};
 use syn::spanned::Spanned;
 use syn::{bracketed, parenthesized, Ident, Token};
 
-use crate::ctxt::{did_you_mean, list, Ctxt};
+use crate::ctxt::{closest, did_you_mean, list, Ctxt};
 use crate::rational::Rational;
 
 /// The top-level keys, in the order messages list them.
@@ -149,15 +149,13 @@ pub struct RawGauge {
 pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
     let mut raw = RawAttr::default();
     let mut seen: Vec<(String, Span)> = Vec::new();
+    let mut suggested: Vec<&str> = Vec::new();
     for entry in split_top_level(cx, tokens) {
         let mut iter = entry.clone().into_iter();
         let key = match iter.next() {
             Some(TokenTree::Ident(key)) => key,
             Some(other) => {
-                cx.error_spanned_by(
-                    other,
-                    format!("expected a key: one of {}", list(KEYS)),
-                );
+                cx.error_spanned_by(other, format!("expected a key: one of {}", list(KEYS)));
                 continue;
             }
             None => continue,
@@ -173,6 +171,10 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                     did_you_mean(&name, KEYS.iter().copied())
                 ),
             );
+            // A misspelt required key is one mistake: it is not also reported as missing.
+            if let Some(meant) = closest(&name, KEYS.iter().copied()) {
+                suggested.push(meant);
+            }
             continue;
         }
         if name != "advected" && seen.iter().any(|(k, _)| *k == name) {
@@ -181,51 +183,55 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                 "gauge" => "; list all gauge conditions in one `gauge(..)`",
                 _ => "",
             };
-            cx.error_at(key.span(), format!("duplicate key `{name}`: it was given before{hint}"));
+            cx.error_at(
+                key.span(),
+                format!("duplicate key `{name}`: it was given before{hint}"),
+            );
             continue;
         }
         seen.push((name.clone(), key.span()));
-        let result = match name.as_str() {
-            "algebra" => parse_with(rest, |input| parse_algebra(&key, input)).map(|a| raw.algebra = Some(a)),
-            "velocity" => parse_with(rest, |input| {
-                eq_then(&key, input)?;
-                parse_name_list(input, "the velocity components")
-            })
-            .map(|l| raw.velocity = Some(l)),
-            "momentum" => parse_with(rest, |input| {
-                eq_then(&key, input)?;
-                parse_name_list(input, "the momentum components")
-            })
-            .map(|l| raw.momentum = Some(l)),
-            "advected" => {
-                parse_with(rest, |input| parse_advected(&key, input)).map(|a| raw.advected.push(a))
-            }
-            "lagrangian" => parse_with(rest, |input| {
-                eq_then(&key, input)?;
-                input.parse::<syn::Expr>()
-            })
-            .map(|e| raw.lagrangian = Some(e)),
-            "conserved" => parse_with(rest, |input| {
-                let content = paren_body(&key, input, "conserved(NAME = EXPR, ..)")?;
-                parse_invariants(&content)
-            })
-            .map(|c| raw.conserved = c),
-            "gauge" => parse_with(rest, |input| {
-                let content = paren_body(&key, input, "gauge(COMPONENT = VALUE, ..)")?;
-                parse_gauge(&content)
-            })
-            .map(|g| raw.gauge = g),
-            "self_tests" => parse_with(rest, |input| {
-                eq_then(&key, input)?;
-                if input.peek(syn::LitBool) {
-                    input.parse::<syn::LitBool>()
-                } else {
-                    Err(input.error("expected `true` or `false`"))
-                }
-            })
-            .map(|b| raw.self_tests = Some(b)),
-            _ => Ok(()),
-        };
+        let result =
+            match name.as_str() {
+                "algebra" => parse_with(rest, |input| parse_algebra(&key, input))
+                    .map(|a| raw.algebra = Some(a)),
+                "velocity" => parse_with(rest, |input| {
+                    eq_then(&key, input)?;
+                    parse_name_list(input, "the velocity components")
+                })
+                .map(|l| raw.velocity = Some(l)),
+                "momentum" => parse_with(rest, |input| {
+                    eq_then(&key, input)?;
+                    parse_name_list(input, "the momentum components")
+                })
+                .map(|l| raw.momentum = Some(l)),
+                "advected" => parse_with(rest, |input| parse_advected(&key, input))
+                    .map(|a| raw.advected.push(a)),
+                "lagrangian" => parse_with(rest, |input| {
+                    eq_then(&key, input)?;
+                    input.parse::<syn::Expr>()
+                })
+                .map(|e| raw.lagrangian = Some(e)),
+                "conserved" => parse_with(rest, |input| {
+                    let content = paren_body(&key, input, "conserved(NAME = EXPR, ..)")?;
+                    parse_invariants(&content)
+                })
+                .map(|c| raw.conserved = c),
+                "gauge" => parse_with(rest, |input| {
+                    let content = paren_body(&key, input, "gauge(COMPONENT = VALUE, ..)")?;
+                    parse_gauge(&content)
+                })
+                .map(|g| raw.gauge = g),
+                "self_tests" => parse_with(rest, |input| {
+                    eq_then(&key, input)?;
+                    if input.peek(syn::LitBool) {
+                        input.parse::<syn::LitBool>()
+                    } else {
+                        Err(input.error("expected `true` or `false`"))
+                    }
+                })
+                .map(|b| raw.self_tests = Some(b)),
+                _ => Ok(()),
+            };
         if let Err(e) = result {
             cx.syn_error(e);
         }
@@ -233,7 +239,7 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
     let missing: Vec<&str> = REQUIRED
         .iter()
         .copied()
-        .filter(|k| !seen.iter().any(|(s, _)| s == k))
+        .filter(|k| !seen.iter().any(|(s, _)| s == k) && !suggested.contains(k))
         .collect();
     if !missing.is_empty() {
         let what = if missing.len() == 1 { "key" } else { "keys" };
@@ -257,7 +263,10 @@ fn split_top_level(cx: &Ctxt, tokens: TokenStream) -> Vec<TokenStream> {
         match &tt {
             TokenTree::Punct(p) if p.as_char() == ',' => {
                 if current.is_empty() {
-                    cx.error_at(p.span(), "unexpected `,`: expected an entry such as `velocity = [..]`");
+                    cx.error_at(
+                        p.span(),
+                        "unexpected `,`: expected an entry such as `velocity = [..]`",
+                    );
                 }
                 entries.push(current.drain(..).collect());
             }
@@ -271,7 +280,10 @@ fn split_top_level(cx: &Ctxt, tokens: TokenStream) -> Vec<TokenStream> {
 }
 
 /// Run `f` on `tokens`, requiring it to consume them all.
-fn parse_with<T>(tokens: TokenStream, f: impl FnOnce(ParseStream) -> syn::Result<T>) -> syn::Result<T> {
+fn parse_with<T>(
+    tokens: TokenStream,
+    f: impl FnOnce(ParseStream) -> syn::Result<T>,
+) -> syn::Result<T> {
     let parser = |input: ParseStream| {
         let v = f(input)?;
         if !input.is_empty() {
@@ -285,23 +297,37 @@ fn parse_with<T>(tokens: TokenStream, f: impl FnOnce(ParseStream) -> syn::Result
 /// Expect `=` after `key` (with a message pointing at `key` if nothing follows).
 fn eq_then(key: &Ident, input: ParseStream) -> syn::Result<()> {
     if input.is_empty() {
-        return Err(syn::Error::new(key.span(), format!("expected `{key} = ..`")));
+        return Err(syn::Error::new(
+            key.span(),
+            format!("expected `{key} = ..`"),
+        ));
     }
     if !input.peek(Token![=]) {
         return Err(input.error(format!("expected `=` after `{key}`")));
     }
     input.parse::<Token![=]>()?;
     if input.is_empty() {
-        return Err(syn::Error::new(key.span(), format!("expected a value after `{key} =`")));
+        return Err(syn::Error::new(
+            key.span(),
+            format!("expected a value after `{key} =`"),
+        ));
     }
     Ok(())
 }
 
 /// The body of `key(..)`.
-fn paren_body<'a>(key: &Ident, input: ParseStream<'a>, form: &str) -> syn::Result<syn::parse::ParseBuffer<'a>> {
+fn paren_body<'a>(
+    key: &Ident,
+    input: ParseStream<'a>,
+    form: &str,
+) -> syn::Result<syn::parse::ParseBuffer<'a>> {
     if !input.peek(syn::token::Paren) {
         return Err(syn::Error::new(
-            if input.is_empty() { key.span() } else { input.span() },
+            if input.is_empty() {
+                key.span()
+            } else {
+                input.span()
+            },
             format!("expected `{form}`"),
         ));
     }
@@ -425,7 +451,9 @@ fn parse_brackets(input: ParseStream) -> syn::Result<Vec<RawBracket>> {
             return Err(pair.error("a bracket `[a, b]` has exactly two basis elements"));
         }
         if !content.peek(Token![=]) {
-            return Err(content.error("expected `= ..` giving the bracket's value, e.g. `[e1, e2] = e3`"));
+            return Err(
+                content.error("expected `= ..` giving the bracket's value, e.g. `[e1, e2] = e3`")
+            );
         }
         content.parse::<Token![=]>()?;
         let rhs: syn::Expr = content.parse()?;
@@ -465,10 +493,15 @@ fn parse_advected(key: &Ident, input: ParseStream) -> syn::Result<RawAdvected> {
         let name: Ident = content
             .parse()
             .map_err(|_| content.error(format!("expected `{form}`")))?;
-        let is_rep = name == "rep" && (content.peek(syn::token::Paren) || (content.peek(Token![=]) && content.peek2(Ident)));
+        let is_rep = name == "rep"
+            && (content.peek(syn::token::Paren)
+                || (content.peek(Token![=]) && content.peek2(Ident)));
         if is_rep {
             if rep.is_some() {
-                return Err(syn::Error::new(name.span(), "duplicate `rep` in `advected(..)`"));
+                return Err(syn::Error::new(
+                    name.span(),
+                    "duplicate `rep` in `advected(..)`",
+                ));
             }
             rep = Some(if content.peek(syn::token::Paren) {
                 let mut tokens = name.to_token_stream();
@@ -503,7 +536,10 @@ fn parse_advected(key: &Ident, input: ParseStream) -> syn::Result<RawAdvected> {
         content.parse::<Token![,]>()?;
     }
     let Some((name, components)) = quantity else {
-        return Err(syn::Error::new(key.span(), format!("expected `{form}`: the quantity's name and components are missing")));
+        return Err(syn::Error::new(
+            key.span(),
+            format!("expected `{form}`: the quantity's name and components are missing"),
+        ));
     };
     let Some(rep) = rep else {
         return Err(syn::Error::new(
@@ -530,14 +566,18 @@ fn parse_rep_matrices(input: ParseStream) -> syn::Result<Vec<RawMatrix>> {
             .map_err(|_| input.error("expected `BASIS_ELEMENT = [[..], ..]` inside `rep(..)`"))?;
         eq_then(&element, input)?;
         if !input.peek(syn::token::Bracket) {
-            return Err(input.error(format!("expected the matrix of rho({element}) as rows `[[a, b], [c, d]]`")));
+            return Err(input.error(format!(
+                "expected the matrix of rho({element}) as rows `[[a, b], [c, d]]`"
+            )));
         }
         let content;
         let outer = bracketed!(content in input);
         let mut rows = Vec::new();
         while !content.is_empty() {
             if !content.peek(syn::token::Bracket) {
-                return Err(content.error("expected a row `[a, b, ..]`: a matrix is a list of rows"));
+                return Err(
+                    content.error("expected a row `[a, b, ..]`: a matrix is a list of rows")
+                );
             }
             let row;
             let b = bracketed!(row in content);
@@ -611,16 +651,15 @@ fn parse_gauge(input: ParseStream) -> syn::Result<Vec<RawGauge>> {
 
 /// A numeric literal read exactly (`0.5` is 1/2); suffixes other than `f64` are rejected.
 pub fn literal_value(lit: &syn::Lit) -> syn::Result<Rational> {
-    let (digits, suffix) = match lit {
-        syn::Lit::Int(i) => (i.base10_digits(), i.suffix()),
-        syn::Lit::Float(f) => (f.base10_digits(), f.suffix()),
-        other => {
-            return Err(syn::Error::new(
+    let (digits, suffix) =
+        match lit {
+            syn::Lit::Int(i) => (i.base10_digits(), i.suffix()),
+            syn::Lit::Float(f) => (f.base10_digits(), f.suffix()),
+            other => return Err(syn::Error::new(
                 other.span(),
                 "expected a number: expressions are over f64 and read literals as exact rationals",
-            ))
-        }
-    };
+            )),
+        };
     if !suffix.is_empty() && suffix != "f64" {
         return Err(syn::Error::new(
             lit.span(),
@@ -638,7 +677,12 @@ pub fn literal_value(lit: &syn::Lit) -> syn::Result<Rational> {
 /// A constant written with literals, `+ - * /`, unary minus and parentheses: `-1`, `1/2`,
 /// `-3 / 4`, `0.25`.
 pub fn const_value(e: &syn::Expr) -> syn::Result<Rational> {
-    let overflow = || syn::Error::new_spanned(e, "this constant does not fit an exact ratio of 128-bit integers");
+    let overflow = || {
+        syn::Error::new_spanned(
+            e,
+            "this constant does not fit an exact ratio of 128-bit integers",
+        )
+    };
     match e {
         syn::Expr::Lit(l) => literal_value(&l.lit),
         syn::Expr::Paren(p) => const_value(&p.expr),
@@ -710,7 +754,13 @@ mod tests {
         });
         assert!(errors.is_empty(), "{errors:?}");
         assert!(matches!(&raw.algebra, Some(RawAlgebra::Builtin(i)) if i == "so3"));
-        let v: Vec<String> = raw.velocity.unwrap().names.iter().map(|i| i.to_string()).collect();
+        let v: Vec<String> = raw
+            .velocity
+            .unwrap()
+            .names
+            .iter()
+            .map(|i| i.to_string())
+            .collect();
         assert_eq!(v, ["w1", "w2", "w3"]);
         assert_eq!(raw.momentum.unwrap().names.len(), 3);
         assert_eq!(raw.advected.len(), 1);
@@ -734,7 +784,10 @@ mod tests {
             gauge(w1 = 1, w2 = -3/4),
         });
         assert!(errors.is_empty(), "{errors:?}");
-        let Some(RawAlgebra::Declared { basis, brackets, .. }) = &raw.algebra else {
+        let Some(RawAlgebra::Declared {
+            basis, brackets, ..
+        }) = &raw.algebra
+        else {
             panic!("declared algebra expected")
         };
         assert_eq!(basis.names.len(), 3);
@@ -769,7 +822,11 @@ mod tests {
     fn empty_attribute_gives_one_error_listing_missing_keys() {
         let (_, errors) = parse(quote! {});
         assert_eq!(errors.len(), 1);
-        assert!(errors[0].contains("`algebra`, `velocity`, `momentum` and `lagrangian`"), "{}", errors[0]);
+        assert!(
+            errors[0].contains("`algebra`, `velocity`, `momentum` and `lagrangian`"),
+            "{}",
+            errors[0]
+        );
     }
 
     #[test]
@@ -783,30 +840,77 @@ mod tests {
             lagrangian = w2,
         });
         assert_eq!(errors.len(), 3, "{errors:?}");
-        assert!(errors[0].contains("unknown key `velocty`") && errors[0].contains("did you mean `velocity`"));
+        assert!(
+            errors[0].contains("unknown key `velocty`")
+                && errors[0].contains("did you mean `velocity`")
+        );
         assert!(errors[1].contains("expected a name"));
         assert!(errors[2].contains("duplicate key `lagrangian`"));
+        // A misspelt required key is not reported missing as well.
+        let (_, errors) =
+            parse(quote! { algebra = so3, velocity = [w], momentum = [p], lagrangain = w });
+        assert_eq!(errors.len(), 1, "{errors:?}");
     }
 
     #[test]
     fn malformed_entries() {
         for (tokens, expect) in [
-            (quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian }, "expected `lagrangian = ..`"),
-            (quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = }, "expected a value after"),
-            (quote! { algebra = so3, velocity = w, momentum = [p], lagrangian = w }, "expected a list"),
-            (quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, self_tests = 1 }, "expected `true` or `false`"),
-            (quote! { algebra(brackets = []), velocity = [w], momentum = [p], lagrangian = w }, "needs `basis = [..]`"),
-            (quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, advected(g = [a]) }, "needs a representation"),
-            (quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, advected(g = [a], h = [b], rep = vector) }, "declares one quantity"),
-            (quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, gauge(w = x) }, "expected a number"),
-            (quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, gauge(w = 1/0) }, "division by zero"),
-            (quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, advected(g = [a], rep(e1 = [[1u8]])) }, "suffix `u8`"),
-            (quote! { algebra = so3,, velocity = [w], momentum = [p], lagrangian = w }, "unexpected `,`"),
-            (quote! { algebra = so3 so3, velocity = [w], momentum = [p], lagrangian = w }, "unexpected tokens"),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian },
+                "expected `lagrangian = ..`",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = },
+                "expected a value after",
+            ),
+            (
+                quote! { algebra = so3, velocity = w, momentum = [p], lagrangian = w },
+                "expected a list",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, self_tests = 1 },
+                "expected `true` or `false`",
+            ),
+            (
+                quote! { algebra(brackets = []), velocity = [w], momentum = [p], lagrangian = w },
+                "needs `basis = [..]`",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, advected(g = [a]) },
+                "needs a representation",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, advected(g = [a], h = [b], rep = vector) },
+                "declares one quantity",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, gauge(w = x) },
+                "expected a number",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, gauge(w = 1/0) },
+                "division by zero",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, advected(g = [a], rep(e1 = [[1u8]])) },
+                "suffix `u8`",
+            ),
+            (
+                quote! { algebra = so3,, velocity = [w], momentum = [p], lagrangian = w },
+                "unexpected `,`",
+            ),
+            (
+                quote! { algebra = so3 so3, velocity = [w], momentum = [p], lagrangian = w },
+                "unexpected tokens",
+            ),
         ] {
             let (_, errors) = parse(tokens);
             assert_eq!(errors.len(), 1, "{errors:?}");
-            assert!(errors[0].contains(expect), "{} does not contain {expect}", errors[0]);
+            assert!(
+                errors[0].contains(expect),
+                "{} does not contain {expect}",
+                errors[0]
+            );
         }
     }
 

@@ -16,15 +16,18 @@ pub struct Rational {
     den: i128,
 }
 
-fn gcd(mut a: i128, mut b: i128) -> i128 {
-    a = a.abs();
-    b = b.abs();
+/// Greatest common divisor of the absolute values. Computed in `u128` so that `i128::MIN`
+/// (whose absolute value does not fit in `i128`) cannot overflow; the result only fails to fit
+/// back for gcd(MIN, MIN) or gcd(MIN, 0), where the `as` cast gives MIN and the callers' exact
+/// divisions by it are still correct.
+fn gcd(a: i128, b: i128) -> i128 {
+    let (mut a, mut b) = (a.unsigned_abs(), b.unsigned_abs());
     while b != 0 {
         let t = a % b;
         a = b;
         b = t;
     }
-    a
+    a as i128
 }
 
 impl Rational {
@@ -165,7 +168,9 @@ impl Rational {
         if int_part.is_empty() && frac_part.is_empty() {
             return None;
         }
-        if !int_part.chars().all(|c| c.is_ascii_digit()) || !frac_part.chars().all(|c| c.is_ascii_digit()) {
+        if !int_part.chars().all(|c| c.is_ascii_digit())
+            || !frac_part.chars().all(|c| c.is_ascii_digit())
+        {
             return None;
         }
         let digits = format!("{int_part}{frac_part}");
@@ -201,7 +206,10 @@ impl Ord for Rational {
     fn cmp(&self, other: &Self) -> Ordering {
         // Compare a/b with c/d as a*d with c*b; fall back to f64 only if that overflows,
         // which needs numbers far beyond anything the macro produces.
-        match (self.num.checked_mul(other.den), other.num.checked_mul(self.den)) {
+        match (
+            self.num.checked_mul(other.den),
+            other.num.checked_mul(self.den),
+        ) {
             (Some(l), Some(r)) => l.cmp(&r),
             _ => self
                 .to_f64()
@@ -232,7 +240,8 @@ macro_rules! op {
         impl std::ops::$tr for Rational {
             type Output = Rational;
             fn $m(self, o: Rational) -> Rational {
-                self.$checked(o).expect(concat!("rational ", $what, " overflowed"))
+                self.$checked(o)
+                    .expect(concat!("rational ", $what, " overflowed"))
             }
         }
     };
@@ -289,7 +298,10 @@ mod tests {
         assert_eq!(Rational::parse_decimal("2"), Some(Rational::int(2)));
         assert_eq!(Rational::parse_decimal("1.25e-3"), Some(r(1, 800)));
         assert_eq!(Rational::parse_decimal("3E2"), Some(Rational::int(300)));
-        assert_eq!(Rational::parse_decimal("1_000.0"), Some(Rational::int(1000)));
+        assert_eq!(
+            Rational::parse_decimal("1_000.0"),
+            Some(Rational::int(1000))
+        );
         assert_eq!(Rational::parse_decimal("0.1"), Some(r(1, 10)));
         assert_eq!(Rational::parse_decimal("abc"), None);
         assert_eq!(Rational::parse_decimal("."), None);

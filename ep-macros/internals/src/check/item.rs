@@ -28,7 +28,10 @@ pub fn check_item(cx: &Ctxt, item: &syn::Item) -> Option<StructShape> {
             return None;
         }
         other => {
-            cx.error_spanned_by(item_head(other), format!("{SHAPE}; found another kind of item"));
+            cx.error_spanned_by(
+                item_head(other),
+                format!("{SHAPE}; found another kind of item"),
+            );
             return None;
         }
     };
@@ -90,12 +93,19 @@ pub fn check_item(cx: &Ctxt, item: &syn::Item) -> Option<StructShape> {
 fn is_f64(ty: &syn::Type) -> bool {
     match ty {
         syn::Type::Path(p) if p.qself.is_none() => {
-            let segs: Vec<String> = p.path.segments.iter().map(|s| s.ident.to_string()).collect();
+            let segs: Vec<String> = p
+                .path
+                .segments
+                .iter()
+                .map(|s| s.ident.to_string())
+                .collect();
             let plain = p.path.segments.iter().all(|s| s.arguments.is_none());
             plain
                 && match segs.as_slice() {
                     [t] => t == "f64",
-                    [root, prim, t] => (root == "core" || root == "std") && prim == "primitive" && t == "f64",
+                    [root, prim, t] => {
+                        (root == "core" || root == "std") && prim == "primitive" && t == "f64"
+                    }
                     _ => false,
                 }
         }
@@ -139,22 +149,66 @@ mod tests {
     #[test]
     fn accepts_f64_structs() {
         let cx = Ctxt::new();
-        let item: syn::Item = parse_quote!(pub struct Top { pub m: f64, g: core::primitive::f64 });
+        let item: syn::Item = parse_quote!(
+            pub struct Top {
+                pub m: f64,
+                g: core::primitive::f64,
+            }
+        );
         let shape = check_item(&cx, &item).unwrap();
         assert_eq!(shape.fields.len(), 2);
         assert!(cx.finish().is_ok());
-        assert!(errors(parse_quote!(struct Free {})).is_empty());
+        assert!(errors(parse_quote!(
+            struct Free {}
+        ))
+        .is_empty());
     }
 
     #[test]
     fn rejects_other_shapes() {
         for (item, expect) in [
-            (parse_quote!(enum E { A }), "found an enum"),
-            (parse_quote!(struct T(f64);), "tuple struct"),
-            (parse_quote!(struct U;), "unit struct"),
-            (parse_quote!(struct G<T> { m: T }), "generic"),
-            (parse_quote!(struct F { m: f32 }), "`m` must have type `f64`"),
-            (parse_quote!(fn f() {}), "another kind of item"),
+            (
+                parse_quote!(
+                    enum E {
+                        A,
+                    }
+                ),
+                "found an enum",
+            ),
+            (
+                parse_quote!(
+                    struct T(f64);
+                ),
+                "tuple struct",
+            ),
+            (
+                parse_quote!(
+                    struct U;
+                ),
+                "unit struct",
+            ),
+            (
+                parse_quote!(
+                    struct G<T> {
+                        m: T,
+                    }
+                ),
+                "generic",
+            ),
+            (
+                parse_quote!(
+                    struct F {
+                        m: f32,
+                    }
+                ),
+                "`m` must have type `f64`",
+            ),
+            (
+                parse_quote!(
+                    fn f() {}
+                ),
+                "another kind of item",
+            ),
         ] {
             let errs = errors(item);
             assert_eq!(errs.len(), 1, "{errs:?}");

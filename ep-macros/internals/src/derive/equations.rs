@@ -18,7 +18,13 @@ pub struct Equations {
     pub ad_star: Vec<Expr>,
 }
 
-pub fn equations(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr, _legendre: &Legendre) -> Equations {
+pub fn equations(
+    pool: &mut Pool,
+    syms: &Symbols,
+    decl: &SystemDecl,
+    l: Expr,
+    _legendre: &Legendre,
+) -> Equations {
     let n = syms.velocity.len();
     let c = &decl.algebra.structure;
 
@@ -87,8 +93,16 @@ pub fn equations(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr, _l
         .iter()
         .map(|&f| syms.velocity.iter().map(|&v| pool.diff(f, v)).collect())
         .collect();
-    let pairing: Vec<Expr> = (0..n).map(|i| pool.mul(syms.momentum[i], syms.velocity[i])).collect();
+    let pairing: Vec<Expr> = (0..n)
+        .map(|i| pool.mul(syms.momentum[i], syms.velocity[i]))
+        .collect();
     let pairing = pool.sum(&pairing);
     let energy = pool.sub(pairing, l);
-    Equations { rhs, drhs_dx, drhs_dxi, energy, ad_star }
+    Equations {
+        rhs,
+        drhs_dx,
+        drhs_dxi,
+        energy,
+        ad_star,
+    }
 }

@@ -47,7 +47,12 @@ pub struct Legendre {
 /// Seed of the deterministic random points used by the regularity test.
 const SEED: u64 = 0x4c65_6765_6e64_7265;
 
-pub fn legendre(pool: &mut Pool, syms: &Symbols, l: Expr, decl: &SystemDecl) -> syn::Result<Legendre> {
+pub fn legendre(
+    pool: &mut Pool,
+    syms: &Symbols,
+    l: Expr,
+    decl: &SystemDecl,
+) -> syn::Result<Legendre> {
     let n = syms.velocity.len();
     let span = decl.lagrangian.span();
     let momentum_map: Vec<Expr> = syms.velocity.iter().map(|&v| pool.diff(l, v)).collect();
@@ -110,7 +115,8 @@ pub fn legendre(pool: &mut Pool, syms: &Symbols, l: Expr, decl: &SystemDecl) -> 
     let inverse = if depends_on_xi {
         Inverse::Solve { quadratic: false }
     } else {
-        closed_form(pool, syms, &momentum_map, &hessian).unwrap_or(Inverse::Solve { quadratic: true })
+        closed_form(pool, syms, &momentum_map, &hessian)
+            .unwrap_or(Inverse::Solve { quadratic: true })
     };
     let dxi_dx = match &inverse {
         Inverse::Explicit(xi) => Some(
@@ -120,15 +126,31 @@ pub fn legendre(pool: &mut Pool, syms: &Symbols, l: Expr, decl: &SystemDecl) -> 
         ),
         Inverse::Solve { .. } => None,
     };
-    Ok(Legendre { momentum_map, hessian, dmu_da, inverse, dxi_dx })
+    Ok(Legendre {
+        momentum_map,
+        hessian,
+        dmu_da,
+        inverse,
+        dxi_dx,
+    })
 }
 
 /// `xi = H^-1 (mu - b)` in closed form when `H` is a matrix of numbers or diagonal.
-fn closed_form(pool: &mut Pool, syms: &Symbols, momentum_map: &[Expr], hessian: &[Vec<Expr>]) -> Option<Inverse> {
+fn closed_form(
+    pool: &mut Pool,
+    syms: &Symbols,
+    momentum_map: &[Expr],
+    hessian: &[Vec<Expr>],
+) -> Option<Inverse> {
     let n = syms.velocity.len();
     let at_rest: BTreeMap<Expr, Expr> = syms.velocity.iter().map(|&v| (v, pool.zero())).collect();
-    let offset: Vec<Expr> = momentum_map.iter().map(|&m| pool.substitute(m, &at_rest)).collect();
-    let shifted: Vec<Expr> = (0..n).map(|i| pool.sub(syms.momentum[i], offset[i])).collect();
+    let offset: Vec<Expr> = momentum_map
+        .iter()
+        .map(|&m| pool.substitute(m, &at_rest))
+        .collect();
+    let shifted: Vec<Expr> = (0..n)
+        .map(|i| pool.sub(syms.momentum[i], offset[i]))
+        .collect();
 
     let numeric: Option<Vec<Vec<Rational>>> = hessian
         .iter()
@@ -165,7 +187,17 @@ fn closed_form(pool: &mut Pool, syms: &Symbols, momentum_map: &[Expr], hessian: 
 fn invert_rational(mut a: Vec<Vec<Rational>>) -> Option<Vec<Vec<Rational>>> {
     let n = a.len();
     let mut inv: Vec<Vec<Rational>> = (0..n)
-        .map(|i| (0..n).map(|j| if i == j { Rational::ONE } else { Rational::ZERO }).collect())
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    if i == j {
+                        Rational::ONE
+                    } else {
+                        Rational::ZERO
+                    }
+                })
+                .collect()
+        })
         .collect();
     for c in 0..n {
         let p = (c..n).find(|&r| !a[r][c].is_zero())?;
@@ -200,7 +232,11 @@ fn hessian_rank(pool: &Pool, hessian: &[Vec<Expr>]) -> usize {
         let point = modular::random_point_mod(pool, &entries, &mut rng);
         let m: Option<Vec<Vec<u64>>> = hessian
             .iter()
-            .map(|row| row.iter().map(|&h| pool.eval_mod(h, &|e| point[&e], modular::PRIME)).collect())
+            .map(|row| {
+                row.iter()
+                    .map(|&h| pool.eval_mod(h, &|e| point[&e], modular::PRIME))
+                    .collect()
+            })
             .collect();
         let r = match m {
             Some(m) => modular::rank(m),
@@ -208,7 +244,11 @@ fn hessian_rank(pool: &Pool, hessian: &[Vec<Expr>]) -> usize {
                 let point = modular::random_point_f64(pool, &entries, &mut rng);
                 let m: Vec<Vec<f64>> = hessian
                     .iter()
-                    .map(|row| row.iter().map(|&h| pool.eval_f64(h, &|e| point[&e])).collect())
+                    .map(|row| {
+                        row.iter()
+                            .map(|&h| pool.eval_f64(h, &|e| point[&e]))
+                            .collect()
+                    })
                     .collect();
                 modular::rank_f64(m, 1e-10)
             }

@@ -92,18 +92,32 @@ pub fn literal(lit: &syn::Lit) -> syn::Result<Rational> {
         syn::Lit::Float(f) => f.base10_digits().to_string(),
         other => return Err(syn::Error::new(other.span(), "expected a numeric literal")),
     };
-    Rational::parse_decimal(&digits)
-        .ok_or_else(|| syn::Error::new(lit.span(), "this literal does not fit an exact rational (i128 / i128)"))
+    Rational::parse_decimal(&digits).ok_or_else(|| {
+        syn::Error::new(
+            lit.span(),
+            "this literal does not fit an exact rational (i128 / i128)",
+        )
+    })
 }
 
 fn integer_literal(e: &syn::Expr) -> syn::Result<i32> {
     match e {
-        syn::Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(i), .. }) => i
+        syn::Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(i),
+            ..
+        }) => i
             .base10_parse::<i32>()
             .map_err(|_| syn::Error::new(i.span(), "exponent out of range")),
-        syn::Expr::Unary(syn::ExprUnary { op: syn::UnOp::Neg(_), expr, .. }) => Ok(-integer_literal(expr)?),
+        syn::Expr::Unary(syn::ExprUnary {
+            op: syn::UnOp::Neg(_),
+            expr,
+            ..
+        }) => Ok(-integer_literal(expr)?),
         syn::Expr::Paren(p) => integer_literal(&p.expr),
         syn::Expr::Group(g) => integer_literal(&g.expr),
-        other => Err(syn::Error::new(other.span(), "`.powi(n)` needs an integer literal exponent")),
+        other => Err(syn::Error::new(
+            other.span(),
+            "`.powi(n)` needs an integer literal exponent",
+        )),
     }
 }

@@ -40,7 +40,11 @@ pub struct Symbols {
 impl Symbols {
     /// The state symbols: momenta then advected components.
     pub fn state(&self) -> Vec<Expr> {
-        self.momentum.iter().chain(&self.advected).copied().collect()
+        self.momentum
+            .iter()
+            .chain(&self.advected)
+            .copied()
+            .collect()
     }
 }
 
@@ -75,25 +79,47 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derived> {
     let mut pool = Pool::new();
     let n = decl.algebra.basis.len();
     let mut scope = Scope::new();
-    let mut intern = |pool: &mut Pool, scope: &mut Scope, id: &syn::Ident| {
+    let intern = |pool: &mut Pool, scope: &mut Scope, id: &syn::Ident| {
         let e = pool.symbol(&id.to_string());
         scope.insert(id.to_string(), e);
         e
     };
-    let velocity: Vec<Expr> = decl.velocity.iter().map(|i| intern(&mut pool, &mut scope, i)).collect();
-    let momentum: Vec<Expr> = decl.momentum.iter().map(|i| intern(&mut pool, &mut scope, i)).collect();
+    let velocity: Vec<Expr> = decl
+        .velocity
+        .iter()
+        .map(|i| intern(&mut pool, &mut scope, i))
+        .collect();
+    let momentum: Vec<Expr> = decl
+        .momentum
+        .iter()
+        .map(|i| intern(&mut pool, &mut scope, i))
+        .collect();
     let advected: Vec<Expr> = decl
         .advected
         .iter()
         .flat_map(|q| q.components.iter())
         .map(|i| intern(&mut pool, &mut scope, i))
         .collect();
-    let fields: Vec<Expr> = decl.fields.iter().map(|i| intern(&mut pool, &mut scope, i)).collect();
+    let fields: Vec<Expr> = decl
+        .fields
+        .iter()
+        .map(|i| intern(&mut pool, &mut scope, i))
+        .collect();
     let state_len = n + advected.len();
     let dxi_dx = (0..n)
-        .map(|i| (0..state_len).map(|l| pool.symbol(&format!("__ep_dxi_{i}_{l}"))).collect())
+        .map(|i| {
+            (0..state_len)
+                .map(|l| pool.symbol(&format!("__ep_dxi_{i}_{l}")))
+                .collect()
+        })
         .collect();
-    let syms = Symbols { velocity, momentum, advected, fields, dxi_dx };
+    let syms = Symbols {
+        velocity,
+        momentum,
+        advected,
+        fields,
+        dxi_dx,
+    };
 
     let lagrangian = lower(&mut pool, &scope, &decl.lagrangian)?;
     let legendre = legendre::legendre(&mut pool, &syms, lagrangian, decl)?;
@@ -108,7 +134,15 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derived> {
     for inv in &decl.conserved {
         invariants.push(lower(&mut pool, &invariant_scope, &inv.expr)?);
     }
-    let proofs = proofs::prove_all(&mut pool, &syms, decl, &legendre, &eq.rhs, eq.energy, &invariants)?;
+    let proofs = proofs::prove_all(
+        &mut pool,
+        &syms,
+        decl,
+        &legendre,
+        &eq.rhs,
+        eq.energy,
+        &invariants,
+    )?;
 
     Ok(Derived {
         pool,

@@ -119,7 +119,11 @@ pub fn solve(mut m: Vec<Vec<u64>>, mut b: Vec<u64>) -> Option<Vec<u64>> {
             }
         }
     }
-    Some((0..n).map(|i| mul(b[i], inv(m[i][i]).expect("nonzero pivot"))).collect())
+    Some(
+        (0..n)
+            .map(|i| mul(b[i], inv(m[i][i]).expect("nonzero pivot")))
+            .collect(),
+    )
 }
 
 /// Rank of a float matrix by Gaussian elimination with partial pivoting; entries below
@@ -183,7 +187,10 @@ pub fn random_point_mod(
     exprs: &[crate::symbolic::Expr],
     rng: &mut Residues,
 ) -> std::collections::BTreeMap<crate::symbolic::Expr, u64> {
-    free_symbols(pool, exprs).into_iter().map(|s| (s, rng.residue())).collect()
+    free_symbols(pool, exprs)
+        .into_iter()
+        .map(|s| (s, rng.residue()))
+        .collect()
 }
 
 /// A random value in `[0.5, 1.5)` for every free symbol of `exprs` (positive, so `sqrt` and
@@ -193,7 +200,10 @@ pub fn random_point_f64(
     exprs: &[crate::symbolic::Expr],
     rng: &mut Residues,
 ) -> std::collections::BTreeMap<crate::symbolic::Expr, f64> {
-    free_symbols(pool, exprs).into_iter().map(|s| (s, rng.uniform(0.5, 1.5))).collect()
+    free_symbols(pool, exprs)
+        .into_iter()
+        .map(|s| (s, rng.uniform(0.5, 1.5)))
+        .collect()
 }
 
 fn free_symbols(

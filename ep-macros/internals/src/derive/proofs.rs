@@ -77,7 +77,7 @@ pub fn prove_all(
                     inv.name.span(),
                     format!(
                         "the declared invariant `{}` is not conserved by the derived equations: \
-                         along the flow d/dt {} = {} , which is not identically zero",
+                         along the flow d/dt {} = {}, which is not identically zero",
                         inv.name, inv.name, shown
                     ),
                 ));
@@ -88,11 +88,22 @@ pub fn prove_all(
 }
 
 /// `d/dt q(x, xi(x))` with the closed-form velocity substituted.
-fn time_derivative_closed(pool: &mut Pool, syms: &Symbols, legendre: &Legendre, q: Expr, rhs: &[Expr]) -> Expr {
+fn time_derivative_closed(
+    pool: &mut Pool,
+    syms: &Symbols,
+    legendre: &Legendre,
+    q: Expr,
+    rhs: &[Expr],
+) -> Expr {
     let Inverse::Explicit(xi) = &legendre.inverse else {
         unreachable!("only called for closed-form velocities")
     };
-    let map: BTreeMap<Expr, Expr> = syms.velocity.iter().copied().zip(xi.iter().copied()).collect();
+    let map: BTreeMap<Expr, Expr> = syms
+        .velocity
+        .iter()
+        .copied()
+        .zip(xi.iter().copied())
+        .collect();
     let q = pool.substitute(q, &map);
     let rhs: Vec<Expr> = rhs.iter().map(|&f| pool.substitute(f, &map)).collect();
     time_derivative(pool, syms, q, &rhs)
@@ -100,7 +111,13 @@ fn time_derivative_closed(pool: &mut Pool, syms: &Symbols, legendre: &Legendre, 
 
 /// Evaluate `d(mu, a, xi)` at random states with `xi` solved from `mu = dl/dxi`; `Ok` if it
 /// vanishes at every trial, `Err(d)` otherwise.
-fn randomized(pool: &Pool, syms: &Symbols, legendre: &Legendre, d: Expr, quadratic: bool) -> Result<ZeroMethod, Expr> {
+fn randomized(
+    pool: &Pool,
+    syms: &Symbols,
+    legendre: &Legendre,
+    d: Expr,
+    quadratic: bool,
+) -> Result<ZeroMethod, Expr> {
     let n = syms.velocity.len();
     let mut rng = Residues::new(SEED);
     let mut inputs: Vec<Expr> = vec![d];
@@ -110,7 +127,12 @@ fn randomized(pool: &Pool, syms: &Symbols, legendre: &Legendre, d: Expr, quadrat
         let mut exact = true;
         for _ in 0..TRIALS {
             let mut point = modular::random_point_mod(pool, &inputs, &mut rng);
-            for s in syms.momentum.iter().chain(&syms.advected).chain(&syms.fields) {
+            for s in syms
+                .momentum
+                .iter()
+                .chain(&syms.advected)
+                .chain(&syms.fields)
+            {
                 point.entry(*s).or_insert_with(|| rng.residue());
             }
             for &v in &syms.velocity {
@@ -119,7 +141,11 @@ fn randomized(pool: &Pool, syms: &Symbols, legendre: &Legendre, d: Expr, quadrat
             let h: Option<Vec<Vec<u64>>> = legendre
                 .hessian
                 .iter()
-                .map(|row| row.iter().map(|&e| pool.eval_mod(e, &|s| point[&s], modular::PRIME)).collect())
+                .map(|row| {
+                    row.iter()
+                        .map(|&e| pool.eval_mod(e, &|s| point[&s], modular::PRIME))
+                        .collect()
+                })
                 .collect();
             let b: Option<Vec<u64>> = legendre
                 .momentum_map
@@ -130,7 +156,9 @@ fn randomized(pool: &Pool, syms: &Symbols, legendre: &Legendre, d: Expr, quadrat
                 exact = false;
                 break;
             };
-            let target: Vec<u64> = (0..n).map(|i| modular::sub(point[&syms.momentum[i]], b[i])).collect();
+            let target: Vec<u64> = (0..n)
+                .map(|i| modular::sub(point[&syms.momentum[i]], b[i]))
+                .collect();
             let Some(xi) = modular::solve(h, target) else {
                 continue; // a singular point of the Legendre map: try another
             };
@@ -147,14 +175,22 @@ fn randomized(pool: &Pool, syms: &Symbols, legendre: &Legendre, d: Expr, quadrat
             }
         }
         if exact {
-            return Ok(ZeroMethod::ModularRandomized { trials: TRIALS, prime: modular::PRIME });
+            return Ok(ZeroMethod::ModularRandomized {
+                trials: TRIALS,
+                prime: modular::PRIME,
+            });
         }
     }
     // Floating point: Newton on mu = dl/dxi at each random state.
     let mut evaluated = 0;
     for _ in 0..TRIALS {
         let mut point = modular::random_point_f64(pool, &inputs, &mut rng);
-        for s in syms.momentum.iter().chain(&syms.advected).chain(&syms.fields) {
+        for s in syms
+            .momentum
+            .iter()
+            .chain(&syms.advected)
+            .chain(&syms.fields)
+        {
             point.entry(*s).or_insert_with(|| rng.uniform(0.5, 1.5));
         }
         let mut xi = vec![0.0; n];
@@ -164,14 +200,23 @@ fn randomized(pool: &Pool, syms: &Symbols, legendre: &Legendre, d: Expr, quadrat
                 point.insert(v, xi[i]);
             }
             let r: Vec<f64> = (0..n)
-                .map(|i| pool.eval_f64(legendre.momentum_map[i], &|s| point[&s]) - point[&syms.momentum[i]])
+                .map(|i| {
+                    pool.eval_f64(legendre.momentum_map[i], &|s| point[&s])
+                        - point[&syms.momentum[i]]
+                })
                 .collect();
             let h: Vec<Vec<f64>> = legendre
                 .hessian
                 .iter()
-                .map(|row| row.iter().map(|&e| pool.eval_f64(e, &|s| point[&s])).collect())
+                .map(|row| {
+                    row.iter()
+                        .map(|&e| pool.eval_f64(e, &|s| point[&s]))
+                        .collect()
+                })
                 .collect();
-            let Some(step) = modular::solve_f64(h, r) else { break };
+            let Some(step) = modular::solve_f64(h, r) else {
+                break;
+            };
             let size = xi.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1.0);
             for i in 0..n {
                 xi[i] -= step[i];

@@ -29,18 +29,21 @@ impl<'a> Body<'a> {
     /// `source` says where an input symbol comes from (`x[3]`, `self.i1`, `xi[0]`, ...);
     /// symbols it returns `None` for must be [`Body::define`]d before use.
     pub fn new(pool: &'a mut Pool, source: &'a dyn Fn(&Pool, Expr) -> Option<TokenStream>) -> Self {
-        Body { pool, bound: BTreeSet::new(), stmts: Vec::new(), source }
-    }
-
-    /// The pool, for building expressions on the fly.
-    pub fn pool(&mut self) -> &mut Pool {
-        self.pool
+        Body {
+            pool,
+            bound: BTreeSet::new(),
+            stmts: Vec::new(),
+            source,
+        }
     }
 
     /// Bind every free symbol of `outputs` that has a source and is not bound yet, in the
     /// symbols' canonical order (deterministic).
     fn bind_free(&mut self, outputs: &[Expr]) {
-        let free: BTreeSet<Expr> = outputs.iter().flat_map(|&e| self.pool.free_symbols(e)).collect();
+        let free: BTreeSet<Expr> = outputs
+            .iter()
+            .flat_map(|&e| self.pool.free_symbols(e))
+            .collect();
         for s in free {
             if self.bound.contains(&s) {
                 continue;
@@ -64,7 +67,11 @@ impl<'a> Body<'a> {
 
     /// Bind symbol `sym` to `value` (a tokens expression of type f64).
     pub fn define(&mut self, sym: Expr, value: TokenStream) {
-        let id = ident(self.pool.symbol_name(sym).expect("only symbols are defined"));
+        let id = ident(
+            self.pool
+                .symbol_name(sym)
+                .expect("only symbols are defined"),
+        );
         self.stmts.push(quote! { let #id: f64 = #value; });
         self.bound.insert(sym);
     }

@@ -146,7 +146,12 @@ fn state_body(
     with_dxi: bool,
     outputs: &[Expr],
 ) -> (TokenStream, Vec<TokenStream>) {
-    let Derived { pool, syms, legendre, .. } = d;
+    let Derived {
+        pool,
+        syms,
+        legendre,
+        ..
+    } = d;
     let source = |_: &Pool, e: Expr| sources.get(&e).cloned();
     let mut body = Body::new(pool, &source);
     if with_velocity {
@@ -157,7 +162,11 @@ fn state_body(
 }
 
 /// A body over explicit sources only (no velocity solve).
-fn plain_body(pool: &mut Pool, sources: &Sources, outputs: &[Expr]) -> (TokenStream, Vec<TokenStream>) {
+fn plain_body(
+    pool: &mut Pool,
+    sources: &Sources,
+    outputs: &[Expr],
+) -> (TokenStream, Vec<TokenStream>) {
     let source = |_: &Pool, e: Expr| sources.get(&e).cloned();
     let mut body = Body::new(pool, &source);
     let outs = body.compute(outputs);
@@ -207,7 +216,11 @@ pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     let (energy_stmts, energy_outs) = state_body(&mut d, &state_src, true, false, &[energy]);
     let energy_out = &energy_outs[0];
     let (vel_stmts, _) = state_body(&mut d, &state_src, true, false, &[]);
-    let vel_idents: Vec<_> = decl.velocity.iter().map(|v| ident(&v.to_string())).collect();
+    let vel_idents: Vec<_> = decl
+        .velocity
+        .iter()
+        .map(|v| ident(&v.to_string()))
+        .collect();
     let invariants = d.invariants.clone();
     let (cons_stmts, cons_outs) = state_body(&mut d, &state_src, false, false, &invariants);
     let conserved_names: Vec<String> = decl.conserved.iter().map(|c| c.name.to_string()).collect();
@@ -231,7 +244,11 @@ pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     let info = info_tokens(decl, &d, &unicode, &lagrangian_unicode);
     let params: Vec<String> = decl.fields.iter().map(ToString::to_string).collect();
     let fields = &decl.fields;
-    let self_tests = if decl.self_tests { self_tests::module(decl, big_n) } else { TokenStream::new() };
+    let self_tests = if decl.self_tests {
+        self_tests::module(decl, big_n)
+    } else {
+        TokenStream::new()
+    };
 
     quote! {
         #item
@@ -398,7 +415,12 @@ fn solve_items(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
 }
 
 /// `static INFO: SystemInfo = ..; &INFO`
-fn info_tokens(decl: &SystemDecl, d: &Derived, unicode: &str, lagrangian_unicode: &str) -> TokenStream {
+fn info_tokens(
+    decl: &SystemDecl,
+    d: &Derived,
+    unicode: &str,
+    lagrangian_unicode: &str,
+) -> TokenStream {
     let name = decl.name.to_string();
     let algebra = &decl.algebra.name;
     let basis: Vec<String> = decl.algebra.basis.iter().map(ToString::to_string).collect();
@@ -449,7 +471,11 @@ fn info_tokens(decl: &SystemDecl, d: &Derived, unicode: &str, lagrangian_unicode
     let state: Vec<String> = momentum
         .iter()
         .cloned()
-        .chain(decl.advected.iter().flat_map(|q| q.components.iter().map(ToString::to_string)))
+        .chain(
+            decl.advected
+                .iter()
+                .flat_map(|q| q.components.iter().map(ToString::to_string)),
+        )
         .collect();
     let conserved: Vec<String> = decl.conserved.iter().map(|c| c.name.to_string()).collect();
     let legendre = match d.legendre.inverse {

@@ -8,9 +8,10 @@ use crate::model::SystemDecl;
 use crate::symbolic::{print, Expr, Pool};
 
 const GREEK: &[&str] = &[
-    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu", "nu",
-    "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi", "omega", "Gamma", "Delta", "Theta", "Lambda",
-    "Xi", "Pi", "Sigma", "Upsilon", "Phi", "Psi", "Omega",
+    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
+    "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi",
+    "omega", "Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Upsilon", "Phi", "Psi",
+    "Omega",
 ];
 
 /// Split `chi12` into `("chi", "12")` and `m_a` into `("m", "a")`.
@@ -59,7 +60,11 @@ fn state_names(decl: &SystemDecl) -> Vec<String> {
     decl.momentum
         .iter()
         .map(ToString::to_string)
-        .chain(decl.advected.iter().flat_map(|q| q.components.iter().map(ToString::to_string)))
+        .chain(
+            decl.advected
+                .iter()
+                .flat_map(|q| q.components.iter().map(ToString::to_string)),
+        )
         .collect()
 }
 
@@ -86,15 +91,29 @@ pub fn equations_latex(decl: &SystemDecl, d: &Derived) -> String {
     match &d.legendre.inverse {
         Inverse::Explicit(xi) => {
             for (i, v) in decl.velocity.iter().enumerate() {
-                lines.push(format!("{} &= {}", latex_name(&v.to_string()), latex(&d.pool, xi[i])));
+                lines.push(format!(
+                    "{} &= {}",
+                    latex_name(&v.to_string()),
+                    latex(&d.pool, xi[i])
+                ));
             }
         }
-        Inverse::Solve { .. } => lines.push(r"\xi &: \text{solved from } \mu = \partial l / \partial \xi \text{ at run time}".to_string()),
+        Inverse::Solve { .. } => lines.push(
+            r"\xi &: \text{solved from } \mu = \partial l / \partial \xi \text{ at run time}"
+                .to_string(),
+        ),
     }
     for (k, name) in state_names(decl).iter().enumerate() {
-        lines.push(format!(r"\dot{{{}}} &= {}", latex_name(name), latex(&d.pool, d.rhs[k])));
+        lines.push(format!(
+            r"\dot{{{}}} &= {}",
+            latex_name(name),
+            latex(&d.pool, d.rhs[k])
+        ));
     }
-    format!("\\begin{{aligned}}\n{}\n\\end{{aligned}}", lines.join(" \\\\\n"))
+    format!(
+        "\\begin{{aligned}}\n{}\n\\end{{aligned}}",
+        lines.join(" \\\\\n")
+    )
 }
 
 /// The EP equations in readable Unicode, one per line.
@@ -102,7 +121,12 @@ pub fn equations_unicode(decl: &SystemDecl, d: &Derived) -> String {
     let mut lines = Vec::new();
     lines.push(format!("l = {}", unicode(&d.pool, d.lagrangian)));
     for (i, v) in decl.velocity.iter().enumerate() {
-        lines.push(format!("{} = ∂l/∂{} = {}", decl.momentum[i], v, unicode(&d.pool, d.legendre.momentum_map[i])));
+        lines.push(format!(
+            "{} = ∂l/∂{} = {}",
+            decl.momentum[i],
+            v,
+            unicode(&d.pool, d.legendre.momentum_map[i])
+        ));
     }
     match &d.legendre.inverse {
         Inverse::Explicit(xi) => {
@@ -110,8 +134,12 @@ pub fn equations_unicode(decl: &SystemDecl, d: &Derived) -> String {
                 lines.push(format!("{} = {}", v, unicode(&d.pool, xi[i])));
             }
         }
-        Inverse::Solve { quadratic: true } => lines.push("ξ solved from μ = ∂l/∂ξ at run time (linear solve)".to_string()),
-        Inverse::Solve { quadratic: false } => lines.push("ξ solved from μ = ∂l/∂ξ at run time (Newton)".to_string()),
+        Inverse::Solve { quadratic: true } => {
+            lines.push("ξ solved from μ = ∂l/∂ξ at run time (linear solve)".to_string())
+        }
+        Inverse::Solve { quadratic: false } => {
+            lines.push("ξ solved from μ = ∂l/∂ξ at run time (Newton)".to_string())
+        }
     }
     for (k, name) in state_names(decl).iter().enumerate() {
         lines.push(format!("d{}/dt = {}", name, unicode(&d.pool, d.rhs[k])));

@@ -1,0 +1,71 @@
+//! Expansion time of `#[euler_poincare]` (issue 3): the heavy top must expand in under 100 ms,
+//! a 10-dimensional algebra with a 10-dimensional advected space in under 2 s. Measured on the
+//! library entry point that the proc macro calls, so the numbers are the macro's own work.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use quote::quote;
+use std::hint::black_box;
+
+fn heavy_top() -> (proc_macro2::TokenStream, proc_macro2::TokenStream) {
+    let attr = quote! {
+        algebra = so3,
+        velocity = [w1, w2, w3],
+        momentum = [p1, p2, p3],
+        advected(gamma = [g1, g2, g3], rep = vector),
+        lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3)
+            - m * g * (chi1 * g1 + chi2 * g2 + chi3 * g3),
+        conserved(
+            gravity_norm = g1 * g1 + g2 * g2 + g3 * g3,
+            spin_along_gravity = p1 * g1 + p2 * g2 + p3 * g3,
+        ),
+    };
+    let item = quote! {
+        pub struct HeavyTop { pub i1: f64, pub i2: f64, pub i3: f64, pub m: f64, pub g: f64,
+                              pub chi1: f64, pub chi2: f64, pub chi3: f64 }
+    };
+    (attr, item)
+}
+
+/// poincare (dimension 10) with a Minkowski vector (4) and the adjoint quantity (10)... the
+/// issue's example is one vector and one adjoint quantity; this uses both, 14 advected
+/// components, with a generic diagonal quadratic Lagrangian coupling all of them.
+fn poincare_vector_adjoint() -> (proc_macro2::TokenStream, proc_macro2::TokenStream) {
+    let attr = quote! {
+        algebra = poincare,
+        velocity = [wj1, wj2, wj3, wk1, wk2, wk3, v0, v1, v2, v3],
+        momentum = [mj1, mj2, mj3, mk1, mk2, mk3, q0, q1, q2, q3],
+        advected(z = [z0, z1, z2, z3], rep = vector),
+        advected(f = [f1, f2, f3, f4, f5, f6, f7, f8, f9, f10], rep = adjoint),
+        lagrangian = 0.5 * (a1 * wj1 * wj1 + a2 * wj2 * wj2 + a3 * wj3 * wj3
+                + a4 * wk1 * wk1 + a5 * wk2 * wk2 + a6 * wk3 * wk3
+                + b0 * v0 * v0 + b1 * v1 * v1 + b2 * v2 * v2 + b3 * v3 * v3)
+            - k * (z0 * z0 + z1 * z1 + z2 * z2 + z3 * z3)
+            - c * (f1 * f7 + f2 * f8 + f3 * f9 + f4 * f10 + f5 * f5 + f6 * f6),
+    };
+    let item = quote! {
+        pub struct Big { pub a1: f64, pub a2: f64, pub a3: f64, pub a4: f64, pub a5: f64, pub a6: f64,
+                         pub b0: f64, pub b1: f64, pub b2: f64, pub b3: f64, pub k: f64, pub c: f64 }
+    };
+    (attr, item)
+}
+
+fn expansion(c: &mut Criterion) {
+    let (attr, item) = heavy_top();
+    let out = ep_macros_internals::expand(attr.clone(), item.clone()).to_string();
+    assert!(!out.contains("compile_error"), "heavy top must expand cleanly: {out}");
+    c.bench_function("expand/heavy_top", |b| {
+        b.iter(|| ep_macros_internals::expand(black_box(attr.clone()), black_box(item.clone())))
+    });
+    let (attr, item) = poincare_vector_adjoint();
+    let out = ep_macros_internals::expand(attr.clone(), item.clone()).to_string();
+    assert!(!out.contains("compile_error"), "poincare system must expand cleanly: {out}");
+    let mut group = c.benchmark_group("expand");
+    group.sample_size(10);
+    group.bench_function("poincare_vector_adjoint", |b| {
+        b.iter(|| ep_macros_internals::expand(black_box(attr.clone()), black_box(item.clone())))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, expansion);
+criterion_main!(benches);

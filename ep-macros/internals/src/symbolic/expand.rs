@@ -1,0 +1,115 @@
+//! Expansion: distribute products over sums and multiply out positive integer powers of sums,
+//! recursively (also inside function arguments). Negative powers of sums stay as factors, so the
+//! result of a Laurent polynomial is its unique normal form `c₀ + Σ cᵢ·monomialᵢ`, and that of a
+//! rational function is a sum of monomials times powers of (expanded) denominators.
+//!
+//! Only used when asked (the zero test, printing normal forms): construction never expands, so
+//! derivatives stay compact DAGs. Memoized for the pool's lifetime.
+
+use super::pool::{Pool, F_EXPANDED};
+use super::{Expr, Node, Rational};
+
+impl Pool {
+    /// The expanded form of `e` (see the module docs).
+    pub fn expand(&mut self, e: Expr) -> Expr {
+        if self.flags(e) & F_EXPANDED != 0 {
+            return e;
+        }
+        if let Some(&r) = self.expand_memo.get(&e) {
+            return r;
+        }
+        let r = match self.node(e).clone() {
+            Node::Num(_) | Node::Sym(_) => e,
+            Node::Func(f, a) => {
+                let x = self.expand(a);
+                self.func(f, x)
+            }
+            Node::Add(terms) => {
+                let mut items = Vec::with_capacity(terms.len());
+                for (c, t) in terms {
+                    let x = self.expand(t);
+                    items.push((c, x));
+                }
+                self.lincomb(Rational::ZERO, &items)
+            }
+            Node::Mul(fs) => {
+                let mut acc = self.one_const();
+                for (b, k) in fs {
+                    let x = self.expand(b);
+                    if k > 0 && matches!(self.node(x), Node::Add(_)) {
+                        for _ in 0..k {
+                            acc = self.mul_expanded(acc, x);
+                        }
+                    } else {
+                        let mut p = self.product_pow(Rational::ONE, &[(x, k)]);
+                        if self.flags(p) & F_EXPANDED == 0 {
+                            p = self.expand(p);
+                        }
+                        acc = self.mul_expanded(acc, p);
+                    }
+                }
+                acc
+            }
+        };
+        self.expand_memo.insert(e, r);
+        r
+    }
+
+    /// Product of two expanded expressions, distributed.
+    fn mul_expanded(&mut self, a: Expr, b: Expr) -> Expr {
+        let (ka, ta) = self.as_linear(a);
+        let (kb, tb) = self.as_linear(b);
+        let mut items: Vec<(Rational, Expr)> = Vec::with_capacity((ta.len() + 1) * (tb.len() + 1));
+        let mut constant = Rational::ZERO;
+        match ka.checked_mul(kb) {
+            Some(c) => constant = c,
+            None => {
+                let n = self.num(kb);
+                items.push((ka, n));
+            }
+        }
+        for (k, ts) in [(kb, &ta), (ka, &tb)] {
+            if k.is_zero() {
+                continue;
+            }
+            for &(c, t) in ts {
+                match c.checked_mul(k) {
+                    Some(x) => items.push((x, t)),
+                    None => {
+                        let q = self.scale(k, t);
+                        items.push((c, q));
+                    }
+                }
+            }
+        }
+        for &(c1, t1) in &ta {
+            for &(c2, t2) in &tb {
+                let mut p = self.product_pow(Rational::ONE, &[(t1, 1), (t2, 1)]);
+                if self.flags(p) & F_EXPANDED == 0 {
+                    // Only √s·√s = s with s a sum can get here.
+                    p = self.expand(p);
+                }
+                match c1.checked_mul(c2) {
+                    Some(c) => items.push((c, p)),
+                    None => {
+                        let q = self.scale(c2, p);
+                        items.push((c1, q));
+                    }
+                }
+            }
+        }
+        self.lincomb(constant, &items)
+    }
+
+    /// `e` as `constant + Σ cᵢ tᵢ`.
+    pub(super) fn as_linear(&self, e: Expr) -> (Rational, Vec<(Rational, Expr)>) {
+        match self.node(e) {
+            Node::Num(v) => (*v, Vec::new()),
+            Node::Add(terms) => {
+                let (k, rest) = self.split_constant(terms);
+                (k, rest.to_vec())
+            }
+            _ => (Rational::ZERO, vec![(Rational::ONE, e)]),
+        }
+    }
+}

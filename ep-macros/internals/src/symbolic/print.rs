@@ -1,0 +1,289 @@
+//! Printing for people: LaTeX (for `equations_latex()` and docs) and readable Unicode (for
+//! compile-error messages and the CLI). Both print terms and factors in the name-based order of
+//! `order`, put a negative leading coefficient as a leading minus and later ones as
+//! subtractions, and parenthesize a sum only where it is a factor or a base.
+//!
+//! Printing walks the expression as a tree: it is meant for formulas a person reads, not for
+//! huge shared DAGs.
+
+use super::order::{factors_in_order, terms_in_order};
+use super::pool::Pool;
+use super::{Expr, Func, Node, Rational};
+
+// ==================================================================== Unicode
+
+/// Readable Unicode, e.g. `g1·p1 + g2·p2 − 2·i1⁻¹·p3²`. `symbol` maps a symbol's name to how it
+/// is shown.
+pub fn unicode(pool: &Pool, e: Expr, symbol: &dyn Fn(&str) -> String) -> String {
+    let mut out = String::new();
+    u_expr(pool, e, symbol, &mut out);
+    out
+}
+
+const MINUS: &str = "−";
+
+fn u_expr(pool: &Pool, e: Expr, sym: &dyn Fn(&str) -> String, out: &mut String) {
+    match pool.node(e) {
+        Node::Num(r) => {
+            if r.is_negative() {
+                out.push_str(MINUS);
+            }
+            out.push_str(&rational_abs_text(*r));
+        }
+        Node::Add(terms) => {
+            let (k, rest) = pool.split_constant(terms);
+            u_sum(pool, k, rest, sym, out)
+        }
+        _ => u_term(pool, Rational::ONE, e, sym, out),
+    }
+}
+
+fn u_sum(
+    pool: &Pool,
+    constant: Rational,
+    terms: &[(Rational, Expr)],
+    sym: &dyn Fn(&str) -> String,
+    out: &mut String,
+) {
+    let mut first = true;
+    for (c, t) in terms_in_order(pool, terms) {
+        push_sign(c.is_negative(), first, out);
+        first = false;
+        u_term(pool, c, t, sym, out);
+    }
+    if !constant.is_zero() {
+        push_sign(constant.is_negative(), first, out);
+        out.push_str(&rational_abs_text(constant));
+    }
+}
+
+fn push_sign(negative: bool, first: bool, out: &mut String) {
+    match (first, negative) {
+        (true, true) => out.push_str(MINUS),
+        (true, false) => {}
+        (false, true) => {
+            out.push(' ');
+            out.push_str(MINUS);
+            out.push(' ');
+        }
+        (false, false) => out.push_str(" + "),
+    }
+}
+
+/// `|c|·t` (the sign is printed by the caller).
+fn u_term(pool: &Pool, c: Rational, t: Expr, sym: &dyn Fn(&str) -> String, out: &mut String) {
+    let mag_is_one = c.numer().unsigned_abs() == 1 && c.denom() == 1;
+    if !mag_is_one {
+        if c.is_integer() {
+            out.push_str(&rational_abs_text(c));
+        } else {
+            out.push('(');
+            out.push_str(&rational_abs_text(c));
+            out.push(')');
+        }
+        out.push('·');
+    }
+    match pool.node(t) {
+        Node::Mul(fs) => {
+            for (i, (b, k)) in factors_in_order(pool, fs).into_iter().enumerate() {
+                if i > 0 {
+                    out.push('·');
+                }
+                u_base(pool, b, sym, out);
+                if k != 1 {
+                    out.push_str(&superscript(k));
+                }
+            }
+        }
+        _ => u_base(pool, t, sym, out),
+    }
+}
+
+fn u_base(pool: &Pool, b: Expr, sym: &dyn Fn(&str) -> String, out: &mut String) {
+    match pool.node(b) {
+        Node::Sym(s) => out.push_str(&sym(s)),
+        Node::Func(f, a) => {
+            out.push_str(match f {
+                Func::Sin => "sin",
+                Func::Cos => "cos",
+                Func::Exp => "exp",
+                Func::Ln => "ln",
+                Func::Sqrt => "√",
+            });
+            out.push('(');
+            u_expr(pool, *a, sym, out);
+            out.push(')');
+        }
+        _ => {
+            out.push('(');
+            u_expr(pool, b, sym, out);
+            out.push(')');
+        }
+    }
+}
+
+fn superscript(k: i32) -> String {
+    k.to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            '0' => '⁰',
+            '1' => '¹',
+            '2' => '²',
+            '3' => '³',
+            '4' => '⁴',
+            '5' => '⁵',
+            '6' => '⁶',
+            '7' => '⁷',
+            '8' => '⁸',
+            _ => '⁹',
+        })
+        .collect()
+}
+
+/// `|r|` as `n` or `n/d`.
+fn rational_abs_text(r: Rational) -> String {
+    let n = r.numer().unsigned_abs();
+    if r.denom() == 1 {
+        n.to_string()
+    } else {
+        format!("{n}/{}", r.denom())
+    }
+}
+
+// ==================================================================== LaTeX
+
+/// LaTeX (math mode, no delimiters), e.g. `\frac{\Pi_2 \Pi_3}{I_3} - \frac{\Pi_2 \Pi_3}{I_2}`.
+/// `symbol` maps a symbol's name to its LaTeX (e.g. `"p1"` → `"\\Pi_1"`).
+pub fn latex(pool: &Pool, e: Expr, symbol: &dyn Fn(&str) -> String) -> String {
+    let mut out = String::new();
+    l_expr(pool, e, symbol, &mut out);
+    out
+}
+
+fn l_expr(pool: &Pool, e: Expr, sym: &dyn Fn(&str) -> String, out: &mut String) {
+    match pool.node(e) {
+        Node::Num(r) => {
+            if r.is_negative() {
+                out.push('-');
+            }
+            out.push_str(&latex_rational_abs(*r));
+        }
+        Node::Add(terms) => {
+            let (constant, terms) = pool.split_constant(terms);
+            let mut first = true;
+            for (c, t) in terms_in_order(pool, terms) {
+                l_sign(c.is_negative(), first, out);
+                first = false;
+                l_term(pool, c, t, sym, out);
+            }
+            if !constant.is_zero() {
+                l_sign(constant.is_negative(), first, out);
+                out.push_str(&latex_rational_abs(constant));
+            }
+        }
+        _ => l_term(pool, Rational::ONE, e, sym, out),
+    }
+}
+
+fn l_sign(negative: bool, first: bool, out: &mut String) {
+    match (first, negative) {
+        (true, true) => out.push('-'),
+        (true, false) => {}
+        (false, true) => out.push_str(" - "),
+        (false, false) => out.push_str(" + "),
+    }
+}
+
+fn latex_rational_abs(r: Rational) -> String {
+    let n = r.numer().unsigned_abs();
+    if r.denom() == 1 {
+        n.to_string()
+    } else {
+        format!("\\frac{{{n}}}{{{}}}", r.denom())
+    }
+}
+
+/// `|c|·t` as one fraction: numerator factors (and |numer c|) over denominator factors (and
+/// denom c).
+fn l_term(pool: &Pool, c: Rational, t: Expr, sym: &dyn Fn(&str) -> String, out: &mut String) {
+    let factors: Vec<(Expr, i32)> = match pool.node(t) {
+        Node::Mul(fs) => factors_in_order(pool, fs),
+        _ => vec![(t, 1)],
+    };
+    let mut num: Vec<String> = Vec::new();
+    let mut den: Vec<String> = Vec::new();
+    let (cn, cd) = (c.numer().unsigned_abs(), c.denom());
+    if cn != 1 {
+        num.push(cn.to_string());
+    }
+    if cd != 1 {
+        den.push(cd.to_string());
+    }
+    for (b, k) in factors {
+        let s = l_power(pool, b, k.unsigned_abs(), sym);
+        if k > 0 {
+            num.push(s);
+        } else {
+            den.push(s);
+        }
+    }
+    let join = |v: &[String]| {
+        let mut s = String::new();
+        for (i, p) in v.iter().enumerate() {
+            if i > 0 {
+                // Two adjacent numbers need an explicit product sign.
+                let digit = p.starts_with(|ch: char| ch.is_ascii_digit());
+                s.push_str(if digit { " \\cdot " } else { " " });
+            }
+            s.push_str(p);
+        }
+        s
+    };
+    if num.is_empty() {
+        num.push("1".into());
+    }
+    if den.is_empty() {
+        out.push_str(&join(&num));
+    } else {
+        out.push_str(&format!("\\frac{{{}}}{{{}}}", join(&num), join(&den)));
+    }
+}
+
+/// `b^k` for `k ≥ 1`.
+fn l_power(pool: &Pool, b: Expr, k: u32, sym: &dyn Fn(&str) -> String) -> String {
+    let pow = |s: String| if k == 1 { s } else { format!("{s}^{{{k}}}") };
+    match pool.node(b) {
+        Node::Sym(s) => {
+            let t = sym(s);
+            if k != 1 && t.contains('^') {
+                pow(format!("{{{t}}}"))
+            } else {
+                pow(t)
+            }
+        }
+        Node::Func(f, a) => {
+            let arg = latex(pool, *a, sym);
+            match f {
+                Func::Sin | Func::Cos | Func::Ln => {
+                    let name = match f {
+                        Func::Sin => "\\sin",
+                        Func::Cos => "\\cos",
+                        _ => "\\ln",
+                    };
+                    let sup = if k == 1 {
+                        String::new()
+                    } else {
+                        format!("^{{{k}}}")
+                    };
+                    format!("{name}{sup}\\left({arg}\\right)")
+                }
+                Func::Exp if k == 1 => format!("e^{{{arg}}}"),
+                Func::Sqrt if k == 1 => format!("\\sqrt{{{arg}}}"),
+                Func::Exp => format!("\\left(e^{{{arg}}}\\right)^{{{k}}}"),
+                Func::Sqrt => format!("\\left(\\sqrt{{{arg}}}\\right)^{{{k}}}"),
+            }
+        }
+        _ => pow(format!("\\left({}\\right)", latex(pool, b, sym))),
+    }
+}

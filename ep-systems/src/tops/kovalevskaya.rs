@@ -1,0 +1,58 @@
+//! The Kovalevskaya top: `I1 = I2 = 2 I3` with the centre of mass in the equatorial plane.
+//!
+//! Kovalevskaya (1889) found its fourth integral, quartic in the angular velocity,
+//!
+//! ```text
+//! K = (Omega1^2 - Omega2^2 - c Gamma1)^2 + (2 Omega1 Omega2 - c Gamma2)^2,   c = m g l / I3,
+//! ```
+//!
+//! (S. Kowalevski, *Sur le problème de la rotation d'un corps solide autour d'un point fixe*,
+//! Acta Math. 12 (1889) 177–232; in this form, with `xi = (Omega1 + i Omega2)^2 - c (Gamma1 + i
+//! Gamma2)` and `K = |xi|^2`, see M. Audin, *Spinning Tops*, Cambridge 1996, ch. IV). With ep's
+//! conventions (`dPi/dt = Pi × Omega + m g Gamma × chi`, `chi = (l, 0, 0)`) one checks
+//! `d xi/dt = -i Omega3 xi`, so `|xi|^2` is constant; the macro proves it at compile time.
+//! Units: `I3 = 1`, so `I = (2, 2, 1)`.
+
+use ep_core::prelude::*;
+
+/// The Kovalevskaya top, `I = (2, 2, 1)`, centre of mass at distance `l` on body axis 1.
+///
+/// ```
+/// use ep_core::prelude::*;
+/// use ep_systems::KovalevskayaTop;
+///
+/// let top = KovalevskayaTop { m: 1.0, g: 1.0, l: 1.0 };
+/// let x0 = SVector::<f64, 6>::from([0.5, 1.0, 1.5, 0.6, 0.0, 0.8]);
+/// let traj = Simulation::new(&top, x0).method(Method::Gauss6).dt(0.01).t_end(10.0).run()?;
+/// let k = |x| top.conserved(x)[2];
+/// assert!((k(traj.last()) - k(&x0)).abs() < 1e-10);
+/// # Ok::<(), ep_core::Error>(())
+/// ```
+#[euler_poincare(
+    algebra = so3,
+    velocity = [w1, w2, w3],
+    momentum = [p1, p2, p3],
+    advected(gamma = [g1, g2, g3], rep = vector),
+    lagrangian = 0.5 * (2 * w1 * w1 + 2 * w2 * w2 + w3 * w3) - m * g * l * g1,
+    conserved(
+        gravity_norm = g1 * g1 + g2 * g2 + g3 * g3,
+        spin_along_gravity = p1 * g1 + p2 * g2 + p3 * g3,
+        kovalevskaya = (p1 * p1 / 4 - p2 * p2 / 4 - m * g * l * g1).powi(2)
+            + (p1 * p2 / 2 - m * g * l * g2).powi(2),
+    ),
+)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KovalevskayaTop {
+    /// Mass.
+    pub m: f64,
+    /// Gravitational acceleration.
+    pub g: f64,
+    /// Distance of the centre of mass from the fixed point, along body axis 1 (units with I3 = 1).
+    pub l: f64,
+}
+
+impl Default for KovalevskayaTop {
+    fn default() -> Self {
+        KovalevskayaTop { m: 1.0, g: 1.0, l: 1.0 }
+    }
+}

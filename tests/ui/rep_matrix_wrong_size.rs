@@ -1,0 +1,27 @@
+use ep_core::prelude::*;
+
+/// rho(e2) is 2x2 for a 3-component quantity.
+#[euler_poincare(
+    algebra = so3,
+    velocity = [w1, w2, w3],
+    momentum = [p1, p2, p3],
+    advected(
+        gamma = [g1, g2, g3],
+        rep(
+            e1 = [[0, 0, 0], [0, 0, -1], [0, 1, 0]],
+            e2 = [[0, 1], [-1, 0]],
+            e3 = [[0, -1, 0], [1, 0, 0], [0, 0, 0]],
+        ),
+    ),
+    lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3) - m * g * chi3 * g3,
+)]
+pub struct HeavyTop {
+    pub i1: f64,
+    pub i2: f64,
+    pub i3: f64,
+    pub m: f64,
+    pub g: f64,
+    pub chi3: f64,
+}
+
+fn main() {}
