@@ -18,8 +18,14 @@
 //!   `R_{n+1} Gamma_{n+1} = R_n Gamma_n`: the spatial angular momentum `R Pi` of the free body
 //!   and `R Gamma = e3` (so `R^T e3 = Gamma`) of the heavy top are kept to round-off at *any*
 //!   step size, as the continuous flow keeps them (`d(R Pi)/dt = R (Omega x Pi + Pi x Omega) = 0`).
-//!   This holds up to the implicit solver's residual, not just to `O(h^2)`. The
-//!   reconstruction is second order, the same as the method, so nothing is lost.
+//!   This holds up to the implicit solver's residual, not just to `O(h^2)`, and needs no
+//!   linearity of `xi(x)`: the rule evaluates the field at `x_mid`, hence at `xi(x_mid)`, which
+//!   is what the scheme uses. The reconstruction is second order, the same as the method, so
+//!   nothing is lost. Measured (tests `reconstruction_rigid_body`): HLW body, h = 0.1,
+//!   t in [0, 100]: `|R Pi - R0 Pi0| <= 4e-15` (exponential midpoint: `1.1e-3`); heavy top:
+//!   `|R^T e3 - Gamma| <= 1.5e-14` (exponential midpoint: `6.6e-2`). On SE(3) the same identity
+//!   keeps Kirchhoff's spatial impulse `R P` exactly, but not the spatial angular momentum
+//!   `R Pi + x x R P` (an `O(h^3)` defect per step remains in the translation).
 //! - [`Scheme::ExponentialMidpoint`]: `Q = exp(h xi_mid)`, second order; it has no such exact
 //!   property, and is here for comparison and for groups where `I - h xi / 2` can be singular.
 //! - [`Scheme::Magnus4`]: the fourth-order Magnus method (Hairer, Lubich, Wanner, *Geometric
@@ -30,17 +36,20 @@
 //!   order in `h` on top of the reduced method's error. **Use it with `Gauss4`, `Gauss6`, `Rk4`
 //!   or `Dopri5`**, whose trajectories are accurate beyond second order. With `Gauss6` the
 //!   reconstruction (order 4) dominates the error, so either take a smaller step or prefer the
-//!   midpoint pair when exact space-frame invariants matter more than the phase.
+//!   midpoint pair when exact space-frame invariants matter more than the phase. Measured:
+//!   observed order 4.00 on the HLW body; heavy top with Gauss6 at h = 0.005:
+//!   `|R^T e3 - Gamma| <= 2.6e-11` over t in [0, 100].
 //!
 //! [`Scheme::for_method`] picks this pairing. Reconstruct from every step (`record_every(1)`,
 //! the default): with coarser records each interval spans several steps, the midpoint trick
 //! no longer applies and the interpolation error grows with the interval.
 //!
 //! The group exponential is Rodrigues' formula on SO(3), its closed-form extension on SE(3),
-//! and the general matrix exponential ([`crate::groups::expm`]) otherwise; the Cayley transform
-//! is closed-form on SO(3) and a small LU solve otherwise. Group elements stay in their group
-//! to round-off for every scheme, since `exp` and `cay` map the algebra into it; the error
-//! `|R^T R - I|` random-walks with the number of steps (see [`orthogonality_error`]).
+//! and the general matrix exponential ([`groups::expm`](mod@crate::groups::expm)) otherwise; the
+//! Cayley transform is closed-form on SO(3) and SE(3) and a small LU solve otherwise. Group
+//! elements stay in their group to round-off for every scheme, since `exp` and `cay` map the
+//! algebra into it; the error `|R^T R - I|` random-walks with the number of steps (measured:
+//! `7e-14` after 10^5 steps, see [`orthogonality_error`]).
 
 use crate::groups::{self, expm, se3, so3};
 use crate::{Error, Method, Trajectory, VectorField};

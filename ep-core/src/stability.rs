@@ -16,11 +16,23 @@
 //! by `sqrt(eps |J|^2) ≈ 1.5e-8 |J|`, with a real part of that size and either sign. So real
 //! parts are compared with [`NEUTRAL_TOLERANCE`]` * |J|_F`: `1e-6` is 60 times above the
 //! defective-pair noise and far below any physical growth rate worth the name. Near a Krein
-//! collision the real part grows like `sqrt(distance to the threshold)`, so this threshold
-//! shifts a critical parameter found by [`loss_of_stability`] by a relative amount of order
-//! `(1e-6)^2 = 1e-12`, well below typical requested tolerances. (Triple Jordan blocks, split
+//! collision the real part grows like `c sqrt(p - p_c)`, so this threshold shifts a critical
+//! parameter found by [`loss_of_stability`] by about `(1e-6 |J| / c)^2`, i.e. `1e-12` times
+//! the square of `|J| / c` (1e-11..1e-10 relative in the tests), well below typical requested
+//! tolerances. (Triple Jordan blocks, split
 //! by `eps^(1/3) ≈ 6e-6`, are non-generic; pass a larger tolerance to
 //! [`loss_of_stability_jacobian`] if a family has them.)
+//!
+//! nalgebra's QR iteration has no exceptional shifts and cycles on some exactly structured
+//! Jacobians (about 1% of a sweep over sleeping-top and rigid-body Jacobians); the eigenvalues
+//! are then recomputed after an orthogonal similarity, which removes the structure, and
+//! [`Error::NoConvergence`] is returned only if that fails too.
+//!
+//! Measured (tests `stability_equilibria`): the intermediate-axis growth rate of the free body
+//! to `3e-15` relative; real parts at the neutral axes exactly 0; at the sleeping top's Krein
+//! collision real parts up to `3.3e-9 |J|` (the defective-pair noise predicted above); critical
+//! spins `2 sqrt(I1 m g l) / I3` recovered to `2e-11`..`9e-11` relative, the threshold's bias,
+//! from a bracket `[0.01, 100]`.
 
 use crate::{Error, LiePoisson};
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};

@@ -4,7 +4,7 @@
 //! - [`se3`]: rigid motions as 4x4 affine matrices; closed-form exponential.
 //! - [`lorentz`] and [`poincare`]: so(3,1) and the Poincaré group (5x5 affine matrices) in
 //!   DESIGN.md's basis.
-//! - [`expm`]: the general matrix exponential (scaling and squaring with Padé approximants),
+//! - [`expm`](mod@expm): the general matrix exponential (scaling and squaring with Padé approximants),
 //!   the general Cayley transform and a small stack-only linear solve, for any `SMatrix`.
 //!
 //! Elements of an algebra are handled as matrices `sum_i xi^i E_i` in the group's defining

@@ -49,7 +49,7 @@ impl Pool {
     /// `env(s) mod p`. `None` if `e` contains a function, a division by 0 mod p occurs (also a
     /// rational constant whose denominator is divisible by p), or `p < 2`.
     pub fn eval_mod(&self, e: Expr, env: &dyn Fn(Expr) -> u64, p: u64) -> Option<u64> {
-        if p < 2 || p >= 1 << 63 {
+        if !(2..1 << 63).contains(&p) {
             return None;
         }
         let mut memo = FxHashMap::default();
@@ -149,7 +149,8 @@ impl Pool {
                     let mut s = v.abs();
                     for i in 0..vals.len() {
                         let (vi, si, ki) = vals[i];
-                        let mut d = (ki.unsigned_abs() as f64) * si * vi.abs().powi(ki - 1);
+                        let mut d =
+                            (ki.unsigned_abs() as f64) * si * vi.abs().powi(ki.saturating_sub(1));
                         for (j, &(vj, _, kj)) in vals.iter().enumerate() {
                             if j != i {
                                 d *= vj.abs().powi(kj);

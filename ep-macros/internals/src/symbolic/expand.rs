@@ -5,6 +5,16 @@
 //!
 //! Only used when asked (the zero test, printing normal forms): construction never expands, so
 //! derivatives stay compact DAGs. Memoized for the pool's lifetime.
+//!
+//! Two limits keep a pathological input from exhausting the compiler: a power of a sum above
+//! [`MAX_EXPANDED_POWER`] and a product of sums with more than [`MAX_PRODUCT_TERMS`] pairwise
+//! products stay unexpanded. The result is then not flagged as expanded, and the zero test
+//! does not treat it as a normal form (it falls back to randomized evaluation).
+
+/// Largest power of a sum that is multiplied out.
+pub const MAX_EXPANDED_POWER: i32 = 64;
+/// Largest number of pairwise term products in one distribution step.
+pub const MAX_PRODUCT_TERMS: usize = 250_000;
 
 use super::pool::{Pool, F_EXPANDED};
 use super::{Expr, Node, Rational};
@@ -18,6 +28,9 @@ impl Pool {
         if let Some(&r) = self.expand_memo.get(&e) {
             return r;
         }
+        // A request for `e` while `e` is being expanded (a product left unexpanded by the
+        // limits, met again inside a distribution) gets `e` itself: correct, just not expanded.
+        self.expand_memo.insert(e, e);
         let r = match self.node(e).clone() {
             Node::Num(_) | Node::Sym(_) => e,
             Node::Func(f, a) => {
@@ -36,7 +49,10 @@ impl Pool {
                 let mut acc = self.one_const();
                 for (b, k) in fs {
                     let x = self.expand(b);
-                    if k > 0 && matches!(self.node(x), Node::Add(_)) {
+                    if k > MAX_EXPANDED_POWER && matches!(self.node(x), Node::Add(_)) {
+                        let p = self.product_pow(Rational::ONE, &[(x, k)]);
+                        acc = self.mul_expanded(acc, p);
+                    } else if k > 0 && matches!(self.node(x), Node::Add(_)) {
                         for _ in 0..k {
                             acc = self.mul_expanded(acc, x);
                         }
@@ -59,6 +75,9 @@ impl Pool {
     fn mul_expanded(&mut self, a: Expr, b: Expr) -> Expr {
         let (ka, ta) = self.as_linear(a);
         let (kb, tb) = self.as_linear(b);
+        if ta.len().saturating_mul(tb.len()) > MAX_PRODUCT_TERMS {
+            return self.mul(a, b);
+        }
         let mut items: Vec<(Rational, Expr)> = Vec::with_capacity((ta.len() + 1) * (tb.len() + 1));
         let mut constant = Rational::ZERO;
         match ka.checked_mul(kb) {

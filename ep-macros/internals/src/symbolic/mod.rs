@@ -18,10 +18,11 @@
 //! unfolded (the result stays correct, only less simplified) and the node is flagged, so the zero
 //! test never trusts a normal form that may not be unique. Nothing panics on user input.
 //!
-//! Submodules: `pool` (nodes, hash-consing, canonical construction, queries), `diff`,
+//! Submodules: `pool` (nodes, hash-consing, queries), `canon` (canonical construction), `diff`,
 //! `substitute`, `expand`, `eval` (f64 and mod p), `zero` (the zero test), [`cse`] (common
-//! subexpressions → straight-line program), [`tokens`] (Rust code), [`print`] (LaTeX, Unicode).
+//! subexpressions → straight-line program), [`tokens`] (Rust code), [`print`](mod@print) (LaTeX, Unicode).
 
+mod canon;
 mod diff;
 mod eval;
 mod expand;

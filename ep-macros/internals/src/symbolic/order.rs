@@ -84,9 +84,12 @@ fn base_key(pool: &Pool, b: Expr) -> BaseKey {
     BaseKey { class, text }
 }
 
+/// A term's factors with their keys.
+type KeyedFactors = Vec<(BaseKey, i32, Expr)>;
+
 /// A term's factors with their keys, in display order.
-fn keyed_factors(pool: &Pool, t: Expr) -> Vec<(BaseKey, i32, Expr)> {
-    let mut v: Vec<(BaseKey, i32, Expr)> = match pool.node(t) {
+fn keyed_factors(pool: &Pool, t: Expr) -> KeyedFactors {
+    let mut v: KeyedFactors = match pool.node(t) {
         Node::Mul(fs) => fs.iter().map(|&(b, k)| (base_key(pool, b), k, b)).collect(),
         _ => vec![(base_key(pool, t), 1, t)],
     };
@@ -106,7 +109,7 @@ pub(super) fn factors_in_order(pool: &Pool, fs: &[(Expr, i32)]) -> Vec<(Expr, i3
 /// The terms of a sum in display order: lexicographic in the factor lists (each factor by base
 /// key, then higher power first), so `a² + 2·a·b + b²` and `g1·p1 + g2·p2 + g3·p3`.
 pub(super) fn terms_in_order(pool: &Pool, terms: &[(Rational, Expr)]) -> Vec<(Rational, Expr)> {
-    let mut keyed: Vec<(Vec<(BaseKey, i32, Expr)>, Rational, Expr)> = terms
+    let mut keyed: Vec<(KeyedFactors, Rational, Expr)> = terms
         .iter()
         .map(|&(c, t)| (keyed_factors(pool, t), c, t))
         .collect();

@@ -211,26 +211,33 @@ fn l_term(pool: &Pool, c: Rational, t: Expr, sym: &dyn Fn(&str) -> String, out: 
         Node::Mul(fs) => factors_in_order(pool, fs),
         _ => vec![(t, 1)],
     };
-    let mut num: Vec<String> = Vec::new();
-    let mut den: Vec<String> = Vec::new();
+    // Each entry also remembers its form without parentheses (a sum to the first power), used
+    // when it stands alone in a numerator or denominator.
+    let mut num: Vec<(String, Option<String>)> = Vec::new();
+    let mut den: Vec<(String, Option<String>)> = Vec::new();
     let (cn, cd) = (c.numer().unsigned_abs(), c.denom());
     if cn != 1 {
-        num.push(cn.to_string());
+        num.push((cn.to_string(), None));
     }
     if cd != 1 {
-        den.push(cd.to_string());
+        den.push((cd.to_string(), None));
     }
     for (b, k) in factors {
         let s = l_power(pool, b, k.unsigned_abs(), sym);
+        let bare = (k.unsigned_abs() == 1 && matches!(pool.node(b), Node::Add(_)))
+            .then(|| latex(pool, b, sym));
         if k > 0 {
-            num.push(s);
+            num.push((s, bare));
         } else {
-            den.push(s);
+            den.push((s, bare));
         }
     }
-    let join = |v: &[String]| {
+    let join = |v: &[(String, Option<String>)]| {
+        if let [(_, Some(bare))] = v {
+            return bare.clone();
+        }
         let mut s = String::new();
-        for (i, p) in v.iter().enumerate() {
+        for (i, (p, _)) in v.iter().enumerate() {
             if i > 0 {
                 // Two adjacent numbers need an explicit product sign.
                 let digit = p.starts_with(|ch: char| ch.is_ascii_digit());
@@ -241,7 +248,7 @@ fn l_term(pool: &Pool, c: Rational, t: Expr, sym: &dyn Fn(&str) -> String, out: 
         s
     };
     if num.is_empty() {
-        num.push("1".into());
+        num.push(("1".into(), None));
     }
     if den.is_empty() {
         out.push_str(&join(&num));

@@ -251,7 +251,9 @@ impl Emitter<'_> {
             }
         } else {
             let recv = self.atom(b);
-            let k = Literal::i32_unsuffixed(k.min(i32::MAX as u32) as i32);
+            // An exponent beyond i32 makes the generated `powi` fail to compile rather than
+            // silently compute something else.
+            let k = Literal::u32_unsuffixed(k);
             list.push((quote!(#recv.powi(#k)), Prec::Atom));
         }
     }

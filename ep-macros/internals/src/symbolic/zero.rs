@@ -4,7 +4,8 @@
 //!
 //! 1. **Exact normal form.** If `x` is the number 0 the expression is identically zero. If `x`
 //!    is a Laurent polynomial (no functions, no negative powers of sums, no overflowed
-//!    arithmetic) its expanded form is its unique normal form, so `x ≠ 0` proves it nonzero.
+//!    arithmetic, not cut short by the expansion limits) its expanded form is its unique normal
+//!    form, so `x ≠ 0` proves it nonzero.
 //!    (Function applications are treated as opaque atoms here, which is sound for "zero".)
 //! 2. **Randomized evaluation modulo the prime p = 2⁶¹ − 1** for rational functions (division by
 //!    sums). Evaluating at a point whose coordinates are independent and uniform in Z/p never
@@ -29,7 +30,7 @@
 //! number (SplitMix64), so the verdict (and the macro's output) is reproducible and does not
 //! depend on the order in which the pool's nodes were created.
 
-use super::pool::{Pool, F_FUNC, F_INEXACT, F_NEG_SUM};
+use super::pool::{Pool, F_EXPANDED, F_FUNC, F_INEXACT, F_NEG_SUM};
 use super::{Expr, Node};
 
 /// The prime of the modular test: the Mersenne prime 2⁶¹ − 1.
@@ -102,7 +103,7 @@ impl Pool {
         }
         let flags = self.flags(x);
         if flags & F_FUNC == 0 {
-            if flags & (F_NEG_SUM | F_INEXACT) == 0 {
+            if flags & (F_NEG_SUM | F_INEXACT) == 0 && flags & F_EXPANDED != 0 {
                 return ZeroTest::NonZero { simplified: x };
             }
             match self.modular_test(x) {

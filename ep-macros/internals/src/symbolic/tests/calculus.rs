@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use proptest::prelude::*;
 
-use super::tree::{env, point, rational_tree, rounding_scale, tree, T, NAMES};
+use super::tree::{env, point, rational_tree, rounding_scale, tree, NAMES, T};
 use crate::symbolic::{Expr, Func, Node, Pool, Rational};
 
 /// ∂f/∂v[i] by central differences with two Richardson steps (truncation ~h⁶·f⁽⁷⁾, rounding
@@ -187,5 +187,8 @@ fn expansion_normal_forms() {
     // a·(a + b)² distributes into a³ + 2a²b + ab².
     let x = p.product(&[s, s, a]);
     let xe = p.expand(x);
-    assert!(matches!(p.node(xe), Node::Add(ts) if ts.len() == 3), "a(a+b)² has 3 terms");
+    assert!(
+        matches!(p.node(xe), Node::Add(ts) if ts.len() == 3),
+        "a(a+b)² has 3 terms"
+    );
 }

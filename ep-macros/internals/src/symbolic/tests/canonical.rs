@@ -50,7 +50,11 @@ fn like_terms_are_collected() {
     let xy = p.mul(x, y);
     let a = p.product(&[two, x, y]);
     let b = p.product(&[three, y, x]);
-    assert_eq!(p.add(a, b), p.scale(Rational::from(5), xy), "2xy + 3yx = 5xy");
+    assert_eq!(
+        p.add(a, b),
+        p.scale(Rational::from(5), xy),
+        "2xy + 3yx = 5xy"
+    );
     assert_eq!(p.mul(x, x), p.powi(x, 2).unwrap(), "x·x = x²");
     let t0_ = p.mul(x, x);
     assert!(matches!(p.node(t0_), Node::Mul(f) if f == &vec![(x, 2)]));

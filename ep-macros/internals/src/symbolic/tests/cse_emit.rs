@@ -35,8 +35,12 @@ fn top_outputs(p: &mut Pool) -> (Vec<Expr>, super::systems::Top) {
 }
 
 fn top_values(name: &str) -> Option<f64> {
-    let names = ["p1", "p2", "p3", "g1", "g2", "g3", "i1", "i2", "i3", "m", "g", "chi1", "chi2", "chi3"];
-    let vals = [0.3, -1.1, 0.7, 0.6, 0.0, -0.8, 1.5, 2.5, 3.25, 0.9, 9.81, 0.1, -0.2, 0.35];
+    let names = [
+        "p1", "p2", "p3", "g1", "g2", "g3", "i1", "i2", "i3", "m", "g", "chi1", "chi2", "chi3",
+    ];
+    let vals = [
+        0.3, -1.1, 0.7, 0.6, 0.0, -0.8, 1.5, 2.5, 3.25, 0.9, 9.81, 0.1, -0.2, 0.35,
+    ];
     names.iter().position(|n| *n == name).map(|i| vals[i])
 }
 
@@ -52,7 +56,10 @@ fn heavy_top_program_computes_the_outputs() {
     assert!(!prog.temps.is_empty());
     for (o, g) in outs.iter().zip(&got) {
         let want = p.eval_f64(*o, &env);
-        assert!((g - want).abs() <= 1e-13 * (1.0 + want.abs()), "{g} vs {want}");
+        assert!(
+            (g - want).abs() <= 1e-13 * (1.0 + want.abs()),
+            "{g} vs {want}"
+        );
     }
     let (lets, toks) = emit(&p, &prog, &plain);
     let run = interp::run(&lets, &toks, &top_values).unwrap();
@@ -92,8 +99,15 @@ fn a_shared_reciprocal_is_computed_once() {
     let r = p.powi(i1, -1).unwrap();
     assert_eq!(prog.temps, vec![r]);
     let (lets, outs) = emit(&p, &prog, &plain);
-    assert_eq!(text(&lets), format!("let __t{0}_0 : f64 = 1.0_f64 / i1 ;", 1));
-    assert!(["c * __t1_0", "__t1_0 * c"].contains(&text(&outs[2]).as_str()), "{}", text(&outs[2]));
+    assert_eq!(
+        text(&lets),
+        format!("let __t{0}_0 : f64 = 1.0_f64 / i1 ;", 1)
+    );
+    assert!(
+        ["c * __t1_0", "__t1_0 * c"].contains(&text(&outs[2]).as_str()),
+        "{}",
+        text(&outs[2])
+    );
     let n = prog.op_count(&p);
     assert_eq!((n.divs, n.muls), (1, 3));
 }
@@ -142,7 +156,10 @@ fn emitted_forms_are_lean() {
     let third = p.num(crate::symbolic::Rational::new(1, 3).unwrap());
     let t = p.mul(third, x);
     let e = p.sub(t, y);
-    assert_eq!(text(&emit_expr(&p, e, &plain)), "0.3333333333333333_f64 * x - y");
+    assert_eq!(
+        text(&emit_expr(&p, e, &plain)),
+        "0.3333333333333333_f64 * x - y"
+    );
     let one = p.one();
     let e = p.sub(one, x);
     assert_eq!(text(&emit_expr(&p, e, &plain)), "1.0_f64 - x");
@@ -226,16 +243,4 @@ proptest! {
         let one = interp::run_expr(&single, &|n| tree_env(n, &v)).map_err(TestCaseError::fail)?;
         prop_assert!((one - got[0]).abs() <= 1e-10 * (1.0 + got[0].abs()));
     }
-}
-
-#[test]
-fn zz_show_heavy_top() {
-    let mut p = Pool::new();
-    let top = general_top(&mut p);
-    let prog = cse(&mut p, &top.rhs);
-    let (lets, outs) = emit(&p, &prog, &plain);
-    println!("{}", lets.to_string().replace(";", ";\n"));
-    for o in outs { println!("OUT {}", o); }
-    println!("{:?}", prog.op_count(&p));
-    for o in top.rhs { println!("{}", crate::symbolic::print::unicode(&p, o, &|s| s.to_string())); }
 }

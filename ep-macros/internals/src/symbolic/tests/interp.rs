@@ -10,8 +10,13 @@ use quote::quote;
 use syn::{BinOp, Expr, Lit, Member, Stmt, UnOp};
 
 /// Evaluate `{ lets; [outs...] }` with `input(name)` giving each symbol (also `self.name`).
-pub fn run(lets: &TokenStream, outs: &[TokenStream], input: &dyn Fn(&str) -> Option<f64>) -> Result<Vec<f64>, String> {
-    let block: syn::Block = syn::parse2(quote!({ #lets [#(#outs),*] })).map_err(|e| e.to_string())?;
+pub fn run(
+    lets: &TokenStream,
+    outs: &[TokenStream],
+    input: &dyn Fn(&str) -> Option<f64>,
+) -> Result<Vec<f64>, String> {
+    let block: syn::Block =
+        syn::parse2(quote!({ #lets [#(#outs),*] })).map_err(|e| e.to_string())?;
     let mut vars = HashMap::new();
     match block_value(&block, &mut vars, input)? {
         Value::Array(v) => Ok(v),
@@ -34,7 +39,11 @@ enum Value {
     Array(Vec<f64>),
 }
 
-fn block_value(b: &syn::Block, vars: &mut HashMap<String, f64>, input: &dyn Fn(&str) -> Option<f64>) -> Result<Value, String> {
+fn block_value(
+    b: &syn::Block,
+    vars: &mut HashMap<String, f64>,
+    input: &dyn Fn(&str) -> Option<f64>,
+) -> Result<Value, String> {
     let mut scope = vars.clone();
     let mut last = None;
     for s in &b.stmts {
@@ -59,7 +68,11 @@ fn block_value(b: &syn::Block, vars: &mut HashMap<String, f64>, input: &dyn Fn(&
     last.ok_or_else(|| "block without value".into())
 }
 
-fn numv(e: &Expr, vars: &mut HashMap<String, f64>, input: &dyn Fn(&str) -> Option<f64>) -> Result<f64, String> {
+fn numv(
+    e: &Expr,
+    vars: &mut HashMap<String, f64>,
+    input: &dyn Fn(&str) -> Option<f64>,
+) -> Result<f64, String> {
     num(value(e, vars, input)?)
 }
 
@@ -70,7 +83,11 @@ fn num(v: Value) -> Result<f64, String> {
     }
 }
 
-fn value(e: &Expr, vars: &mut HashMap<String, f64>, input: &dyn Fn(&str) -> Option<f64>) -> Result<Value, String> {
+fn value(
+    e: &Expr,
+    vars: &mut HashMap<String, f64>,
+    input: &dyn Fn(&str) -> Option<f64>,
+) -> Result<Value, String> {
     Ok(Value::Num(match e {
         Expr::Lit(l) => match &l.lit {
             Lit::Float(f) => f.base10_parse::<f64>().map_err(|e| e.to_string())?,

@@ -3,15 +3,15 @@
 //! central finite differences for derivatives, closed-form identities, and the classical
 //! integrals of the heavy top (`systems.rs`, sources cited there).
 
-mod tree;
-mod systems;
 mod interp;
+mod systems;
+mod tree;
 
-mod canonical;
 mod calculus;
-mod zero;
+mod canonical;
 mod cse_emit;
 mod printing;
+mod zero;
 
 use proptest::test_runner::{Config, RngSeed};
 
@@ -21,7 +21,10 @@ use proptest::test_runner::{Config, RngSeed};
 pub fn config(cases: u32) -> Config {
     let d = Config::default();
     Config {
-        cases: std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(cases),
+        cases: std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(cases),
         failure_persistence: None,
         rng_seed: if std::env::var("PROPTEST_RNG_SEED").is_ok() {
             d.rng_seed

@@ -26,7 +26,10 @@ fn syms(p: &mut Pool, names: &[&str]) -> Vec<Expr> {
 #[test]
 fn unicode_is_readable() {
     let mut p = Pool::new();
-    let v = syms(&mut p, &["a", "b", "p1", "p2", "p3", "g1", "g2", "g3", "i1", "x"]);
+    let v = syms(
+        &mut p,
+        &["a", "b", "p1", "p2", "p3", "g1", "g2", "g3", "i1", "x"],
+    );
     let (a, b) = (v[0], v[1]);
     let s = p.add(a, b);
     let s2 = p.powi(s, 2).unwrap();
@@ -70,7 +73,10 @@ fn latex_uses_fractions_and_the_symbol_map() {
     let a = p.div(n, v[3]).unwrap();
     let b = p.div(n, v[2]).unwrap();
     let e = p.sub(a, b);
-    assert_eq!(latex(&p, e, &tex), "-\\frac{\\Pi_2 \\Pi_3}{I_2} + \\frac{\\Pi_2 \\Pi_3}{I_3}");
+    assert_eq!(
+        latex(&p, e, &tex),
+        "-\\frac{\\Pi_2 \\Pi_3}{I_2} + \\frac{\\Pi_2 \\Pi_3}{I_3}"
+    );
     let x = v[4];
     let e = p.scale(Rational::new(1, 2).unwrap(), x);
     assert_eq!(latex(&p, e, &tex), "\\frac{x}{2}");
@@ -87,6 +93,10 @@ fn latex_uses_fractions_and_the_symbol_map() {
     let d = p.add(x, one);
     let inv = p.powi(d, -2).unwrap();
     assert_eq!(latex(&p, inv, &tex), "\\frac{1}{\\left(x + 1\\right)^{2}}");
+    let inv1 = p.powi(d, -1).unwrap();
+    let t = p.scale(Rational::from(2), inv1);
+    let t = p.mul(t, x);
+    assert_eq!(latex(&p, t, &tex), "\\frac{2 x}{x + 1}");
     let x3 = p.powi(x, 3).unwrap();
     assert_eq!(latex(&p, x3, &tex), "x^{3}");
     let half = p.num(Rational::new(1, 2).unwrap());

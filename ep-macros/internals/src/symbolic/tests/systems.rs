@@ -22,14 +22,12 @@ pub struct Top {
 }
 
 fn cross(pool: &mut Pool, a: [Expr; 3], b: [Expr; 3]) -> [Expr; 3] {
-    let mut out = [a[0]; 3];
-    for i in 0..3 {
+    std::array::from_fn(|i| {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
         let l = pool.mul(a[j], b[k]);
         let r = pool.mul(a[k], b[j]);
-        out[i] = pool.sub(l, r);
-    }
-    out
+        pool.sub(l, r)
+    })
 }
 
 /// The heavy top with inertia `inertia` and centre of mass `chi` (None: a symbol `chi1`.. per
@@ -86,7 +84,11 @@ pub fn time_derivative(pool: &mut Pool, top: &Top, f: Expr) -> Expr {
 
 /// General heavy top: symbolic inertia i1, i2, i3 and centre of mass chi1..chi3.
 pub fn general_top(pool: &mut Pool) -> Top {
-    heavy_top(pool, [Inertia::Sym("i1"), Inertia::Sym("i2"), Inertia::Sym("i3")], [None; 3])
+    heavy_top(
+        pool,
+        [Inertia::Sym("i1"), Inertia::Sym("i2"), Inertia::Sym("i3")],
+        [None; 3],
+    )
 }
 
 /// Energy ½ Σ pᵢ ωᵢ + m g χ·Γ.

@@ -132,7 +132,8 @@ impl T {
             T::Mul(a, b) => a.eval_exact(v)?.checked_mul(b.eval_exact(v)?)?,
             T::Div(a, b) => {
                 let b = b.eval_exact(v)?;
-                a.eval_exact(v)?.checked_div(one.checked_add(b.checked_mul(b)?)?)?
+                a.eval_exact(v)?
+                    .checked_div(one.checked_add(b.checked_mul(b)?)?)?
             }
             T::Pow(a, n) => a.eval_exact(v)?.checked_powi(*n)?,
             T::SymPow(i, n) => v[*i].checked_powi(*n)?,
@@ -220,7 +221,10 @@ impl T {
 /// shows up).
 pub fn env<'a>(pool: &'a Pool, v: &'a [f64; 3]) -> impl Fn(Expr) -> f64 + 'a {
     move |s| match pool.symbol_name(s) {
-        Some(n) => NAMES.iter().position(|m| *m == n).map_or(f64::NAN, |i| v[i]),
+        Some(n) => NAMES
+            .iter()
+            .position(|m| *m == n)
+            .map_or(f64::NAN, |i| v[i]),
         None => f64::NAN,
     }
 }
@@ -233,10 +237,6 @@ pub fn point() -> impl Strategy<Value = [f64; 3]> {
 /// The rounding-error scale of evaluating `e` at `v` (see `Pool::eval_scaled`): values that
 /// should agree may differ by about ε times this (e.g. sin of a huge argument).
 pub fn rounding_scale(pool: &Pool, e: Expr, v: &[f64; 3]) -> f64 {
-    pool.eval_scaled(e, &env(pool, v)).map_or(f64::INFINITY, |(_, s)| s)
-}
-
-/// |a − b| ≤ tol·(1 + |a| + |b|).
-pub fn close(a: f64, b: f64, tol: f64) -> bool {
-    (a - b).abs() <= tol * (1.0 + a.abs() + b.abs())
+    pool.eval_scaled(e, &env(pool, v))
+        .map_or(f64::INFINITY, |(_, s)| s)
 }

@@ -116,7 +116,15 @@ fn function_identities_use_floating_point() {
     let one = p.one();
     let sum = p.add(s2, c2);
     let e = p.sub(sum, one);
-    assert!(matches!(p.zero_test(e), ZeroTest::Zero { how: ZeroMethod::FloatRandomized { .. } }), "sin² + cos² − 1");
+    assert!(
+        matches!(
+            p.zero_test(e),
+            ZeroTest::Zero {
+                how: ZeroMethod::FloatRandomized { .. }
+            }
+        ),
+        "sin² + cos² − 1"
+    );
     // exp(a)·exp(b) − exp(a + b).
     let ea = p.func(Func::Exp, a);
     let eb = p.func(Func::Exp, b);
@@ -286,4 +294,41 @@ proptest! {
         let nz = p.add(z2, x);
         prop_assert!(!p.zero_test(nz).is_zero());
     }
+}
+
+/// High powers of sums are not multiplied out (no blow-up); the randomized test decides.
+#[test]
+fn expansion_limit_falls_back_to_the_modular_test() {
+    let mut p = Pool::new();
+    let (a, b) = ab(&mut p);
+    let s = p.add(a, b);
+    let s70 = p.powi(s, 70).unwrap();
+    let s69 = p.powi(s, 69).unwrap();
+    let t1 = p.mul(a, s69);
+    let t2 = p.mul(b, s69);
+    let rest = p.add(t1, t2);
+    let e = p.sub(s70, rest);
+    assert_eq!(p.zero_test(e), MODULAR);
+    let e2 = p.sub(s70, t1);
+    assert!(matches!(p.zero_test(e2), ZeroTest::NonZero { .. }));
+    assert_eq!(p.numerator_degree_bound(e), Some(70));
+}
+
+#[test]
+fn numerator_degree_bounds() {
+    let mut p = Pool::new();
+    let (a, b) = ab(&mut p);
+    let s = p.add(a, b);
+    let t1 = p.div(a, s).unwrap();
+    let t2 = p.div(b, s).unwrap();
+    let e = p.add(t1, t2);
+    assert_eq!(p.numerator_degree_bound(e), Some(2));
+    let one = p.one();
+    let a2 = p.mul(a, a);
+    let d = p.add(a2, one);
+    let a3 = p.powi(a, 3).unwrap();
+    let q = p.div(a3, d).unwrap();
+    assert_eq!(p.numerator_degree_bound(q), Some(3));
+    let sin = p.func(Func::Sin, a);
+    assert_eq!(p.numerator_degree_bound(sin), None);
 }

@@ -20,12 +20,14 @@
 //! The order of temporaries is a depth-first post-order from the outputs in the order given, so
 //! it is deterministic and each temporary follows the ones it uses.
 
-use std::cmp::Reverse;
-use std::collections::BTreeSet;
+mod factor;
+mod pairs;
+mod rebuild;
 
 use super::fxhash::FxHashMap;
 use super::pool::Pool;
 use super::{Expr, Func, Node, Rational};
+use rebuild::rebuild;
 
 /// One operation of the intermediate form; operands are indices of earlier nodes.
 #[derive(Clone, PartialEq, Eq, Hash, Debug)]
@@ -100,7 +102,10 @@ impl Program {
                     .iter()
                     .fold(k.to_f64(), |s, &(c, x)| s + c.to_f64() * v[x as usize]),
                 Ir::Mul(ops) => ops.iter().fold(1.0, |p, &x| p * v[x as usize]),
-                Ir::Pow(b, k) => v[*b as usize].powi(*k as i32),
+                Ir::Pow(b, k) => match i32::try_from(*k) {
+                    Ok(k) => v[*b as usize].powi(k),
+                    Err(_) => v[*b as usize].powf(*k as f64),
+                },
                 Ir::Recip(b) => 1.0 / v[*b as usize],
                 Ir::Func(f, b) => f.apply(v[*b as usize]),
             };
@@ -152,7 +157,11 @@ impl Program {
         let name = |_: &str| quote::quote!(s);
         let (lets, outs) = super::tokens::emit(pool, self, &name);
         let mut c = OpCount {
-            temps: self.temp_mask(&(0..self.output_nodes.len()).collect::<Vec<_>>()).iter().filter(|&&t| t).count(),
+            temps: self
+                .temp_mask(&(0..self.output_nodes.len()).collect::<Vec<_>>())
+                .iter()
+                .filter(|&&t| t)
+                .count(),
             ..OpCount::default()
         };
         fn walk(ts: proc_macro2::TokenStream, c: &mut OpCount) {
@@ -323,286 +332,4 @@ impl Builder<'_> {
         }
         order
     }
-
-    // ------------------------------------------------------------ shared sub-products
-
-    fn extract_pairs(&mut self, roots: &[u32]) {
-        let reach = self.reachable(roots);
-        let mut lists: FxHashMap<u32, Vec<u32>> = FxHashMap::default();
-        let mut index: FxHashMap<u32, Vec<u32>> = FxHashMap::default();
-        let mut pairs = PairCounts::default();
-        for &m in &reach {
-            if let Ir::Mul(ops) = &self.ir[m as usize] {
-                let ops = ops.clone();
-                pairs.add_all(&ops, 1);
-                for &o in &ops {
-                    index.entry(o).or_default().push(m);
-                }
-                lists.insert(m, ops);
-            }
-        }
-        while let Some((a, b)) = pairs.best() {
-            let p = self.mk(Ir::Mul(vec![a, b]));
-            if let std::collections::hash_map::Entry::Vacant(v) = lists.entry(p) {
-                v.insert(vec![a, b]);
-                pairs.add_all(&[a, b], 1);
-                index.entry(a).or_default().push(p);
-                index.entry(b).or_default().push(p);
-            }
-            let mut candidates: Vec<u32> = index.get(&a).cloned().unwrap_or_default();
-            candidates.sort_unstable();
-            candidates.dedup();
-            for m in candidates {
-                if m == p {
-                    continue;
-                }
-                let Some(ops) = lists.get(&m) else { continue };
-                let Some(rest) = remove_pair(ops, a, b) else {
-                    continue;
-                };
-                let old = ops.clone();
-                let mut new = rest;
-                new.push(p);
-                new.sort_unstable();
-                pairs.add_all(&old, -1);
-                pairs.add_all(&new, 1);
-                index.entry(p).or_default().push(m);
-                lists.insert(m, new);
-            }
-        }
-        let mut changed: Vec<(u32, Vec<u32>)> = lists.into_iter().collect();
-        changed.sort_unstable_by_key(|c| c.0);
-        for (m, ops) in changed {
-            self.ir[m as usize] = Ir::Mul(ops);
-        }
-    }
-
-    // ------------------------------------------------------------ factoring sums
-
-    fn factor_sums(&mut self, roots: &[u32]) {
-        let reach = self.reachable(roots);
-        let mut uses = vec![0u32; self.ir.len()];
-        for &i in &reach {
-            for c in self.ir[i as usize].children() {
-                uses[c as usize] += 1;
-            }
-        }
-        for &r in roots {
-            uses[r as usize] += 1;
-        }
-        for &s in &reach {
-            if let Ir::Add(k, ts) = &self.ir[s as usize] {
-                let (k, ts) = (*k, ts.clone());
-                let new = self.factor_terms(ts, &uses);
-                self.ir[s as usize] = Ir::Add(k, new);
-            }
-        }
-    }
-
-    fn factor_terms(
-        &mut self,
-        mut terms: Vec<(Rational, u32)>,
-        uses: &[u32],
-    ) -> Vec<(Rational, u32)> {
-        loop {
-            // Operands of the terms that are products computed only for this sum.
-            let factorable = |b: &Builder, t: u32| -> Option<Vec<u32>> {
-                let once = uses.get(t as usize).is_none_or(|&u| u <= 1);
-                match &b.ir[t as usize] {
-                    Ir::Mul(ops) if once => Some(ops.clone()),
-                    _ => None,
-                }
-            };
-            let lists: Vec<Option<Vec<u32>>> =
-                terms.iter().map(|&(_, t)| factorable(self, t)).collect();
-            let mut count: FxHashMap<u32, u32> = FxHashMap::default();
-            for l in lists.iter().flatten() {
-                let mut seen: Vec<u32> = l.clone();
-                seen.dedup();
-                for o in seen {
-                    *count.entry(o).or_default() += 1;
-                }
-            }
-            let best = count
-                .iter()
-                .filter(|&(_, &c)| c >= 2)
-                .max_by_key(|&(&o, &c)| (c, Reverse(o)))
-                .map(|(&o, _)| o);
-            let Some(f) = best else { return terms };
-            let mut group: Vec<(Rational, u32)> = Vec::new();
-            let mut rest: Vec<(Rational, u32)> = Vec::new();
-            for (i, &(c, t)) in terms.iter().enumerate() {
-                match &lists[i] {
-                    Some(l) if l.contains(&f) => {
-                        let mut rem = l.clone();
-                        if let Some(pos) = rem.iter().position(|&o| o == f) {
-                            rem.remove(pos);
-                        }
-                        let r = self.mk(Ir::Mul(rem));
-                        group.push((c, r));
-                    }
-                    _ => rest.push((c, t)),
-                }
-            }
-            let c0 = group[0].0;
-            let same_mag = group.iter().all(|g| {
-                g.0.numer().unsigned_abs() == c0.numer().unsigned_abs() && g.0.denom() == c0.denom()
-            });
-            let outer = if same_mag { c0 } else { Rational::ONE };
-            let inner: Vec<(Rational, u32)> = group
-                .into_iter()
-                .map(|(c, r)| {
-                    (
-                        if same_mag {
-                            c.checked_div(c0).unwrap_or(c)
-                        } else {
-                            c
-                        },
-                        r,
-                    )
-                })
-                .collect();
-            let inner = self.factor_terms(inner, uses);
-            let s = self.mk(Ir::Add(Rational::ZERO, inner));
-            let prod = self.mk(Ir::Mul(vec![f, s]));
-            rest.push((outer, prod));
-            terms = rest;
-        }
-    }
-}
-
-/// `ops` without one `a` and one `b`, if it contains both.
-fn remove_pair(ops: &[u32], a: u32, b: u32) -> Option<Vec<u32>> {
-    let mut v = ops.to_vec();
-    let i = v.iter().position(|&o| o == a)?;
-    v.remove(i);
-    let j = v.iter().position(|&o| o == b)?;
-    v.remove(j);
-    Some(v)
-}
-
-/// Counts of operand pairs over all products, with a priority queue of the most frequent.
-#[derive(Default)]
-struct PairCounts {
-    count: FxHashMap<(u32, u32), u32>,
-    queue: BTreeSet<(Reverse<u32>, u32, u32)>,
-}
-
-impl PairCounts {
-    fn add_all(&mut self, ops: &[u32], delta: i32) {
-        for i in 0..ops.len() {
-            for j in i + 1..ops.len() {
-                let (a, b) = (ops[i].min(ops[j]), ops[i].max(ops[j]));
-                let c = self.count.entry((a, b)).or_default();
-                if *c > 0 {
-                    self.queue.remove(&(Reverse(*c), a, b));
-                }
-                *c = c.saturating_add_signed(delta);
-                if *c > 0 {
-                    self.queue.insert((Reverse(*c), a, b));
-                }
-            }
-        }
-    }
-
-    /// The most frequent pair if it occurs at least twice (ties: smallest operands).
-    fn best(&self) -> Option<(u32, u32)> {
-        let &(Reverse(c), a, b) = self.queue.first()?;
-        (c >= 2).then_some((a, b))
-    }
-}
-
-/// Hash-cons the optimized form again from the roots, dropping trivial nodes; children come
-/// before parents in the result.
-fn rebuild(old: &[Ir], roots: &[u32]) -> (Vec<Ir>, Vec<u32>) {
-    struct R<'a> {
-        old: &'a [Ir],
-        memo: Vec<Option<u32>>,
-        new: Vec<Ir>,
-        intern: FxHashMap<Ir, u32>,
-    }
-    impl R<'_> {
-        fn put(&mut self, node: Ir) -> u32 {
-            if let Some(&i) = self.intern.get(&node) {
-                return i;
-            }
-            let i = self.new.len() as u32;
-            self.new.push(node.clone());
-            self.intern.insert(node, i);
-            i
-        }
-        fn visit(&mut self, i: u32) -> u32 {
-            if let Some(n) = self.memo[i as usize] {
-                return n;
-            }
-            let n = match self.old[i as usize].clone() {
-                Ir::Num(r) => self.put(Ir::Num(r)),
-                Ir::Sym(e) => self.put(Ir::Sym(e)),
-                Ir::Add(k, ts) => {
-                    let mut k = k;
-                    let mut terms: Vec<(u32, Rational)> = Vec::new();
-                    for (c, t) in ts {
-                        let x = self.visit(t);
-                        match &self.new[x as usize] {
-                            Ir::Num(v) => match c.checked_mul(*v).and_then(|p| k.checked_add(p)) {
-                                Some(s) => k = s,
-                                None => terms.push((x, c)),
-                            },
-                            _ => terms.push((x, c)),
-                        }
-                    }
-                    terms.sort_by_key(|t| t.0);
-                    let mut merged: Vec<(Rational, u32)> = Vec::new();
-                    for (x, c) in terms {
-                        match merged.last_mut() {
-                            Some(last) if last.1 == x => match last.0.checked_add(c) {
-                                Some(s) => last.0 = s,
-                                None => merged.push((c, x)),
-                            },
-                            _ => merged.push((c, x)),
-                        }
-                    }
-                    merged.retain(|t| !t.0.is_zero());
-                    if merged.is_empty() {
-                        self.put(Ir::Num(k))
-                    } else if k.is_zero() && merged.len() == 1 && merged[0].0.is_one() {
-                        merged[0].1
-                    } else {
-                        self.put(Ir::Add(k, merged))
-                    }
-                }
-                Ir::Mul(ops) => {
-                    let mut v: Vec<u32> = ops.into_iter().map(|o| self.visit(o)).collect();
-                    v.sort_unstable();
-                    match v.len() {
-                        0 => self.put(Ir::Num(Rational::ONE)),
-                        1 => v[0],
-                        _ => self.put(Ir::Mul(v)),
-                    }
-                }
-                Ir::Pow(b, k) => {
-                    let x = self.visit(b);
-                    self.put(Ir::Pow(x, k))
-                }
-                Ir::Recip(b) => {
-                    let x = self.visit(b);
-                    self.put(Ir::Recip(x))
-                }
-                Ir::Func(f, b) => {
-                    let x = self.visit(b);
-                    self.put(Ir::Func(f, x))
-                }
-            };
-            self.memo[i as usize] = Some(n);
-            n
-        }
-    }
-    let mut r = R {
-        old,
-        memo: vec![None; old.len()],
-        new: Vec::new(),
-        intern: FxHashMap::default(),
-    };
-    let outs: Vec<u32> = roots.iter().map(|&o| r.visit(o)).collect();
-    (r.new, outs)
 }

@@ -1,0 +1,450 @@
+//! Pictures of a run as SVG (plotters' SVG backend: no system libraries, no fonts; the text
+//! is left to the viewer).
+//!
+//! A figure is rows of [`Panel`]s, each a plain description (curves, axis labels, scale), so
+//! systems can add their own panels (a top's nutation curve, later a spin-precession phase)
+//! without knowing how they are drawn. Long runs are thinned before drawing so that the SVG
+//! stays small: time series keep each bucket's minimum and maximum (no spike disappears),
+//! deviations keep each bucket's maximum, parametric curves keep every k-th point.
+
+use super::errors::CliError;
+use super::system::RunResult;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Points per curve after thinning.
+const MAX_POINTS: usize = 2000;
+
+/// Smallest value drawn on a logarithmic axis; exact zeros are drawn there.
+const LOG_FLOOR: f64 = 1e-18;
+
+/// The y axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scale {
+    /// Linear.
+    Linear,
+    /// Logarithmic (for deviations spanning many decades).
+    Log,
+}
+
+/// How a long curve is thinned for drawing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Thinning {
+    /// Minimum and maximum of each bucket, in time order (time series).
+    Envelope,
+    /// Maximum of each bucket (deviations: the worst case stays visible).
+    Max,
+    /// Every k-th point (parametric curves).
+    Stride,
+}
+
+/// Line style.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LineStyle {
+    /// A data curve.
+    Solid,
+    /// A reference curve (e.g. a circle of latitude), drawn thin and grey, not in the legend.
+    Guide,
+}
+
+/// One curve of a panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    /// Legend text.
+    pub label: String,
+    /// `(x, y)` points; non-finite ones are skipped.
+    pub points: Vec<(f64, f64)>,
+    /// Solid or guide.
+    pub style: LineStyle,
+}
+
+/// One chart: curves, labels, scale.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// Caption above the chart.
+    pub title: String,
+    /// The x axis' quantity with its symbol or unit.
+    pub x_label: String,
+    /// The y axis' quantity.
+    pub y_label: String,
+    /// The curves.
+    pub curves: Vec<Curve>,
+    /// The y axis scale.
+    pub y_scale: Scale,
+    /// Same scale on both axes (curves in a plane).
+    pub equal_aspect: bool,
+    /// How long curves are thinned.
+    pub thinning: Thinning,
+}
+
+/// The 10 colours of the Tableau palette: distinct in print and for most colour blindness.
+const COLOURS: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// The state components against time.
+pub fn time_series_panel(run: &RunResult, state_label: &str) -> Panel {
+    let curves = run
+        .state_names
+        .iter()
+        .enumerate()
+        .map(|(i, name)| Curve {
+            label: name.to_string(),
+            points: run.times.iter().enumerate().map(|(k, &t)| (t, run.state(k)[i])).collect(),
+            style: LineStyle::Solid,
+        })
+        .collect();
+    Panel {
+        title: format!("State ({}), {}", run.method, state_label),
+        x_label: "time t".to_string(),
+        y_label: "state components x_i(t)".to_string(),
+        curves,
+        y_scale: Scale::Linear,
+        equal_aspect: false,
+        thinning: Thinning::Envelope,
+    }
+}
+
+/// `|q(t) - q(0)| / |q(0)|` for the energy and every invariant, on a log scale.
+pub fn deviation_panel(run: &RunResult) -> Panel {
+    let curves = run
+        .energy
+        .iter()
+        .chain(run.invariants.iter())
+        .map(|s| {
+            let scale = relative_scale(s.deviation.initial);
+            Curve {
+                label: s.name.to_string(),
+                points: run
+                    .times
+                    .iter()
+                    .zip(&s.values)
+                    .map(|(&t, &v)| (t, (v - s.deviation.initial).abs() / scale))
+                    .collect(),
+                style: LineStyle::Solid,
+            }
+        })
+        .collect();
+    Panel {
+        title: format!("Conservation ({})", run.method),
+        x_label: "time t".to_string(),
+        y_label: "|q(t) - q(0)| / |q(0)|".to_string(),
+        curves,
+        y_scale: Scale::Log,
+        equal_aspect: false,
+        thinning: Thinning::Max,
+    }
+}
+
+/// The divisor that makes a deviation relative: `|q(0)|`, or 1 when `q(0)` is zero (as in
+/// [`ep_core::diagnostics::max_deviation`]).
+pub fn relative_scale(initial: f64) -> f64 {
+    if initial.abs() >= f64::MIN_POSITIVE {
+        initial.abs()
+    } else {
+        1.0
+    }
+}
+
+/// The standard figure of a run: the state on top; conservation and the system's own panels
+/// below.
+pub fn run_figure(run: &RunResult, state_label: &str) -> Vec<Vec<Panel>> {
+    let mut bottom = vec![deviation_panel(run)];
+    bottom.extend(run.panels.iter().cloned());
+    vec![vec![time_series_panel(run, state_label)], bottom]
+}
+
+/// Width of a figure in pixels.
+pub const WIDTH: u32 = 1200;
+/// Height of one row of panels.
+pub const ROW_HEIGHT: u32 = 430;
+
+/// Draw a figure (rows of panels under a title) as an SVG document.
+pub fn render_svg(title: &str, rows: &[Vec<Panel>]) -> Result<String, CliError> {
+    let height = 40 + ROW_HEIGHT * rows.len() as u32;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        draw_figure(&root, title, rows).map_err(|e| CliError::numerical(format!("cannot draw the plot: {e}")))?;
+        root.present().map_err(|e| CliError::numerical(format!("cannot draw the plot: {e}")))?;
+    }
+    Ok(svg)
+}
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+fn draw_figure<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, title: &str, rows: &[Vec<Panel>]) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let body = root.titled(title, ("sans-serif", 24))?;
+    let row_areas = body.split_evenly((rows.len().max(1), 1));
+    for (row, area) in rows.iter().zip(row_areas) {
+        let n = row.len().max(1);
+        // Panels with equal aspect get a square; the others share the rest of the row.
+        let cells = split_row(&area, row);
+        debug_assert_eq!(cells.len(), n);
+        for (panel, cell) in row.iter().zip(cells) {
+            draw_panel(&cell, panel)?;
+        }
+    }
+    Ok(())
+}
+
+/// Split a row: an equal-aspect panel gets a square cell (its height), the others share the
+/// remaining width evenly.
+fn split_row<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, row: &[Panel]) -> Vec<DrawingArea<DB, Shift>> {
+    let (w, h) = area.dim_in_pixel();
+    let squares = row.iter().filter(|p| p.equal_aspect).count() as u32;
+    let others = row.len() as u32 - squares;
+    let square = if others == 0 { w / squares.max(1) } else { h.min(w / (row.len() as u32)).max(h) };
+    let square = square.min(w / row.len().max(1) as u32 * 2).min(w);
+    let rest = if others == 0 { 0 } else { (w - square * squares) / others };
+    let mut cells = Vec::with_capacity(row.len());
+    let mut remaining = area.clone();
+    for (k, panel) in row.iter().enumerate() {
+        if k + 1 == row.len() {
+            cells.push(remaining.clone());
+            break;
+        }
+        let width = if panel.equal_aspect { square } else { rest };
+        let (left, right) = remaining.split_horizontally(width as i32);
+        cells.push(left);
+        remaining = right;
+    }
+    cells
+}
+
+/// The x and y ranges of a panel's (finite) points, padded; for log axes the positive range.
+fn ranges(panel: &Panel) -> ((f64, f64), (f64, f64)) {
+    let mut xs = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut ys = (f64::INFINITY, f64::NEG_INFINITY);
+    for c in &panel.curves {
+        for &(x, y) in &c.points {
+            if !(x.is_finite() && y.is_finite()) {
+                continue;
+            }
+            if panel.y_scale == Scale::Log && y <= 0.0 {
+                xs = (xs.0.min(x), xs.1.max(x));
+                continue;
+            }
+            xs = (xs.0.min(x), xs.1.max(x));
+            ys = (ys.0.min(y), ys.1.max(y));
+        }
+    }
+    if !xs.0.is_finite() {
+        xs = (0.0, 1.0);
+    }
+    if xs.0 == xs.1 {
+        xs = (xs.0 - 0.5, xs.1 + 0.5);
+    }
+    match panel.y_scale {
+        Scale::Log => {
+            let (lo, hi) = if ys.0.is_finite() { (ys.0.max(LOG_FLOOR), ys.1.max(LOG_FLOOR)) } else { (LOG_FLOOR, LOG_FLOOR) };
+            // A decade of room on each side, and at least three decades in all.
+            let lo = lo / 10.0;
+            let hi = (hi * 10.0).max(lo * 1e3);
+            (xs, (lo, hi))
+        }
+        Scale::Linear => {
+            if !ys.0.is_finite() {
+                ys = (-1.0, 1.0);
+            }
+            if ys.0 == ys.1 {
+                let pad = ys.0.abs().max(1.0) * 0.1;
+                ys = (ys.0 - pad, ys.1 + pad);
+            }
+            if panel.equal_aspect {
+                // A square window around the data with the same span on both axes.
+                let span = (xs.1 - xs.0).max(ys.1 - ys.0) * 1.1;
+                let (cx, cy) = (0.5 * (xs.0 + xs.1), 0.5 * (ys.0 + ys.1));
+                return ((cx - span / 2.0, cx + span / 2.0), (cy - span / 2.0, cy + span / 2.0));
+            }
+            let span = ys.1 - ys.0;
+            // Headroom above the data for the legend.
+            (xs, (ys.0 - 0.05 * span, ys.1 + 0.45 * span))
+        }
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let ((x0, x1), (y0, y1)) = ranges(panel);
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .caption(&panel.title, ("sans-serif", 17))
+        .margin(12)
+        .margin_right(22)
+        .x_label_area_size(42)
+        .y_label_area_size(78);
+    let legend = |c: &Curve| c.style == LineStyle::Solid && !c.label.is_empty();
+    match panel.y_scale {
+        Scale::Log => {
+            let mut chart = builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale())?;
+            chart
+                .configure_mesh()
+                .x_desc(&panel.x_label)
+                .y_desc(&panel.y_label)
+                .y_label_formatter(&|v| format!("{v:.0e}"))
+                .label_style(("sans-serif", 13))
+                .axis_desc_style(("sans-serif", 15))
+                .draw()?;
+            for (k, c) in panel.curves.iter().enumerate() {
+                let pts: Vec<(f64, f64)> =
+                    thin(&c.points, panel.thinning).into_iter().map(|(x, y)| (x, y.max(y0))).collect();
+                let colour = COLOURS[k % COLOURS.len()];
+                let series = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
+                if legend(c) {
+                    series.label(c.label.clone()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+                    });
+                }
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.4))
+                .label_font(("sans-serif", 13))
+                .draw()?;
+        }
+        Scale::Linear => {
+            let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1)?;
+            chart
+                .configure_mesh()
+                .x_desc(&panel.x_label)
+                .y_desc(&panel.y_label)
+                .label_style(("sans-serif", 13))
+                .axis_desc_style(("sans-serif", 15))
+                .draw()?;
+            let mut k = 0;
+            for c in &panel.curves {
+                let pts = thin(&c.points, panel.thinning);
+                match c.style {
+                    LineStyle::Guide => {
+                        chart.draw_series(LineSeries::new(pts, BLACK.mix(0.35).stroke_width(1)))?;
+                    }
+                    LineStyle::Solid => {
+                        let colour = COLOURS[k % COLOURS.len()];
+                        k += 1;
+                        let series = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
+                        if legend(c) {
+                            series.label(c.label.clone()).legend(move |(x, y)| {
+                                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+                            });
+                        }
+                    }
+                }
+            }
+            if panel.curves.iter().any(legend) {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK.mix(0.4))
+                    .label_font(("sans-serif", 13))
+                    .draw()?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// At most [`MAX_POINTS`] finite points of a curve, thinned as asked.
+pub fn thin(points: &[(f64, f64)], how: Thinning) -> Vec<(f64, f64)> {
+    let finite: Vec<(f64, f64)> = points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+    if finite.len() <= MAX_POINTS {
+        return finite;
+    }
+    let last = finite[finite.len() - 1];
+    let mut out = Vec::with_capacity(MAX_POINTS + 2);
+    match how {
+        Thinning::Stride => {
+            let k = finite.len().div_ceil(MAX_POINTS);
+            out.extend(finite.iter().step_by(k).copied());
+        }
+        Thinning::Envelope | Thinning::Max => {
+            let buckets = if how == Thinning::Envelope { MAX_POINTS / 2 } else { MAX_POINTS };
+            let size = finite.len().div_ceil(buckets);
+            for chunk in finite.chunks(size) {
+                let by_y = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
+                let (Some(lo), Some(hi)) = (chunk.iter().min_by(by_y), chunk.iter().max_by(by_y)) else {
+                    continue;
+                };
+                if how == Thinning::Max {
+                    out.push(*hi);
+                } else if lo.0 <= hi.0 {
+                    out.extend([*lo, *hi]);
+                } else {
+                    out.extend([*hi, *lo]);
+                }
+            }
+        }
+    }
+    if out.last() != Some(&last) {
+        out.push(last);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel(curves: Vec<Curve>, y_scale: Scale) -> Panel {
+        Panel {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            curves,
+            y_scale,
+            equal_aspect: false,
+            thinning: Thinning::Envelope,
+        }
+    }
+
+    #[test]
+    fn thinning_keeps_extremes_and_the_last_point() {
+        let pts: Vec<(f64, f64)> = (0..100_000).map(|k| (k as f64, if k == 31_337 { 9.0 } else { 0.0 })).collect();
+        for how in [Thinning::Envelope, Thinning::Max] {
+            let t = thin(&pts, how);
+            assert!(t.len() <= MAX_POINTS + 1);
+            assert!(t.contains(&(31_337.0, 9.0)), "{how:?} lost the spike");
+            assert_eq!(t.last(), Some(&(99_999.0, 0.0)));
+            assert!(t.windows(2).all(|w| w[0].0 <= w[1].0), "time order kept");
+        }
+        let t = thin(&pts, Thinning::Stride);
+        assert!(t.len() <= MAX_POINTS + 1 && t[0] == (0.0, 0.0));
+    }
+
+    #[test]
+    fn log_ranges_cover_the_data_and_survive_zeros() {
+        let c = Curve { label: "e".into(), points: vec![(0.0, 0.0), (1.0, 1e-15), (2.0, 1e-12)], style: LineStyle::Solid };
+        let ((x0, x1), (y0, y1)) = ranges(&panel(vec![c], Scale::Log));
+        assert_eq!((x0, x1), (0.0, 2.0));
+        assert!(y0 <= 1e-15 && y1 >= 1e-12 && y0 > 0.0);
+        let zero = Curve { label: "z".into(), points: vec![(0.0, 0.0), (1.0, 0.0)], style: LineStyle::Solid };
+        let (_, (y0, y1)) = ranges(&panel(vec![zero], Scale::Log));
+        assert!(y0 > 0.0 && y1 > y0);
+    }
+
+    #[test]
+    fn svg_has_labels_and_curves() {
+        let c = Curve { label: "p1".into(), points: vec![(0.0, 1.0), (1.0, 2.0)], style: LineStyle::Solid };
+        let svg = render_svg("demo", &[vec![panel(vec![c], Scale::Linear)]]).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        assert!(svg.contains(">p1<") && svg.contains(">demo<") && svg.contains("<polyline"));
+    }
+}
