@@ -29,6 +29,9 @@ pub enum LegendreInversion {
     /// The Lagrangian is not quadratic in xi: Newton's method at run time on the generated
     /// Hessian (the Jacobian stays exact through the implicit-function theorem).
     Newton,
+    /// The Lagrangian is linear in xi (first order): no inverse; the EP equation is the
+    /// constraint `K(a) xi = b(a)` solved with the declared gauge (see [`crate::first_order`]).
+    FirstOrder,
 }
 
 /// Static description of a declared system.
@@ -61,6 +64,13 @@ pub struct SystemInfo {
     pub equations_unicode: &'static str,
     /// The reduced Lagrangian as declared, in readable Unicode.
     pub lagrangian_unicode: &'static str,
+    /// The defining matrices of a built-in algebra (one per basis element, row-major, each
+    /// `group_dim × group_dim`), from which its structure constants were computed: what the
+    /// group reconstruction `dg/dt = g xi` multiplies. Empty for a declared algebra.
+    pub matrices: &'static [&'static [f64]],
+    /// The size of the defining matrices (3 for so3, 4 for se3 and so31, 5 for poincare; 0 for a
+    /// declared algebra).
+    pub group_dim: usize,
 }
 
 /// Implemented by `#[euler_poincare]` beside [`LiePoisson`].
@@ -85,7 +95,11 @@ pub trait EulerPoincare<const N: usize>: LiePoisson<N> {
 }
 
 /// `[xi, eta]` from a table of structure constants.
-pub fn bracket(structure_constants: &[(usize, usize, usize, f64)], xi: &[f64], eta: &[f64]) -> Vec<f64> {
+pub fn bracket(
+    structure_constants: &[(usize, usize, usize, f64)],
+    xi: &[f64],
+    eta: &[f64],
+) -> Vec<f64> {
     let mut out = vec![0.0; xi.len()];
     for &(i, j, k, c) in structure_constants {
         out[k] += c * xi[i] * eta[j];

@@ -117,11 +117,23 @@ pub enum Error {
         /// What was being computed.
         what: &'static str,
     },
+
+    /// The declared gauge of a first-order system does not fix the velocity at this state: the
+    /// constraint `K(a) xi = b(a)` with the gauge rows leaves directions free.
+    #[error("the gauge does not fix the velocity at this state: {free_directions} direction(s) of xi are left free")]
+    GaugeDoesNotFixVelocity {
+        /// How many directions remain undetermined.
+        free_directions: usize,
+    },
 }
 
 impl Error {
     /// Shorthand for [`Error::InvalidSetting`].
-    pub fn invalid(name: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+    pub fn invalid(
+        name: &'static str,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> Self {
         Error::InvalidSetting {
             name,
             value: value.to_string(),

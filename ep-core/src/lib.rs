@@ -14,22 +14,24 @@ pub use nalgebra;
 /// The attribute that derives and generates a system's equations; see the crate docs.
 pub use ep_macros::euler_poincare;
 
+pub mod declared;
 pub mod diagnostics;
 pub mod error;
+pub mod first_order;
 pub mod groups;
-pub mod declared;
 pub mod integrators;
-#[doc(hidden)]
-pub mod self_test;
 pub mod method;
 pub mod reconstruction;
+#[doc(hidden)]
+pub mod self_test;
 pub mod simulation;
 pub mod stability;
 pub mod system;
 pub mod trajectory;
 
-pub use error::Error;
 pub use declared::{AdvectedInfo, EulerPoincare, LegendreInversion, SystemInfo};
+pub use error::Error;
+pub use first_order::{FirstOrder, FirstOrderFlow};
 pub use method::Method;
 pub use simulation::Simulation;
 pub use system::{FnField, FnFieldWithJacobian, LiePoisson, VectorField};
@@ -41,3 +43,9 @@ pub mod prelude {
     pub use crate::{Error, LiePoisson, Method, Simulation, Trajectory, VectorField};
     pub use nalgebra::{SMatrix, SVector};
 }
+
+/// The README's examples are compiled and run as doctests, so it stays true.
+#[doc = include_str!("../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+

@@ -44,12 +44,23 @@
 //! the default): with coarser records each interval spans several steps, the midpoint trick
 //! no longer applies and the interpolation error grows with the interval.
 //!
+//! For systems declared with `#[euler_poincare]` the velocity need not be restated:
+//! [`Reconstruction::attitude`], [`Reconstruction::rigid_motion`] and, for any algebra
+//! (including one declared by brackets), [`Reconstruction::adjoint`] take it from the generated
+//! code and the declaration's structure constants; with them Cayley midpoint keeps the spatial
+//! momentum `Ad*_{g^-1} mu` of *every* free Lie–Poisson system exactly (see
+//! [`spatial_momentum`]).
+//!
 //! The group exponential is Rodrigues' formula on SO(3), its closed-form extension on SE(3),
 //! and the general matrix exponential ([`groups::expm`](mod@crate::groups::expm)) otherwise; the
 //! Cayley transform is closed-form on SO(3) and SE(3) and a small LU solve otherwise. Group
 //! elements stay in their group to round-off for every scheme, since `exp` and `cay` map the
 //! algebra into it; the error `|R^T R - I|` random-walks with the number of steps (measured:
 //! `7e-14` after 10^5 steps, see [`orthogonality_error`]).
+
+mod declared;
+
+pub use declared::{adjoint_matrices, momentum_part, spatial_momentum};
 
 use crate::groups::{self, expm, se3, so3};
 use crate::{Error, Method, Trajectory, VectorField};

@@ -86,7 +86,9 @@ where
         let br = bracket(info.structure_constants, &xi, &eta);
         let rhs: f64 = mu.iter().zip(&br).map(|(p, q)| p * q).sum();
         if !close(lhs, rhs, 1e-12, 1e-12) {
-            return Err(format!("sample {sample}: <ad*_xi mu, eta> = {lhs} but <mu, [xi, eta]> = {rhs}"));
+            return Err(format!(
+                "sample {sample}: <ad*_xi mu, eta> = {lhs} but <mu, [xi, eta]> = {rhs}"
+            ));
         }
 
         // The Legendre map inverts the velocity: dl/dxi(xi(mu, a), a) = mu.
@@ -105,7 +107,9 @@ where
         let h_expected = pairing - system.lagrangian(&xi, &a);
         let h = system.energy(&x);
         if !close(h, h_expected, 1e-10, 1e-10) {
-            return Err(format!("sample {sample}: energy() = {h} but <mu, xi> - l = {h_expected}"));
+            return Err(format!(
+                "sample {sample}: energy() = {h} but <mu, xi> - l = {h_expected}"
+            ));
         }
     }
 
@@ -122,7 +126,9 @@ where
     for x in traj.states() {
         let e = system.energy(x);
         if !close(e, e0, 1e-9, 1e-11) {
-            return Err(format!("energy drifted from {e0} to {e} along a Gauss6 run"));
+            return Err(format!(
+                "energy drifted from {e0} to {e} along a Gauss6 run"
+            ));
         }
         for (k, c) in system.conserved(x).iter().enumerate() {
             if !close(*c, c0[k], 1e-9, 1e-11) {

@@ -32,9 +32,16 @@
 //! to `3e-15` relative; real parts at the neutral axes exactly 0; at the sleeping top's Krein
 //! collision real parts up to `3.3e-9 |J|` (the defective-pair noise predicted above); critical
 //! spins `2 sqrt(I1 m g l) / I3` recovered to `2e-11`..`9e-11` relative, the threshold's bias,
-//! from a bracket `[0.01, 100]`.
+//! from a bracket `[0.01, 100]`. The same on the macro-declared `FreeRigidBody` and
+//! `LagrangeTop` (tests `systems_stability`): growth rate to `2.8e-15`, critical spins of five
+//! tops to `5.6e-12`..`8.7e-11`.
+//!
+//! For a declared system the swept quantity is often one of its fields (a length, an inertia)
+//! rather than a state coordinate: [`loss_of_stability_in_parameter`] varies a field by name
+//! through [`EulerPoincare::set_parameter`] (measured: the sleeping top's critical `l` and `I3`
+//! at fixed spin to `1.2e-11`..`2.5e-10`).
 
-use crate::{Error, LiePoisson};
+use crate::{Error, EulerPoincare, LiePoisson};
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
 /// Real parts at most `NEUTRAL_TOLERANCE * |J|_F` count as zero; see the [module docs](self).
@@ -252,6 +259,62 @@ where
     loss_of_stability_jacobian(
         |p| {
             let (sys, x) = family(p);
+            equilibrium_jacobian(&sys, &x)
+        },
+        from,
+        to,
+        rtol,
+        NEUTRAL_TOLERANCE,
+    )
+}
+
+/// [`loss_of_stability`] for a declared system with one of its parameters (a field of the
+/// struct, as named in [`EulerPoincare::parameters`]) varied over `[from, to]`: at each value
+/// `p`, a copy of `base` with `name = p` (through [`EulerPoincare::set_parameter`]) and its
+/// equilibrium `equilibrium(&system)` are analysed. The other fields keep `base`'s values.
+///
+/// This is the family a command line or a parameter study has, where the swept quantity is a
+/// physical constant rather than a state coordinate. An unknown `name` is
+/// [`Error::UnknownParameter`]; a state that is not an equilibrium is
+/// [`Error::NotAnEquilibrium`].
+///
+/// ```
+/// use ep_core::prelude::*;
+/// use ep_core::stability::loss_of_stability_in_parameter;
+/// #[euler_poincare(
+///     algebra = so3,
+///     velocity = [w1, w2, w3],
+///     momentum = [p1, p2, p3],
+///     lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3),
+/// )]
+/// #[derive(Clone)]
+/// struct Body { i1: f64, i2: f64, i3: f64 }
+/// // Spin about axis 2 is stable while I2 < I1 = 1 (least inertia) and unstable for
+/// // 1 < I2 < 3 (middle axis): the family loses stability at I2 = I1.
+/// let base = Body { i1: 1.0, i2: 0.5, i3: 3.0 };
+/// let t = loss_of_stability_in_parameter(
+///     &base, "i2", |b: &Body| SVector::<f64, 3>::new(0.0, b.i2 * 2.0, 0.0), 0.4, 2.0, 1e-12,
+/// )?;
+/// assert!((t.critical - 1.0).abs() < 1e-9);
+/// # Ok::<(), ep_core::Error>(())
+/// ```
+pub fn loss_of_stability_in_parameter<S, E, const N: usize>(
+    base: &S,
+    name: &str,
+    mut equilibrium: E,
+    from: f64,
+    to: f64,
+    rtol: f64,
+) -> Result<Transition, Error>
+where
+    S: EulerPoincare<N> + Clone,
+    E: FnMut(&S) -> SVector<f64, N>,
+{
+    loss_of_stability_jacobian(
+        |p| {
+            let mut sys = base.clone();
+            sys.set_parameter(name, p)?;
+            let x = equilibrium(&sys);
             equilibrium_jacobian(&sys, &x)
         },
         from,

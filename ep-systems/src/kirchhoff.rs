@@ -11,11 +11,52 @@
 //! ```
 //!
 //! with the Casimirs `|P|^2` and `Pi · P` of se(3)*.
+//!
+//! Measured (tests `systems_integrals`, `systems_reconstruction`): over t in [0, 100] at
+//! h = 0.1, Gauss6 keeps both Casimirs and the energy to 1.3e-15 (RK4: 8.5e-8..9.5e-4). The
+//! reconstructed motion (`Reconstruction::rigid_motion`) keeps the spatial impulse `R P` to
+//! 5.2e-15 with implicit midpoint + Cayley midpoint, and the adjoint reconstruction
+//! (`Reconstruction::adjoint`) keeps the full spatial momentum `Ad*_{g^-1} (Pi, P) =
+//! (R Pi + x × R P, R P)` to 3.5e-13 (exponential midpoint: 1.6e-1).
 
 use ep_core::prelude::*;
 
 /// A rigid body in ideal fluid with inertia `(i1, i2, i3)` and masses `(m1, m2, m3)` (body plus
 /// added mass along each axis); state `(pi1, pi2, pi3, p1, p2, p3) = (Pi, P)`.
+///
+/// # Derived equations
+///
+/// What `#[euler_poincare]` derives from the declaration below (`info().equations_unicode`;
+/// `equations_latex()` returns the same in LaTeX): the Lagrangian, the Legendre map and its
+/// inverse, and the Lie–Poisson equations `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)`.
+/// `tests/tests/systems_equations.rs` compares this block with the generated text.
+///
+/// ```text
+/// l = (1/2)·i1·w1² + (1/2)·i2·w2² + (1/2)·i3·w3² + (1/2)·m1·v1² + (1/2)·m2·v2² + (1/2)·m3·v3²
+/// pi1 = ∂l/∂w1 = i1·w1
+/// pi2 = ∂l/∂w2 = i2·w2
+/// pi3 = ∂l/∂w3 = i3·w3
+/// p1 = ∂l/∂v1 = m1·v1
+/// p2 = ∂l/∂v2 = m2·v2
+/// p3 = ∂l/∂v3 = m3·v3
+/// w1 = i1⁻¹·pi1
+/// w2 = i2⁻¹·pi2
+/// w3 = i3⁻¹·pi3
+/// v1 = m1⁻¹·p1
+/// v2 = m2⁻¹·p2
+/// v3 = m3⁻¹·p3
+/// dpi1/dt = p2·v3 − p3·v2 + pi2·w3 − pi3·w2
+/// dpi2/dt = −p1·v3 + p3·v1 − pi1·w3 + pi3·w1
+/// dpi3/dt = p1·v2 − p2·v1 + pi1·w2 − pi2·w1
+/// dp1/dt = p2·w3 − p3·w2
+/// dp2/dt = −p1·w3 + p3·w1
+/// dp3/dt = p1·w2 − p2·w1
+/// ```
+///
+/// That is, `dPi/dt = Pi × Omega + P × v` and `dP/dt = P × Omega`: the translational coadjoint
+/// term `P × v` of se(3) is the fluid's "Munk moment" that turns a body broadside to its motion.
+///
+/// # Example
 ///
 /// ```
 /// use ep_core::prelude::*;
@@ -57,6 +98,13 @@ pub struct Kirchhoff {
 
 impl Default for Kirchhoff {
     fn default() -> Self {
-        Kirchhoff { i1: 1.0, i2: 2.0, i3: 3.0, m1: 1.0, m2: 1.5, m3: 2.5 }
+        Kirchhoff {
+            i1: 1.0,
+            i2: 2.0,
+            i3: 3.0,
+            m1: 1.0,
+            m2: 1.5,
+            m3: 2.5,
+        }
     }
 }

@@ -14,14 +14,66 @@
 //! `tr (M + lambda J^2)^k` is conserved (S. V. Manakov, *Note on the integration of Euler's
 //! equations of the dynamics of an n-dimensional rigid body*, Funct. Anal. Appl. 10 (1976)
 //! 328–329; T. Ratiu, Indiana Univ. Math. J. 29 (1980) 609–629). For so(4) the new ones are
-//! the `lambda` coefficient of `tr(..)^3`, `-3 tr(M^2 J^2)`, and the `lambda^2` coefficient of
-//! `tr(..)^4`, `-2 (2 tr(M^2 J^4) + tr(M J^2 M J^2))`; written in components below (up to
-//! constant factors) and proved at compile time.
+//! the `lambda` coefficient of `tr(..)^3`, `3 tr(M^2 J^2)`, and the `lambda^2` coefficient of
+//! `tr(..)^4`, `2 (2 tr(M^2 J^4) + tr(M J^2 M J^2))` (the other coefficients are Casimirs,
+//! constants, or traces of an antisymmetric times a symmetric matrix, hence zero). In
+//! components, for antisymmetric `M`: `manakov_quadratic = -tr(M^2 J^2) = sum_{a<b} (j_a^2 +
+//! j_b^2) m_ab^2` and `manakov_quartic = -(2 tr(M^2 J^4) + tr(M J^2 M J^2)) / 2 = sum_{a<b}
+//! (j_a^4 + j_b^4 + j_a^2 j_b^2) m_ab^2`, declared below and proved at compile time.
+//!
+//! # Measured
+//!
+//! Every integral here is quadratic in `M`, so Gauss–Legendre collocation keeps them exactly up
+//! to round-off, at any step. Over t in [0, 100] at h = 0.1 (test `systems_integrals`): Gauss6
+//! keeps the Casimirs of two diagonal bodies to 1.8e-15 and Manakov's integrals of two Manakov
+//! bodies to 5.7e-14, where RK4 at the same step loses 3.3e-9..5.2e-3 and 2.8e-10..6.6e-5.
+//! Along a body whose inertia is off Manakov's form by 0.1 in one entry, Manakov's expressions
+//! change by 3.0e-2 and 1.1e-1 (they are integrals of the Manakov body only).
+//!
+//! The group motion is reconstructed in the adjoint representation built from the declared
+//! brackets (`ep_core::reconstruction::Reconstruction::adjoint`, test `systems_reconstruction`):
+//! it agrees with an independent reconstruction in SO(4)'s defining 4×4 representation to
+//! 6.7e-15, and with implicit midpoint + Cayley midpoint at h = 0.1 the spatial momentum
+//! `Ad*_{g^-1} M` stays constant to 4.3e-15 over t in [0, 100] (exponential midpoint: 2.3e-4).
 
 use ep_core::prelude::*;
 
 /// The free rigid body on so(4) with a diagonal inertia in the basis `e_ij`:
 /// `l = 1/2 sum_{i<j} i_ij w_ij^2`. State `(m12, m13, m14, m23, m24, m34)`.
+///
+/// # Derived equations
+///
+/// What `#[euler_poincare]` derives from the declaration below (`info().equations_unicode`;
+/// `equations_latex()` returns the same in LaTeX): the Lagrangian, the Legendre map and its
+/// inverse, and the Lie–Poisson equations `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)`.
+/// `tests/tests/systems_equations.rs` compares this block with the generated text.
+///
+/// ```text
+/// l = (1/2)·i12·w12² + (1/2)·i13·w13² + (1/2)·i14·w14² + (1/2)·i23·w23² + (1/2)·i24·w24² + (1/2)·i34·w34²
+/// m12 = ∂l/∂w12 = i12·w12
+/// m13 = ∂l/∂w13 = i13·w13
+/// m14 = ∂l/∂w14 = i14·w14
+/// m23 = ∂l/∂w23 = i23·w23
+/// m24 = ∂l/∂w24 = i24·w24
+/// m34 = ∂l/∂w34 = i34·w34
+/// w12 = i12⁻¹·m12
+/// w13 = i13⁻¹·m13
+/// w14 = i14⁻¹·m14
+/// w23 = i23⁻¹·m23
+/// w24 = i24⁻¹·m24
+/// w34 = i34⁻¹·m34
+/// dm12/dt = −m13·w23 − m14·w24 + m23·w13 + m24·w14
+/// dm13/dt = m12·w23 − m14·w34 − m23·w12 + m34·w14
+/// dm14/dt = m12·w24 + m13·w34 − m24·w12 − m34·w13
+/// dm23/dt = −m12·w13 + m13·w12 − m24·w34 + m34·w24
+/// dm24/dt = −m12·w14 + m14·w12 + m23·w34 − m34·w23
+/// dm34/dt = −m13·w14 + m14·w13 − m23·w24 + m24·w23
+/// ```
+///
+/// In matrix form this is `dM/dt = [M, Omega]` for the antisymmetric matrices `M = (m_ij)`,
+/// `Omega = (w_ij)`, the n-dimensional Euler equation (for n = 3 it is `dPi/dt = Pi × Omega`).
+///
+/// # Example
 ///
 /// ```
 /// use ep_core::prelude::*;
@@ -70,12 +122,53 @@ pub struct RigidBodySo4 {
 
 impl Default for RigidBodySo4 {
     fn default() -> Self {
-        RigidBodySo4 { i12: 1.0, i13: 1.3, i14: 1.7, i23: 2.0, i24: 2.4, i34: 3.1 }
+        RigidBodySo4 {
+            i12: 1.0,
+            i13: 1.3,
+            i14: 1.7,
+            i23: 2.0,
+            i24: 2.4,
+            i34: 3.1,
+        }
     }
 }
 
 /// The so(4) rigid body with Manakov's inertia `M = J Omega + Omega J`, `J = diag(j1, j2, j3,
 /// j4)`: `m_ij = (j_i + j_j) w_ij`. Besides the Casimirs it conserves Manakov's integrals.
+///
+/// # Derived equations
+///
+/// What `#[euler_poincare]` derives from the declaration below (`info().equations_unicode`;
+/// `equations_latex()` returns the same in LaTeX): the Lagrangian, the Legendre map and its
+/// inverse, and the Lie–Poisson equations `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)`.
+/// `tests/tests/systems_equations.rs` compares this block with the generated text.
+///
+/// ```text
+/// l = (1/2)·w12²·(j1 + j2) + (1/2)·w13²·(j1 + j3) + (1/2)·w14²·(j1 + j4) + (1/2)·w23²·(j2 + j3) + (1/2)·w24²·(j2 + j4) + (1/2)·w34²·(j3 + j4)
+/// m12 = ∂l/∂w12 = w12·(j1 + j2)
+/// m13 = ∂l/∂w13 = w13·(j1 + j3)
+/// m14 = ∂l/∂w14 = w14·(j1 + j4)
+/// m23 = ∂l/∂w23 = w23·(j2 + j3)
+/// m24 = ∂l/∂w24 = w24·(j2 + j4)
+/// m34 = ∂l/∂w34 = w34·(j3 + j4)
+/// w12 = m12·(j1 + j2)⁻¹
+/// w13 = m13·(j1 + j3)⁻¹
+/// w14 = m14·(j1 + j4)⁻¹
+/// w23 = m23·(j2 + j3)⁻¹
+/// w24 = m24·(j2 + j4)⁻¹
+/// w34 = m34·(j3 + j4)⁻¹
+/// dm12/dt = −m13·w23 − m14·w24 + m23·w13 + m24·w14
+/// dm13/dt = m12·w23 − m14·w34 − m23·w12 + m34·w14
+/// dm14/dt = m12·w24 + m13·w34 − m24·w12 − m34·w13
+/// dm23/dt = −m12·w13 + m13·w12 − m24·w34 + m34·w24
+/// dm24/dt = −m12·w14 + m14·w12 + m23·w34 − m34·w23
+/// dm34/dt = −m13·w14 + m14·w13 − m23·w24 + m24·w23
+/// ```
+///
+/// The same bracket as [`RigidBodySo4`], `dM/dt = [M, Omega]`, with Manakov's inertia in the
+/// inverse Legendre map.
+///
+/// # Example
 ///
 /// ```
 /// use ep_core::prelude::*;
@@ -131,6 +224,11 @@ pub struct ManakovTop {
 
 impl Default for ManakovTop {
     fn default() -> Self {
-        ManakovTop { j1: 0.5, j2: 0.9, j3: 1.4, j4: 2.0 }
+        ManakovTop {
+            j1: 0.5,
+            j2: 0.9,
+            j3: 1.4,
+            j4: 2.0,
+        }
     }
 }

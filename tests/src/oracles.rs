@@ -26,7 +26,11 @@ pub struct RigidBody {
 impl RigidBody {
     /// The Hairer–Lubich–Wanner benchmark body, I = (2, 1, 2/3) (GNI, sec. IV.1 and VII.5).
     pub fn hlw() -> Self {
-        RigidBody { i1: 2.0, i2: 1.0, i3: 2.0 / 3.0 }
+        RigidBody {
+            i1: 2.0,
+            i2: 1.0,
+            i3: 2.0 / 3.0,
+        }
     }
 
     /// The HLW benchmark initial state Pi0 = (cos 1.1, 0, sin 1.1).
@@ -47,7 +51,11 @@ impl LiePoisson<3> for RigidBody {
     fn jacobian(&self, x: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
         // d(Pi x Omega) = dPi x Omega + Pi x dOmega = -hat(Omega) dPi + hat(Pi) diag(1/I) dPi
         let w = self.omega(x);
-        let inv = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(1.0 / self.i1, 1.0 / self.i2, 1.0 / self.i3));
+        let inv = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(
+            1.0 / self.i1,
+            1.0 / self.i2,
+            1.0 / self.i3,
+        ));
         -hat(&w) + hat(x) * inv
     }
 
@@ -89,7 +97,16 @@ pub struct HeavyTop {
 impl HeavyTop {
     /// The top of `reference.json` ("heavy_top"): I = (1, 1.5, 2.5), chi = (0.1, 0.2, 0.9), m g = 1.
     pub fn reference() -> Self {
-        HeavyTop { i1: 1.0, i2: 1.5, i3: 2.5, m: 1.0, g: 1.0, chi1: 0.1, chi2: 0.2, chi3: 0.9 }
+        HeavyTop {
+            i1: 1.0,
+            i2: 1.5,
+            i3: 2.5,
+            m: 1.0,
+            g: 1.0,
+            chi1: 0.1,
+            chi2: 0.2,
+            chi3: 0.9,
+        }
     }
 
     fn chi(&self) -> Vector3<f64> {
@@ -97,7 +114,10 @@ impl HeavyTop {
     }
 
     fn split(x: &SVector<f64, 6>) -> (Vector3<f64>, Vector3<f64>) {
-        (x.fixed_rows::<3>(0).into_owned(), x.fixed_rows::<3>(3).into_owned())
+        (
+            x.fixed_rows::<3>(0).into_owned(),
+            x.fixed_rows::<3>(3).into_owned(),
+        )
     }
 
     fn omega(&self, p: &Vector3<f64>) -> Vector3<f64> {
@@ -117,10 +137,16 @@ impl LiePoisson<6> for HeavyTop {
     fn jacobian(&self, x: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
         let (p, gam) = Self::split(x);
         let w = self.omega(&p);
-        let inv = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(1.0 / self.i1, 1.0 / self.i2, 1.0 / self.i3));
+        let inv = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(
+            1.0 / self.i1,
+            1.0 / self.i2,
+            1.0 / self.i3,
+        ));
         let mut j = SMatrix::<f64, 6, 6>::zeros();
-        j.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(&w) + hat(&p) * inv));
-        j.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-self.m * self.g * hat(&self.chi())));
+        j.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(-hat(&w) + hat(&p) * inv));
+        j.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-self.m * self.g * hat(&self.chi())));
         j.fixed_view_mut::<3, 3>(3, 0).copy_from(&(hat(&gam) * inv));
         j.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-hat(&w)));
         j
@@ -166,7 +192,12 @@ mod tests {
             e[k] = 1e-6;
             let fd = (top.rhs(&(x + e)) - top.rhs(&(x - e))) / 2e-6;
             for i in 0..6 {
-                assert!((fd[i] - j[(i, k)]).abs() < 1e-8, "d f{i}/d x{k}: {} vs {}", fd[i], j[(i, k)]);
+                assert!(
+                    (fd[i] - j[(i, k)]).abs() < 1e-8,
+                    "d f{i}/d x{k}: {} vs {}",
+                    fd[i],
+                    j[(i, k)]
+                );
             }
         }
         let body = RigidBody::hlw();
@@ -197,7 +228,10 @@ pub struct Kirchhoff {
 }
 
 impl Kirchhoff {
-    fn split(&self, x: &SVector<f64, 6>) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    fn split(
+        &self,
+        x: &SVector<f64, 6>,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let pi = Vector3::new(x[0], x[1], x[2]);
         let p = Vector3::new(x[3], x[4], x[5]);
         let w = Vector3::new(pi[0] / self.i1, pi[1] / self.i2, pi[2] / self.i3);
@@ -216,11 +250,21 @@ impl LiePoisson<6> for Kirchhoff {
 
     fn jacobian(&self, x: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
         let (pi, p, w, v) = self.split(x);
-        let ii = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(1.0 / self.i1, 1.0 / self.i2, 1.0 / self.i3));
-        let mi = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(1.0 / self.m1, 1.0 / self.m2, 1.0 / self.m3));
+        let ii = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(
+            1.0 / self.i1,
+            1.0 / self.i2,
+            1.0 / self.i3,
+        ));
+        let mi = SMatrix::<f64, 3, 3>::from_diagonal(&Vector3::new(
+            1.0 / self.m1,
+            1.0 / self.m2,
+            1.0 / self.m3,
+        ));
         let mut j = SMatrix::<f64, 6, 6>::zeros();
-        j.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(&w) + hat(&pi) * ii));
-        j.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-hat(&v) + hat(&p) * mi));
+        j.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(-hat(&w) + hat(&pi) * ii));
+        j.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-hat(&v) + hat(&p) * mi));
         j.fixed_view_mut::<3, 3>(3, 0).copy_from(&(hat(&p) * ii));
         j.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-hat(&w)));
         j

@@ -23,7 +23,10 @@ fn hlw(method: Method) -> (Trajectory<3>, InvariantReport) {
     assert_eq!(traj.len(), 1001, "every step recorded");
     let report = invariant_report(&body, &traj);
     let table = report.to_string();
-    assert!(table.contains("energy") && table.contains("casimir"), "{table}");
+    assert!(
+        table.contains("energy") && table.contains("casimir"),
+        "{table}"
+    );
     println!("{method} ({}):\n{table}", traj.stats());
     (traj, report)
 }

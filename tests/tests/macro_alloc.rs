@@ -51,7 +51,12 @@ fn generated_rhs_and_jacobian_do_not_allocate() {
     let top = ep_systems::HeavyTop::default();
     let x6 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.97]);
     let fluid = ep_systems::Kirchhoff::default();
-    let tilted = TiltedBody { i1: 2.0, i2: 1.0, i3: 0.5, i12: 0.3 };
+    let tilted = TiltedBody {
+        i1: 2.0,
+        i2: 1.0,
+        i3: 0.5,
+        i12: 0.3,
+    };
     let x3 = SVector::<f64, 3>::new(0.3, -0.2, 0.9);
     let mut sink = 0.0;
     let n = allocations_during(|| {

@@ -15,7 +15,12 @@ fn random<const N: usize>(rng: &mut SplitMix) -> SVector<f64, N> {
 }
 
 /// `|a - b| <= tol * max(|b|_inf, 1e-300)` componentwise, relative to the vector's size.
-fn assert_close_vec<const N: usize>(a: &SVector<f64, N>, b: &SVector<f64, N>, tol: f64, what: &str) {
+fn assert_close_vec<const N: usize>(
+    a: &SVector<f64, N>,
+    b: &SVector<f64, N>,
+    tol: f64,
+    what: &str,
+) {
     let scale = b.amax().max(1e-300);
     for i in 0..N {
         assert!(
@@ -27,7 +32,10 @@ fn assert_close_vec<const N: usize>(a: &SVector<f64, N>, b: &SVector<f64, N>, to
     }
 }
 
-fn central_difference<S: LiePoisson<N>, const N: usize>(s: &S, x: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+fn central_difference<S: LiePoisson<N>, const N: usize>(
+    s: &S,
+    x: &SVector<f64, N>,
+) -> SMatrix<f64, N, N> {
     let mut j = SMatrix::<f64, N, N>::zeros();
     for k in 0..N {
         let h = 1e-5 * x[k].abs().max(1.0);
@@ -41,7 +49,12 @@ fn central_difference<S: LiePoisson<N>, const N: usize>(s: &S, x: &SVector<f64, 
     j
 }
 
-fn assert_close_mat<const N: usize>(a: &SMatrix<f64, N, N>, b: &SMatrix<f64, N, N>, tol: f64, what: &str) {
+fn assert_close_mat<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SMatrix<f64, N, N>,
+    tol: f64,
+    what: &str,
+) {
     for i in 0..N {
         for k in 0..N {
             assert!(
@@ -58,13 +71,27 @@ fn assert_close_mat<const N: usize>(a: &SMatrix<f64, N, N>, b: &SMatrix<f64, N, 
 fn free_rigid_body_matches_hand_written() {
     let mut rng = SplitMix::new(1);
     for _ in 0..SAMPLES {
-        let (i1, i2, i3) = (rng.uniform(0.5, 3.0), rng.uniform(0.5, 3.0), rng.uniform(0.5, 3.0));
+        let (i1, i2, i3) = (
+            rng.uniform(0.5, 3.0),
+            rng.uniform(0.5, 3.0),
+            rng.uniform(0.5, 3.0),
+        );
         let gen = ep_systems::FreeRigidBody { i1, i2, i3 };
         let hand = oracles::RigidBody { i1, i2, i3 };
         let x: SVector<f64, 3> = random(&mut rng);
         assert_close_vec(&gen.rhs(&x), &hand.rhs(&x), 1e-14, "rigid body rhs");
-        assert_close_mat(&gen.jacobian(&x), &hand.jacobian(&x), 1e-13, "rigid body jacobian vs hand-written");
-        assert_close_mat(&gen.jacobian(&x), &central_difference(&gen, &x), 1e-8, "rigid body jacobian vs FD");
+        assert_close_mat(
+            &gen.jacobian(&x),
+            &hand.jacobian(&x),
+            1e-13,
+            "rigid body jacobian vs hand-written",
+        );
+        assert_close_mat(
+            &gen.jacobian(&x),
+            &central_difference(&gen, &x),
+            1e-8,
+            "rigid body jacobian vs FD",
+        );
         assert!((gen.energy(&x) - hand.energy(&x)).abs() <= 1e-14 * hand.energy(&x).abs().max(1.0));
     }
 }
@@ -95,8 +122,18 @@ fn heavy_top_matches_hand_written() {
         };
         let x: SVector<f64, 6> = random(&mut rng);
         assert_close_vec(&gen.rhs(&x), &hand.rhs(&x), 1e-14, "heavy top rhs");
-        assert_close_mat(&gen.jacobian(&x), &hand.jacobian(&x), 1e-8, "heavy top jacobian vs hand-written");
-        assert_close_mat(&gen.jacobian(&x), &central_difference(&gen, &x), 1e-8, "heavy top jacobian vs FD");
+        assert_close_mat(
+            &gen.jacobian(&x),
+            &hand.jacobian(&x),
+            1e-8,
+            "heavy top jacobian vs hand-written",
+        );
+        assert_close_mat(
+            &gen.jacobian(&x),
+            &central_difference(&gen, &x),
+            1e-8,
+            "heavy top jacobian vs FD",
+        );
         assert!((gen.energy(&x) - hand.energy(&x)).abs() <= 1e-13 * hand.energy(&x).abs().max(1.0));
         let (cg, ch) = (gen.conserved(&x), hand.conserved(&x));
         assert!((cg[0] - ch[0]).abs() < 1e-13 && (cg[1] - ch[1]).abs() < 1e-13);
@@ -115,11 +152,28 @@ fn kirchhoff_matches_hand_written() {
             m2: rng.uniform(0.5, 3.0),
             m3: rng.uniform(0.5, 3.0),
         };
-        let gen = ep_systems::Kirchhoff { i1: hand.i1, i2: hand.i2, i3: hand.i3, m1: hand.m1, m2: hand.m2, m3: hand.m3 };
+        let gen = ep_systems::Kirchhoff {
+            i1: hand.i1,
+            i2: hand.i2,
+            i3: hand.i3,
+            m1: hand.m1,
+            m2: hand.m2,
+            m3: hand.m3,
+        };
         let x: SVector<f64, 6> = random(&mut rng);
         assert_close_vec(&gen.rhs(&x), &hand.rhs(&x), 1e-14, "kirchhoff rhs");
-        assert_close_mat(&gen.jacobian(&x), &hand.jacobian(&x), 1e-8, "kirchhoff jacobian vs hand-written");
-        assert_close_mat(&gen.jacobian(&x), &central_difference(&gen, &x), 1e-8, "kirchhoff jacobian vs FD");
+        assert_close_mat(
+            &gen.jacobian(&x),
+            &hand.jacobian(&x),
+            1e-8,
+            "kirchhoff jacobian vs hand-written",
+        );
+        assert_close_mat(
+            &gen.jacobian(&x),
+            &central_difference(&gen, &x),
+            1e-8,
+            "kirchhoff jacobian vs FD",
+        );
     }
 }
 
@@ -157,10 +211,32 @@ fn declared_brackets_equal_builtin_so3() {
     let mut rng = SplitMix::new(4);
     for _ in 0..SAMPLES {
         let p: Vec<f64> = (0..8).map(|_| rng.uniform(0.5, 2.0)).collect();
-        let builtin = ep_systems::HeavyTop { i1: p[0], i2: p[1], i3: p[2], m: p[3], g: p[4], chi1: p[5], chi2: p[6], chi3: p[7] };
-        let declared = declared_so3::DeclaredTop { i1: p[0], i2: p[1], i3: p[2], m: p[3], g: p[4], chi1: p[5], chi2: p[6], chi3: p[7] };
+        let builtin = ep_systems::HeavyTop {
+            i1: p[0],
+            i2: p[1],
+            i3: p[2],
+            m: p[3],
+            g: p[4],
+            chi1: p[5],
+            chi2: p[6],
+            chi3: p[7],
+        };
+        let declared = declared_so3::DeclaredTop {
+            i1: p[0],
+            i2: p[1],
+            i3: p[2],
+            m: p[3],
+            g: p[4],
+            chi1: p[5],
+            chi2: p[6],
+            chi3: p[7],
+        };
         let x: SVector<f64, 6> = random(&mut rng);
-        assert_eq!(builtin.rhs(&x), declared.rhs(&x), "identical right-hand sides (bitwise)");
+        assert_eq!(
+            builtin.rhs(&x),
+            declared.rhs(&x),
+            "identical right-hand sides (bitwise)"
+        );
         assert_eq!(builtin.jacobian(&x), declared.jacobian(&x));
     }
 }

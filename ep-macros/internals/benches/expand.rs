@@ -52,13 +52,19 @@ fn poincare_vector_adjoint() -> (proc_macro2::TokenStream, proc_macro2::TokenStr
 fn expansion(c: &mut Criterion) {
     let (attr, item) = heavy_top();
     let out = ep_macros_internals::expand(attr.clone(), item.clone()).to_string();
-    assert!(!out.contains("compile_error"), "heavy top must expand cleanly: {out}");
+    assert!(
+        !out.contains("compile_error"),
+        "heavy top must expand cleanly: {out}"
+    );
     c.bench_function("expand/heavy_top", |b| {
         b.iter(|| ep_macros_internals::expand(black_box(attr.clone()), black_box(item.clone())))
     });
     let (attr, item) = poincare_vector_adjoint();
     let out = ep_macros_internals::expand(attr.clone(), item.clone()).to_string();
-    assert!(!out.contains("compile_error"), "poincare system must expand cleanly: {out}");
+    assert!(
+        !out.contains("compile_error"),
+        "poincare system must expand cleanly: {out}"
+    );
     let mut group = c.benchmark_group("expand");
     group.sample_size(10);
     group.bench_function("poincare_vector_adjoint", |b| {

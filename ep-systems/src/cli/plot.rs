@@ -116,7 +116,7 @@ pub fn time_series_panel(run: &RunResult, state_label: &str) -> Panel {
 
 /// `|q(t) - q(0)| / |q(0)|` for the energy and every invariant, on a log scale.
 pub fn deviation_panel(run: &RunResult) -> Panel {
-    let curves = run
+    let curves: Vec<Curve> = run
         .energy
         .iter()
         .chain(run.invariants.iter())
@@ -134,8 +134,13 @@ pub fn deviation_panel(run: &RunResult) -> Panel {
             }
         })
         .collect();
+    let zeros = curves_have_zeros(&curves);
     Panel {
-        title: format!("Conservation ({})", run.method),
+        title: if zeros {
+            format!("Conservation ({}); zero deviation on the bottom edge", run.method)
+        } else {
+            format!("Conservation ({})", run.method)
+        },
         x_label: "time t".to_string(),
         y_label: "|q(t) - q(0)| / |q(0)|".to_string(),
         curves,
@@ -143,6 +148,16 @@ pub fn deviation_panel(run: &RunResult) -> Panel {
         equal_aspect: false,
         thinning: Thinning::Max,
     }
+}
+
+/// A tick label: no `-0.0`, no round-off digits.
+fn tick(v: f64) -> String {
+    super::output::short(if v.abs() < 1e-12 { 0.0 } else { v })
+}
+
+/// Whether any curve has an exact zero after its first point (drawn at the log axis' floor).
+fn curves_have_zeros(curves: &[Curve]) -> bool {
+    curves.iter().any(|c| c.points.iter().skip(1).any(|&(_, y)| y == 0.0))
 }
 
 /// The divisor that makes a deviation relative: `|q(0)|`, or 1 when `q(0)` is zero (as in
@@ -190,26 +205,26 @@ where
     let body = root.titled(title, ("sans-serif", 24))?;
     let row_areas = body.split_evenly((rows.len().max(1), 1));
     for (row, area) in rows.iter().zip(row_areas) {
-        let n = row.len().max(1);
-        // Panels with equal aspect get a square; the others share the rest of the row.
-        let cells = split_row(&area, row);
-        debug_assert_eq!(cells.len(), n);
-        for (panel, cell) in row.iter().zip(cells) {
+        for (panel, cell) in row.iter().zip(split_row(&area, row)) {
             draw_panel(&cell, panel)?;
         }
     }
     Ok(())
 }
 
-/// Split a row: an equal-aspect panel gets a square cell (its height), the others share the
-/// remaining width evenly.
+/// Split a row: an equal-aspect panel gets a cell about as wide as the row is high (a
+/// square plotting area once the axis labels are drawn), the others share the remaining width.
 fn split_row<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, row: &[Panel]) -> Vec<DrawingArea<DB, Shift>> {
     let (w, h) = area.dim_in_pixel();
+    let n = row.len().max(1) as u32;
     let squares = row.iter().filter(|p| p.equal_aspect).count() as u32;
-    let others = row.len() as u32 - squares;
-    let square = if others == 0 { w / squares.max(1) } else { h.min(w / (row.len() as u32)).max(h) };
-    let square = square.min(w / row.len().max(1) as u32 * 2).min(w);
-    let rest = if others == 0 { 0 } else { (w - square * squares) / others };
+    let others = n - squares;
+    let (square, rest) = if squares == 0 || others == 0 {
+        (w / n, w / n)
+    } else {
+        let square = (h + 20).min(w / n);
+        (square, (w - square * squares) / others)
+    };
     let mut cells = Vec::with_capacity(row.len());
     let mut remaining = area.clone();
     for (k, panel) in row.iter().enumerate() {
@@ -251,9 +266,11 @@ fn ranges(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     match panel.y_scale {
         Scale::Log => {
             let (lo, hi) = if ys.0.is_finite() { (ys.0.max(LOG_FLOOR), ys.1.max(LOG_FLOOR)) } else { (LOG_FLOOR, LOG_FLOOR) };
-            // A decade of room on each side, and at least three decades in all.
-            let lo = lo / 10.0;
-            let hi = (hi * 10.0).max(lo * 1e3);
+            // Whole decades (plotters labels only the decades inside the range), with room
+            // below the data for exact zeros, and at least three decades in all.
+            // Two decades of headroom keep the legend (upper left) off the data.
+            let lo = 10f64.powf((lo / 10.0).log10().floor());
+            let hi = 10f64.powf(hi.log10().ceil() + 2.0).max(lo * 1e3);
             (xs, (lo, hi))
         }
         Scale::Linear => {
@@ -265,14 +282,15 @@ fn ranges(panel: &Panel) -> ((f64, f64), (f64, f64)) {
                 ys = (ys.0 - pad, ys.1 + pad);
             }
             if panel.equal_aspect {
-                // A square window around the data with the same span on both axes.
-                let span = (xs.1 - xs.0).max(ys.1 - ys.0) * 1.1;
+                // A square window around the data with the same span on both axes, with room
+                // in a corner for a legend if there is one.
+                let room = if panel.curves.iter().any(|c| c.style == LineStyle::Solid && !c.label.is_empty()) { 1.45 } else { 1.1 };
+                let span = (xs.1 - xs.0).max(ys.1 - ys.0) * room;
                 let (cx, cy) = (0.5 * (xs.0 + xs.1), 0.5 * (ys.0 + ys.1));
                 return ((cx - span / 2.0, cx + span / 2.0), (cy - span / 2.0, cy + span / 2.0));
             }
             let span = ys.1 - ys.0;
-            // Headroom above the data for the legend.
-            (xs, (ys.0 - 0.05 * span, ys.1 + 0.45 * span))
+            (xs, (ys.0 - 0.05 * span, ys.1 + 0.05 * span))
         }
     }
 }
@@ -282,34 +300,49 @@ where
     DB::ErrorType: 'static,
 {
     let ((x0, x1), (y0, y1)) = ranges(panel);
+    let legend = |c: &Curve| c.style == LineStyle::Solid && !c.label.is_empty();
+    // Time series keep their legend to the right of the plot, where it hides no data.
+    let outside = panel.thinning == Thinning::Envelope && panel.curves.iter().any(legend);
     let mut builder = ChartBuilder::on(area);
     builder
         .caption(&panel.title, ("sans-serif", 17))
         .margin(12)
-        .margin_right(22)
+        .margin_right(if outside { 90 } else { 22 })
         .x_label_area_size(42)
         .y_label_area_size(78);
-    let legend = |c: &Curve| c.style == LineStyle::Solid && !c.label.is_empty();
     match panel.y_scale {
         Scale::Log => {
-            let mut chart = builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale())?;
+            // Drawn as log10(y) on a linear axis with a label at every decade: plotters' own
+            // log axis leaves most decades unlabelled on ranges of a few decades.
+            let (l0, l1) = (y0.log10().floor(), y1.log10().ceil());
+            let decades = (l1 - l0).round() as usize;
+            let mut chart = builder.build_cartesian_2d(x0..x1, l0..l1)?;
             chart
                 .configure_mesh()
                 .x_desc(&panel.x_label)
                 .y_desc(&panel.y_label)
-                .y_label_formatter(&|v| format!("{v:.0e}"))
+                .x_label_formatter(&|v| tick(*v))
+                .y_labels(decades + 1)
+                .y_label_formatter(&|v| {
+                    if (v - v.round()).abs() < 1e-9 {
+                        format!("1e{}", v.round() as i64)
+                    } else {
+                        String::new()
+                    }
+                })
                 .label_style(("sans-serif", 13))
                 .axis_desc_style(("sans-serif", 15))
                 .draw()?;
             for (k, c) in panel.curves.iter().enumerate() {
-                let pts: Vec<(f64, f64)> =
-                    thin(&c.points, panel.thinning).into_iter().map(|(x, y)| (x, y.max(y0))).collect();
                 let colour = COLOURS[k % COLOURS.len()];
-                let series = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
-                if legend(c) {
-                    series.label(c.label.clone()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                    });
+                for (n, seg) in thin_segments(&c.points, panel.thinning).into_iter().enumerate() {
+                    let pts: Vec<(f64, f64)> = seg.into_iter().map(|(x, y)| (x, y.max(y0).log10())).collect();
+                    let series = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
+                    if n == 0 && legend(c) {
+                        series.label(c.label.clone()).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+                        });
+                    }
                 }
             }
             chart
@@ -326,33 +359,45 @@ where
                 .configure_mesh()
                 .x_desc(&panel.x_label)
                 .y_desc(&panel.y_label)
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
                 .label_style(("sans-serif", 13))
                 .axis_desc_style(("sans-serif", 15))
                 .draw()?;
             let mut k = 0;
             for c in &panel.curves {
-                let pts = thin(&c.points, panel.thinning);
-                match c.style {
-                    LineStyle::Guide => {
-                        chart.draw_series(LineSeries::new(pts, BLACK.mix(0.35).stroke_width(1)))?;
-                    }
+                let style = match c.style {
+                    LineStyle::Guide => BLACK.mix(0.35).stroke_width(1),
                     LineStyle::Solid => {
-                        let colour = COLOURS[k % COLOURS.len()];
                         k += 1;
-                        let series = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
-                        if legend(c) {
-                            series.label(c.label.clone()).legend(move |(x, y)| {
-                                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                            });
-                        }
+                        COLOURS[(k - 1) % COLOURS.len()].stroke_width(2)
+                    }
+                };
+                for (n, seg) in thin_segments(&c.points, panel.thinning).into_iter().enumerate() {
+                    let series = chart.draw_series(LineSeries::new(seg, style))?;
+                    if n == 0 && legend(c) {
+                        series.label(c.label.clone()).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], style.stroke_width(3))
+                        });
                     }
                 }
             }
-            if panel.curves.iter().any(legend) {
+            if outside {
+                // Drawn by hand in the right margin: plotters clips its own legend to the plot.
+                let (w, _) = area.dim_in_pixel();
+                let mut k = 0;
+                for c in panel.curves.iter().filter(|c| legend(c)) {
+                    let colour = COLOURS[k % COLOURS.len()];
+                    let (x, y) = (w as i32 - 84, 62 + 18 * k as i32);
+                    area.draw(&PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)))?;
+                    area.draw(&Text::new(c.label.clone(), (x + 26, y - 7), ("sans-serif", 13)))?;
+                    k += 1;
+                }
+            } else if panel.curves.iter().any(legend) {
                 chart
                     .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .background_style(WHITE.mix(0.85))
+                    .position(SeriesLabelPosition::UpperLeft)
+                    .background_style(WHITE.mix(0.9))
                     .border_style(BLACK.mix(0.4))
                     .label_font(("sans-serif", 13))
                     .draw()?;
@@ -362,23 +407,61 @@ where
     Ok(())
 }
 
-/// At most [`MAX_POINTS`] finite points of a curve, thinned as asked.
-pub fn thin(points: &[(f64, f64)], how: Thinning) -> Vec<(f64, f64)> {
-    let finite: Vec<(f64, f64)> = points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
-    if finite.len() <= MAX_POINTS {
-        return finite;
+/// Buckets of a deviation curve: round-off deviations jump between 0 and a few ulps at every
+/// step, and the maximum over a bucket shows their envelope instead of a solid band.
+const DEVIATION_BUCKETS: usize = 300;
+
+/// The pieces of a curve between non-finite points (a NaN point is a break, e.g. where a
+/// nutation curve crosses the horizon).
+pub fn segments(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+    let mut out = Vec::new();
+    let mut current = Vec::new();
+    for &(x, y) in points {
+        if x.is_finite() && y.is_finite() {
+            current.push((x, y));
+        } else if !current.is_empty() {
+            out.push(std::mem::take(&mut current));
+        }
     }
-    let last = finite[finite.len() - 1];
-    let mut out = Vec::with_capacity(MAX_POINTS + 2);
+    if !current.is_empty() {
+        out.push(current);
+    }
+    out
+}
+
+/// The curve's segments, thinned as asked to about [`MAX_POINTS`] points in all.
+pub fn thin_segments(points: &[(f64, f64)], how: Thinning) -> Vec<Vec<(f64, f64)>> {
+    let segs = segments(points);
+    let total: usize = segs.iter().map(Vec::len).sum();
+    let budget = match how {
+        Thinning::Max => DEVIATION_BUCKETS,
+        _ => MAX_POINTS,
+    };
+    segs.iter()
+        .map(|seg| {
+            let share = (budget * seg.len()).div_ceil(total.max(1)).max(2);
+            thin(seg, how, share)
+        })
+        .collect()
+}
+
+/// At most about `max_points` points of a finite curve, thinned as asked; the first and last
+/// points are kept.
+pub fn thin(points: &[(f64, f64)], how: Thinning, max_points: usize) -> Vec<(f64, f64)> {
+    if points.len() <= max_points {
+        return points.to_vec();
+    }
+    let last = points[points.len() - 1];
+    let mut out = Vec::with_capacity(max_points + 2);
     match how {
         Thinning::Stride => {
-            let k = finite.len().div_ceil(MAX_POINTS);
-            out.extend(finite.iter().step_by(k).copied());
+            let k = points.len().div_ceil(max_points);
+            out.extend(points.iter().step_by(k).copied());
         }
         Thinning::Envelope | Thinning::Max => {
-            let buckets = if how == Thinning::Envelope { MAX_POINTS / 2 } else { MAX_POINTS };
-            let size = finite.len().div_ceil(buckets);
-            for chunk in finite.chunks(size) {
+            let buckets = if how == Thinning::Envelope { (max_points / 2).max(1) } else { max_points };
+            let size = points.len().div_ceil(buckets);
+            for chunk in points.chunks(size) {
                 let by_y = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
                 let (Some(lo), Some(hi)) = (chunk.iter().min_by(by_y), chunk.iter().max_by(by_y)) else {
                     continue;
@@ -419,14 +502,21 @@ mod tests {
     fn thinning_keeps_extremes_and_the_last_point() {
         let pts: Vec<(f64, f64)> = (0..100_000).map(|k| (k as f64, if k == 31_337 { 9.0 } else { 0.0 })).collect();
         for how in [Thinning::Envelope, Thinning::Max] {
-            let t = thin(&pts, how);
+            let t = thin(&pts, how, MAX_POINTS);
             assert!(t.len() <= MAX_POINTS + 1);
             assert!(t.contains(&(31_337.0, 9.0)), "{how:?} lost the spike");
             assert_eq!(t.last(), Some(&(99_999.0, 0.0)));
             assert!(t.windows(2).all(|w| w[0].0 <= w[1].0), "time order kept");
         }
-        let t = thin(&pts, Thinning::Stride);
+        let t = thin(&pts, Thinning::Stride, MAX_POINTS);
         assert!(t.len() <= MAX_POINTS + 1 && t[0] == (0.0, 0.0));
+    }
+
+    #[test]
+    fn non_finite_points_break_curves() {
+        let pts = [(0.0, 1.0), (1.0, 2.0), (f64::NAN, f64::NAN), (2.0, 3.0), (3.0, f64::INFINITY)];
+        assert_eq!(segments(&pts), vec![vec![(0.0, 1.0), (1.0, 2.0)], vec![(2.0, 3.0)]]);
+        assert!(thin_segments(&[(f64::NAN, 0.0)], Thinning::Stride).is_empty());
     }
 
     #[test]

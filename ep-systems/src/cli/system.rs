@@ -100,6 +100,8 @@ pub struct RunResult {
     pub stats: Stats,
     /// System-specific pictures (e.g. a top's nutation curve), when requested.
     pub panels: Vec<Panel>,
+    /// Remarks for the user (stderr), e.g. a picture that was skipped.
+    pub notes: Vec<String>,
 }
 
 impl RunResult {
@@ -190,8 +192,8 @@ pub struct SweepResult {
     pub unstable_side: f64,
     /// Bisection steps.
     pub iterations: usize,
-    /// The linearization at the critical value.
-    pub at_critical: Linearization,
+    /// The linearization at the stable end of the final bracket.
+    pub at_stable_side: Linearization,
 }
 
 /// How the equations are printed.

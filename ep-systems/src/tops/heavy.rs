@@ -14,11 +14,51 @@
 //!
 //! Conserved: the energy, the Casimirs `|Gamma|^2` and `Pi · Gamma` (the vertical component of
 //! the spatial angular momentum).
+//!
+//! # Reconstruction
+//!
+//! The attitude follows from `dR/dt = R hat(Omega)` along the reduced run
+//! (`ep_core::reconstruction::Reconstruction::attitude`, which takes `Omega` from the generated
+//! velocity), and must reproduce the advected quantity: `R(t)^T e3 = Gamma(t)`. Measured on the
+//! top of `reference.json` over t in [0, 100] (test `systems_reconstruction`): implicit midpoint
+//! + Cayley midpoint at h = 0.1 gives `|R^T e3 - Gamma| <= 1.3e-14` and keeps `e3 · R Pi` to
+//! 1.4e-14 (the Cayley factor of each step is exactly the midpoint rule's update of `Gamma`);
+//! the exponential midpoint at the same step misses by 6.6e-2; Gauss6 + Magnus4 at h = 0.005
+//! reaches 2.6e-11. Over 10^5 Gauss6 steps the attitude stays orthogonal to 9.3e-14.
 
 use ep_core::prelude::*;
 
 /// The heavy top with principal inertia `(i1, i2, i3)`, mass `m`, gravity `g` and centre of mass
 /// `(chi1, chi2, chi3)` in the body frame; state `(p1, p2, p3, g1, g2, g3) = (Pi, Gamma)`.
+///
+/// # Derived equations
+///
+/// What `#[euler_poincare]` derives from the declaration below (`info().equations_unicode`;
+/// `equations_latex()` returns the same in LaTeX): the Lagrangian, the Legendre map and its
+/// inverse, and the Lie–Poisson equations `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)`.
+/// `tests/tests/systems_equations.rs` compares this block with the generated text.
+///
+/// ```text
+/// l = −g·m·(chi1·g1 + chi2·g2 + chi3·g3) + (1/2)·i1·w1² + (1/2)·i2·w2² + (1/2)·i3·w3²
+/// p1 = ∂l/∂w1 = i1·w1
+/// p2 = ∂l/∂w2 = i2·w2
+/// p3 = ∂l/∂w3 = i3·w3
+/// w1 = i1⁻¹·p1
+/// w2 = i2⁻¹·p2
+/// w3 = i3⁻¹·p3
+/// dp1/dt = −chi2·g·g3·m + chi3·g·g2·m + p2·w3 − p3·w2
+/// dp2/dt = chi1·g·g3·m − chi3·g·g1·m − p1·w3 + p3·w1
+/// dp3/dt = −chi1·g·g2·m + chi2·g·g1·m + p1·w2 − p2·w1
+/// dg1/dt = g2·w3 − g3·w2
+/// dg2/dt = −g1·w3 + g3·w1
+/// dg3/dt = g1·w2 − g2·w1
+/// ```
+///
+/// The first three are `dPi/dt = Pi × Omega + m g Gamma × chi` (the diamond term
+/// `dl/dGamma ◇ Gamma` is the gravity torque), the last three `dGamma/dt = Gamma × Omega`: DESIGN.md's
+/// check of the conventions.
+///
+/// # Example
 ///
 /// ```
 /// use ep_core::prelude::*;
@@ -71,6 +111,15 @@ pub struct HeavyTop {
 impl Default for HeavyTop {
     /// The top of `reference.json`: `I = (1, 1.5, 2.5)`, `chi = (0.1, 0.2, 0.9)`, `m g = 1`.
     fn default() -> Self {
-        HeavyTop { i1: 1.0, i2: 1.5, i3: 2.5, m: 1.0, g: 1.0, chi1: 0.1, chi2: 0.2, chi3: 0.9 }
+        HeavyTop {
+            i1: 1.0,
+            i2: 1.5,
+            i3: 2.5,
+            m: 1.0,
+            g: 1.0,
+            chi1: 0.1,
+            chi2: 0.2,
+            chi3: 0.9,
+        }
     }
 }

@@ -12,10 +12,48 @@
 //! conventions (`dPi/dt = Pi × Omega + m g Gamma × chi`, `chi = (l, 0, 0)`) one checks
 //! `d xi/dt = -i Omega3 xi`, so `|xi|^2` is constant; the macro proves it at compile time.
 //! Units: `I3 = 1`, so `I = (2, 2, 1)`.
+//!
+//! `K` is quartic, so no Runge–Kutta method keeps it exactly; `Gauss6` keeps it to its
+//! accuracy. Measured over t in [0, 100] for three tops (test `systems_integrals`): at h = 0.02,
+//! `|K - K0| <= 2.8e-12` (RK4 at the same step: 1.0e-8..6.6e-7); at h = 0.05 it grows to 1.2e-10.
+//! Along a top with `I = (2, 2.2, 1)`, i.e. off Kovalevskaya's case, the same expression changes
+//! by 1.0 over the same time.
 
 use ep_core::prelude::*;
 
 /// The Kovalevskaya top, `I = (2, 2, 1)`, centre of mass at distance `l` on body axis 1.
+///
+/// # Derived equations
+///
+/// What `#[euler_poincare]` derives from the declaration below (`info().equations_unicode`;
+/// `equations_latex()` returns the same in LaTeX): the Lagrangian, the Legendre map and its
+/// inverse, and the Lie–Poisson equations `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)`.
+/// `tests/tests/systems_equations.rs` compares this block with the generated text.
+///
+/// ```text
+/// l = −g·g1·l·m + w1² + w2² + (1/2)·w3²
+/// p1 = ∂l/∂w1 = 2·w1
+/// p2 = ∂l/∂w2 = 2·w2
+/// p3 = ∂l/∂w3 = w3
+/// w1 = (1/2)·p1
+/// w2 = (1/2)·p2
+/// w3 = p3
+/// dp1/dt = p2·w3 − p3·w2
+/// dp2/dt = g·g3·l·m − p1·w3 + p3·w1
+/// dp3/dt = −g·g2·l·m + p1·w2 − p2·w1
+/// dg1/dt = g2·w3 − g3·w2
+/// dg2/dt = −g1·w3 + g3·w1
+/// dg3/dt = g1·w2 − g2·w1
+/// ```
+///
+/// With `chi = (l, 0, 0)` the torque is `m g l (0, Gamma3, -Gamma2)`, and with `I = (2, 2, 1)` the
+/// gyroscopic terms are `(I2 - I3) Omega2 Omega3 = Omega2 Omega3` and
+/// `(I3 - I1) Omega3 Omega1 = -Omega3 Omega1`, so for `Omega = Omega1 + i Omega2`:
+/// `2 dOmega/dt = -i Omega3 Omega + i c Gamma3` (`c = m g l`). With
+/// `d(Gamma1 + i Gamma2)/dt = -i Omega3 (Gamma1 + i Gamma2) + i Omega Gamma3` this gives
+/// `d xi/dt = -i Omega3 xi` for `xi = Omega^2 - c (Gamma1 + i Gamma2)`, hence `|xi|^2` is conserved.
+///
+/// # Example
 ///
 /// ```
 /// use ep_core::prelude::*;
@@ -53,6 +91,10 @@ pub struct KovalevskayaTop {
 
 impl Default for KovalevskayaTop {
     fn default() -> Self {
-        KovalevskayaTop { m: 1.0, g: 1.0, l: 1.0 }
+        KovalevskayaTop {
+            m: 1.0,
+            g: 1.0,
+            l: 1.0,
+        }
     }
 }

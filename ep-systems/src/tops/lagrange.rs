@@ -5,12 +5,47 @@
 //! `Pi_3 = I3 Omega_3`, conserved (declared below and proved at compile time), which makes it
 //! integrable. The upright "sleeping" top spinning at rate `omega` is a relative equilibrium that
 //! is stable exactly when `I3^2 omega^2 > 4 I1 m g l` (Kibble & Berkshire, *Classical Mechanics*,
-//! eq. 12.26).
+//! eq. 12.26), i.e. above the critical spin `omega_c = 2 sqrt(I1 m g l) / I3`.
+//!
+//! Measured (test `systems_stability`, from the generated Jacobian by
+//! `ep_core::stability::loss_of_stability` over the bracket `[0.01, 100]`): five tops, including
+//! `reference.json`'s (`omega_c = 4`), give `omega_c` to 5.6e-12..8.7e-11 relative; sweeping
+//! the field `l` (or `i3`) at fixed spin with `loss_of_stability_in_parameter` finds
+//! `l_c = I3^2 omega^2 / (4 I1 m g)` (`I3_c = 2 sqrt(I1 m g l) / omega`) to 1.2e-11..2.5e-10.
 
 use ep_core::prelude::*;
 
 /// The Lagrange top: equatorial inertia `i1` (for both axes 1 and 2), axial inertia `i3`, mass
 /// `m`, gravity `g`, centre of mass at distance `l` on the symmetry axis; state `(Pi, Gamma)`.
+///
+/// # Derived equations
+///
+/// What `#[euler_poincare]` derives from the declaration below (`info().equations_unicode`;
+/// `equations_latex()` returns the same in LaTeX): the Lagrangian, the Legendre map and its
+/// inverse, and the Lie–Poisson equations `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)`.
+/// `tests/tests/systems_equations.rs` compares this block with the generated text.
+///
+/// ```text
+/// l = −g·g3·l·m + (1/2)·i1·w1² + (1/2)·i1·w2² + (1/2)·i3·w3²
+/// p1 = ∂l/∂w1 = i1·w1
+/// p2 = ∂l/∂w2 = i1·w2
+/// p3 = ∂l/∂w3 = i3·w3
+/// w1 = i1⁻¹·p1
+/// w2 = i1⁻¹·p2
+/// w3 = i3⁻¹·p3
+/// dp1/dt = g·g2·l·m + p2·w3 − p3·w2
+/// dp2/dt = −g·g1·l·m − p1·w3 + p3·w1
+/// dp3/dt = p1·w2 − p2·w1
+/// dg1/dt = g2·w3 − g3·w2
+/// dg2/dt = −g1·w3 + g3·w1
+/// dg3/dt = g1·w2 − g2·w1
+/// ```
+///
+/// With `chi = (0, 0, l)` the torque `m g l Gamma × e3 = m g l (Gamma2, -Gamma1, 0)` has no
+/// axial component, and with `I1 = I2` the gyroscopic term of `dp3/dt` vanishes too
+/// (`p1 w2 - p2 w1 = 0`), which is why `p3` is conserved.
+///
+/// # Example
 ///
 /// ```
 /// use ep_core::prelude::*;
@@ -53,6 +88,12 @@ pub struct LagrangeTop {
 impl Default for LagrangeTop {
     /// The sleeping top of `reference.json`: `I1 = 1`, `I3 = 0.5`, `m g l = 1` (critical spin 4).
     fn default() -> Self {
-        LagrangeTop { i1: 1.0, i3: 0.5, m: 1.0, g: 1.0, l: 1.0 }
+        LagrangeTop {
+            i1: 1.0,
+            i3: 0.5,
+            m: 1.0,
+            g: 1.0,
+            l: 1.0,
+        }
     }
 }

@@ -1,5 +1,8 @@
 //! The Lie–Poisson right-hand side `F(mu, a, xi)`, its partial derivatives, the energy and ad*.
 
+// Index loops mirror the tensor formulas (c_ij^k, rho(e_i)_rs, Gaussian elimination).
+#![allow(clippy::needless_range_loop)]
+
 use super::{Legendre, Symbols};
 use crate::model::SystemDecl;
 use crate::symbolic::{Expr, Pool};
@@ -25,6 +28,12 @@ pub fn equations(
     l: Expr,
     _legendre: &Legendre,
 ) -> Equations {
+    lie_poisson(pool, syms, decl, l)
+}
+
+/// The same equations; they do not depend on how (or whether) the Legendre map is inverted,
+/// so the first-order path uses them too.
+pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr) -> Equations {
     let n = syms.velocity.len();
     let c = &decl.algebra.structure;
 

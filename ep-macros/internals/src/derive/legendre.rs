@@ -10,6 +10,9 @@
 //! `H` is rational in the symbols; in floating point otherwise). `H ≡ 0` means `l` is linear in
 //! the velocity: a first-order Lagrangian.
 
+// Index loops mirror the tensor formulas (c_ij^k, rho(e_i)_rs, Gaussian elimination).
+#![allow(clippy::needless_range_loop)]
+
 use super::modular::{self, Residues};
 use super::Symbols;
 use crate::model::SystemDecl;
@@ -44,6 +47,19 @@ pub struct Legendre {
     pub dxi_dx: Option<Vec<Vec<Expr>>>,
 }
 
+/// Whether `l` is linear in the velocity: every second derivative in xi vanishes identically.
+pub fn is_first_order(pool: &mut Pool, syms: &Symbols, l: Expr) -> bool {
+    let momentum: Vec<Expr> = syms.velocity.iter().map(|&v| pool.diff(l, v)).collect();
+    momentum.iter().all(|&m| {
+        syms.velocity
+            .iter()
+            .all(|&v| {
+                let h = pool.diff(m, v);
+                matches!(pool.zero_test(h), ZeroTest::Zero { .. })
+            })
+    })
+}
+
 /// Seed of the deterministic random points used by the regularity test.
 const SEED: u64 = 0x4c65_6765_6e64_7265;
 
@@ -65,24 +81,7 @@ pub fn legendre(
         .map(|&m| syms.advected.iter().map(|&a| pool.diff(m, a)).collect())
         .collect();
 
-    let all_zero = hessian
-        .iter()
-        .flatten()
-        .all(|&h| matches!(pool.zero_test(h), ZeroTest::Zero { .. }));
     let names: Vec<String> = decl.velocity.iter().map(ToString::to_string).collect();
-    if all_zero {
-        return Err(syn::Error::new(
-            span,
-            format!(
-                "the Lagrangian is linear in the velocity ({}): its Legendre map mu = dl/dxi does not depend on xi, \
-                 so it cannot be inverted; this is a first-order (presymplectic) Lagrangian, whose EP equation is the \
-                 constraint K(a) xi = 0 and needs a declared `gauge(...)`. First-order Lagrangians are not supported by \
-                 this version of ep; a regular Lagrangian needs an invertible Hessian d²l/dxi²",
-                names.join(", ")
-            ),
-        ));
-    }
-
     let rank = hessian_rank(pool, &hessian);
     if rank < n {
         let zero_rows: Vec<&str> = (0..n)

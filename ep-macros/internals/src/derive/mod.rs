@@ -12,11 +12,13 @@
 //! theorem (`dxi/dmu = H^-1`, `dxi/da = -H^-1 ∂mu/∂a`, `H = ∂²l/∂xi²`), so it is exact either way.
 
 mod equations;
+pub mod first_order;
 mod legendre;
 pub mod lower;
 pub mod modular;
 mod proofs;
 
+pub use first_order::FirstOrderForms;
 pub use legendre::{Inverse, Legendre};
 
 use crate::model::SystemDecl;
@@ -74,8 +76,32 @@ pub struct Derived {
     pub proofs: Vec<ZeroMethod>,
 }
 
+/// A first-order system: the constraint instead of an evolution equation for the momentum.
+pub struct FirstOrderDerived {
+    /// The expression pool.
+    pub pool: Pool,
+    /// The declaration's symbols.
+    pub syms: Symbols,
+    /// `l(xi, a)` as declared.
+    pub lagrangian: Expr,
+    /// The constraint, momentum and advection.
+    pub forms: FirstOrderForms,
+    /// `ad*_xi mu` in the velocity and momentum symbols.
+    pub ad_star: Vec<Expr>,
+    /// `F(mu, a, xi)` of the regular derivation, for printing the EP equation.
+    pub rhs: Vec<Expr>,
+}
+
+/// What the derivation produced.
+pub enum Derivation {
+    /// A regular Lagrangian: Lie–Poisson equations.
+    Regular(Derived),
+    /// A first-order Lagrangian: the constraint `K(a) xi = b(a)` with a gauge.
+    FirstOrder(FirstOrderDerived),
+}
+
 /// Derive the equations of `decl`; every failure is a `syn::Error` at the user's tokens.
-pub fn derive(decl: &SystemDecl) -> syn::Result<Derived> {
+pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
     let mut pool = Pool::new();
     let n = decl.algebra.basis.len();
     let mut scope = Scope::new();
@@ -122,6 +148,16 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derived> {
     };
 
     let lagrangian = lower(&mut pool, &scope, &decl.lagrangian)?;
+    if legendre::is_first_order(&mut pool, &syms, lagrangian) {
+        return derive_first_order(pool, syms, scope, decl, lagrangian).map(Derivation::FirstOrder);
+    }
+    if let Some(g) = decl.gauge.first() {
+        return Err(syn::Error::new(
+            g.component.span(),
+            "`gauge(...)` fixes velocity components of a first-order Lagrangian (linear in the velocity); \
+             this Lagrangian is regular, its velocity is determined by the momentum: remove the gauge",
+        ));
+    }
     let legendre = legendre::legendre(&mut pool, &syms, lagrangian, decl)?;
     let eq = equations::equations(&mut pool, &syms, decl, lagrangian, &legendre);
 
@@ -144,7 +180,7 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derived> {
         &invariants,
     )?;
 
-    Ok(Derived {
+    Ok(Derivation::Regular(Derived {
         pool,
         syms,
         lagrangian,
@@ -156,5 +192,26 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derived> {
         ad_star: eq.ad_star,
         invariants,
         proofs,
-    })
+    }))
+}
+
+fn derive_first_order(
+    mut pool: Pool,
+    syms: Symbols,
+    scope: Scope,
+    decl: &SystemDecl,
+    lagrangian: Expr,
+) -> syn::Result<FirstOrderDerived> {
+    if let Some(inv) = decl.conserved.first() {
+        return Err(syn::Error::new(
+            inv.name.span(),
+            "declared invariants are proved along Lie–Poisson flows of regular Lagrangians; for a first-order \
+             Lagrangian the conserved quantities live on the group (e.g. the spatial momentum): remove `conserved(...)`",
+        ));
+    }
+    let _ = scope;
+    let momentum: Vec<Expr> = syms.velocity.iter().map(|&v| pool.diff(lagrangian, v)).collect();
+    let eq = equations::lie_poisson(&mut pool, &syms, decl, lagrangian);
+    let forms = first_order::first_order(&mut pool, &syms, decl, &momentum, &eq.rhs)?;
+    Ok(FirstOrderDerived { pool, syms, lagrangian, forms, ad_star: eq.ad_star, rhs: eq.rhs })
 }

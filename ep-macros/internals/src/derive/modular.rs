@@ -7,6 +7,9 @@
 //! and the degrees met here (< 100) one trial errs with probability below 5e-17, and every test
 //! uses several independent trials.
 
+// Index loops mirror the tensor formulas (c_ij^k, rho(e_i)_rs, Gaussian elimination).
+#![allow(clippy::needless_range_loop)]
+
 /// The modulus, 2^61 - 1.
 pub const PRIME: u64 = (1u64 << 61) - 1;
 

@@ -8,6 +8,9 @@
 //! velocity solved there: exactly modulo the prime when `l` is quadratic in xi, in floating point
 //! (relative tolerance 1e-9 against the size of the terms) otherwise.
 
+// Index loops mirror the tensor formulas (c_ij^k, rho(e_i)_rs, Gaussian elimination).
+#![allow(clippy::needless_range_loop)]
+
 use super::legendre::{Inverse, Legendre};
 use super::modular::{self, Residues};
 use super::Symbols;

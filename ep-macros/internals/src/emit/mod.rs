@@ -12,10 +12,11 @@
 //! the symbols' canonical order, so the output is deterministic.
 
 mod body;
+mod first_order;
 mod self_tests;
 mod text;
 
-use crate::derive::{Derived, Inverse, Legendre, Symbols};
+use crate::derive::{Derivation, Derived, Inverse, Legendre, Symbols};
 use crate::model::SystemDecl;
 use crate::symbolic::{Expr, Pool};
 use body::{ident, Body};
@@ -174,7 +175,37 @@ fn plain_body(
 }
 
 /// The generated items for a checked, derived declaration.
-pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
+pub fn emit(decl: &SystemDecl, derivation: Derivation) -> TokenStream {
+    match derivation {
+        Derivation::Regular(d) => emit_regular(decl, d),
+        Derivation::FirstOrder(d) => first_order::emit(decl, d),
+    }
+}
+
+/// The defining matrices of a built-in algebra as `(&[&[f64]], group_dim)` tokens.
+fn matrices_tokens(decl: &SystemDecl) -> (TokenStream, usize) {
+    let Some(ms) = &decl.algebra.matrices else {
+        return (quote!(&[]), 0);
+    };
+    let g = ms.first().map_or(0, Vec::len);
+    let rows: Vec<TokenStream> = ms
+        .iter()
+        .map(|m| {
+            let entries: Vec<Literal> = m.iter().flatten().map(|v| f64_lit(v.to_f64())).collect();
+            quote!(&[#(#entries),*])
+        })
+        .collect();
+    (quote!(&[#(#rows),*]), g)
+}
+
+/// `SystemInfo` for any derivation: the parts that depend on it are passed in.
+pub(crate) struct InfoParts<'a> {
+    pub legendre: TokenStream,
+    pub unicode: &'a str,
+    pub lagrangian_unicode: &'a str,
+}
+
+fn emit_regular(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     let item = &decl.item;
     let name = &decl.name;
     let big_n = d.syms.state().len();
@@ -241,7 +272,15 @@ pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     let (ad_stmts, ad_outs) = plain_body(&mut d.pool, &ad_src, &ad_star);
 
     let solve_items = solve_items(decl, &mut d);
-    let info = info_tokens(decl, &d, &unicode, &lagrangian_unicode);
+    let legendre = match d.legendre.inverse {
+        Inverse::Explicit(_) => quote!(::ep_core::LegendreInversion::Explicit),
+        Inverse::Solve { quadratic: true } => quote!(::ep_core::LegendreInversion::LinearSolve),
+        Inverse::Solve { quadratic: false } => quote!(::ep_core::LegendreInversion::Newton),
+    };
+    let info = info_tokens(
+        decl,
+        &InfoParts { legendre, unicode: &unicode, lagrangian_unicode: &lagrangian_unicode },
+    );
     let params: Vec<String> = decl.fields.iter().map(ToString::to_string).collect();
     let fields = &decl.fields;
     let self_tests = if decl.self_tests {
@@ -415,12 +454,10 @@ fn solve_items(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
 }
 
 /// `static INFO: SystemInfo = ..; &INFO`
-fn info_tokens(
-    decl: &SystemDecl,
-    d: &Derived,
-    unicode: &str,
-    lagrangian_unicode: &str,
-) -> TokenStream {
+pub(crate) fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
+    let (unicode, lagrangian_unicode) = (parts.unicode, parts.lagrangian_unicode);
+    let legendre = &parts.legendre;
+    let (matrices, group_dim) = matrices_tokens(decl);
     let name = decl.name.to_string();
     let algebra = &decl.algebra.name;
     let basis: Vec<String> = decl.algebra.basis.iter().map(ToString::to_string).collect();
@@ -478,11 +515,6 @@ fn info_tokens(
         )
         .collect();
     let conserved: Vec<String> = decl.conserved.iter().map(|c| c.name.to_string()).collect();
-    let legendre = match d.legendre.inverse {
-        Inverse::Explicit(_) => quote!(::ep_core::LegendreInversion::Explicit),
-        Inverse::Solve { quadratic: true } => quote!(::ep_core::LegendreInversion::LinearSolve),
-        Inverse::Solve { quadratic: false } => quote!(::ep_core::LegendreInversion::Newton),
-    };
     quote! {
         static INFO: ::ep_core::SystemInfo = ::ep_core::SystemInfo {
             name: #name,
@@ -498,6 +530,8 @@ fn info_tokens(
             legendre: #legendre,
             equations_unicode: #unicode,
             lagrangian_unicode: #lagrangian_unicode,
+            matrices: #matrices,
+            group_dim: #group_dim,
         };
         &INFO
     }

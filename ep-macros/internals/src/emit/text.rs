@@ -3,7 +3,7 @@
 //! (`ṗ1 = p2·w3 − p3·w2 + …`, i.e. the seed's `Π̇ = Π × Ω + …` in components), followed by the
 //! Legendre map and its inverse.
 
-use crate::derive::{Derived, Inverse};
+use crate::derive::{Derived, FirstOrderDerived, Inverse};
 use crate::model::SystemDecl;
 use crate::symbolic::{print, Expr, Pool};
 
@@ -143,6 +143,96 @@ pub fn equations_unicode(decl: &SystemDecl, d: &Derived) -> String {
     }
     for (k, name) in state_names(decl).iter().enumerate() {
         lines.push(format!("d{}/dt = {}", name, unicode(&d.pool, d.rhs[k])));
+    }
+    lines.join("\n")
+}
+
+/// The rows `sum_i K_ji(a) xi^i - b_j(a)` of the first-order constraint.
+fn constraint_rows(d: &mut FirstOrderDerived) -> Vec<Expr> {
+    let n = d.syms.velocity.len();
+    (0..n)
+        .map(|j| {
+            let mut terms: Vec<Expr> = (0..n)
+                .map(|i| d.pool.mul(d.forms.constraint[j][i], d.syms.velocity[i]))
+                .collect();
+            let minus_b = d.pool.neg(d.forms.offset[j]);
+            terms.push(minus_b);
+            d.pool.sum(&terms)
+        })
+        .collect()
+}
+
+fn gauge_text(decl: &SystemDecl, latex: bool) -> String {
+    decl.gauge
+        .iter()
+        .map(|g| {
+            let name = g.component.to_string();
+            let name = if latex { latex_name(&name) } else { name };
+            format!("{name} = {}", g.value)
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn advected_names(decl: &SystemDecl) -> Vec<String> {
+    decl.advected
+        .iter()
+        .flat_map(|q| q.components.iter().map(ToString::to_string))
+        .collect()
+}
+
+/// A first-order system's equations in LaTeX: the Lagrangian, the momentum, the EP constraint
+/// rows `K(a) xi = b(a)`, the gauge and the advection.
+pub fn first_order_latex(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String {
+    let rows = constraint_rows(d);
+    let mut lines = vec![
+        r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a \;\Longleftrightarrow\; K(a)\,\xi = b(a)".to_string(),
+        format!("l &= {}", latex(&d.pool, d.lagrangian)),
+    ];
+    for (i, v) in decl.velocity.iter().enumerate() {
+        let mu = d.forms.momentum[i];
+        if !d.pool.is_zero_node(mu) {
+            lines.push(format!(
+                r"\frac{{\partial l}}{{\partial {}}} &= {}",
+                latex_name(&v.to_string()),
+                latex(&d.pool, mu)
+            ));
+        }
+    }
+    for r in &rows {
+        if !d.pool.is_zero_node(*r) {
+            lines.push(format!("0 &= {}", latex(&d.pool, *r)));
+        }
+    }
+    lines.push(format!(r"\text{{gauge: }} & {}", gauge_text(decl, true)));
+    for (k, name) in advected_names(decl).iter().enumerate() {
+        lines.push(format!(r"\dot{{{}}} &= {}", latex_name(name), latex(&d.pool, d.forms.advection[k])));
+    }
+    format!("\\begin{{aligned}}\n{}\n\\end{{aligned}}", lines.join(" \\\\\n"))
+}
+
+/// A first-order system's equations in Unicode.
+pub fn first_order_unicode(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String {
+    let rows = constraint_rows(d);
+    let mut lines = vec![format!("l = {}", unicode(&d.pool, d.lagrangian))];
+    for (i, v) in decl.velocity.iter().enumerate() {
+        let mu = d.forms.momentum[i];
+        if !d.pool.is_zero_node(mu) {
+            lines.push(format!("∂l/∂{} = {}", v, unicode(&d.pool, mu)));
+        }
+    }
+    lines.push(format!(
+        "EP equation as the constraint K(a) ξ = b(a) (generic kernel dimension {}):",
+        d.forms.generic_kernel
+    ));
+    for r in &rows {
+        if !d.pool.is_zero_node(*r) {
+            lines.push(format!("0 = {}", unicode(&d.pool, *r)));
+        }
+    }
+    lines.push(format!("gauge: {}", gauge_text(decl, false)));
+    for (k, name) in advected_names(decl).iter().enumerate() {
+        lines.push(format!("d{}/dt = {}", name, unicode(&d.pool, d.forms.advection[k])));
     }
     lines.join("\n")
 }

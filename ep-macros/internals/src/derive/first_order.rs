@@ -1,0 +1,144 @@
+//! First-order (presymplectic) Lagrangians: `l` linear in the velocity, `l = <mu(a), xi> + l0(a)`.
+//!
+//! The Legendre map `mu = dl/dxi = mu(a)` does not depend on xi, so the EP equation
+//! `d/dt mu(a) = ad*_xi mu(a) + dl/da ◇ a` is no evolution equation for mu but a linear
+//! constraint on xi: with `d/dt mu(a) = Dmu(a) (-xi.a)` it reads
+//!
+//! ```text
+//! K(a) xi = b(a),   K_ji = ∂R_j/∂xi^i,   b_j = -R_j|_{xi=0},
+//! R_j(xi, a) = (Dmu(a) (-xi.a))_j - (ad*_xi mu(a))_j - (dl/da ◇ a)_j,
+//! ```
+//!
+//! affine in xi because every term is. Its kernel is the gauge freedom (for the spinning
+//! particle: reparametrization and the spin phase), fixed by the declared `gauge(...)`: chosen
+//! velocity components set to constants. At compile time the macro checks, at random points
+//! modulo a prime, that `K` together with the gauge rows has full column rank, i.e. that the
+//! gauge fixes xi for generic `a`; at run time the solve reports states where it does not.
+
+use super::modular::{self, Residues};
+use super::Symbols;
+use crate::model::SystemDecl;
+use crate::symbolic::{Expr, Pool};
+use std::collections::BTreeMap;
+use syn::spanned::Spanned;
+
+/// The first-order system: everything the emitter needs.
+pub struct FirstOrderForms {
+    /// `mu_i(a)`.
+    pub momentum: Vec<Expr>,
+    /// `K(a)`, row-major `n × n`.
+    pub constraint: Vec<Vec<Expr>>,
+    /// `b(a)`.
+    pub offset: Vec<Expr>,
+    /// `-xi.a`, linear in the velocity symbols.
+    pub advection: Vec<Expr>,
+    /// The kernel dimension of `K` at a generic point (mod-p rank).
+    pub generic_kernel: usize,
+}
+
+const SEED: u64 = 0x6669_7273_745f_6f72;
+
+/// Derive `K(a) xi = b(a)` from the momentum map and the right-hand side `F(mu, a, xi)` of the
+/// regular derivation (whose first `n` components are `ad*_xi mu + dl/da ◇ a`, the rest
+/// `-xi.a`); check that the gauge fixes xi generically.
+pub fn first_order(
+    pool: &mut Pool,
+    syms: &Symbols,
+    decl: &SystemDecl,
+    momentum: &[Expr],
+    rhs: &[Expr],
+) -> syn::Result<FirstOrderForms> {
+    let n = syms.velocity.len();
+    if decl.gauge.is_empty() {
+        return Err(syn::Error::new(
+            decl.lagrangian.span(),
+            format!(
+                "the Lagrangian is linear in the velocity ({}): a first-order Lagrangian, whose EP equation is the \
+                 constraint K(a) xi = b(a) with the gauge freedom in its kernel; declare which velocity components \
+                 to fix, e.g. `gauge({} = 1)`",
+                decl.velocity.iter().map(ToString::to_string).collect::<Vec<_>>().join(", "),
+                decl.velocity[0]
+            ),
+        ));
+    }
+    let advection: Vec<Expr> = rhs[n..].to_vec();
+    // mu -> mu(a) in ad*_xi mu + dl/da ◇ a
+    let to_a: BTreeMap<Expr, Expr> = syms.momentum.iter().copied().zip(momentum.iter().copied()).collect();
+    let ep_rhs: Vec<Expr> = rhs[..n].iter().map(|&f| pool.substitute(f, &to_a)).collect();
+    // d/dt mu(a) = Dmu(a) (-xi.a)
+    let dmu_dt: Vec<Expr> = momentum
+        .iter()
+        .map(|&mu| {
+            let terms: Vec<Expr> = syms
+                .advected
+                .iter()
+                .zip(&advection)
+                .map(|(&a, &da)| {
+                    let d = pool.diff(mu, a);
+                    pool.mul(d, da)
+                })
+                .collect();
+            pool.sum(&terms)
+        })
+        .collect();
+    let residual: Vec<Expr> = (0..n).map(|j| pool.sub(dmu_dt[j], ep_rhs[j])).collect();
+    let constraint: Vec<Vec<Expr>> = residual
+        .iter()
+        .map(|&r| syms.velocity.iter().map(|&v| pool.diff(r, v)).collect())
+        .collect();
+    let at_rest: BTreeMap<Expr, Expr> = syms.velocity.iter().map(|&v| (v, pool.zero())).collect();
+    let offset: Vec<Expr> = residual
+        .iter()
+        .map(|&r| {
+            let r0 = pool.substitute(r, &at_rest);
+            pool.neg(r0)
+        })
+        .collect();
+
+    // Generic ranks of K and of K with the gauge rows, modulo a prime.
+    let entries: Vec<Expr> = constraint.iter().flatten().copied().collect();
+    let mut rng = Residues::new(SEED);
+    let mut kernel = n;
+    let mut gauged_rank = 0;
+    for _ in 0..4 {
+        let point = modular::random_point_mod(pool, &entries, &mut rng);
+        let k: Option<Vec<Vec<u64>>> = constraint
+            .iter()
+            .map(|row| row.iter().map(|&e| pool.eval_mod(e, &|s| point[&s], modular::PRIME)).collect())
+            .collect();
+        let Some(k) = k else {
+            // Not rational in a: skip the compile-time rank test (the run-time solve still checks).
+            kernel = usize::MAX;
+            gauged_rank = n;
+            break;
+        };
+        kernel = kernel.min(n - modular::rank(k.clone()));
+        let mut stacked = k;
+        for g in &decl.gauge {
+            let mut row = vec![0u64; n];
+            row[g.index] = 1;
+            stacked.push(row);
+        }
+        gauged_rank = gauged_rank.max(modular::rank(stacked));
+    }
+    if gauged_rank < n {
+        let fixed: Vec<String> = decl.gauge.iter().map(|g| g.component.to_string()).collect();
+        return Err(syn::Error::new(
+            decl.gauge[0].component.span(),
+            format!(
+                "the gauge does not fix the velocity: the constraint K(a) xi = b(a) has a kernel of dimension {kernel} \
+                 at a generic state, and fixing ({}) leaves {} direction(s) free; fix one more component per \
+                 free direction",
+                fixed.join(", "),
+                n - gauged_rank
+            ),
+        ));
+    }
+    Ok(FirstOrderForms {
+        momentum: momentum.to_vec(),
+        constraint,
+        offset,
+        advection,
+        generic_kernel: kernel,
+    })
+}

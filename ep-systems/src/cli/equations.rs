@@ -1,0 +1,21 @@
+//! `ep equations`: the equations the macro derived, as it printed them.
+
+use super::args::EquationsArgs;
+use super::errors::CliError;
+use super::registry;
+use super::system::EquationFormat;
+
+/// Run `ep equations`: a heading and the Unicode equations, or the bare LaTeX (so that it can
+/// be pasted or piped as it is).
+pub fn run(args: &EquationsArgs) -> Result<(), CliError> {
+    let sys = registry::find(&args.system)?;
+    if args.latex {
+        say!("{}", sys.equations(EquationFormat::Latex).trim_end());
+    } else {
+        say!("{} on {}: {}", sys.name(), sys.algebra(), sys.description());
+        say!("state: {}", sys.state_names().join(", "));
+        say!();
+        say!("{}", sys.equations(EquationFormat::Unicode).trim_end());
+    }
+    Ok(())
+}

@@ -1,0 +1,123 @@
+//! The Thomas–Bargmann–Michel–Telegdi equation with the Lorentz force: the reference the
+//! seed's particle must reproduce at first order in `e`.
+//!
+//! In proper time `tau`, for the unit 4-velocity `u` and the spin 4-vector `W` (`W.u = 0`;
+//! `W = (0, s)` in the rest frame):
+//!
+//! ```text
+//! dz/dtau = u,   du/dtau = (e/m) F u,
+//! dW/dtau = (g e / 2m) F W + (e / 2m) (g - 2) u (u . F W),
+//! ```
+//!
+//! with `F` the mixed tensor `F^mu_nu` and `u . F W = u_mu F^mu_nu W^nu`. The last term is fixed
+//! by `d(W.u)/dtau = 0`. In the rest frame `ds/dt = (g e / 2m) s x B = mu x B`. (Jackson,
+//! *Classical Electrodynamics*, 3rd ed., eq. 11.162; the seed's boxed BMT equation is the same.)
+
+use ep_core::nalgebra::{SMatrix, SVector, Vector3, Vector4};
+use ep_core::{Error, VectorField};
+
+use super::charged::check_parameters;
+use super::fields::{field_at, ExternalField};
+use super::observe::SpinObservables;
+use super::real::{self, Real};
+use super::tensor::{boost_to, mat_vec, mdot, V4};
+
+/// Size of the state `(z^0..z^3, u^0..u^3, W^0..W^3)`.
+pub const BMT_STATE: usize = 12;
+
+/// A point particle with spin 4-vector obeying BMT, moved by the Lorentz force.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bmt<F> {
+    mass: f64,
+    charge: f64,
+    g: f64,
+    field: F,
+}
+
+impl<F: ExternalField> Bmt<F> {
+    /// Errors unless `mass > 0` and all numbers are finite.
+    pub fn new(mass: f64, charge: f64, g: f64, field: F) -> Result<Self, Error> {
+        check_parameters(mass, charge, g, 0.0)?;
+        Ok(Bmt {
+            mass,
+            charge,
+            g,
+            field,
+        })
+    }
+
+    /// The rest mass.
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// The external field.
+    pub fn field(&self) -> &F {
+        &self.field
+    }
+
+    /// The state at `position` with 4-velocity of spatial part `proper_velocity` and unit
+    /// rest-frame spin along `spin_direction`: `W = Lambda(u) (0, s)`.
+    pub fn initial_state(
+        &self,
+        position: &Vector4<f64>,
+        proper_velocity: &Vector3<f64>,
+        spin_direction: &Vector3<f64>,
+    ) -> Result<SVector<f64, BMT_STATE>, Error> {
+        let (u, _) = super::charged::boosted_spin(position, proper_velocity, spin_direction)?;
+        let s = spin_direction.normalize();
+        let w = boost_to(&u) * Vector4::new(0.0, s[0], s[1], s[2]);
+        let mut x = SVector::<f64, BMT_STATE>::zeros();
+        for i in 0..4 {
+            x[i] = position[i];
+            x[4 + i] = u[i];
+            x[8 + i] = w[i];
+        }
+        Ok(x)
+    }
+
+    pub(crate) fn rhs<T: Real>(&self, x: &[T; BMT_STATE]) -> [T; BMT_STATE] {
+        let z = [x[0], x[1], x[2], x[3]];
+        let u = [x[4], x[5], x[6], x[7]];
+        let w = [x[8], x[9], x[10], x[11]];
+        let field = field_at(&self.field, &z);
+        let (e, m, g) = (self.charge, self.mass, self.g);
+        let fu = mat_vec(&field.f, &u);
+        let fw = mat_vec(&field.f, &w);
+        let ufw = mdot(&u, &fw);
+        let mut out = [T::cst(0.0); BMT_STATE];
+        for i in 0..4 {
+            out[i] = u[i];
+            out[4 + i] = fu[i].scale(e / m);
+            out[8 + i] = fw[i].scale(g * e / (2.0 * m)) + (u[i] * ufw).scale(e * (g - 2.0) / (2.0 * m));
+        }
+        out
+    }
+}
+
+impl<F: ExternalField> VectorField<BMT_STATE> for Bmt<F> {
+    fn derivative(&self, _t: f64, x: &SVector<f64, BMT_STATE>) -> SVector<f64, BMT_STATE> {
+        let a: [f64; BMT_STATE] = std::array::from_fn(|i| x[i]);
+        SVector::<f64, BMT_STATE>::from(self.rhs(&a))
+    }
+
+    fn exact_jacobian(
+        &self,
+        _t: f64,
+        x: &SVector<f64, BMT_STATE>,
+    ) -> Option<SMatrix<f64, BMT_STATE, BMT_STATE>> {
+        Some(real::jacobian(x, |xd| self.rhs(xd)))
+    }
+}
+
+impl<F: ExternalField> SpinObservables<BMT_STATE> for Bmt<F> {
+    fn lab_time<T: Real>(&self, x: &[T; BMT_STATE]) -> T {
+        x[0]
+    }
+    fn four_velocity<T: Real>(&self, x: &[T; BMT_STATE]) -> V4<T> {
+        [x[4], x[5], x[6], x[7]]
+    }
+    fn spin_vector<T: Real>(&self, x: &[T; BMT_STATE]) -> V4<T> {
+        [x[8], x[9], x[10], x[11]]
+    }
+}

@@ -1,0 +1,91 @@
+//! Running the built `ep` binary from the CLI tests.
+
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// Every system the CLI must know, in `ep list` order.
+pub const SYSTEMS: [&str; 7] = [
+    "free-rigid-body",
+    "heavy-top",
+    "lagrange-top",
+    "kovalevskaya-top",
+    "kirchhoff",
+    "rigid-body-so4",
+    "manakov-top",
+];
+
+/// Run `ep` with `args` in the current directory.
+pub fn ep(args: &[&str]) -> Output {
+    ep_in(&std::env::temp_dir(), args)
+}
+
+/// Run `ep` with `args` in `dir`.
+pub fn ep_in(dir: &std::path::Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ep"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the ep binary runs")
+}
+
+/// stdout as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).expect("stdout is UTF-8")
+}
+
+/// stderr as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).expect("stderr is UTF-8")
+}
+
+/// Run `ep` expecting success, and return stdout.
+pub fn ok(args: &[&str]) -> String {
+    let o = ep(args);
+    assert!(o.status.success(), "ep {args:?} failed: {}", stderr(&o));
+    stdout(&o)
+}
+
+/// Run `ep ... --json` expecting success, and parse the one JSON object on stdout.
+pub fn json(args: &[&str]) -> serde_json::Value {
+    let out = ok(args);
+    assert_eq!(out.trim().lines().count(), 1, "one line of JSON: {out}");
+    serde_json::from_str(out.trim()).unwrap_or_else(|e| panic!("ep {args:?}: not JSON ({e}): {out}"))
+}
+
+/// A fresh scratch directory for one test.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ep-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch directory");
+    dir
+}
+
+/// The elements of an SVG (or any XML) document nest properly: every start tag is closed in
+/// order, and text holds no stray `<`. Returns the number of elements.
+pub fn check_xml(doc: &str) -> usize {
+    let mut stack: Vec<String> = Vec::new();
+    let mut count = 0;
+    let mut rest = doc;
+    while let Some(start) = rest.find('<') {
+        let after = &rest[start + 1..];
+        let end = after.find('>').expect("every < has its >");
+        let tag = &after[..end];
+        assert!(!tag.contains('<'), "stray < inside a tag: {tag}");
+        if tag.starts_with('?') || tag.starts_with('!') {
+        } else if let Some(name) = tag.strip_prefix('/') {
+            let open = stack.pop().unwrap_or_else(|| panic!("closing </{name}> without an opening tag"));
+            assert_eq!(open, name.trim(), "misnested tags");
+        } else {
+            count += 1;
+            if !tag.ends_with('/') {
+                let name = tag.split_whitespace().next().unwrap_or("").to_string();
+                stack.push(name);
+            }
+        }
+        rest = &after[end + 1..];
+    }
+    assert!(stack.is_empty(), "unclosed elements: {stack:?}");
+    count
+}
