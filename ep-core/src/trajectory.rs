@@ -136,6 +136,9 @@ impl<const N: usize> Trajectory<N> {
 /// so every integrator records the same way.
 pub(crate) struct Recorder<const N: usize> {
     every: usize,
+    /// Accepted steps until the next multiple of `every` (a countdown instead of `step % every`,
+    /// which would put an integer division in every step of the cheapest integrators).
+    countdown: usize,
     traj: Trajectory<N>,
 }
 
@@ -162,6 +165,7 @@ impl<const N: usize> Recorder<N> {
         states.push(x0);
         Recorder {
             every,
+            countdown: every,
             traj: Trajectory {
                 method,
                 times,
@@ -171,11 +175,15 @@ impl<const N: usize> Recorder<N> {
         }
     }
 
-    /// Offer the state after accepted step `step` (1-based); kept when `step` is a multiple of
-    /// `record_every` or `last` is set.
+    /// Offer the state after the next accepted step (call once per accepted step, in order);
+    /// kept when its 1-based index is a multiple of `record_every` or `last` is set.
     #[inline]
-    pub(crate) fn offer(&mut self, step: usize, t: f64, x: &SVector<f64, N>, last: bool) {
-        if last || step % self.every == 0 {
+    pub(crate) fn offer(&mut self, t: f64, x: &SVector<f64, N>, last: bool) {
+        self.countdown -= 1;
+        if self.countdown == 0 || last {
+            if self.countdown == 0 {
+                self.countdown = self.every;
+            }
             self.traj.times.push(t);
             self.traj.states.push(*x);
         }

@@ -49,11 +49,12 @@ fn main() -> Result<(), Error> {
             .t_end(H * STEPS as f64)
             .run()?;
         assert_eq!(traj.stats().steps, STEPS);
-        let quantities: [(&str, Box<dyn Fn(&SVector<f64, 3>) -> f64>); 2] = [
-            ("energy", Box::new(|x| body.energy(x))),
-            ("casimir", Box::new(|x| body.conserved(x)[0])),
-        ];
-        for (name, q) in quantities {
+        // The energy (`None`) and the declared Casimir `|Pi|^2` (invariant 0).
+        for (name, which) in [("energy", None), ("casimir", Some(0))] {
+            let q = |x: &SVector<f64, 3>| match which {
+                None => body.energy(x),
+                Some(k) => body.conserved(x)[k],
+            };
             let q0 = q(&pi0);
             let dev: Vec<(f64, f64)> = traj.iter().map(|(t, x)| (t, q(x) - q0)).collect();
             let worst = dev.iter().map(|&(_, d)| d.abs()).fold(0.0, f64::max);

@@ -6,8 +6,8 @@
 //! explicit methods drift, however accurate they are per step. It goes through the same
 //! registry and adapter as `ep simulate heavy-top`, so what it shows is what the program does.
 
-use crate::cli::errors::CliError;
 use crate::cli::args::DemoArgs;
+use crate::cli::errors::CliError;
 use crate::cli::output::short;
 use crate::cli::plot::{self, Curve, LineStyle, Panel, Scale, Thinning};
 use crate::cli::registry;
@@ -66,8 +66,15 @@ pub fn row(run: &RunResult) -> DemoRow {
         method: run.method,
         steps: run.stats.steps,
         final_state: run.final_state().to_vec(),
-        energy_deviation: run.energy.as_ref().map_or(f64::NAN, |e| e.deviation.relative),
-        casimir_deviation: run.invariants.iter().map(|s| s.deviation.absolute).fold(0.0, f64::max),
+        energy_deviation: run
+            .energy
+            .as_ref()
+            .map_or(f64::NAN, |e| e.deviation.relative),
+        casimir_deviation: run
+            .invariants
+            .iter()
+            .map(|s| s.deviation.absolute)
+            .fold(0.0, f64::max),
         steps_per_second: run.stats.steps_per_second(),
     }
 }
@@ -99,7 +106,11 @@ pub fn format_table(rows: &[DemoRow]) -> String {
 
 /// `|q(t) - q(0)| / |q(0)|` of a run's energy, or of the worst Casimir at each time.
 fn deviation_curve(run: &RunResult, casimirs: bool) -> Curve {
-    let series: Vec<_> = if casimirs { run.invariants.iter().collect() } else { run.energy.iter().collect() };
+    let series: Vec<_> = if casimirs {
+        run.invariants.iter().collect()
+    } else {
+        run.energy.iter().collect()
+    };
     let points = run
         .times
         .iter()
@@ -107,19 +118,32 @@ fn deviation_curve(run: &RunResult, casimirs: bool) -> Curve {
         .map(|(k, &t)| {
             let worst = series
                 .iter()
-                .map(|s| (s.values[k] - s.deviation.initial).abs() / plot::relative_scale(s.deviation.initial))
+                .map(|s| {
+                    (s.values[k] - s.deviation.initial).abs()
+                        / plot::relative_scale(s.deviation.initial)
+                })
                 .fold(0.0, f64::max);
             (t, worst)
         })
         .collect();
-    Curve { label: run.method.name().to_string(), points, style: LineStyle::Solid }
+    Curve {
+        label: run.method.name().to_string(),
+        points,
+        style: LineStyle::Solid,
+    }
 }
 
 /// The demonstration's figure: the Gauss4 state and nutation curve on top, the energy and
 /// Casimir deviations of every method below.
 pub fn figure(runs: &[RunResult]) -> Vec<Vec<Panel>> {
-    let reference = runs.iter().find(|r| r.method == Method::Gauss4).unwrap_or(&runs[0]);
-    let mut top = vec![plot::time_series_panel(reference, "Π = body angular momentum, Γ = vertical in the body")];
+    let reference = runs
+        .iter()
+        .find(|r| r.method == Method::Gauss4)
+        .unwrap_or(&runs[0]);
+    let mut top = vec![plot::time_series_panel(
+        reference,
+        "Π = body angular momentum, Γ = vertical in the body",
+    )];
     top.extend(reference.panels.iter().cloned());
     let deviations = |casimirs: bool, title: &str, y: &str| Panel {
         title: title.to_string(),
@@ -133,8 +157,16 @@ pub fn figure(runs: &[RunResult]) -> Vec<Vec<Panel>> {
     vec![
         top,
         vec![
-            deviations(false, "Energy error, every method (h = 0.01)", "|H(t) - H(0)| / |H(0)|"),
-            deviations(true, "Casimir error: worst of |Γ|², Π·Γ", "|C(t) - C(0)| / |C(0)|"),
+            deviations(
+                false,
+                "Energy error, every method (h = 0.01)",
+                "|H(t) - H(0)| / |H(0)|",
+            ),
+            deviations(
+                true,
+                "Casimir error: worst of |Γ|², Π·Γ",
+                "|C(t) - C(0)| / |C(0)|",
+            ),
         ],
     ]
 }
@@ -145,7 +177,11 @@ pub fn run(args: &DemoArgs, _quiet: bool) -> Result<(), CliError> {
     let runs = run_all(T_END)?;
     let rows: Vec<DemoRow> = runs.iter().map(row).collect();
     let sys = registry::find("heavy-top")?;
-    let params: Vec<String> = sys.parameters().iter().map(|(n, v)| format!("{n}={}", short(*v))).collect();
+    let params: Vec<String> = sys
+        .parameters()
+        .iter()
+        .map(|(n, v)| format!("{n}={}", short(*v)))
+        .collect();
     let mut text = format!(
         "ep demo: the heavy top ({}) from Pi = (0.4, -0.3, 2), Gamma = (0.1, 0.2, 0.975) to t = {}, h = {}\n",
         params.join(" "),
@@ -154,14 +190,18 @@ pub fn run(args: &DemoArgs, _quiet: bool) -> Result<(), CliError> {
     );
     text.push_str(&format_table(&rows));
     std::fs::create_dir_all(&args.out_dir).map_err(|e| {
-        CliError::usage(format!("cannot create the output directory `{}`: {e}", args.out_dir.display()))
+        CliError::usage(format!(
+            "cannot create the output directory `{}`: {e}",
+            args.out_dir.display()
+        ))
     })?;
     let path: PathBuf = args.out_dir.join("heavy-top.svg");
     let svg = plot::render_svg(
         "ep demo: heavy top, I = (1, 1.5, 2.5), χ = (0.1, 0.2, 0.9), m g = 1",
         &figure(&runs),
     )?;
-    std::fs::write(&path, svg).map_err(|e| CliError::usage(format!("cannot write `{}`: {e}", path.display())))?;
+    std::fs::write(&path, svg)
+        .map_err(|e| CliError::usage(format!("cannot write `{}`: {e}", path.display())))?;
     text.push_str(&format!("wrote picture: {}\n", path.display()));
     crate::cli::emit(&text);
     Ok(())

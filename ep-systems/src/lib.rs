@@ -17,5 +17,5 @@ pub mod tops;
 pub use kirchhoff::Kirchhoff;
 pub use rigid_body::FreeRigidBody;
 pub use so4::{ManakovTop, RigidBodySo4};
-pub use spinning::FreeSpinningParticle;
+pub use spinning::{FreeSpinningParticle, ReducedChargedParticle};
 pub use tops::{HeavyTop, KovalevskayaTop, LagrangeTop};

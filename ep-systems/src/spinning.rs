@@ -76,7 +76,7 @@ pub fn split_group(g: &SMatrix<f64, 5, 5>) -> (Matrix4<f64>, Vector4<f64>) {
 
 impl FreeSpinningParticle {
     /// The 4-momentum `p^mu = m Lambda^mu_0`.
-    pub fn momentum(&self, lambda_frame: &Matrix4<f64>) -> Vector4<f64> {
+    pub fn four_momentum(&self, lambda_frame: &Matrix4<f64>) -> Vector4<f64> {
         self.m * lambda_frame.column(0).into_owned()
     }
 
@@ -91,7 +91,208 @@ impl FreeSpinningParticle {
     /// The total angular momentum `J^{mu nu} = z^mu p^nu - z^nu p^mu + S^{mu nu}`.
     pub fn total_angular_momentum(&self, g: &SMatrix<f64, 5, 5>) -> Matrix4<f64> {
         let (l, z) = split_group(g);
-        let p = self.momentum(&l);
+        let p = self.four_momentum(&l);
         z * p.transpose() - p * z.transpose() + self.spin(&l)
     }
+}
+
+/// The charged spinning particle in a homogeneous external field, fully reduced (issue 5,
+/// item 6; beyond the seed, which finds only a partial reduction).
+///
+/// Write the potential of a homogeneous field as `A(z) = -1/2 F z + c`. The Poincaré group acts
+/// linearly on `(F, c)` by `(Q, b).(F, c) = (Q F Q^-1, Q c + 1/2 Q F Q^-1 b)`, which makes the
+/// Lagrangian exactly invariant, so it reduces fully with the advected quantity
+/// `a = g^-1.(F, c) = (Lambda^-1 F Lambda, Lambda^-1 A(z))` in a 10-dimensional representation:
+/// `xi.(F, c) = ([w, F], w c + 1/2 F v)` for `xi = (w, v)`. `F` is stored by its components on the
+/// so(3,1) basis, `F = sum_k fj_k J_k + fk_k K_k`, i.e. `B_k = -fj_k`, `E_k = fk_k` (with the
+/// mixed tensor `F^i_j = eps_ijk B_k`, `F^0_i = F^i_0 = E_i`), and `c` by its four components.
+/// The matrices below are that action (generated from the definition; the macro checks at
+/// compile time that they form a representation of poincare).
+///
+/// The reduced Lagrangian is first order:
+///
+/// ```text
+/// l = M <e0, v> + lambda wj3 + e <c, v>,   M = m - alpha S0.F = m + e g lambda fj3 / (2 m),
+/// ```
+///
+/// with `alpha = e g / (4 m)`, the rest-frame spin `S0^{12} = lambda` and `S0.F = 2 lambda B3 =
+/// -2 lambda fj3`, so `M - m = -(g e / 2m) s.B`: the energy `-mu.B`. Gauge `v0 = 1, wj3 = 0`; it
+/// degenerates where `p^2 + (e/2) S.F >= 0`, far from any physical field strength (the solve
+/// reports it as `Error::GaugeDoesNotFixVelocity`).
+#[euler_poincare(
+    algebra = poincare,
+    velocity = [wj1, wj2, wj3, wk1, wk2, wk3, v0, v1, v2, v3],
+    momentum = [sj1, sj2, sj3, sk1, sk2, sk3, q0, q1, q2, q3],
+    advected(field = [fj1, fj2, fj3, fk1, fk2, fk3, c0, c1, c2, c3], rep(
+            J1 = [
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, -1, 0, 0, 0, 0, 0, 0, 0],
+                [0, 1, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, -1, 0, 0, 0, 0],
+                [0, 0, 0, 0, 1, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, -1],
+                [0, 0, 0, 0, 0, 0, 0, 0, 1, 0],
+            ],
+            J2 = [
+                [0, 0, 1, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [-1, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 1, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, -1, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 1],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, -1, 0, 0],
+            ],
+            J3 = [
+                [0, -1, 0, 0, 0, 0, 0, 0, 0, 0],
+                [1, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, -1, 0, 0, 0, 0, 0],
+                [0, 0, 0, 1, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, -1, 0],
+                [0, 0, 0, 0, 0, 0, 0, 1, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+            ],
+            K1 = [
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 1, 0, 0, 0, 0],
+                [0, 0, 0, 0, -1, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, -1, 0, 0, 0, 0, 0, 0, 0],
+                [0, 1, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 1, 0, 0],
+                [0, 0, 0, 0, 0, 0, 1, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+            ],
+            K2 = [
+                [0, 0, 0, 0, 0, -1, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 1, 0, 0, 0, 0, 0, 0],
+                [0, 0, 1, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [-1, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 1, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 1, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+            ],
+            K3 = [
+                [0, 0, 0, 0, 1, 0, 0, 0, 0, 0],
+                [0, 0, 0, -1, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, -1, 0, 0, 0, 0, 0, 0, 0, 0],
+                [1, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 1],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 1, 0, 0, 0],
+            ],
+            P0 = [
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 1/2, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 1/2, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 1/2, 0, 0, 0, 0],
+            ],
+            P1 = [
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 1/2, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 1/2, 0, 0, 0, 0, 0, 0, 0],
+                [0, -1/2, 0, 0, 0, 0, 0, 0, 0, 0],
+            ],
+            P2 = [
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 1/2, 0, 0, 0, 0, 0],
+                [0, 0, -1/2, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [1/2, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+            ],
+            P3 = [
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 1/2, 0, 0, 0, 0],
+                [0, 1/2, 0, 0, 0, 0, 0, 0, 0, 0],
+                [-1/2, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+            ]
+    )),
+    lagrangian = -(m + e * g_factor * lambda * fj3 / (2 * m)) * v0 + lambda * wj3
+        + e * (-c0 * v0 + c1 * v1 + c2 * v2 + c3 * v3),
+    gauge(v0 = 1, wj3 = 0),
+)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReducedChargedParticle {
+    /// Rest mass.
+    pub m: f64,
+    /// Spin magnitude (`S^{12} = +lambda` in the rest frame).
+    pub lambda: f64,
+    /// Charge.
+    pub e: f64,
+    /// Gyromagnetic factor g (`alpha = e g / (4 m)`).
+    pub g_factor: f64,
+}
+
+impl Default for ReducedChargedParticle {
+    fn default() -> Self {
+        ReducedChargedParticle { m: 1.0, lambda: 0.5, e: 1.0, g_factor: 2.4 }
+    }
+}
+
+/// The so(3,1) basis matrices `J1, J2, J3, K1, K2, K3` (DESIGN.md), built directly.
+pub fn lorentz_basis() -> [Matrix4<f64>; 6] {
+    let mut basis = [Matrix4::<f64>::zeros(); 6];
+    for i in 0..3 {
+        let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+        // (J_i)_{jk} = -eps_ijk on the spatial block
+        basis[i][(j + 1, k + 1)] = -1.0;
+        basis[i][(k + 1, j + 1)] = 1.0;
+        basis[3 + i][(0, i + 1)] = 1.0;
+        basis[3 + i][(i + 1, 0)] = 1.0;
+    }
+    basis
+}
+
+/// The mixed field tensor `F^mu_nu` of electric field `e` and magnetic field `b`.
+pub fn field_tensor(e: [f64; 3], b: [f64; 3]) -> Matrix4<f64> {
+    let basis = lorentz_basis();
+    let mut f = Matrix4::<f64>::zeros();
+    for k in 0..3 {
+        f += basis[3 + k] * e[k] - basis[k] * b[k];
+    }
+    f
+}
+
+/// Components `(fj, fk)` of a field tensor on the so(3,1) basis (inverse of [`field_tensor`]'s
+/// linear map): `F = sum fj_k J_k + fk_k K_k`.
+pub fn field_components(f: &Matrix4<f64>) -> [f64; 6] {
+    [f[(3, 2)], f[(1, 3)], f[(2, 1)], f[(0, 1)], f[(0, 2)], f[(0, 3)]]
 }

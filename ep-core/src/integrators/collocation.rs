@@ -81,15 +81,17 @@ impl<const N: usize, const S: usize> Collocation<N, S> {
 #[inline(always)]
 fn max_abs<const N: usize>(v: &SVector<f64, N>) -> f64 {
     let mut m = 0.0f64;
+    let mut nan = false;
     for x in v.iter() {
         let a = x.abs();
-        if a > m {
-            m = a;
-        } else if a.is_nan() {
-            return f64::NAN;
-        }
+        m = if a > m { a } else { m };
+        nan |= a.is_nan();
     }
-    m
+    if nan {
+        f64::NAN
+    } else {
+        m
+    }
 }
 
 /// `max(a, b)` that keeps a NaN from either side (`f64::max` drops it).

@@ -150,7 +150,7 @@ pub(crate) fn run<F: VectorField<N> + ?Sized, const N: usize>(
                     return Err(Error::NonFiniteState { t, step });
                 }
                 t = if last { cfg.t_end } else { t + h_try };
-                rec.offer(step, t, x.value(), last);
+                rec.offer(t, x.value(), last);
                 if last {
                     return Ok(rec.finish(*stats));
                 }

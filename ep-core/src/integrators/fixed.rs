@@ -56,12 +56,8 @@ where
     let n = step_count(cfg.t0, cfg.t_end, h, cfg.max_steps)?;
     let mut rec = Recorder::new(cfg.method, cfg.record_every, cfg.t0, cfg.x0, Some(n));
     let mut x = Compensated::new(cfg.x0);
+    let mut t = cfg.t0;
     for k in 1..=n {
-        let t = if k == 1 {
-            cfg.t0
-        } else {
-            cfg.t0 + (k - 1) as f64 * h
-        };
         let last = k == n;
         let (t_next, hk) = if last {
             (cfg.t_end, cfg.t_end - t)
@@ -74,7 +70,8 @@ where
             return Err(Error::NonFiniteState { t, step: k });
         }
         stats.steps = k;
-        rec.offer(k, t_next, x.value(), last);
+        rec.offer(t_next, x.value(), last);
+        t = t_next;
     }
     Ok(rec.finish(*stats))
 }

@@ -11,8 +11,8 @@ use super::errors::{unknown_name, CliError};
 use super::plot::Panel;
 use super::progress::{Progress, Tracked};
 use super::system::{
-    CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo, Linearization, RunDefaults, RunResult, RunSettings,
-    Series, SweepQuery, SweepResult, SweepTarget,
+    CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo, Linearization, RunDefaults,
+    RunResult, RunSettings, Series, SweepQuery, SweepResult, SweepTarget,
 };
 use ep_core::diagnostics::Deviation;
 use ep_core::nalgebra::SVector;
@@ -28,7 +28,8 @@ pub const MAX_RECORDED: f64 = 2e7;
 pub const MAX_STEPS_FOR_PANELS: f64 = 5e6;
 
 /// How to build an equilibrium of a family: the state, or a message saying why there is none.
-pub type EquilibriumFn<S, const N: usize> = fn(&S, &EquilibriumChoice) -> Result<SVector<f64, N>, String>;
+pub type EquilibriumFn<S, const N: usize> =
+    fn(&S, &EquilibriumChoice) -> Result<SVector<f64, N>, String>;
 
 /// System-specific pictures from a trajectory recorded at every step.
 pub type PanelsFn<S, const N: usize> = fn(&S, &Trajectory<N>) -> Result<Vec<Panel>, Error>;
@@ -83,15 +84,26 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> Declared<S, N> {
     }
 
     /// Integrate, optionally through the progress tracker.
-    fn integrate(&self, x0: SVector<f64, N>, st: &RunSettings, record_every: usize) -> Result<Trajectory<N>, Error> {
-        let dt = st.dt.or((!st.method.is_adaptive()).then_some(self.spec.defaults.dt));
+    fn integrate(
+        &self,
+        x0: SVector<f64, N>,
+        st: &RunSettings,
+        record_every: usize,
+    ) -> Result<Trajectory<N>, Error> {
+        let dt = st
+            .dt
+            .or((!st.method.is_adaptive()).then_some(self.spec.defaults.dt));
         fn configure<'a, F: VectorField<N> + ?Sized, const N: usize>(
             sim: Simulation<'a, F, N>,
             st: &RunSettings,
             dt: Option<f64>,
             record_every: usize,
         ) -> Simulation<'a, F, N> {
-            let sim = sim.method(st.method).t_end(st.t_end).tolerance(st.rtol, st.atol).record_every(record_every);
+            let sim = sim
+                .method(st.method)
+                .t_end(st.t_end)
+                .tolerance(st.rtol, st.atol)
+                .record_every(record_every);
             match dt {
                 Some(dt) => sim.dt(dt),
                 None => sim,
@@ -132,8 +144,17 @@ pub fn deviation(times: &[f64], values: &[f64]) -> Deviation {
             time = t;
         }
     }
-    let relative = if initial.abs() >= f64::MIN_POSITIVE { absolute / initial.abs() } else { absolute };
-    Deviation { initial, absolute, relative, time }
+    let relative = if initial.abs() >= f64::MIN_POSITIVE {
+        absolute / initial.abs()
+    } else {
+        absolute
+    };
+    Deviation {
+        initial,
+        absolute,
+        relative,
+        time,
+    }
 }
 
 impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declared<S, N> {
@@ -155,7 +176,9 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
             (None, "poincare") => "poincaré".to_string(),
             (None, other) => format!("{other} ({}-dimensional)", info.basis.len()),
         };
-        info.advected.iter().fold(base, |acc, a| format!("{acc} ⋉ R^{}", a.components.len()))
+        info.advected
+            .iter()
+            .fold(base, |acc, a| format!("{acc} ⋉ R^{}", a.components.len()))
     }
 
     fn state_names(&self) -> Vec<&'static str> {
@@ -198,11 +221,19 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
 
     fn simulate(&self, x0: &[f64], st: &RunSettings) -> Result<RunResult, CliError> {
         if x0.len() != N {
-            return Err(CliError::usage(format!("{}: the state has {} components, expected {N}", self.spec.name, x0.len())));
+            return Err(CliError::usage(format!(
+                "{}: the state has {} components, expected {N}",
+                self.spec.name,
+                x0.len()
+            )));
         }
         let x0 = SVector::<f64, N>::from_column_slice(x0);
         let dt = st.dt.unwrap_or(self.spec.defaults.dt);
-        let steps = if st.method.is_adaptive() { 0.0 } else { (st.t_end / dt).ceil() };
+        let steps = if st.method.is_adaptive() {
+            0.0
+        } else {
+            (st.t_end / dt).ceil()
+        };
         if steps / st.record_every as f64 > MAX_RECORDED {
             return Err(CliError::usage(format!(
                 "the run would record {steps:.3e} states (t_end / dt / record-every); raise --record-every or --dt"
@@ -226,7 +257,9 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
             _ => Vec::new(),
         };
         let last = traj.len() - 1;
-        let keep: Vec<usize> = (0..traj.len()).filter(|&k| k % (st.record_every / record) == 0 || k == last).collect();
+        let keep: Vec<usize> = (0..traj.len())
+            .filter(|&k| k % (st.record_every / record) == 0 || k == last)
+            .collect();
         let times: Vec<f64> = keep.iter().map(|&k| traj.times()[k]).collect();
         let kept: Vec<&SVector<f64, N>> = keep.iter().map(|&k| &traj.states()[k]).collect();
         let energy: Vec<f64> = kept.iter().map(|x| self.sys.energy(x)).collect();
@@ -237,15 +270,26 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
             .iter()
             .enumerate()
             .map(|(i, &name)| {
-                let values: Vec<f64> = conserved.iter().map(|c| c.get(i).copied().unwrap_or(f64::NAN)).collect();
-                Series { name, deviation: deviation(&times, &values), values }
+                let values: Vec<f64> = conserved
+                    .iter()
+                    .map(|c| c.get(i).copied().unwrap_or(f64::NAN))
+                    .collect();
+                Series {
+                    name,
+                    deviation: deviation(&times, &values),
+                    values,
+                }
             })
             .collect();
         Ok(RunResult {
             method: st.method,
             state_names: self.state_names(),
             states: kept.iter().flat_map(|x| x.iter().copied()).collect(),
-            energy: Some(Series { name: "energy", deviation: deviation(&times, &energy), values: energy }),
+            energy: Some(Series {
+                name: "energy",
+                deviation: deviation(&times, &energy),
+                values: energy,
+            }),
             times,
             invariants,
             stats: *traj.stats(),
@@ -265,7 +309,11 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
 
     fn linearize_state(&self, x: &[f64]) -> Result<Linearization, CliError> {
         if x.len() != N {
-            return Err(CliError::usage(format!("{}: the state has {} components, expected {N}", self.spec.name, x.len())));
+            return Err(CliError::usage(format!(
+                "{}: the state has {} components, expected {N}",
+                self.spec.name,
+                x.len()
+            )));
         }
         let x = SVector::<f64, N>::from_column_slice(x);
         Ok(Self::linearization(&x, stability::spectrum(&self.sys, &x)?))
@@ -288,7 +336,8 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
         member(q.to)?;
         let transition = stability::loss_of_stability_jacobian(
             |p| {
-                let (sys, x) = member(p).map_err(|e| Error::invalid("equilibrium", p, e.message()))?;
+                let (sys, x) =
+                    member(p).map_err(|e| Error::invalid("equilibrium", p, e.message()))?;
                 stability::equilibrium_jacobian(&sys, &x)
             },
             q.from,
@@ -309,6 +358,9 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
     }
 
     fn boxed_clone(&self) -> Box<dyn CliSystem> {
-        Box::new(Declared { sys: self.sys.clone(), spec: self.spec })
+        Box::new(Declared {
+            sys: self.sys.clone(),
+            spec: self.spec,
+        })
     }
 }

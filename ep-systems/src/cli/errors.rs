@@ -33,12 +33,18 @@ pub struct CliError {
 impl CliError {
     /// Bad input.
     pub fn usage(message: impl Into<String>) -> Self {
-        CliError { kind: ErrorKind::Usage, message: one_line(message.into()) }
+        CliError {
+            kind: ErrorKind::Usage,
+            message: one_line(message.into()),
+        }
     }
 
     /// A numerical failure.
     pub fn numerical(message: impl Into<String>) -> Self {
-        CliError { kind: ErrorKind::Numerical, message: one_line(message.into()) }
+        CliError {
+            kind: ErrorKind::Numerical,
+            message: one_line(message.into()),
+        }
     }
 
     /// The message, guaranteed to be a single line.
@@ -56,7 +62,10 @@ impl CliError {
 
     /// The same error with `context` (e.g. the system's name) in front of the message.
     pub fn context(self, context: impl fmt::Display) -> Self {
-        CliError { kind: self.kind, message: format!("{context}: {}", self.message) }
+        CliError {
+            kind: self.kind,
+            message: format!("{context}: {}", self.message),
+        }
     }
 }
 
@@ -86,7 +95,12 @@ fn one_line(message: String) -> String {
     if !message.contains('\n') {
         return message;
     }
-    message.lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ")
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// "unknown {what} `given`; did you mean `a`? (valid: a, b, c)".
@@ -97,10 +111,17 @@ pub fn unknown_name(what: &str, given: &str, valid: &[&str]) -> CliError {
         [one] => format!("; did you mean `{one}`?"),
         many => format!(
             "; did you mean {}?",
-            many.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" or ")
+            many.iter()
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(" or ")
         ),
     };
-    let list = if valid.is_empty() { "none".to_string() } else { valid.join(", ") };
+    let list = if valid.is_empty() {
+        "none".to_string()
+    } else {
+        valid.join(", ")
+    };
     CliError::usage(format!("unknown {what} `{given}`{hint} (valid: {list})"))
 }
 
@@ -111,11 +132,22 @@ pub fn unknown_name(what: &str, given: &str, valid: &[&str]) -> CliError {
 pub fn closest<'a>(given: &str, valid: &[&'a str]) -> Vec<&'a str> {
     let norm = |s: &str| s.to_ascii_lowercase().replace('_', "-");
     let g = norm(given);
-    let distances: Vec<(usize, &'a str)> =
-        valid.iter().map(|&v| (levenshtein(&g, &norm(v)), v)).collect();
+    let distances: Vec<(usize, &'a str)> = valid
+        .iter()
+        .map(|&v| (levenshtein(&g, &norm(v)), v))
+        .collect();
     let threshold = 2.max(g.chars().count() / 3);
-    if let Some(best) = distances.iter().map(|&(d, _)| d).min().filter(|&d| d <= threshold) {
-        return distances.iter().filter(|&&(d, _)| d == best).map(|&(_, v)| v).collect();
+    if let Some(best) = distances
+        .iter()
+        .map(|&(d, _)| d)
+        .min()
+        .filter(|&d| d <= threshold)
+    {
+        return distances
+            .iter()
+            .filter(|&&(d, _)| d == best)
+            .map(|&(_, v)| v)
+            .collect();
     }
     if g.is_empty() {
         return Vec::new();
@@ -167,14 +199,20 @@ mod tests {
         assert_eq!(closest("heavy_top", &systems), vec!["heavy-top"]);
         assert_eq!(closest("lagrange", &systems), vec!["lagrange-top"]);
         assert_eq!(closest("pendulum", &systems), Vec::<&str>::new());
-        assert_eq!(closest("i4", &["i1", "i2", "i3", "m"]), vec!["i1", "i2", "i3"]);
+        assert_eq!(
+            closest("i4", &["i1", "i2", "i3", "m"]),
+            vec!["i1", "i2", "i3"]
+        );
     }
 
     #[test]
     fn unknown_name_is_one_line_with_hint_and_list() {
         let e = unknown_name("parameter", "i9", &["i1", "m"]);
         assert_eq!(e.exit_code(), EXIT_USAGE);
-        assert_eq!(e.message(), "unknown parameter `i9`; did you mean `i1`? (valid: i1, m)");
+        assert_eq!(
+            e.message(),
+            "unknown parameter `i9`; did you mean `i1`? (valid: i1, m)"
+        );
     }
 
     #[test]

@@ -7,17 +7,28 @@
 //! `axis`, ...) are not fields of the system: they pick the member of the family.
 
 use super::system::{EquilibriumChoice, FamilyInfo, FamilyParam};
-use crate::{FreeRigidBody, HeavyTop, Kirchhoff, KovalevskayaTop, LagrangeTop, ManakovTop, RigidBodySo4};
+use crate::{
+    FreeRigidBody, HeavyTop, Kirchhoff, KovalevskayaTop, LagrangeTop, ManakovTop, RigidBodySo4,
+};
 use ep_core::nalgebra::{SVector, Vector3};
 
 const AXES: &[f64] = &[1.0, 2.0, 3.0];
 const PLANES: &[f64] = &[12.0, 13.0, 14.0, 23.0, 24.0, 34.0];
 
-const AXIS: FamilyParam =
-    FamilyParam { name: "axis", default: 3.0, choices: AXES, help: "principal axis, 1, 2 or 3" };
+const AXIS: FamilyParam = FamilyParam {
+    name: "axis",
+    default: 3.0,
+    choices: AXES,
+    help: "principal axis, 1, 2 or 3",
+};
 
 const fn spin(default: f64) -> FamilyParam {
-    FamilyParam { name: "spin", default, choices: &[], help: "angular velocity about the axis" }
+    FamilyParam {
+        name: "spin",
+        default,
+        choices: &[],
+        help: "angular velocity about the axis",
+    }
 }
 
 /// The free rigid body's steady rotations.
@@ -49,12 +60,16 @@ pub static HEAVY_TOP: [FamilyInfo; 2] = top_families!(
 );
 
 /// The Lagrange top: the sleeping top (stable above spin = 2 sqrt(i1 m g l) / i3).
-pub static LAGRANGE_TOP: [FamilyInfo; 2] =
-    top_families!(5.0, "the sleeping top: upright, spinning about the symmetry axis");
+pub static LAGRANGE_TOP: [FamilyInfo; 2] = top_families!(
+    5.0,
+    "the sleeping top: upright, spinning about the symmetry axis"
+);
 
 /// The Kovalevskaya top (centre of mass on body axis 1).
-pub static KOVALEVSKAYA_TOP: [FamilyInfo; 2] =
-    top_families!(5.0, "centre of mass straight above the fixed point, spinning about body axis 1");
+pub static KOVALEVSKAYA_TOP: [FamilyInfo; 2] = top_families!(
+    5.0,
+    "centre of mass straight above the fixed point, spinning about body axis 1"
+);
 
 /// Kirchhoff's body: rotation about and translation along one principal axis.
 pub static KIRCHHOFF: [FamilyInfo; 1] = [FamilyInfo {
@@ -72,7 +87,12 @@ pub static SO4: [FamilyInfo; 1] = [FamilyInfo {
     name: "plane",
     help: "steady rotation in the coordinate plane ij: M = I_ij spin e_ij",
     params: &[
-        FamilyParam { name: "plane", default: 12.0, choices: PLANES, help: "the plane: 12, 13, 14, 23, 24 or 34" },
+        FamilyParam {
+            name: "plane",
+            default: 12.0,
+            choices: PLANES,
+            help: "the plane: 12, 13, 14, 23, 24 or 34",
+        },
         spin(1.0),
     ],
 }];
@@ -83,7 +103,10 @@ fn axis_index(at: &EquilibriumChoice) -> usize {
 }
 
 /// Steady rotation of the free rigid body.
-pub fn free_rigid_body(s: &FreeRigidBody, at: &EquilibriumChoice) -> Result<SVector<f64, 3>, String> {
+pub fn free_rigid_body(
+    s: &FreeRigidBody,
+    at: &EquilibriumChoice,
+) -> Result<SVector<f64, 3>, String> {
     let k = axis_index(at);
     let mut x = SVector::<f64, 3>::zeros();
     x[k] = [s.i1, s.i2, s.i3][k] * at.get("spin");
@@ -97,11 +120,19 @@ pub fn free_rigid_body(s: &FreeRigidBody, at: &EquilibriumChoice) -> Result<SVec
 /// the fixed point. The gravity torque `m g Gamma x chi` then vanishes, and `Pi x Omega = 0`
 /// with `Omega = spin d` needs `I d` parallel to `d`: `d` on a principal axis, unless the top
 /// is at rest.
-pub fn top(inertia: [f64; 3], chi: [f64; 3], sign: f64, spin: f64) -> Result<SVector<f64, 6>, String> {
+pub fn top(
+    inertia: [f64; 3],
+    chi: [f64; 3],
+    sign: f64,
+    spin: f64,
+) -> Result<SVector<f64, 6>, String> {
     let chi = Vector3::from(chi);
     let c = chi.norm();
     if !(c > 0.0 && c.is_finite()) {
-        return Err("the centre of mass is at the fixed point (chi = 0), so no attitude is singled out".into());
+        return Err(
+            "the centre of mass is at the fixed point (chi = 0), so no attitude is singled out"
+                .into(),
+        );
     }
     let d = chi / c;
     let pi = Vector3::new(inertia[0] * d[0], inertia[1] * d[1], inertia[2] * d[2]) * spin;
@@ -112,7 +143,9 @@ pub fn top(inertia: [f64; 3], chi: [f64; 3], sign: f64, spin: f64) -> Result<SVe
         ));
     }
     let g = d * sign;
-    Ok(SVector::<f64, 6>::from([pi[0], pi[1], pi[2], g[0], g[1], g[2]]))
+    Ok(SVector::<f64, 6>::from([
+        pi[0], pi[1], pi[2], g[0], g[1], g[2],
+    ]))
 }
 
 /// `+1` for `upright`, `-1` for `hanging`.
@@ -126,17 +159,35 @@ fn top_sign(at: &EquilibriumChoice) -> f64 {
 
 /// The heavy top's upright and hanging equilibria.
 pub fn heavy_top(s: &HeavyTop, at: &EquilibriumChoice) -> Result<SVector<f64, 6>, String> {
-    top([s.i1, s.i2, s.i3], [s.chi1, s.chi2, s.chi3], top_sign(at), at.get("spin"))
+    top(
+        [s.i1, s.i2, s.i3],
+        [s.chi1, s.chi2, s.chi3],
+        top_sign(at),
+        at.get("spin"),
+    )
 }
 
 /// The Lagrange top's sleeping (and hanging) equilibria.
 pub fn lagrange_top(s: &LagrangeTop, at: &EquilibriumChoice) -> Result<SVector<f64, 6>, String> {
-    top([s.i1, s.i1, s.i3], [0.0, 0.0, s.l], top_sign(at), at.get("spin"))
+    top(
+        [s.i1, s.i1, s.i3],
+        [0.0, 0.0, s.l],
+        top_sign(at),
+        at.get("spin"),
+    )
 }
 
 /// The Kovalevskaya top's upright and hanging equilibria (`I = (2, 2, 1)`).
-pub fn kovalevskaya_top(s: &KovalevskayaTop, at: &EquilibriumChoice) -> Result<SVector<f64, 6>, String> {
-    top([2.0, 2.0, 1.0], [s.l, 0.0, 0.0], top_sign(at), at.get("spin"))
+pub fn kovalevskaya_top(
+    s: &KovalevskayaTop,
+    at: &EquilibriumChoice,
+) -> Result<SVector<f64, 6>, String> {
+    top(
+        [2.0, 2.0, 1.0],
+        [s.l, 0.0, 0.0],
+        top_sign(at),
+        at.get("spin"),
+    )
 }
 
 /// Kirchhoff's steady screw motions along a principal axis.
@@ -182,8 +233,12 @@ mod tests {
         assert_eq!(x.as_slice(), &[0.0, 0.0, 2.0, 0.0, 0.0, 1.0]);
         let x = top([1.0, 1.0, 0.5], [0.0, 0.0, 2.0], -1.0, 4.0).unwrap();
         assert_eq!(x[5], -1.0);
-        assert!(top([1.0, 1.5, 2.5], [0.1, 0.2, 0.9], 1.0, 1.0).unwrap_err().contains("principal axis"));
+        assert!(top([1.0, 1.5, 2.5], [0.1, 0.2, 0.9], 1.0, 1.0)
+            .unwrap_err()
+            .contains("principal axis"));
         assert!(top([1.0, 1.5, 2.5], [0.1, 0.2, 0.9], 1.0, 0.0).is_ok());
-        assert!(top([1.0, 1.0, 1.0], [0.0, 0.0, 0.0], 1.0, 0.0).unwrap_err().contains("chi = 0"));
+        assert!(top([1.0, 1.0, 1.0], [0.0, 0.0, 0.0], 1.0, 0.0)
+            .unwrap_err()
+            .contains("chi = 0"));
     }
 }

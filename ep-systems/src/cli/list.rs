@@ -10,7 +10,11 @@ use std::fmt::Write as _;
 
 /// `upright(spin=5)` for people.
 pub fn family_text(f: &FamilyInfo) -> String {
-    let params: Vec<String> = f.params.iter().map(|p| format!("{}={}", p.name, short(p.default))).collect();
+    let params: Vec<String> = f
+        .params
+        .iter()
+        .map(|p| format!("{}={}", p.name, short(p.default)))
+        .collect();
     format!("{}({})", f.name, params.join(", "))
 }
 
@@ -27,8 +31,22 @@ pub fn describe(sys: &dyn CliSystem) -> String {
     let _ = writeln!(out, "  state ({})   {}", names.len(), names.join(" "));
     let _ = writeln!(out, "  parameters  {}", assignments(&sys.parameters()));
     let _ = writeln!(out, "  conserved   {}", invariants.join(", "));
-    let _ = writeln!(out, "  equilibria  {}", if families.is_empty() { "none".to_string() } else { families.join(", ") });
-    let _ = writeln!(out, "  defaults    {}, dt = {}, t_end = {}", d.method, short(d.dt), short(d.t_end));
+    let _ = writeln!(
+        out,
+        "  equilibria  {}",
+        if families.is_empty() {
+            "none".to_string()
+        } else {
+            families.join(", ")
+        }
+    );
+    let _ = writeln!(
+        out,
+        "  defaults    {}, dt = {}, t_end = {}",
+        d.method,
+        short(d.dt),
+        short(d.t_end)
+    );
     out
 }
 
@@ -73,7 +91,13 @@ pub fn families_help() -> String {
     );
     for sys in registry::all() {
         for f in sys.families() {
-            let _ = writeln!(out, "  {:<17} {:<28} {}", sys.name(), family_text(f), f.help);
+            let _ = writeln!(
+                out,
+                "  {:<17} {:<28} {}",
+                sys.name(),
+                family_text(f),
+                f.help
+            );
         }
     }
     out.push_str(

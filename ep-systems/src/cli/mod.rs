@@ -86,7 +86,12 @@ fn clap_error(e: &clap::Error) -> CliError {
         }
     }
     if parts.is_empty() {
-        parts.push(text.lines().next().unwrap_or("invalid arguments").to_string());
+        parts.push(
+            text.lines()
+                .next()
+                .unwrap_or("invalid arguments")
+                .to_string(),
+        );
     }
     CliError::usage(format!("{} (see ep --help)", parts.join("; ")))
 }
@@ -109,7 +114,12 @@ where
     let cli = Cli::from_arg_matches(&matches).map_err(|e| clap_error(&e))?;
     let quiet = cli.quiet;
     match &cli.command {
-        None => crate::demo::run(&DemoArgs { out_dir: "ep-out".into() }, quiet),
+        None => crate::demo::run(
+            &DemoArgs {
+                out_dir: "ep-out".into(),
+            },
+            quiet,
+        ),
         Some(Command::Demo(a)) => crate::demo::run(a, quiet),
         Some(Command::List(a)) => list::run(a),
         Some(Command::Equations(a)) => equations::run(a),

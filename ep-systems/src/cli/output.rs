@@ -34,7 +34,10 @@ impl OutputFile {
     /// Open `path` for one of `allowed` formats (by extension), without truncating yet. A
     /// missing directory, a read-only location or a wrong extension is a usage error.
     pub fn open(path: &Path, flag: &str, allowed: &[Format]) -> Result<OutputFile, CliError> {
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
         let format = match ext.as_deref() {
             Some("csv") => Format::Csv,
             Some("json") => Format::Json,
@@ -63,8 +66,15 @@ impl OutputFile {
             .create(true)
             .truncate(false)
             .open(path)
-            .map_err(|e| CliError::usage(format!("{flag} `{}`: cannot write: {e}", path.display())))?;
-        Ok(OutputFile { path: path.to_path_buf(), file, created: !existed, format })
+            .map_err(|e| {
+                CliError::usage(format!("{flag} `{}`: cannot write: {e}", path.display()))
+            })?;
+        Ok(OutputFile {
+            path: path.to_path_buf(),
+            file,
+            created: !existed,
+            format,
+        })
     }
 
     /// The path.
@@ -74,7 +84,9 @@ impl OutputFile {
 
     /// Replace the file's contents.
     pub fn write_all(self, bytes: &[u8]) -> Result<(), CliError> {
-        let fail = |e: std::io::Error| CliError::usage(format!("cannot write `{}`: {e}", self.path.display()));
+        let fail = |e: std::io::Error| {
+            CliError::usage(format!("cannot write `{}`: {e}", self.path.display()))
+        };
         self.file.set_len(0).map_err(fail)?;
         let mut w = BufWriter::new(&self.file);
         w.write_all(bytes).map_err(fail)?;
@@ -114,7 +126,12 @@ pub fn csv(run: &RunResult) -> String {
 
 /// The parameters as a JSON object.
 fn parameters(sys: &dyn CliSystem) -> Value {
-    Value::Object(sys.parameters().into_iter().map(|(n, v)| (n.to_string(), json!(v))).collect())
+    Value::Object(
+        sys.parameters()
+            .into_iter()
+            .map(|(n, v)| (n.to_string(), json!(v)))
+            .collect(),
+    )
 }
 
 /// The summary of a run (`ep simulate --json`). Pinned keys: `system`, `method`, `t_end`,
@@ -130,9 +147,16 @@ pub fn summary_json(sys: &dyn CliSystem, run: &RunResult, settings: Value) -> Va
             "at_t": s.deviation.time,
         })
     };
-    let max_inv: Map<String, Value> =
-        run.invariants.iter().map(|s| (s.name.to_string(), json!(s.deviation.relative))).collect();
-    let inv_detail: Map<String, Value> = run.invariants.iter().map(|s| (s.name.to_string(), detail(s))).collect();
+    let max_inv: Map<String, Value> = run
+        .invariants
+        .iter()
+        .map(|s| (s.name.to_string(), json!(s.deviation.relative)))
+        .collect();
+    let inv_detail: Map<String, Value> = run
+        .invariants
+        .iter()
+        .map(|s| (s.name.to_string(), detail(s)))
+        .collect();
     let stats = &run.stats;
     json!({
         "system": sys.name(),
@@ -163,12 +187,18 @@ pub fn summary_json(sys: &dyn CliSystem, run: &RunResult, settings: Value) -> Va
 pub fn trajectory_json(sys: &dyn CliSystem, run: &RunResult, settings: Value) -> Value {
     let mut v = summary_json(sys, run, settings);
     let states: Vec<&[f64]> = (0..run.times.len()).map(|k| run.state(k)).collect();
-    let invariants: Map<String, Value> =
-        run.invariants.iter().map(|s| (s.name.to_string(), json!(s.values))).collect();
+    let invariants: Map<String, Value> = run
+        .invariants
+        .iter()
+        .map(|s| (s.name.to_string(), json!(s.values)))
+        .collect();
     if let Value::Object(m) = &mut v {
         m.insert("times".into(), json!(run.times));
         m.insert("states".into(), json!(states));
-        m.insert("energy_values".into(), json!(run.energy.as_ref().map(|s| &s.values)));
+        m.insert(
+            "energy_values".into(),
+            json!(run.energy.as_ref().map(|s| &s.values)),
+        );
         m.insert("invariant_values".into(), Value::Object(invariants));
     }
     v
@@ -178,13 +208,24 @@ pub fn trajectory_json(sys: &dyn CliSystem, run: &RunResult, settings: Value) ->
 /// and the verdict.
 pub fn linearization_json(state_names: &[&str], lin: &Linearization) -> Map<String, Value> {
     let mut m = Map::new();
-    m.insert("eigenvalues".into(), json!(lin.eigenvalues.iter().map(|&(re, im)| [re, im]).collect::<Vec<_>>()));
+    m.insert(
+        "eigenvalues".into(),
+        json!(lin
+            .eigenvalues
+            .iter()
+            .map(|&(re, im)| [re, im])
+            .collect::<Vec<_>>()),
+    );
     m.insert("state_names".into(), json!(state_names));
     m.insert("equilibrium_state".into(), json!(lin.state));
     m.insert("jacobian_norm".into(), json!(lin.jacobian_norm));
     m.insert(
         "largest_real_part".into(),
-        json!(lin.eigenvalues.iter().map(|e| e.0).fold(f64::NEG_INFINITY, f64::max)),
+        json!(lin
+            .eigenvalues
+            .iter()
+            .map(|e| e.0)
+            .fold(f64::NEG_INFINITY, f64::max)),
     );
     m.insert("spectrally_stable".into(), json!(lin.spectrally_stable));
     m
@@ -210,7 +251,11 @@ pub fn short(v: f64) -> String {
 
 /// `name=value` pairs for people.
 pub fn assignments(pairs: &[(&str, f64)]) -> String {
-    pairs.iter().map(|(n, v)| format!("{n}={}", short(*v))).collect::<Vec<_>>().join(" ")
+    pairs
+        .iter()
+        .map(|(n, v)| format!("{n}={}", short(*v)))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 #[cfg(test)]
@@ -223,7 +268,8 @@ mod tests {
         assert_eq!(short(2.0 / 3.0), "0.666667");
         assert_eq!(short(1.5), "1.5");
         assert_eq!(short(-0.1), "-0.1");
-        assert_eq!(short(123456.0), "1.23456e5");
+        assert_eq!(short(123456.0), "123456");
+        assert_eq!(short(1234567.0), "1.23457e6");
         assert_eq!(short(1e-12), "1e-12");
         assert_eq!(short(0.0), "0");
     }
@@ -231,9 +277,15 @@ mod tests {
     #[test]
     fn wrong_extension_and_missing_directory_are_usage_errors() {
         let dir = std::env::temp_dir();
-        let e = OutputFile::open(&dir.join("x.txt"), "--out", &[Format::Csv, Format::Json]).unwrap_err();
+        let e = OutputFile::open(&dir.join("x.txt"), "--out", &[Format::Csv, Format::Json])
+            .unwrap_err();
         assert!(e.message().contains("must end in .csv or .json"), "{e}");
-        let e = OutputFile::open(Path::new("/nonexistent-dir-ep/x.csv"), "--out", &[Format::Csv]).unwrap_err();
+        let e = OutputFile::open(
+            Path::new("/nonexistent-dir-ep/x.csv"),
+            "--out",
+            &[Format::Csv],
+        )
+        .unwrap_err();
         assert_eq!(e.exit_code(), 2);
         assert!(e.message().contains("cannot write"), "{e}");
     }

@@ -99,7 +99,12 @@ pub fn time_series_panel(run: &RunResult, state_label: &str) -> Panel {
         .enumerate()
         .map(|(i, name)| Curve {
             label: name.to_string(),
-            points: run.times.iter().enumerate().map(|(k, &t)| (t, run.state(k)[i])).collect(),
+            points: run
+                .times
+                .iter()
+                .enumerate()
+                .map(|(k, &t)| (t, run.state(k)[i]))
+                .collect(),
             style: LineStyle::Solid,
         })
         .collect();
@@ -137,7 +142,10 @@ pub fn deviation_panel(run: &RunResult) -> Panel {
     let zeros = curves_have_zeros(&curves);
     Panel {
         title: if zeros {
-            format!("Conservation ({}); zero deviation on the bottom edge", run.method)
+            format!(
+                "Conservation ({}); zero deviation on the bottom edge",
+                run.method
+            )
         } else {
             format!("Conservation ({})", run.method)
         },
@@ -157,7 +165,9 @@ fn tick(v: f64) -> String {
 
 /// Whether any curve has an exact zero after its first point (drawn at the log axis' floor).
 fn curves_have_zeros(curves: &[Curve]) -> bool {
-    curves.iter().any(|c| c.points.iter().skip(1).any(|&(_, y)| y == 0.0))
+    curves
+        .iter()
+        .any(|c| c.points.iter().skip(1).any(|&(_, y)| y == 0.0))
 }
 
 /// The divisor that makes a deviation relative: `|q(0)|`, or 1 when `q(0)` is zero (as in
@@ -189,15 +199,21 @@ pub fn render_svg(title: &str, rows: &[Vec<Panel>]) -> Result<String, CliError> 
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
-        draw_figure(&root, title, rows).map_err(|e| CliError::numerical(format!("cannot draw the plot: {e}")))?;
-        root.present().map_err(|e| CliError::numerical(format!("cannot draw the plot: {e}")))?;
+        draw_figure(&root, title, rows)
+            .map_err(|e| CliError::numerical(format!("cannot draw the plot: {e}")))?;
+        root.present()
+            .map_err(|e| CliError::numerical(format!("cannot draw the plot: {e}")))?;
     }
     Ok(svg)
 }
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
-fn draw_figure<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, title: &str, rows: &[Vec<Panel>]) -> DrawResult
+fn draw_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    rows: &[Vec<Panel>],
+) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -214,7 +230,10 @@ where
 
 /// Split a row: an equal-aspect panel gets a cell about as wide as the row is high (a
 /// square plotting area once the axis labels are drawn), the others share the remaining width.
-fn split_row<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, row: &[Panel]) -> Vec<DrawingArea<DB, Shift>> {
+fn split_row<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    row: &[Panel],
+) -> Vec<DrawingArea<DB, Shift>> {
     let (w, h) = area.dim_in_pixel();
     let n = row.len().max(1) as u32;
     let squares = row.iter().filter(|p| p.equal_aspect).count() as u32;
@@ -265,7 +284,11 @@ fn ranges(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     }
     match panel.y_scale {
         Scale::Log => {
-            let (lo, hi) = if ys.0.is_finite() { (ys.0.max(LOG_FLOOR), ys.1.max(LOG_FLOOR)) } else { (LOG_FLOOR, LOG_FLOOR) };
+            let (lo, hi) = if ys.0.is_finite() {
+                (ys.0.max(LOG_FLOOR), ys.1.max(LOG_FLOOR))
+            } else {
+                (LOG_FLOOR, LOG_FLOOR)
+            };
             // Whole decades (plotters labels only the decades inside the range), with room
             // below the data for exact zeros, and at least three decades in all.
             // Two decades of headroom keep the legend (upper left) off the data.
@@ -284,10 +307,21 @@ fn ranges(panel: &Panel) -> ((f64, f64), (f64, f64)) {
             if panel.equal_aspect {
                 // A square window around the data with the same span on both axes, with room
                 // in a corner for a legend if there is one.
-                let room = if panel.curves.iter().any(|c| c.style == LineStyle::Solid && !c.label.is_empty()) { 1.45 } else { 1.1 };
+                let room = if panel
+                    .curves
+                    .iter()
+                    .any(|c| c.style == LineStyle::Solid && !c.label.is_empty())
+                {
+                    1.45
+                } else {
+                    1.1
+                };
                 let span = (xs.1 - xs.0).max(ys.1 - ys.0) * room;
                 let (cx, cy) = (0.5 * (xs.0 + xs.1), 0.5 * (ys.0 + ys.1));
-                return ((cx - span / 2.0, cx + span / 2.0), (cy - span / 2.0, cy + span / 2.0));
+                return (
+                    (cx - span / 2.0, cx + span / 2.0),
+                    (cy - span / 2.0, cy + span / 2.0),
+                );
             }
             let span = ys.1 - ys.0;
             (xs, (ys.0 - 0.05 * span, ys.1 + 0.05 * span))
@@ -335,8 +369,14 @@ where
                 .draw()?;
             for (k, c) in panel.curves.iter().enumerate() {
                 let colour = COLOURS[k % COLOURS.len()];
-                for (n, seg) in thin_segments(&c.points, panel.thinning).into_iter().enumerate() {
-                    let pts: Vec<(f64, f64)> = seg.into_iter().map(|(x, y)| (x, y.max(y0).log10())).collect();
+                for (n, seg) in thin_segments(&c.points, panel.thinning)
+                    .into_iter()
+                    .enumerate()
+                {
+                    let pts: Vec<(f64, f64)> = seg
+                        .into_iter()
+                        .map(|(x, y)| (x, y.max(y0).log10()))
+                        .collect();
                     let series = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
                     if n == 0 && legend(c) {
                         series.label(c.label.clone()).legend(move |(x, y)| {
@@ -373,7 +413,10 @@ where
                         COLOURS[(k - 1) % COLOURS.len()].stroke_width(2)
                     }
                 };
-                for (n, seg) in thin_segments(&c.points, panel.thinning).into_iter().enumerate() {
+                for (n, seg) in thin_segments(&c.points, panel.thinning)
+                    .into_iter()
+                    .enumerate()
+                {
                     let series = chart.draw_series(LineSeries::new(seg, style))?;
                     if n == 0 && legend(c) {
                         series.label(c.label.clone()).legend(move |(x, y)| {
@@ -385,13 +428,24 @@ where
             if outside {
                 // Drawn by hand in the right margin: plotters clips its own legend to the plot.
                 let (w, _) = area.dim_in_pixel();
-                let mut k = 0;
-                for c in panel.curves.iter().filter(|c| legend(c)) {
+                // Colours follow the solid curves' order, as in the drawing above.
+                let solid = panel
+                    .curves
+                    .iter()
+                    .filter(|c| c.style == LineStyle::Solid)
+                    .enumerate();
+                for (row, (k, c)) in solid.filter(|(_, c)| legend(c)).enumerate() {
                     let colour = COLOURS[k % COLOURS.len()];
-                    let (x, y) = (w as i32 - 84, 62 + 18 * k as i32);
-                    area.draw(&PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)))?;
-                    area.draw(&Text::new(c.label.clone(), (x + 26, y - 7), ("sans-serif", 13)))?;
-                    k += 1;
+                    let (x, y) = (w as i32 - 84, 62 + 18 * row as i32);
+                    area.draw(&PathElement::new(
+                        vec![(x, y), (x + 20, y)],
+                        colour.stroke_width(3),
+                    ))?;
+                    area.draw(&Text::new(
+                        c.label.clone(),
+                        (x + 26, y - 7),
+                        ("sans-serif", 13),
+                    ))?;
                 }
             } else if panel.curves.iter().any(legend) {
                 chart
@@ -459,11 +513,16 @@ pub fn thin(points: &[(f64, f64)], how: Thinning, max_points: usize) -> Vec<(f64
             out.extend(points.iter().step_by(k).copied());
         }
         Thinning::Envelope | Thinning::Max => {
-            let buckets = if how == Thinning::Envelope { (max_points / 2).max(1) } else { max_points };
+            let buckets = if how == Thinning::Envelope {
+                (max_points / 2).max(1)
+            } else {
+                max_points
+            };
             let size = points.len().div_ceil(buckets);
             for chunk in points.chunks(size) {
                 let by_y = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
-                let (Some(lo), Some(hi)) = (chunk.iter().min_by(by_y), chunk.iter().max_by(by_y)) else {
+                let (Some(lo), Some(hi)) = (chunk.iter().min_by(by_y), chunk.iter().max_by(by_y))
+                else {
                     continue;
                 };
                 if how == Thinning::Max {
@@ -500,7 +559,9 @@ mod tests {
 
     #[test]
     fn thinning_keeps_extremes_and_the_last_point() {
-        let pts: Vec<(f64, f64)> = (0..100_000).map(|k| (k as f64, if k == 31_337 { 9.0 } else { 0.0 })).collect();
+        let pts: Vec<(f64, f64)> = (0..100_000)
+            .map(|k| (k as f64, if k == 31_337 { 9.0 } else { 0.0 }))
+            .collect();
         for how in [Thinning::Envelope, Thinning::Max] {
             let t = thin(&pts, how, MAX_POINTS);
             assert!(t.len() <= MAX_POINTS + 1);
@@ -514,27 +575,53 @@ mod tests {
 
     #[test]
     fn non_finite_points_break_curves() {
-        let pts = [(0.0, 1.0), (1.0, 2.0), (f64::NAN, f64::NAN), (2.0, 3.0), (3.0, f64::INFINITY)];
-        assert_eq!(segments(&pts), vec![vec![(0.0, 1.0), (1.0, 2.0)], vec![(2.0, 3.0)]]);
+        let pts = [
+            (0.0, 1.0),
+            (1.0, 2.0),
+            (f64::NAN, f64::NAN),
+            (2.0, 3.0),
+            (3.0, f64::INFINITY),
+        ];
+        assert_eq!(
+            segments(&pts),
+            vec![vec![(0.0, 1.0), (1.0, 2.0)], vec![(2.0, 3.0)]]
+        );
         assert!(thin_segments(&[(f64::NAN, 0.0)], Thinning::Stride).is_empty());
     }
 
     #[test]
     fn log_ranges_cover_the_data_and_survive_zeros() {
-        let c = Curve { label: "e".into(), points: vec![(0.0, 0.0), (1.0, 1e-15), (2.0, 1e-12)], style: LineStyle::Solid };
+        let c = Curve {
+            label: "e".into(),
+            points: vec![(0.0, 0.0), (1.0, 1e-15), (2.0, 1e-12)],
+            style: LineStyle::Solid,
+        };
         let ((x0, x1), (y0, y1)) = ranges(&panel(vec![c], Scale::Log));
         assert_eq!((x0, x1), (0.0, 2.0));
         assert!(y0 <= 1e-15 && y1 >= 1e-12 && y0 > 0.0);
-        let zero = Curve { label: "z".into(), points: vec![(0.0, 0.0), (1.0, 0.0)], style: LineStyle::Solid };
+        let zero = Curve {
+            label: "z".into(),
+            points: vec![(0.0, 0.0), (1.0, 0.0)],
+            style: LineStyle::Solid,
+        };
         let (_, (y0, y1)) = ranges(&panel(vec![zero], Scale::Log));
         assert!(y0 > 0.0 && y1 > y0);
     }
 
     #[test]
     fn svg_has_labels_and_curves() {
-        let c = Curve { label: "p1".into(), points: vec![(0.0, 1.0), (1.0, 2.0)], style: LineStyle::Solid };
+        let c = Curve {
+            label: "p1".into(),
+            points: vec![(0.0, 1.0), (1.0, 2.0)],
+            style: LineStyle::Solid,
+        };
         let svg = render_svg("demo", &[vec![panel(vec![c], Scale::Linear)]]).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-        assert!(svg.contains(">p1<") && svg.contains(">demo<") && svg.contains("<polyline"));
+        // plotters puts each text on its own line inside <text>.
+        assert!(
+            svg.contains(">\np1\n</text>") && svg.contains(">\ndemo\n</text>"),
+            "{svg}"
+        );
+        assert!(svg.contains("<polyline"));
     }
 }

@@ -77,7 +77,9 @@ impl Progress {
         let mut bar = self.bar.borrow_mut();
         let bar = bar.get_or_insert_with(|| {
             let b = ProgressBar::with_draw_target(Some(TICKS), ProgressDrawTarget::stderr());
-            if let Ok(style) = ProgressStyle::with_template("{spinner} t {msg} [{bar:40}] {percent}% ({elapsed}, eta {eta})") {
+            if let Ok(style) = ProgressStyle::with_template(
+                "{spinner} t {msg} [{bar:40}] {percent}% ({elapsed}, eta {eta})",
+            ) {
                 b.set_style(style.progress_chars("=> "));
             }
             b
@@ -134,8 +136,18 @@ mod tests {
         let progress = Progress::new(0.0, 5.0);
         let tracked = Tracked::new(&top, &progress);
         for method in [Method::Gauss4, Method::Dopri5] {
-            let plain = Simulation::new(&top, x0).method(method).dt(0.01).t_end(5.0).run().unwrap();
-            let seen = Simulation::new(&tracked, x0).method(method).dt(0.01).t_end(5.0).run().unwrap();
+            let plain = Simulation::new(&top, x0)
+                .method(method)
+                .dt(0.01)
+                .t_end(5.0)
+                .run()
+                .unwrap();
+            let seen = Simulation::new(&tracked, x0)
+                .method(method)
+                .dt(0.01)
+                .t_end(5.0)
+                .run()
+                .unwrap();
             assert_eq!(plain.states(), seen.states());
             assert_eq!(plain.stats().steps, seen.stats().steps);
         }

@@ -11,7 +11,9 @@ use super::families;
 use super::nutation;
 use super::plot::Panel;
 use super::system::{CliSystem, RunDefaults};
-use crate::{FreeRigidBody, HeavyTop, Kirchhoff, KovalevskayaTop, LagrangeTop, ManakovTop, RigidBodySo4};
+use crate::{
+    FreeRigidBody, HeavyTop, Kirchhoff, KovalevskayaTop, LagrangeTop, ManakovTop, RigidBodySo4,
+};
 use ep_core::nalgebra::Vector3;
 use ep_core::{Error, Method, Trajectory};
 
@@ -51,7 +53,14 @@ static LAGRANGE_TOP: Spec<LagrangeTop, 6> = Spec {
     description: "symmetric heavy top with the centre of mass on the symmetry axis",
     algebra: None,
     state_label: "Π = body angular momentum, Γ = vertical in the body",
-    default_state: [0.0, 0.0, 3.0, 0.479_425_538_604_203, 0.0, 0.877_582_561_890_372_8],
+    default_state: [
+        0.0,
+        0.0,
+        3.0,
+        0.479_425_538_604_203,
+        0.0,
+        0.877_582_561_890_372_8,
+    ],
     defaults: defaults(Method::Gauss4, 0.005, 20.0),
     families: &families::LAGRANGE_TOP,
     equilibrium: families::lagrange_top,
@@ -115,11 +124,21 @@ fn heavy_top_panels(s: &HeavyTop, traj: &Trajectory<6>) -> Result<Vec<Panel>, Er
 }
 
 fn lagrange_top_panels(s: &LagrangeTop, traj: &Trajectory<6>) -> Result<Vec<Panel>, Error> {
-    Ok(vec![nutation::panel(s, traj, Vector3::z(), "the symmetry axis e3")?])
+    Ok(vec![nutation::panel(
+        s,
+        traj,
+        Vector3::z(),
+        "the symmetry axis e3",
+    )?])
 }
 
 fn kovalevskaya_top_panels(s: &KovalevskayaTop, traj: &Trajectory<6>) -> Result<Vec<Panel>, Error> {
-    Ok(vec![nutation::panel(s, traj, Vector3::x(), "e1 (towards the centre of mass)")?])
+    Ok(vec![nutation::panel(
+        s,
+        traj,
+        Vector3::x(),
+        "e1 (towards the centre of mass)",
+    )?])
 }
 
 /// Every system, with its default parameters.
@@ -159,7 +178,11 @@ mod tests {
     fn names_are_unique_kebab_case_and_found() {
         let names = names();
         for (k, n) in names.iter().enumerate() {
-            assert!(n.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-'), "{n}");
+            assert!(
+                n.chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-'),
+                "{n}"
+            );
             assert!(!names[..k].contains(n), "{n} twice");
             assert_eq!(find(n).unwrap().name(), *n);
         }
@@ -173,11 +196,25 @@ mod tests {
     #[test]
     fn defaults_are_consistent() {
         for sys in all() {
-            assert_eq!(sys.default_state().len(), sys.state_names().len(), "{}", sys.name());
-            assert!(!sys.families().is_empty(), "{} has no equilibria", sys.name());
+            assert_eq!(
+                sys.default_state().len(),
+                sys.state_names().len(),
+                "{}",
+                sys.name()
+            );
+            assert!(
+                !sys.families().is_empty(),
+                "{} has no equilibria",
+                sys.name()
+            );
             for family in sys.families() {
-                let at = EquilibriumChoice { family, args: family.params.iter().map(|p| p.default).collect() };
-                let lin = sys.linearize(&at).unwrap_or_else(|e| panic!("{} {}: {e}", sys.name(), family.name));
+                let at = EquilibriumChoice {
+                    family,
+                    args: family.params.iter().map(|p| p.default).collect(),
+                };
+                let lin = sys
+                    .linearize(&at)
+                    .unwrap_or_else(|e| panic!("{} {}: {e}", sys.name(), family.name));
                 assert_eq!(lin.eigenvalues.len(), sys.state_names().len());
             }
         }

@@ -13,7 +13,10 @@ use std::fmt::Write as _;
 use std::io::IsTerminal;
 
 /// The system with every `--set` applied.
-pub fn configured_system(name: &str, set: &[(String, f64)]) -> Result<Box<dyn CliSystem>, CliError> {
+pub fn configured_system(
+    name: &str,
+    set: &[(String, f64)],
+) -> Result<Box<dyn CliSystem>, CliError> {
     let mut sys = registry::find(name)?;
     for (param, value) in set {
         sys.set_parameter(param, *value)?;
@@ -64,8 +67,17 @@ pub fn run(args: &SimulateArgs, quiet: bool) -> Result<(), CliError> {
         progress: !quiet && std::io::stderr().is_terminal(),
     };
     // Open the outputs first: an unwritable path must not cost a run.
-    let out = args.out.as_deref().map(|p| OutputFile::open(p, "--out", &[Format::Csv, Format::Json])).transpose()?;
-    let svg = match args.plot.as_deref().map(|p| OutputFile::open(p, "--plot", &[Format::Svg])).transpose() {
+    let out = args
+        .out
+        .as_deref()
+        .map(|p| OutputFile::open(p, "--out", &[Format::Csv, Format::Json]))
+        .transpose()?;
+    let svg = match args
+        .plot
+        .as_deref()
+        .map(|p| OutputFile::open(p, "--plot", &[Format::Svg]))
+        .transpose()
+    {
         Ok(f) => f,
         Err(e) => {
             if let Some(o) = out {
@@ -84,7 +96,9 @@ pub fn run(args: &SimulateArgs, quiet: bool) -> Result<(), CliError> {
     let mut wrote = Vec::new();
     if let Some(o) = out {
         let text = match o.format {
-            Format::Json => output::trajectory_json(sys.as_ref(), &run, settings_json(&settings)).to_string(),
+            Format::Json => {
+                output::trajectory_json(sys.as_ref(), &run, settings_json(&settings)).to_string()
+            }
             _ => output::csv(&run),
         };
         wrote.push(("trajectory", o.path().display().to_string()));
@@ -104,7 +118,13 @@ pub fn run(args: &SimulateArgs, quiet: bool) -> Result<(), CliError> {
     if args.json {
         let mut v = output::summary_json(sys.as_ref(), &run, settings_json(&settings));
         if let Value::Object(m) = &mut v {
-            m.insert("files".into(), wrote.iter().map(|(k, p)| (k.to_string(), json!(p))).collect());
+            m.insert(
+                "files".into(),
+                wrote
+                    .iter()
+                    .map(|(k, p)| (k.to_string(), json!(p)))
+                    .collect(),
+            );
         }
         say!("{v}");
     } else {
@@ -121,14 +141,35 @@ pub fn summary_text(sys: &dyn CliSystem, run: &RunResult, st: &RunSettings) -> S
     let mut out = String::new();
     let step = match st.dt {
         Some(dt) if !st.method.is_adaptive() => format!("dt = {}", short(dt)),
-        _ => format!("adaptive, rtol = {}, atol = {}", short(st.rtol), short(st.atol)),
+        _ => format!(
+            "adaptive, rtol = {}, atol = {}",
+            short(st.rtol),
+            short(st.atol)
+        ),
     };
     let stats = &run.stats;
-    let _ = writeln!(out, "{} on {}: {}, {step}, t = 0 .. {}", sys.name(), sys.algebra(), run.method, short(st.t_end));
+    let _ = writeln!(
+        out,
+        "{} on {}: {}, {step}, t = 0 .. {}",
+        sys.name(),
+        sys.algebra(),
+        run.method,
+        short(st.t_end)
+    );
     let _ = writeln!(out, "parameters   {}", assignments(&sys.parameters()));
-    let pairs = |x: &[f64]| -> Vec<(&str, f64)> { run.state_names.iter().copied().zip(x.iter().copied()).collect() };
+    let pairs = |x: &[f64]| -> Vec<(&str, f64)> {
+        run.state_names
+            .iter()
+            .copied()
+            .zip(x.iter().copied())
+            .collect()
+    };
     let _ = writeln!(out, "initial      {}", assignments(&pairs(run.state(0))));
-    let _ = writeln!(out, "final        {}", assignments(&pairs(run.final_state())));
+    let _ = writeln!(
+        out,
+        "final        {}",
+        assignments(&pairs(run.final_state()))
+    );
     let _ = writeln!(
         out,
         "cost         {} steps, {} evaluations, {} rejected, {:.3} s ({} steps/s)",
@@ -138,11 +179,23 @@ pub fn summary_text(sys: &dyn CliSystem, run: &RunResult, st: &RunSettings) -> S
         stats.wall_time.as_secs_f64(),
         short(stats.steps_per_second())
     );
-    let _ = writeln!(out, "conservation over {} recorded states:", run.times.len());
-    let _ = writeln!(out, "  {:<22} {:>24} {:>11} {:>11}", "quantity", "initial", "max |dev|", "relative");
+    let _ = writeln!(
+        out,
+        "conservation over {} recorded states:",
+        run.times.len()
+    );
+    let _ = writeln!(
+        out,
+        "  {:<22} {:>24} {:>11} {:>11}",
+        "quantity", "initial", "max |dev|", "relative"
+    );
     for s in run.energy.iter().chain(run.invariants.iter()) {
         let d = &s.deviation;
-        let _ = writeln!(out, "  {:<22} {:>24.16e} {:>11.3e} {:>11.3e}", s.name, d.initial, d.absolute, d.relative);
+        let _ = writeln!(
+            out,
+            "  {:<22} {:>24.16e} {:>11.3e} {:>11.3e}",
+            s.name, d.initial, d.absolute, d.relative
+        );
     }
     out
 }

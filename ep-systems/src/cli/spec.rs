@@ -7,7 +7,10 @@ use ep_core::Method;
 
 /// A finite number.
 pub fn number(s: &str) -> Result<f64, String> {
-    let v: f64 = s.trim().parse().map_err(|_| format!("`{s}` is not a number"))?;
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
     if v.is_finite() {
         Ok(v)
     } else {
@@ -37,7 +40,10 @@ pub fn non_negative(s: &str) -> Result<f64, String> {
 
 /// A count `>= 1` (`--record-every`).
 pub fn count(s: &str) -> Result<usize, String> {
-    let v: usize = s.trim().parse().map_err(|_| format!("`{s}` is not a whole number"))?;
+    let v: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number"))?;
     if v >= 1 {
         Ok(v)
     } else {
@@ -102,7 +108,11 @@ pub fn sweep(s: &str) -> Result<SweepSpec, String> {
     if name.is_empty() {
         return Err(format!("missing parameter name in `{s}`"));
     }
-    Ok(SweepSpec { name: name.to_string(), from, to })
+    Ok(SweepSpec {
+        name: name.to_string(),
+        from,
+        to,
+    })
 }
 
 /// `--equilibrium [FAMILY][,NAME=VALUE]...`.
@@ -150,11 +160,15 @@ mod tests {
     fn assignments_states_methods() {
         assert_eq!(assignment("chi1=-0.1"), Ok(("chi1".to_string(), -0.1)));
         assert!(assignment("i1").unwrap_err().contains("NAME=VALUE"));
-        assert!(assignment("i1=x").unwrap_err().contains("`x` is not a number"));
+        assert!(assignment("i1=x")
+            .unwrap_err()
+            .contains("`x` is not a number"));
         assert_eq!(state("1,-2, 3e0"), Ok(vec![1.0, -2.0, 3.0]));
         assert!(state("1,,2").is_err());
         assert_eq!(method("gauss6"), Ok(Method::Gauss6));
-        assert!(method("gauss5").unwrap_err().contains("did you mean `gauss4` or `gauss6`?"));
+        assert!(method("gauss5")
+            .unwrap_err()
+            .contains("did you mean `gauss4` or `gauss6`?"));
     }
 
     #[test]

@@ -9,7 +9,9 @@ use super::args::StabilityArgs;
 use super::errors::{unknown_name, CliError};
 use super::output::{self, assignments, short};
 use super::simulate::configured_system;
-use super::system::{CliSystem, EquilibriumChoice, FamilyInfo, Linearization, SweepQuery, SweepTarget};
+use super::system::{
+    CliSystem, EquilibriumChoice, FamilyInfo, Linearization, SweepQuery, SweepTarget,
+};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
@@ -30,7 +32,11 @@ fn owner(sys: &dyn CliSystem, family: &FamilyInfo, name: &str) -> Result<Owner, 
     }
     let mut valid = system;
     valid.extend(family.params.iter().map(|p| p.name));
-    Err(unknown_name("parameter", name, &valid).context(format!("{} ({} equilibrium)", sys.name(), family.name)))
+    Err(unknown_name("parameter", name, &valid).context(format!(
+        "{} ({} equilibrium)",
+        sys.name(),
+        family.name
+    )))
 }
 
 /// Check a family parameter's value against its choices.
@@ -40,7 +46,12 @@ fn check_choice(family: &FamilyInfo, i: usize, value: f64) -> Result<(), CliErro
         return Ok(());
     }
     let choices: Vec<String> = p.choices.iter().map(|c| short(*c)).collect();
-    Err(CliError::usage(format!("`{}` must be one of {}, got {}", p.name, choices.join(", "), short(value))))
+    Err(CliError::usage(format!(
+        "`{}` must be one of {}, got {}",
+        p.name,
+        choices.join(", "),
+        short(value)
+    )))
 }
 
 /// Run `ep stability`.
@@ -49,10 +60,13 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
     let families = sys.families();
     let spec = args.equilibrium.clone().unwrap_or_default();
     let family: &'static FamilyInfo = match &spec.family {
-        Some(name) => families.iter().find(|f| f.name == name.as_str()).ok_or_else(|| {
-            let names: Vec<&str> = families.iter().map(|f| f.name).collect();
-            unknown_name("equilibrium", name, &names).context(sys.name())
-        })?,
+        Some(name) => families
+            .iter()
+            .find(|f| f.name == name.as_str())
+            .ok_or_else(|| {
+                let names: Vec<&str> = families.iter().map(|f| f.name).collect();
+                unknown_name("equilibrium", name, &names).context(sys.name())
+            })?,
         None if args.state.is_some() => families.first().unwrap_or(&NO_FAMILY),
         None => families
             .first()
@@ -68,20 +82,34 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
             }
         }
     }
-    let at = EquilibriumChoice { family, args: values };
+    let at = EquilibriumChoice {
+        family,
+        args: values,
+    };
     if let Some(x) = &args.state {
-        let lin = sys.linearize_state(&x.0).map_err(|e| e.context(sys.name()))?;
+        let lin = sys
+            .linearize_state(&x.0)
+            .map_err(|e| e.context(sys.name()))?;
         return report(sys.as_ref(), "the given state", &lin, None, args.json);
     }
     if let Some(sweep) = &args.sweep {
         let target = match owner(sys.as_ref(), family, &sweep.name)? {
             Owner::System => SweepTarget::System(sweep.name.clone()),
             Owner::Family(i) if !family.params[i].choices.is_empty() => {
-                return Err(CliError::usage(format!("`{}` takes discrete values and cannot be swept", sweep.name)));
+                return Err(CliError::usage(format!(
+                    "`{}` takes discrete values and cannot be swept",
+                    sweep.name
+                )));
             }
             Owner::Family(i) => SweepTarget::Family(i),
         };
-        let q = SweepQuery { target, name: sweep.name.clone(), from: sweep.from, to: sweep.to, rtol: args.rtol };
+        let q = SweepQuery {
+            target,
+            name: sweep.name.clone(),
+            from: sweep.from,
+            to: sweep.to,
+            rtol: args.rtol,
+        };
         let result = sys.sweep(&at, &q).map_err(|e| e.context(sys.name()))?;
         let heading = describe_choice(&at, Some(&sweep.name));
         let mut sweep_json = serde_json::Map::new();
@@ -93,7 +121,13 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
         sweep_json.insert("unstable_side".into(), json!(result.unstable_side));
         sweep_json.insert("iterations".into(), json!(result.iterations));
         if args.json {
-            return report(sys.as_ref(), &heading, &result.at_stable_side, Some(sweep_json), true);
+            return report(
+                sys.as_ref(),
+                &heading,
+                &result.at_stable_side,
+                Some(sweep_json),
+                true,
+            );
         }
         say!(
             "{}: {heading}, parameters {}",
@@ -108,15 +142,35 @@ pub fn run(args: &StabilityArgs) -> Result<(), CliError> {
             result.unstable_side,
             result.iterations
         );
-        say_raw!("{}", eigen_text(&sys.state_names(), &result.at_stable_side, &format!("at the stable side, {} = {}", sweep.name, result.stable_side)));
+        say_raw!(
+            "{}",
+            eigen_text(
+                &sys.state_names(),
+                &result.at_stable_side,
+                &format!(
+                    "at the stable side, {} = {}",
+                    sweep.name, result.stable_side
+                )
+            )
+        );
         return Ok(());
     }
     let lin = sys.linearize(&at).map_err(|e| e.context(sys.name()))?;
-    report(sys.as_ref(), &describe_choice(&at, None), &lin, None, args.json)
+    report(
+        sys.as_ref(),
+        &describe_choice(&at, None),
+        &lin,
+        None,
+        args.json,
+    )
 }
 
 /// Used only to label a `--state` linearization of a system without families.
-static NO_FAMILY: FamilyInfo = FamilyInfo { name: "state", help: "", params: &[] };
+static NO_FAMILY: FamilyInfo = FamilyInfo {
+    name: "state",
+    help: "",
+    params: &[],
+};
 
 /// The parameters without the swept one (its value is the result).
 fn without(pairs: &[(&'static str, f64)], name: &str) -> Vec<(&'static str, f64)> {
@@ -130,7 +184,13 @@ fn describe_choice(at: &EquilibriumChoice, swept: Option<&str>) -> String {
         .params
         .iter()
         .zip(&at.args)
-        .map(|(p, v)| if Some(p.name) == swept { format!("{} swept", p.name) } else { format!("{} = {}", p.name, short(*v)) })
+        .map(|(p, v)| {
+            if Some(p.name) == swept {
+                format!("{} swept", p.name)
+            } else {
+                format!("{} = {}", p.name, short(*v))
+            }
+        })
         .collect();
     if params.is_empty() {
         format!("{} equilibrium", at.family.name)
@@ -142,13 +202,25 @@ fn describe_choice(at: &EquilibriumChoice, swept: Option<&str>) -> String {
 /// The eigenvalues for people.
 fn eigen_text(names: &[&str], lin: &Linearization, when: &str) -> String {
     let mut out = String::new();
-    let pairs: Vec<(&str, f64)> = names.iter().copied().zip(lin.state.iter().copied()).collect();
+    let pairs: Vec<(&str, f64)> = names
+        .iter()
+        .copied()
+        .zip(lin.state.iter().copied())
+        .collect();
     let _ = writeln!(out, "equilibrium  {}", assignments(&pairs));
-    let _ = writeln!(out, "eigenvalues of the linearization {when} (|J|_F = {}):", short(lin.jacobian_norm));
+    let _ = writeln!(
+        out,
+        "eigenvalues of the linearization {when} (|J|_F = {}):",
+        short(lin.jacobian_norm)
+    );
     for (re, im) in &lin.eigenvalues {
         let _ = writeln!(out, "  {re:>+24.15e} {im:>+24.15e} i");
     }
-    let largest = lin.eigenvalues.iter().map(|e| e.0).fold(f64::NEG_INFINITY, f64::max);
+    let largest = lin
+        .eigenvalues
+        .iter()
+        .map(|e| e.0)
+        .fold(f64::NEG_INFINITY, f64::max);
     let verdict = if lin.spectrally_stable {
         "spectrally stable (every real part is zero to the neutral tolerance)".to_string()
     } else {
@@ -172,7 +244,12 @@ fn report(
         m.insert("equilibrium".into(), json!(heading));
         m.insert(
             "parameters".into(),
-            Value::Object(sys.parameters().into_iter().map(|(n, v)| (n.to_string(), json!(v))).collect()),
+            Value::Object(
+                sys.parameters()
+                    .into_iter()
+                    .map(|(n, v)| (n.to_string(), json!(v)))
+                    .collect(),
+            ),
         );
         if let Some(s) = sweep {
             if let Some(c) = s.get("critical") {
@@ -182,7 +259,11 @@ fn report(
         }
         say!("{}", Value::Object(m));
     } else {
-        say!("{}: {heading}, parameters {}", sys.name(), assignments(&sys.parameters()));
+        say!(
+            "{}: {heading}, parameters {}",
+            sys.name(),
+            assignments(&sys.parameters())
+        );
         say_raw!("{}", eigen_text(&sys.state_names(), lin, "there"));
     }
     Ok(())

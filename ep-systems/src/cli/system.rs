@@ -237,15 +237,24 @@ pub trait CliSystem {
     }
     /// The linearization at an equilibrium of one of [`families`](Self::families).
     fn linearize(&self, _at: &EquilibriumChoice) -> Result<Linearization, CliError> {
-        Err(CliError::usage(format!("{} has no built-in equilibria", self.name())))
+        Err(CliError::usage(format!(
+            "{} has no built-in equilibria",
+            self.name()
+        )))
     }
     /// The linearization at a state the user gives as an equilibrium.
     fn linearize_state(&self, _x: &[f64]) -> Result<Linearization, CliError> {
-        Err(CliError::usage(format!("{} has no linear stability analysis", self.name())))
+        Err(CliError::usage(format!(
+            "{} has no linear stability analysis",
+            self.name()
+        )))
     }
     /// Where a family loses stability as one parameter runs over an interval.
     fn sweep(&self, _at: &EquilibriumChoice, _sweep: &SweepQuery) -> Result<SweepResult, CliError> {
-        Err(CliError::usage(format!("{} has no built-in equilibria", self.name())))
+        Err(CliError::usage(format!(
+            "{} has no built-in equilibria",
+            self.name()
+        )))
     }
     /// A copy behind a new box (the registry hands out fresh systems; sweeps vary copies).
     fn boxed_clone(&self) -> Box<dyn CliSystem>;

@@ -150,6 +150,13 @@ pub fn fit_line(t: &[f64], y: &[f64]) -> (f64, f64, f64) {
     (k, c, rms)
 }
 
+/// Relative Newton tolerance of the implicit methods in [`measure_precession`]. At large
+/// `gamma` the lab components of `u` and `W` are of order `gamma` and the BMT Jacobian has
+/// entries of order `(g - 2) e gamma^2 / m`, so the stage equations can only be solved to
+/// about `1e-13` of the state; the default `4 eps` would report that round-off floor as a
+/// failure to converge.
+pub const NEWTON_TOLERANCE: f64 = 1e-13;
+
 /// How to run a precession measurement.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunPlan {
@@ -202,6 +209,7 @@ where
         .method(plan.method)
         .dt(plan.dt)
         .tolerance(1e-13, 1e-15)
+        .newton_tolerance(NEWTON_TOLERANCE)
         .t_end(plan.tau_end)
         .record_every(plan.record_every)
         .run()?;

@@ -51,7 +51,8 @@ pub fn ok(args: &[&str]) -> String {
 pub fn json(args: &[&str]) -> serde_json::Value {
     let out = ok(args);
     assert_eq!(out.trim().lines().count(), 1, "one line of JSON: {out}");
-    serde_json::from_str(out.trim()).unwrap_or_else(|e| panic!("ep {args:?}: not JSON ({e}): {out}"))
+    serde_json::from_str(out.trim())
+        .unwrap_or_else(|e| panic!("ep {args:?}: not JSON ({e}): {out}"))
 }
 
 /// A fresh scratch directory for one test.
@@ -75,7 +76,9 @@ pub fn check_xml(doc: &str) -> usize {
         assert!(!tag.contains('<'), "stray < inside a tag: {tag}");
         if tag.starts_with('?') || tag.starts_with('!') {
         } else if let Some(name) = tag.strip_prefix('/') {
-            let open = stack.pop().unwrap_or_else(|| panic!("closing </{name}> without an opening tag"));
+            let open = stack
+                .pop()
+                .unwrap_or_else(|| panic!("closing </{name}> without an opening tag"));
             assert_eq!(open, name.trim(), "misnested tags");
         } else {
             count += 1;

@@ -1,0 +1,17 @@
+use ep_core::prelude::*;
+
+/// A gauge only makes sense for a Lagrangian linear in the velocity.
+#[euler_poincare(
+    algebra = so3,
+    velocity = [w1, w2, w3],
+    momentum = [p1, p2, p3],
+    lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3),
+    gauge(w3 = 0),
+)]
+pub struct RigidBody {
+    pub i1: f64,
+    pub i2: f64,
+    pub i3: f64,
+}
+
+fn main() {}
