@@ -44,12 +44,13 @@
 //! the default): with coarser records each interval spans several steps, the midpoint trick
 //! no longer applies and the interpolation error grows with the interval.
 //!
-//! For systems declared with `#[euler_poincare]` the velocity need not be restated:
-//! [`Reconstruction::attitude`], [`Reconstruction::rigid_motion`] and, for any algebra
-//! (including one declared by brackets), [`Reconstruction::adjoint`] take it from the generated
-//! code and the declaration's structure constants; with them Cayley midpoint keeps the spatial
-//! momentum `Ad*_{g^-1} mu` of *every* free Lie–Poisson system exactly (see
-//! [`spatial_momentum`]).
+//! For systems declared with `#[euler_poincare]` nothing needs restating:
+//! [`Reconstruction::attitude`], [`Reconstruction::rigid_motion`],
+//! [`Reconstruction::defining`] (any built-in algebra) and [`Reconstruction::adjoint`] (any
+//! algebra, including one declared by brackets) take the velocity from the generated code and
+//! the algebra from the declaration. In the adjoint representation, Cayley midpoint keeps the
+//! spatial momentum `Ad*_{g^-1} mu` of *every* free Lie–Poisson system exactly (see
+//! [`declared`] and [`spatial_momentum`]).
 //!
 //! The group exponential is Rodrigues' formula on SO(3), its closed-form extension on SE(3),
 //! and the general matrix exponential ([`groups::expm`](mod@crate::groups::expm)) otherwise; the
@@ -58,7 +59,7 @@
 //! algebra into it; the error `|R^T R - I|` random-walks with the number of steps (measured:
 //! `7e-14` after 10^5 steps, see [`orthogonality_error`]).
 
-mod declared;
+pub mod declared;
 
 pub use declared::{adjoint_matrices, momentum_part, spatial_momentum};
 

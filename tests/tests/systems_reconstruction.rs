@@ -410,6 +410,81 @@ fn kirchhoff_rigid_motion_keeps_the_spatial_impulse() {
     assert!(groups::se3::translation(g.last().unwrap()).norm() > 1.0);
 }
 
+/// The defining matrices `info().matrices` as `D x D` matrices.
+fn defining_basis<S: EulerPoincare<N>, const N: usize, const K: usize, const D: usize>(
+    sys: &S,
+) -> [SMatrix<f64, D, D>; K] {
+    let m = sys.info().matrices;
+    assert_eq!((m.len(), sys.info().group_dim), (K, D));
+    std::array::from_fn(|i| SMatrix::<f64, D, D>::from_row_slice(m[i]))
+}
+
+/// `max |[E_i, E_j] - sum_k c_ij^k E_k|` over the basis: the declaration's matrices and its
+/// structure constants describe the same algebra.
+fn bracket_mismatch<S: EulerPoincare<N>, const N: usize, const K: usize, const D: usize>(
+    sys: &S,
+) -> f64 {
+    let e = defining_basis::<S, N, K, D>(sys);
+    let mut worst: f64 = 0.0;
+    for i in 0..K {
+        for j in 0..K {
+            let mut rhs = SMatrix::<f64, D, D>::zeros();
+            for &(a, b, k, c) in sys.info().structure_constants {
+                if (a, b) == (i, j) {
+                    rhs += e[k] * c;
+                }
+            }
+            worst = worst.max((groups::commutator(&e[i], &e[j]) - rhs).amax());
+        }
+    }
+    worst
+}
+
+#[test]
+fn defining_representation_reconstruction_agrees_with_the_closed_forms() {
+    // The general exponential / Cayley on info().matrices against the closed forms of
+    // `attitude` (SO(3)) and `rigid_motion` (SE(3)).
+    let body = FreeRigidBody::default();
+    assert_eq!(bracket_mismatch::<_, 3, 3, 3>(&body), 0.0);
+    let traj = run(&body, hlw_state(), Method::Gauss6, 0.05, 20.0);
+    let fluid = Kirchhoff::default();
+    assert_eq!(bracket_mismatch::<_, 6, 6, 4>(&fluid), 0.0);
+    let k0 = SVector::<f64, 6>::from([0.3, 0.1, -0.2, 1.0, 0.2, 0.1]);
+    let ktraj = run(&fluid, k0, Method::Gauss6, 0.05, 20.0);
+    let g0 = groups::se3::compose(&r0(), &Vector3::new(0.5, -1.0, 2.0));
+    for scheme in [
+        Scheme::CayleyMidpoint,
+        Scheme::ExponentialMidpoint,
+        Scheme::Magnus4,
+    ] {
+        let rec = Reconstruction::new(&body, &traj, scheme);
+        let (a, b) = (
+            rec.attitude(&r0()).unwrap(),
+            rec.defining::<3, 3>(&r0()).unwrap(),
+        );
+        let so3_diff = a
+            .iter()
+            .zip(&b)
+            .map(|(a, b)| (a - b).amax())
+            .fold(0.0, f64::max);
+        let rec = Reconstruction::new(&fluid, &ktraj, scheme);
+        let (a, b) = (
+            rec.rigid_motion(&g0).unwrap(),
+            rec.defining::<6, 4>(&g0).unwrap(),
+        );
+        let se3_diff = a
+            .iter()
+            .zip(&b)
+            .map(|(a, b)| (a - b).amax())
+            .fold(0.0, f64::max);
+        println!("{scheme:?}: defining vs closed form: so(3) {so3_diff:.1e}, se(3) {se3_diff:.1e}");
+        assert!(
+            so3_diff < 1e-12 && se3_diff < 1e-12,
+            "{scheme:?}: {so3_diff:e}, {se3_diff:e}"
+        );
+    }
+}
+
 #[test]
 fn declared_reconstruction_rejects_the_wrong_algebra_or_dimension() {
     let so4 = RigidBodySo4::default();
@@ -445,6 +520,33 @@ fn declared_reconstruction_rejects_the_wrong_algebra_or_dimension() {
         "{e:?}"
     );
     let e = rec.adjoint::<3>(&Matrix3::identity()).unwrap_err();
+    assert!(
+        matches!(e, Error::InvalidSetting { name: "K", .. }),
+        "{e:?}"
+    );
+    // so(4) is declared by brackets: no defining matrices.
+    let e = rec.defining::<6, 4>(&Matrix4::identity()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::InvalidSetting {
+                name: "algebra",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let body = FreeRigidBody::default();
+    let traj = run(&body, hlw_state(), Method::Gauss6, 0.1, 1.0);
+    let rec = Reconstruction::new(&body, &traj, Scheme::Magnus4);
+    let e = rec.defining::<3, 4>(&Matrix4::identity()).unwrap_err();
+    assert!(
+        matches!(e, Error::InvalidSetting { name: "D", .. }),
+        "{e:?}"
+    );
+    let e = rec
+        .defining::<2, 3>(&SMatrix::<f64, 3, 3>::identity())
+        .unwrap_err();
     assert!(
         matches!(e, Error::InvalidSetting { name: "K", .. }),
         "{e:?}"

@@ -27,6 +27,9 @@ const T_END: f64 = 100.0;
 /// The anchors' tolerances: SciPy's `DOP853` runs at the same.
 const RTOL: f64 = 1e-10;
 const ATOL: f64 = 1e-12;
+/// Tighter tolerances for `Dopri5`, so that `table.py` can pick the loosest one whose error at
+/// `T_END` is no worse than SciPy's (the "equal or better accuracy" comparison).
+const SWEEP_RTOL: [f64; 4] = [1e-10, 1e-11, 1e-12, 1e-13];
 /// Step of the implicit midpoint run that shows round-off conservation.
 const MIDPOINT_DT: f64 = 0.01;
 /// Steps of the Gauss6 reference and of its half-resolution twin (their difference estimates
@@ -132,6 +135,13 @@ fn run(s: &Settings) -> Result<Value, Error> {
         "hand_jacobian_ns": ns_per_call(s, &hand, |t, x| t.jacobian(x)),
     });
 
+    let mut sweep = Vec::new();
+    for rtol in SWEEP_RTOL {
+        let atol = rtol * (ATOL / RTOL);
+        let sim = Simulation::new(&top, x0).method(Method::Dopri5).tolerance(rtol, atol).t_end(T_END);
+        sweep.push(json!({ "rtol": rtol, "atol": atol, "run": integrate(&top, &sim, s.runs)? }));
+    }
+
     let dopri5 = Simulation::new(&top, x0)
         .method(Method::Dopri5)
         .tolerance(RTOL, ATOL)
@@ -157,6 +167,10 @@ fn run(s: &Settings) -> Result<Value, Error> {
         "x0": X0,
         "t_end": T_END,
         "per_call": per_call,
+        // For the cross-check against CasADi's generated C at the same point.
+        "rhs_at_x0": top.rhs(&x0).iter().copied().collect::<Vec<f64>>(),
+        "jacobian_at_x0_row_major": top.jacobian(&x0).transpose().iter().copied().collect::<Vec<f64>>(),
+        "dopri5_sweep": sweep,
         "dopri5": { "rtol": RTOL, "atol": ATOL, "run": integrate(&top, &dopri5, s.runs)? },
         "implicit_midpoint": { "dt": MIDPOINT_DT, "run": integrate(&top, &midpoint, s.runs)? },
         "gauss6": { "dt": MIDPOINT_DT, "run": integrate(&top, &gauss6, 1)? },

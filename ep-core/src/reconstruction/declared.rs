@@ -1,12 +1,15 @@
 //! Reconstruction for systems declared with `#[euler_poincare]`: the body velocity comes from
-//! the generated [`LiePoisson::velocity`] (the inverse Legendre map `xi(mu, a)`) and the algebra
-//! from [`EulerPoincare::info`], so nothing about the system has to be restated by hand (a
-//! hand-written `omega` closure can silently disagree with the declared inertia).
+//! the generated [`LiePoisson::velocity`](crate::LiePoisson::velocity) (the inverse Legendre
+//! map `xi(mu, a)`) and the algebra from [`EulerPoincare::info`], so nothing about the system
+//! has to be restated by hand (a hand-written `omega` closure can silently disagree with the
+//! declared inertia).
 //!
 //! - [`Reconstruction::attitude`]: `R(t)` in SO(3) for a system on `so3` or `se3` (in DESIGN.md's
 //!   basis order the rotations `e1..e3` / `R1..R3` come first), e.g. the free rigid body, every
 //!   heavy top, Kirchhoff's body.
 //! - [`Reconstruction::rigid_motion`]: `g(t) = [[R, x], [0, 1]]` in SE(3) for a system on `se3`.
+//! - [`Reconstruction::defining`]: any built-in algebra (`so3`, `se3`, `so31`, `poincare`), in
+//!   the defining matrices the declaration carries (`SystemInfo::matrices`).
 //! - [`Reconstruction::adjoint`]: any algebra, declared by brackets or built in, in its adjoint
 //!   representation `(ad e_i)_{kj} = c_ij^k` built from the declaration's structure constants
 //!   ([`adjoint_matrices`]). The result is `Ad_{g(t)}`, the only matrix group a declaration by
@@ -18,14 +21,23 @@
 //!
 //! The spatial momentum is `mu_s = Ad*_{g^-1} mu`, i.e. `<mu_s, eta> = <mu, Ad_{g^-1} eta>`, so
 //! in coordinates `mu_s = Ad_g^{-T} mu` ([`spatial_momentum`]; for SO(3) `R^{-T} = R`, so it is
-//! `R Pi`). For a system without advected quantities it is conserved (Noether), and the pairing
-//! [`Method::ImplicitMidpoint`](crate::Method) + [`Scheme::CayleyMidpoint`] keeps it **exactly**
-//! for every Lie–Poisson system, not only the rigid body: with `A = ad_{xi_mid}` (the matrix of
-//! `eta -> [xi_mid, eta]`), `ad*_xi mu = A^T mu`, so the midpoint step reads
-//! `(I - h A^T / 2) mu_{n+1} = (I + h A^T / 2) mu_n`; with `Q = cay(h A)` and the factors
-//! commuting (they are rational functions of the same matrix),
-//! `Q^{-T} mu_{n+1} = (I + h A^T/2)^{-1} (I - h A^T/2) mu_{n+1} = mu_n`, hence
-//! `Ad_{g_{n+1}}^{-T} mu_{n+1} = Ad_{g_n}^{-T} mu_n`. Measured in `systems_reconstruction`.
+//! `R Pi`). For a system without advected quantities it is conserved (Noether), and implicit
+//! midpoint with [`Scheme::CayleyMidpoint`](super::Scheme::CayleyMidpoint) keeps it **exactly**
+//! for every Lie–Poisson system, not only the rigid body. With `A = ad_{xi_mid}` (the matrix
+//! of `eta -> [xi_mid, eta]`) one has `ad*_xi mu = A^T mu`, so the midpoint step reads
+//! `(I - h A^T / 2) mu_{n+1} = (I + h A^T / 2) mu_n`. With `Q = cay(h A)`, and since the factors
+//! are rational functions of the same matrix and commute,
+//! `Q^{-T} mu_{n+1} = (I + h A^T/2)^{-1} (I - h A^T/2) mu_{n+1} = mu_n`; as
+//! `Ad_{g_{n+1}} = Ad_{g_n} Q`, this is `Ad_{g_{n+1}}^{-T} mu_{n+1} = Ad_{g_n}^{-T} mu_n`.
+//!
+//! Which group the result lies in: `exp(ad X) = Ad(exp X)`, so the exponential schemes stay in
+//! `Ad(G)` for every algebra. `cay(ad X)` need not be an automorphism of a general algebra; it
+//! is one for so(3) (`ad = hat`), so(4) (`ad X` is block-diagonal with two so(3) blocks in the
+//! self-dual/anti-self-dual basis) and se(3) (for `ad X = [[W, 0], [V, W]]` it is
+//! `[[cay W, 0], [C, cay W]]` with `C cay(W)^{-1} = S V S^T` antisymmetric, `S = (I - W/2)^{-1}`,
+//! which is `Ad` of the rigid motion `(cay W, vee(S V S^T))`). Measured in
+//! the test `systems_reconstruction`: spatial momentum kept to 4.3e-15 (so(4) body) and 3.5e-13
+//! (Kirchhoff) at h = 0.1 over t in [0, 100], automorphism defect of the path below 5e-13.
 
 use nalgebra::{Matrix3, Matrix4, SMatrix, SVector, Vector3};
 
@@ -151,6 +163,53 @@ where
         require_algebra(self.field, &["se3"], "rigid_motion")?;
         let sys = self.field;
         self.se3(|x| velocity_part::<F, 6, N>(sys, x), g0)
+    }
+
+    /// The group motion `g(t_n)` in the defining representation of a built-in algebra (the
+    /// `D x D` matrices of [`SystemInfo::matrices`](crate::SystemInfo::matrices): 3x3 for so3,
+    /// 4x4 for se3 and so31, 5x5 for poincare), from `dg/dt = g xi` with the generated velocity
+    /// and the general matrix exponential and Cayley transform, starting from `g0`. For so3 and
+    /// se3 it agrees with [`attitude`](Self::attitude) and [`rigid_motion`](Self::rigid_motion)
+    /// (which use the closed forms); it also serves so31 and poincare. An algebra declared by
+    /// brackets has no defining matrices: use [`adjoint`](Self::adjoint).
+    pub fn defining<const K: usize, const D: usize>(
+        &self,
+        g0: &SMatrix<f64, D, D>,
+    ) -> Result<Vec<SMatrix<f64, D, D>>, Error> {
+        let info = self.field.info();
+        if info.matrices.is_empty() {
+            return Err(Error::invalid(
+                "algebra",
+                format!("{} (of {})", info.algebra, info.name),
+                "an algebra declared by brackets has no defining matrices; use `adjoint`",
+            ));
+        }
+        if info.group_dim != D || info.matrices.iter().any(|m| m.len() != D * D) {
+            return Err(Error::invalid(
+                "D",
+                D,
+                format!(
+                    "the defining matrices of {} are {g} x {g}",
+                    info.algebra,
+                    g = info.group_dim
+                ),
+            ));
+        }
+        if info.matrices.len() != K || info.basis.len() != K {
+            return Err(Error::invalid(
+                "K",
+                K,
+                format!(
+                    "the algebra of {} has dimension {}",
+                    info.name,
+                    info.basis.len()
+                ),
+            ));
+        }
+        let basis: [SMatrix<f64, D, D>; K] =
+            std::array::from_fn(|i| SMatrix::<f64, D, D>::from_row_slice(info.matrices[i]));
+        let sys = self.field;
+        self.matrix(&basis, |x| velocity_part::<F, K, N>(sys, x), g0)
     }
 
     /// The path `Ad_{g(t_n)}` in the adjoint representation of the declared algebra (dimension

@@ -93,7 +93,7 @@ pub fn families_help() -> String {
         for f in sys.families() {
             let _ = writeln!(
                 out,
-                "  {:<17} {:<28} {}",
+                "  {:<17} {:<32} {}",
                 sys.name(),
                 family_text(f),
                 f.help

@@ -78,13 +78,13 @@ impl Progress {
         let bar = bar.get_or_insert_with(|| {
             let b = ProgressBar::with_draw_target(Some(TICKS), ProgressDrawTarget::stderr());
             if let Ok(style) = ProgressStyle::with_template(
-                "{spinner} t {msg} [{bar:40}] {percent}% ({elapsed}, eta {eta})",
+                "{spinner} t = {msg} [{bar:30}] {percent:>3}% eta {eta}",
             ) {
                 b.set_style(style.progress_chars("=> "));
             }
             b
         });
-        bar.set_message(format!("{:.4} of {}", self.t_max.get(), self.t_end));
+        bar.set_message(format!("{:.1} / {}", self.t_max.get(), self.t_end));
         bar.set_position((self.fraction() * TICKS as f64) as u64);
     }
 

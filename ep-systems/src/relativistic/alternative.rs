@@ -180,9 +180,6 @@ impl<F: ExternalField> VectorField<ALTERNATIVE_STATE> for AlternativeSpinningPar
 }
 
 impl<F: ExternalField> SpinObservables<ALTERNATIVE_STATE> for AlternativeSpinningParticle<F> {
-    fn lab_time<T: Real>(&self, x: &[T; ALTERNATIVE_STATE]) -> T {
-        x[0]
-    }
     fn four_velocity<T: Real>(&self, x: &[T; ALTERNATIVE_STATE]) -> V4<T> {
         let p = [x[4], x[5], x[6], x[7]];
         let n = (-mdot(&p, &p)).sqrt();

@@ -111,9 +111,6 @@ impl<F: ExternalField> VectorField<BMT_STATE> for Bmt<F> {
 }
 
 impl<F: ExternalField> SpinObservables<BMT_STATE> for Bmt<F> {
-    fn lab_time<T: Real>(&self, x: &[T; BMT_STATE]) -> T {
-        x[0]
-    }
     fn four_velocity<T: Real>(&self, x: &[T; BMT_STATE]) -> V4<T> {
         [x[4], x[5], x[6], x[7]]
     }

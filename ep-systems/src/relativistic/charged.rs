@@ -309,10 +309,6 @@ impl<F: ExternalField> VectorField<CHARGED_STATE> for ChargedSpinningParticle<F>
 }
 
 impl<F: ExternalField> SpinObservables<CHARGED_STATE> for ChargedSpinningParticle<F> {
-    fn lab_time<T: Real>(&self, x: &[T; CHARGED_STATE]) -> T {
-        x[0]
-    }
-
     /// `u = p / sqrt(-p^2)`.
     fn four_velocity<T: Real>(&self, x: &[T; CHARGED_STATE]) -> V4<T> {
         let p = [x[4], x[5], x[6], x[7]];

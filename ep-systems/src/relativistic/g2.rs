@@ -17,7 +17,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use ep_core::nalgebra::{Vector3, Vector4};
-use ep_core::{Error, Method};
+use ep_core::Error;
 
 use super::bmt::Bmt;
 use super::charged::ChargedSpinningParticle;
@@ -306,13 +306,13 @@ pub fn run(config: &G2Config) -> Result<G2Result, Error> {
             format!("the run would take {steps:.3e} steps (limit {MAX_STEPS:e}); ask for fewer"),
         ));
     }
-    let plan = RunPlan {
-        axis: Vector3::z(),
-        tau_end,
-        dt,
-        record_every: (config.steps_per_turn / 16).max(1),
-        method: Method::Gauss6,
-    };
+    // Lab time: the cyclotron turn takes 2 pi gamma.
+    let plan = RunPlan::new(
+        Vector3::z(),
+        tau_end * gamma,
+        dt * gamma,
+        (config.steps_per_turn / 16).max(1),
+    );
     let field = UniformField::magnetic(Vector3::z());
     let origin = Vector4::zeros();
     let velocity = Vector3::x() * (gamma * gamma - 1.0).sqrt();

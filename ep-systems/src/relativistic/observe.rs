@@ -8,7 +8,7 @@
 //! to the rest frame of `u`). In a uniform `B` along `n` with the spin in the orbit plane this is
 //! the angle the g-2 experiments measure, and BMT gives `d theta / dt = -(e/m) a |B|`.
 
-use ep_core::nalgebra::{SVector, Vector3};
+use ep_core::nalgebra::{SMatrix, SVector, Vector3};
 use ep_core::{Error, Method, Simulation, VectorField};
 
 use super::real::{self, Real};
@@ -17,8 +17,10 @@ use super::tensor::{rest_frame_spin, V4};
 /// What the precession measurement needs from a model, generic over the scalar so that exact
 /// time derivatives come from dual numbers.
 pub trait SpinObservables<const N: usize> {
-    /// The lab time `z^0` of a state.
-    fn lab_time<T: Real>(&self, x: &[T; N]) -> T;
+    /// The index of the lab time `z^0` in the state (default 0).
+    fn lab_time_index(&self) -> usize {
+        0
+    }
     /// The unit 4-velocity defining the momentum direction and the rest frame.
     fn four_velocity<T: Real>(&self, x: &[T; N]) -> V4<T>;
     /// The spin 4-vector, orthogonal to [`four_velocity`](Self::four_velocity).
@@ -100,7 +102,7 @@ where
     S: SpinObservables<N> + VectorField<N> + ?Sized,
 {
     let v = sys.derivative(0.0, x);
-    let (_, dt) = real::directional(x, &v, |xd| sys.lab_time(xd));
+    let dt = v[sys.lab_time_index()];
     let (_, dtheta) = real::directional(x, &v, |xd| relative_angle(sys, xd, axis));
     let (_, dphi) = real::directional(x, &v, |xd| momentum_angle(sys, xd, axis));
     Rates {
@@ -150,27 +152,44 @@ pub fn fit_line(t: &[f64], y: &[f64]) -> (f64, f64, f64) {
     (k, c, rms)
 }
 
-/// Relative Newton tolerance of the implicit methods in [`measure_precession`]. At large
-/// `gamma` the lab components of `u` and `W` are of order `gamma` and the BMT Jacobian has
-/// entries of order `(g - 2) e gamma^2 / m`, so the stage equations can only be solved to
-/// about `1e-13` of the state; the default `4 eps` would report that round-off floor as a
-/// failure to converge.
-pub const NEWTON_TOLERANCE: f64 = 1e-13;
+/// The relative Newton tolerance [`RunPlan::new`] sets. At large `gamma` the lab components
+/// of `u`, `W` and `S` are of order `gamma` and the Jacobians have entries of order
+/// `e gamma^2 / m` (for BMT the term `(g - 2) u (u . F W)`), so the stage equations can only
+/// be solved to about `1e-13` of the state; the default `4 eps` would report that round-off
+/// floor as a failure to converge at `gamma = 100`. The measured rates do not change.
+pub const PRECESSION_NEWTON_TOLERANCE: f64 = 1e-13;
 
-/// How to run a precession measurement.
+/// How to run a precession measurement. Times are lab times `z^0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunPlan {
     /// The precession axis (normalized here), e.g. the direction of `B`.
     pub axis: Vector3<f64>,
-    /// The length of the run in the model's parameter `tau`.
-    pub tau_end: f64,
-    /// The step in `tau`.
+    /// The lab time to cover.
+    pub lab_duration: f64,
+    /// The step in lab time.
     pub dt: f64,
     /// Keep every `k`-th step for the fit (consecutive samples must differ by less than `pi`
     /// in both angles).
     pub record_every: usize,
-    /// The integrator (Gauss6 is the default choice).
+    /// The integrator.
     pub method: Method,
+    /// Relative Newton tolerance of the implicit methods (see
+    /// [`Simulation::newton_tolerance`]).
+    pub newton_tolerance: f64,
+}
+
+impl RunPlan {
+    /// Gauss6 with [`PRECESSION_NEWTON_TOLERANCE`].
+    pub fn new(axis: Vector3<f64>, lab_duration: f64, dt: f64, record_every: usize) -> Self {
+        RunPlan {
+            axis,
+            lab_duration,
+            dt,
+            record_every,
+            method: Method::Gauss6,
+            newton_tolerance: PRECESSION_NEWTON_TOLERANCE,
+        }
+    }
 }
 
 /// What a run measured, in the model's units (lab time `z^0`).
@@ -192,7 +211,49 @@ pub struct PrecessionMeasurement {
     pub lab_duration: f64,
 }
 
-/// Integrate `sys` from `x0` and fit both angles linearly in lab time.
+/// A model reparametrized by its lab time: the state `y` is `x` with the lab time replaced by
+/// `z^0 - t`, which stays zero, and `dy/dt = f(x) / (dz^0/dtau)`.
+///
+/// Why: the lab time grows without bound, and Newton's convergence test and the error norms
+/// scale with the largest state component, so in the original parametrization a long run
+/// would gradually stop resolving the momentum and spin. The exact Jacobian follows from the
+/// model's by the quotient rule.
+pub struct LabTimeField<'a, S: ?Sized> {
+    sys: &'a S,
+    k: usize,
+}
+
+impl<'a, S: ?Sized> LabTimeField<'a, S> {
+    /// The lab-time form of `sys`, whose lab time is state component `k`.
+    pub fn new(sys: &'a S, k: usize) -> Self {
+        LabTimeField { sys, k }
+    }
+}
+
+impl<S: VectorField<N> + ?Sized, const N: usize> VectorField<N> for LabTimeField<'_, S> {
+    fn derivative(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut x = *y;
+        x[self.k] += t;
+        let f = self.sys.derivative(t, &x);
+        let mut g = f / f[self.k];
+        g[self.k] = 0.0;
+        g
+    }
+
+    fn exact_jacobian(&self, t: f64, y: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
+        let mut x = *y;
+        x[self.k] += t;
+        let f = self.sys.derivative(t, &x);
+        let j = self.sys.exact_jacobian(t, &x)?;
+        let r = f[self.k];
+        // d(f_i / r)/dx_j = J_ij / r - f_i J_kj / r^2; row k vanishes.
+        let mut out = j / r - (f / (r * r)) * j.row(self.k);
+        out.row_mut(self.k).fill(0.0);
+        Some(out)
+    }
+}
+
+/// Integrate `sys` from `x0` in lab time and fit both angles linearly.
 pub fn measure_precession<S, const N: usize>(
     sys: &S,
     x0: SVector<f64, N>,
@@ -205,18 +266,28 @@ where
         .axis
         .try_normalize(1e-300)
         .ok_or_else(|| Error::invalid("axis", format!("{:?}", plan.axis), "must be nonzero"))?;
-    let traj = Simulation::new(sys, x0)
+    let k = sys.lab_time_index();
+    if k >= N {
+        return Err(Error::invalid("lab_time_index", k, format!("must be < {N}")));
+    }
+    let t0 = x0[k];
+    let mut y0 = x0;
+    y0[k] = 0.0;
+    let field = LabTimeField::new(sys, k);
+    let traj = Simulation::new(&field, y0)
         .method(plan.method)
         .dt(plan.dt)
         .tolerance(1e-13, 1e-15)
-        .newton_tolerance(NEWTON_TOLERANCE)
-        .t_end(plan.tau_end)
+        .newton_tolerance(plan.newton_tolerance)
+        .t0(t0)
+        .t_end(t0 + plan.lab_duration)
         .record_every(plan.record_every)
         .run()?;
     let (mut t, mut theta, mut phi) = (Vec::new(), Vec::new(), Vec::new());
-    for x in traj.states() {
-        let a: [f64; N] = std::array::from_fn(|i| x[i]);
-        t.push(sys.lab_time(&a));
+    for (&ti, y) in traj.times().iter().zip(traj.states()) {
+        let mut a: [f64; N] = std::array::from_fn(|i| y[i]);
+        a[k] += ti;
+        t.push(a[k]);
         theta.push(relative_angle(sys, &a, &axis));
         phi.push(momentum_angle(sys, &a, &axis));
     }
