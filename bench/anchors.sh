@@ -9,7 +9,7 @@
 # Needs: Python >= 3.11 with venv and pip, a C compiler (`cc`), cargo; network access to PyPI
 # (and crates.io for a first build). Works from any directory. Options:
 #   --quick   fewer calls and repeats (a smoke test; the numbers are noisier)
-#   --keep    keep the generated C and JSON under bench/anchors/out (they are always written there)
+# The generated C, the harness binaries and the anchors' JSON stay in bench/anchors/out.
 set -euo pipefail
 
 # Versions verified with this script (PyPI, Python 3.11).
@@ -33,7 +33,6 @@ RUNS=5
 for arg in "$@"; do
     case "$arg" in
         --quick) CALLS=1000000; REPEATS=3; RUNS=2 ;;
-        --keep) ;;  # accepted for compatibility; outputs are always kept in bench/anchors/out
         *) die "unknown option '$arg' (expected --quick)" ;;
     esac
 done

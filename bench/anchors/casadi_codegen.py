@@ -11,9 +11,10 @@ inputs, like ep's generated code, which reads them from the struct at run time):
                 the parameters baked in as constants (information only: CasADi can fold them,
                 ep's generated code cannot, since they are struct fields)
 
-Usage: casadi_codegen.py OUTDIR   (writes OUTDIR/anchors_casadi.c and .h)
+Usage: casadi_codegen.py OUTDIR   (writes OUTDIR/anchors_casadi.c, .h and casadi_meta.json)
 """
 
+import json
 import os
 import sys
 
@@ -56,6 +57,8 @@ def main():
         gen.generate()
     finally:
         os.chdir(cwd)
+    with open(os.path.join(outdir, "casadi_meta.json"), "w") as f:
+        json.dump({"casadi": ca.__version__, "jacobian_nnz": int(jac.nnz())}, f)
     print(f"casadi {ca.__version__}: generated {os.path.join(outdir, 'anchors_casadi.c')} "
           f"(jacobian nnz {jac.nnz()} of 36)", file=sys.stderr)
 

@@ -1,0 +1,235 @@
+"""The table of bench/anchors.sh: reads the JSON the three anchors wrote (ep.json, casadi.json,
+casadi_native.json, casadi_meta.json, scipy.json in --out), checks that they computed the same thing, and prints
+one markdown table of the ratios against the targets of issue 7, followed by the details and
+the machine; the same text goes to --results.
+
+Accuracy: every run's error is the max-norm distance of its state at t = 100 from the
+reference, ep's Gauss6 at h = 1e-3. The reference's own error is bounded by its distance from
+Gauss6 at h = 2e-3 and from SciPy's DOP853 at rtol 1e-13 (an independent integrator and
+right-hand side); both are printed, and an error comparison closer than that bound is not
+claimed.
+"""
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+
+ROUND_OFF = 1e-13  # the invariants are O(1) here: 1e-13 is ~450 ulp of 1
+
+
+def load(outdir, name):
+    with open(os.path.join(outdir, name)) as f:
+        return json.load(f)
+
+
+def sh(*cmd):
+    try:
+        return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return ""
+
+
+def machine():
+    model, cpus = "unknown", str(os.cpu_count())
+    for line in sh("lscpu").splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() == "Model name":
+            model = value.strip()
+        elif key.strip() == "CPU(s)":
+            cpus = value.strip()
+    rustc = sh("rustc", "-V").strip() or "rustc: unknown"
+    cc = (sh("cc", "--version").splitlines() or ["cc: unknown"])[0]
+    try:
+        load1, load5, _ = os.getloadavg()
+        load = f"{load1:.1f} (1 min), {load5:.1f} (5 min)"
+    except OSError:
+        load = "unknown"
+    return model, cpus, rustc, cc, load
+
+
+def max_abs_diff(a, b):
+    return max(abs(x - y) for x, y in zip(a, b))
+
+
+def check_same(name, got, want, tol=1e-13):
+    if len(got) != len(want) or max_abs_diff(got, want) > tol * max(1.0, max(abs(v) for v in want)):
+        raise SystemExit(f"table: {name} disagrees with ep at x0: {got} vs {want}")
+
+
+def fmt_ns(v):
+    return f"{v:.1f} ns"
+
+
+def fmt_t(s):
+    return f"{s * 1e3:.3g} ms" if s < 1 else f"{s:.3g} s"
+
+
+def fmt_e(v):
+    return f"{v:.1e}"
+
+
+def yes(ok):
+    return "**yes**" if ok else "**no**"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", required=True, help="folder with the anchors' JSON")
+    ap.add_argument("--results", required=True, help="markdown file to write")
+    ap.add_argument("--command", default="bench/anchors.sh", help="the command to print")
+    args = ap.parse_args()
+
+    ep = load(args.out, "ep.json")
+    cas = load(args.out, "casadi.json")
+    cas_native = load(args.out, "casadi_native.json")
+    sci = load(args.out, "scipy.json")
+    cas_meta = load(args.out, "casadi_meta.json")
+    cf, cnf = cas["functions"], cas_native["functions"]
+
+    # 1. They computed the same thing.
+    for key in ("rhs", "rhs_const"):
+        check_same(f"CasADi {key}", cf[key]["at_x0_row_major"], ep["rhs_at_x0"])
+    for key in ("jacobian", "jacobian_dense", "jacobian_const"):
+        check_same(f"CasADi {key}", cf[key]["at_x0_row_major"], ep["jacobian_at_x0_row_major"])
+    check_same("SymPy/lambdify rhs", sci["rhs_at_x0"], ep["rhs_at_x0"])
+
+    # 2. Accuracy against the reference.
+    ref = ep["reference"]["final_state"]
+    ref_bound = max(
+        max_abs_diff(ref, ep["reference"]["coarse_final_state"]),
+        max_abs_diff(ref, sci["dop853_tight"]["final_state"]),
+    )
+
+    def err(run):
+        return max_abs_diff(run["final_state"], ref)
+
+    scipy_run = sci["dop853"]
+    scipy_err = err(scipy_run)
+    d5 = ep["dopri5"]["run"]
+    d5_err = err(d5)
+    # The loosest ep tolerance at least as accurate as SciPy (error comparisons are only
+    # meaningful above the reference's own error).
+    matched = None
+    for entry in ep["dopri5_sweep"]:
+        if err(entry["run"]) <= max(scipy_err, ref_bound):
+            matched = entry
+            break
+    mid = ep["implicit_midpoint"]["run"]
+    g6 = ep["gauss6"]["run"]
+
+    pc = ep["per_call"]
+    rhs_ratio = pc["rhs_ns"] / cf["rhs"]["ns_per_call"]
+    jac_ratio = pc["jacobian_ns"] / cf["jacobian"]["ns_per_call"]
+    jac_dense_ratio = pc["jacobian_ns"] / cf["jacobian_dense"]["ns_per_call"]
+    speedup = scipy_run["wall_time_s"] / d5["wall_time_s"]
+    inv = ["energy", "gravity_norm", "spin_along_gravity"]
+    inv_label = {"energy": "energy", "gravity_norm": "Casimir \\|Γ\\|²", "spin_along_gravity": "Casimir Π·Γ"}
+    rtol = ep["dopri5"]["rtol"]
+    flags = cas["compiler"]
+
+    rows = [
+        "| quantity | ep | anchor | ratio | target | met |",
+        "|---|---|---|---|---|---|",
+        f"| `rhs` per call | {fmt_ns(pc['rhs_ns'])} (generated) | {fmt_ns(cf['rhs']['ns_per_call'])} (CasADi C, `{flags}`) "
+        f"| ep / CasADi = **{rhs_ratio:.2f}** | ≤ 1.0 | {yes(rhs_ratio <= 1.0)} |",
+        f"| `jacobian` per call | {fmt_ns(pc['jacobian_ns'])} (generated, dense 6×6) | {fmt_ns(cf['jacobian']['ns_per_call'])} "
+        f"(CasADi C, sparse: {cf['jacobian']['nnz_out']} nonzeros) | ep / CasADi = **{jac_ratio:.2f}** | ≤ 1.0 | {yes(jac_ratio <= 1.0)} |",
+        f"| `jacobian` per call, both dense | {fmt_ns(pc['jacobian_ns'])} | {fmt_ns(cf['jacobian_dense']['ns_per_call'])} (CasADi, densified) "
+        f"| ep / CasADi = {jac_dense_ratio:.2f} | ≤ 1.0 | {yes(jac_dense_ratio <= 1.0)} |",
+        f"| heavy top, t ∈ [0, 100], rtol {rtol:g}: wall time | {fmt_t(d5['wall_time_s'])} (Dopri5) "
+        f"| {fmt_t(scipy_run['wall_time_s'])} (SciPy DOP853, SymPy rhs via lambdify `{sci['lambdify_backend']}`) "
+        f"| SciPy / ep = **{speedup:.0f}×** | ≥ 100× | {yes(speedup >= 100)} |",
+        f"| same: evaluations of the rhs | {d5['evaluations']} | {scipy_run['evaluations']} | {d5['evaluations'] / scipy_run['evaluations']:.2f} | — | — |",
+        f"| same: error at t = 100 (max-norm) | {fmt_e(d5_err)} | {fmt_e(scipy_err)} | ep / SciPy = {d5_err / scipy_err:.2f} | ≤ 1 | {yes(d5_err <= max(scipy_err, ref_bound))} |",
+    ]
+    if matched is not None:
+        m_run = matched["run"]
+        m_speedup = scipy_run["wall_time_s"] / m_run["wall_time_s"]
+        rows.append(
+            f"| at equal or better accuracy: wall time | {fmt_t(m_run['wall_time_s'])} (Dopri5, rtol {matched['rtol']:g}, error {fmt_e(err(m_run))}) "
+            f"| {fmt_t(scipy_run['wall_time_s'])} (error {fmt_e(scipy_err)}) | SciPy / ep = **{m_speedup:.0f}×** | ≥ 100× | {yes(m_speedup >= 100)} |"
+        )
+    else:
+        rows.append("| at equal or better accuracy | no Dopri5 tolerance in the sweep matched SciPy's error | | | ≥ 100× | **no** |")
+    for k in inv:
+        ok = mid["drift"][k] <= ROUND_OFF and scipy_run["drift"][k] > ROUND_OFF
+        rows.append(
+            f"| max drift of the {inv_label[k]} | {fmt_e(mid['drift'][k])} (implicit midpoint, h = {ep['implicit_midpoint']['dt']:g}) "
+            f"| {fmt_e(scipy_run['drift'][k])} (SciPy DOP853, rtol {scipy_run['rtol']:g}) "
+            f"| SciPy / ep = {scipy_run['drift'][k] / max(mid['drift'][k], 1e-300):.0f}× | ep at round-off (≤ {ROUND_OFF:g}), SciPy not | {yes(ok)} |"
+        )
+    headline = "\n".join(rows)
+
+    # Details: every run.
+    def run_row(name, run, e):
+        d = run["drift"]
+        return (
+            f"| {name} | {fmt_t(run['wall_time_s'])} | {run['steps']} | {run['evaluations']} | {fmt_e(e)} "
+            f"| {fmt_e(d['energy'])} | {fmt_e(d['gravity_norm'])} | {fmt_e(d['spin_along_gravity'])} |"
+        )
+
+    runs = [
+        "| run (t ∈ [0, 100]) | wall time | steps | rhs evaluations | error at t = 100 | energy drift | \\|Γ\\|² drift | Π·Γ drift |",
+        "|---|---|---|---|---|---|---|---|",
+        run_row(f"SciPy DOP853, rtol {scipy_run['rtol']:g}, atol {scipy_run['atol']:g}", scipy_run, scipy_err),
+        run_row(f"SciPy DOP853, rtol {sci['dop853_tight']['rtol']:g}, atol {sci['dop853_tight']['atol']:g} (one run)",
+                sci["dop853_tight"], err(sci["dop853_tight"])),
+    ]
+    for entry in ep["dopri5_sweep"]:
+        runs.append(run_row(f"ep Dopri5, rtol {entry['rtol']:g}, atol {entry['atol']:g}", entry["run"], err(entry["run"])))
+    runs.append(run_row(f"ep implicit midpoint, h = {ep['implicit_midpoint']['dt']:g}", mid, err(mid)))
+    runs.append(run_row(f"ep Gauss6, h = {ep['gauss6']['dt']:g} (one run)", g6, err(g6)))
+    runs_table = "\n".join(runs)
+
+    lam = sci["lambdify_ns_per_call_with_asarray"]
+    per_call = "\n".join(
+        [
+            "| function | ns per call |",
+            "|---|---|",
+            f"| ep generated `rhs` / `jacobian` | {pc['rhs_ns']:.1f} / {pc['jacobian_ns']:.1f} |",
+            f"| ep hand-written oracle (`ep_tests::oracles::HeavyTop`, nalgebra) `rhs` / `jacobian` | {pc['hand_rhs_ns']:.1f} / {pc['hand_jacobian_ns']:.1f} |",
+            f"| CasADi C `{flags}`: `rhs` / sparse `jacobian` / dense `jacobian` | {cf['rhs']['ns_per_call']:.1f} / {cf['jacobian']['ns_per_call']:.1f} / {cf['jacobian_dense']['ns_per_call']:.1f} |",
+            f"| CasADi C `{cas_native['compiler']}` (information): same three | {cnf['rhs']['ns_per_call']:.1f} / {cnf['jacobian']['ns_per_call']:.1f} / {cnf['jacobian_dense']['ns_per_call']:.1f} |",
+            f"| CasADi C `{flags}`, parameters folded in as constants (information): `rhs` / `jacobian` | {cf['rhs_const']['ns_per_call']:.1f} / {cf['jacobian_const']['ns_per_call']:.1f} |",
+            "| SymPy `lambdify` rhs incl. `np.asarray` as solve_ivp calls it: "
+            + ", ".join(f"`{k}` {v:.0f}" for k, v in lam.items())
+            + f" (integrated with `{sci['lambdify_backend']}`) | |",
+        ]
+    )
+
+    model, cpus, rustc, cc, load = machine()
+    v = sci["versions"]
+    text = f"""## Anchors: ep against SymPy + SciPy and CasADi (heavy top)
+
+Command: `{args.command}` (from the repository root; `--quick` for a smoke run).
+Machine: {model}, {cpus} CPUs; {platform.system()} {platform.release()}; {rustc}; {cc};
+Python {v['python']}, SymPy {v['sympy']}, NumPy {v['numpy']}, SciPy {v['scipy']}, CasADi {cas_meta['casadi']}.
+Load average when the table was written: {load}.
+
+Problem: the heavy top `ep_systems::HeavyTop::default()` (I = (1, 1.5, 2.5), chi = (0.1, 0.2, 0.9), m g = 1),
+x0 = {tuple(ep['x0'])}, t ∈ [0, {ep['t_end']:g}]. Per-call times are the best of {pc['repeats']} passes of
+{pc['calls']} calls at a perturbed state (same loop in Rust and C); wall times the best of the runs.
+Rust: release profile (opt-level 3, no target-cpu=native); C: `{flags}` (no -march=native, the same baseline target).
+
+{headline}
+
+Error at t = 100: max-norm distance from ep Gauss6 at h = {ep['reference']['dt']:g}; that reference is within
+{fmt_e(ref_bound)} of both Gauss6 at h = {ep['reference']['coarse_dt']:g} and SciPy DOP853 at rtol {sci['dop853_tight']['rtol']:g}.
+Drifts: max over every accepted step of |I(x(t)) − I(x0)|.
+
+### Details
+
+{runs_table}
+
+{per_call}
+"""
+    sys.stdout.write(text)
+    with open(args.results, "w") as f:
+        f.write(text)
+
+
+if __name__ == "__main__":
+    main()
