@@ -30,9 +30,10 @@ RESULTS="$HERE/anchors-results.md"
 CALLS=10000000
 REPEATS=7
 RUNS=5
+ROUNDS=3
 for arg in "$@"; do
     case "$arg" in
-        --quick) CALLS=1000000; REPEATS=3; RUNS=2 ;;
+        --quick) CALLS=1000000; REPEATS=3; RUNS=2; ROUNDS=1 ;;
         *) die "unknown option '$arg' (expected --quick)" ;;
     esac
 done
@@ -63,8 +64,7 @@ if ! have_all; then
     echo "anchors: installing $want" >&2
     # shellcheck disable=SC2086  # word splitting of $want is intended
     if ! "$PY" -m pip install --disable-pip-version-check --quiet --retries 2 --timeout 30 $want \
-        >"$HERE/.venv/pip.log" 2>&1; then
-        tail -n 5 "$HERE/.venv/pip.log" >&2 || true
+        >"$VENV/pip.log" 2>&1; then
         die "could not install sympy/scipy/numpy/casadi from PyPI (is the registry reachable? log: $VENV/pip.log)"
     fi
 fi
@@ -93,21 +93,29 @@ build_harness() {  # $1 = output binary, rest = flags
 build_harness "$OUT/harness" $CFLAGS_FAIR || die "compiling the CasADi harness failed"
 build_harness "$OUT/harness_native" $CFLAGS_NATIVE || die "compiling the CasADi harness (-march=native) failed"
 
-echo "anchors: timing CasADi C (cc $CFLAGS_FAIR)" >&2
-"$OUT/harness" "$CALLS" "$REPEATS" "cc $CFLAGS_FAIR" >"$OUT/casadi.json" || die "CasADi harness failed"
-"$OUT/harness_native" "$CALLS" "$REPEATS" "cc $CFLAGS_NATIVE" >"$OUT/casadi_native.json" \
-    || die "CasADi harness (-march=native) failed"
+# 4. Per-call timings, CasADi and ep interleaved over $ROUNDS rounds (the table keeps each
+# function's best), so that a burst of load on a shared machine does not favour one side.
+for round in $(seq 1 "$ROUNDS"); do
+    echo "anchors: per-call timings, round $round of $ROUNDS (CasADi cc $CFLAGS_FAIR, ep)" >&2
+    "$OUT/harness" "$CALLS" "$REPEATS" "cc $CFLAGS_FAIR" >"$OUT/casadi.$round.json" \
+        || die "CasADi harness failed"
+    "$OUT/harness_native" "$CALLS" "$REPEATS" "cc $CFLAGS_NATIVE" >"$OUT/casadi_native.$round.json" \
+        || die "CasADi harness (-march=native) failed"
+    (cd "$ROOT" && cargo run --release --quiet -p ep-bench --bin anchor_ep -- \
+        --calls "$CALLS" --repeats "$REPEATS" --per-call-only) >"$OUT/ep_per_call.$round.json" \
+        || die "anchor_ep failed"
+done
 
-# 4. ep.
-echo "anchors: timing ep" >&2
+# 5. ep's integrations (and one more per-call pass).
+echo "anchors: ep integrations" >&2
 (cd "$ROOT" && cargo run --release --quiet -p ep-bench --bin anchor_ep -- \
     --calls "$CALLS" --repeats "$REPEATS" --runs "$RUNS") >"$OUT/ep.json" || die "anchor_ep failed"
 
-# 5. SymPy + SciPy.
+# 6. SymPy + SciPy.
 echo "anchors: SymPy derivation and SciPy solve_ivp" >&2
 "$PY" "$SRC/sympy_scipy.py" --runs "$RUNS" >"$OUT/scipy.json" || die "the SymPy/SciPy anchor failed"
 
-# 6. The table.
+# 7. The table.
 "$PY" "$SRC/table.py" --out "$OUT" --results "$RESULTS" \
     --command "bench/anchors.sh${*:+ $*}" || die "building the table failed"
 echo "anchors: written to $RESULTS" >&2

@@ -1,5 +1,6 @@
-"""The table of bench/anchors.sh: reads the JSON the three anchors wrote (ep.json, casadi.json,
-casadi_native.json, casadi_meta.json, scipy.json in --out), checks that they computed the same thing, and prints
+"""The table of bench/anchors.sh: reads the JSON the three anchors wrote (ep.json and
+ep_per_call.N.json, casadi.N.json and casadi_native.N.json for the interleaved rounds,
+casadi_meta.json, scipy.json in --out), checks that they computed the same thing, and prints
 one markdown table of the ratios against the targets of issue 7, followed by the details and
 the machine; the same text goes to --results.
 
@@ -11,6 +12,7 @@ claimed.
 """
 
 import argparse
+import glob
 import json
 import os
 import platform
@@ -50,6 +52,28 @@ def machine():
     return model, cpus, rustc, cc, load
 
 
+def best_of_rounds(outdir, stem):
+    """The C harness's rounds (STEM.N.json) merged: each function's best time; the outputs at
+    x0 must agree between rounds."""
+    merged = None
+    for path in sorted(glob.glob(os.path.join(outdir, f"{stem}.*.json"))):
+        with open(path) as f:
+            r = json.load(f)
+        if merged is None:
+            merged = r
+            merged["rounds"] = 1
+            continue
+        merged["rounds"] += 1
+        for name, fn in r["functions"].items():
+            m = merged["functions"][name]
+            if fn["at_x0_row_major"] != m["at_x0_row_major"]:
+                raise SystemExit(f"table: {stem} {name} gave different values in {path}")
+            m["ns_per_call"] = min(m["ns_per_call"], fn["ns_per_call"])
+    if merged is None:
+        raise SystemExit(f"table: no {stem}.N.json in {outdir}")
+    return merged
+
+
 def max_abs_diff(a, b):
     return max(abs(x - y) for x, y in zip(a, b))
 
@@ -83,9 +107,15 @@ def main():
     args = ap.parse_args()
 
     ep = load(args.out, "ep.json")
-    cas = load(args.out, "casadi.json")
-    cas_native = load(args.out, "casadi_native.json")
     sci = load(args.out, "scipy.json")
+    cas = best_of_rounds(args.out, "casadi")
+    cas_native = best_of_rounds(args.out, "casadi_native")
+    for path in sorted(glob.glob(os.path.join(args.out, "ep_per_call.*.json"))):
+        with open(path) as f:
+            extra = json.load(f)["per_call"]
+        for key, value in extra.items():
+            if key.endswith("_ns"):
+                ep["per_call"][key] = min(ep["per_call"][key], value)
     cas_meta = load(args.out, "casadi_meta.json")
     cf, cnf = cas["functions"], cas_native["functions"]
 
@@ -200,18 +230,19 @@ def main():
         ]
     )
 
-    model, cpus, rustc, cc, load = machine()
+    model, cpus, rustc, cc, loadavg = machine()
     v = sci["versions"]
     text = f"""## Anchors: ep against SymPy + SciPy and CasADi (heavy top)
 
 Command: `{args.command}` (from the repository root; `--quick` for a smoke run).
 Machine: {model}, {cpus} CPUs; {platform.system()} {platform.release()}; {rustc}; {cc};
 Python {v['python']}, SymPy {v['sympy']}, NumPy {v['numpy']}, SciPy {v['scipy']}, CasADi {cas_meta['casadi']}.
-Load average when the table was written: {load}.
+Load average when the table was written: {loadavg}.
 
 Problem: the heavy top `ep_systems::HeavyTop::default()` (I = (1, 1.5, 2.5), chi = (0.1, 0.2, 0.9), m g = 1),
 x0 = {tuple(ep['x0'])}, t ∈ [0, {ep['t_end']:g}]. Per-call times are the best of {pc['repeats']} passes of
-{pc['calls']} calls at a perturbed state (same loop in Rust and C); wall times the best of the runs.
+{pc['calls']} calls at a perturbed state (same loop in Rust and C), over {cas['rounds']} interleaved rounds of ep and C;
+wall times the best of {ep['runs']} runs each (SciPy: {len(sci['dop853']['wall_times_s'])}).
 Rust: release profile (opt-level 3, no target-cpu=native); C: `{flags}` (no -march=native, the same baseline target).
 
 {headline}

@@ -1,13 +1,68 @@
 //! # ep-core
 //!
-//! The runtime of ep: the traits that `#[euler_poincare]` implements ([`LiePoisson`]) and that
-//! the integrators take ([`VectorField`]), the [`Simulation`] builder with structure-preserving
-//! integrators (implicit midpoint and Gauss–Legendre collocation with Newton on the exact
-//! Jacobian, explicit RK4, adaptive Dormand–Prince 5(4)), and diagnostics for conserved
-//! quantities.
+//! The runtime of ep: the traits that `#[euler_poincare]` implements ([`LiePoisson`],
+//! [`EulerPoincare`], [`FirstOrder`]) and that the integrators take ([`VectorField`]), the
+//! [`Simulation`] builder with structure-preserving integrators (implicit midpoint and
+//! Gauss–Legendre collocation with Newton on the exact Jacobian, explicit RK4, adaptive
+//! Dormand–Prince 5(4)), Lie-group reconstruction ([`reconstruction`]), linear stability of
+//! relative equilibria ([`stability`]) and diagnostics for conserved quantities
+//! ([`diagnostics`]).
 //!
-//! Conventions (pinned, see DESIGN.md): the state is `x = (mu, a)`, momenta in basis order then
-//! each advected quantity; `(ad*_xi mu)_j = sum_{i,k} xi^i c_ij^k mu_k`; `da/dt = -xi.a`.
+//! ## Conventions (pinned, DESIGN.md)
+//!
+//! Basis `e_1..e_n`, `[e_i, e_j] = sum_k c_ij^k e_k` (exact rationals); `<mu, xi> = sum mu_i xi^i`;
+//! `(ad*_xi mu)_j = sum_{i,k} xi^i c_ij^k mu_k` (on so(3): `ad*_Omega Pi = Pi × Omega`);
+//! `xi.a = sum_i xi^i rho(e_i) a`, advection `da/dt = -xi.a`; diamond `(b ◇ a)_i = -b^T rho(e_i) a`;
+//! EP equation `d/dt dl/dxi = ad*_xi dl/dxi + dl/da ◇ a`; state `x = (mu, then each advected
+//! quantity in declaration order)`; energy `h = <mu, xi> - l`.
+//!
+//! ## The attribute language
+//!
+//! ```text
+//! #[euler_poincare(
+//!     algebra = so3 | se3 | so31 | poincare
+//!             | algebra(basis = [e1, e2, e3], brackets = [[e1, e2] = e3, ...]),
+//!     velocity = [..],                  // xi, basis order
+//!     momentum = [..],                  // mu, basis order
+//!     advected(NAME = [..], rep = vector | adjoint),            // zero or more
+//!     advected(NAME = [..], rep(e1 = [[..], ..], e2 = [[..], ..])),
+//!     lagrangian = EXPR,                // over velocities, advected components, f64 fields
+//!     conserved(NAME = EXPR, ..),       // over momenta, advected components, fields; proved
+//!     gauge(COMPONENT = VALUE, ..),     // first-order Lagrangians only
+//!     self_tests = false,               // default true
+//! )]
+//! ```
+//!
+//! Expressions use Rust syntax: `+ - * /`, unary minus, `.powi(n)`, `.sqrt()`, `.sin()`,
+//! `.cos()`, `.exp()`, `.ln()`, numeric literals read as exact rationals (`0.5` is 1/2).
+//! Everything is checked at compile time with an error at the offending tokens: names and list
+//! lengths, antisymmetry and the Jacobi identity of declared brackets, the representation
+//! property, the regularity of the Legendre map, and every declared invariant (its time
+//! derivative along the derived flow must vanish identically: exact normal form for
+//! polynomials, randomized evaluation modulo 2^61 - 1 for rational functions — an identity is
+//! never rejected, a non-identity accepted with probability at most `(d/p)^4` —, randomized
+//! floating point with `sin`, `cos`, `exp`, `ln`, `sqrt`).
+//!
+//! ## What is generated
+//!
+//! For a regular Lagrangian: `impl LiePoisson<N>` (straight-line `rhs`, exact `jacobian`,
+//! `energy`, `conserved`, `velocity`, `equations_latex`; no allocation in `rhs` and `jacobian`)
+//! and `impl EulerPoincare<N>` (metadata, the declared `l`, the Legendre map, `ad*`, parameters
+//! by name). The velocity is a closed form when the Hessian `d²l/dxi²` is diagonal or a matrix
+//! of numbers, a generated linear solve when it is constant otherwise, and Newton's method when
+//! `l` is not quadratic; the Jacobian is exact in every case (implicit-function theorem). For a
+//! Lagrangian linear in the velocity (first order): `impl FirstOrder<A, D>` with the constraint
+//! `K(a) xi = b(a)`, solved with the declared gauge by [`first_order`].
+//!
+//! ## Self-tests
+//!
+//! Unless the attribute says `self_tests = false`, a `#[cfg(test)]` module is emitted beside each
+//! regular system, so `cargo test` in your crate checks the generated code at seeded random
+//! states and parameters in `[0.5, 2)`: the Jacobian against central differences, `<ad*_xi mu,
+//! eta> = <mu, [xi, eta]>`, `dl/dxi(xi(mu, a), a) = mu`, the energy identity `h = <mu, xi> - l`,
+//! and conservation of the energy and the declared invariants along a short `Gauss6` run. Turn
+//! them off for a Lagrangian whose domain excludes those parameters or states (e.g. a `ln` or
+//! `sqrt` that needs a sign).
 
 pub use nalgebra;
 

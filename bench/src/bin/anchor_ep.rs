@@ -10,7 +10,9 @@
 //! exists because the anchors compare against programs outside Rust and need one plain number
 //! per side, measured the same way on each.
 //!
-//! Usage: `anchor_ep [--calls N] [--repeats R] [--runs K]`.
+//! Usage: `anchor_ep [--calls N] [--repeats R] [--runs K] [--per-call-only]`; with
+//! `--per-call-only` only the per-call timings are printed, so that the script can interleave
+//! them with the C harness's on a busy machine.
 
 use std::hint::black_box;
 use std::process::ExitCode;
@@ -40,24 +42,38 @@ struct Settings {
     calls: usize,
     repeats: usize,
     runs: usize,
+    per_call_only: bool,
 }
 
 fn parse_args() -> Result<Settings, String> {
-    let mut s = Settings { calls: 10_000_000, repeats: 7, runs: 5 };
+    let mut s = Settings {
+        calls: 10_000_000,
+        repeats: 7,
+        runs: 5,
+        per_call_only: false,
+    };
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
+        let slot = match flag.as_str() {
+            "--per-call-only" => {
+                s.per_call_only = true;
+                continue;
+            }
+            "--calls" => &mut s.calls,
+            "--repeats" => &mut s.repeats,
+            "--runs" => &mut s.runs,
+            _ => {
+                return Err(format!(
+                    "unknown option {flag:?} (expected --calls, --repeats, --runs, --per-call-only)"
+                ))
+            }
+        };
         let value = args.next().ok_or_else(|| format!("{flag} needs a value"))?;
-        let n: usize = value
+        *slot = value
             .parse()
             .ok()
-            .filter(|&n| n > 0)
+            .filter(|&n: &usize| n > 0)
             .ok_or_else(|| format!("{flag} needs a positive integer, got {value:?}"))?;
-        match flag.as_str() {
-            "--calls" => s.calls = n,
-            "--repeats" => s.repeats = n,
-            "--runs" => s.runs = n,
-            _ => return Err(format!("unknown option {flag:?} (expected --calls, --repeats, --runs)")),
-        }
     }
     Ok(s)
 }
@@ -99,7 +115,11 @@ fn drift(top: &HeavyTop, traj: &Trajectory<6>) -> Value {
 }
 
 /// Runs `sim` `runs` times; the best wall time, the counters, the drifts and the final state.
-fn integrate(top: &HeavyTop, sim: &Simulation<'_, HeavyTop, 6>, runs: usize) -> Result<Value, Error> {
+fn integrate(
+    top: &HeavyTop,
+    sim: &Simulation<'_, HeavyTop, 6>,
+    runs: usize,
+) -> Result<Value, Error> {
     let mut best = f64::INFINITY;
     let mut traj = sim.run()?;
     best = best.min(traj.stats().wall_time.as_secs_f64());
@@ -134,11 +154,17 @@ fn run(s: &Settings) -> Result<Value, Error> {
         "hand_rhs_ns": ns_per_call(s, &hand, |t, x| t.rhs(x)),
         "hand_jacobian_ns": ns_per_call(s, &hand, |t, x| t.jacobian(x)),
     });
+    if s.per_call_only {
+        return Ok(json!({ "per_call": per_call }));
+    }
 
     let mut sweep = Vec::new();
     for rtol in SWEEP_RTOL {
         let atol = rtol * (ATOL / RTOL);
-        let sim = Simulation::new(&top, x0).method(Method::Dopri5).tolerance(rtol, atol).t_end(T_END);
+        let sim = Simulation::new(&top, x0)
+            .method(Method::Dopri5)
+            .tolerance(rtol, atol)
+            .t_end(T_END);
         sweep.push(json!({ "rtol": rtol, "atol": atol, "run": integrate(&top, &sim, s.runs)? }));
     }
 
@@ -150,7 +176,10 @@ fn run(s: &Settings) -> Result<Value, Error> {
         .method(Method::ImplicitMidpoint)
         .dt(MIDPOINT_DT)
         .t_end(T_END);
-    let gauss6 = Simulation::new(&top, x0).method(Method::Gauss6).dt(MIDPOINT_DT).t_end(T_END);
+    let gauss6 = Simulation::new(&top, x0)
+        .method(Method::Gauss6)
+        .dt(MIDPOINT_DT)
+        .t_end(T_END);
     let reference = Simulation::new(&top, x0)
         .method(Method::Gauss6)
         .dt(REFERENCE_DT)
@@ -166,6 +195,7 @@ fn run(s: &Settings) -> Result<Value, Error> {
         "system": "ep_systems::HeavyTop::default()",
         "x0": X0,
         "t_end": T_END,
+        "runs": s.runs,
         "per_call": per_call,
         // For the cross-check against CasADi's generated C at the same point.
         "rhs_at_x0": top.rhs(&x0).iter().copied().collect::<Vec<f64>>(),

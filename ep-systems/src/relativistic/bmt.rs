@@ -67,13 +67,19 @@ impl<F: ExternalField> Bmt<F> {
         let (u, _) = super::charged::boosted_spin(position, proper_velocity, spin_direction)?;
         let s = spin_direction.normalize();
         let w = boost_to(&u) * Vector4::new(0.0, s[0], s[1], s[2]);
+        Ok(Self::state(position, &u, &w))
+    }
+
+    /// The state `(z, u, W)` from its parts (not checked: `u` should be unit timelike and `W`
+    /// orthogonal to it).
+    pub fn state(z: &Vector4<f64>, u: &Vector4<f64>, w: &Vector4<f64>) -> SVector<f64, BMT_STATE> {
         let mut x = SVector::<f64, BMT_STATE>::zeros();
         for i in 0..4 {
-            x[i] = position[i];
+            x[i] = z[i];
             x[4 + i] = u[i];
             x[8 + i] = w[i];
         }
-        Ok(x)
+        x
     }
 
     pub(crate) fn rhs<T: Real>(&self, x: &[T; BMT_STATE]) -> [T; BMT_STATE] {

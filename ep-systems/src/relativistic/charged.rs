@@ -180,10 +180,12 @@ impl<F: ExternalField> ChargedSpinningParticle<F> {
         let torque: M4<T> = std::array::from_fn(|r| {
             std::array::from_fn(|c| (fs[r][c] - fs[c][r]).scale(2.0 * alpha * torque_sign))
         });
-        // Closure: zdot = beta p + lambda w with d/dtau (S p) = 0 and p.zdot = -M, i.e.
-        // (-p^2 + e S eta F) w = -T eta p - e beta S eta F p - alpha S eta grad(Phi).
+        // Closure: zdot = p / M + lambda w with d/dtau (S p) = 0, i.e.
+        // (-p^2 + e S eta F) w = -T eta p - (e/M) S eta F p - alpha S eta grad(Phi);
+        // on the constraints w.p = 0, so p.zdot = p^2/M = -M. (beta = 1/M rather than -M/p^2:
+        // the latter makes the size of p a non-neutral direction of the linearization.)
         let p2 = mdot(&p, &p);
-        let beta = -mm / p2;
+        let beta = T::cst(1.0) / mm;
         let s_eta_f = mat_mul(&shat, &lower_first(f));
         let a: M4<T> = std::array::from_fn(|r| {
             std::array::from_fn(|c| {

@@ -167,9 +167,9 @@ pub struct G2Config {
     pub energy: Energy,
     /// The model.
     pub model: G2Model,
-    /// Length of the run in cyclotron turns (default 20).
+    /// Length of the run in cyclotron turns (default 10).
     pub periods: f64,
-    /// Integration steps per turn of the fastest rotation (default 64, at least 8).
+    /// Integration steps per turn of the fastest rate, [`fastest_rate`] (default 32, at least 8).
     pub steps_per_turn: usize,
 }
 
@@ -177,15 +177,15 @@ pub struct G2Config {
 pub const MAX_STEPS: f64 = 5.0e6;
 
 impl G2Config {
-    /// BMT, 20 cyclotron turns, 64 steps per turn.
+    /// BMT, 10 cyclotron turns, 32 steps per turn of the fastest rate.
     pub fn new(particle: Particle, field_tesla: f64, energy: Energy) -> Self {
         G2Config {
             particle,
             field_tesla,
             energy,
             model: G2Model::Bmt,
-            periods: 20.0,
-            steps_per_turn: 64,
+            periods: 10.0,
+            steps_per_turn: 32,
         }
     }
 
@@ -265,6 +265,65 @@ impl G2Result {
     }
 }
 
+/// The largest rate, per unit proper time and in units of `e B / m`, that the integration step
+/// must resolve: the momentum turns at 1, the spin at `1 + a gamma`, the spin relative to the
+/// momentum at `a gamma`; and the linearization of the seed model in lab components has modes
+/// of rate `gamma sqrt(g/2)` (the rest-frame electric field `gamma beta B` coupling the spin
+/// to the boost components of `S`; see the [`relativistic`](super) docs), which the step must
+/// also resolve for Newton to converge and for the error to be small. BMT has no such mode but
+/// uses the same steps, so both models are measured alike.
+pub fn fastest_rate(a: f64, gamma: f64) -> f64 {
+    let g = 2.0 * (1.0 + a);
+    1.0f64
+        .max((1.0 + a * gamma).abs())
+        .max((a * gamma).abs())
+        .max(gamma * (g.abs() / 2.0).sqrt())
+}
+
+/// The measurement plan for a particle with anomaly `a` and Lorentz factor `gamma` in a
+/// uniform `B` along `+z` whose nonrelativistic cyclotron frequency is `omega0 = |e| B / m`
+/// (in the model's units of inverse lab time): `periods` cyclotron turns, `steps_per_turn`
+/// steps per turn of the [`fastest_rate`], samples every `steps_per_turn / 16` steps. Errors
+/// when a setting is out of range or the run would exceed [`MAX_STEPS`].
+pub fn uniform_b_plan(
+    a: f64,
+    gamma: f64,
+    omega0: f64,
+    periods: f64,
+    steps_per_turn: usize,
+) -> Result<RunPlan, Error> {
+    if !(periods.is_finite() && periods > 0.0) {
+        return Err(Error::invalid("periods", periods, "must be finite and > 0"));
+    }
+    if steps_per_turn < 8 {
+        return Err(Error::invalid("steps_per_turn", steps_per_turn, "must be >= 8"));
+    }
+    if !(omega0.is_finite() && omega0 > 0.0 && gamma.is_finite() && gamma >= 1.0) {
+        return Err(Error::invalid(
+            "plan",
+            format!("omega0 {omega0}, gamma {gamma}"),
+            "omega0 must be finite and > 0, gamma finite and >= 1",
+        ));
+    }
+    let fastest = fastest_rate(a, gamma);
+    let steps = periods * steps_per_turn as f64 * fastest;
+    if steps > MAX_STEPS {
+        return Err(Error::invalid(
+            "periods",
+            periods,
+            format!("the run would take {steps:.3e} steps (limit {MAX_STEPS:e}); ask for fewer"),
+        ));
+    }
+    // One turn takes 2 pi gamma / omega0 of lab time.
+    let turn = std::f64::consts::TAU * gamma / omega0;
+    Ok(RunPlan::new(
+        Vector3::z(),
+        periods * turn,
+        turn / (steps_per_turn as f64 * fastest),
+        (steps_per_turn / 16).max(1),
+    ))
+}
+
 /// Simulate and measure; see the [module docs](self) for units.
 pub fn run(config: &G2Config) -> Result<G2Result, Error> {
     let p = &config.particle;
@@ -284,35 +343,11 @@ pub fn run(config: &G2Config) -> Result<G2Result, Error> {
             "must be finite and > 1 (the momentum direction must be defined)",
         ));
     }
-    if !(config.periods.is_finite() && config.periods > 0.0) {
-        return Err(Error::invalid("periods", config.periods, "must be finite and > 0"));
-    }
-    if config.steps_per_turn < 8 {
-        return Err(Error::invalid("steps_per_turn", config.steps_per_turn, "must be >= 8"));
-    }
     // Natural units: omega_0 = |Q| e B / m in rad/s.
     let omega0 = p.charge_e.abs() * b * SPEED_OF_LIGHT * SPEED_OF_LIGHT / (p.mass_mev * 1e6);
     let e_nat = p.charge_e.signum();
     let a = p.anomaly;
-    // Rates per unit proper time: momentum 1, spin 1 + a gamma, relative a gamma.
-    let fastest = 1.0f64.max((1.0 + a * gamma).abs()).max((a * gamma).abs());
-    let dt = std::f64::consts::TAU / (config.steps_per_turn as f64 * fastest);
-    let tau_end = config.periods * std::f64::consts::TAU;
-    let steps = tau_end / dt;
-    if steps > MAX_STEPS {
-        return Err(Error::invalid(
-            "periods",
-            config.periods,
-            format!("the run would take {steps:.3e} steps (limit {MAX_STEPS:e}); ask for fewer"),
-        ));
-    }
-    // Lab time: the cyclotron turn takes 2 pi gamma.
-    let plan = RunPlan::new(
-        Vector3::z(),
-        tau_end * gamma,
-        dt * gamma,
-        (config.steps_per_turn / 16).max(1),
-    );
+    let plan = uniform_b_plan(a, gamma, 1.0, config.periods, config.steps_per_turn)?;
     let field = UniformField::magnetic(Vector3::z());
     let origin = Vector4::zeros();
     let velocity = Vector3::x() * (gamma * gamma - 1.0).sqrt();

@@ -112,6 +112,39 @@ where
     }
 }
 
+/// The 4-velocity, the spin 4-vector and their exact derivatives with respect to the proper
+/// time `sqrt(-zdot^2) dtau` of the worldline, at a state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProperRates {
+    /// The unit 4-velocity of the momentum, [`SpinObservables::four_velocity`].
+    pub u: [f64; 4],
+    /// The spin 4-vector.
+    pub w: [f64; 4],
+    /// `du / d(proper time)`.
+    pub du: [f64; 4],
+    /// `dW / d(proper time)`.
+    pub dw: [f64; 4],
+}
+
+/// The [`ProperRates`] of a model at `x`; the worldline is the model's first four state
+/// components after the lab time index (`z^0..z^3` from [`SpinObservables::lab_time_index`]).
+pub fn proper_rates<S, const N: usize>(sys: &S, x: &SVector<f64, N>) -> ProperRates
+where
+    S: SpinObservables<N> + VectorField<N> + ?Sized,
+{
+    let f = sys.derivative(0.0, x);
+    let k = sys.lab_time_index();
+    let zdot: [f64; 4] = std::array::from_fn(|i| f[k + i]);
+    let n = (zdot[0] * zdot[0] - zdot[1] * zdot[1] - zdot[2] * zdot[2] - zdot[3] * zdot[3]).sqrt();
+    let a: [f64; N] = std::array::from_fn(|i| x[i]);
+    ProperRates {
+        u: sys.four_velocity(&a),
+        w: sys.spin_vector(&a),
+        du: std::array::from_fn(|i| real::directional(x, &f, |xd| sys.four_velocity(xd)[i]).1 / n),
+        dw: std::array::from_fn(|i| real::directional(x, &f, |xd| sys.spin_vector(xd)[i]).1 / n),
+    }
+}
+
 /// Add multiples of `2 pi` so that consecutive samples differ by less than `pi`.
 pub fn unwrap(angles: &[f64]) -> Vec<f64> {
     let mut out = Vec::with_capacity(angles.len());

@@ -224,7 +224,17 @@ fn emit_regular(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     let (rhs_stmts, rhs_outs) = state_body(&mut d, &state_src, true, false, &outputs);
 
     // jacobian: only nonzero entries are assigned
-    let entries = jacobian_entries(&mut d);
+    let mut entries = jacobian_entries(&mut d);
+    // With a closed-form velocity, substitute it: one CSE then sees every use of each
+    // parameter reciprocal (1/i1, ...) and computes it once, instead of dividing again in a
+    // velocity prologue (divisions dominate the cost of these small Jacobians).
+    let closed_form = if let Inverse::Explicit(xi) = &d.legendre.inverse {
+        let map: BTreeMap<Expr, Expr> = d.syms.velocity.iter().copied().zip(xi.iter().copied()).collect();
+        entries = entries.iter().map(|&e| d.pool.substitute(e, &map)).collect();
+        true
+    } else {
+        false
+    };
     let nonzero: Vec<(usize, Expr)> = entries
         .iter()
         .copied()
@@ -232,7 +242,7 @@ fn emit_regular(decl: &SystemDecl, mut d: Derived) -> TokenStream {
         .filter(|(_, e)| !d.pool.is_zero_node(*e))
         .collect();
     let nz_exprs: Vec<Expr> = nonzero.iter().map(|(_, e)| *e).collect();
-    let (jac_stmts, jac_outs) = state_body(&mut d, &state_src, true, true, &nz_exprs);
+    let (jac_stmts, jac_outs) = state_body(&mut d, &state_src, !closed_form, true, &nz_exprs);
     let jac_sets: Vec<TokenStream> = nonzero
         .iter()
         .zip(&jac_outs)
