@@ -2,9 +2,10 @@
  *
  * Times each function CasADi generated (anchors_casadi.c, from casadi_codegen.py) per call, with
  * the loop anchor_ep uses for ep's generated code: `calls` evaluations at the heavy top's x0
- * with x[0] nudged by 1e-12 before each call, so no call can be hoisted or folded (the functions
- * live in another translation unit, and the input changes every call); the best of `repeats`
- * passes is reported, in nanoseconds per call. It also prints each function's output at x0,
+ * with x[0] set to x0[0] + (i mod 1024) * 1e-12 before call i, so no call can be hoisted or
+ * folded (the functions live in another translation unit, and the input changes every call)
+ * while no call waits for the previous one; the best of `repeats` passes is reported, in
+ * nanoseconds per call. It also prints each function's output at x0,
  * densified row-major, so table.py can check CasADi and ep agree before comparing their speed.
  *
  * Usage: harness CALLS REPEATS "COMPILER FLAGS"   (prints one JSON object on stdout)
@@ -69,7 +70,7 @@ static int run(const struct entry *e, long calls, int repeats, int first) {
         memcpy(x, X0, sizeof x);
         double t0 = now_s();
         for (long i = 0; i < calls; i++) {
-            x[0] += 1e-12;
+            x[0] = X0[0] + (double)(i & 1023) * 1e-12; /* as anchor_ep: no chain between calls */
             e->eval(arg, res, iw, w, 0);
         }
         double ns = (now_s() - t0) * 1e9 / (double)calls;

@@ -16,6 +16,7 @@ import glob
 import json
 import os
 import platform
+import statistics
 import subprocess
 import sys
 
@@ -72,6 +73,21 @@ def best_of_rounds(outdir, stem):
     if merged is None:
         raise SystemExit(f"table: no {stem}.N.json in {outdir}")
     return merged
+
+
+def round_pairs(outdir):
+    """(ep per-call timings, CasADi harness output) of each interleaved round N."""
+    pairs = []
+    for path in sorted(glob.glob(os.path.join(outdir, "casadi.*.json"))):
+        n = path.rsplit(".", 2)[-2]
+        with open(path) as f:
+            c = json.load(f)
+        with open(os.path.join(outdir, f"ep_per_call.{n}.json")) as f:
+            e = json.load(f)["per_call"]
+        pairs.append((e, c))
+    if not pairs:
+        raise SystemExit(f"table: no casadi.N.json in {outdir}")
+    return pairs
 
 
 def max_abs_diff(a, b):
@@ -151,9 +167,23 @@ def main():
     g6 = ep["gauss6"]["run"]
 
     pc = ep["per_call"]
-    rhs_ratio = pc["rhs_ns"] / cf["rhs"]["ns_per_call"]
-    jac_ratio = pc["jacobian_ns"] / cf["jacobian"]["ns_per_call"]
-    jac_dense_ratio = pc["jacobian_ns"] / cf["jacobian_dense"]["ns_per_call"]
+    # Ratios per round (ep and C measured back to back), then the median over the rounds: on a
+    # shared machine the speed of the whole box drifts between rounds, and a ratio of two
+    # timings taken seconds apart is steadier than a ratio of two separate minima.
+    pairs = round_pairs(args.out)
+
+    def ratio(ep_key, c_key):
+        rs = sorted(e[ep_key] / c["functions"][c_key]["ns_per_call"] for e, c in pairs)
+        return statistics.median(rs), rs[0], rs[-1]
+
+    def show(r):
+        med, lo, hi = r
+        return f"**{med:.2f}**" + (f" ({lo:.2f}–{hi:.2f} over {len(pairs)} rounds)" if len(pairs) > 1 else "")
+
+    rhs_r = ratio("rhs_ns", "rhs")
+    jac_r = ratio("jacobian_ns", "jacobian")
+    jac_dense_r = ratio("jacobian_ns", "jacobian_dense")
+    rhs_ratio, jac_ratio, jac_dense_ratio = rhs_r[0], jac_r[0], jac_dense_r[0]
     speedup = scipy_run["wall_time_s"] / d5["wall_time_s"]
     inv = ["energy", "gravity_norm", "spin_along_gravity"]
     inv_label = {"energy": "energy", "gravity_norm": "Casimir \\|Γ\\|²", "spin_along_gravity": "Casimir Π·Γ"}
@@ -164,11 +194,11 @@ def main():
         "| quantity | ep | anchor | ratio | target | met |",
         "|---|---|---|---|---|---|",
         f"| `rhs` per call | {fmt_ns(pc['rhs_ns'])} (generated) | {fmt_ns(cf['rhs']['ns_per_call'])} (CasADi C, `{flags}`) "
-        f"| ep / CasADi = **{rhs_ratio:.2f}** | ≤ 1.0 | {yes(rhs_ratio <= 1.0)} |",
+        f"| ep / CasADi = {show(rhs_r)} | ≤ 1.0 | {yes(rhs_ratio <= 1.0)} |",
         f"| `jacobian` per call | {fmt_ns(pc['jacobian_ns'])} (generated, dense 6×6) | {fmt_ns(cf['jacobian']['ns_per_call'])} "
-        f"(CasADi C, sparse: {cf['jacobian']['nnz_out']} nonzeros) | ep / CasADi = **{jac_ratio:.2f}** | ≤ 1.0 | {yes(jac_ratio <= 1.0)} |",
+        f"(CasADi C, sparse: {cf['jacobian']['nnz_out']} nonzeros) | ep / CasADi = {show(jac_r)} | ≤ 1.0 | {yes(jac_ratio <= 1.0)} |",
         f"| `jacobian` per call, both dense | {fmt_ns(pc['jacobian_ns'])} | {fmt_ns(cf['jacobian_dense']['ns_per_call'])} (CasADi, densified) "
-        f"| ep / CasADi = {jac_dense_ratio:.2f} | ≤ 1.0 | {yes(jac_dense_ratio <= 1.0)} |",
+        f"| ep / CasADi = {show(jac_dense_r)} | ≤ 1.0 | {yes(jac_dense_ratio <= 1.0)} |",
         f"| heavy top, t ∈ [0, 100], rtol {rtol:g}: wall time | {fmt_t(d5['wall_time_s'])} (Dopri5) "
         f"| {fmt_t(scipy_run['wall_time_s'])} (SciPy DOP853, SymPy rhs via lambdify `{sci['lambdify_backend']}`) "
         f"| SciPy / ep = **{speedup:.0f}×** | ≥ 100× | {yes(speedup >= 100)} |",
@@ -241,7 +271,8 @@ Load average when the table was written: {loadavg}.
 
 Problem: the heavy top `ep_systems::HeavyTop::default()` (I = (1, 1.5, 2.5), chi = (0.1, 0.2, 0.9), m g = 1),
 x0 = {tuple(ep['x0'])}, t ∈ [0, {ep['t_end']:g}]. Per-call times are the best of {pc['repeats']} passes of
-{pc['calls']} calls at a perturbed state (same loop in Rust and C), over {cas['rounds']} interleaved rounds of ep and C;
+{pc['calls']} calls at a perturbed state (same loop in Rust and C) and of {cas['rounds']} interleaved rounds of ep and C;
+the ratios are the median over the rounds of the ratio within a round (the range in brackets);
 wall times the best of {ep['runs']} runs each (SciPy: {len(sci['dop853']['wall_times_s'])}).
 Rust: release profile (opt-level 3, no target-cpu=native); C: `{flags}` (no -march=native, the same baseline target).
 

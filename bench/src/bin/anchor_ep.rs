@@ -4,8 +4,9 @@
 //! on stdout for `bench/anchors/table.py`.
 //!
 //! The per-call loop is the same as the C harness's (`bench/anchors/harness.c`): `calls`
-//! evaluations at a state whose first component is nudged each call, the system and the state
-//! passed through `black_box` so nothing can be hoisted or constant-folded, the best of
+//! evaluations at a state whose first component changes each call (without depending on the
+//! previous call), the system and the state passed through `black_box` so nothing can be
+//! hoisted or constant-folded, the best of
 //! `repeats` passes reported. Speed is otherwise measured in criterion benchmarks; this binary
 //! exists because the anchors compare against programs outside Rust and need one plain number
 //! per side, measured the same way on each.
@@ -84,8 +85,11 @@ fn ns_per_call<S, R>(s: &Settings, sys: &S, f: impl Fn(&S, &SVector<f64, 6>) -> 
     for _ in 0..s.repeats {
         let mut x = SVector::<f64, 6>::from(X0);
         let start = Instant::now();
-        for _ in 0..s.calls {
-            x[0] += 1e-12;
+        for i in 0..s.calls {
+            // A fresh input each call, not `x[0] += ..`: that would chain every call to the
+            // previous one through a load-add-store on x[0] (~10 cycles), a floor as large as
+            // the rhs itself, and the comparison would measure the chain.
+            x[0] = X0[0] + (i & 1023) as f64 * 1e-12;
             black_box(f(black_box(sys), black_box(&x)));
         }
         best = best.min(start.elapsed().as_secs_f64() * 1e9 / s.calls as f64);

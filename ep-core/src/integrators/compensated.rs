@@ -47,7 +47,7 @@ impl<const N: usize> Compensated<N> {
     /// Whether every component of the state is finite.
     #[inline]
     pub(crate) fn is_finite(&self) -> bool {
-        self.sum.iter().all(|v| v.is_finite())
+        super::fixed::all_finite(&self.sum)
     }
 }
 

@@ -76,15 +76,29 @@ where
     Ok(rec.finish(*stats))
 }
 
-/// Whether every component is finite.
+/// Whether every component is finite. Branch-free: `v - v` is 0 for a finite `v` and NaN for
+/// an infinite or NaN one, so the sum is 0 exactly when all are finite. This runs after every
+/// step of every method, so it is written to vectorize rather than exit early.
 #[inline]
 pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
-    x.iter().all(|v| v.is_finite())
+    let mut acc = 0.0;
+    for v in x.iter() {
+        acc += v - v;
+    }
+    acc == 0.0
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn finiteness() {
+        assert!(all_finite(&SVector::<f64, 3>::new(1.0, -1e308, 0.0)));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert!(!all_finite(&SVector::<f64, 3>::new(1.0, bad, 0.0)));
+        }
+    }
 
     #[test]
     fn counts_snap_to_integers_and_round_up_otherwise() {

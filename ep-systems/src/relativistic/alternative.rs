@@ -150,12 +150,11 @@ impl<F: ExternalField> AlternativeSpinningParticle<F> {
             std::array::from_fn(|i| fz[i].scale(e) + dphi[i].scale(alpha * lam * ETA[i]));
         let wsum: V4<T> = std::array::from_fn(|i| w0[i] + kappa * w1[i]);
         let pw = wedge(&p, &wsum);
-        let sdot: M4<T> =
-            std::array::from_fn(|r| std::array::from_fn(|c| pw[r][c] + torque[r][c]));
+        let sdot: M4<T> = std::array::from_fn(|r| std::array::from_fn(|c| pw[r][c] + torque[r][c]));
         let (j, k) = antisym_parts(&sdot);
         [
-            zdot[0], zdot[1], zdot[2], zdot[3], pdot[0], pdot[1], pdot[2], pdot[3], j[0], j[1], j[2],
-            k[0], k[1], k[2],
+            zdot[0], zdot[1], zdot[2], zdot[3], pdot[0], pdot[1], pdot[2], pdot[3], j[0], j[1],
+            j[2], k[0], k[1], k[2],
         ]
     }
 }

@@ -95,7 +95,8 @@ impl<F: ExternalField> Bmt<F> {
         for i in 0..4 {
             out[i] = u[i];
             out[4 + i] = fu[i].scale(e / m);
-            out[8 + i] = fw[i].scale(g * e / (2.0 * m)) + (u[i] * ufw).scale(e * (g - 2.0) / (2.0 * m));
+            out[8 + i] =
+                fw[i].scale(g * e / (2.0 * m)) + (u[i] * ufw).scale(e * (g - 2.0) / (2.0 * m));
         }
         out
     }

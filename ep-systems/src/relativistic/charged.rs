@@ -200,9 +200,8 @@ impl<F: ExternalField> ChargedSpinningParticle<F> {
         let tp = mat_vec(&torque, &lower(&p));
         let sfp = mat_vec(&s_eta_f, &p);
         let sg = mat_vec(&shat, &dphi);
-        let b: V4<T> = std::array::from_fn(|i| {
-            -tp[i] - (beta * sfp[i]).scale(qf) - sg[i].scale(alpha * lam)
-        });
+        let b: V4<T> =
+            std::array::from_fn(|i| -tp[i] - (beta * sfp[i]).scale(qf) - sg[i].scale(alpha * lam));
         let w = solve4(&a, &b).unwrap_or([T::cst(f64::NAN); 4]);
         let zdot = add4(&scale4(beta, &p), &scale4(T::cst(lam), &w));
         let fz = mat_vec(f, &zdot);
@@ -215,8 +214,8 @@ impl<F: ExternalField> ChargedSpinningParticle<F> {
         let sdot: M4<T> = std::array::from_fn(|r| std::array::from_fn(|c| pw[r][c] + torque[r][c]));
         let (j, k) = antisym_parts(&sdot);
         [
-            zdot[0], zdot[1], zdot[2], zdot[3], pdot[0], pdot[1], pdot[2], pdot[3], j[0], j[1], j[2],
-            k[0], k[1], k[2],
+            zdot[0], zdot[1], zdot[2], zdot[3], pdot[0], pdot[1], pdot[2], pdot[3], j[0], j[1],
+            j[2], k[0], k[1], k[2],
         ]
     }
 
@@ -256,7 +255,11 @@ pub(crate) fn boosted_spin(
     proper_velocity: &Vector3<f64>,
     spin_direction: &Vector3<f64>,
 ) -> Result<(Vector4<f64>, M4<f64>), Error> {
-    if position.iter().chain(proper_velocity.iter()).any(|v| !v.is_finite()) {
+    if position
+        .iter()
+        .chain(proper_velocity.iter())
+        .any(|v| !v.is_finite())
+    {
         return Err(Error::invalid(
             "initial state",
             format!("{position:?}, {proper_velocity:?}"),
@@ -274,7 +277,10 @@ pub(crate) fn boosted_spin(
     let b = boost_to(&u);
     let rest = to_matrix(&antisym(&[s[0], s[1], s[2]], &[0.0; 3]));
     let sb = b * rest * b.transpose();
-    Ok((u, std::array::from_fn(|r| std::array::from_fn(|c| sb[(r, c)]))))
+    Ok((
+        u,
+        std::array::from_fn(|r| std::array::from_fn(|c| sb[(r, c)])),
+    ))
 }
 
 /// `(z, p, s)` into the flat state.

@@ -187,7 +187,11 @@ impl PlaneWave {
             ));
         }
         let n = direction.try_normalize(1e-300).ok_or_else(|| {
-            Error::invalid("direction", format!("{direction:?}"), "must be nonzero and finite")
+            Error::invalid(
+                "direction",
+                format!("{direction:?}"),
+                "must be nonzero and finite",
+            )
         })?;
         let e = (polarization - n * n.dot(&polarization))
             .try_normalize(1e-12 * polarization.norm().max(1e-300))
@@ -215,7 +219,12 @@ impl PlaneWave {
     /// `d_sigma phase = omega (1, -n)`.
     fn phase_gradient(&self) -> [f64; 4] {
         let n = self.direction;
-        [self.omega, -self.omega * n[0], -self.omega * n[1], -self.omega * n[2]]
+        [
+            self.omega,
+            -self.omega * n[0],
+            -self.omega * n[1],
+            -self.omega * n[2],
+        ]
     }
 
     /// The field tensor at unit `cos(phase)`.
@@ -283,7 +292,9 @@ pub(crate) fn field_at<T: Real, F: ExternalField + ?Sized>(field: &F, z: &V4<T>)
             })
         })
     } else {
-        std::array::from_fn(|s| std::array::from_fn(|r| std::array::from_fn(|c| T::cst(g[s][(r, c)]))))
+        std::array::from_fn(|s| {
+            std::array::from_fn(|r| std::array::from_fn(|c| T::cst(g[s][(r, c)])))
+        })
     };
     FieldAt { f, df, uniform }
 }

@@ -95,10 +95,18 @@ impl Particle {
 
     fn validate(&self) -> Result<(), Error> {
         if !(self.mass_mev.is_finite() && self.mass_mev > 0.0) {
-            return Err(Error::invalid("mass_mev", self.mass_mev, "must be finite and > 0"));
+            return Err(Error::invalid(
+                "mass_mev",
+                self.mass_mev,
+                "must be finite and > 0",
+            ));
         }
         if !(self.charge_e.is_finite() && self.charge_e != 0.0) {
-            return Err(Error::invalid("charge", self.charge_e, "must be finite and nonzero"));
+            return Err(Error::invalid(
+                "charge",
+                self.charge_e,
+                "must be finite and nonzero",
+            ));
         }
         if !self.anomaly.is_finite() {
             return Err(Error::invalid("anomaly", self.anomaly, "must be finite"));
@@ -151,7 +159,11 @@ impl FromStr for G2Model {
             "bmt" => Ok(G2Model::Bmt),
             "seed" => Ok(G2Model::Seed),
             "reduced" => Ok(G2Model::Reduced),
-            other => Err(Error::invalid("model", other, "must be bmt, seed or reduced")),
+            other => Err(Error::invalid(
+                "model",
+                other,
+                "must be bmt, seed or reduced",
+            )),
         }
     }
 }
@@ -296,7 +308,11 @@ pub fn uniform_b_plan(
         return Err(Error::invalid("periods", periods, "must be finite and > 0"));
     }
     if steps_per_turn < 8 {
-        return Err(Error::invalid("steps_per_turn", steps_per_turn, "must be >= 8"));
+        return Err(Error::invalid(
+            "steps_per_turn",
+            steps_per_turn,
+            "must be >= 8",
+        ));
     }
     if !(omega0.is_finite() && omega0 > 0.0 && gamma.is_finite() && gamma >= 1.0) {
         return Err(Error::invalid(

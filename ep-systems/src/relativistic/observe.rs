@@ -301,7 +301,11 @@ where
         .ok_or_else(|| Error::invalid("axis", format!("{:?}", plan.axis), "must be nonzero"))?;
     let k = sys.lab_time_index();
     if k >= N {
-        return Err(Error::invalid("lab_time_index", k, format!("must be < {N}")));
+        return Err(Error::invalid(
+            "lab_time_index",
+            k,
+            format!("must be < {N}"),
+        ));
     }
     let t0 = x0[k];
     let mut y0 = x0;

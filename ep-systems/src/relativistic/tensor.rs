@@ -6,6 +6,10 @@
 //! tensor (the field `F`) and `m^{mu nu}` for a contravariant one (the spin tensor `S`). The
 //! Levi-Civita symbol has `eps^{0123} = +1`.
 
+// Index loops here transcribe index formulas (`eps^{ab mu nu} W_mu u_nu`); iterator chains
+// would hide the correspondence.
+#![allow(clippy::needless_range_loop)]
+
 use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
 
 use super::real::Real;
