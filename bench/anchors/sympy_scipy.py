@@ -8,7 +8,8 @@
    dPi/dt = Pi x Omega + m g Gamma x chi, dGamma/dt = Gamma x Omega.
 2. lambdify the right-hand side (numpy and math backends, with and without SymPy's cse), time
    each per call, and integrate with the fastest through scipy.integrate.solve_ivp(DOP853,
-   rtol 1e-10, atol 1e-12) over t in [0, 100]: wall time (best of --runs), evaluations, the
+   rtol 1e-10, atol 1e-12) over t in [0, 100]: wall and CPU time (best of --runs each; on a
+   shared machine the CPU time is the steadier of the two), evaluations, the
    drift of the energy and both Casimirs at every accepted step, the final state.
 3. A tight DOP853 run (rtol 1e-13, atol 1e-15) as a second, independent reference.
 
@@ -106,12 +107,12 @@ def candidates(state, params, rhs):
 
 
 def integrate(fun, rtol, atol):
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     sol = solve_ivp(fun, (0.0, T_END), X0, method="DOP853", rtol=rtol, atol=atol)
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     if not sol.success:
         raise SystemExit(f"sympy_scipy: solve_ivp failed: {sol.message}")
-    return sol, wall
+    return sol, wall, cpu
 
 
 def drift(sol, state, params, energy, casimirs):
@@ -141,11 +142,12 @@ def main():
     best = min(per_call_asarray, key=per_call_asarray.get)
     fun = funs[best]
 
-    runs = []
+    walls, cpus = [], []
     for _ in range(max(1, args.runs)):
-        sol, wall = integrate(fun, RTOL, ATOL)
-        runs.append(wall)
-    tight, tight_wall = integrate(fun, TIGHT_RTOL, TIGHT_ATOL)
+        sol, wall, cpu = integrate(fun, RTOL, ATOL)
+        walls.append(wall)
+        cpus.append(cpu)
+    tight, tight_wall, tight_cpu = integrate(fun, TIGHT_RTOL, TIGHT_ATOL)
 
     json.dump(
         {
@@ -159,8 +161,10 @@ def main():
             "dop853": {
                 "rtol": RTOL,
                 "atol": ATOL,
-                "wall_time_s": min(runs),
-                "wall_times_s": runs,
+                "wall_time_s": min(walls),
+                "wall_times_s": walls,
+                "cpu_time_s": min(cpus),
+                "cpu_times_s": cpus,
                 "evaluations": int(sol.nfev),
                 "steps": int(sol.t.size - 1),
                 "t_end": float(sol.t[-1]),
@@ -171,6 +175,7 @@ def main():
                 "rtol": TIGHT_RTOL,
                 "atol": TIGHT_ATOL,
                 "wall_time_s": tight_wall,
+                "cpu_time_s": tight_cpu,
                 "evaluations": int(tight.nfev),
                 "steps": int(tight.t.size - 1),
                 "final_state": [float(v) for v in tight.y[:, -1]],

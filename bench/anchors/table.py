@@ -184,7 +184,11 @@ def main():
     jac_r = ratio("jacobian_ns", "jacobian")
     jac_dense_r = ratio("jacobian_ns", "jacobian_dense")
     rhs_ratio, jac_ratio, jac_dense_ratio = rhs_r[0], jac_r[0], jac_dense_r[0]
-    speedup = scipy_run["wall_time_s"] / d5["wall_time_s"]
+    # SciPy's time is its best CPU time: its 30-100 ms runs are preempted on a busy machine,
+    # ep's ~1 ms runs rarely are, so best wall times would flatter ep (by ~1.5x at load 6 on 2
+    # cores). ep's is its best wall time, which for such short runs is its CPU time.
+    scipy_t = scipy_run["cpu_time_s"]
+    speedup = scipy_t / d5["wall_time_s"]
     inv = ["energy", "gravity_norm", "spin_along_gravity"]
     inv_label = {"energy": "energy", "gravity_norm": "Casimir \\|Γ\\|²", "spin_along_gravity": "Casimir Π·Γ"}
     rtol = ep["dopri5"]["rtol"]
@@ -199,18 +203,18 @@ def main():
         f"(CasADi C, sparse: {cf['jacobian']['nnz_out']} nonzeros) | ep / CasADi = {show(jac_r)} | ≤ 1.0 | {yes(jac_ratio <= 1.0)} |",
         f"| `jacobian` per call, both dense | {fmt_ns(pc['jacobian_ns'])} | {fmt_ns(cf['jacobian_dense']['ns_per_call'])} (CasADi, densified) "
         f"| ep / CasADi = {show(jac_dense_r)} | ≤ 1.0 | {yes(jac_dense_ratio <= 1.0)} |",
-        f"| heavy top, t ∈ [0, 100], rtol {rtol:g}: wall time | {fmt_t(d5['wall_time_s'])} (Dopri5) "
-        f"| {fmt_t(scipy_run['wall_time_s'])} (SciPy DOP853, SymPy rhs via lambdify `{sci['lambdify_backend']}`) "
+        f"| heavy top, t ∈ [0, 100], rtol {rtol:g}: time | {fmt_t(d5['wall_time_s'])} (Dopri5) "
+        f"| {fmt_t(scipy_t)} CPU (SciPy DOP853, SymPy rhs via lambdify `{sci['lambdify_backend']}`; best wall {fmt_t(scipy_run['wall_time_s'])}) "
         f"| SciPy / ep = **{speedup:.0f}×** | ≥ 100× | {yes(speedup >= 100)} |",
         f"| same: evaluations of the rhs | {d5['evaluations']} | {scipy_run['evaluations']} | {d5['evaluations'] / scipy_run['evaluations']:.2f} | — | — |",
         f"| same: error at t = 100 (max-norm) | {fmt_e(d5_err)} | {fmt_e(scipy_err)} | ep / SciPy = {d5_err / scipy_err:.2f} | ≤ 1 | {yes(d5_err <= max(scipy_err, ref_bound))} |",
     ]
     if matched is not None:
         m_run = matched["run"]
-        m_speedup = scipy_run["wall_time_s"] / m_run["wall_time_s"]
+        m_speedup = scipy_t / m_run["wall_time_s"]
         rows.append(
-            f"| at equal or better accuracy: wall time | {fmt_t(m_run['wall_time_s'])} (Dopri5, rtol {matched['rtol']:g}, error {fmt_e(err(m_run))}) "
-            f"| {fmt_t(scipy_run['wall_time_s'])} (error {fmt_e(scipy_err)}) | SciPy / ep = **{m_speedup:.0f}×** | ≥ 100× | {yes(m_speedup >= 100)} |"
+            f"| at equal or better accuracy: time | {fmt_t(m_run['wall_time_s'])} (Dopri5, rtol {matched['rtol']:g}, error {fmt_e(err(m_run))}) "
+            f"| {fmt_t(scipy_t)} CPU (error {fmt_e(scipy_err)}) | SciPy / ep = **{m_speedup:.0f}×** | ≥ 100× | {yes(m_speedup >= 100)} |"
         )
     else:
         rows.append("| at equal or better accuracy | no Dopri5 tolerance in the sweep matched SciPy's error | | | ≥ 100× | **no** |")
@@ -226,13 +230,16 @@ def main():
     # Details: every run.
     def run_row(name, run, e):
         d = run["drift"]
+        t = fmt_t(run["wall_time_s"])
+        if "cpu_time_s" in run:
+            t = f"{fmt_t(run['cpu_time_s'])} CPU, {t} wall"
         return (
-            f"| {name} | {fmt_t(run['wall_time_s'])} | {run['steps']} | {run['evaluations']} | {fmt_e(e)} "
+            f"| {name} | {t} | {run['steps']} | {run['evaluations']} | {fmt_e(e)} "
             f"| {fmt_e(d['energy'])} | {fmt_e(d['gravity_norm'])} | {fmt_e(d['spin_along_gravity'])} |"
         )
 
     runs = [
-        "| run (t ∈ [0, 100]) | wall time | steps | rhs evaluations | error at t = 100 | energy drift | \\|Γ\\|² drift | Π·Γ drift |",
+        "| run (t ∈ [0, 100]) | time (ep: wall) | steps | rhs evaluations | error at t = 100 | energy drift | \\|Γ\\|² drift | Π·Γ drift |",
         "|---|---|---|---|---|---|---|---|",
         run_row(f"SciPy DOP853, rtol {scipy_run['rtol']:g}, atol {scipy_run['atol']:g}", scipy_run, scipy_err),
         run_row(f"SciPy DOP853, rtol {sci['dop853_tight']['rtol']:g}, atol {sci['dop853_tight']['atol']:g} (one run)",
@@ -273,7 +280,8 @@ Problem: the heavy top `ep_systems::HeavyTop::default()` (I = (1, 1.5, 2.5), chi
 x0 = {tuple(ep['x0'])}, t ∈ [0, {ep['t_end']:g}]. Per-call times are the best of {pc['repeats']} passes of
 {pc['calls']} calls at a perturbed state (same loop in Rust and C) and of {cas['rounds']} interleaved rounds of ep and C;
 the ratios are the median over the rounds of the ratio within a round (the range in brackets);
-wall times the best of {ep['runs']} runs each (SciPy: {len(sci['dop853']['wall_times_s'])}).
+integration times the best of {ep['runs']} runs each: ep's wall time, SciPy's CPU time (`time.process_time`; its
+30–100 ms runs are preempted on a busy machine where ep's ~1 ms runs are not, so its wall time would flatter ep).
 Rust: release profile (opt-level 3, no target-cpu=native); C: `{flags}` (no -march=native, the same baseline target).
 
 {headline}

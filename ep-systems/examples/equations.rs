@@ -1,7 +1,7 @@
 //! Print the equations `#[euler_poincare]` derived for every system (Unicode; `--latex` for
 //! LaTeX): `cargo run -p ep-systems --example equations`.
 
-use ep_core::{EulerPoincare, FirstOrder, LiePoisson};
+use ep_core::{EulerPoincare, FirstOrder};
 use ep_systems::*;
 
 fn show<const N: usize>(name: &str, s: &impl EulerPoincare<N>, latex: bool) {

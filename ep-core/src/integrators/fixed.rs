@@ -76,14 +76,14 @@ where
     Ok(rec.finish(*stats))
 }
 
-/// Whether every component is finite. Branch-free: `v - v` is 0 for a finite `v` and NaN for
+/// Whether every component is finite. Branch-free: `v * 0` is ±0 for a finite `v` and NaN for
 /// an infinite or NaN one, so the sum is 0 exactly when all are finite. This runs after every
 /// step of every method, so it is written to vectorize rather than exit early.
 #[inline]
 pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
     let mut acc = 0.0;
     for v in x.iter() {
-        acc += v - v;
+        acc += v * 0.0;
     }
     acc == 0.0
 }

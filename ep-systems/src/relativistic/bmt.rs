@@ -70,6 +70,11 @@ impl<F: ExternalField> Bmt<F> {
         Ok(Self::state(position, &u, &w))
     }
 
+    /// The equations integrated, in LaTeX (for `ep equations`).
+    pub fn equations_latex(&self) -> &'static str {
+        r"\dot z^\mu = u^\mu,\quad \dot u^\mu = \tfrac{e}{m} F^\mu{}_\nu u^\nu,\quad \dot W^\mu = \tfrac{g e}{2m} F^\mu{}_\nu W^\nu + \tfrac{e}{2m}(g-2)\, u^\mu\, u_\rho F^\rho{}_\nu W^\nu"
+    }
+
     /// The state `(z, u, W)` from its parts (not checked: `u` should be unit timelike and `W`
     /// orthogonal to it).
     pub fn state(z: &Vector4<f64>, u: &Vector4<f64>, w: &Vector4<f64>) -> SVector<f64, BMT_STATE> {
