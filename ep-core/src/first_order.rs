@@ -37,8 +37,24 @@ pub fn kernel_dimension<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: u
     system: &S,
     a: &SVector<f64, A>,
 ) -> usize {
-    let (k, _) = system.constraint(a);
+    let (k, _) = equilibrated(system.constraint(a));
     D - numerical_rank(&k)
+}
+
+/// Scale each row of `[K | b]` to unit max-norm, so that rows whose physics is small (the spin
+/// rows carry `lambda`, about 1e-15 of the mass terms for a real muon) are judged and solved
+/// on the same footing as the others. Zero rows stay zero.
+fn equilibrated<const D: usize>(
+    (mut k, mut b): (SMatrix<f64, D, D>, SVector<f64, D>),
+) -> (SMatrix<f64, D, D>, SVector<f64, D>) {
+    for j in 0..D {
+        let scale = k.row(j).amax();
+        if scale > 0.0 && scale.is_finite() {
+            k.row_mut(j).unscale_mut(scale);
+            b[j] /= scale;
+        }
+    }
+    (k, b)
 }
 
 /// Rank by Gaussian elimination with complete pivoting: pivots below `RANK_TOLERANCE` times
@@ -91,11 +107,11 @@ pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usi
     system: &S,
     a: &SVector<f64, A>,
 ) -> Result<SVector<f64, D>, Error> {
-    let (k, b) = system.constraint(a);
+    let (k, b) = equilibrated(system.constraint(a));
     let mut normal = k.transpose() * k;
     let mut rhs = k.transpose() * b;
-    // Scale the gauge rows like K so neither block dominates the rank test.
-    let weight = k.amax().max(1.0);
+    // The rows of K are equilibrated to unit size; the gauge rows get the same weight.
+    let weight = 1.0;
     for &(i, v) in system.gauge() {
         normal[(i, i)] += weight * weight;
         rhs[i] += weight * weight * v;

@@ -20,7 +20,8 @@
 //! `S = lambda Lambda (e1 ∧ e2) Lambda^T` are conserved separately, `S^{mu nu} p_nu = 0`, and
 //! so is the total angular momentum `z ∧ p + S`, exactly as the seed finds.
 
-use ep_core::nalgebra::{Matrix4, SMatrix, Vector4};
+use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
+use ep_core::FirstOrderFlow;
 use ep_core::prelude::*;
 
 /// The free spinning particle of mass `m` and spin `lambda` (`S^{12} = +lambda` in the rest
@@ -295,4 +296,71 @@ pub fn field_tensor(e: [f64; 3], b: [f64; 3]) -> Matrix4<f64> {
 /// linear map): `F = sum fj_k J_k + fk_k K_k`.
 pub fn field_components(f: &Matrix4<f64>) -> [f64; 6] {
     [f[(3, 2)], f[(1, 3)], f[(2, 1)], f[(0, 1)], f[(0, 2)], f[(0, 3)]]
+}
+
+/// [`ReducedChargedParticle`]'s flow with the observables the g-2 measurement reads: the
+/// four-velocity `Lambda e0` and the spin direction `Lambda e3` (the body spin axis:
+/// `S^{12} = +lambda` in the rest frame), taken from the group part of the state.
+pub struct ReducedFlow<'a> {
+    flow: FirstOrderFlow<'a, ReducedChargedParticle, 10, 10, 5, 35>,
+}
+
+/// Index of the group matrix entry `(row, col)` in a [`ReducedFlow`] state.
+const fn group_index(row: usize, col: usize) -> usize {
+    10 + row * 5 + col
+}
+
+impl<'a> ReducedFlow<'a> {
+    /// The flow of `particle`.
+    pub fn new(particle: &'a ReducedChargedParticle) -> Result<Self, ep_core::Error> {
+        Ok(ReducedFlow { flow: FirstOrderFlow::new(particle)? })
+    }
+
+    /// The underlying first-order flow.
+    pub fn flow(&self) -> &FirstOrderFlow<'a, ReducedChargedParticle, 10, 10, 5, 35> {
+        &self.flow
+    }
+
+    /// The state for body frame `lambda_frame` at position `z` in the uniform field `f`
+    /// (mixed tensor), with the gauge `c = 0`: `a = (Lambda^-1 F Lambda, -1/2 Lambda^-1 F z)`.
+    pub fn initial_state(
+        &self,
+        f: &Matrix4<f64>,
+        lambda_frame: &Matrix4<f64>,
+        z: &Vector4<f64>,
+    ) -> Result<SVector<f64, 35>, ep_core::Error> {
+        let inv = lambda_frame
+            .try_inverse()
+            .ok_or_else(|| ep_core::Error::invalid("frame", "Lambda", "must be invertible"))?;
+        let fb = inv * f * lambda_frame;
+        let cb = inv * (-0.5 * f * z);
+        let comps = field_components(&fb);
+        let a = SVector::<f64, 10>::from_fn(|i, _| if i < 6 { comps[i] } else { cb[i - 6] });
+        let mut g = SMatrix::<f64, 5, 5>::identity();
+        g.fixed_view_mut::<4, 4>(0, 0).copy_from(lambda_frame);
+        g.fixed_view_mut::<4, 1>(0, 4).copy_from(z);
+        let x = self.flow.join(&a, &g);
+        self.flow.velocity(&x)?;
+        Ok(x)
+    }
+}
+
+impl VectorField<35> for ReducedFlow<'_> {
+    fn derivative(&self, t: f64, x: &SVector<f64, 35>) -> SVector<f64, 35> {
+        self.flow.derivative(t, x)
+    }
+}
+
+impl crate::relativistic::observe::SpinObservables<35> for ReducedFlow<'_> {
+    fn lab_time_index(&self) -> usize {
+        group_index(0, 4)
+    }
+
+    fn four_velocity<T: crate::relativistic::real::Real>(&self, x: &[T; 35]) -> [T; 4] {
+        std::array::from_fn(|r| x[group_index(r, 0)])
+    }
+
+    fn spin_vector<T: crate::relativistic::real::Real>(&self, x: &[T; 35]) -> [T; 4] {
+        std::array::from_fn(|r| x[group_index(r, 3)])
+    }
 }

@@ -13,6 +13,8 @@
 //! [`run`] is what `ep g2` calls; `model = reduced` is not available from this module yet and
 //! is an error.
 
+use crate::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
+use ep_core::nalgebra::Matrix4;
 use std::fmt;
 use std::str::FromStr;
 
@@ -131,7 +133,8 @@ pub enum G2Model {
     Bmt,
     /// [`ChargedSpinningParticle`] with the corrected seed equations.
     Seed,
-    /// The fully reduced particle (issue 5, item 6): not available from this module yet.
+    /// The fully reduced particle in a homogeneous field (issue 5, item 6):
+    /// [`crate::spinning::ReducedChargedParticle`], a first-order system on poincare.
     Reduced,
 }
 
@@ -381,11 +384,26 @@ pub fn run(config: &G2Config) -> Result<G2Result, Error> {
             (measure_precession(&sys, x0, &plan)?, lambda)
         }
         G2Model::Reduced => {
-            return Err(Error::invalid(
-                "model",
-                "reduced",
-                "the fully reduced model is not available in g2 yet; use bmt or seed",
-            ))
+            // The fully reduced particle (crate::spinning): spin along the body e3, so the
+            // frame is a boost along x after a rotation taking e3 to x (spin along x, like the
+            // other models' initial state).
+            let lambda = HBAR * omega0 / (2.0 * p.mass_mev * 1e6 * ELEMENTARY_CHARGE);
+            let particle = ReducedChargedParticle { m: 1.0, lambda, e: e_nat, g_factor: p.g() };
+            let flow = ReducedFlow::new(&particle)?;
+            let rapidity = gamma.acosh();
+            let mut boost = Matrix4::identity();
+            boost[(0, 0)] = rapidity.cosh();
+            boost[(1, 1)] = rapidity.cosh();
+            boost[(0, 1)] = rapidity.sinh();
+            boost[(1, 0)] = rapidity.sinh();
+            let mut turn = Matrix4::identity();
+            turn[(1, 1)] = 0.0;
+            turn[(3, 3)] = 0.0;
+            turn[(1, 3)] = 1.0;
+            turn[(3, 1)] = -1.0;
+            let f = field_tensor([0.0; 3], [0.0, 0.0, 1.0]);
+            let x0 = flow.initial_state(&f, &(boost * turn), &origin)?;
+            (measure_precession(&flow, x0, &plan)?, lambda)
         }
     };
     let tau = std::f64::consts::TAU;
