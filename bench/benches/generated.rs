@@ -11,8 +11,13 @@ use ep_core::LiePoisson;
 use ep_tests::oracles;
 use std::hint::black_box;
 
-fn pair<G, H, const N: usize>(c: &mut Criterion, name: &str, generated: &G, hand: &H, x0: SVector<f64, N>)
-where
+fn pair<G, H, const N: usize>(
+    c: &mut Criterion,
+    name: &str,
+    generated: &G,
+    hand: &H,
+    x0: SVector<f64, N>,
+) where
     G: LiePoisson<N>,
     H: LiePoisson<N>,
 {
@@ -54,14 +59,37 @@ fn generated_vs_hand_written(c: &mut Criterion) {
     let x6 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]);
     pair(c, "heavy_top", &top, &hand_top, x6);
 
-    let body = ep_systems::FreeRigidBody { i1: 2.0, i2: 1.0, i3: 2.0 / 3.0 };
+    let body = ep_systems::FreeRigidBody {
+        i1: 2.0,
+        i2: 1.0,
+        i3: 2.0 / 3.0,
+    };
     let hand_body = oracles::RigidBody::hlw();
-    pair(c, "free_rigid_body", &body, &hand_body, oracles::RigidBody::hlw_initial_state());
+    pair(
+        c,
+        "free_rigid_body",
+        &body,
+        &hand_body,
+        oracles::RigidBody::hlw_initial_state(),
+    );
 
     let fluid = ep_systems::Kirchhoff::default();
     let k = ep_systems::Kirchhoff::default();
-    let hand_fluid = oracles::Kirchhoff { i1: k.i1, i2: k.i2, i3: k.i3, m1: k.m1, m2: k.m2, m3: k.m3 };
-    pair(c, "kirchhoff", &fluid, &hand_fluid, SVector::<f64, 6>::from([0.3, 0.1, -0.2, 1.0, 0.2, 0.1]));
+    let hand_fluid = oracles::Kirchhoff {
+        i1: k.i1,
+        i2: k.i2,
+        i3: k.i3,
+        m1: k.m1,
+        m2: k.m2,
+        m3: k.m3,
+    };
+    pair(
+        c,
+        "kirchhoff",
+        &fluid,
+        &hand_fluid,
+        SVector::<f64, 6>::from([0.3, 0.1, -0.2, 1.0, 0.2, 0.1]),
+    );
 }
 
 criterion_group!(benches, generated_vs_hand_written);

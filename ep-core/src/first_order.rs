@@ -118,7 +118,9 @@ pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usi
     }
     let rank = numerical_rank(&normal);
     if rank < D {
-        return Err(Error::GaugeDoesNotFixVelocity { free_directions: D - rank });
+        return Err(Error::GaugeDoesNotFixVelocity {
+            free_directions: D - rank,
+        });
     }
     let mut lu = Lu::<f64, D>::empty();
     if !lu.refactor(|i, j| normal[(i, j)]) {
@@ -139,12 +141,20 @@ pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usi
 ///
 /// A state where the gauge degenerates makes the derivative NaN, which the integrators report as
 /// [`Error::NonFiniteState`]; check the initial state with [`FirstOrderFlow::velocity`].
-pub struct FirstOrderFlow<'a, S: ?Sized, const A: usize, const D: usize, const G: usize, const N: usize> {
+pub struct FirstOrderFlow<
+    'a,
+    S: ?Sized,
+    const A: usize,
+    const D: usize,
+    const G: usize,
+    const N: usize,
+> {
     system: &'a S,
     basis: [SMatrix<f64, G, G>; D],
 }
 
-impl<'a, S, const A: usize, const D: usize, const G: usize, const N: usize> FirstOrderFlow<'a, S, A, D, G, N>
+impl<'a, S, const A: usize, const D: usize, const G: usize, const N: usize>
+    FirstOrderFlow<'a, S, A, D, G, N>
 where
     S: FirstOrder<A, D> + ?Sized,
 {
@@ -165,7 +175,11 @@ where
             ));
         }
         if N != A + G * G {
-            return Err(Error::invalid("state size", N, format!("must be A + G*G = {}", A + G * G)));
+            return Err(Error::invalid(
+                "state size",
+                N,
+                format!("must be A + G*G = {}", A + G * G),
+            ));
         }
         let basis = std::array::from_fn(|i| SMatrix::<f64, G, G>::from_row_slice(info.matrices[i]));
         Ok(FirstOrderFlow { system, basis })
@@ -180,7 +194,13 @@ where
 
     /// Join `(a, g)` into a state.
     pub fn join(&self, a: &SVector<f64, A>, g: &SMatrix<f64, G, G>) -> SVector<f64, N> {
-        SVector::<f64, N>::from_fn(|i, _| if i < A { a[i] } else { g[((i - A) / G, (i - A) % G)] })
+        SVector::<f64, N>::from_fn(|i, _| {
+            if i < A {
+                a[i]
+            } else {
+                g[((i - A) / G, (i - A) % G)]
+            }
+        })
     }
 
     /// The velocity at state `x`.
@@ -199,7 +219,8 @@ where
     }
 }
 
-impl<S, const A: usize, const D: usize, const G: usize, const N: usize> VectorField<N> for FirstOrderFlow<'_, S, A, D, G, N>
+impl<S, const A: usize, const D: usize, const G: usize, const N: usize> VectorField<N>
+    for FirstOrderFlow<'_, S, A, D, G, N>
 where
     S: FirstOrder<A, D> + ?Sized,
 {

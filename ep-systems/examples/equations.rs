@@ -6,7 +6,14 @@ use ep_systems::*;
 
 fn show<const N: usize>(name: &str, s: &impl EulerPoincare<N>, latex: bool) {
     println!("== {name}");
-    println!("{}\n", if latex { s.equations_latex() } else { s.info().equations_unicode });
+    println!(
+        "{}\n",
+        if latex {
+            s.equations_latex()
+        } else {
+            s.info().equations_unicode
+        }
+    );
 }
 
 fn main() {
@@ -20,5 +27,12 @@ fn main() {
     show("Manakov top", &ManakovTop::default(), latex);
     let p = FreeSpinningParticle::default();
     println!("== free spinning particle");
-    println!("{}\n", if latex { p.equations_latex() } else { p.info().equations_unicode });
+    println!(
+        "{}\n",
+        if latex {
+            p.equations_latex()
+        } else {
+            p.info().equations_unicode
+        }
+    );
 }

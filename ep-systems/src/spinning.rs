@@ -21,8 +21,8 @@
 //! so is the total angular momentum `z ∧ p + S`, exactly as the seed finds.
 
 use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
-use ep_core::FirstOrderFlow;
 use ep_core::prelude::*;
+use ep_core::FirstOrderFlow;
 
 /// The free spinning particle of mass `m` and spin `lambda` (`S^{12} = +lambda` in the rest
 /// frame), declared from the seed's `L_0` on the built-in `poincare` algebra.
@@ -61,7 +61,10 @@ pub struct FreeSpinningParticle {
 
 impl Default for FreeSpinningParticle {
     fn default() -> Self {
-        FreeSpinningParticle { m: 1.0, lambda: 0.5 }
+        FreeSpinningParticle {
+            m: 1.0,
+            lambda: 0.5,
+        }
     }
 }
 
@@ -72,7 +75,10 @@ pub fn metric() -> Matrix4<f64> {
 
 /// The Lorentz part `Lambda` and position `z` of a Poincaré group element (5×5 affine matrix).
 pub fn split_group(g: &SMatrix<f64, 5, 5>) -> (Matrix4<f64>, Vector4<f64>) {
-    (g.fixed_view::<4, 4>(0, 0).into_owned(), g.fixed_view::<4, 1>(0, 4).into_owned())
+    (
+        g.fixed_view::<4, 4>(0, 0).into_owned(),
+        g.fixed_view::<4, 1>(0, 4).into_owned(),
+    )
 }
 
 impl FreeSpinningParticle {
@@ -264,7 +270,12 @@ pub struct ReducedChargedParticle {
 
 impl Default for ReducedChargedParticle {
     fn default() -> Self {
-        ReducedChargedParticle { m: 1.0, lambda: 0.5, e: 1.0, g_factor: 2.4 }
+        ReducedChargedParticle {
+            m: 1.0,
+            lambda: 0.5,
+            e: 1.0,
+            g_factor: 2.4,
+        }
     }
 }
 
@@ -295,7 +306,14 @@ pub fn field_tensor(e: [f64; 3], b: [f64; 3]) -> Matrix4<f64> {
 /// Components `(fj, fk)` of a field tensor on the so(3,1) basis (inverse of [`field_tensor`]'s
 /// linear map): `F = sum fj_k J_k + fk_k K_k`.
 pub fn field_components(f: &Matrix4<f64>) -> [f64; 6] {
-    [f[(3, 2)], f[(1, 3)], f[(2, 1)], f[(0, 1)], f[(0, 2)], f[(0, 3)]]
+    [
+        f[(3, 2)],
+        f[(1, 3)],
+        f[(2, 1)],
+        f[(0, 1)],
+        f[(0, 2)],
+        f[(0, 3)],
+    ]
 }
 
 /// [`ReducedChargedParticle`]'s flow with the observables the g-2 measurement reads: the
@@ -313,7 +331,9 @@ const fn group_index(row: usize, col: usize) -> usize {
 impl<'a> ReducedFlow<'a> {
     /// The flow of `particle`.
     pub fn new(particle: &'a ReducedChargedParticle) -> Result<Self, ep_core::Error> {
-        Ok(ReducedFlow { flow: FirstOrderFlow::new(particle)? })
+        Ok(ReducedFlow {
+            flow: FirstOrderFlow::new(particle)?,
+        })
     }
 
     /// The underlying first-order flow.

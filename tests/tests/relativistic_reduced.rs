@@ -9,12 +9,18 @@ use ep_tests::reference;
 #[test]
 fn reduced_model_gives_the_muon_anomalous_precession_and_agrees_with_the_seed_model() {
     let field = reference::number("/muon_g2/B_T");
-    let reduced = g2::run(&G2Config::new(Particle::muon(), field, Energy::Magic).model(G2Model::Reduced)).unwrap();
-    let seed = g2::run(&G2Config::new(Particle::muon(), field, Energy::Magic).model(G2Model::Seed)).unwrap();
+    let reduced =
+        g2::run(&G2Config::new(Particle::muon(), field, Energy::Magic).model(G2Model::Reduced))
+            .unwrap();
+    let seed = g2::run(&G2Config::new(Particle::muon(), field, Energy::Magic).model(G2Model::Seed))
+        .unwrap();
     let expected = reference::number("/muon_g2/f_a_Hz");
     let rel = (reduced.f_a_hz - expected) / expected;
     let agree = (reduced.f_a_hz - seed.f_a_hz) / seed.f_a_hz;
-    println!("reduced f_a = {} Hz ({rel:e} from reference), seed {} Hz, reduced vs seed {agree:e}", reduced.f_a_hz, seed.f_a_hz);
+    println!(
+        "reduced f_a = {} Hz ({rel:e} from reference), seed {} Hz, reduced vs seed {agree:e}",
+        reduced.f_a_hz, seed.f_a_hz
+    );
     assert!(rel.abs() < 1e-5, "{rel:e}");
     assert!(agree.abs() < 1e-8, "{agree:e}");
 }

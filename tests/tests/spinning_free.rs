@@ -42,7 +42,10 @@ fn group(l: &Matrix4<f64>, z: &Vector4<f64>) -> SMatrix<f64, 5, 5> {
 
 #[test]
 fn the_constraint_has_the_two_dimensional_gauge_kernel() {
-    let particle = FreeSpinningParticle { m: 1.3, lambda: 0.7 };
+    let particle = FreeSpinningParticle {
+        m: 1.3,
+        lambda: 0.7,
+    };
     let none = SVector::<f64, 0>::zeros();
     assert_eq!(first_order::kernel_dimension(&particle, &none), 2);
     // K is antisymmetric (it is -ad*_(.) mu for a constant mu).
@@ -62,7 +65,10 @@ fn the_constraint_has_the_two_dimensional_gauge_kernel() {
 
 #[test]
 fn momentum_spin_and_total_angular_momentum_are_conserved_on_a_straight_worldline() {
-    let particle = FreeSpinningParticle { m: 1.3, lambda: 0.7 };
+    let particle = FreeSpinningParticle {
+        m: 1.3,
+        lambda: 0.7,
+    };
     let flow = FirstOrderFlow::<_, 0, 10, 5, 25>::new(&particle).unwrap();
     let l0 = frame(0.8, [1.0, -2.0, 0.5], 0.4);
     let z0 = Vector4::new(0.3, -1.0, 2.0, 0.5);
@@ -96,7 +102,10 @@ fn momentum_spin_and_total_angular_momentum_are_conserved_on_a_straight_worldlin
         // Lambda stays a Lorentz transformation
         assert!((l.transpose() * eta * l - eta).amax() < 1e-12);
     }
-    println!("max deviations over t = 100: p {:e}, S {:e}, J {:e}, S.p {:e}, worldline {:e}", worst[0], worst[1], worst[2], worst[3], worst[4]);
+    println!(
+        "max deviations over t = 100: p {:e}, S {:e}, J {:e}, S.p {:e}, worldline {:e}",
+        worst[0], worst[1], worst[2], worst[3], worst[4]
+    );
     assert!(worst[0] < 1e-12, "momentum {:e}", worst[0]);
     assert!(worst[1] < 1e-12, "spin {:e}", worst[1]);
     assert!(worst[2] < 1e-10, "total angular momentum {:e}", worst[2]);

@@ -37,14 +37,30 @@ fn advected(f: &Matrix4<f64>, l: &Matrix4<f64>, z: &Vector4<f64>) -> SVector<f64
 #[test]
 fn kernel_dimension_is_two_with_and_without_a_field() {
     let particle = ReducedChargedParticle::default();
-    assert_eq!(first_order::kernel_dimension(&particle, &SVector::<f64, 10>::zeros()), 2);
+    assert_eq!(
+        first_order::kernel_dimension(&particle, &SVector::<f64, 10>::zeros()),
+        2
+    );
     let mut rng = SplitMix::new(7);
     for _ in 0..20 {
         let f = field_tensor(
-            [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)],
-            [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)],
+            [
+                rng.uniform(-0.3, 0.3),
+                rng.uniform(-0.3, 0.3),
+                rng.uniform(-0.3, 0.3),
+            ],
+            [
+                rng.uniform(-0.3, 0.3),
+                rng.uniform(-0.3, 0.3),
+                rng.uniform(-0.3, 0.3),
+            ],
         );
-        let z = Vector4::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+        let z = Vector4::new(
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        );
         let a = advected(&f, &Matrix4::identity(), &z);
         assert_eq!(first_order::kernel_dimension(&particle, &a), 2);
         // The gauge fixes xi, and xi solves the constraint.
@@ -57,7 +73,12 @@ fn kernel_dimension_is_two_with_and_without_a_field() {
 
 #[test]
 fn momentum_turns_at_the_cyclotron_frequency_in_a_uniform_magnetic_field() {
-    let particle = ReducedChargedParticle { m: 1.0, lambda: 0.5, e: 1.0, g_factor: 2.4 };
+    let particle = ReducedChargedParticle {
+        m: 1.0,
+        lambda: 0.5,
+        e: 1.0,
+        g_factor: 2.4,
+    };
     let b = 0.05;
     let f = field_tensor([0.0; 3], [0.0, 0.0, b]);
     let l0 = boost_x(0.6);
@@ -74,7 +95,9 @@ fn momentum_turns_at_the_cyclotron_frequency_in_a_uniform_magnetic_field() {
         .unwrap();
     let eta = metric();
     // Field-dependent mass in the body frame and the energy.
-    let mass = |x: &SVector<f64, 35>| particle.m + particle.e * particle.g_factor * particle.lambda * x[2] / (2.0 * particle.m);
+    let mass = |x: &SVector<f64, 35>| {
+        particle.m + particle.e * particle.g_factor * particle.lambda * x[2] / (2.0 * particle.m)
+    };
     let m0 = mass(&x0);
     // closed form: B'_z = gamma B in the body (rest) frame of a boost along x
     let gamma0 = 0.6f64.cosh();
@@ -95,7 +118,10 @@ fn momentum_turns_at_the_cyclotron_frequency_in_a_uniform_magnetic_field() {
         let xi = flow.velocity(x).unwrap();
         let zdot = l * Vector4::new(xi[6], xi[7], xi[8], xi[9]);
         let u = zdot / zdot[0];
-        lorentz.push(-particle.e * b * (u[1] * u[1] + u[2] * u[2]).sqrt() / (p[1] * p[1] + p[2] * p[2]).sqrt());
+        lorentz.push(
+            -particle.e * b * (u[1] * u[1] + u[2] * u[2]).sqrt()
+                / (p[1] * p[1] + p[2] * p[2]).sqrt(),
+        );
         let phi = p[2].atan2(p[1]);
         if phi - last > std::f64::consts::PI {
             offset -= 2.0 * std::f64::consts::PI;
@@ -108,15 +134,31 @@ fn momentum_turns_at_the_cyclotron_frequency_in_a_uniform_magnetic_field() {
     }
     // least-squares slope d(phi)/d(z^0)
     let n = times.len() as f64;
-    let (mt, ma) = (times.iter().sum::<f64>() / n, angles.iter().sum::<f64>() / n);
-    let slope = times.iter().zip(&angles).map(|(t, a)| (t - mt) * (a - ma)).sum::<f64>()
+    let (mt, ma) = (
+        times.iter().sum::<f64>() / n,
+        angles.iter().sum::<f64>() / n,
+    );
+    let slope = times
+        .iter()
+        .zip(&angles)
+        .map(|(t, a)| (t - mt) * (a - ma))
+        .sum::<f64>()
         / times.iter().map(|t| (t - mt) * (t - mt)).sum::<f64>();
     let energy = m0 * gamma0;
     let naive = -particle.e * b / energy;
     // a positive charge turns clockwise about +B: omega = -e B |u| / |p|, constant on the orbit
     let expected = lorentz.iter().sum::<f64>() / lorentz.len() as f64;
-    let spread = lorentz.iter().fold(0.0f64, |m, w| m.max((w - expected).abs()));
+    let spread = lorentz
+        .iter()
+        .fold(0.0f64, |m, w| m.max((w - expected).abs()));
     println!("omega measured {slope:.15e}, e B |u|/|p| = {expected:.15e} (spread {spread:e}), e B / (gamma M) = {naive:.15e}");
-    assert!(spread < 1e-10 * expected.abs(), "the orbit is circular: |u|/|p| constant");
-    assert!(((slope - expected) / expected).abs() < 1e-8, "relative error {:e}", (slope - expected) / expected);
+    assert!(
+        spread < 1e-10 * expected.abs(),
+        "the orbit is circular: |u|/|p| constant"
+    );
+    assert!(
+        ((slope - expected) / expected).abs() < 1e-8,
+        "relative error {:e}",
+        (slope - expected) / expected
+    );
 }

@@ -49,6 +49,43 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Eigenvalues of the linearization at an equilibrium, or where a family loses stability.
     Stability(StabilityArgs),
+    /// The anomalous spin precession of a charged particle in a uniform magnetic field (g-2).
+    G2(G2Args),
+}
+
+/// `ep g2`.
+#[derive(Debug, Args)]
+pub struct G2Args {
+    /// The particle: muon or electron (constants in `ep_systems::relativistic::constants`).
+    #[arg(long, default_value = "muon")]
+    pub particle: String,
+    /// Override the rest energy, in MeV.
+    #[arg(long, value_name = "M")]
+    pub mass_mev: Option<f64>,
+    /// Override the charge, in units of the elementary charge.
+    #[arg(long, value_name = "Q")]
+    pub charge: Option<f64>,
+    /// Override the anomaly a = (g - 2) / 2.
+    #[arg(long, value_name = "A")]
+    pub anomaly: Option<f64>,
+    /// The magnetic field, in tesla.
+    #[arg(long, value_name = "B_TESLA")]
+    pub field: f64,
+    /// The Lorentz factor.
+    #[arg(long, value_name = "G", conflicts_with = "magic")]
+    pub gamma: Option<f64>,
+    /// Use the magic Lorentz factor sqrt(1 + 1/a).
+    #[arg(long)]
+    pub magic: bool,
+    /// Which equations move the spin: bmt, seed (corrected), reduced (full reduction).
+    #[arg(long, default_value = "bmt")]
+    pub model: String,
+    /// Cyclotron turns to integrate.
+    #[arg(long, value_name = "N", default_value_t = 10.0)]
+    pub periods: f64,
+    /// One JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `ep demo`.

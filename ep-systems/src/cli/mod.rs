@@ -42,6 +42,7 @@ pub mod declared;
 pub mod equations;
 pub mod errors;
 pub mod families;
+pub mod g2;
 pub mod list;
 pub mod nutation;
 pub mod output;
@@ -125,6 +126,7 @@ where
         Some(Command::Equations(a)) => equations::run(a),
         Some(Command::Simulate(a)) => simulate::run(a, quiet),
         Some(Command::Stability(a)) => stability::run(a),
+        Some(Command::G2(a)) => g2::run(a),
     }
 }
 

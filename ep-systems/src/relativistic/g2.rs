@@ -388,7 +388,12 @@ pub fn run(config: &G2Config) -> Result<G2Result, Error> {
             // frame is a boost along x after a rotation taking e3 to x (spin along x, like the
             // other models' initial state).
             let lambda = HBAR * omega0 / (2.0 * p.mass_mev * 1e6 * ELEMENTARY_CHARGE);
-            let particle = ReducedChargedParticle { m: 1.0, lambda, e: e_nat, g_factor: p.g() };
+            let particle = ReducedChargedParticle {
+                m: 1.0,
+                lambda,
+                e: e_nat,
+                g_factor: p.g(),
+            };
             let flow = ReducedFlow::new(&particle)?;
             let rapidity = gamma.acosh();
             let mut boost = Matrix4::identity();

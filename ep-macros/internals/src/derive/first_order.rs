@@ -63,8 +63,16 @@ pub fn first_order(
     }
     let advection: Vec<Expr> = rhs[n..].to_vec();
     // mu -> mu(a) in ad*_xi mu + dl/da ◇ a
-    let to_a: BTreeMap<Expr, Expr> = syms.momentum.iter().copied().zip(momentum.iter().copied()).collect();
-    let ep_rhs: Vec<Expr> = rhs[..n].iter().map(|&f| pool.substitute(f, &to_a)).collect();
+    let to_a: BTreeMap<Expr, Expr> = syms
+        .momentum
+        .iter()
+        .copied()
+        .zip(momentum.iter().copied())
+        .collect();
+    let ep_rhs: Vec<Expr> = rhs[..n]
+        .iter()
+        .map(|&f| pool.substitute(f, &to_a))
+        .collect();
     // d/dt mu(a) = Dmu(a) (-xi.a)
     let dmu_dt: Vec<Expr> = momentum
         .iter()
@@ -104,7 +112,11 @@ pub fn first_order(
         let point = modular::random_point_mod(pool, &entries, &mut rng);
         let k: Option<Vec<Vec<u64>>> = constraint
             .iter()
-            .map(|row| row.iter().map(|&e| pool.eval_mod(e, &|s| point[&s], modular::PRIME)).collect())
+            .map(|row| {
+                row.iter()
+                    .map(|&e| pool.eval_mod(e, &|s| point[&s], modular::PRIME))
+                    .collect()
+            })
             .collect();
         let Some(k) = k else {
             // Not rational in a: skip the compile-time rank test (the run-time solve still checks).

@@ -51,12 +51,10 @@ pub struct Legendre {
 pub fn is_first_order(pool: &mut Pool, syms: &Symbols, l: Expr) -> bool {
     let momentum: Vec<Expr> = syms.velocity.iter().map(|&v| pool.diff(l, v)).collect();
     momentum.iter().all(|&m| {
-        syms.velocity
-            .iter()
-            .all(|&v| {
-                let h = pool.diff(m, v);
-                matches!(pool.zero_test(h), ZeroTest::Zero { .. })
-            })
+        syms.velocity.iter().all(|&v| {
+            let h = pool.diff(m, v);
+            matches!(pool.zero_test(h), ZeroTest::Zero { .. })
+        })
     })
 }
 

@@ -210,8 +210,19 @@ fn derive_first_order(
         ));
     }
     let _ = scope;
-    let momentum: Vec<Expr> = syms.velocity.iter().map(|&v| pool.diff(lagrangian, v)).collect();
+    let momentum: Vec<Expr> = syms
+        .velocity
+        .iter()
+        .map(|&v| pool.diff(lagrangian, v))
+        .collect();
     let eq = equations::lie_poisson(&mut pool, &syms, decl, lagrangian);
     let forms = first_order::first_order(&mut pool, &syms, decl, &momentum, &eq.rhs)?;
-    Ok(FirstOrderDerived { pool, syms, lagrangian, forms, ad_star: eq.ad_star, rhs: eq.rhs })
+    Ok(FirstOrderDerived {
+        pool,
+        syms,
+        lagrangian,
+        forms,
+        ad_star: eq.ad_star,
+        rhs: eq.rhs,
+    })
 }

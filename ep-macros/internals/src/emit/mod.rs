@@ -229,8 +229,17 @@ fn emit_regular(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     // parameter reciprocal (1/i1, ...) and computes it once, instead of dividing again in a
     // velocity prologue (divisions dominate the cost of these small Jacobians).
     let closed_form = if let Inverse::Explicit(xi) = &d.legendre.inverse {
-        let map: BTreeMap<Expr, Expr> = d.syms.velocity.iter().copied().zip(xi.iter().copied()).collect();
-        entries = entries.iter().map(|&e| d.pool.substitute(e, &map)).collect();
+        let map: BTreeMap<Expr, Expr> = d
+            .syms
+            .velocity
+            .iter()
+            .copied()
+            .zip(xi.iter().copied())
+            .collect();
+        entries = entries
+            .iter()
+            .map(|&e| d.pool.substitute(e, &map))
+            .collect();
         true
     } else {
         false
@@ -289,7 +298,11 @@ fn emit_regular(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     };
     let info = info_tokens(
         decl,
-        &InfoParts { legendre, unicode: &unicode, lagrangian_unicode: &lagrangian_unicode },
+        &InfoParts {
+            legendre,
+            unicode: &unicode,
+            lagrangian_unicode: &lagrangian_unicode,
+        },
     );
     let params: Vec<String> = decl.fields.iter().map(ToString::to_string).collect();
     let fields = &decl.fields;

@@ -206,9 +206,16 @@ pub fn first_order_latex(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String
     }
     lines.push(format!(r"\text{{gauge: }} & {}", gauge_text(decl, true)));
     for (k, name) in advected_names(decl).iter().enumerate() {
-        lines.push(format!(r"\dot{{{}}} &= {}", latex_name(name), latex(&d.pool, d.forms.advection[k])));
+        lines.push(format!(
+            r"\dot{{{}}} &= {}",
+            latex_name(name),
+            latex(&d.pool, d.forms.advection[k])
+        ));
     }
-    format!("\\begin{{aligned}}\n{}\n\\end{{aligned}}", lines.join(" \\\\\n"))
+    format!(
+        "\\begin{{aligned}}\n{}\n\\end{{aligned}}",
+        lines.join(" \\\\\n")
+    )
 }
 
 /// A first-order system's equations in Unicode.
@@ -232,7 +239,11 @@ pub fn first_order_unicode(decl: &SystemDecl, d: &mut FirstOrderDerived) -> Stri
     }
     lines.push(format!("gauge: {}", gauge_text(decl, false)));
     for (k, name) in advected_names(decl).iter().enumerate() {
-        lines.push(format!("d{}/dt = {}", name, unicode(&d.pool, d.forms.advection[k])));
+        lines.push(format!(
+            "d{}/dt = {}",
+            name,
+            unicode(&d.pool, d.forms.advection[k])
+        ));
     }
     lines.join("\n")
 }
