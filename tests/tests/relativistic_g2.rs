@@ -54,7 +54,7 @@ fn muon_at_the_magic_momentum_in_the_fermilab_field() {
 #[test]
 fn electron_per_tesla() {
     let per_tesla = reference::number("/electron_g2/f_a_per_tesla_Hz");
-    for model in [G2Model::Bmt, G2Model::Seed] {
+    for model in [G2Model::Bmt, G2Model::Seed, G2Model::Reduced] {
         for (b, energy) in [(1.0, Energy::Magic), (2.0, Energy::Gamma(3.0))] {
             let r = run(&G2Config::new(Particle::electron(), b, energy).model(model)).unwrap();
             let f = r.f_a_hz / b;
@@ -69,9 +69,8 @@ fn electron_per_tesla() {
 }
 
 #[test]
-fn invalid_settings_and_the_missing_model_are_errors() {
+fn invalid_settings_are_errors() {
     let ok = G2Config::new(Particle::muon(), 1.0, Energy::Gamma(2.0));
-    assert!(run(&ok.clone().model(G2Model::Reduced)).is_err());
     let mut c = ok.clone();
     c.field_tesla = 0.0;
     assert!(run(&c).is_err());
