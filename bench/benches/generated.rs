@@ -2,8 +2,10 @@
 //! (issue 3: generated heavy-top `rhs` within 1.10x and `jacobian` within 1.25x of the
 //! hand-written ones; issue 7: the same for the free rigid body and Kirchhoff's equations).
 //!
-//! Each iteration evaluates at a state perturbed by the iteration counter, through
-//! `black_box`, so neither side can be hoisted out of the loop.
+//! Each iteration evaluates at `x0` with its first component offset by `(i mod 1024) 1e-12`
+//! from an iteration counter, through `black_box`, so nothing can be hoisted out of the loop and
+//! no call depends on the previous one (a running `x[0] += h` would chain the calls through a
+//! load-add-store as long as the cheapest of them).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ep_core::nalgebra::SVector;
@@ -23,30 +25,38 @@ fn pair<G, H, const N: usize>(
 {
     let mut group = c.benchmark_group(name);
     group.bench_function("rhs/generated", |b| {
-        let mut x = x0;
+        let mut i = 0u32;
         b.iter(|| {
-            x[0] += 1e-12;
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
             black_box(generated.rhs(black_box(&x)))
         })
     });
     group.bench_function("rhs/hand-written", |b| {
-        let mut x = x0;
+        let mut i = 0u32;
         b.iter(|| {
-            x[0] += 1e-12;
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
             black_box(hand.rhs(black_box(&x)))
         })
     });
     group.bench_function("jacobian/generated", |b| {
-        let mut x = x0;
+        let mut i = 0u32;
         b.iter(|| {
-            x[0] += 1e-12;
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
             black_box(generated.jacobian(black_box(&x)))
         })
     });
     group.bench_function("jacobian/hand-written", |b| {
-        let mut x = x0;
+        let mut i = 0u32;
         b.iter(|| {
-            x[0] += 1e-12;
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
             black_box(hand.jacobian(black_box(&x)))
         })
     });
