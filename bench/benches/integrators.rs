@@ -43,6 +43,11 @@ fn rk4_vs_bare(c: &mut Criterion) {
     g.bench_function("ep", |b| {
         b.iter(|| run(black_box(&top), Method::Rk4, h, steps))
     });
+    // The baseline again after ours, so that a change of machine load during the group shows
+    // up as a difference between the two baseline runs instead of silently biasing the ratio.
+    g.bench_function("bare-loop-again", |b| {
+        b.iter(|| bare_rk4(black_box(&top), black_box(y0()), h, steps))
+    });
     g.finish();
 }
 

@@ -143,7 +143,9 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
 
     /// Relative tolerance of the Newton iteration of the implicit methods: converged when the
     /// correction is at most `tol * |state|_inf` (default `4 eps`, i.e. round-off, which is what
-    /// keeps quadratic invariants exact). Larger values trade invariants for speed.
+    /// keeps quadratic invariants exact). Larger values trade invariants for speed. The test is
+    /// normwise (relative to the largest component), so a state whose components differ by many
+    /// orders of magnitude should be rescaled.
     pub fn newton_tolerance(mut self, tol: f64) -> Self {
         self.newton_tolerance = tol;
         self

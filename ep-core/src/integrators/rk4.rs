@@ -9,6 +9,8 @@ use nalgebra::SVector;
 use super::FixedStepper;
 use crate::{Error, Stats, VectorField};
 
+const SIXTH: f64 = 1.0 / 6.0;
+
 /// The RK4 stepper; it carries no state between steps.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Rk4;
@@ -30,6 +32,8 @@ impl<const N: usize> FixedStepper<N> for Rk4 {
         let k3 = field.derivative(t + half, &(x + k2 * half));
         let k4 = field.derivative(t + h, &(x + k3 * h));
         stats.evaluations += 4;
-        Ok((k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
+        // A multiplication, not `h / 6`: the last step's h differs, so the division could not be
+        // hoisted out of the loop.
+        Ok((k1 + (k2 + k3) * 2.0 + k4) * (h * SIXTH))
     }
 }
