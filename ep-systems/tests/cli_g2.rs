@@ -78,9 +78,15 @@ fn bad_g2_input_is_one_line_and_status_2() {
 #[test]
 fn equations_of_the_relativistic_systems() {
     let free = cli_support::ok(&["equations", "free-spinning-particle"]);
-    assert!(free.contains("kernel dimension 2") && free.contains("gauge: v0 = 1, wj3 = 0"), "{free}");
+    assert!(
+        free.contains("kernel dimension 2") && free.contains("gauge: v0 = 1, wj3 = 0"),
+        "{free}"
+    );
     let reduced = cli_support::ok(&["equations", "reduced-charged-particle"]);
-    assert!(reduced.contains("K(a) ξ = b(a)") && reduced.contains("dfj1/dt"), "{reduced}");
+    assert!(
+        reduced.contains("K(a) ξ = b(a)") && reduced.contains("dfj1/dt"),
+        "{reduced}"
+    );
     let seed = cli_support::ok(&["equations", "charged-spinning-particle", "--latex"]);
     assert!(seed.contains(r"\dot S^{\mu\nu}"), "{seed}");
     let bmt = cli_support::ok(&["equations", "bmt", "--latex"]);

@@ -77,7 +77,12 @@ fn compare(e: Vector3<f64>, b: Vector3<f64>, periods: f64) {
     let seed = ChargedSpinningParticle::new(m, charge, g, lambda, UniformField::new(e, b)).unwrap();
     let x_seed = seed.initial_state(&origin, &w, &s).unwrap();
 
-    let reduced = ReducedChargedParticle { m, lambda, e: charge, g_factor: g };
+    let reduced = ReducedChargedParticle {
+        m,
+        lambda,
+        e: charge,
+        g_factor: g,
+    };
     let flow = ReducedFlow::new(&reduced).unwrap();
     let f = field_tensor([e[0], e[1], e[2]], [b[0], b[1], b[2]]);
     let x_red = flow.initial_state(&f, &frame(w, s), &origin).unwrap();
@@ -98,7 +103,10 @@ fn compare(e: Vector3<f64>, b: Vector3<f64>, periods: f64) {
             size = size.max(ua[i].abs());
         }
     }
-    println!("E = {e:?}, B = {b:?}: {periods} periods, max |du| / |u| = {:e}, max |ds| = {ds:e}", du / size);
+    println!(
+        "E = {e:?}, B = {b:?}: {periods} periods, max |du| / |u| = {:e}, max |ds| = {ds:e}",
+        du / size
+    );
     assert!(du / size < 1e-8, "four-velocity differs by {:e}", du / size);
     assert!(ds < 1e-8, "spin direction differs by {ds:e}");
 }
@@ -115,5 +123,9 @@ fn agree_in_a_uniform_electric_field() {
 
 #[test]
 fn agree_in_a_generic_homogeneous_field() {
-    compare(Vector3::new(0.01, 0.02, -0.015), Vector3::new(0.2, -0.1, 0.3), 100.0);
+    compare(
+        Vector3::new(0.01, 0.02, -0.015),
+        Vector3::new(0.2, -0.1, 0.3),
+        100.0,
+    );
 }

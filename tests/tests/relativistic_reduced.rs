@@ -35,10 +35,16 @@ fn reduced_model_anomalous_precession_for_several_lorentz_factors() {
         for gamma in [1.5, 29.3, 100.0] {
             let mut particle = Particle::muon();
             particle.anomaly = anomaly;
-            let r = g2::run(&G2Config::new(particle, field, Energy::Gamma(gamma)).model(G2Model::Reduced)).unwrap();
+            let r = g2::run(
+                &G2Config::new(particle, field, Energy::Gamma(gamma)).model(G2Model::Reduced),
+            )
+            .unwrap();
             let rel = (r.f_a_hz - r.f_a_theory_hz) / r.f_a_theory_hz;
             println!("a = {anomaly}, gamma = {gamma}: reduced f_a relative error {rel:e}");
-            assert!(rel.abs() < tolerance, "a = {anomaly}, gamma = {gamma}: {rel:e}");
+            assert!(
+                rel.abs() < tolerance,
+                "a = {anomaly}, gamma = {gamma}: {rel:e}"
+            );
         }
     }
 }

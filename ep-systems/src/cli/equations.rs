@@ -48,7 +48,12 @@ fn relativistic(name: &str) -> Option<(&'static str, &'static str, String, Strin
         "bmt" => {
             let p = Bmt::new(1.0, 1.0, 2.0, UniformField::magnetic(Vector3::z())).ok()?;
             let latex = p.equations_latex().to_string();
-            Some(("bmt", "the Thomas–BMT equation with the Lorentz force", latex.clone(), latex))
+            Some((
+                "bmt",
+                "the Thomas–BMT equation with the Lorentz force",
+                latex.clone(),
+                latex,
+            ))
         }
         _ => None,
     }
