@@ -6,6 +6,7 @@
 //! - Newton's method (a regular, non-quadratic Lagrangian): a body whose inertia stiffens with
 //!   the spin, `l = 1/2 Omega.I Omega + c/4 |Omega|^4`, against a hand-written Newton solve, with
 //!   the Jacobian from the implicit-function theorem against central differences.
+//!
 //! The generated self-tests (Gauss6 conservation, energy identity) run for both declarations too.
 
 use ep_core::nalgebra::{Matrix3, SMatrix, SVector, Vector3};
