@@ -48,3 +48,53 @@ fn reduced_model_anomalous_precession_for_several_lorentz_factors() {
         }
     }
 }
+
+/// At g = 2 the fully reduced particle's spin keeps its angle to the momentum in a uniform B
+/// (no anomalous precession), while the momentum turns (natural units m = e = B = 1).
+#[test]
+fn reduced_model_has_no_relative_precession_at_g_equal_two() {
+    use ep_core::nalgebra::{Matrix4, Vector4};
+    use ep_systems::relativistic::observe::measure_precession;
+    use ep_systems::spinning::{field_tensor, ReducedFlow};
+    use ep_systems::ReducedChargedParticle;
+    let gamma: f64 = 1.5;
+    let particle = ReducedChargedParticle {
+        m: 1.0,
+        lambda: 1e-3,
+        e: 1.0,
+        g_factor: 2.0,
+    };
+    let flow = ReducedFlow::new(&particle).unwrap();
+    let r = gamma.acosh();
+    let mut boost = Matrix4::identity();
+    boost[(0, 0)] = r.cosh();
+    boost[(1, 1)] = r.cosh();
+    boost[(0, 1)] = r.sinh();
+    boost[(1, 0)] = r.sinh();
+    // body spin axis e3 -> x: spin along the momentum, in the orbit plane
+    let mut turn = Matrix4::identity();
+    turn[(1, 1)] = 0.0;
+    turn[(3, 3)] = 0.0;
+    turn[(1, 3)] = 1.0;
+    turn[(3, 1)] = -1.0;
+    let f = field_tensor([0.0; 3], [0.0, 0.0, 1.0]);
+    let x0 = flow
+        .initial_state(&f, &(boost * turn), &Vector4::zeros())
+        .unwrap();
+    let plan = g2::uniform_b_plan(0.0, gamma, 1.0, 10.0, 32).unwrap();
+    let m = measure_precession(&flow, x0, &plan).unwrap();
+    println!(
+        "g = 2: omega_a = {:e}, omega_c = {:e}",
+        m.omega_a, m.omega_c
+    );
+    assert!(
+        (m.omega_c.abs() - 1.0 / gamma).abs() < 1e-3 / gamma,
+        "the momentum turns: {}",
+        m.omega_c
+    );
+    assert!(
+        m.omega_a.abs() < 1e-10 * m.omega_c.abs(),
+        "relative precession {:e}",
+        m.omega_a
+    );
+}
