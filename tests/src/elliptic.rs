@@ -228,3 +228,49 @@ impl FreeBodySolution {
         4.0 * complete_k(self.m) / self.lambda
     }
 }
+
+/// The period of a free rigid body measured on a Gauss6 run of step `h`: the first return of
+/// `Pi_2` to its initial value with the same slope after `t_min`, located by a linear guess
+/// between recorded steps and refined by Newton on a partial Gauss6 step.
+pub fn measured_period<S: ep_core::LiePoisson<3>>(
+    body: &S,
+    p0: ep_core::nalgebra::SVector<f64, 3>,
+    h: f64,
+    t_max: f64,
+    t_min: f64,
+) -> f64 {
+    use ep_core::{Method, Simulation};
+    let traj = Simulation::new(body, p0)
+        .method(Method::Gauss6)
+        .dt(h)
+        .t_end(t_max)
+        .run()
+        .unwrap();
+    let target = p0[1];
+    let slope0 = body.rhs(&p0)[1];
+    let (times, states) = (traj.times(), traj.states());
+    let k = (1..states.len() - 1)
+        .find(|&k| {
+            let (a, b) = (states[k][1] - target, states[k + 1][1] - target);
+            a * b <= 0.0 && a != b && body.rhs(&states[k])[1] * slope0 > 0.0 && times[k] > t_min
+        })
+        .expect("a return within t_max");
+    let (tk, xk) = (times[k], states[k]);
+    let mut delta = h * (target - xk[1]) / (states[k + 1][1] - xk[1]);
+    for _ in 0..8 {
+        let x = if delta > 0.0 {
+            *Simulation::new(body, xk)
+                .method(Method::Gauss6)
+                .t0(tk)
+                .dt(delta)
+                .t_end(tk + delta)
+                .run()
+                .unwrap()
+                .last()
+        } else {
+            xk
+        };
+        delta -= (x[1] - target) / body.rhs(&x)[1];
+    }
+    tk + delta
+}

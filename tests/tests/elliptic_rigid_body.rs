@@ -120,45 +120,9 @@ fn gauss6_states_match_the_closed_form() {
         }
     }
 }
-
-/// The first time after 0 at which the Gauss6 trajectory's `Pi_2` returns to its initial value
-/// with the same sign of slope, refined by Newton's method on a single Gauss6 step of size
-/// `delta` from the last recorded state before the crossing.
+/// The shared measurement at h = 0.01, ignoring returns in the first half time unit.
 fn measured_period(body: &RigidBody, p0: SVector<f64, 3>, t_max: f64) -> f64 {
-    let h = 0.01;
-    let traj = Simulation::new(body, p0)
-        .method(Method::Gauss6)
-        .dt(h)
-        .t_end(t_max)
-        .run()
-        .unwrap();
-    let target = p0[1];
-    let slope0 = body.rhs(&p0)[1];
-    let (times, states) = (traj.times(), traj.states());
-    let k = (1..states.len() - 1)
-        .find(|&k| {
-            let (a, b) = (states[k][1] - target, states[k + 1][1] - target);
-            a * b <= 0.0 && a != b && body.rhs(&states[k])[1] * slope0 > 0.0 && times[k] > 0.5
-        })
-        .expect("a return within t_max");
-    let (tk, xk) = (times[k], states[k]);
-    let mut delta = h * (target - xk[1]) / (states[k + 1][1] - xk[1]);
-    for _ in 0..8 {
-        let x = if delta > 0.0 {
-            *Simulation::new(body, xk)
-                .method(Method::Gauss6)
-                .t0(tk)
-                .dt(delta)
-                .t_end(tk + delta)
-                .run()
-                .unwrap()
-                .last()
-        } else {
-            xk
-        };
-        delta -= (x[1] - target) / body.rhs(&x)[1];
-    }
-    tk + delta
+    ep_tests::elliptic::measured_period(body, p0, 0.01, t_max, 0.5)
 }
 
 #[test]

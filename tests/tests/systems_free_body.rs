@@ -107,47 +107,9 @@ fn gauss6_states_match_the_mpmath_reference_samples() {
         assert!(err < 1e-10, "t = {t}: {err:e}");
     }
 }
-
-/// The period measured on the Gauss6 trajectory: the first time after 0 at which `Pi_2`
-/// returns to its initial value with the same sign of slope (over one period `Pi_2 = s A2 sn u`
-/// takes each value once increasing and once decreasing). The crossing is bracketed on the
-/// recorded steps and located by Newton's method on a single Gauss6 step of size `delta` from
-/// the last state before it, so the measurement is as accurate as the integrator (a cubic
-/// interpolant between steps would only be accurate to O(h^4) ~ 1e-5).
+/// The shared measurement at the step `H` of these tests.
 fn measured_period(body: &FreeRigidBody, p0: SVector<f64, 3>, t_max: f64) -> f64 {
-    let traj = Simulation::new(body, p0)
-        .method(Method::Gauss6)
-        .dt(H)
-        .t_end(t_max)
-        .run()
-        .unwrap();
-    let target = p0[1];
-    let slope0 = body.rhs(&p0)[1];
-    let (times, states) = (traj.times(), traj.states());
-    let k = (1..states.len() - 1)
-        .find(|&k| {
-            let (a, b) = (states[k][1] - target, states[k + 1][1] - target);
-            a * b <= 0.0 && a != b && body.rhs(&states[k])[1] * slope0 > 0.0
-        })
-        .expect("a return within t_max");
-    let (tk, xk) = (times[k], states[k]);
-    let mut delta = H * (target - xk[1]) / (states[k + 1][1] - xk[1]);
-    for _ in 0..8 {
-        let x = if delta > 0.0 {
-            *Simulation::new(body, xk)
-                .method(Method::Gauss6)
-                .t0(tk)
-                .dt(delta)
-                .t_end(tk + delta)
-                .run()
-                .unwrap()
-                .last()
-        } else {
-            xk
-        };
-        delta -= (x[1] - target) / body.rhs(&x)[1];
-    }
-    tk + delta
+    ep_tests::elliptic::measured_period(body, p0, H, t_max, 0.0)
 }
 
 #[test]
