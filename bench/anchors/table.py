@@ -154,15 +154,16 @@ def main():
 
     scipy_run = sci["dop853"]
     scipy_err = err(scipy_run)
-    d5 = ep["dopri5"]["run"]
-    d5_err = err(d5)
-    # The loosest ep tolerance at least as accurate as SciPy (error comparisons are only
-    # meaningful above the reference's own error).
-    matched = None
-    for entry in ep["dopri5_sweep"]:
-        if err(entry["run"]) <= max(scipy_err, ref_bound):
-            matched = entry
-            break
+    def loosest_matching(sweep):
+        """The loosest ep tolerance at least as accurate as SciPy (error comparisons are only
+        meaningful above the reference's own error)."""
+        for entry in sweep:
+            if err(entry["run"]) <= max(scipy_err, ref_bound):
+                return entry
+        return None
+
+    adaptive = {name: ep["adaptive"][name]["run"] for name in ("dopri5", "dop853")}
+    matched = {name: loosest_matching(ep["adaptive_sweeps"][f"{name}_sweep"]) for name in adaptive}
     mid = ep["implicit_midpoint"]["run"]
     g6 = ep["gauss6"]["run"]
 
@@ -188,10 +189,9 @@ def main():
     # ep's ~1 ms runs rarely are, so best wall times would flatter ep (by ~1.5x at load 6 on 2
     # cores). ep's is its best wall time, which for such short runs is its CPU time.
     scipy_t = scipy_run["cpu_time_s"]
-    speedup = scipy_t / d5["wall_time_s"]
     inv = ["energy", "gravity_norm", "spin_along_gravity"]
     inv_label = {"energy": "energy", "gravity_norm": "Casimir \\|Γ\\|²", "spin_along_gravity": "Casimir Π·Γ"}
-    rtol = ep["dopri5"]["rtol"]
+    rtol = ep["adaptive"]["dopri5"]["rtol"]
     flags = cas["compiler"]
 
     rows = [
@@ -203,21 +203,28 @@ def main():
         f"(CasADi C, sparse: {cf['jacobian']['nnz_out']} nonzeros) | ep / CasADi = {show(jac_r)} | ≤ 1.0 | {yes(jac_ratio <= 1.0)} |",
         f"| `jacobian` per call, both dense | {fmt_ns(pc['jacobian_ns'])} | {fmt_ns(cf['jacobian_dense']['ns_per_call'])} (CasADi, densified) "
         f"| ep / CasADi = {show(jac_dense_r)} | ≤ 1.0 | {yes(jac_dense_ratio <= 1.0)} |",
-        f"| heavy top, t ∈ [0, 100], rtol {rtol:g}: time | {fmt_t(d5['wall_time_s'])} (Dopri5) "
-        f"| {fmt_t(scipy_t)} CPU (SciPy DOP853, SymPy rhs via lambdify `{sci['lambdify_backend']}`; best wall {fmt_t(scipy_run['wall_time_s'])}) "
-        f"| SciPy / ep = **{speedup:.0f}×** | ≥ 100× | {yes(speedup >= 100)} |",
-        f"| same: evaluations of the rhs | {d5['evaluations']} | {scipy_run['evaluations']} | {d5['evaluations'] / scipy_run['evaluations']:.2f} | — | — |",
-        f"| same: error at t = 100 (max-norm) | {fmt_e(d5_err)} | {fmt_e(scipy_err)} | ep / SciPy = {d5_err / scipy_err:.2f} | ≤ 1 | {yes(d5_err <= max(scipy_err, ref_bound))} |",
     ]
-    if matched is not None:
-        m_run = matched["run"]
-        m_speedup = scipy_t / m_run["wall_time_s"]
-        rows.append(
-            f"| at equal or better accuracy: time | {fmt_t(m_run['wall_time_s'])} (Dopri5, rtol {matched['rtol']:g}, error {fmt_e(err(m_run))}) "
-            f"| {fmt_t(scipy_t)} CPU (error {fmt_e(scipy_err)}) | SciPy / ep = **{m_speedup:.0f}×** | ≥ 100× | {yes(m_speedup >= 100)} |"
-        )
-    else:
-        rows.append("| at equal or better accuracy | no Dopri5 tolerance in the sweep matched SciPy's error | | | ≥ 100× | **no** |")
+    label = {"dopri5": "Dopri5", "dop853": "Dop853"}
+    for name, run in adaptive.items():
+        speedup = scipy_t / run["wall_time_s"]
+        e = err(run)
+        rows += [
+            f"| heavy top, t ∈ [0, 100], rtol {rtol:g}: time | {fmt_t(run['wall_time_s'])} ({label[name]}) "
+            f"| {fmt_t(scipy_t)} CPU (SciPy DOP853, SymPy rhs via lambdify `{sci['lambdify_backend']}`; best wall {fmt_t(scipy_run['wall_time_s'])}) "
+            f"| SciPy / ep = **{speedup:.0f}×** | ≥ 100× | {yes(speedup >= 100)} |",
+            f"| same ({label[name]}): evaluations of the rhs | {run['evaluations']} | {scipy_run['evaluations']} | {run['evaluations'] / scipy_run['evaluations']:.2f} | — | — |",
+            f"| same ({label[name]}): error at t = 100 (max-norm) | {fmt_e(e)} | {fmt_e(scipy_err)} | ep / SciPy = {e / scipy_err:.2f} | ≤ 1 | {yes(e <= max(scipy_err, ref_bound))} |",
+        ]
+        m = matched[name]
+        if m is not None:
+            m_run = m["run"]
+            m_speedup = scipy_t / m_run["wall_time_s"]
+            rows.append(
+                f"| at equal or better accuracy: time | {fmt_t(m_run['wall_time_s'])} ({label[name]}, rtol {m['rtol']:g}, error {fmt_e(err(m_run))}) "
+                f"| {fmt_t(scipy_t)} CPU (error {fmt_e(scipy_err)}) | SciPy / ep = **{m_speedup:.0f}×** | ≥ 100× | {yes(m_speedup >= 100)} |"
+            )
+        else:
+            rows.append(f"| at equal or better accuracy | no {label[name]} tolerance in the sweep matched SciPy's error | | | ≥ 100× | **no** |")
     for k in inv:
         ok = mid["drift"][k] <= ROUND_OFF and scipy_run["drift"][k] > ROUND_OFF
         rows.append(
@@ -245,8 +252,9 @@ def main():
         run_row(f"SciPy DOP853, rtol {sci['dop853_tight']['rtol']:g}, atol {sci['dop853_tight']['atol']:g} (one run)",
                 sci["dop853_tight"], err(sci["dop853_tight"])),
     ]
-    for entry in ep["dopri5_sweep"]:
-        runs.append(run_row(f"ep Dopri5, rtol {entry['rtol']:g}, atol {entry['atol']:g}", entry["run"], err(entry["run"])))
+    for name in adaptive:
+        for entry in ep["adaptive_sweeps"][f"{name}_sweep"]:
+            runs.append(run_row(f"ep {label[name]}, rtol {entry['rtol']:g}, atol {entry['atol']:g}", entry["run"], err(entry["run"])))
     runs.append(run_row(f"ep implicit midpoint, h = {ep['implicit_midpoint']['dt']:g}", mid, err(mid)))
     runs.append(run_row(f"ep Gauss6, h = {ep['gauss6']['dt']:g} (one run)", g6, err(g6)))
     runs_table = "\n".join(runs)

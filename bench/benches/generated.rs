@@ -1,6 +1,17 @@
 //! Generated versus hand-written right-hand sides and Jacobians, side by side in one run
 //! (issue 3: generated heavy-top `rhs` within 1.10x and `jacobian` within 1.25x of the
-//! hand-written ones; issue 7: the same for the free rigid body and Kirchhoff's equations).
+//! hand-written ones; issue 7: the same for the free rigid body and Kirchhoff's equations, and
+//! the relativistic charged spinning particle).
+//!
+//! The relativistic pair is not like-for-like in its variables, and says so in its ids: the
+//! macro's reduced particle integrates `(a, g)` on the Poincaré group (35 numbers: the
+//! 10-component advected field and the 5x5 group matrix) and solves the gauge-fixed constraint
+//! `K(a) xi = b(a)` for the velocity at every evaluation; the hand-written models
+//! (`relativistic::ChargedSpinningParticle`, 14 numbers, and the Thomas–BMT equations, 12)
+//! integrate spacetime variables with the velocity solved by hand. Same particle
+//! (`m = e = 1`, `lambda = 1/2`, `g = 2.4`), same uniform field `B = e_z`, same initial event,
+//! velocity and spin. The first-order flow has no exact Jacobian (the implicit methods use
+//! finite differences on it), so only the vector fields are compared.
 //!
 //! Each iteration evaluates at `x0` with its first component offset by `(i mod 1024) 1e-12`
 //! from an iteration counter, through `black_box`, so nothing can be hoisted out of the loop and
@@ -9,7 +20,12 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ep_core::nalgebra::SVector;
+use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
 use ep_core::LiePoisson;
+use ep_core::VectorField;
+use ep_systems::relativistic::{Bmt, ChargedSpinningParticle, UniformField};
+use ep_systems::spinning::{field_tensor, ReducedFlow};
+use ep_systems::ReducedChargedParticle;
 use ep_tests::oracles;
 use std::hint::black_box;
 
@@ -102,5 +118,77 @@ fn generated_vs_hand_written(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, generated_vs_hand_written);
+/// Time `field.derivative` at `x0` under `id` in `group`, with the same per-call perturbation.
+fn vector_field<F: VectorField<N>, const N: usize>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: &str,
+    field: &F,
+    x0: SVector<f64, N>,
+) {
+    group.bench_function(id, |b| {
+        let mut i = 0u32;
+        b.iter(|| {
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
+            black_box(field.derivative(0.0, black_box(&x)))
+        })
+    });
+}
+
+fn relativistic(c: &mut Criterion) {
+    let particle = ReducedChargedParticle {
+        m: 1.0,
+        lambda: 0.5,
+        e: 1.0,
+        g_factor: 2.4,
+    };
+    let b = Vector3::<f64>::new(0.0, 0.0, 1.0);
+    let event = Vector4::new(0.0, 0.3, 0.0, 0.0);
+    let proper_velocity = Vector3::<f64>::new(0.0, 0.4, 0.0);
+    let spin_direction = Vector3::new(0.0, 1.0, 0.0);
+
+    let flow = ReducedFlow::new(&particle).expect("reduced flow");
+    // The frame boosting the rest frame to `proper_velocity` along y, rotated so that the body
+    // 3-axis (the spin) lies along y as well.
+    let gamma = (1.0 + proper_velocity.norm_squared()).sqrt();
+    let mut frame = Matrix4::<f64>::zeros();
+    frame[(0, 0)] = gamma;
+    frame[(2, 0)] = proper_velocity[1];
+    frame[(0, 3)] = proper_velocity[1];
+    frame[(2, 3)] = gamma;
+    frame[(1, 1)] = 1.0;
+    frame[(3, 2)] = -1.0;
+    let x_reduced = flow
+        .initial_state(&field_tensor([0.0; 3], [b[0], b[1], b[2]]), &frame, &event)
+        .expect("reduced state");
+
+    let uniform = UniformField::new(Vector3::zeros(), b);
+    let charged = ChargedSpinningParticle::new(1.0, 1.0, 2.4, 0.5, uniform).expect("particle");
+    let x_charged = charged
+        .initial_state(&event, &proper_velocity, &spin_direction)
+        .expect("charged state");
+    let bmt = Bmt::new(1.0, 1.0, 2.4, uniform).expect("bmt");
+    let x_bmt = bmt
+        .initial_state(&event, &proper_velocity, &spin_direction)
+        .expect("bmt state");
+
+    let mut group = c.benchmark_group("charged_spinning_particle");
+    vector_field(
+        &mut group,
+        "derivative/generated-reduced-35",
+        &flow,
+        x_reduced,
+    );
+    vector_field(
+        &mut group,
+        "derivative/hand-written-spacetime-14",
+        &charged,
+        x_charged,
+    );
+    vector_field(&mut group, "derivative/hand-written-bmt-12", &bmt, x_bmt);
+    group.finish();
+}
+
+criterion_group!(benches, generated_vs_hand_written, relativistic);
 criterion_main!(benches);

@@ -71,20 +71,22 @@ fn implicit(c: &mut Criterion) {
 
 fn adaptive(c: &mut Criterion) {
     let top = HeavyTop::reference();
-    let sim = |top: &HeavyTop| {
-        Simulation::new(top, y0())
-            .method(Method::Dopri5)
-            .tolerance(1e-10, 1e-12)
-            .t_end(10.0)
-            .record_every(usize::MAX)
-            .run()
-            .expect("benchmark run")
-    };
-    let steps = sim(&top).stats().steps;
-    let mut g = c.benchmark_group("dopri5");
-    g.throughput(Throughput::Elements(steps as u64));
-    g.bench_function("rtol=1e-10", |b| b.iter(|| *sim(black_box(&top)).last()));
-    g.finish();
+    for method in Method::ALL.into_iter().filter(|m| m.is_adaptive()) {
+        let sim = |top: &HeavyTop| {
+            Simulation::new(top, y0())
+                .method(method)
+                .tolerance(1e-10, 1e-12)
+                .t_end(10.0)
+                .record_every(usize::MAX)
+                .run()
+                .expect("benchmark run")
+        };
+        let steps = sim(&top).stats().steps;
+        let mut g = c.benchmark_group(method.name());
+        g.throughput(Throughput::Elements(steps as u64));
+        g.bench_function("rtol=1e-10", |b| b.iter(|| *sim(black_box(&top)).last()));
+        g.finish();
+    }
 }
 
 criterion_group!(benches, rk4_vs_bare, implicit, adaptive);

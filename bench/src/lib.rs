@@ -5,6 +5,8 @@
 //! arithmetic, so it is measured against the plainest possible loop over the same right-hand
 //! side.
 
+pub mod work_precision;
+
 use ep_core::nalgebra::SVector;
 use ep_core::LiePoisson;
 

@@ -125,6 +125,14 @@ pub enum Error {
         /// How many directions remain undetermined.
         free_directions: usize,
     },
+    /// The constraint `K(a) xi = b(a)` of a first-order system has no solution at this state:
+    /// with the gauge fixed, the equations left over do not hold (`b` is not in the range of
+    /// `K`), so there is no velocity, not even a gauge-dependent one.
+    #[error("the constraint K(a) xi = b(a) has no solution at this state (residual {residual:e} of a unit row)")]
+    InconsistentConstraint {
+        /// The largest residual of the left-over equations, relative to unit-scaled rows.
+        residual: f64,
+    },
 }
 
 impl Error {

@@ -8,9 +8,8 @@
 //! [`FirstOrderFlow`] integrates the advected quantities together with the group element,
 //! `da/dt = -xi.a`, `dg/dt = g xi`, as an ordinary [`VectorField`].
 
-use crate::integrators::lu::Lu;
 use crate::{Error, SystemInfo, VectorField};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{ArrayStorage, SMatrix, SVector};
 
 /// Implemented by `#[euler_poincare]` for a Lagrangian linear in the velocity. `A` is the number
 /// of advected components, `D` the algebra's dimension.
@@ -41,20 +40,52 @@ pub fn kernel_dimension<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: u
     D - numerical_rank(&k)
 }
 
-/// Scale each row of `[K | b]` to unit max-norm, so that rows whose physics is small (the spin
+/// `max(m, v)` as one `maxsd` (a NaN `v` is skipped; `f64::max`'s NaN rules cost a few
+/// instructions per entry, which shows in a loop that runs at every evaluation).
+#[inline(always)]
+fn larger(m: f64, v: f64) -> f64 {
+    if v > m {
+        v
+    } else {
+        m
+    }
+}
+
+/// Scale each row of `[K | b]` so that K's row has unit max-norm, so that rows whose physics is small (the spin
 /// rows carry `lambda`, about 1e-15 of the mass terms for a real muon) are judged and solved
 /// on the same footing as the others. Zero rows stay zero.
 fn equilibrated<const D: usize>(
-    (mut k, mut b): (SMatrix<f64, D, D>, SVector<f64, D>),
+    (k, b): (SMatrix<f64, D, D>, SVector<f64, D>),
 ) -> (SMatrix<f64, D, D>, SVector<f64, D>) {
-    for j in 0..D {
-        let scale = k.row(j).amax();
-        if scale > 0.0 && scale.is_finite() {
-            k.row_mut(j).unscale_mut(scale);
-            b[j] /= scale;
+    // Plain column-major arrays (`cols[col][row]`): this runs at every evaluation of a flow.
+    let mut cols: [[f64; D]; D] = k.data.0;
+    let mut rhs: [f64; D] = b.data.0[0];
+    let mut row_max = [0.0f64; D];
+    for col in &cols {
+        for (m, v) in row_max.iter_mut().zip(col) {
+            *m = larger(*m, v.abs());
         }
     }
-    (k, b)
+    let inv: [f64; D] = std::array::from_fn(|r| {
+        let s = row_max[r];
+        if s > 0.0 && s.is_finite() {
+            1.0 / s
+        } else {
+            1.0
+        }
+    });
+    for col in cols.iter_mut() {
+        for (v, f) in col.iter_mut().zip(&inv) {
+            *v *= f;
+        }
+    }
+    for (v, f) in rhs.iter_mut().zip(&inv) {
+        *v *= f;
+    }
+    (
+        SMatrix::from_data(ArrayStorage(cols)),
+        SVector::from_data(ArrayStorage([rhs])),
+    )
 }
 
 /// Rank by Gaussian elimination with complete pivoting: pivots below `RANK_TOLERANCE` times
@@ -97,36 +128,120 @@ fn numerical_rank<const D: usize>(m: &SMatrix<f64, D, D>) -> usize {
     rank
 }
 
+/// The largest residual, relative to the equilibrated rows (unit max-norm), that the
+/// equations left over after elimination may have for `K(a) xi = b(a)` to count as solvable.
+const CONSISTENCY_TOLERANCE: f64 = 1e-8;
+
 /// The velocity solving `K(a) xi = b(a)` with the gauge components fixed.
 ///
-/// The stacked system `[K; G] xi = [b; v]` is solved through its normal equations
-/// `(K^T K + G^T G) xi = K^T b + G^T v` (a `D × D` solve, no allocation), after checking that the
-/// normal matrix has full rank: otherwise the gauge does not fix xi at this state and the result
-/// is [`Error::GaugeDoesNotFixVelocity`], never an arbitrary member of the kernel.
+/// The gauge values are substituted (`xi_i = v_i` for each declared `(i, v)`), which leaves the
+/// tall system `K_free xi_free = b - K_gauge v` of `D` equations in the `D - g` free components.
+/// Gaussian elimination with row pivoting on it is also the rank test: a column without a pivot
+/// above `RANK_TOLERANCE` (after row equilibration) means the gauge does not fix xi at this
+/// state, and the result is [`Error::GaugeDoesNotFixVelocity`], never an arbitrary member of
+/// the kernel. The `g` equations left over must then hold to `CONSISTENCY_TOLERANCE` (1e-8
+/// of a unit row), or there is no velocity at all: [`Error::InconsistentConstraint`]. Unlike
+/// the normal equations, this does not square the condition number, which matters when the
+/// spin rows are 1e-15 of the mass rows (a real muon). This runs at every evaluation of the
+/// flow, so it works on plain arrays without allocation.
 pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usize>(
     system: &S,
     a: &SVector<f64, A>,
 ) -> Result<SVector<f64, D>, Error> {
     let (k, b) = equilibrated(system.constraint(a));
-    let mut normal = k.transpose() * k;
-    let mut rhs = k.transpose() * b;
-    // The rows of K are equilibrated to unit size; the gauge rows get the same weight.
-    let weight = 1.0;
+    let k: [[f64; D]; D] = k.data.0;
+    let mut xi = SVector::<f64, D>::repeat(f64::NAN);
+    let mut fixed = [false; D];
     for &(i, v) in system.gauge() {
-        normal[(i, i)] += weight * weight;
-        rhs[i] += weight * weight * v;
+        xi[i] = v;
+        fixed[i] = true;
     }
-    let rank = numerical_rank(&normal);
-    if rank < D {
+    // Column-major `cols[c][row]` for the free components, in order; `rhs = b - K_gauge v`.
+    let mut free = [0usize; D];
+    let mut nf = 0;
+    for (i, &f) in fixed.iter().enumerate() {
+        if !f {
+            free[nf] = i;
+            nf += 1;
+        }
+    }
+    let mut cols = [[0.0f64; D]; D];
+    for (c, &i) in free[..nf].iter().enumerate() {
+        cols[c] = k[i];
+    }
+    let mut rhs: [f64; D] = b.data.0[0];
+    for (i, &f) in fixed.iter().enumerate() {
+        if f {
+            let v = xi[i];
+            for (value, kr) in rhs.iter_mut().zip(&k[i]) {
+                *value -= kr * v;
+            }
+        }
+    }
+    // After equilibration every nonzero row of K has max-norm 1.
+    let scale = k.iter().flatten().fold(0.0f64, |m, v| larger(m, v.abs()));
+    if !(scale > 0.0 && scale.is_finite()) {
         return Err(Error::GaugeDoesNotFixVelocity {
-            free_directions: D - rank,
+            free_directions: nf,
         });
     }
-    let mut lu = Lu::<f64, D>::empty();
-    if !lu.refactor(|i, j| normal[(i, j)]) {
-        return Err(Error::GaugeDoesNotFixVelocity { free_directions: 1 });
+    for c in 0..nf {
+        let mut p = c;
+        for r in c + 1..D {
+            if cols[c][r].abs() > cols[c][p].abs() {
+                p = r;
+            }
+        }
+        let pivot = cols[c][p];
+        if pivot.is_nan() || pivot.abs() <= RANK_TOLERANCE * scale {
+            return Err(Error::GaugeDoesNotFixVelocity {
+                free_directions: nf - c,
+            });
+        }
+        if p != c {
+            for col in cols[c..nf].iter_mut() {
+                col.swap(c, p);
+            }
+            rhs.swap(c, p);
+        }
+        let inv = 1.0 / pivot;
+        let (head, tail) = cols.split_at_mut(c + 1);
+        let pivot_col = &head[c];
+        let factors: [f64; D] =
+            std::array::from_fn(|r| if r > c { pivot_col[r] * inv } else { 0.0 });
+        // Full-length loops (the factors are zero at and above the pivot row) vectorize.
+        for col in tail[..nf - c - 1].iter_mut() {
+            let top = col[c];
+            for (v, f) in col.iter_mut().zip(&factors) {
+                *v -= f * top;
+            }
+        }
+        let top = rhs[c];
+        for (v, f) in rhs.iter_mut().zip(&factors) {
+            *v -= f * top;
+        }
     }
-    let xi = lu.solve(&rhs);
+    let residual = rhs[nf..].iter().fold(0.0f64, |m, r| {
+        if r.is_nan() {
+            f64::NAN
+        } else {
+            larger(m, r.abs())
+        }
+    });
+    if residual.is_nan() || residual > CONSISTENCY_TOLERANCE {
+        return Err(Error::InconsistentConstraint { residual });
+    }
+    let mut y = [0.0f64; D];
+    for c in (0..nf).rev() {
+        let mut s = rhs[c];
+        for (cc, &yc) in y.iter().enumerate().take(nf).skip(c + 1) {
+            s -= cols[cc][c] * yc;
+        }
+        y[c] = s / cols[c][c];
+    }
+    for (c, &i) in free[..nf].iter().enumerate() {
+        xi[i] = y[c];
+    }
     if xi.iter().all(|v| v.is_finite()) {
         Ok(xi)
     } else {

@@ -4,8 +4,8 @@
 //! [`EulerPoincare`], [`FirstOrder`]) and that the integrators take ([`VectorField`]), the
 //! [`Simulation`] builder with structure-preserving integrators (implicit midpoint and
 //! Gauss–Legendre collocation with Newton on the exact Jacobian, explicit RK4, adaptive
-//! Dormand–Prince 5(4)), Lie-group reconstruction ([`reconstruction`]), linear stability of
-//! relative equilibria ([`stability`]) and diagnostics for conserved quantities
+//! Dormand–Prince 5(4) and 8(5,3)), Lie-group reconstruction ([`reconstruction`]), linear
+//! stability of relative equilibria ([`stability`]) and diagnostics for conserved quantities
 //! ([`diagnostics`]).
 //!
 //! ## Conventions (pinned, DESIGN.md)

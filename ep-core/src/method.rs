@@ -14,6 +14,7 @@ use crate::Error;
 /// |---|---|---|---|
 /// | [`Rk4`](Method::Rk4) | 4 | explicit, fixed step | no (drifts) |
 /// | [`Dopri5`](Method::Dopri5) | 5(4) | explicit, adaptive | no (drifts, but to tolerance) |
+/// | [`Dop853`](Method::Dop853) | 8(5,3) | explicit, adaptive | no (drifts, but to tolerance) |
 /// | [`ImplicitMidpoint`](Method::ImplicitMidpoint) | 2 | implicit, fixed step | yes |
 /// | [`Gauss4`](Method::Gauss4) | 4 | implicit, fixed step | yes |
 /// | [`Gauss6`](Method::Gauss6) | 6 | implicit, fixed step | yes |
@@ -22,12 +23,18 @@ use crate::Error;
 /// symplectic and keep every quadratic invariant (the Casimir `|Pi|^2` of a rigid body, the
 /// energy of a free rigid body) to round-off, which is why they are the methods of choice for
 /// Lie–Poisson systems.
+///
+/// Of the adaptive methods, `Dop853` needs far fewer evaluations than `Dopri5` at tight
+/// tolerances (its error falls like `h^8`); `Dopri5` can be cheaper at loose ones.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Classical fourth-order Runge–Kutta, fixed step.
     Rk4,
     /// Dormand–Prince 5(4), adaptive step with a PI controller (Hairer's DOPRI5).
     Dopri5,
+    /// Dormand–Prince 8(5,3), adaptive step with Hairer's DOP853 controller and its combined
+    /// 5th/3rd-order error estimate; 12 evaluations per accepted step.
+    Dop853,
     /// Implicit midpoint rule (1-stage Gauss–Legendre), order 2.
     ImplicitMidpoint,
     /// 2-stage Gauss–Legendre collocation, order 4.
@@ -38,31 +45,35 @@ pub enum Method {
 
 impl Method {
     /// Every method, in a stable order (the order of [`Method::name`] in error messages).
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Method::Rk4,
         Method::Dopri5,
+        Method::Dop853,
         Method::ImplicitMidpoint,
         Method::Gauss4,
         Method::Gauss6,
     ];
 
-    /// The method's name as the command line spells it: `"rk4"`, `"dopri5"`,
+    /// The method's name as the command line spells it: `"rk4"`, `"dopri5"`, `"dop853"`,
     /// `"implicit-midpoint"`, `"gauss4"`, `"gauss6"`.
     pub const fn name(self) -> &'static str {
         match self {
             Method::Rk4 => "rk4",
             Method::Dopri5 => "dopri5",
+            Method::Dop853 => "dop853",
             Method::ImplicitMidpoint => "implicit-midpoint",
             Method::Gauss4 => "gauss4",
             Method::Gauss6 => "gauss6",
         }
     }
 
-    /// The classical order of accuracy (for `Dopri5` the order of the propagated solution, 5).
+    /// The classical order of accuracy (for the adaptive methods the order of the propagated
+    /// solution: 5 for `Dopri5`, 8 for `Dop853`).
     pub const fn order(self) -> u32 {
         match self {
             Method::Rk4 => 4,
             Method::Dopri5 => 5,
+            Method::Dop853 => 8,
             Method::ImplicitMidpoint => 2,
             Method::Gauss4 => 4,
             Method::Gauss6 => 6,
@@ -79,7 +90,7 @@ impl Method {
 
     /// Whether the step size is chosen automatically from `rtol`/`atol`.
     pub const fn is_adaptive(self) -> bool {
-        matches!(self, Method::Dopri5)
+        matches!(self, Method::Dopri5 | Method::Dop853)
     }
 
     /// Whether the method keeps quadratic invariants exactly (up to round-off).
@@ -141,6 +152,7 @@ mod tests {
             "Implicit_Midpoint".parse::<Method>(),
             Ok(Method::ImplicitMidpoint)
         );
+        assert_eq!(" DOP853 ".parse::<Method>(), Ok(Method::Dop853));
     }
 
     #[test]
@@ -155,9 +167,11 @@ mod tests {
 
     #[test]
     fn classification() {
-        assert_eq!(Method::ALL.map(Method::order), [4, 5, 2, 4, 6]);
+        assert_eq!(Method::ALL.map(Method::order), [4, 5, 8, 2, 4, 6]);
         assert!(Method::Gauss6.is_implicit() && !Method::Gauss6.is_adaptive());
         assert!(Method::Dopri5.is_adaptive() && !Method::Dopri5.is_implicit());
+        assert!(Method::Dop853.is_adaptive() && !Method::Dop853.is_implicit());
+        assert!(!Method::Dop853.preserves_quadratic_invariants());
         assert!(!Method::Rk4.is_implicit() && !Method::Rk4.is_adaptive());
     }
 }

@@ -9,7 +9,7 @@ use crate::integrators::collocation::Collocation;
 use crate::integrators::newton::{NewtonSettings, DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE};
 use crate::integrators::rk4::Rk4;
 use crate::integrators::tableau::GaussTableau;
-use crate::integrators::{dopri5, fixed, RunConfig};
+use crate::integrators::{dop853, dopri5, fixed, RunConfig};
 use crate::{Error, Method, Stats, Trajectory, VectorField};
 
 /// Default relative tolerance of the adaptive method.
@@ -249,6 +249,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
         let mut traj = match cfg.method {
             Method::Rk4 => fixed::run(self.field, &mut Rk4, &cfg, fixed_dt(&cfg), &mut stats),
             Method::Dopri5 => dopri5::run(self.field, &cfg, &mut stats),
+            Method::Dop853 => dop853::run(self.field, &cfg, &mut stats),
             Method::ImplicitMidpoint => {
                 let mut s = Collocation::<N, 1>::new(GaussTableau::cached_midpoint(), cfg.newton);
                 fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)

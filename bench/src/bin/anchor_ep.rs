@@ -1,6 +1,6 @@
 //! The ep side of `bench/anchors.sh`: on the heavy top of `tests/data/reference.json` it times
-//! the generated `rhs` and `jacobian` per call, integrates over t in [0, 100] with `Dopri5` at
-//! the anchors' tolerance and with the structure-preserving methods, and prints one JSON object
+//! the generated `rhs` and `jacobian` per call, integrates over t in [0, 100] with `Dopri5` and
+//! `Dop853` at the anchors' tolerance (and tighter) and with the structure-preserving methods, and prints one JSON object
 //! on stdout for `bench/anchors/table.py`.
 //!
 //! The per-call loop is the same as the C harness's (`bench/anchors/harness.c`): `calls`
@@ -30,7 +30,7 @@ const T_END: f64 = 100.0;
 /// The anchors' tolerances: SciPy's `DOP853` runs at the same.
 const RTOL: f64 = 1e-10;
 const ATOL: f64 = 1e-12;
-/// Tighter tolerances for `Dopri5`, so that `table.py` can pick the loosest one whose error at
+/// Tighter tolerances for the adaptive methods, so that `table.py` can pick the loosest one whose error at
 /// `T_END` is no worse than SciPy's (the "equal or better accuracy" comparison).
 const SWEEP_RTOL: [f64; 4] = [1e-10, 1e-11, 1e-12, 1e-13];
 /// Step of the implicit midpoint run that shows round-off conservation.
@@ -162,20 +162,30 @@ fn run(s: &Settings) -> Result<Value, Error> {
         return Ok(json!({ "per_call": per_call }));
     }
 
-    let mut sweep = Vec::new();
-    for rtol in SWEEP_RTOL {
-        let atol = rtol * (ATOL / RTOL);
+    let mut sweeps = serde_json::Map::new();
+    let mut anchored = serde_json::Map::new();
+    for method in [Method::Dopri5, Method::Dop853] {
+        let mut sweep = Vec::new();
+        for rtol in SWEEP_RTOL {
+            let atol = rtol * (ATOL / RTOL);
+            let sim = Simulation::new(&top, x0)
+                .method(method)
+                .tolerance(rtol, atol)
+                .t_end(T_END);
+            sweep
+                .push(json!({ "rtol": rtol, "atol": atol, "run": integrate(&top, &sim, s.runs)? }));
+        }
+        sweeps.insert(format!("{}_sweep", method.name()), Value::Array(sweep));
         let sim = Simulation::new(&top, x0)
-            .method(Method::Dopri5)
-            .tolerance(rtol, atol)
+            .method(method)
+            .tolerance(RTOL, ATOL)
             .t_end(T_END);
-        sweep.push(json!({ "rtol": rtol, "atol": atol, "run": integrate(&top, &sim, s.runs)? }));
+        anchored.insert(
+            method.name().to_string(),
+            json!({ "rtol": RTOL, "atol": ATOL, "run": integrate(&top, &sim, s.runs)? }),
+        );
     }
 
-    let dopri5 = Simulation::new(&top, x0)
-        .method(Method::Dopri5)
-        .tolerance(RTOL, ATOL)
-        .t_end(T_END);
     let midpoint = Simulation::new(&top, x0)
         .method(Method::ImplicitMidpoint)
         .dt(MIDPOINT_DT)
@@ -204,8 +214,8 @@ fn run(s: &Settings) -> Result<Value, Error> {
         // For the cross-check against CasADi's generated C at the same point.
         "rhs_at_x0": top.rhs(&x0).iter().copied().collect::<Vec<f64>>(),
         "jacobian_at_x0_row_major": top.jacobian(&x0).transpose().iter().copied().collect::<Vec<f64>>(),
-        "dopri5_sweep": sweep,
-        "dopri5": { "rtol": RTOL, "atol": ATOL, "run": integrate(&top, &dopri5, s.runs)? },
+        "adaptive_sweeps": sweeps,
+        "adaptive": anchored,
         "implicit_midpoint": { "dt": MIDPOINT_DT, "run": integrate(&top, &midpoint, s.runs)? },
         "gauss6": { "dt": MIDPOINT_DT, "run": integrate(&top, &gauss6, 1)? },
         "reference": {

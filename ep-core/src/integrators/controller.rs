@@ -1,5 +1,6 @@
-//! Step-size control for the adaptive method: the error norm, Hairer's PI controller and his
-//! initial-step heuristic (Hairer, Nørsett & Wanner I, sec. II.4, and the DOPRI5 code).
+//! Step-size control for the adaptive methods: the error norm, Hairer's PI controller (Dopri5),
+//! his I controller of DOP853, and his initial-step heuristic (Hairer, Nørsett & Wanner I,
+//! sec. II.4, and the DOPRI5 and DOP853 codes).
 
 use nalgebra::SVector;
 
@@ -87,6 +88,59 @@ impl PiController {
     }
 }
 
+/// Hairer's step-size controller of DOP853, with its default constants (`safe = 0.9`,
+/// `fac1 = 0.333`, `fac2 = 6`, `beta = 0`): `h_new = h / clamp(err^(1/8) / 0.9, 1/6, 1/0.333)`,
+/// and no growth on the step right after a rejection.
+///
+/// Chosen over SciPy's `DOP853` controller (safety 0.9, factors 0.2 and 10, the same exponent
+/// -1/8) because it is the reference code's, tuned by the method's authors with this estimator.
+/// The two decide alike in practice: on the heavy top over t = 100 at rtol 1e-10 they take
+/// 521 steps and 82 rejections against 520 and 76, with errors 1.3e-7 and 1.5e-7 at t = 100. With `beta = 0` (no PI
+/// stabilization; Hairer's default for DOP853) the factor needs `err^(1/8)` only, which is
+/// three square roots instead of a `powf`, and no previous error is carried.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Dop853Controller {
+    /// Set after a rejection: the next accepted step may not grow.
+    rejected: bool,
+}
+
+/// DOP853's safety factor `safe`.
+const DOP853_SAFETY: f64 = 0.9;
+/// `1 / fac1`: the step shrinks at most to `fac1 = 0.333` of itself ...
+const DOP853_MAX_SHRINK: f64 = 1.0 / 0.333;
+/// ... `1 / fac2`: and grows at most by `fac2 = 6` per step.
+const DOP853_MAX_GROWTH: f64 = 1.0 / 6.0;
+
+impl Dop853Controller {
+    pub(crate) fn new() -> Self {
+        Dop853Controller { rejected: false }
+    }
+
+    /// Decide on a step of size `h` with error norm `err` (non-finite errors are rejections
+    /// with the largest reduction, so an overflowing trial step is retried smaller).
+    #[inline]
+    pub(crate) fn decide(&mut self, h: f64, err: f64) -> Decision {
+        if !err.is_finite() {
+            self.rejected = true;
+            return Decision::Reject(h / DOP853_MAX_SHRINK);
+        }
+        // err^(1/8), correctly rounded roots: within 2 ulps of `err.powf(0.125)`.
+        let fac11 = err.sqrt().sqrt().sqrt();
+        if err <= 1.0 {
+            let fac = (fac11 / DOP853_SAFETY).clamp(DOP853_MAX_GROWTH, DOP853_MAX_SHRINK);
+            let mut h_new = h / fac;
+            if self.rejected {
+                h_new = h_new.min(h);
+            }
+            self.rejected = false;
+            Decision::Accept(h_new)
+        } else {
+            self.rejected = true;
+            Decision::Reject(h / (fac11 / DOP853_SAFETY).min(DOP853_MAX_SHRINK))
+        }
+    }
+}
+
 /// Relative and absolute tolerance of an adaptive run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Tolerances {
@@ -94,12 +148,11 @@ pub(crate) struct Tolerances {
     pub(crate) atol: f64,
 }
 
-/// The order the initial-step heuristic assumes (that of Dopri5's error estimator plus one).
-const ORDER: f64 = 5.0;
+/// The order Dopri5's initial step assumes (`IORD = 5` in DOPRI5: its error estimator's order
+/// plus one).
+const DOPRI5_ORDER: u32 = 5;
 
-/// Hairer's initial step size: an explicit Euler step of size `h0 = 0.01 |x0| / |f0|`
-/// estimates the second derivative, and `h = (0.01 / max(|f'|, |f|))^(1/order)`, at most
-/// `100 h0` and `h_max`. Costs one evaluation (`f0` is given).
+/// [`initial_step_of_order`] with Dopri5's order 5.
 pub(crate) fn initial_step<F: VectorField<N> + ?Sized, const N: usize>(
     field: &F,
     t0: f64,
@@ -107,6 +160,25 @@ pub(crate) fn initial_step<F: VectorField<N> + ?Sized, const N: usize>(
     f0: &SVector<f64, N>,
     h_max: f64,
     tol: Tolerances,
+    stats: &mut Stats,
+) -> f64 {
+    initial_step_of_order(field, t0, x0, f0, h_max, tol, DOPRI5_ORDER, stats)
+}
+
+/// Hairer's initial step size (`HINIT` of DOPRI5 and DOP853): an explicit Euler step of size
+/// `h0 = 0.01 |x0| / |f0|` estimates the second derivative, and
+/// `h = (0.01 / max(|f'|, |f|))^(1/order)`, at most `100 h0` and `h_max`. `order` is the
+/// exponent the local error is assumed to scale with (`IORD`: 5 in DOPRI5, 8 in DOP853). Costs
+/// one evaluation (`f0` is given).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn initial_step_of_order<F: VectorField<N> + ?Sized, const N: usize>(
+    field: &F,
+    t0: f64,
+    x0: &SVector<f64, N>,
+    f0: &SVector<f64, N>,
+    h_max: f64,
+    tol: Tolerances,
+    order: u32,
     stats: &mut Stats,
 ) -> f64 {
     let sk = |i: usize| tol.atol + tol.rtol * x0[i].abs();
@@ -134,7 +206,7 @@ pub(crate) fn initial_step<F: VectorField<N> + ?Sized, const N: usize>(
     let h1 = if der12 <= 1e-15 || !der12.is_finite() {
         (h * 1e-3).max(1e-6)
     } else {
-        (0.01 / der12).powf(1.0 / ORDER)
+        (0.01 / der12).powf(1.0 / f64::from(order))
     };
     (100.0 * h).min(h1).min(h_max)
 }
@@ -156,6 +228,31 @@ mod tests {
             d => panic!("{d:?}"),
         }
         assert!(matches!(c.decide(1.0, f64::NAN), Decision::Reject(h) if h == 0.2));
+    }
+
+    #[test]
+    fn dop853_controller_follows_dop853_f() {
+        let mut c = Dop853Controller::new();
+        // A tiny error: growth capped at fac2 = 6.
+        assert_eq!(c.decide(1.0, 1e-20), Decision::Accept(6.0));
+        // err = 0.9^8 is exactly where the factor is 1: the step is kept.
+        match c.decide(1.0, 0.9f64.powi(8)) {
+            Decision::Accept(h) => assert!((h - 1.0).abs() < 1e-15, "{h}"),
+            d => panic!("{d:?}"),
+        }
+        // Error 2^8: the factor is 2 / 0.9, the step shrinks to 0.45.
+        match c.decide(1.0, 256.0) {
+            Decision::Reject(h) => assert!((h - 0.45).abs() < 1e-15, "{h}"),
+            d => panic!("{d:?}"),
+        }
+        // A huge error: shrink capped at fac1 = 0.333.
+        assert!(matches!(c.decide(1.0, 1e20), Decision::Reject(h) if (h - 0.333).abs() < 1e-15));
+        // After a rejection the step may not grow, then it may again.
+        assert_eq!(c.decide(0.2, 1e-12), Decision::Accept(0.2));
+        assert!(matches!(c.decide(0.2, 1e-12), Decision::Accept(h) if h > 0.2));
+        assert!(
+            matches!(c.decide(1.0, f64::NAN), Decision::Reject(h) if (h - 0.333).abs() < 1e-15)
+        );
     }
 
     #[test]

@@ -10,6 +10,8 @@
 //! - `rk4`: classical Runge–Kutta;
 //! - `dopri5` and `controller`: adaptive Dormand–Prince 5(4) with Hairer's PI controller and
 //!   initial-step heuristic;
+//! - `dop853` and `dop853_tableau`: adaptive Dormand–Prince 8(5,3) (Hairer's DOP853) with its
+//!   combined 5th/3rd-order error estimate and I controller;
 //! - `tableau`: Gauss–Legendre coefficients and the eigen-decomposition of their matrix `A`;
 //! - `collocation` and `newton`: the Gauss–Legendre steppers and their simplified Newton
 //!   iteration;
@@ -19,6 +21,8 @@
 pub(crate) mod collocation;
 pub(crate) mod compensated;
 pub(crate) mod controller;
+pub(crate) mod dop853;
+pub(crate) mod dop853_tableau;
 pub(crate) mod dopri5;
 pub(crate) mod fixed;
 pub(crate) mod lu;

@@ -1,0 +1,304 @@
+//! Dormand–Prince 8(5,3), adaptive, as in Hairer's DOP853: 12 stages of an 8th-order solution
+//! (tableau in [`dop853_tableau`](super::dop853_tableau)), local extrapolation, and the error
+//! estimate of `dop853.f`, which combines a 5th-order estimator `e5` and a 3rd-order one `e3`
+//! (scaled componentwise by `sk = atol + rtol max(|x_n|, |x_{n+1}|)`) as
+//!
+//! `err = h |e5|^2 / sqrt(N (|e5|^2 + 0.01 |e3|^2))`,
+//!
+//! which is at most the plain 5th-order norm `h |e5| / sqrt(N)` (the denominator is at least
+//! `|e5|^2`) and, for small steps, where `|e3|` dominates the denominator, is
+//! `~10 h |e5|^2 / (sqrt(N) |e3|) = O(h^8)`: it scales like the propagated 8th-order solution's
+//! error, which is what the controller's exponent 1/8 assumes. The step size comes from
+//! [`Dop853Controller`].
+//!
+//! Cost: 11 evaluations per attempted step, plus one per accepted step for
+//! `f(t_{n+1}, x_{n+1})`, which is the next step's first stage (FSAL). A rejected step never
+//! evaluates it, since no estimator needs it.
+//!
+//! Same contract as [`dopri5`](super::dopri5): the last step lands on `t_end` exactly (stretched
+//! to it when it would end within 1% of a step short), `cfg.dt` is the first step, the step
+//! floor `10 eps max(|t|, |t0|, |t_end|)` ends the run with [`Error::StepSizeTooSmall`], at most
+//! `max_steps` attempts, and a trial step whose stages, new state or FSAL evaluation are not
+//! finite is rejected and retried smaller. Finiteness is checked where it is cheap: the error
+//! norm (a NaN or infinity in any stage reaches it through the stage sums), and, for a step that
+//! would be accepted, the new state and its derivative once.
+//!
+//! The stage sums are written out with the tableau's nonzero entries only, each as one pass over
+//! the components (no temporaries), and the state update is compensated (Kahan) like every other
+//! method's: on the heavy top (rtol 1e-10, t = 100, ~600 attempted steps in ~0.13 ms) the
+//! compensation costs nothing measurable against a plain update.
+
+use nalgebra::SVector;
+
+use super::compensated::Compensated;
+use super::controller::{self, Decision, Dop853Controller, Tolerances};
+use super::dop853_tableau::{A, B, BHH, C, E5};
+use super::fixed::all_finite;
+use super::RunConfig;
+use crate::trajectory::Recorder;
+use crate::{Error, Stats, Trajectory, VectorField};
+
+/// The order of the local error the initial-step heuristic assumes (`IORD = 8` in DOP853).
+const ORDER: u32 = 8;
+
+/// Evaluations of a trial step before the FSAL one (stages 2..=12).
+const TRIAL_EVALUATIONS: usize = 11;
+
+/// `sum_j w_j k_j[i]` over the listed stages (a nonempty list).
+macro_rules! weighted {
+    ($i:ident; $w0:expr, $k0:ident $(; $w:expr, $k:ident)*) => {
+        $w0 * $k0[$i] $(+ $w * $k[$i])*
+    };
+}
+
+/// The stage input `x + h sum_j a_j k_j`, one pass over the components.
+macro_rules! stage_input {
+    ($x:ident, $h:ident; $($w:expr, $k:ident);+) => {
+        SVector::<f64, N>::from_fn(|i, _| $x[i] + $h * (weighted!(i; $($w, $k);+)))
+    };
+}
+
+/// One trial step: the compensated new state and the combined error norm.
+struct Trial<const N: usize> {
+    x1: Compensated<N>,
+    err: f64,
+}
+
+/// The 12 stages from `(t, x)` with step `h` (`k1 = f(t, x)` given), the new state, and the error
+/// norm of `dop853.f` (NaN or infinite when a stage was).
+#[inline(always)]
+fn trial<F: VectorField<N> + ?Sized, const N: usize>(
+    field: &F,
+    t: f64,
+    h: f64,
+    x: &Compensated<N>,
+    k1: &SVector<f64, N>,
+    tol: Tolerances,
+) -> Trial<N> {
+    let x0 = x.value();
+    let k2 = field.derivative(t + C[1] * h, &stage_input!(x0, h; A[1][0], k1));
+    let k3 = field.derivative(t + C[2] * h, &stage_input!(x0, h; A[2][0], k1; A[2][1], k2));
+    let k4 = field.derivative(t + C[3] * h, &stage_input!(x0, h; A[3][0], k1; A[3][2], k3));
+    let k5 = field.derivative(
+        t + C[4] * h,
+        &stage_input!(x0, h; A[4][0], k1; A[4][2], k3; A[4][3], k4),
+    );
+    let k6 = field.derivative(
+        t + C[5] * h,
+        &stage_input!(x0, h; A[5][0], k1; A[5][3], k4; A[5][4], k5),
+    );
+    let k7 = field.derivative(
+        t + C[6] * h,
+        &stage_input!(x0, h; A[6][0], k1; A[6][3], k4; A[6][4], k5; A[6][5], k6),
+    );
+    let k8 = field.derivative(
+        t + C[7] * h,
+        &stage_input!(x0, h; A[7][0], k1; A[7][3], k4; A[7][4], k5; A[7][5], k6; A[7][6], k7),
+    );
+    let k9 = field.derivative(
+        t + C[8] * h,
+        &stage_input!(x0, h; A[8][0], k1; A[8][3], k4; A[8][4], k5; A[8][5], k6; A[8][6], k7;
+            A[8][7], k8),
+    );
+    let k10 = field.derivative(
+        t + C[9] * h,
+        &stage_input!(x0, h; A[9][0], k1; A[9][3], k4; A[9][4], k5; A[9][5], k6; A[9][6], k7;
+            A[9][7], k8; A[9][8], k9),
+    );
+    let k11 = field.derivative(
+        t + C[10] * h,
+        &stage_input!(x0, h; A[10][0], k1; A[10][3], k4; A[10][4], k5; A[10][5], k6;
+            A[10][6], k7; A[10][7], k8; A[10][8], k9; A[10][9], k10),
+    );
+    let k12 = field.derivative(
+        t + C[11] * h,
+        &stage_input!(x0, h; A[11][0], k1; A[11][3], k4; A[11][4], k5; A[11][5], k6;
+            A[11][6], k7; A[11][7], k8; A[11][8], k9; A[11][9], k10; A[11][10], k11),
+    );
+    // The 8th-order weights (b_2..b_5 = 0), shared by the update and the 3rd-order estimator.
+    let slope = SVector::<f64, N>::from_fn(|i, _| {
+        weighted!(i; B[0], k1; B[5], k6; B[6], k7; B[7], k8; B[8], k9; B[9], k10; B[10], k11;
+            B[11], k12)
+    });
+    let mut x1 = *x;
+    x1.add(&(slope * h));
+    let x1v = x1.value();
+    let mut sum5 = 0.0;
+    let mut sum3 = 0.0;
+    for i in 0..N {
+        let e5 = weighted!(i; E5[0], k1; E5[5], k6; E5[6], k7; E5[7], k8; E5[8], k9; E5[9], k10;
+            E5[10], k11; E5[11], k12);
+        let e3 = slope[i] - weighted!(i; BHH[0], k1; BHH[8], k9; BHH[11], k12);
+        let inv_sk = 1.0 / (tol.atol + tol.rtol * x0[i].abs().max(x1v[i].abs()));
+        let q5 = e5 * inv_sk;
+        let q3 = e3 * inv_sk;
+        sum5 += q5 * q5;
+        sum3 += q3 * q3;
+    }
+    let denominator = sum5 + 0.01 * sum3;
+    // Both sums zero: a zero error (dop853.f sets the denominator to 1). A NaN sum is not
+    // zero, so it reaches the controller as NaN, a rejection.
+    let err = if denominator == 0.0 {
+        0.0
+    } else {
+        h * sum5 / (N as f64 * denominator).sqrt()
+    };
+    Trial { x1, err }
+}
+
+/// Run DOP853 over `[t0, t_end]`.
+pub(crate) fn run<F: VectorField<N> + ?Sized, const N: usize>(
+    field: &F,
+    cfg: &RunConfig<N>,
+    stats: &mut Stats,
+) -> Result<Trajectory<N>, Error> {
+    let tol = Tolerances {
+        rtol: cfg.rtol,
+        atol: cfg.atol,
+    };
+    let mut rec = Recorder::new(cfg.method, cfg.record_every, cfg.t0, cfg.x0, None);
+    let span = cfg.t_end - cfg.t0;
+    if span <= 0.0 {
+        return Ok(rec.finish(*stats));
+    }
+    let mut x = Compensated::new(cfg.x0);
+    let mut t = cfg.t0;
+    let mut k1 = field.derivative(t, x.value());
+    stats.evaluations += 1;
+    if !all_finite(&k1) {
+        return Err(Error::NonFiniteState { t, step: 1 });
+    }
+    let mut h = match cfg.dt {
+        Some(dt) => dt.min(span),
+        None => {
+            controller::initial_step_of_order(field, t, x.value(), &k1, span, tol, ORDER, stats)
+        }
+    };
+    let floor_base = 10.0 * f64::EPSILON * cfg.t0.abs().max(cfg.t_end.abs());
+    let mut controller = Dop853Controller::new();
+    let mut attempts = 0usize;
+    loop {
+        let min = floor_base
+            .max(10.0 * f64::EPSILON * t.abs())
+            .max(f64::MIN_POSITIVE);
+        if h.is_nan() || h < min {
+            return Err(Error::StepSizeTooSmall { t, h, min });
+        }
+        if attempts >= cfg.max_steps {
+            return Err(Error::TooManySteps {
+                t,
+                max_steps: cfg.max_steps,
+            });
+        }
+        attempts += 1;
+        // Stretch or clip the step to land on t_end exactly.
+        let last = t + 1.01 * h >= cfg.t_end;
+        let h_try = if last { cfg.t_end - t } else { h };
+        let t_new = if last { cfg.t_end } else { t + h_try };
+        let tr = trial(field, t, h_try, &x, &k1, tol);
+        stats.evaluations += TRIAL_EVALUATIONS;
+        let mut err = tr.err;
+        let mut k_new = k1;
+        if err <= 1.0 {
+            // Acceptable (a NaN is not): the FSAL stage, and the one finiteness check of the
+            // state and of its derivative.
+            k_new = field.derivative(t_new, tr.x1.value());
+            stats.evaluations += 1;
+            if !(tr.x1.is_finite() && all_finite(&k_new)) {
+                err = f64::NAN;
+            }
+        }
+        match controller.decide(h_try, err) {
+            Decision::Accept(h_new) => {
+                x = tr.x1;
+                k1 = k_new;
+                stats.steps += 1;
+                t = t_new;
+                rec.offer(t, x.value(), last);
+                if last {
+                    return Ok(rec.finish(*stats));
+                }
+                h = h_new.min(span);
+            }
+            Decision::Reject(h_new) => {
+                stats.rejections += 1;
+                h = h_new;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrators::dop853_tableau::STAGES;
+    use crate::FnField;
+
+    /// The same step written generically from the full tableau (every `a_ij`, zeros included,
+    /// plain sums): a check that the hand-written stage sums use the right entries and stages.
+    fn reference_step<F: VectorField<3>>(
+        field: &F,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, 3>,
+    ) -> SVector<f64, 3> {
+        let mut k = [SVector::<f64, 3>::zeros(); STAGES];
+        for s in 0..STAGES {
+            let mut y = *x;
+            for (j, kj) in k.iter().enumerate().take(s) {
+                y += kj * (h * A[s][j]);
+            }
+            k[s] = field.derivative(t + C[s] * h, &y);
+        }
+        let mut x1 = *x;
+        for (j, kj) in k.iter().enumerate() {
+            x1 += kj * (h * B[j]);
+        }
+        x1
+    }
+
+    /// A nonlinear, non-autonomous field, so that every stage input and time matters.
+    fn field() -> impl VectorField<3> {
+        FnField::new(|t: f64, x: &SVector<f64, 3>| {
+            SVector::<f64, 3>::new(
+                x[1] * x[2] + t.sin(),
+                -x[0] * x[2] + 0.3 * x[1] * x[1],
+                (x[0] - x[1]).cos() - 0.5 * t * x[2],
+            )
+        })
+    }
+
+    #[test]
+    fn step_matches_the_generic_tableau_step() {
+        let f = field();
+        let x = SVector::<f64, 3>::new(0.7, -0.4, 1.1);
+        let (t, h) = (0.3, 0.25);
+        let k1 = f.derivative(t, &x);
+        let tol = Tolerances {
+            rtol: 1e-8,
+            atol: 1e-10,
+        };
+        let tr = trial(&f, t, h, &Compensated::new(x), &k1, tol);
+        let expected = reference_step(&f, t, h, &x);
+        let diff = (tr.x1.value() - expected).amax();
+        assert!(diff < 1e-15, "difference {diff:e}");
+        assert!(tr.err.is_finite() && tr.err > 0.0);
+    }
+
+    /// For small steps the combined norm is `O(h^8)` (`e5 = O(h^5)`, `e3 = O(h^3)` before the
+    /// factor `h`, see the module docs), so doubling `h` multiplies it by about `2^8 = 256`.
+    #[test]
+    fn error_estimate_scales_like_h_to_the_8th() {
+        let f = field();
+        let x = SVector::<f64, 3>::new(0.7, -0.4, 1.1);
+        let k1 = f.derivative(0.0, &x);
+        let tol = Tolerances {
+            rtol: 1e-10,
+            atol: 1e-10,
+        };
+        let e = |h: f64| trial(&f, 0.0, h, &Compensated::new(x), &k1, tol).err;
+        let ratio = e(0.02) / e(0.01);
+        println!("err(0.02) / err(0.01) = {ratio}");
+        assert!((200.0..320.0).contains(&ratio), "ratio {ratio}");
+    }
+}
