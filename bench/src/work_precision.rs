@@ -115,6 +115,9 @@ pub struct Point {
     pub seconds: f64,
 }
 
+/// What a panel plots the error against.
+type Abscissa = fn(&Point) -> f64;
+
 fn colour(i: usize) -> RGBColor {
     const PALETTE: [RGBColor; 7] = [
         RGBColor(31, 119, 180),
@@ -147,16 +150,16 @@ pub fn draw(points: &[Point], path: &Path) -> Result<(), Box<dyn std::error::Err
         m.dedup();
         m
     };
-    let panels: [(&DrawingArea<SVGBackend, _>, &str, fn(&Point) -> f64); 2] = [
-        (&left, "wall time of one run [s]", |p| p.seconds),
-        (&right, "right-hand-side evaluations", |p| {
+    let panels: [(_, &str, Abscissa); 2] = [
+        (left, "wall time of one run [s]", |p| p.seconds),
+        (right, "right-hand-side evaluations", |p| {
             p.evaluations as f64
         }),
     ];
     for (area, x_label, x_of) in panels {
         let xs = points.iter().map(x_of);
         let (xmin, xmax) = xs.fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
-        let mut chart = ChartBuilder::on(area)
+        let mut chart = ChartBuilder::on(&area)
             .margin(12)
             .x_label_area_size(45)
             .y_label_area_size(70)

@@ -2,7 +2,7 @@
 
 mod cli_support;
 
-use cli_support::{check_xml, ep_in, json, ok, scratch, stdout, SYSTEMS};
+use cli_support::{check_xml, ep_in, json, ok, scratch, stdout, RELATIVISTIC, SYSTEMS};
 use serde_json::Value;
 
 fn f(v: &Value) -> f64 {
@@ -15,6 +15,14 @@ fn listing() -> Vec<Value> {
         .as_array()
         .expect("systems")
         .clone()
+}
+
+/// The listing of the declared (`#[euler_poincare]`) systems only.
+fn declared() -> Vec<Value> {
+    listing()
+        .into_iter()
+        .filter(|s| SYSTEMS.contains(&s["name"].as_str().unwrap()))
+        .collect()
 }
 
 fn system<'a>(list: &'a [Value], name: &str) -> &'a Value {
@@ -66,7 +74,7 @@ fn no_arguments_runs_the_demo_table_and_picture() {
 fn list_shows_every_system_with_algebra_state_and_parameter_defaults() {
     let list = listing();
     let names: Vec<&str> = list.iter().map(|s| s["name"].as_str().unwrap()).collect();
-    assert_eq!(names, SYSTEMS);
+    assert_eq!(names, [&SYSTEMS[..], &RELATIVISTIC[..]].concat());
     let heavy = system(&list, "heavy-top");
     assert_eq!(heavy["algebra"], "so(3) ⋉ R^3");
     assert_eq!(heavy["state_size"], 6);
@@ -95,7 +103,9 @@ fn list_shows_every_system_with_algebra_state_and_parameter_defaults() {
 
 #[test]
 fn equations_of_every_system_in_unicode_and_latex() {
-    for sys in listing() {
+    // The declared systems' equations are in component form; the relativistic ones' are
+    // checked in cli_g2.rs.
+    for sys in declared() {
         let name = sys["name"].as_str().unwrap();
         let text = ok(&["equations", name]);
         for component in sys["state_names"].as_array().unwrap() {
@@ -402,7 +412,8 @@ fn sleeping_top_loses_stability_at_the_critical_spin() {
 
 #[test]
 fn stability_at_every_systems_default_equilibrium() {
-    for sys in listing() {
+    // The relativistic particles have no equilibria (cli_relativistic.rs checks the error).
+    for sys in declared() {
         let name = sys["name"].as_str().unwrap();
         let v = json(&["stability", name, "--json"]);
         let n = sys["state_size"].as_u64().unwrap() as usize;

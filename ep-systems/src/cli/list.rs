@@ -28,9 +28,13 @@ pub fn describe(sys: &dyn CliSystem) -> String {
     let families: Vec<String> = sys.families().iter().map(family_text).collect();
     let _ = writeln!(out, "{} - {}", sys.name(), sys.description());
     let _ = writeln!(out, "  algebra     {}", sys.algebra());
-    let _ = writeln!(out, "  state ({})   {}", names.len(), names.join(" "));
+    let state = format!("state ({})", names.len());
+    let _ = writeln!(out, "  {state:<12}{}", names.join(" "));
     let _ = writeln!(out, "  parameters  {}", assignments(&sys.parameters()));
     let _ = writeln!(out, "  conserved   {}", invariants.join(", "));
+    if let Some(energy) = sys.energy_definition() {
+        let _ = writeln!(out, "  energy      {energy}");
+    }
     let _ = writeln!(
         out,
         "  equilibria  {}",
@@ -61,6 +65,7 @@ fn describe_json(sys: &dyn CliSystem) -> Value {
         "state_names": sys.state_names(),
         "parameters": sys.parameters().into_iter().map(|(n, v)| (n.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
         "invariants": sys.invariant_names(),
+        "energy_definition": sys.energy_definition(),
         "equilibria": sys.families().iter().map(|f| json!({
             "name": f.name,
             "help": f.help,

@@ -4,7 +4,8 @@
 //! - [`system`]: the object-safe [`CliSystem`](system::CliSystem) every system is seen
 //!   through, [`declared`]: its one generic implementation for `#[euler_poincare]` systems,
 //!   [`registry`]: the list of systems, [`families`]: their equilibria, [`nutation`]: the tops'
-//!   space-frame picture;
+//!   space-frame picture, [`relativistic`]: the spinning particles, which implement the trait
+//!   directly;
 //! - the subcommands [`list`], [`equations`], [`simulate`], [`stability`] and the
 //!   [demonstration](crate::demo);
 //! - [`output`] (CSV, JSON, files), [`plot`] (SVG), [`progress`] (indicatif), [`errors`] (exit
@@ -49,6 +50,7 @@ pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod registry;
+pub mod relativistic;
 pub mod simulate;
 pub mod spec;
 pub mod stability;

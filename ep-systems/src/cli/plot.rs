@@ -45,7 +45,14 @@ pub enum LineStyle {
     Solid,
     /// A reference curve (e.g. a circle of latitude), drawn thin and grey, not in the legend.
     Guide,
+    /// Reference values (e.g. a closed form beside the computed curve), drawn as hollow
+    /// circles at about [`MARKERS`] points so that the curve under them stays visible; in the
+    /// legend. Drawn as a line on a log axis.
+    Markers,
 }
+
+/// Circles drawn along a [`LineStyle::Markers`] curve.
+pub const MARKERS: usize = 36;
 
 /// One curve of a panel.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,8 +84,9 @@ pub struct Panel {
     pub thinning: Thinning,
 }
 
-/// The 10 colours of the Tableau palette: distinct in print and for most colour blindness.
-const COLOURS: [RGBColor; 10] = [
+/// The 10 colours of the Tableau palette (distinct in print and for most colour blindness),
+/// then black and a dark olive, so that up to 12 curves get distinct colours.
+const COLOURS: [RGBColor; 12] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -89,14 +97,22 @@ const COLOURS: [RGBColor; 10] = [
     RGBColor(127, 127, 127),
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
+    RGBColor(0, 0, 0),
+    RGBColor(102, 102, 0),
 ];
 
 /// The state components against time.
 pub fn time_series_panel(run: &RunResult, state_label: &str) -> Panel {
+    time_series_panel_of(run, state_label, None)
+}
+
+/// The state components `shown` (all when `None`) against time.
+pub fn time_series_panel_of(run: &RunResult, state_label: &str, shown: Option<&[usize]>) -> Panel {
     let curves = run
         .state_names
         .iter()
         .enumerate()
+        .filter(|(i, _)| shown.is_none_or(|s| s.contains(i)))
         .map(|(i, name)| Curve {
             label: name.to_string(),
             points: run
@@ -126,7 +142,7 @@ pub fn deviation_panel(run: &RunResult) -> Panel {
         .iter()
         .chain(run.invariants.iter())
         .map(|s| {
-            let scale = relative_scale(s.deviation.initial);
+            let scale = deviation_scale(&s.deviation);
             Curve {
                 label: s.name.to_string(),
                 points: run
@@ -180,12 +196,32 @@ pub fn relative_scale(initial: f64) -> f64 {
     }
 }
 
+/// The divisor the summary used for a deviation, `absolute / relative`: `|q(0)|` for most
+/// quantities, 1 for a normalized constraint whose deviation is absolute (its round-off
+/// initial value must not become the scale).
+pub fn deviation_scale(d: &ep_core::diagnostics::Deviation) -> f64 {
+    if d.relative > 0.0 && d.relative.is_finite() && d.absolute.is_finite() {
+        d.absolute / d.relative
+    } else {
+        relative_scale(d.initial)
+    }
+}
+
 /// The standard figure of a run: the state on top; conservation and the system's own panels
 /// below.
 pub fn run_figure(run: &RunResult, state_label: &str) -> Vec<Vec<Panel>> {
+    run_figure_with(run, state_label, None)
+}
+
+/// [`run_figure`] drawing only the state components `shown` (all when `None`).
+pub fn run_figure_with(
+    run: &RunResult,
+    state_label: &str,
+    shown: Option<&[usize]>,
+) -> Vec<Vec<Panel>> {
     let mut bottom = vec![deviation_panel(run)];
     bottom.extend(run.panels.iter().cloned());
-    vec![vec![time_series_panel(run, state_label)], bottom]
+    vec![vec![time_series_panel_of(run, state_label, shown)], bottom]
 }
 
 /// Width of a figure in pixels.
@@ -310,7 +346,7 @@ fn ranges(panel: &Panel) -> ((f64, f64), (f64, f64)) {
                 let room = if panel
                     .curves
                     .iter()
-                    .any(|c| c.style == LineStyle::Solid && !c.label.is_empty())
+                    .any(|c| c.style != LineStyle::Guide && !c.label.is_empty())
                 {
                     1.45
                 } else {
@@ -334,14 +370,18 @@ where
     DB::ErrorType: 'static,
 {
     let ((x0, x1), (y0, y1)) = ranges(panel);
-    let legend = |c: &Curve| c.style == LineStyle::Solid && !c.label.is_empty();
-    // Time series keep their legend to the right of the plot, where it hides no data.
-    let outside = panel.thinning == Thinning::Envelope && panel.curves.iter().any(legend);
+    let legend = |c: &Curve| c.style != LineStyle::Guide && !c.label.is_empty();
+    // Time series, and panels with more entries than fit in a corner, keep their legend to
+    // the right of the plot, where it hides no data.
+    let entries = panel.curves.iter().filter(|c| legend(c)).count();
+    let outside =
+        entries > 0 && (panel.thinning == Thinning::Envelope || entries > MAX_CORNER_LEGEND);
+    let side = side_legend_width(panel);
     let mut builder = ChartBuilder::on(area);
     builder
         .caption(&panel.title, ("sans-serif", 17))
         .margin(12)
-        .margin_right(if outside { 90 } else { 22 })
+        .margin_right(if outside { side } else { 22 })
         .x_label_area_size(42)
         .y_label_area_size(78);
     match panel.y_scale {
@@ -385,6 +425,16 @@ where
                     }
                 }
             }
+            if outside {
+                let entries: Vec<(String, RGBColor)> = panel
+                    .curves
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| legend(c))
+                    .map(|(k, c)| (c.label.clone(), COLOURS[k % COLOURS.len()]))
+                    .collect();
+                return draw_side_legend(area, &entries, side);
+            }
             chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::UpperLeft)
@@ -408,11 +458,22 @@ where
             for c in &panel.curves {
                 let style = match c.style {
                     LineStyle::Guide => BLACK.mix(0.35).stroke_width(1),
-                    LineStyle::Solid => {
+                    LineStyle::Solid | LineStyle::Markers => {
                         k += 1;
                         COLOURS[(k - 1) % COLOURS.len()].stroke_width(2)
                     }
                 };
+                if c.style == LineStyle::Markers {
+                    let pts = thin(&segments(&c.points).concat(), Thinning::Stride, MARKERS);
+                    let series =
+                        chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, style)))?;
+                    if legend(c) {
+                        series
+                            .label(c.label.clone())
+                            .legend(move |(x, y)| Circle::new((x + 10, y), 4, style));
+                    }
+                    continue;
+                }
                 for (n, seg) in thin_segments(&c.points, panel.thinning)
                     .into_iter()
                     .enumerate()
@@ -426,31 +487,20 @@ where
                 }
             }
             if outside {
-                // Drawn by hand in the right margin: plotters clips its own legend to the plot.
-                let (w, _) = area.dim_in_pixel();
-                // Colours follow the solid curves' order, as in the drawing above.
-                let solid = panel
+                // Colours follow the non-guide curves' order, as in the drawing above.
+                let entries: Vec<(String, RGBColor)> = panel
                     .curves
                     .iter()
-                    .filter(|c| c.style == LineStyle::Solid)
-                    .enumerate();
-                for (row, (k, c)) in solid.filter(|(_, c)| legend(c)).enumerate() {
-                    let colour = COLOURS[k % COLOURS.len()];
-                    let (x, y) = (w as i32 - 84, 62 + 18 * row as i32);
-                    area.draw(&PathElement::new(
-                        vec![(x, y), (x + 20, y)],
-                        colour.stroke_width(3),
-                    ))?;
-                    area.draw(&Text::new(
-                        c.label.clone(),
-                        (x + 26, y - 7),
-                        ("sans-serif", 13),
-                    ))?;
-                }
+                    .filter(|c| c.style != LineStyle::Guide)
+                    .enumerate()
+                    .filter(|(_, c)| legend(c))
+                    .map(|(k, c)| (c.label.clone(), COLOURS[k % COLOURS.len()]))
+                    .collect();
+                draw_side_legend(area, &entries, side)?;
             } else if panel.curves.iter().any(legend) {
                 chart
                     .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperLeft)
+                    .position(free_left_corner(panel, (x0, x1), (y0, y1)))
                     .background_style(WHITE.mix(0.9))
                     .border_style(BLACK.mix(0.4))
                     .label_font(("sans-serif", 13))
@@ -459,6 +509,73 @@ where
         }
     }
     Ok(())
+}
+
+/// Legends with more entries than this go beside the plot instead of into a corner.
+const MAX_CORNER_LEGEND: usize = 6;
+
+/// The right margin a side legend needs: the longest label at about 7.5 px a character
+/// (13 px sans-serif) after the 26 px sample line, at least the 90 px the time series
+/// always had.
+fn side_legend_width(panel: &Panel) -> u32 {
+    let longest = panel
+        .curves
+        .iter()
+        .filter(|c| c.style != LineStyle::Guide)
+        .map(|c| c.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    (34 + (longest as f64 * 7.5).ceil() as u32).max(90)
+}
+
+/// A legend drawn by hand in the right margin of `area` (plotters clips its own legend to
+/// the plot): one row per entry, a sample line in its colour and the label.
+fn draw_side_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, RGBColor)],
+    width: u32,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let (w, _) = area.dim_in_pixel();
+    for (row, (label, colour)) in entries.iter().enumerate() {
+        let (x, y) = (w as i32 - width as i32 + 6, 62 + 18 * row as i32);
+        area.draw(&PathElement::new(
+            vec![(x, y), (x + 20, y)],
+            colour.stroke_width(3),
+        ))?;
+        area.draw(&Text::new(
+            label.clone(),
+            (x + 26, y - 7),
+            ("sans-serif", 13),
+        ))?;
+    }
+    Ok(())
+}
+
+/// The left corner of the plot that the curves leave freer (for the legend): the lower one
+/// when more points fall in the upper-left box (left 40 %, top 30 %) than in the lower-left one.
+fn free_left_corner(
+    panel: &Panel,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> SeriesLabelPosition {
+    let (mut upper, mut lower) = (0usize, 0usize);
+    for &(x, y) in panel.curves.iter().flat_map(|c| c.points.iter()) {
+        if x <= x0 + 0.4 * (x1 - x0) {
+            if y >= y0 + 0.7 * (y1 - y0) {
+                upper += 1;
+            } else if y <= y0 + 0.3 * (y1 - y0) {
+                lower += 1;
+            }
+        }
+    }
+    if upper > lower {
+        SeriesLabelPosition::LowerLeft
+    } else {
+        SeriesLabelPosition::UpperLeft
+    }
 }
 
 /// Buckets of a deviation curve: round-off deviations jump between 0 and a few ulps at every
@@ -606,6 +723,38 @@ mod tests {
         };
         let (_, (y0, y1)) = ranges(&panel(vec![zero], Scale::Log));
         assert!(y0 > 0.0 && y1 > y0);
+    }
+
+    #[test]
+    fn markers_are_circles_with_a_legend_and_absolute_deviations_keep_scale_one() {
+        let points: Vec<(f64, f64)> = (0..1000).map(|k| (k as f64, -0.2 * k as f64)).collect();
+        let line = Curve {
+            label: "theta".into(),
+            points: points.clone(),
+            style: LineStyle::Solid,
+        };
+        let marks = Curve {
+            label: "closed form".into(),
+            points,
+            style: LineStyle::Markers,
+        };
+        let mut p = panel(vec![line, marks], Scale::Linear);
+        p.thinning = Thinning::Stride;
+        let svg = render_svg("m", &[vec![p]]).unwrap();
+        let circles = svg.matches("<circle").count();
+        // About MARKERS along the curve, one more in the legend.
+        assert!((MARKERS / 2..=MARKERS + 2).contains(&circles), "{circles}");
+        assert!(svg.contains(">\nclosed form\n</text>"));
+        // A normalized constraint judged absolutely: its round-off initial value is no scale.
+        let d = |initial: f64, absolute: f64, relative: f64| ep_core::diagnostics::Deviation {
+            initial,
+            absolute,
+            relative,
+            time: 0.0,
+        };
+        assert_eq!(deviation_scale(&d(1e-17, 1e-15, 1e-15)), 1.0);
+        assert_eq!(deviation_scale(&d(2.0, 1e-15, 5e-16)), 2.0);
+        assert_eq!(deviation_scale(&d(-4.0, 0.0, 0.0)), 4.0);
     }
 
     #[test]

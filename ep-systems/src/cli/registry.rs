@@ -10,6 +10,7 @@ use super::errors::{unknown_name, CliError};
 use super::families;
 use super::nutation;
 use super::plot::Panel;
+use super::relativistic;
 use super::system::{CliSystem, RunDefaults};
 use crate::{
     FreeRigidBody, HeavyTop, Kirchhoff, KovalevskayaTop, LagrangeTop, ManakovTop, RigidBodySo4,
@@ -141,9 +142,10 @@ fn kovalevskaya_top_panels(s: &KovalevskayaTop, traj: &Trajectory<6>) -> Result<
     )?])
 }
 
-/// Every system, with its default parameters.
+/// Every system, with its default parameters: the declared ones, then the relativistic
+/// particles ([`relativistic::all`]).
 pub fn all() -> Vec<Box<dyn CliSystem>> {
-    vec![
+    let mut all: Vec<Box<dyn CliSystem>> = vec![
         Box::new(Declared::new(FreeRigidBody::default(), &FREE_RIGID_BODY)),
         Box::new(Declared::new(HeavyTop::default(), &HEAVY_TOP)),
         Box::new(Declared::new(LagrangeTop::default(), &LAGRANGE_TOP)),
@@ -151,7 +153,9 @@ pub fn all() -> Vec<Box<dyn CliSystem>> {
         Box::new(Declared::new(Kirchhoff::default(), &KIRCHHOFF)),
         Box::new(Declared::new(RigidBodySo4::default(), &RIGID_BODY_SO4)),
         Box::new(Declared::new(ManakovTop::default(), &MANAKOV_TOP)),
-    ]
+    ];
+    all.extend(relativistic::all());
+    all
 }
 
 /// The names of all systems, in [`all`]'s order.
@@ -202,9 +206,13 @@ mod tests {
                 "{}",
                 sys.name()
             );
-            assert!(
+            // The relativistic particles have no equilibria (they move); every declared
+            // system has at least one family.
+            let declared = relativistic::all().iter().all(|r| r.name() != sys.name());
+            assert_eq!(
                 !sys.families().is_empty(),
-                "{} has no equilibria",
+                declared,
+                "{} families",
                 sys.name()
             );
             for family in sys.families() {

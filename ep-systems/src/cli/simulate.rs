@@ -106,7 +106,9 @@ pub fn run(args: &SimulateArgs, quiet: bool) -> Result<(), CliError> {
     }
     if let Some(f) = svg {
         let title = format!("{}: {}", sys.name(), sys.description());
-        let doc = plot::render_svg(&title, &plot::run_figure(&run, sys.state_label()))?;
+        let shown = sys.plotted_state();
+        let figure = plot::run_figure_with(&run, sys.state_label(), shown.as_deref());
+        let doc = plot::render_svg(&title, &figure)?;
         wrote.push(("plot", f.path().display().to_string()));
         f.write_all(doc.as_bytes())?;
     }

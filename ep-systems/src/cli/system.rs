@@ -231,6 +231,16 @@ pub trait CliSystem {
     fn equations(&self, format: EquationFormat) -> String;
     /// Integrate from `x0` (already checked to have the right length).
     fn simulate(&self, x0: &[f64], settings: &RunSettings) -> Result<RunResult, CliError>;
+    /// What `energy` means when it is not the Hamiltonian `<mu, xi> - l` of a declared
+    /// system (the relativistic particles report their lab energy), for `ep list`.
+    fn energy_definition(&self) -> Option<&'static str> {
+        None
+    }
+    /// The state components the picture's time series draws (`None`: all). Large states
+    /// (a Poincaré group element) and the lab time `z0` would drown the rest.
+    fn plotted_state(&self) -> Option<Vec<usize>> {
+        None
+    }
     /// The built-in families of equilibria; the first is the default.
     fn families(&self) -> &'static [FamilyInfo] {
         &[]

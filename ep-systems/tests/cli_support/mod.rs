@@ -16,6 +16,15 @@ pub const SYSTEMS: [&str; 7] = [
     "manakov-top",
 ];
 
+/// The relativistic systems, listed after [`SYSTEMS`] (they implement the CLI's system trait
+/// directly and have no equilibria).
+pub const RELATIVISTIC: [&str; 4] = [
+    "free-spinning-particle",
+    "reduced-charged-particle",
+    "charged-spinning-particle",
+    "bmt",
+];
+
 /// Run `ep` with `args` in the current directory.
 pub fn ep(args: &[&str]) -> Output {
     ep_in(&std::env::temp_dir(), args)
