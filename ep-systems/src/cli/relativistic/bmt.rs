@@ -6,12 +6,13 @@
 //! spin visibly gains on the momentum) at `γ = 2` ⟂ `B = (0, 0, 1)`, spin along the motion,
 //! for three cyclotron turns.
 
+use super::model::{About, Model};
 use super::{
     charged_defaults, charged_phase, mdot, recording, sized, spatial, transverse, Norm, Params,
     DEFAULT_PROPER_SPEED, FIELD_NAMES,
 };
 use crate::cli::errors::CliError;
-use crate::cli::system::{CliSystem, EquationFormat, RunDefaults, RunResult, RunSettings};
+use crate::cli::system::{EquationFormat, RunDefaults, RunResult, RunSettings};
 use crate::relativistic::bmt::{Bmt, BMT_STATE};
 use crate::relativistic::fields::UniformField;
 use ep_core::nalgebra::{SVector, Vector4};
@@ -79,49 +80,32 @@ impl BmtCli {
     }
 }
 
-impl CliSystem for BmtCli {
-    fn name(&self) -> &'static str {
-        "bmt"
+impl Model for BmtCli {
+    const ABOUT: About = About {
+        name: "bmt",
+        description: "Thomas-BMT spin equation with the Lorentz force in a uniform field (hand-written reference)",
+        algebra: "hand-written BMT (no Lie algebra: z, u, W in Minkowski space)",
+        state_label: "z = event, u = 4-velocity, W = spin 4-vector; z0 = t not drawn",
+        energy_definition: "lab energy m u⁰ − e E·x",
+        invariants: &INVARIANTS,
+    };
+
+    fn params(&self) -> &Params {
+        &self.params
     }
 
-    fn description(&self) -> &'static str {
-        "Thomas-BMT spin equation with the Lorentz force in a uniform field (hand-written reference)"
-    }
-
-    fn algebra(&self) -> String {
-        "hand-written BMT (no Lie algebra: z, u, W in Minkowski space)".to_string()
+    fn with_params(&self, params: Params) -> Result<Self, CliError> {
+        let candidate = BmtCli { params };
+        candidate.model().map_err(|e| e.context(Self::ABOUT.name))?;
+        Ok(candidate)
     }
 
     fn state_names(&self) -> Vec<&'static str> {
         STATE.to_vec()
     }
 
-    fn state_label(&self) -> &'static str {
-        "z = event, u = 4-velocity, W = spin 4-vector; z0 = t not drawn"
-    }
-
-    fn invariant_names(&self) -> Vec<&'static str> {
-        INVARIANTS.iter().map(|q| q.0).collect()
-    }
-
-    fn energy_definition(&self) -> Option<&'static str> {
-        Some("lab energy m u⁰ − e E·x")
-    }
-
-    fn plotted_state(&self) -> Option<Vec<usize>> {
-        Some((1..BMT_STATE).collect())
-    }
-
-    fn parameters(&self) -> Vec<(&'static str, f64)> {
-        self.params.pairs()
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), CliError> {
-        let params = self.params.with(self.name(), name, value)?;
-        let candidate = BmtCli { params };
-        candidate.model().map_err(|e| e.context(self.name()))?;
-        *self = candidate;
-        Ok(())
+    fn plotted_state(&self) -> Vec<usize> {
+        (1..BMT_STATE).collect()
     }
 
     fn default_state(&self) -> Vec<f64> {
@@ -186,9 +170,5 @@ impl CliSystem for BmtCli {
             Some(setup),
             notes,
         ))
-    }
-
-    fn boxed_clone(&self) -> Box<dyn CliSystem> {
-        Box::new(self.clone())
     }
 }

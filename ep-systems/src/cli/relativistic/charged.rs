@@ -7,12 +7,13 @@
 //! the regime of every real particle (about `4e-15` for the muon in 1.45 T), where the model
 //! agrees with BMT; a larger `λ` shows its `O(λ e F / m²)` departures (`--set spin=0.5`).
 
+use super::model::{About, Model};
 use super::{
     charged_defaults, charged_phase, half_square, mdot, recording, sized, spatial,
     spin_orthogonality, transverse, Norm, Params, DEFAULT_PROPER_SPEED, FIELD_NAMES,
 };
 use crate::cli::errors::CliError;
-use crate::cli::system::{CliSystem, EquationFormat, RunDefaults, RunResult, RunSettings};
+use crate::cli::system::{EquationFormat, RunDefaults, RunResult, RunSettings};
 use crate::relativistic::charged::{ChargedSpinningParticle, CHARGED_STATE};
 use crate::relativistic::fields::UniformField;
 use crate::relativistic::observe::SpinObservables;
@@ -99,50 +100,32 @@ impl ChargedCli {
     }
 }
 
-impl CliSystem for ChargedCli {
-    fn name(&self) -> &'static str {
-        "charged-spinning-particle"
+impl Model for ChargedCli {
+    const ABOUT: About = About {
+        name: "charged-spinning-particle",
+        description: "the seed's charged spinning particle in a uniform field, torque sign corrected (hand-derived)",
+        algebra: "spacetime (z, p, S) with S ∈ so(3,1)*, no reduction (hand-derived from the seed's Lagrangian)",
+        state_label: "z = event, p = momentum, s = S/λ; z0 = t not drawn",
+        energy_definition: "lab energy p⁰ − e E·x",
+        invariants: &INVARIANTS,
+    };
+
+    fn params(&self) -> &Params {
+        &self.params
     }
 
-    fn description(&self) -> &'static str {
-        "the seed's charged spinning particle in a uniform field, torque sign corrected (hand-derived)"
-    }
-
-    fn algebra(&self) -> String {
-        "spacetime (z, p, S) with S ∈ so(3,1)*, no reduction (hand-derived from the seed's Lagrangian)"
-            .to_string()
+    fn with_params(&self, params: Params) -> Result<Self, CliError> {
+        let candidate = ChargedCli { params };
+        candidate.model().map_err(|e| e.context(Self::ABOUT.name))?;
+        Ok(candidate)
     }
 
     fn state_names(&self) -> Vec<&'static str> {
         STATE.to_vec()
     }
 
-    fn state_label(&self) -> &'static str {
-        "z = event, p = momentum, s = S/λ; z0 = t not drawn"
-    }
-
-    fn invariant_names(&self) -> Vec<&'static str> {
-        INVARIANTS.iter().map(|q| q.0).collect()
-    }
-
-    fn energy_definition(&self) -> Option<&'static str> {
-        Some("lab energy p⁰ − e E·x")
-    }
-
-    fn plotted_state(&self) -> Option<Vec<usize>> {
-        Some((1..CHARGED_STATE).collect())
-    }
-
-    fn parameters(&self) -> Vec<(&'static str, f64)> {
-        self.params.pairs()
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), CliError> {
-        let params = self.params.with(self.name(), name, value)?;
-        let candidate = ChargedCli { params };
-        candidate.model().map_err(|e| e.context(self.name()))?;
-        *self = candidate;
-        Ok(())
+    fn plotted_state(&self) -> Vec<usize> {
+        (1..CHARGED_STATE).collect()
     }
 
     fn default_state(&self) -> Vec<f64> {
@@ -222,9 +205,5 @@ impl CliSystem for ChargedCli {
             Some(setup),
             notes,
         ))
-    }
-
-    fn boxed_clone(&self) -> Box<dyn CliSystem> {
-        Box::new(self.clone())
     }
 }

@@ -12,12 +12,13 @@
 //! Default: `m = 1`, `λ = 0.5`, moving with `γβ = (0.6, 0, 0.8)` (`γ = √2`) from
 //! `z = (0, 0.5, −1, 0)`, the spin 60° from the momentum, for `t = 10`.
 
+use super::model::{About, Model};
 use super::{
     body_frame, check_affine, group_element, group_plotted, half_square, mdot, recording, sized,
     spin_orthogonality, Norm, Params, PhaseSetup, GROUP_NAMES,
 };
 use crate::cli::errors::CliError;
-use crate::cli::system::{CliSystem, EquationFormat, RunDefaults, RunResult, RunSettings};
+use crate::cli::system::{EquationFormat, RunDefaults, RunResult, RunSettings};
 use crate::relativistic::observe::SpinObservables;
 use crate::relativistic::real::Real;
 use crate::relativistic::tensor::{from_matrix, from_vector, spin_vector};
@@ -104,49 +105,31 @@ impl FreeCli {
     }
 }
 
-impl CliSystem for FreeCli {
-    fn name(&self) -> &'static str {
-        "free-spinning-particle"
+impl Model for FreeCli {
+    const ABOUT: About = About {
+        name: "free-spinning-particle",
+        description: "the seed's free spinning particle on the Poincaré group (first order, derived by the macro)",
+        algebra: "poincaré = so(3,1) ⋉ R^{3,1}, first order (l = −m v0 + λ wj3, gauge v0 = 1, wj3 = 0)",
+        state_label: "g = [[Λ, z], [0, 1]]: drawn z1..z3, u = Λe0 (L00..L30), spin axis Λe3 (L03..L33)",
+        energy_definition: "lab energy p⁰ = m Λ⁰₀",
+        invariants: &INVARIANTS,
+    };
+
+    fn params(&self) -> &Params {
+        &self.params
     }
 
-    fn description(&self) -> &'static str {
-        "the seed's free spinning particle on the Poincaré group (first order, derived by the macro)"
-    }
-
-    fn algebra(&self) -> String {
-        "poincaré = so(3,1) ⋉ R^{3,1}, first order (l = −m v0 + λ wj3, gauge v0 = 1, wj3 = 0)"
-            .to_string()
+    fn with_params(&self, params: Params) -> Result<Self, CliError> {
+        Self::check(&params)?;
+        Ok(FreeCli { params })
     }
 
     fn state_names(&self) -> Vec<&'static str> {
         GROUP_NAMES.to_vec()
     }
 
-    fn state_label(&self) -> &'static str {
-        "g = [[Λ, z], [0, 1]]: drawn z1..z3, u = Λe0 (L00..L30), spin axis Λe3 (L03..L33)"
-    }
-
-    fn invariant_names(&self) -> Vec<&'static str> {
-        INVARIANTS.iter().map(|q| q.0).collect()
-    }
-
-    fn energy_definition(&self) -> Option<&'static str> {
-        Some("lab energy p⁰ = m Λ⁰₀")
-    }
-
-    fn plotted_state(&self) -> Option<Vec<usize>> {
-        Some(group_plotted(0))
-    }
-
-    fn parameters(&self) -> Vec<(&'static str, f64)> {
-        self.params.pairs()
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), CliError> {
-        let params = self.params.with(self.name(), name, value)?;
-        Self::check(&params)?;
-        self.params = params;
-        Ok(())
+    fn plotted_state(&self) -> Vec<usize> {
+        group_plotted(0)
     }
 
     fn default_state(&self) -> Vec<f64> {
@@ -239,9 +222,5 @@ impl CliSystem for FreeCli {
             Some(setup),
             notes,
         ))
-    }
-
-    fn boxed_clone(&self) -> Box<dyn CliSystem> {
-        Box::new(self.clone())
     }
 }

@@ -1,10 +1,11 @@
 //! The relativistic systems in the `ep` program: the free spinning particle and the fully
 //! reduced charged particle (both first order on the Poincaré group, derived by the macro), the
 //! seed's charged particle in spacetime variables (hand-derived, with the sign correction), and
-//! the Thomas–BMT reference. None of them is a `LiePoisson` system, so each implements
-//! [`CliSystem`](crate::cli::system::CliSystem) directly ([`free`], [`reduced`], [`charged`],
-//! [`bmt`]); this module holds what they share ([`frame`]: Lorentz checks and frames, [`run`]:
-//! the lab-time integration and the result, [`phase`]: the spin-precession phase).
+//! the Thomas–BMT reference. None of them is a `LiePoisson` system: each is a [`Model`] ([`free`],
+//! [`reduced`], [`charged`], [`bmt`]) that [`Relativistic`] makes a
+//! [`CliSystem`](crate::cli::system::CliSystem); this module holds what they share ([`model`]:
+//! the description and the one `CliSystem` implementation, [`frame`]: Lorentz checks and frames,
+//! [`run`]: the lab-time integration and the result, [`phase`]: the spin-precession phase).
 //!
 //! # Time
 //!
@@ -43,6 +44,7 @@ pub mod bmt;
 pub mod charged;
 pub mod frame;
 pub mod free;
+pub mod model;
 pub mod phase;
 pub mod reduced;
 pub mod run;
@@ -61,6 +63,7 @@ pub use frame::{
     spatial, spin_orthogonality, GROUP_NAMES,
 };
 pub use free::FreeCli;
+pub use model::{About, Model, Relativistic};
 pub use phase::{charged_phase, PhaseSetup};
 pub use reduced::ReducedCli;
 pub use run::{assemble, integrate, recording, series, Recorded};
@@ -68,10 +71,10 @@ pub use run::{assemble, integrate, recording, series, Recorded};
 /// The four relativistic systems with their default parameters.
 pub fn all() -> Vec<Box<dyn super::system::CliSystem>> {
     vec![
-        Box::new(FreeCli::default()),
-        Box::new(ReducedCli::default()),
-        Box::new(ChargedCli::default()),
-        Box::new(BmtCli::default()),
+        Box::new(Relativistic(FreeCli::default())),
+        Box::new(Relativistic(ReducedCli::default())),
+        Box::new(Relativistic(ChargedCli::default())),
+        Box::new(Relativistic(BmtCli::default())),
     ]
 }
 

@@ -11,13 +11,14 @@
 //! `γ = 2` ⟂ `B = (0, 0, 1)`, spin along the motion, `λ = 1e-3` (see `charged-spinning-particle`
 //! for why small).
 
+use super::model::{About, Model};
 use super::{
     body_frame, charged_defaults, charged_phase, check_affine, group_element, group_plotted, mdot,
     recording, sized, spin_orthogonality, transverse, Norm, Params, DEFAULT_PROPER_SPEED,
     FIELD_NAMES, GROUP_NAMES,
 };
 use crate::cli::errors::CliError;
-use crate::cli::system::{CliSystem, EquationFormat, RunDefaults, RunResult, RunSettings};
+use crate::cli::system::{EquationFormat, RunDefaults, RunResult, RunSettings};
 use crate::spinning::{field_tensor, split_group, ReducedChargedParticle, ReducedFlow};
 use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector3, Vector4};
 use ep_core::FirstOrder;
@@ -113,49 +114,31 @@ impl ReducedCli {
     }
 }
 
-impl CliSystem for ReducedCli {
-    fn name(&self) -> &'static str {
-        "reduced-charged-particle"
+impl Model for ReducedCli {
+    const ABOUT: About = About {
+        name: "reduced-charged-particle",
+        description: "the charged spinning particle fully reduced in a homogeneous field (first order, derived by the macro)",
+        algebra: "poincaré ⋉ R^10 (field F and potential c advected), first order, gauge v0 = 1, wj3 = 0",
+        state_label: "drawn z1..z3, u = Λe0 (L00..L30), spin axis Λe3 (L03..L33); all 35 in the CSV",
+        energy_definition: "lab energy p⁰ − e E·x, p = M Λe0, M = m + e g λ fj3 / (2m)",
+        invariants: &INVARIANTS,
+    };
+
+    fn params(&self) -> &Params {
+        &self.params
     }
 
-    fn description(&self) -> &'static str {
-        "the charged spinning particle fully reduced in a homogeneous field (first order, derived by the macro)"
-    }
-
-    fn algebra(&self) -> String {
-        "poincaré ⋉ R^10 (field F and potential c advected), first order, gauge v0 = 1, wj3 = 0"
-            .to_string()
+    fn with_params(&self, params: Params) -> Result<Self, CliError> {
+        Self::check(&params)?;
+        Ok(ReducedCli { params })
     }
 
     fn state_names(&self) -> Vec<&'static str> {
         state_names()
     }
 
-    fn state_label(&self) -> &'static str {
-        "drawn z1..z3, u = Λe0 (L00..L30), spin axis Λe3 (L03..L33); all 35 in the CSV"
-    }
-
-    fn invariant_names(&self) -> Vec<&'static str> {
-        INVARIANTS.iter().map(|q| q.0).collect()
-    }
-
-    fn energy_definition(&self) -> Option<&'static str> {
-        Some("lab energy p⁰ − e E·x, p = M Λe0, M = m + e g λ fj3 / (2m)")
-    }
-
-    fn plotted_state(&self) -> Option<Vec<usize>> {
-        Some(group_plotted(10))
-    }
-
-    fn parameters(&self) -> Vec<(&'static str, f64)> {
-        self.params.pairs()
-    }
-
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), CliError> {
-        let params = self.params.with(self.name(), name, value)?;
-        Self::check(&params)?;
-        self.params = params;
-        Ok(())
+    fn plotted_state(&self) -> Vec<usize> {
+        group_plotted(10)
     }
 
     fn default_state(&self) -> Vec<f64> {
@@ -250,9 +233,5 @@ impl CliSystem for ReducedCli {
             Some(setup),
             notes,
         ))
-    }
-
-    fn boxed_clone(&self) -> Box<dyn CliSystem> {
-        Box::new(self.clone())
     }
 }
