@@ -494,41 +494,39 @@ fn fails(args: &[&str], code: i32, hint: &str) {
 
 #[test]
 fn bad_input_is_one_line_and_status_2_and_failed_runs_status_1() {
-    fails(
-        &["simulate", "bmt", "--set", "mas=1"],
-        2,
-        "did you mean `mass`?",
-    );
-    fails(
-        &["simulate", "reduced-charged-particle", "--set", "g=2"],
-        2,
-        "did you mean `m` or `e`?",
-    );
-    fails(
-        &["simulate", "bmt", "--set", "g=two"],
-        2,
-        "`two` is not a number",
-    );
-    fails(
-        &["simulate", "bmt", "--set", "mass=0"],
-        2,
-        "must be finite and > 0",
-    );
-    fails(
-        &["simulate", "charged-spinning-particle", "--set", "spin=-1"],
-        2,
-        "spin",
-    );
-    fails(
-        &["simulate", "free-spinning-particle", "--set", "lambda=0"],
-        2,
-        "lambda = 0 must be > 0",
-    );
-    fails(
-        &["simulate", "reduced-charged-particle", "--set", "m=-1"],
-        2,
-        "m = -1 must be > 0",
-    );
+    let usage: [(&[&str], &str); 7] = [
+        (
+            &["simulate", "bmt", "--set", "mas=1"][..],
+            "did you mean `mass`?",
+        ),
+        (
+            &["simulate", "reduced-charged-particle", "--set", "g=2"][..],
+            "did you mean `m` or `e`?",
+        ),
+        (
+            &["simulate", "bmt", "--set", "g=two"][..],
+            "`two` is not a number",
+        ),
+        (
+            &["simulate", "bmt", "--set", "mass=0"][..],
+            "must be finite and > 0",
+        ),
+        (
+            &["simulate", "charged-spinning-particle", "--set", "spin=-1"][..],
+            "spin",
+        ),
+        (
+            &["simulate", "free-spinning-particle", "--set", "lambda=0"][..],
+            "lambda = 0 must be > 0",
+        ),
+        (
+            &["simulate", "reduced-charged-particle", "--set", "m=-1"][..],
+            "m = -1 must be > 0",
+        ),
+    ];
+    for (args, hint) in usage {
+        fails(args, 2, hint);
+    }
     for (name, n) in [
         ("free-spinning-particle", 25),
         ("reduced-charged-particle", 35),
