@@ -388,7 +388,17 @@ where
         Scale::Log => {
             // Drawn as log10(y) on a linear axis with a label at every decade: plotters' own
             // log axis leaves most decades unlabelled on ranges of a few decades.
-            let (l0, l1) = (y0.log10().floor(), y1.log10().ceil());
+            let (l0, mut l1) = (y0.log10().floor(), y1.log10().ceil());
+            // Headroom above the data for the corner legend (upper left), so that it hides
+            // no curve: as many decades as the legend's share of the plot's height needs.
+            if !outside && entries > 0 {
+                let (_, height) = area.dim_in_pixel();
+                let plot_height = (f64::from(height) - 100.0).max(50.0);
+                let share = (18.0 * entries as f64 + 16.0) / plot_height;
+                if share < 0.8 {
+                    l1 = l0 + ((l1 - l0) / (1.0 - share)).ceil();
+                }
+            }
             let decades = (l1 - l0).round() as usize;
             let mut chart = builder.build_cartesian_2d(x0..x1, l0..l1)?;
             chart
