@@ -24,11 +24,23 @@ pub(crate) fn error_norm<const N: usize>(
     (sum / N as f64).sqrt()
 }
 
-/// Hairer's PI controller ("Lund stabilization") with DOPRI5's constants.
+/// Hairer's PI controller ("Lund stabilization") with DOPRI5's constants: an accepted step
+/// continues with
+///
+/// `h_new = h / clamp(err^EXPONENT / facold^BETA / SAFETY, 1 / MAX_FACTOR, 1 / MIN_FACTOR)`
+///
+/// (`SAFETY = 0.9`, `facold = max(previous accepted error, 1e-4)`, no growth right after a
+/// rejection), a rejected one is retried with `h / min(err^EXPONENT / SAFETY, 1 / MIN_FACTOR)`.
+///
+/// Evaluated in logarithms, as `h * clamp(exp(ln SAFETY + BETA ln facold - EXPONENT ln err),
+/// MIN_FACTOR, MAX_FACTOR)`, with the first two terms carried from the previous accepted step:
+/// one `ln` and one `exp` instead of two `powf`, and a multiplication instead of two divisions.
+/// The decision is on the critical path of the run (every stage of the next step waits for its
+/// `h`), and this form is equal to DOPRI5's to a few ulps (see the tests).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PiController {
-    /// The previous accepted error, `facold` in DOPRI5.
-    previous_error: f64,
+    /// `ln SAFETY + BETA ln facold`, with `facold` the previous accepted error, at least 1e-4.
+    log_bias: f64,
     /// Set after a rejection: the next accepted step may not grow.
     rejected: bool,
 }
@@ -37,8 +49,12 @@ pub(crate) struct PiController {
 const BETA: f64 = 0.04;
 /// `0.2 - 0.75 beta`: the integral exponent for an order-5(4) pair.
 const EXPONENT: f64 = 0.2 - 0.75 * BETA;
-/// Safety factor.
-const SAFETY: f64 = 0.9;
+/// `ln SAFETY`, the logarithm of DOPRI5's safety factor 0.9, correctly rounded (40-digit mpmath;
+/// equal to `0.9f64.ln()`, tested: `f64::ln` is not `const`).
+const LN_SAFETY: f64 = -0.10536051565782628;
+/// `ln 1e-4`, the logarithm of the floor of `facold` (also its initial value in DOPRI5),
+/// correctly rounded (40-digit mpmath; equal to `1e-4f64.ln()`, tested).
+const LN_ERROR_FLOOR: f64 = -9.210340371976182;
 /// The step shrinks at most by 1/5 ...
 const MIN_FACTOR: f64 = 0.2;
 /// ... and grows at most by 10 per step.
@@ -56,7 +72,7 @@ pub(crate) enum Decision {
 impl PiController {
     pub(crate) fn new() -> Self {
         PiController {
-            previous_error: 1e-4,
+            log_bias: LN_SAFETY + BETA * LN_ERROR_FLOOR,
             rejected: false,
         }
     }
@@ -69,21 +85,23 @@ impl PiController {
             self.rejected = true;
             return Decision::Reject(h * MIN_FACTOR);
         }
-        let fac11 = err.powf(EXPONENT);
+        // -inf for a zero error: the factor is then +inf, clamped to MAX_FACTOR.
+        let ln_err = err.ln();
         if err <= 1.0 {
             // PI step: the proportional part damps the oscillations of a pure I controller.
-            let fac = fac11 / self.previous_error.powf(BETA);
-            let fac = (fac / SAFETY).clamp(1.0 / MAX_FACTOR, 1.0 / MIN_FACTOR);
-            let mut h_new = h / fac;
+            let mut factor = (self.log_bias - EXPONENT * ln_err)
+                .exp()
+                .clamp(MIN_FACTOR, MAX_FACTOR);
             if self.rejected {
-                h_new = h_new.min(h);
+                factor = factor.min(1.0);
             }
-            self.previous_error = err.max(1e-4);
+            self.log_bias = LN_SAFETY + BETA * ln_err.max(LN_ERROR_FLOOR);
             self.rejected = false;
-            Decision::Accept(h_new)
+            Decision::Accept(h * factor)
         } else {
             self.rejected = true;
-            Decision::Reject(h / (fac11 / SAFETY).min(1.0 / MIN_FACTOR))
+            let factor = (LN_SAFETY - EXPONENT * ln_err).exp().max(MIN_FACTOR);
+            Decision::Reject(h * factor)
         }
     }
 }
@@ -228,6 +246,77 @@ mod tests {
             d => panic!("{d:?}"),
         }
         assert!(matches!(c.decide(1.0, f64::NAN), Decision::Reject(h) if h == 0.2));
+    }
+
+    /// DOPRI5's safety factor `safe` ...
+    const SAFETY: f64 = 0.9;
+    /// ... and its floor and initial value of `facold`.
+    const ERROR_FLOOR: f64 = 1e-4;
+
+    /// DOPRI5's step-size formula as written in `dopri5.f` (two `powf`, divisions), the
+    /// reference for the logarithmic form.
+    struct Dopri5Reference {
+        facold: f64,
+        rejected: bool,
+    }
+
+    impl Dopri5Reference {
+        fn decide(&mut self, h: f64, err: f64) -> Decision {
+            let fac11 = err.powf(EXPONENT);
+            if err <= 1.0 {
+                let fac = fac11 / self.facold.powf(BETA);
+                let fac = (fac / SAFETY).clamp(1.0 / MAX_FACTOR, 1.0 / MIN_FACTOR);
+                let mut h_new = h / fac;
+                if self.rejected {
+                    h_new = h_new.min(h);
+                }
+                self.facold = err.max(ERROR_FLOOR);
+                self.rejected = false;
+                Decision::Accept(h_new)
+            } else {
+                self.rejected = true;
+                Decision::Reject(h / (fac11 / SAFETY).min(1.0 / MIN_FACTOR))
+            }
+        }
+    }
+
+    #[test]
+    fn logarithmic_constants_are_the_logarithms() {
+        assert_eq!(LN_SAFETY, SAFETY.ln());
+        assert_eq!(LN_ERROR_FLOOR, ERROR_FLOOR.ln());
+    }
+
+    /// A sequence of errors over 24 decades, accepted and rejected in every order (each error
+    /// also serves as the next `facold`): the logarithmic form agrees with `dopri5.f`'s to 8
+    /// ulps, clamped or not, with the same accept/reject decisions.
+    #[test]
+    fn controller_equals_the_powf_formula_to_a_few_ulps() {
+        let mut c = PiController::new();
+        let mut r = Dopri5Reference {
+            facold: ERROR_FLOOR,
+            rejected: false,
+        };
+        let mut worst = 0.0f64;
+        // A deterministic scramble of 10^-20 .. 10^4.
+        let mut u = 0.5f64;
+        for k in 0..20_000 {
+            u = (u * 9301.0 + 0.49297).fract();
+            let err = if k % 97 == 0 {
+                0.0
+            } else {
+                10f64.powf(-20.0 + 24.0 * u)
+            };
+            let h = 0.01 + u;
+            let (a, b) = (c.decide(h, err), r.decide(h, err));
+            let (ha, hb) = match (a, b) {
+                (Decision::Accept(x), Decision::Accept(y))
+                | (Decision::Reject(x), Decision::Reject(y)) => (x, y),
+                _ => panic!("err {err:e}: {a:?} against {b:?}"),
+            };
+            worst = worst.max((ha - hb).abs() / (hb * f64::EPSILON));
+        }
+        println!("largest difference: {worst:.1} ulps");
+        assert!(worst <= 8.0, "{worst} ulps");
     }
 
     #[test]

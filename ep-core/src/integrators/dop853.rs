@@ -34,6 +34,7 @@ use super::compensated::Compensated;
 use super::controller::{self, Decision, Dop853Controller, Tolerances};
 use super::dop853_tableau::{A, B, BHH, C, E5};
 use super::fixed::all_finite;
+use super::stages::{stage_input, weighted};
 use super::RunConfig;
 use crate::trajectory::Recorder;
 use crate::{Error, Stats, Trajectory, VectorField};
@@ -43,20 +44,6 @@ const ORDER: u32 = 8;
 
 /// Evaluations of a trial step before the FSAL one (stages 2..=12).
 const TRIAL_EVALUATIONS: usize = 11;
-
-/// `sum_j w_j k_j[i]` over the listed stages (a nonempty list).
-macro_rules! weighted {
-    ($i:ident; $w0:expr, $k0:ident $(; $w:expr, $k:ident)*) => {
-        $w0 * $k0[$i] $(+ $w * $k[$i])*
-    };
-}
-
-/// The stage input `x + h sum_j a_j k_j`, one pass over the components.
-macro_rules! stage_input {
-    ($x:ident, $h:ident; $($w:expr, $k:ident);+) => {
-        SVector::<f64, N>::from_fn(|i, _| $x[i] + $h * (weighted!(i; $($w, $k);+)))
-    };
-}
 
 /// One trial step: the compensated new state and the combined error norm.
 struct Trial<const N: usize> {

@@ -10,12 +10,19 @@
 //! few ulps, so the run stops with [`Error::StepSizeTooSmall`] (a singularity, or a tolerance
 //! the problem cannot meet in double precision). A trial step whose state overflows is rejected
 //! and retried smaller, so an adaptive run reports the floor rather than a non-finite state.
+//!
+//! The stage sums are written out over the tableau's nonzero entries, one pass over the
+//! components each, and rounded exactly like the vector expressions of the tableau; the error
+//! norm doubles as the finiteness check of the stages. On the heavy top (rtol 1e-10, t = 100,
+//! 3868 attempted steps in ~0.51 ms) this and the logarithmic form of the controller take a step
+//! from ~146 ns to ~133 ns, of which the six evaluations are ~26 ns.
 
 use nalgebra::SVector;
 
 use super::compensated::Compensated;
 use super::controller::{self, Decision, PiController, Tolerances};
 use super::fixed::all_finite;
+use super::stages::{stage_input, weighted};
 use super::RunConfig;
 use crate::trajectory::Recorder;
 use crate::{Error, Stats, Trajectory, VectorField};
@@ -54,14 +61,32 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
+/// Evaluations of a trial step: stages 2..=7 (the first is the previous step's last).
+const TRIAL_EVALUATIONS: usize = 6;
+
 /// One trial step: the new state (compensated), the last stage `f(t + h, x1)` and the error
-/// vector.
+/// norm.
 struct Trial<const N: usize> {
     x1: Compensated<N>,
     k7: SVector<f64, N>,
-    err: SVector<f64, N>,
+    /// [`controller::error_norm`] of the embedded error estimate; NaN or infinite when `k7`, the
+    /// new state or the estimate is not finite.
+    err: f64,
 }
 
+/// The stages from `(t, x)` with step `h` (`k1 = f(t, x)` given), the new state and the error
+/// norm. Each stage input, the 5th-order increment and the error estimate is one pass over the
+/// components through the tableau's nonzero entries (see [`stages`](super::stages)), with no
+/// vector temporaries; every sum is evaluated in the order, and so with the rounding, of the
+/// vector expressions `x + (k1 a31 + k2 a32) h`, `(k1 b1 + k3 b3 + ...) h` and
+/// `(k1 e1 + ... + k7 e7) h` (tested), so a trial step is bit for bit what it was when written
+/// with those expressions.
+///
+/// Finiteness is checked once, on the new state. A step is acceptable only if the new state, `k7`
+/// (the next step's first stage) and the norm are finite: `k7`, like `k1` and `k3..k6`, enters
+/// the error estimate with a nonzero weight, so a non-finite one makes the norm non-finite; the
+/// new state may overflow with finite stages, so it is checked itself. (`k2` has weight zero; it
+/// matters only through the stages it feeds.)
 #[inline(always)]
 fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     field: &F,
@@ -69,24 +94,36 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     h: f64,
     x: &Compensated<N>,
     k1: &SVector<f64, N>,
+    tol: Tolerances,
 ) -> Trial<N> {
     let x0 = x.value();
-    let k2 = field.derivative(t + C2 * h, &(x0 + k1 * (h * A21)));
-    let k3 = field.derivative(t + C3 * h, &(x0 + (k1 * A31 + k2 * A32) * h));
-    let k4 = field.derivative(t + C4 * h, &(x0 + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+    // One term: `h a21` folded into one coefficient, one multiplication per component.
+    let h21 = h * A21;
+    let k2 = field.derivative(
+        t + C2 * h,
+        &SVector::<f64, N>::from_fn(|i, _| x0[i] + k1[i] * h21),
+    );
+    let k3 = field.derivative(t + C3 * h, &stage_input!(x0, h; A31, k1; A32, k2));
+    let k4 = field.derivative(t + C4 * h, &stage_input!(x0, h; A41, k1; A42, k2; A43, k3));
     let k5 = field.derivative(
         t + C5 * h,
-        &(x0 + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+        &stage_input!(x0, h; A51, k1; A52, k2; A53, k3; A54, k4),
     );
     let k6 = field.derivative(
         t + h,
-        &(x0 + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+        &stage_input!(x0, h; A61, k1; A62, k2; A63, k3; A64, k4; A65, k5),
     );
-    let increment = (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
+    // b2 = e2 = 0: k2 enters neither the update nor the error estimate.
+    let increment =
+        SVector::<f64, N>::from_fn(|i, _| h * weighted!(i; B1, k1; B3, k3; B4, k4; B5, k5; B6, k6));
     let mut x1 = *x;
     x1.add(&increment);
     let k7 = field.derivative(t + h, x1.value());
-    let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+    let estimate = SVector::<f64, N>::from_fn(|i, _| {
+        h * weighted!(i; E1, k1; E3, k3; E4, k4; E5, k5; E6, k6; E7, k7)
+    });
+    let norm = controller::error_norm(&estimate, x0, x1.value(), tol.rtol, tol.atol);
+    let err = if x1.is_finite() { norm } else { f64::NAN };
     Trial { x1, k7, err }
 }
 
@@ -136,19 +173,14 @@ pub(crate) fn run<F: VectorField<N> + ?Sized, const N: usize>(
         // Stretch or clip the step to land on t_end exactly.
         let last = t + 1.01 * h >= cfg.t_end;
         let h_try = if last { cfg.t_end - t } else { h };
-        let tr = trial(field, t, h_try, &x, &k1);
-        stats.evaluations += 6;
-        let err = controller::error_norm(&tr.err, x.value(), tr.x1.value(), tol.rtol, tol.atol);
-        let finite = err.is_finite() && tr.x1.is_finite() && all_finite(&tr.k7);
-        match controller.decide(h_try, if finite { err } else { f64::NAN }) {
+        let tr = trial(field, t, h_try, &x, &k1, tol);
+        stats.evaluations += TRIAL_EVALUATIONS;
+        // A non-finite error norm (see `trial`) is a rejection with the largest reduction.
+        match controller.decide(h_try, tr.err) {
             Decision::Accept(h_new) => {
                 x = tr.x1;
                 k1 = tr.k7;
                 stats.steps += 1;
-                let step = stats.steps;
-                if !x.is_finite() {
-                    return Err(Error::NonFiniteState { t, step });
-                }
                 t = if last { cfg.t_end } else { t + h_try };
                 rec.offer(t, x.value(), last);
                 if last {
@@ -161,5 +193,103 @@ pub(crate) fn run<F: VectorField<N> + ?Sized, const N: usize>(
                 h = h_new;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::cell::Cell;
+
+    use super::*;
+    use crate::FnField;
+
+    /// A nonlinear, non-autonomous field, so that every stage input and time matters.
+    fn field() -> impl VectorField<3> {
+        FnField::new(|t: f64, x: &SVector<f64, 3>| {
+            SVector::<f64, 3>::new(
+                x[1] * x[2] + t.sin(),
+                -x[0] * x[2] + 0.3 * x[1] * x[1],
+                (x[0] - x[1]).cos() - 0.5 * t * x[2],
+            )
+        })
+    }
+
+    const TOL: Tolerances = Tolerances {
+        rtol: 1e-8,
+        atol: 1e-10,
+    };
+
+    /// The step written with nalgebra vector expressions (the form of the Butcher tableau, and
+    /// of this file before the stage sums were written out): the written-out sums must round
+    /// identically.
+    #[test]
+    fn trial_rounds_like_the_vector_expressions() {
+        let f = field();
+        let x0 = SVector::<f64, 3>::new(0.7, -0.4, 1.1);
+        let x = Compensated::new(x0);
+        for (t, h) in [(0.3, 0.25), (1.7, 1e-3), (-2.0, 0.9)] {
+            let k1 = f.derivative(t, &x0);
+            let k2 = f.derivative(t + C2 * h, &(x0 + k1 * (h * A21)));
+            let k3 = f.derivative(t + C3 * h, &(x0 + (k1 * A31 + k2 * A32) * h));
+            let k4 = f.derivative(t + C4 * h, &(x0 + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+            let k5 = f.derivative(
+                t + C5 * h,
+                &(x0 + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+            );
+            let k6 = f.derivative(
+                t + h,
+                &(x0 + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+            );
+            let mut x1 = x;
+            x1.add(&((k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h));
+            let k7 = f.derivative(t + h, x1.value());
+            let estimate = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+            let err = controller::error_norm(&estimate, &x0, x1.value(), TOL.rtol, TOL.atol);
+
+            let tr = trial(&f, t, h, &x, &k1, TOL);
+            assert_eq!(tr.x1, x1, "t = {t}, h = {h}");
+            assert_eq!(tr.k7, k7, "t = {t}, h = {h}");
+            assert_eq!(tr.err.to_bits(), err.to_bits(), "t = {t}, h = {h}");
+        }
+    }
+
+    /// Stages of 1e308 overflow the increment (the new state is infinite) while the error
+    /// estimate stays finite (the error weights sum to zero) and the infinite state only
+    /// enlarges the scales: the norm alone would accept this step, the state check rejects it.
+    #[test]
+    fn an_overflowing_state_is_not_finite_even_with_finite_stages() {
+        let f = FnField::new(|_t: f64, _x: &SVector<f64, 2>| SVector::<f64, 2>::repeat(1e308));
+        let x = Compensated::new(SVector::<f64, 2>::repeat(1.0));
+        let k1 = f.derivative(0.0, x.value());
+        let h = 10.0;
+        let tr = trial(&f, 0.0, h, &x, &k1, TOL);
+        // Every stage is k1.
+        let estimate = k1 * ((E1 + E3 + E4 + E5 + E6 + E7) * h);
+        let norm_alone = controller::error_norm(&estimate, x.value(), tr.x1.value(), 1e-8, 1e-10);
+        assert!(norm_alone <= 1.0, "{norm_alone}");
+        assert!(all_finite(&tr.k7));
+        assert!(!tr.x1.is_finite());
+        assert!(tr.err.is_nan(), "{}", tr.err);
+    }
+
+    /// A last stage that is not finite (here on the field's 6th call in the trial step, which is
+    /// `k7`) reaches the norm through its weight `e7`.
+    #[test]
+    fn a_non_finite_last_stage_makes_the_norm_non_finite() {
+        let calls = Cell::new(0);
+        let f = FnField::new(|_t: f64, x: &SVector<f64, 2>| {
+            calls.set(calls.get() + 1);
+            if calls.get() == 7 {
+                SVector::<f64, 2>::new(f64::INFINITY, 0.0)
+            } else {
+                SVector::<f64, 2>::new(x[1], -x[0])
+            }
+        });
+        let x = Compensated::new(SVector::<f64, 2>::new(1.0, 0.0));
+        let k1 = f.derivative(0.0, x.value());
+        let tr = trial(&f, 0.0, 0.1, &x, &k1, TOL);
+        assert_eq!(calls.get(), 7);
+        assert!(tr.x1.is_finite());
+        assert!(!tr.err.is_finite(), "{}", tr.err);
     }
 }

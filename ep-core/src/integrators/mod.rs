@@ -16,6 +16,7 @@
 //! - `collocation` and `newton`: the Gauss–Legendre steppers and their simplified Newton
 //!   iteration;
 //! - `lu`: small static LU factorizations (real and complex);
+//! - `stages`: the explicit methods' stage sums, one pass over the nonzero tableau entries;
 //! - `compensated`: Kahan summation of the state update, used by every method.
 
 pub(crate) mod collocation;
@@ -28,6 +29,7 @@ pub(crate) mod fixed;
 pub(crate) mod lu;
 pub(crate) mod newton;
 pub(crate) mod rk4;
+pub(crate) mod stages;
 pub mod tableau;
 
 use nalgebra::SVector;

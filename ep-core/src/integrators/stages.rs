@@ -1,0 +1,27 @@
+//! Stage sums of the explicit Runge–Kutta methods (Dopri5, DOP853), written out over the
+//! tableau's nonzero entries as one pass over the components: no zero coefficients multiplied,
+//! no nalgebra temporaries for the partial sums.
+//!
+//! The sums are evaluated left to right in the order the stages are listed, and `h` multiplies
+//! the finished sum, so `stage_input!(x, h; a1, k1; a2, k2)` rounds exactly like the vector
+//! expression `x + (k1 * a1 + k2 * a2) * h`.
+
+/// `sum_j w_j k_j[i]` over the listed stages (a nonempty list), left to right.
+macro_rules! weighted {
+    ($i:ident; $w0:expr, $k0:ident $(; $w:expr, $k:ident)*) => {
+        $w0 * $k0[$i] $(+ $w * $k[$i])*
+    };
+}
+
+/// The stage input `x + h sum_j a_j k_j`, one pass over the components (an `SVector<f64, N>`,
+/// with `N` the caller's dimension).
+macro_rules! stage_input {
+    ($x:ident, $h:ident; $($w:expr, $k:ident);+) => {
+        ::nalgebra::SVector::<f64, N>::from_fn(|i, _| {
+            $x[i] + $h * ($crate::integrators::stages::weighted!(i; $($w, $k);+))
+        })
+    };
+}
+
+pub(crate) use stage_input;
+pub(crate) use weighted;
