@@ -166,23 +166,6 @@ pub(crate) struct Tolerances {
     pub(crate) atol: f64,
 }
 
-/// The order Dopri5's initial step assumes (`IORD = 5` in DOPRI5: its error estimator's order
-/// plus one).
-const DOPRI5_ORDER: u32 = 5;
-
-/// [`initial_step_of_order`] with Dopri5's order 5.
-pub(crate) fn initial_step<F: VectorField<N> + ?Sized, const N: usize>(
-    field: &F,
-    t0: f64,
-    x0: &SVector<f64, N>,
-    f0: &SVector<f64, N>,
-    h_max: f64,
-    tol: Tolerances,
-    stats: &mut Stats,
-) -> f64 {
-    initial_step_of_order(field, t0, x0, f0, h_max, tol, DOPRI5_ORDER, stats)
-}
-
 /// Hairer's initial step size (`HINIT` of DOPRI5 and DOP853): an explicit Euler step of size
 /// `h0 = 0.01 |x0| / |f0|` estimates the second derivative, and
 /// `h = (0.01 / max(|f'|, |f|))^(1/order)`, at most `100 h0` and `h_max`. `order` is the

@@ -15,13 +15,12 @@
 //! `f(t_{n+1}, x_{n+1})`, which is the next step's first stage (FSAL). A rejected step never
 //! evaluates it, since no estimator needs it.
 //!
-//! Same contract as [`dopri5`](super::dopri5): the last step lands on `t_end` exactly (stretched
-//! to it when it would end within 1% of a step short), `cfg.dt` is the first step, the step
-//! floor `10 eps max(|t|, |t0|, |t_end|)` ends the run with [`Error::StepSizeTooSmall`], at most
-//! `max_steps` attempts, and a trial step whose stages, new state or FSAL evaluation are not
-//! finite is rejected and retried smaller. Finiteness is checked where it is cheap: the error
-//! norm (a NaN or infinity in any stage reaches it through the stage sums), and, for a step that
-//! would be accepted, the new state and its derivative once.
+//! The run (the first step, landing on `t_end`, the step-size floor, the attempt limit,
+//! recording) is the shared [`adaptive`](super::adaptive) driver's. A trial step whose stages,
+//! new state or FSAL evaluation are not finite comes back with a NaN error, a rejection.
+//! Finiteness is checked where it is cheap: the error norm (a NaN or infinity in any stage
+//! reaches it through the stage sums), and, for a step that would be accepted, the new state
+//! and its derivative once.
 //!
 //! The stage sums are written out with the tableau's nonzero entries only, each as one pass over
 //! the components (no temporaries), and the state update is compensated (Kahan) like every other
@@ -30,13 +29,13 @@
 
 use nalgebra::SVector;
 
+use super::adaptive::{self, Attempt, EmbeddedPair};
 use super::compensated::Compensated;
-use super::controller::{self, Decision, Dop853Controller, Tolerances};
+use super::controller::{Decision, Dop853Controller, Tolerances};
 use super::dop853_tableau::{A, B, BHH, C, E5};
 use super::fixed::all_finite;
 use super::stages::{stage_input, weighted};
 use super::RunConfig;
-use crate::trajectory::Recorder;
 use crate::{Error, Stats, Trajectory, VectorField};
 
 /// The order of the local error the initial-step heuristic assumes (`IORD = 8` in DOP853).
@@ -133,86 +132,63 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     Trial { x1, err }
 }
 
+/// DOP853 with its controller, for the shared [`adaptive`](super::adaptive) driver.
+struct Dop853 {
+    tol: Tolerances,
+    controller: Dop853Controller,
+}
+
+impl<const N: usize> EmbeddedPair<N> for Dop853 {
+    const ORDER: u32 = ORDER;
+
+    #[inline(always)]
+    fn attempt<F: VectorField<N> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        h: f64,
+        t_new: f64,
+        x: &Compensated<N>,
+        k1: &SVector<f64, N>,
+        stats: &mut Stats,
+    ) -> Attempt<N> {
+        let tr = trial(field, t, h, x, k1, self.tol);
+        stats.evaluations += TRIAL_EVALUATIONS;
+        let mut err = tr.err;
+        let mut k_next = *k1;
+        if err <= 1.0 {
+            // Acceptable (a NaN is not): the FSAL stage, and the one finiteness check of the
+            // state and of its derivative.
+            k_next = field.derivative(t_new, tr.x1.value());
+            stats.evaluations += 1;
+            if !(tr.x1.is_finite() && all_finite(&k_next)) {
+                err = f64::NAN;
+            }
+        }
+        Attempt {
+            x1: tr.x1,
+            k_next,
+            err,
+        }
+    }
+
+    #[inline(always)]
+    fn decide(&mut self, h: f64, err: f64) -> Decision {
+        self.controller.decide(h, err)
+    }
+}
+
 /// Run DOP853 over `[t0, t_end]`.
 pub(crate) fn run<F: VectorField<N> + ?Sized, const N: usize>(
     field: &F,
     cfg: &RunConfig<N>,
     stats: &mut Stats,
 ) -> Result<Trajectory<N>, Error> {
-    let tol = Tolerances {
-        rtol: cfg.rtol,
-        atol: cfg.atol,
+    let pair = Dop853 {
+        tol: adaptive::tolerances(cfg),
+        controller: Dop853Controller::new(),
     };
-    let mut rec = Recorder::new(cfg.method, cfg.record_every, cfg.t0, cfg.x0, None);
-    let span = cfg.t_end - cfg.t0;
-    if span <= 0.0 {
-        return Ok(rec.finish(*stats));
-    }
-    let mut x = Compensated::new(cfg.x0);
-    let mut t = cfg.t0;
-    let mut k1 = field.derivative(t, x.value());
-    stats.evaluations += 1;
-    if !all_finite(&k1) {
-        return Err(Error::NonFiniteState { t, step: 1 });
-    }
-    let mut h = match cfg.dt {
-        Some(dt) => dt.min(span),
-        None => {
-            controller::initial_step_of_order(field, t, x.value(), &k1, span, tol, ORDER, stats)
-        }
-    };
-    let floor_base = 10.0 * f64::EPSILON * cfg.t0.abs().max(cfg.t_end.abs());
-    let mut controller = Dop853Controller::new();
-    let mut attempts = 0usize;
-    loop {
-        let min = floor_base
-            .max(10.0 * f64::EPSILON * t.abs())
-            .max(f64::MIN_POSITIVE);
-        if h.is_nan() || h < min {
-            return Err(Error::StepSizeTooSmall { t, h, min });
-        }
-        if attempts >= cfg.max_steps {
-            return Err(Error::TooManySteps {
-                t,
-                max_steps: cfg.max_steps,
-            });
-        }
-        attempts += 1;
-        // Stretch or clip the step to land on t_end exactly.
-        let last = t + 1.01 * h >= cfg.t_end;
-        let h_try = if last { cfg.t_end - t } else { h };
-        let t_new = if last { cfg.t_end } else { t + h_try };
-        let tr = trial(field, t, h_try, &x, &k1, tol);
-        stats.evaluations += TRIAL_EVALUATIONS;
-        let mut err = tr.err;
-        let mut k_new = k1;
-        if err <= 1.0 {
-            // Acceptable (a NaN is not): the FSAL stage, and the one finiteness check of the
-            // state and of its derivative.
-            k_new = field.derivative(t_new, tr.x1.value());
-            stats.evaluations += 1;
-            if !(tr.x1.is_finite() && all_finite(&k_new)) {
-                err = f64::NAN;
-            }
-        }
-        match controller.decide(h_try, err) {
-            Decision::Accept(h_new) => {
-                x = tr.x1;
-                k1 = k_new;
-                stats.steps += 1;
-                t = t_new;
-                rec.offer(t, x.value(), last);
-                if last {
-                    return Ok(rec.finish(*stats));
-                }
-                h = h_new.min(span);
-            }
-            Decision::Reject(h_new) => {
-                stats.rejections += 1;
-                h = h_new;
-            }
-        }
-    }
+    adaptive::run(pair, field, cfg, stats)
 }
 
 #[cfg(test)]

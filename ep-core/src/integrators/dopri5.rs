@@ -3,13 +3,8 @@
 //! extrapolation (the 5th-order solution is propagated, the embedded 4th-order one only
 //! estimates the error), and the PI controller of [`controller`](super::controller).
 //!
-//! The last step is clipped to land on `t_end` exactly (a step that would end within 1% of a
-//! step short of `t_end` is stretched to it, as in DOPRI5, so no sliver step is left over).
-//!
-//! Step-size floor: a step below `10 eps max(|t|, |t_end|)` cannot advance time by more than a
-//! few ulps, so the run stops with [`Error::StepSizeTooSmall`] (a singularity, or a tolerance
-//! the problem cannot meet in double precision). A trial step whose state overflows is rejected
-//! and retried smaller, so an adaptive run reports the floor rather than a non-finite state.
+//! The run itself (the first step, landing on `t_end`, the step-size floor, rejections of
+//! non-finite trial steps, recording) is the shared [`adaptive`](super::adaptive) driver's.
 //!
 //! The stage sums are written out over the tableau's nonzero entries, one pass over the
 //! components each, and rounded exactly like the vector expressions of the tableau; the error
@@ -19,12 +14,11 @@
 
 use nalgebra::SVector;
 
+use super::adaptive::{self, Attempt, EmbeddedPair};
 use super::compensated::Compensated;
 use super::controller::{self, Decision, PiController, Tolerances};
-use super::fixed::all_finite;
 use super::stages::{stage_input, weighted};
 use super::RunConfig;
-use crate::trajectory::Recorder;
 use crate::{Error, Stats, Trajectory, VectorField};
 
 // Butcher tableau (Dormand & Prince 1980; Hairer, Nørsett & Wanner I, Table II.5.2).
@@ -127,73 +121,54 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     Trial { x1, k7, err }
 }
 
+/// Dopri5 with its PI controller, for the shared [`adaptive`](super::adaptive) driver.
+struct Dopri5 {
+    tol: Tolerances,
+    controller: PiController,
+}
+
+impl<const N: usize> EmbeddedPair<N> for Dopri5 {
+    /// `IORD = 5` in DOPRI5: the error estimator's order plus one.
+    const ORDER: u32 = 5;
+
+    #[inline(always)]
+    fn attempt<F: VectorField<N> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        h: f64,
+        _t_new: f64,
+        x: &Compensated<N>,
+        k1: &SVector<f64, N>,
+        stats: &mut Stats,
+    ) -> Attempt<N> {
+        let tr = trial(field, t, h, x, k1, self.tol);
+        stats.evaluations += TRIAL_EVALUATIONS;
+        Attempt {
+            x1: tr.x1,
+            k_next: tr.k7,
+            err: tr.err,
+        }
+    }
+
+    #[inline(always)]
+    fn decide(&mut self, h: f64, err: f64) -> Decision {
+        // A non-finite error norm (see `trial`) is a rejection with the largest reduction.
+        self.controller.decide(h, err)
+    }
+}
+
 /// Run Dopri5 over `[t0, t_end]`.
 pub(crate) fn run<F: VectorField<N> + ?Sized, const N: usize>(
     field: &F,
     cfg: &RunConfig<N>,
     stats: &mut Stats,
 ) -> Result<Trajectory<N>, Error> {
-    let tol = Tolerances {
-        rtol: cfg.rtol,
-        atol: cfg.atol,
+    let pair = Dopri5 {
+        tol: adaptive::tolerances(cfg),
+        controller: PiController::new(),
     };
-    let mut rec = Recorder::new(cfg.method, cfg.record_every, cfg.t0, cfg.x0, None);
-    let span = cfg.t_end - cfg.t0;
-    if span <= 0.0 {
-        return Ok(rec.finish(*stats));
-    }
-    let mut x = Compensated::new(cfg.x0);
-    let mut t = cfg.t0;
-    let mut k1 = field.derivative(t, x.value());
-    stats.evaluations += 1;
-    if !all_finite(&k1) {
-        return Err(Error::NonFiniteState { t, step: 1 });
-    }
-    let mut h = match cfg.dt {
-        Some(dt) => dt.min(span),
-        None => controller::initial_step(field, t, x.value(), &k1, span, tol, stats),
-    };
-    let floor_base = 10.0 * f64::EPSILON * cfg.t0.abs().max(cfg.t_end.abs());
-    let mut controller = PiController::new();
-    let mut attempts = 0usize;
-    loop {
-        let min = floor_base
-            .max(10.0 * f64::EPSILON * t.abs())
-            .max(f64::MIN_POSITIVE);
-        if h.is_nan() || h < min {
-            return Err(Error::StepSizeTooSmall { t, h, min });
-        }
-        if attempts >= cfg.max_steps {
-            return Err(Error::TooManySteps {
-                t,
-                max_steps: cfg.max_steps,
-            });
-        }
-        attempts += 1;
-        // Stretch or clip the step to land on t_end exactly.
-        let last = t + 1.01 * h >= cfg.t_end;
-        let h_try = if last { cfg.t_end - t } else { h };
-        let tr = trial(field, t, h_try, &x, &k1, tol);
-        stats.evaluations += TRIAL_EVALUATIONS;
-        // A non-finite error norm (see `trial`) is a rejection with the largest reduction.
-        match controller.decide(h_try, tr.err) {
-            Decision::Accept(h_new) => {
-                x = tr.x1;
-                k1 = tr.k7;
-                stats.steps += 1;
-                t = if last { cfg.t_end } else { t + h_try };
-                rec.offer(t, x.value(), last);
-                if last {
-                    return Ok(rec.finish(*stats));
-                }
-                h = h_new.min(span);
-            }
-            Decision::Reject(h_new) => {
-                stats.rejections += 1;
-                h = h_new;
-            }
-        }
-    }
+    adaptive::run(pair, field, cfg, stats)
 }
 
 #[cfg(test)]
@@ -201,6 +176,7 @@ mod tests {
     use std::cell::Cell;
 
     use super::*;
+    use crate::integrators::fixed::all_finite;
     use crate::FnField;
 
     /// A nonlinear, non-autonomous field, so that every stage input and time matters.

@@ -8,6 +8,8 @@
 //! - `fixed`: the fixed-step driver (step count, exact `t_end`, recording, finiteness checks)
 //!   shared by the explicit and implicit fixed-step methods;
 //! - `rk4`: classical Runge–Kutta;
+//! - `adaptive`: the driver shared by the adaptive explicit methods (first step, floor, landing
+//!   on `t_end`, accept/reject, recording);
 //! - `dopri5` and `controller`: adaptive Dormand–Prince 5(4) with Hairer's PI controller and
 //!   initial-step heuristic;
 //! - `dop853` and `dop853_tableau`: adaptive Dormand–Prince 8(5,3) (Hairer's DOP853) with its
@@ -19,6 +21,7 @@
 //! - `stages`: the explicit methods' stage sums, one pass over the nonzero tableau entries;
 //! - `compensated`: Kahan summation of the state update, used by every method.
 
+pub(crate) mod adaptive;
 pub(crate) mod collocation;
 pub(crate) mod compensated;
 pub(crate) mod controller;

@@ -1,0 +1,136 @@
+//! The driver shared by the adaptive explicit methods ([`dopri5`](super::dopri5),
+//! [`dop853`](super::dop853)): the first evaluation and initial step, the step-size floor,
+//! the attempt limit, landing on `t_end`, accepting and rejecting, and recording. Each method
+//! supplies only its trial step and its controller, as an [`EmbeddedPair`].
+//!
+//! The last step is clipped to land on `t_end` exactly (a step that would end within 1% of a
+//! step short of `t_end` is stretched to it, as in Hairer's codes, so no sliver step is left
+//! over). Step-size floor: a step below `10 eps max(|t|, |t0|, |t_end|)` cannot advance time by
+//! more than a few ulps, so the run stops with [`Error::StepSizeTooSmall`] (a singularity, or a
+//! tolerance the problem cannot meet in double precision). A trial step that is not finite
+//! comes back with a NaN error, which every controller rejects with its largest reduction, so
+//! an adaptive run reports the floor rather than a non-finite state.
+
+use nalgebra::SVector;
+
+use super::compensated::Compensated;
+use super::controller::{self, Decision, Tolerances};
+use super::fixed::all_finite;
+use super::RunConfig;
+use crate::trajectory::Recorder;
+use crate::{Error, Stats, Trajectory, VectorField};
+
+/// The outcome of one trial step.
+pub(crate) struct Attempt<const N: usize> {
+    /// The new state, compensated.
+    pub(crate) x1: Compensated<N>,
+    /// `f(t + h, x1)`, the next step's first stage; only read when the step is accepted.
+    pub(crate) k_next: SVector<f64, N>,
+    /// The error norm (1 = at tolerance); NaN or infinite when anything in the step was not
+    /// finite.
+    pub(crate) err: f64,
+}
+
+/// One embedded Runge–Kutta pair with its step-size controller.
+pub(crate) trait EmbeddedPair<const N: usize> {
+    /// The order the initial-step heuristic assumes (`IORD` in Hairer's codes).
+    const ORDER: u32;
+
+    /// A trial step of size `h` from `(t, x)`, `k1 = f(t, x)`, ending at `t_new` (`t + h`, or
+    /// `t_end` exactly on the last step); counts its evaluations in `stats`.
+    fn attempt<F: VectorField<N> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        h: f64,
+        t_new: f64,
+        x: &Compensated<N>,
+        k1: &SVector<f64, N>,
+        stats: &mut Stats,
+    ) -> Attempt<N>;
+
+    /// Accept or reject a step of size `h` with error norm `err`, and the next step size.
+    fn decide(&mut self, h: f64, err: f64) -> Decision;
+}
+
+/// The tolerances of a run.
+pub(crate) fn tolerances<const N: usize>(cfg: &RunConfig<N>) -> Tolerances {
+    Tolerances {
+        rtol: cfg.rtol,
+        atol: cfg.atol,
+    }
+}
+
+/// Run `pair` over `[t0, t_end]`.
+#[inline(always)]
+pub(crate) fn run<P: EmbeddedPair<N>, F: VectorField<N> + ?Sized, const N: usize>(
+    mut pair: P,
+    field: &F,
+    cfg: &RunConfig<N>,
+    stats: &mut Stats,
+) -> Result<Trajectory<N>, Error> {
+    let mut rec = Recorder::new(cfg.method, cfg.record_every, cfg.t0, cfg.x0, None);
+    let span = cfg.t_end - cfg.t0;
+    if span <= 0.0 {
+        return Ok(rec.finish(*stats));
+    }
+    let mut x = Compensated::new(cfg.x0);
+    let mut t = cfg.t0;
+    let mut k1 = field.derivative(t, x.value());
+    stats.evaluations += 1;
+    if !all_finite(&k1) {
+        return Err(Error::NonFiniteState { t, step: 1 });
+    }
+    let mut h = match cfg.dt {
+        Some(dt) => dt.min(span),
+        None => controller::initial_step_of_order(
+            field,
+            t,
+            x.value(),
+            &k1,
+            span,
+            tolerances(cfg),
+            P::ORDER,
+            stats,
+        ),
+    };
+    let floor_base = 10.0 * f64::EPSILON * cfg.t0.abs().max(cfg.t_end.abs());
+    let mut attempts = 0usize;
+    loop {
+        let min = floor_base
+            .max(10.0 * f64::EPSILON * t.abs())
+            .max(f64::MIN_POSITIVE);
+        if h.is_nan() || h < min {
+            return Err(Error::StepSizeTooSmall { t, h, min });
+        }
+        if attempts >= cfg.max_steps {
+            return Err(Error::TooManySteps {
+                t,
+                max_steps: cfg.max_steps,
+            });
+        }
+        attempts += 1;
+        // Stretch or clip the step to land on t_end exactly.
+        let last = t + 1.01 * h >= cfg.t_end;
+        let h_try = if last { cfg.t_end - t } else { h };
+        let t_new = if last { cfg.t_end } else { t + h_try };
+        let trial = pair.attempt(field, t, h_try, t_new, &x, &k1, stats);
+        match pair.decide(h_try, trial.err) {
+            Decision::Accept(h_new) => {
+                x = trial.x1;
+                k1 = trial.k_next;
+                stats.steps += 1;
+                t = t_new;
+                rec.offer(t, x.value(), last);
+                if last {
+                    return Ok(rec.finish(*stats));
+                }
+                h = h_new.min(span);
+            }
+            Decision::Reject(h_new) => {
+                stats.rejections += 1;
+                h = h_new;
+            }
+        }
+    }
+}
