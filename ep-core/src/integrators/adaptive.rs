@@ -31,19 +31,27 @@ pub(crate) struct Attempt<const N: usize> {
     pub(crate) err: f64,
 }
 
+/// Where a trial step starts and ends.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Step {
+    /// The start time.
+    pub(crate) t: f64,
+    /// The step size.
+    pub(crate) h: f64,
+    /// The end time: `t + h`, or `t_end` exactly on the last step.
+    pub(crate) t_new: f64,
+}
+
 /// One embedded Runge–Kutta pair with its step-size controller.
 pub(crate) trait EmbeddedPair<const N: usize> {
     /// The order the initial-step heuristic assumes (`IORD` in Hairer's codes).
     const ORDER: u32;
 
-    /// A trial step of size `h` from `(t, x)`, `k1 = f(t, x)`, ending at `t_new` (`t + h`, or
-    /// `t_end` exactly on the last step); counts its evaluations in `stats`.
+    /// A trial `step` from `x` at `step.t`, `k1 = f(t, x)`; counts its evaluations in `stats`.
     fn attempt<F: VectorField<N> + ?Sized>(
         &mut self,
         field: &F,
-        t: f64,
-        h: f64,
-        t_new: f64,
+        step: Step,
         x: &Compensated<N>,
         k1: &SVector<f64, N>,
         stats: &mut Stats,
@@ -114,7 +122,8 @@ pub(crate) fn run<P: EmbeddedPair<N>, F: VectorField<N> + ?Sized, const N: usize
         let last = t + 1.01 * h >= cfg.t_end;
         let h_try = if last { cfg.t_end - t } else { h };
         let t_new = if last { cfg.t_end } else { t + h_try };
-        let trial = pair.attempt(field, t, h_try, t_new, &x, &k1, stats);
+        let step = Step { t, h: h_try, t_new };
+        let trial = pair.attempt(field, step, &x, &k1, stats);
         match pair.decide(h_try, trial.err) {
             Decision::Accept(h_new) => {
                 x = trial.x1;

@@ -29,7 +29,7 @@
 
 use nalgebra::SVector;
 
-use super::adaptive::{self, Attempt, EmbeddedPair};
+use super::adaptive::{self, Attempt, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{Decision, Dop853Controller, Tolerances};
 use super::dop853_tableau::{A, B, BHH, C, E5};
@@ -145,21 +145,19 @@ impl<const N: usize> EmbeddedPair<N> for Dop853 {
     fn attempt<F: VectorField<N> + ?Sized>(
         &mut self,
         field: &F,
-        t: f64,
-        h: f64,
-        t_new: f64,
+        step: Step,
         x: &Compensated<N>,
         k1: &SVector<f64, N>,
         stats: &mut Stats,
     ) -> Attempt<N> {
-        let tr = trial(field, t, h, x, k1, self.tol);
+        let tr = trial(field, step.t, step.h, x, k1, self.tol);
         stats.evaluations += TRIAL_EVALUATIONS;
         let mut err = tr.err;
         let mut k_next = *k1;
         if err <= 1.0 {
             // Acceptable (a NaN is not): the FSAL stage, and the one finiteness check of the
             // state and of its derivative.
-            k_next = field.derivative(t_new, tr.x1.value());
+            k_next = field.derivative(step.t_new, tr.x1.value());
             stats.evaluations += 1;
             if !(tr.x1.is_finite() && all_finite(&k_next)) {
                 err = f64::NAN;

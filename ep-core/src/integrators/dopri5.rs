@@ -14,7 +14,7 @@
 
 use nalgebra::SVector;
 
-use super::adaptive::{self, Attempt, EmbeddedPair};
+use super::adaptive::{self, Attempt, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{self, Decision, PiController, Tolerances};
 use super::stages::{stage_input, weighted};
@@ -135,14 +135,12 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5 {
     fn attempt<F: VectorField<N> + ?Sized>(
         &mut self,
         field: &F,
-        t: f64,
-        h: f64,
-        _t_new: f64,
+        step: Step,
         x: &Compensated<N>,
         k1: &SVector<f64, N>,
         stats: &mut Stats,
     ) -> Attempt<N> {
-        let tr = trial(field, t, h, x, k1, self.tol);
+        let tr = trial(field, step.t, step.h, x, k1, self.tol);
         stats.evaluations += TRIAL_EVALUATIONS;
         Attempt {
             x1: tr.x1,
