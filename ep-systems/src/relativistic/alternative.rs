@@ -24,16 +24,18 @@
 //! function in the Lagrangian; `|P| ~ m - alpha Phi` only approximately), unlike `p^2 = -M^2` of
 //! the seed's form: the "mass redefinition" the seed credits its preferred Lagrangian with.
 
-use ep_core::nalgebra::{SMatrix, SVector, Vector3, Vector4};
-use ep_core::{Error, VectorField};
+use ep_core::nalgebra::{SVector, Vector3, Vector4};
+use ep_core::Error;
 
-use super::charged::{boosted_spin, check_parameters, pack, unpack, CHARGED_STATE};
+use super::charged::{
+    boosted_spin, check_parameters, momentum_direction, pack, spin_of, unpack, CHARGED_STATE,
+};
 use super::fields::{field_at, ExternalField};
 use super::observe::SpinObservables;
 use super::real::{self, Real};
 use super::tensor::{
     antisym_parts, contract, from_vector, lower, lower_first, mat_mul, mat_vec, mdot, solve4,
-    spin_vector, wedge, ETA, M4, V4,
+    wedge, ETA, M4, V4,
 };
 
 /// Size of the state `(z, P, s = S / lambda)`, laid out as for
@@ -159,33 +161,13 @@ impl<F: ExternalField> AlternativeSpinningParticle<F> {
     }
 }
 
-impl<F: ExternalField> VectorField<ALTERNATIVE_STATE> for AlternativeSpinningParticle<F> {
-    fn derivative(
-        &self,
-        _t: f64,
-        x: &SVector<f64, ALTERNATIVE_STATE>,
-    ) -> SVector<f64, ALTERNATIVE_STATE> {
-        let a: [f64; ALTERNATIVE_STATE] = std::array::from_fn(|i| x[i]);
-        SVector::<f64, ALTERNATIVE_STATE>::from(self.rhs(&a))
-    }
-
-    fn exact_jacobian(
-        &self,
-        _t: f64,
-        x: &SVector<f64, ALTERNATIVE_STATE>,
-    ) -> Option<SMatrix<f64, ALTERNATIVE_STATE, ALTERNATIVE_STATE>> {
-        Some(real::jacobian(x, |xd| self.rhs(xd)))
-    }
-}
+real::real_vector_field!(AlternativeSpinningParticle, ALTERNATIVE_STATE);
 
 impl<F: ExternalField> SpinObservables<ALTERNATIVE_STATE> for AlternativeSpinningParticle<F> {
     fn four_velocity<T: Real>(&self, x: &[T; ALTERNATIVE_STATE]) -> V4<T> {
-        let p = [x[4], x[5], x[6], x[7]];
-        let n = (-mdot(&p, &p)).sqrt();
-        std::array::from_fn(|i| p[i] / n)
+        momentum_direction(x)
     }
     fn spin_vector<T: Real>(&self, x: &[T; ALTERNATIVE_STATE]) -> V4<T> {
-        let u = self.four_velocity(x);
-        spin_vector(&u, &unpack(x).2)
+        spin_of(x)
     }
 }

@@ -13,8 +13,8 @@
 //! by `d(W.u)/dtau = 0`. In the rest frame `ds/dt = (g e / 2m) s x B = mu x B`. (Jackson,
 //! *Classical Electrodynamics*, 3rd ed., eq. 11.162; the seed's boxed BMT equation is the same.)
 
-use ep_core::nalgebra::{SMatrix, SVector, Vector3, Vector4};
-use ep_core::{Error, VectorField};
+use ep_core::nalgebra::{SVector, Vector3, Vector4};
+use ep_core::Error;
 
 use super::charged::check_parameters;
 use super::fields::{field_at, ExternalField};
@@ -107,20 +107,7 @@ impl<F: ExternalField> Bmt<F> {
     }
 }
 
-impl<F: ExternalField> VectorField<BMT_STATE> for Bmt<F> {
-    fn derivative(&self, _t: f64, x: &SVector<f64, BMT_STATE>) -> SVector<f64, BMT_STATE> {
-        let a: [f64; BMT_STATE] = std::array::from_fn(|i| x[i]);
-        SVector::<f64, BMT_STATE>::from(self.rhs(&a))
-    }
-
-    fn exact_jacobian(
-        &self,
-        _t: f64,
-        x: &SVector<f64, BMT_STATE>,
-    ) -> Option<SMatrix<f64, BMT_STATE, BMT_STATE>> {
-        Some(real::jacobian(x, |xd| self.rhs(xd)))
-    }
-}
+real::real_vector_field!(Bmt, BMT_STATE);
 
 impl<F: ExternalField> SpinObservables<BMT_STATE> for Bmt<F> {
     fn four_velocity<T: Real>(&self, x: &[T; BMT_STATE]) -> V4<T> {

@@ -4,8 +4,8 @@
 //! See the [module docs](super) for the derivation and for why [`Equations::Corrected`] differs
 //! from the seed's boxed equations ([`Equations::SeedTypeset`], kept only to show that it fails).
 
-use ep_core::nalgebra::{SMatrix, SVector, Vector3, Vector4};
-use ep_core::{Error, VectorField};
+use ep_core::nalgebra::{SVector, Vector3, Vector4};
+use ep_core::Error;
 
 use super::fields::{field_at, ExternalField};
 use super::observe::SpinObservables;
@@ -301,31 +301,28 @@ pub(crate) fn unpack<T: Real>(x: &[T; CHARGED_STATE]) -> (V4<T>, V4<T>, M4<T>) {
     )
 }
 
-impl<F: ExternalField> VectorField<CHARGED_STATE> for ChargedSpinningParticle<F> {
-    fn derivative(&self, _t: f64, x: &SVector<f64, CHARGED_STATE>) -> SVector<f64, CHARGED_STATE> {
-        let a: [f64; CHARGED_STATE] = std::array::from_fn(|i| x[i]);
-        SVector::<f64, CHARGED_STATE>::from(self.rhs(&a))
-    }
+real::real_vector_field!(ChargedSpinningParticle, CHARGED_STATE);
 
-    fn exact_jacobian(
-        &self,
-        _t: f64,
-        x: &SVector<f64, CHARGED_STATE>,
-    ) -> Option<SMatrix<f64, CHARGED_STATE, CHARGED_STATE>> {
-        Some(real::jacobian(x, |xd| self.rhs(xd)))
-    }
+/// `u = p / sqrt(-p^2)` from a state of the spacetime models (this one and the seed's
+/// alternative coupling, which share the layout).
+pub(crate) fn momentum_direction<T: Real>(x: &[T; CHARGED_STATE]) -> V4<T> {
+    let p = [x[4], x[5], x[6], x[7]];
+    let n = (-mdot(&p, &p)).sqrt();
+    std::array::from_fn(|i| p[i] / n)
+}
+
+/// The spin 4-vector `W` of the spin tensor relative to [`momentum_direction`].
+pub(crate) fn spin_of<T: Real>(x: &[T; CHARGED_STATE]) -> V4<T> {
+    spin_vector(&momentum_direction(x), &unpack(x).2)
 }
 
 impl<F: ExternalField> SpinObservables<CHARGED_STATE> for ChargedSpinningParticle<F> {
     /// `u = p / sqrt(-p^2)`.
     fn four_velocity<T: Real>(&self, x: &[T; CHARGED_STATE]) -> V4<T> {
-        let p = [x[4], x[5], x[6], x[7]];
-        let n = (-mdot(&p, &p)).sqrt();
-        std::array::from_fn(|i| p[i] / n)
+        momentum_direction(x)
     }
 
     fn spin_vector<T: Real>(&self, x: &[T; CHARGED_STATE]) -> V4<T> {
-        let u = self.four_velocity(x);
-        spin_vector(&u, &unpack(x).2)
+        spin_of(x)
     }
 }
