@@ -67,6 +67,31 @@ fn assert_close_mat<const N: usize>(
     }
 }
 
+/// The generated system against the hand-written one at `x`: `rhs` to `rhs_tol` relative, the
+/// Jacobian to `jac_tol` against the hand-written Jacobian and to 1e-8 against central
+/// differences of the generated `rhs`.
+fn assert_matches<G: LiePoisson<N>, H: LiePoisson<N>, const N: usize>(
+    gen: &G,
+    hand: &H,
+    x: &SVector<f64, N>,
+    (rhs_tol, jac_tol): (f64, f64),
+    what: &str,
+) {
+    assert_close_vec(&gen.rhs(x), &hand.rhs(x), rhs_tol, &format!("{what} rhs"));
+    assert_close_mat(
+        &gen.jacobian(x),
+        &hand.jacobian(x),
+        jac_tol,
+        &format!("{what} jacobian vs hand-written"),
+    );
+    assert_close_mat(
+        &gen.jacobian(x),
+        &central_difference(gen, x),
+        1e-8,
+        &format!("{what} jacobian vs FD"),
+    );
+}
+
 #[test]
 fn free_rigid_body_matches_hand_written() {
     let mut rng = SplitMix::new(1);
@@ -79,19 +104,7 @@ fn free_rigid_body_matches_hand_written() {
         let gen = ep_systems::FreeRigidBody { i1, i2, i3 };
         let hand = oracles::RigidBody { i1, i2, i3 };
         let x: SVector<f64, 3> = random(&mut rng);
-        assert_close_vec(&gen.rhs(&x), &hand.rhs(&x), 1e-14, "rigid body rhs");
-        assert_close_mat(
-            &gen.jacobian(&x),
-            &hand.jacobian(&x),
-            1e-13,
-            "rigid body jacobian vs hand-written",
-        );
-        assert_close_mat(
-            &gen.jacobian(&x),
-            &central_difference(&gen, &x),
-            1e-8,
-            "rigid body jacobian vs FD",
-        );
+        assert_matches(&gen, &hand, &x, (1e-14, 1e-13), "rigid body");
         assert!((gen.energy(&x) - hand.energy(&x)).abs() <= 1e-14 * hand.energy(&x).abs().max(1.0));
     }
 }
@@ -121,19 +134,7 @@ fn heavy_top_matches_hand_written() {
             chi3: hand.chi3,
         };
         let x: SVector<f64, 6> = random(&mut rng);
-        assert_close_vec(&gen.rhs(&x), &hand.rhs(&x), 1e-14, "heavy top rhs");
-        assert_close_mat(
-            &gen.jacobian(&x),
-            &hand.jacobian(&x),
-            1e-8,
-            "heavy top jacobian vs hand-written",
-        );
-        assert_close_mat(
-            &gen.jacobian(&x),
-            &central_difference(&gen, &x),
-            1e-8,
-            "heavy top jacobian vs FD",
-        );
+        assert_matches(&gen, &hand, &x, (1e-14, 1e-8), "heavy top");
         assert!((gen.energy(&x) - hand.energy(&x)).abs() <= 1e-13 * hand.energy(&x).abs().max(1.0));
         let (cg, ch) = (gen.conserved(&x), hand.conserved(&x));
         assert!((cg[0] - ch[0]).abs() < 1e-13 && (cg[1] - ch[1]).abs() < 1e-13);
@@ -161,19 +162,7 @@ fn kirchhoff_matches_hand_written() {
             m3: hand.m3,
         };
         let x: SVector<f64, 6> = random(&mut rng);
-        assert_close_vec(&gen.rhs(&x), &hand.rhs(&x), 1e-14, "kirchhoff rhs");
-        assert_close_mat(
-            &gen.jacobian(&x),
-            &hand.jacobian(&x),
-            1e-8,
-            "kirchhoff jacobian vs hand-written",
-        );
-        assert_close_mat(
-            &gen.jacobian(&x),
-            &central_difference(&gen, &x),
-            1e-8,
-            "kirchhoff jacobian vs FD",
-        );
+        assert_matches(&gen, &hand, &x, (1e-14, 1e-8), "kirchhoff");
     }
 }
 
