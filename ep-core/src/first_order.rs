@@ -6,10 +6,16 @@
 //! kernel is the gauge freedom (reparametrization, the spin phase). The declared `gauge(...)`
 //! fixes chosen velocity components; [`solve_velocity`] then finds the unique xi, and
 //! [`FirstOrderFlow`] integrates the advected quantities together with the group element,
-//! `da/dt = -xi.a`, `dg/dt = g xi`, as an ordinary [`VectorField`].
+//! `da/dt = -xi.a`, `dg/dt = g xi`, as an ordinary [`VectorField`]. When the system provides
+//! its [`FirstOrderPartials`] (generated systems do), the flow also has an exact Jacobian, by
+//! the implicit-function theorem on the constraint, so implicit integrators need no finite
+//! differences.
+
+mod elimination;
 
 use crate::{Error, SystemInfo, VectorField};
-use nalgebra::{ArrayStorage, SMatrix, SVector};
+use elimination::{equilibrated, GaugedElimination, RANK_TOLERANCE};
+use nalgebra::{SMatrix, SVector};
 
 /// Implemented by `#[euler_poincare]` for a Lagrangian linear in the velocity. `A` is the number
 /// of advected components, `D` the algebra's dimension.
@@ -26,10 +32,43 @@ pub trait FirstOrder<const A: usize, const D: usize> {
     fn info(&self) -> &'static SystemInfo;
     /// The derived equations in LaTeX.
     fn equations_latex(&self) -> &'static str;
+    /// The partial derivatives at `(a, xi)` that the exact Jacobian of [`FirstOrderFlow`] is
+    /// built from. `None` (the default, so hand-written impls need not provide them) makes the
+    /// implicit integrators fall back to finite differences.
+    fn partial_derivatives(
+        &self,
+        _a: &SVector<f64, A>,
+        _xi: &SVector<f64, D>,
+    ) -> Option<FirstOrderPartials<A, D>> {
+        None
+    }
 }
 
-/// Singular values below this fraction of the largest count as zero in the rank tests.
-const RANK_TOLERANCE: f64 = 1e-11;
+/// The partial derivatives of a first-order system's equations, each with the other argument
+/// held fixed (generated symbolically by `#[euler_poincare]`). With the residual
+/// `R(xi, a) = K(a) xi - b(a)`, the velocity's derivative solves `K dxi/da_l = -∂R/∂a_l` with the
+/// gauge components held at their values (implicit-function theorem), and the advection's
+/// total derivative is `∂(-xi.a)/∂a + ∂(-xi.a)/∂xi dxi/da`; no bilinearity is assumed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstOrderPartials<const A: usize, const D: usize> {
+    /// `∂R/∂a` at fixed xi: column `l` is `(∂K/∂a_l) xi - ∂b/∂a_l`.
+    pub constraint_a: SMatrix<f64, D, A>,
+    /// `∂(-xi.a)/∂a` at fixed xi.
+    pub advection_a: SMatrix<f64, A, A>,
+    /// `∂(-xi.a)/∂xi` at fixed a.
+    pub advection_xi: SMatrix<f64, A, D>,
+}
+
+impl<const A: usize, const D: usize> FirstOrderPartials<A, D> {
+    /// All zeros (the generated code sets the nonzero entries).
+    pub fn zeros() -> Self {
+        FirstOrderPartials {
+            constraint_a: SMatrix::zeros(),
+            advection_a: SMatrix::zeros(),
+            advection_xi: SMatrix::zeros(),
+        }
+    }
+}
 
 /// The dimension of the kernel of `K(a)` (the gauge freedom at this state).
 pub fn kernel_dimension<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usize>(
@@ -38,54 +77,6 @@ pub fn kernel_dimension<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: u
 ) -> usize {
     let (k, _) = equilibrated(system.constraint(a));
     D - numerical_rank(&k)
-}
-
-/// `max(m, v)` as one `maxsd` (a NaN `v` is skipped; `f64::max`'s NaN rules cost a few
-/// instructions per entry, which shows in a loop that runs at every evaluation).
-#[inline(always)]
-fn larger(m: f64, v: f64) -> f64 {
-    if v > m {
-        v
-    } else {
-        m
-    }
-}
-
-/// Scale each row of `[K | b]` so that K's row has unit max-norm, so that rows whose physics is small (the spin
-/// rows carry `lambda`, about 1e-15 of the mass terms for a real muon) are judged and solved
-/// on the same footing as the others. Zero rows stay zero.
-fn equilibrated<const D: usize>(
-    (k, b): (SMatrix<f64, D, D>, SVector<f64, D>),
-) -> (SMatrix<f64, D, D>, SVector<f64, D>) {
-    // Plain column-major arrays (`cols[col][row]`): this runs at every evaluation of a flow.
-    let mut cols: [[f64; D]; D] = k.data.0;
-    let mut rhs: [f64; D] = b.data.0[0];
-    let mut row_max = [0.0f64; D];
-    for col in &cols {
-        for (m, v) in row_max.iter_mut().zip(col) {
-            *m = larger(*m, v.abs());
-        }
-    }
-    let inv: [f64; D] = std::array::from_fn(|r| {
-        let s = row_max[r];
-        if s > 0.0 && s.is_finite() {
-            1.0 / s
-        } else {
-            1.0
-        }
-    });
-    for col in cols.iter_mut() {
-        for (v, f) in col.iter_mut().zip(&inv) {
-            *v *= f;
-        }
-    }
-    for (v, f) in rhs.iter_mut().zip(&inv) {
-        *v *= f;
-    }
-    (
-        SMatrix::from_data(ArrayStorage(cols)),
-        SVector::from_data(ArrayStorage([rhs])),
-    )
 }
 
 /// Rank by Gaussian elimination with complete pivoting: pivots below `RANK_TOLERANCE` times
@@ -128,10 +119,6 @@ fn numerical_rank<const D: usize>(m: &SMatrix<f64, D, D>) -> usize {
     rank
 }
 
-/// The largest residual, relative to the equilibrated rows (unit max-norm), that the
-/// equations left over after elimination may have for `K(a) xi = b(a)` to count as solvable.
-const CONSISTENCY_TOLERANCE: f64 = 1e-8;
-
 /// The velocity solving `K(a) xi = b(a)` with the gauge components fixed.
 ///
 /// The gauge values are substituted (`xi_i = v_i` for each declared `(i, v)`), which leaves the
@@ -148,105 +135,7 @@ pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usi
     system: &S,
     a: &SVector<f64, A>,
 ) -> Result<SVector<f64, D>, Error> {
-    let (k, b) = equilibrated(system.constraint(a));
-    let k: [[f64; D]; D] = k.data.0;
-    let mut xi = SVector::<f64, D>::repeat(f64::NAN);
-    let mut fixed = [false; D];
-    for &(i, v) in system.gauge() {
-        xi[i] = v;
-        fixed[i] = true;
-    }
-    // Column-major `cols[c][row]` for the free components, in order; `rhs = b - K_gauge v`.
-    let mut free = [0usize; D];
-    let mut nf = 0;
-    for (i, &f) in fixed.iter().enumerate() {
-        if !f {
-            free[nf] = i;
-            nf += 1;
-        }
-    }
-    let mut cols = [[0.0f64; D]; D];
-    for (c, &i) in free[..nf].iter().enumerate() {
-        cols[c] = k[i];
-    }
-    let mut rhs: [f64; D] = b.data.0[0];
-    for (i, &f) in fixed.iter().enumerate() {
-        if f {
-            let v = xi[i];
-            for (value, kr) in rhs.iter_mut().zip(&k[i]) {
-                *value -= kr * v;
-            }
-        }
-    }
-    // After equilibration every nonzero row of K has max-norm 1.
-    let scale = k.iter().flatten().fold(0.0f64, |m, v| larger(m, v.abs()));
-    if !(scale > 0.0 && scale.is_finite()) {
-        return Err(Error::GaugeDoesNotFixVelocity {
-            free_directions: nf,
-        });
-    }
-    for c in 0..nf {
-        let mut p = c;
-        for r in c + 1..D {
-            if cols[c][r].abs() > cols[c][p].abs() {
-                p = r;
-            }
-        }
-        let pivot = cols[c][p];
-        if pivot.is_nan() || pivot.abs() <= RANK_TOLERANCE * scale {
-            return Err(Error::GaugeDoesNotFixVelocity {
-                free_directions: nf - c,
-            });
-        }
-        if p != c {
-            for col in cols[c..nf].iter_mut() {
-                col.swap(c, p);
-            }
-            rhs.swap(c, p);
-        }
-        let inv = 1.0 / pivot;
-        let (head, tail) = cols.split_at_mut(c + 1);
-        let pivot_col = &head[c];
-        let factors: [f64; D] =
-            std::array::from_fn(|r| if r > c { pivot_col[r] * inv } else { 0.0 });
-        // Full-length loops (the factors are zero at and above the pivot row) vectorize.
-        for col in tail[..nf - c - 1].iter_mut() {
-            let top = col[c];
-            for (v, f) in col.iter_mut().zip(&factors) {
-                *v -= f * top;
-            }
-        }
-        let top = rhs[c];
-        for (v, f) in rhs.iter_mut().zip(&factors) {
-            *v -= f * top;
-        }
-    }
-    let residual = rhs[nf..].iter().fold(0.0f64, |m, r| {
-        if r.is_nan() {
-            f64::NAN
-        } else {
-            larger(m, r.abs())
-        }
-    });
-    if residual.is_nan() || residual > CONSISTENCY_TOLERANCE {
-        return Err(Error::InconsistentConstraint { residual });
-    }
-    let mut y = [0.0f64; D];
-    for c in (0..nf).rev() {
-        let mut s = rhs[c];
-        for (cc, &yc) in y.iter().enumerate().take(nf).skip(c + 1) {
-            s -= cols[cc][c] * yc;
-        }
-        y[c] = s / cols[c][c];
-    }
-    for (c, &i) in free[..nf].iter().enumerate() {
-        xi[i] = y[c];
-    }
-    if xi.iter().all(|v| v.is_finite()) {
-        Ok(xi)
-    } else {
-        Err(Error::GaugeDoesNotFixVelocity { free_directions: 1 })
-    }
+    GaugedElimination::solve(system.constraint(a), system.gauge()).map(|(_, xi)| xi)
 }
 
 /// The reduced dynamics of a first-order system with the group motion: state
@@ -349,5 +238,45 @@ where
             }
             Err(_) => SVector::<f64, N>::repeat(f64::NAN),
         }
+    }
+
+    /// The exact Jacobian from the system's [`FirstOrderPartials`] (`None` without them):
+    ///
+    /// - `dxi/da`: column `l` solves `K dxi_l = -∂R/∂a_l` with the gauge components fixed
+    ///   (implicit-function theorem on `R(xi(a), a) = 0`), through the elimination that gave xi;
+    /// - `d(da/dt)/da = ∂(-xi.a)/∂a + ∂(-xi.a)/∂xi dxi/da`, and `d(da/dt)/dg = 0`;
+    /// - `d(dg/dt)/da_l = g hat(dxi_l)`, and `d(dg/dt)/dg` is right multiplication by
+    ///   `hat(xi)`: `d(dg/dt)_rc / dg_rk = hat(xi)_kc`.
+    ///
+    /// A state where the velocity solve fails gives NaN, like [`VectorField::derivative`].
+    fn exact_jacobian(&self, _t: f64, x: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
+        let (a, g) = self.split(x);
+        let (elimination, xi) =
+            match GaugedElimination::solve(self.system.constraint(&a), self.system.gauge()) {
+                Ok(solved) => solved,
+                Err(_) => return Some(SMatrix::<f64, N, N>::repeat(f64::NAN)),
+            };
+        let partials = self.system.partial_derivatives(&a, &xi)?;
+        let dxi = elimination.velocity_derivatives(&partials.constraint_a);
+        let mut j = SMatrix::<f64, N, N>::zeros();
+        let advection = partials.advection_a + partials.advection_xi * dxi;
+        j.fixed_view_mut::<A, A>(0, 0).copy_from(&advection);
+        for l in 0..A {
+            let dg = g * self.hat(&dxi.column(l).into_owned());
+            for r in 0..G {
+                for c in 0..G {
+                    j[(A + r * G + c, l)] = dg[(r, c)];
+                }
+            }
+        }
+        let h = self.hat(&xi);
+        for r in 0..G {
+            for c in 0..G {
+                for k in 0..G {
+                    j[(A + r * G + c, A + r * G + k)] = h[(k, c)];
+                }
+            }
+        }
+        Some(j)
     }
 }

@@ -369,6 +369,10 @@ impl VectorField<35> for ReducedFlow<'_> {
     fn derivative(&self, t: f64, x: &SVector<f64, 35>) -> SVector<f64, 35> {
         self.flow.derivative(t, x)
     }
+
+    fn exact_jacobian(&self, t: f64, x: &SVector<f64, 35>) -> Option<SMatrix<f64, 35, 35>> {
+        self.flow.exact_jacobian(t, x)
+    }
 }
 
 impl crate::relativistic::observe::SpinObservables<35> for ReducedFlow<'_> {

@@ -14,6 +14,11 @@
 //! velocity components set to constants. At compile time the macro checks, at random points
 //! modulo a prime, that `K` together with the gauge rows has full column rank, i.e. that the
 //! gauge fixes xi for generic `a`; at run time the solve reports states where it does not.
+//!
+//! For the flow's exact Jacobian the derivation also differentiates `R` in `a` at fixed xi and
+//! the advection in `a` and in xi: with those, `ep_core` gets `dxi/da` from
+//! `K dxi/da_l = -∂R/∂a_l` (implicit-function theorem, gauge components held fixed) without
+//! differencing anything.
 
 use super::modular::{self, Residues};
 use super::Symbols;
@@ -34,6 +39,15 @@ pub struct FirstOrderForms {
     pub advection: Vec<Expr>,
     /// The kernel dimension of `K` at a generic point (mod-p rank).
     pub generic_kernel: usize,
+    /// `∂R/∂a` at fixed xi, row-major `n × m` (m advected components), with
+    /// `R(xi, a) = K(a) xi - b(a)`: by the implicit-function theorem the velocity's derivative
+    /// solves `K dxi/da_l = -∂R/∂a_l` (gauge components held fixed), which is what the exact
+    /// Jacobian of the flow needs.
+    pub residual_da: Vec<Vec<Expr>>,
+    /// `∂(-xi.a)/∂a` at fixed xi, `m × m`.
+    pub advection_da: Vec<Vec<Expr>>,
+    /// `∂(-xi.a)/∂xi` at fixed a, `m × n`.
+    pub advection_dxi: Vec<Vec<Expr>>,
 }
 
 const SEED: u64 = 0x6669_7273_745f_6f72;
@@ -146,11 +160,24 @@ pub fn first_order(
             ),
         ));
     }
+    let residual_da = jacobian(pool, &residual, &syms.advected);
+    let advection_da = jacobian(pool, &advection, &syms.advected);
+    let advection_dxi = jacobian(pool, &advection, &syms.velocity);
     Ok(FirstOrderForms {
         momentum: momentum.to_vec(),
         constraint,
         offset,
         advection,
         generic_kernel: kernel,
+        residual_da,
+        advection_da,
+        advection_dxi,
     })
+}
+
+/// `∂f_r/∂x_c`, row-major.
+fn jacobian(pool: &mut Pool, f: &[Expr], wrt: &[Expr]) -> Vec<Vec<Expr>> {
+    f.iter()
+        .map(|&e| wrt.iter().map(|&x| pool.diff(e, x)).collect())
+        .collect()
 }

@@ -1,7 +1,9 @@
 //! Emission for a first-order Lagrangian: `impl ::ep_core::FirstOrder<A, D>` with the
-//! constraint `K(a) xi = b(a)`, the momentum `mu(a)`, the advection and the gauge.
+//! constraint `K(a) xi = b(a)`, the momentum `mu(a)`, the advection, the gauge, and the partial
+//! derivatives `∂R/∂a`, `∂(-xi.a)/∂a`, `∂(-xi.a)/∂xi` that the flow's exact Jacobian is built
+//! from (one CSE over all three; only nonzero entries are assigned, in index order).
 
-use super::body::Body;
+use super::body::{ident, Body};
 use super::{f64_lit, info_tokens, lit, text, InfoParts, Sources};
 use crate::derive::FirstOrderDerived;
 use crate::model::SystemDecl;
@@ -39,6 +41,7 @@ pub fn emit(decl: &SystemDecl, mut d: FirstOrderDerived) -> TokenStream {
     let (mu_stmts, mu_outs) = body(&mut d.pool, &a_src, &momentum);
     let advection = d.forms.advection.clone();
     let (adv_stmts, adv_outs) = body(&mut d.pool, &axi_src, &advection);
+    let (partial_stmts, partial_sets) = partials(&mut d, &axi_src);
 
     let gauge: Vec<TokenStream> = decl
         .gauge
@@ -87,6 +90,17 @@ pub fn emit(decl: &SystemDecl, mut d: FirstOrderDerived) -> TokenStream {
                 <#av>::from([#(#adv_outs),*])
             }
 
+            fn partial_derivatives(
+                &self,
+                a: &#av,
+                xi: &#xv,
+            ) -> ::core::option::Option<::ep_core::first_order::FirstOrderPartials<#ml, #nl>> {
+                #partial_stmts
+                let mut __ep_p = ::ep_core::first_order::FirstOrderPartials::<#ml, #nl>::zeros();
+                #(#partial_sets)*
+                ::core::option::Option::Some(__ep_p)
+            }
+
             fn gauge(&self) -> &'static [(usize, f64)] {
                 &[#(#gauge),*]
             }
@@ -102,10 +116,101 @@ pub fn emit(decl: &SystemDecl, mut d: FirstOrderDerived) -> TokenStream {
     }
 }
 
+/// The statements computing the nonzero partial derivatives and the assignments
+/// `__ep_p.<matrix>[(r, c)] = ..;`, in the order constraint, advection in a, advection in xi,
+/// each row-major (deterministic).
+fn partials(d: &mut FirstOrderDerived, sources: &Sources) -> (TokenStream, Vec<TokenStream>) {
+    let blocks: [(&str, &Vec<Vec<Expr>>); 3] = [
+        ("constraint_a", &d.forms.residual_da),
+        ("advection_a", &d.forms.advection_da),
+        ("advection_xi", &d.forms.advection_dxi),
+    ];
+    let mut targets = Vec::new();
+    let mut outputs = Vec::new();
+    for (name, matrix) in blocks {
+        for (r, row) in matrix.iter().enumerate() {
+            for (c, &e) in row.iter().enumerate() {
+                if !d.pool.is_zero_node(e) {
+                    targets.push((ident(name), r, c));
+                    outputs.push(e);
+                }
+            }
+        }
+    }
+    let (stmts, outs) = body(&mut d.pool, sources, &outputs);
+    let sets = targets
+        .iter()
+        .zip(&outs)
+        .map(|((name, r, c), out)| quote! { __ep_p.#name[(#r, #c)] = #out; })
+        .collect();
+    (stmts, sets)
+}
+
 fn field_sources_fo(decl: &SystemDecl, d: &FirstOrderDerived) -> Sources {
     decl.fields
         .iter()
         .zip(&d.syms.fields)
         .map(|(f, &s)| (s, quote!(self.#f)))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use proc_macro2::TokenStream;
+    use quote::ToTokens;
+
+    /// Each `#[euler_poincare]` declaration of ep-systems' spinning module (the first-order
+    /// systems), as the attribute's tokens and the item without it, named by the struct.
+    fn spinning_declarations() -> Vec<(String, TokenStream, TokenStream)> {
+        let file = syn::parse_file(include_str!("../../../../ep-systems/src/spinning.rs"))
+            .expect("spinning.rs parses");
+        file.items
+            .into_iter()
+            .filter_map(|item| {
+                let syn::Item::Struct(mut s) = item else {
+                    return None;
+                };
+                let at = s
+                    .attrs
+                    .iter()
+                    .position(|a| a.path().is_ident("euler_poincare"))?;
+                let syn::Meta::List(list) = s.attrs.remove(at).meta else {
+                    return None;
+                };
+                Some((s.ident.to_string(), list.tokens, s.into_token_stream()))
+            })
+            .collect()
+    }
+
+    /// The text of the generated `partial_derivatives` method.
+    fn partials_text(expansion: &str) -> &str {
+        let start = expansion
+            .find("fn partial_derivatives")
+            .expect("partial_derivatives is emitted");
+        let len = expansion[start..].find("fn gauge").expect("gauge follows");
+        &expansion[start..start + len]
+    }
+
+    /// Two expansions of the same declaration give the same tokens (no hash-map order or
+    /// other run-to-run state leaks into the output), including the partial derivatives.
+    #[test]
+    fn first_order_expansion_is_deterministic() {
+        let decls = spinning_declarations();
+        let names: Vec<&str> = decls.iter().map(|(n, _, _)| n.as_str()).collect();
+        assert_eq!(names, ["FreeSpinningParticle", "ReducedChargedParticle"]);
+        for (name, attr, item) in decls {
+            let first = crate::expand(attr.clone(), item.clone()).to_string();
+            let second = crate::expand(attr, item).to_string();
+            assert!(!first.contains("compile_error"), "{name}: {first}");
+            let partials = partials_text(&first);
+            println!(
+                "{name}: expansion {} bytes, partial_derivatives {} bytes, {} lets, {} entries",
+                first.len(),
+                partials.len(),
+                partials.matches("let ").count(),
+                partials.matches("__ep_p .").count(),
+            );
+            assert!(first == second, "{name}: two expansions differ");
+        }
+    }
 }
