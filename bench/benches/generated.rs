@@ -10,8 +10,9 @@
 //! (`relativistic::ChargedSpinningParticle`, 14 numbers, and the Thomas–BMT equations, 12)
 //! integrate spacetime variables with the velocity solved by hand. Same particle
 //! (`m = e = 1`, `lambda = 1/2`, `g = 2.4`), same uniform field `B = e_z`, same initial event,
-//! velocity and spin. The first-order flow has no exact Jacobian (the implicit methods use
-//! finite differences on it), so only the vector fields are compared.
+//! velocity and spin. Both have exact Jacobians: the generated flow's by the implicit-function
+//! theorem on the constraint (with the macro's partial derivatives), the hand-written models' by
+//! forward-mode dual numbers.
 //!
 //! Each iteration evaluates at `x0` with its first component offset by `(i mod 1024) 1e-12`
 //! from an iteration counter, through `black_box`, so nothing can be hoisted out of the loop and
@@ -136,6 +137,28 @@ fn vector_field<F: VectorField<N>, const N: usize>(
     });
 }
 
+/// Time `field.exact_jacobian` at `x0` under `id` in `group`, the same way.
+fn exact_jacobian<F: VectorField<N>, const N: usize>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: &str,
+    field: &F,
+    x0: SVector<f64, N>,
+) {
+    assert!(
+        field.exact_jacobian(0.0, &x0).is_some(),
+        "{id}: no exact Jacobian"
+    );
+    group.bench_function(id, |b| {
+        let mut i = 0u32;
+        b.iter(|| {
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
+            black_box(field.exact_jacobian(0.0, black_box(&x)))
+        })
+    });
+}
+
 fn relativistic(c: &mut Criterion) {
     let particle = ReducedChargedParticle {
         m: 1.0,
@@ -187,6 +210,19 @@ fn relativistic(c: &mut Criterion) {
         x_charged,
     );
     vector_field(&mut group, "derivative/hand-written-bmt-12", &bmt, x_bmt);
+    exact_jacobian(
+        &mut group,
+        "jacobian/generated-reduced-35",
+        &flow,
+        x_reduced,
+    );
+    exact_jacobian(
+        &mut group,
+        "jacobian/hand-written-spacetime-14",
+        &charged,
+        x_charged,
+    );
+    exact_jacobian(&mut group, "jacobian/hand-written-bmt-12", &bmt, x_bmt);
     group.finish();
 }
 

@@ -52,7 +52,8 @@
 //! of numbers, a generated linear solve when it is constant otherwise, and Newton's method when
 //! `l` is not quadratic; the Jacobian is exact in every case (implicit-function theorem). For a
 //! Lagrangian linear in the velocity (first order): `impl FirstOrder<A, D>` with the constraint
-//! `K(a) xi = b(a)`, solved with the declared gauge by [`first_order`].
+//! `K(a) xi = b(a)`, solved with the declared gauge by [`first_order`], whose flow has an exact
+//! Jacobian too (implicit-function theorem on the constraint).
 //!
 //! ## Self-tests
 //!

@@ -57,6 +57,14 @@ impl VectorField<FREE_STATE> for FreeFlow<'_> {
     fn derivative(&self, t: f64, x: &SVector<f64, FREE_STATE>) -> SVector<f64, FREE_STATE> {
         self.flow.derivative(t, x)
     }
+
+    fn exact_jacobian(
+        &self,
+        t: f64,
+        x: &SVector<f64, FREE_STATE>,
+    ) -> Option<SMatrix<f64, FREE_STATE, FREE_STATE>> {
+        self.flow.exact_jacobian(t, x)
+    }
 }
 
 impl SpinObservables<FREE_STATE> for FreeFlow<'_> {
