@@ -136,11 +136,12 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "V1,V2,...", value_parser = state_values, allow_hyphen_values = true)]
     pub state: Option<StateValues>,
 
-    /// Method: rk4, dopri5 (adaptive), implicit-midpoint, gauss4, gauss6 [default: per system].
+    /// Method: rk4, dopri5 or dop853 (adaptive), implicit-midpoint, gauss4, gauss6 [default: per
+    /// system].
     #[arg(long, value_name = "M", value_parser = spec::method)]
     pub method: Option<Method>,
 
-    /// Step size (the first step for dopri5) [default: per system].
+    /// Step size (the first step for dopri5 and dop853) [default: per system].
     #[arg(long, value_name = "H", value_parser = spec::positive, allow_hyphen_values = true)]
     pub dt: Option<f64>,
 
@@ -148,11 +149,11 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "T", value_parser = spec::non_negative, allow_hyphen_values = true)]
     pub t_end: Option<f64>,
 
-    /// Relative tolerance of dopri5 [default: 1e-8].
+    /// Relative tolerance of dopri5 and dop853 [default: 1e-8].
     #[arg(long, value_name = "R", value_parser = spec::positive, allow_hyphen_values = true)]
     pub rtol: Option<f64>,
 
-    /// Absolute tolerance of dopri5 [default: 1e-10].
+    /// Absolute tolerance of dopri5 and dop853 [default: 1e-10].
     #[arg(long, value_name = "A", value_parser = spec::positive, allow_hyphen_values = true)]
     pub atol: Option<f64>,
 
