@@ -4,6 +4,7 @@
 //! conventions), independently of the `#[euler_poincare]` macro, so that the generated systems
 //! can be checked against them; they also drive the integrator tests.
 
+pub mod alloc_count;
 pub mod elliptic;
 pub mod oracles;
 pub mod reference;

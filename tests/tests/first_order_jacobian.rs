@@ -17,26 +17,7 @@ use ep_core::self_test::SplitMix;
 use ep_core::{first_order, FirstOrder, FirstOrderFlow, SystemInfo};
 use ep_systems::spinning::{field_tensor, ReducedFlow};
 use ep_systems::{FreeSpinningParticle, ReducedChargedParticle};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (the harness runs the other tests on other threads).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+use ep_tests::alloc_count::{allocations_during, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -319,17 +300,18 @@ fn derivative_and_exact_jacobian_do_not_allocate() {
     let flow = ReducedFlow::new(&particle).unwrap();
     let x = reduced_state(&flow, &mut SplitMix::new(3));
     let mut sink = 0.0;
-    let before = ALLOCATIONS.with(Cell::get);
-    for _ in 0..100 {
-        sink += flow.derivative(0.0, &x).sum();
-        sink += flow.exact_jacobian(0.0, &x).map_or(f64::NAN, |j| j.sum());
-    }
-    let n = ALLOCATIONS.with(Cell::get) - before;
+    let n = allocations_during(|| {
+        for _ in 0..100 {
+            sink += flow.derivative(0.0, &x).sum();
+            sink += flow.exact_jacobian(0.0, &x).map_or(f64::NAN, |j| j.sum());
+        }
+    });
     assert!(sink.is_finite());
     assert_eq!(n, 0, "allocated {n} times");
     // The counter does count: a Vec allocates.
-    let before = ALLOCATIONS.with(Cell::get);
-    let v: Vec<f64> = x.iter().copied().collect();
-    assert_eq!(v.len(), 35);
-    assert!(ALLOCATIONS.with(Cell::get) > before);
+    let counted = allocations_during(|| {
+        let v: Vec<f64> = x.iter().copied().collect();
+        assert_eq!(v.len(), 35);
+    });
+    assert!(counted > 0);
 }
