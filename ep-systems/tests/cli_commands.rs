@@ -132,19 +132,7 @@ fn simulate_every_system_with_defaults_and_the_pinned_json_keys() {
     for sys in listing() {
         let name = sys["name"].as_str().unwrap();
         let v = json(&["simulate", name, "--t-end", "2", "--json"]);
-        for key in [
-            "system",
-            "method",
-            "t_end",
-            "state_names",
-            "final_state",
-            "max_energy_deviation",
-            "max_invariant_deviation",
-            "steps",
-            "wall_time_s",
-        ] {
-            assert!(v.get(key).is_some(), "{name}: no `{key}`");
-        }
+        cli_support::assert_pinned_keys(&v, name);
         assert_eq!(v["system"], name);
         assert_eq!(v["method"], sys["defaults"]["method"]);
         assert_eq!(f(&v["t_end"]), 2.0);

@@ -221,19 +221,7 @@ fn default_runs_keep_the_invariants() {
     for name in RELATIVISTIC {
         let sys = listed(name);
         let v = json(&["simulate", name, "--json"]);
-        for key in [
-            "system",
-            "method",
-            "t_end",
-            "state_names",
-            "final_state",
-            "max_energy_deviation",
-            "max_invariant_deviation",
-            "steps",
-            "wall_time_s",
-        ] {
-            assert!(v.get(key).is_some(), "{name}: no `{key}`");
-        }
+        cli_support::assert_pinned_keys(&v, name);
         assert_eq!(v["system"], name);
         assert_eq!(v["method"], sys["defaults"]["method"]);
         assert_eq!(v["state_names"], sys["state_names"]);

@@ -101,3 +101,23 @@ pub fn check_xml(doc: &str) -> usize {
     assert!(stack.is_empty(), "unclosed elements: {stack:?}");
     count
 }
+
+/// The keys `ep simulate --json` must print (issue 6: pinned, scripts rely on them).
+pub const SIMULATE_JSON_KEYS: [&str; 9] = [
+    "system",
+    "method",
+    "t_end",
+    "state_names",
+    "final_state",
+    "max_energy_deviation",
+    "max_invariant_deviation",
+    "steps",
+    "wall_time_s",
+];
+
+/// Panics unless the `--json` summary `v` of system `name` has every pinned key.
+pub fn assert_pinned_keys(v: &serde_json::Value, name: &str) {
+    for key in SIMULATE_JSON_KEYS {
+        assert!(v.get(key).is_some(), "{name}: no `{key}`");
+    }
+}
