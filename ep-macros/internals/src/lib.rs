@@ -8,7 +8,7 @@
 //! - [`check`]: antisymmetry, Jacobi identity, representation property, symbols;
 //! - [`symbolic`]: a hash-consed expression DAG over exact rationals with differentiation,
 //!   canonical simplification, an exact zero test, CSE, and token / LaTeX printing;
-//! - [`derive`]: the Euler–Poincaré derivation (ad*, diamond, Legendre map and inverse,
+//! - [`derive`](mod@derive): the Euler–Poincaré derivation (ad*, diamond, Legendre map and inverse,
 //!   Lie–Poisson right-hand side, Jacobian, energy, invariant proofs);
 //! - [`emit`]: the generated impl blocks.
 //!

@@ -1,5 +1,5 @@
 //! The command line, declared with clap's derive. Values are parsed and range-checked here
-//! (see [`spec`](super::spec)), so every malformed number or name is a one-line usage error
+//! (see [`spec`]), so every malformed number or name is a one-line usage error
 //! before anything runs; names of systems and parameters are checked against the registry by
 //! the subcommands.
 
@@ -185,8 +185,9 @@ pub struct StabilityArgs {
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = spec::assignment, allow_hyphen_values = true)]
     pub set: Vec<(String, f64)>,
 
-    /// The equilibrium: [FAMILY][,NAME=VALUE]..., e.g. `upright,spin=5` or `axis=2,spin=1`
-    /// (without FAMILY: the system's first family) [default: the first family, its defaults].
+    /// The equilibrium: FAMILY,NAME=VALUE,... with FAMILY and the assignments optional, e.g.
+    /// `upright,spin=5` or `axis=2,spin=1` (without FAMILY: the system's first family)
+    /// [default: the first family, its defaults].
     #[arg(long, value_name = "FAMILY,NAME=VALUE,...", value_parser = spec::equilibrium, allow_hyphen_values = true)]
     pub equilibrium: Option<EquilibriumSpec>,
 

@@ -610,7 +610,7 @@ pub fn segments(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
     out
 }
 
-/// The curve's segments, thinned as asked to about [`MAX_POINTS`] points in all.
+/// The curve's segments, thinned as asked to about `MAX_POINTS` points in all.
 pub fn thin_segments(points: &[(f64, f64)], how: Thinning) -> Vec<Vec<(f64, f64)>> {
     let segs = segments(points);
     let total: usize = segs.iter().map(Vec::len).sum();
