@@ -28,14 +28,13 @@ use ep_core::nalgebra::{SVector, Vector3, Vector4};
 use ep_core::Error;
 
 use super::charged::{
-    boosted_spin, check_parameters, momentum_direction, pack, spin_of, unpack, CHARGED_STATE,
+    check_parameters, momentum_direction, momentum_state, spin_of, unpack, CHARGED_STATE,
 };
 use super::fields::{field_at, ExternalField};
 use super::observe::SpinObservables;
 use super::real::{self, Real};
 use super::tensor::{
-    antisym_parts, contract, from_vector, lower, lower_first, mat_mul, mat_vec, mdot, solve4,
-    wedge, ETA, M4, V4,
+    antisym_parts, contract, lower, lower_first, mat_mul, mat_vec, mdot, solve4, wedge, ETA, M4, V4,
 };
 
 /// Size of the state `(z, P, s = S / lambda)`, laid out as for
@@ -80,17 +79,14 @@ impl<F: ExternalField> AlternativeSpinningParticle<F> {
         proper_velocity: &Vector3<f64>,
         spin_direction: &Vector3<f64>,
     ) -> Result<SVector<f64, ALTERNATIVE_STATE>, Error> {
-        let (u, shat) = boosted_spin(position, proper_velocity, spin_direction)?;
-        let field = field_at(&self.field, &from_vector::<f64>(position));
-        let mm = self.mass - self.alpha() * self.spin * contract(&shat, &field.f);
-        if !(mm > 0.0 && mm.is_finite()) {
-            return Err(Error::invalid(
-                "mass",
-                mm,
-                "m - alpha S.F must be positive: the field is too strong for this spin",
-            ));
-        }
-        Ok(pack(position, &(u * mm), &shat))
+        momentum_state(
+            self.mass,
+            self.alpha() * self.spin,
+            &self.field,
+            position,
+            proper_velocity,
+            spin_direction,
+        )
     }
 
     /// `|S^{mu nu} P_nu| / (|S| |P|)`.

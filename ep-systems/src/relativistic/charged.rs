@@ -116,18 +116,14 @@ impl<F: ExternalField> ChargedSpinningParticle<F> {
         proper_velocity: &Vector3<f64>,
         spin_direction: &Vector3<f64>,
     ) -> Result<SVector<f64, CHARGED_STATE>, Error> {
-        let (u, shat) = boosted_spin(position, proper_velocity, spin_direction)?;
-        let f = from_vector::<f64>(position);
-        let field = field_at(&self.field, &f);
-        let mm = self.mass - self.alpha() * self.spin * contract(&shat, &field.f);
-        if !(mm > 0.0 && mm.is_finite()) {
-            return Err(Error::invalid(
-                "mass",
-                mm,
-                "M = m - alpha S.F must be positive: the field is too strong for this spin",
-            ));
-        }
-        Ok(pack(position, &(u * mm), &shat))
+        momentum_state(
+            self.mass,
+            self.alpha() * self.spin,
+            &self.field,
+            position,
+            proper_velocity,
+            spin_direction,
+        )
     }
 
     /// `M = m - alpha S_{mu nu} F^{mu nu}(z)` at a state.
@@ -302,6 +298,31 @@ pub(crate) fn unpack<T: Real>(x: &[T; CHARGED_STATE]) -> (V4<T>, V4<T>, M4<T>) {
 }
 
 real::real_vector_field!(ChargedSpinningParticle, CHARGED_STATE);
+
+/// The state `(z, M u, S/lambda)` of the spacetime models (this one and the seed's alternative
+/// coupling) at event `position`, 4-velocity of spatial part `proper_velocity`, rest-frame spin
+/// along `spin_direction`, with `M = m - alpha lambda S.F` at that event (`alpha_lambda` is
+/// `alpha lambda`). Errors on non-finite input, a zero spin direction, or `M <= 0`.
+pub(crate) fn momentum_state<F: ExternalField>(
+    mass: f64,
+    alpha_lambda: f64,
+    field: &F,
+    position: &Vector4<f64>,
+    proper_velocity: &Vector3<f64>,
+    spin_direction: &Vector3<f64>,
+) -> Result<SVector<f64, CHARGED_STATE>, Error> {
+    let (u, shat) = boosted_spin(position, proper_velocity, spin_direction)?;
+    let at = field_at(field, &from_vector::<f64>(position));
+    let mm = mass - alpha_lambda * contract(&shat, &at.f);
+    if !(mm > 0.0 && mm.is_finite()) {
+        return Err(Error::invalid(
+            "mass",
+            mm,
+            "M = m - alpha S.F must be positive: the field is too strong for this spin",
+        ));
+    }
+    Ok(pack(position, &(u * mm), &shat))
+}
 
 /// `u = p / sqrt(-p^2)` from a state of the spacetime models (this one and the seed's
 /// alternative coupling, which share the layout).
