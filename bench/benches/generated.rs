@@ -19,7 +19,8 @@
 //! no call depends on the previous one (a running `x[0] += h` would chain the calls through a
 //! load-add-store as long as the cheapest of them).
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::measurement::WallTime;
+use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion};
 use ep_core::nalgebra::SVector;
 use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
 use ep_core::LiePoisson;
@@ -29,6 +30,25 @@ use ep_systems::spinning::{field_tensor, ReducedFlow};
 use ep_systems::ReducedChargedParticle;
 use ep_tests::oracles;
 use std::hint::black_box;
+
+/// Time `f` at `x0` under `id` in `group`, with the first component offset by
+/// `(i mod 1024) 1e-12` from an iteration counter before call `i` (see the module docs).
+fn perturbed<const N: usize, R>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    id: &str,
+    x0: SVector<f64, N>,
+    f: impl Fn(&SVector<f64, N>) -> R,
+) {
+    group.bench_function(id, |b| {
+        let mut i = 0u32;
+        b.iter(|| {
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
+            black_box(f(black_box(&x)))
+        })
+    });
+}
 
 fn pair<G, H, const N: usize>(
     c: &mut Criterion,
@@ -41,41 +61,13 @@ fn pair<G, H, const N: usize>(
     H: LiePoisson<N>,
 {
     let mut group = c.benchmark_group(name);
-    group.bench_function("rhs/generated", |b| {
-        let mut i = 0u32;
-        b.iter(|| {
-            i = i.wrapping_add(1);
-            let mut x = x0;
-            x[0] += f64::from(i & 1023) * 1e-12;
-            black_box(generated.rhs(black_box(&x)))
-        })
+    perturbed(&mut group, "rhs/generated", x0, |x| generated.rhs(x));
+    perturbed(&mut group, "rhs/hand-written", x0, |x| hand.rhs(x));
+    perturbed(&mut group, "jacobian/generated", x0, |x| {
+        generated.jacobian(x)
     });
-    group.bench_function("rhs/hand-written", |b| {
-        let mut i = 0u32;
-        b.iter(|| {
-            i = i.wrapping_add(1);
-            let mut x = x0;
-            x[0] += f64::from(i & 1023) * 1e-12;
-            black_box(hand.rhs(black_box(&x)))
-        })
-    });
-    group.bench_function("jacobian/generated", |b| {
-        let mut i = 0u32;
-        b.iter(|| {
-            i = i.wrapping_add(1);
-            let mut x = x0;
-            x[0] += f64::from(i & 1023) * 1e-12;
-            black_box(generated.jacobian(black_box(&x)))
-        })
-    });
-    group.bench_function("jacobian/hand-written", |b| {
-        let mut i = 0u32;
-        b.iter(|| {
-            i = i.wrapping_add(1);
-            let mut x = x0;
-            x[0] += f64::from(i & 1023) * 1e-12;
-            black_box(hand.jacobian(black_box(&x)))
-        })
+    perturbed(&mut group, "jacobian/hand-written", x0, |x| {
+        hand.jacobian(x)
     });
     group.finish();
 }
@@ -119,46 +111,6 @@ fn generated_vs_hand_written(c: &mut Criterion) {
     );
 }
 
-/// Time `field.derivative` at `x0` under `id` in `group`, with the same per-call perturbation.
-fn vector_field<F: VectorField<N>, const N: usize>(
-    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
-    id: &str,
-    field: &F,
-    x0: SVector<f64, N>,
-) {
-    group.bench_function(id, |b| {
-        let mut i = 0u32;
-        b.iter(|| {
-            i = i.wrapping_add(1);
-            let mut x = x0;
-            x[0] += f64::from(i & 1023) * 1e-12;
-            black_box(field.derivative(0.0, black_box(&x)))
-        })
-    });
-}
-
-/// Time `field.exact_jacobian` at `x0` under `id` in `group`, the same way.
-fn exact_jacobian<F: VectorField<N>, const N: usize>(
-    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
-    id: &str,
-    field: &F,
-    x0: SVector<f64, N>,
-) {
-    assert!(
-        field.exact_jacobian(0.0, &x0).is_some(),
-        "{id}: no exact Jacobian"
-    );
-    group.bench_function(id, |b| {
-        let mut i = 0u32;
-        b.iter(|| {
-            i = i.wrapping_add(1);
-            let mut x = x0;
-            x[0] += f64::from(i & 1023) * 1e-12;
-            black_box(field.exact_jacobian(0.0, black_box(&x)))
-        })
-    });
-}
-
 fn relativistic(c: &mut Criterion) {
     let particle = ReducedChargedParticle {
         m: 1.0,
@@ -197,32 +149,41 @@ fn relativistic(c: &mut Criterion) {
         .expect("bmt state");
 
     let mut group = c.benchmark_group("charged_spinning_particle");
-    vector_field(
+    // The hand-written models' Jacobians are exact (dual numbers); so must the flow's be, or
+    // the comparison would time a `None`.
+    assert!(flow.exact_jacobian(0.0, &x_reduced).is_some());
+    assert!(charged.exact_jacobian(0.0, &x_charged).is_some());
+    assert!(bmt.exact_jacobian(0.0, &x_bmt).is_some());
+    perturbed(
         &mut group,
         "derivative/generated-reduced-35",
-        &flow,
         x_reduced,
+        |x| flow.derivative(0.0, x),
     );
-    vector_field(
+    perturbed(
         &mut group,
         "derivative/hand-written-spacetime-14",
-        &charged,
         x_charged,
+        |x| charged.derivative(0.0, x),
     );
-    vector_field(&mut group, "derivative/hand-written-bmt-12", &bmt, x_bmt);
-    exact_jacobian(
+    perturbed(&mut group, "derivative/hand-written-bmt-12", x_bmt, |x| {
+        bmt.derivative(0.0, x)
+    });
+    perturbed(
         &mut group,
         "jacobian/generated-reduced-35",
-        &flow,
         x_reduced,
+        |x| flow.exact_jacobian(0.0, x),
     );
-    exact_jacobian(
+    perturbed(
         &mut group,
         "jacobian/hand-written-spacetime-14",
-        &charged,
         x_charged,
+        |x| charged.exact_jacobian(0.0, x),
     );
-    exact_jacobian(&mut group, "jacobian/hand-written-bmt-12", &bmt, x_bmt);
+    perturbed(&mut group, "jacobian/hand-written-bmt-12", x_bmt, |x| {
+        bmt.exact_jacobian(0.0, x)
+    });
     group.finish();
 }
 
