@@ -8,7 +8,7 @@
 //! stability of relative equilibria ([`stability`]) and diagnostics for conserved quantities
 //! ([`diagnostics`]).
 //!
-//! ## Conventions (pinned, DESIGN.md)
+//! ## Conventions (pinned, docs/ARCHITECTURE.md)
 //!
 //! Basis `e_1..e_n`, `[e_i, e_j] = sum_k c_ij^k e_k` (exact rationals); `<mu, xi> = sum mu_i xi^i`;
 //! `(ad*_xi mu)_j = sum_{i,k} xi^i c_ij^k mu_k` (on so(3): `ad*_Omega Pi = Pi × Omega`);

@@ -157,7 +157,7 @@ where
     }
 
     /// The rigid motion `g(t_n) = [[R, x], [0, 1]]` in SE(3) for `dg/dt = g xi(x)` with
-    /// `xi = (Omega, v)` in DESIGN.md's se3 order, starting from `g0`.
+    /// `xi = (Omega, v)` in docs/ARCHITECTURE.md's se3 order, starting from `g0`.
     pub fn se3<W>(&self, xi: W, g0: &Matrix4<f64>) -> Result<Vec<Matrix4<f64>>, Error>
     where
         W: Fn(&SVector<f64, N>) -> SVector<f64, 6>,

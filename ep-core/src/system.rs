@@ -16,7 +16,7 @@ use nalgebra::{SMatrix, SVector};
 /// Reduced Euler–Poincaré equations in Lie–Poisson (momentum) form. **Pinned.**
 ///
 /// The state is `x = (mu_1..mu_n, a_1..)`: the momenta in basis order, then each advected
-/// quantity's components in declaration order (see DESIGN.md, "Conventions").
+/// quantity's components in declaration order (see docs/ARCHITECTURE.md, "Conventions").
 pub trait LiePoisson<const N: usize> {
     /// The right-hand side `dx/dt`.
     fn rhs(&self, x: &SVector<f64, N>) -> SVector<f64, N>;

@@ -4,7 +4,7 @@
 //! This crate is the thin proc-macro entry. Parsing, the compile-time checks, the symbolic
 //! derivation and the emission live in the plain library crate `ep-macros-internals`, so that
 //! they can be unit-tested and benchmarked directly. Use the macro through `ep_core`
-//! (`use ep_core::prelude::*;`); the attribute language is documented there and in DESIGN.md.
+//! (`use ep_core::prelude::*;`); the attribute language is documented there and in docs/ARCHITECTURE.md.
 
 use proc_macro::TokenStream;
 

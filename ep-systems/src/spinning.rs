@@ -279,7 +279,7 @@ impl Default for ReducedChargedParticle {
     }
 }
 
-/// The so(3,1) basis matrices `J1, J2, J3, K1, K2, K3` (DESIGN.md), built directly.
+/// The so(3,1) basis matrices `J1, J2, J3, K1, K2, K3` (docs/ARCHITECTURE.md), built directly.
 pub fn lorentz_basis() -> [Matrix4<f64>; 6] {
     let mut basis = [Matrix4::<f64>::zeros(); 6];
     for i in 0..3 {

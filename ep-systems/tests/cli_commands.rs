@@ -119,7 +119,7 @@ fn equations_of_every_system_in_unicode_and_latex() {
         );
         assert!(!latex.contains("d/dt ="), "{name}: LaTeX, not Unicode");
     }
-    // The heavy top's equations are DESIGN.md's check: dPi/dt = Pi x Omega + m g Gamma x chi.
+    // The heavy top's equations are docs/ARCHITECTURE.md's check: dPi/dt = Pi x Omega + m g Gamma x chi.
     let heavy = ok(&["equations", "heavy-top"]);
     assert!(
         heavy.contains("dp1/dt = −chi2·g·g3·m + chi3·g·g2·m + p2·w3 − p3·w2"),

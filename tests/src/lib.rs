@@ -1,6 +1,6 @@
 //! Support code for ep's integration tests: hand-written oracle systems and the reference data.
 //!
-//! The oracles are written out by hand from the textbook equations (body frame, DESIGN.md
+//! The oracles are written out by hand from the textbook equations (body frame, docs/ARCHITECTURE.md
 //! conventions), independently of the `#[euler_poincare]` macro, so that the generated systems
 //! can be checked against them; they also drive the integrator tests.
 

@@ -1,6 +1,6 @@
 //! Hand-written free rigid body and heavy top, with exact Jacobians.
 //!
-//! Equations (Holm, *Geometric Mechanics* II; DESIGN.md): `Omega_i = Pi_i / I_i`,
+//! Equations (Holm, *Geometric Mechanics* II; docs/ARCHITECTURE.md): `Omega_i = Pi_i / I_i`,
 //! `dPi/dt = Pi x Omega + m g Gamma x chi`, `dGamma/dt = Gamma x Omega`.
 
 use ep_core::nalgebra::{SMatrix, SVector, Vector3};

@@ -256,7 +256,7 @@ fn expm_is_a_group_homomorphism_on_commuting_arguments_and_rejects_bad_input() {
 fn lorentz_basis_brackets_exponentials_and_boosts() {
     let e = lorentz::basis();
     let c = ep_core::groups::commutator;
-    // DESIGN.md: [J_i, J_j] = eps J_k, [J_i, K_j] = eps K_k, [K_i, K_j] = -eps J_k.
+    // docs/ARCHITECTURE.md: [J_i, J_j] = eps J_k, [J_i, K_j] = eps K_k, [K_i, K_j] = -eps J_k.
     for (i, j, k) in [(0, 1, 2), (1, 2, 0), (2, 0, 1)] {
         assert_eq!(c(&e[i], &e[j]), e[k]);
         assert_eq!(c(&e[i], &e[3 + j]), e[3 + k]);

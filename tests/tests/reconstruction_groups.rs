@@ -165,7 +165,7 @@ fn magnus4_is_exact_for_commuting_velocities_cubic_in_time() {
     }
 }
 
-/// Kirchhoff's equations (DESIGN.md se3 convention) for a body in ideal fluid with diagonal
+/// Kirchhoff's equations (docs/ARCHITECTURE.md se3 convention) for a body in ideal fluid with diagonal
 /// inertia `i` and added-mass matrix `m`: dPi/dt = Pi x Omega + P x v, dP/dt = P x Omega,
 /// Omega = Pi / i, v = P / m, with its exact Jacobian.
 struct Kirchhoff {

@@ -180,7 +180,7 @@ fn derived_equations_have_one_line_per_momentum_velocity_and_state_component() {
 
 #[test]
 fn rigid_bodies_have_eulers_equations_and_the_gravity_torque() {
-    // dPi/dt = Pi × Omega (+ m g Gamma × chi), dGamma/dt = Gamma × Omega: DESIGN.md's check.
+    // dPi/dt = Pi × Omega (+ m g Gamma × chi), dGamma/dt = Gamma × Omega: docs/ARCHITECTURE.md's check.
     let free = FreeRigidBody::default().info().equations_unicode;
     assert_terms(free, "p1", &["+p2·w3", "-p3·w2"]);
     assert_terms(free, "p2", &["+p3·w1", "-p1·w3"]);

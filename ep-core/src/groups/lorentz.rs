@@ -1,5 +1,5 @@
 //! The Lorentz group SO(3,1) as 4x4 matrices on `(t, x, y, z)` with the metric
-//! `eta = diag(-1, 1, 1, 1)`, and its algebra so(3,1) in DESIGN.md's basis: rotations
+//! `eta = diag(-1, 1, 1, 1)`, and its algebra so(3,1) in docs/ARCHITECTURE.md's basis: rotations
 //! `J_1..J_3` with `(J_i)_{jk} = -eps_ijk` on the spatial block, then boosts `K_1..K_3` with
 //! `(K_i)_{0i} = (K_i)_{i0} = 1`. Then `[J_i, J_j] = eps_ijk J_k`, `[J_i, K_j] = eps_ijk K_k`,
 //! `[K_i, K_j] = -eps_ijk J_k`.

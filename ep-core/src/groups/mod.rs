@@ -3,7 +3,7 @@
 //! - [`so3`]: rotations; hat/vee, Rodrigues' exponential, the Cayley transform, the logarithm.
 //! - [`se3`]: rigid motions as 4x4 affine matrices; closed-form exponential.
 //! - [`lorentz`] and [`poincare`]: so(3,1) and the Poincaré group (5x5 affine matrices) in
-//!   DESIGN.md's basis.
+//!   docs/ARCHITECTURE.md's basis.
 //! - [`expm`](mod@expm): the general matrix exponential (scaling and squaring with Padé approximants),
 //!   the general Cayley transform and a small stack-only linear solve, for any `SMatrix`.
 //!

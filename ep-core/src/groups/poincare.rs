@@ -1,5 +1,5 @@
 //! The Poincaré group as 5x5 affine matrices `g = [[Lambda, z], [0, 1]]` (`Lambda` in SO(3,1),
-//! `z` an event), and its algebra as `[[w, v], [0, 0]]`, in DESIGN.md's basis order
+//! `z` an event), and its algebra as `[[w, v], [0, 0]]`, in docs/ARCHITECTURE.md's basis order
 //! `J_1..J_3, K_1..K_3, P_0..P_3`: the semidirect product so(3,1) ⋉ R^{3,1} with the vector
 //! representation, `[X, P_v] = P_{X v}` for `X` in so(3,1), `[P, P] = 0`.
 //!

@@ -1,5 +1,5 @@
 //! The Euclidean group SE(3) as 4x4 affine matrices `g = [[R, x], [0, 1]]`, and its algebra
-//! se(3) as `[[hat w, v], [0, 0]]`, in DESIGN.md's basis order: rotations `R_1..R_3` then
+//! se(3) as `[[hat w, v], [0, 0]]`, in docs/ARCHITECTURE.md's basis order: rotations `R_1..R_3` then
 //! translations `T_1..T_3`, with `[R_i, R_j] = eps_ijk R_k`, `[R_i, T_j] = eps_ijk T_k`,
 //! `[T_i, T_j] = 0`.
 //!

@@ -1,4 +1,4 @@
-//! The rotation group SO(3) and its algebra so(3), in the basis DESIGN.md pins:
+//! The rotation group SO(3) and its algebra so(3), in the basis docs/ARCHITECTURE.md pins:
 //! `e_i = hat(E_i)` with `[e_i, e_j] = eps_ijk e_k`, so that `hat(a) b = a x b` and
 //! `[hat a, hat b] = hat(a x b)`.
 //!
@@ -23,7 +23,7 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
     )
 }
 
-/// The basis `e_1, e_2, e_3 = hat(E_1), hat(E_2), hat(E_3)` of so(3) (DESIGN.md order).
+/// The basis `e_1, e_2, e_3 = hat(E_1), hat(E_2), hat(E_3)` of so(3) (docs/ARCHITECTURE.md order).
 pub fn basis() -> [Matrix3<f64>; 3] {
     [hat(&Vector3::x()), hat(&Vector3::y()), hat(&Vector3::z())]
 }

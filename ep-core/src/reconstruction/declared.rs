@@ -4,7 +4,7 @@
 //! has to be restated by hand (a hand-written `omega` closure can silently disagree with the
 //! declared inertia).
 //!
-//! - [`Reconstruction::attitude`]: `R(t)` in SO(3) for a system on `so3` or `se3` (in DESIGN.md's
+//! - [`Reconstruction::attitude`]: `R(t)` in SO(3) for a system on `so3` or `se3` (in docs/ARCHITECTURE.md's
 //!   basis order the rotations `e1..e3` / `R1..R3` come first), e.g. the free rigid body, every
 //!   heavy top, Kirchhoff's body.
 //! - [`Reconstruction::rigid_motion`]: `g(t) = [[R, x], [0, 1]]` in SE(3) for a system on `se3`.

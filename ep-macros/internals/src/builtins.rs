@@ -3,7 +3,7 @@
 //! Each built-in algebra is given by its defining matrices, one per basis element, and its
 //! structure constants are *computed* from them: `[A_i, A_j] = A_i A_j - A_j A_i` is expressed
 //! back in the basis by an exact linear solve. Adding an algebra is a table entry in
-//! [`BUILTINS`]; the unit tests compare the computed brackets with the ones DESIGN.md states.
+//! [`BUILTINS`]; the unit tests compare the computed brackets with the ones docs/ARCHITECTURE.md states.
 //!
 //! | name | basis (pinned order) | defining matrices | `vector` representation |
 //! |---|---|---|---|
@@ -210,7 +210,7 @@ mod tests {
     use super::*;
     use crate::check::algebra::{jacobi_failure, rep_failure};
 
-    /// `[e_i, e_j]` as stated in DESIGN.md, as a sparse list `(i, j, k, coefficient)`.
+    /// `[e_i, e_j]` as stated in docs/ARCHITECTURE.md, as a sparse list `(i, j, k, coefficient)`.
     fn structure_of(n: usize, brackets: &[(usize, usize, usize, i128)]) -> Vec<Vec<Vec<Rational>>> {
         let mut c = vec![vec![vec![Rational::ZERO; n]; n]; n];
         for &(i, j, k, v) in brackets {
@@ -246,13 +246,13 @@ mod tests {
 
     #[test]
     fn so3_brackets_match_design() {
-        // DESIGN.md: [e_i, e_j] = eps_ijk e_k.
+        // docs/ARCHITECTURE.md: [e_i, e_j] = eps_ijk e_k.
         assert_eq!(computed("so3"), structure_of(3, &eps_block(0, 0, 0, 1)));
     }
 
     #[test]
     fn se3_brackets_match_design() {
-        // DESIGN.md: [R_i, R_j] = eps_ijk R_k, [R_i, T_j] = eps_ijk T_k, [T_i, T_j] = 0.
+        // docs/ARCHITECTURE.md: [R_i, R_j] = eps_ijk R_k, [R_i, T_j] = eps_ijk T_k, [T_i, T_j] = 0.
         let mut b = eps_block(0, 0, 0, 1);
         b.extend(eps_block(0, 3, 3, 1));
         assert_eq!(computed("se3"), structure_of(6, &b));
@@ -260,7 +260,7 @@ mod tests {
 
     #[test]
     fn so31_brackets_match_design() {
-        // DESIGN.md: [J_i, J_j] = eps_ijk J_k, [J_i, K_j] = eps_ijk K_k, [K_i, K_j] = -eps_ijk J_k.
+        // docs/ARCHITECTURE.md: [J_i, J_j] = eps_ijk J_k, [J_i, K_j] = eps_ijk K_k, [K_i, K_j] = -eps_ijk J_k.
         let mut b = eps_block(0, 0, 0, 1);
         b.extend(eps_block(0, 3, 3, 1));
         b.extend(eps_block(3, 3, 0, -1));

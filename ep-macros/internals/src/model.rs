@@ -249,7 +249,7 @@ impl SystemDecl {
     }
 
     /// Names of the state components: the momenta in basis order, then each advected
-    /// quantity's components in declaration order (DESIGN.md, "Conventions").
+    /// quantity's components in declaration order (docs/ARCHITECTURE.md, "Conventions").
     pub fn state_names(&self) -> Vec<String> {
         self.momentum
             .iter()

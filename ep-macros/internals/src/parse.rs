@@ -1,4 +1,4 @@
-//! Parsing the attribute language (DESIGN.md, "The attribute language") into a raw form that
+//! Parsing the attribute language (docs/ARCHITECTURE.md, "The attribute language") into a raw form that
 //! keeps every token's span; [`crate::check`] turns it into the [`crate::model`].
 //!
 //! The attribute is split at its top-level commas into entries `key = value` or `key(..)`, and

@@ -213,7 +213,7 @@ pub trait CliSystem {
     fn description(&self) -> &'static str;
     /// The Lie algebra (and advected spaces) as text, e.g. `so(3) ⋉ R^3`.
     fn algebra(&self) -> String;
-    /// State component names in DESIGN.md order (momenta, then advected quantities).
+    /// State component names in docs/ARCHITECTURE.md order (momenta, then advected quantities).
     fn state_names(&self) -> Vec<&'static str>;
     /// What the state's components are, with symbols, for axis labels.
     fn state_label(&self) -> &'static str;

@@ -56,7 +56,7 @@ use ep_core::prelude::*;
 /// ```
 ///
 /// The first three are `dPi/dt = Pi × Omega + m g Gamma × chi` (the diamond term
-/// `dl/dGamma ◇ Gamma` is the gravity torque), the last three `dGamma/dt = Gamma × Omega`: DESIGN.md's
+/// `dl/dGamma ◇ Gamma` is the gravity torque), the last three `dGamma/dt = Gamma × Omega`: docs/ARCHITECTURE.md's
 /// check of the conventions.
 ///
 /// # Example

@@ -1,7 +1,7 @@
 //! The Euler–Poincaré derivation: from the declared reduced Lagrangian `l(xi, a)` to the
 //! Lie–Poisson equations, their exact Jacobian, the energy, and proofs of the declared invariants.
 //!
-//! Conventions (DESIGN.md, pinned): `(ad*_xi mu)_j = sum_{i,k} xi^i c_ij^k mu_k`,
+//! Conventions (docs/ARCHITECTURE.md, pinned): `(ad*_xi mu)_j = sum_{i,k} xi^i c_ij^k mu_k`,
 //! `(b ◇ a)_i = -b^T rho(e_i) a`, `da/dt = -xi.a`, and the EP equation
 //! `d/dt dl/dxi = ad*_xi dl/dxi + dl/da ◇ a`, written in momentum form with `mu = dl/dxi`.
 //!

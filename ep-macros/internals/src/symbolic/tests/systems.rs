@@ -1,4 +1,4 @@
-//! The heavy top's Euler–Poisson equations written out by hand (DESIGN.md's convention:
+//! The heavy top's Euler–Poisson equations written out by hand (docs/ARCHITECTURE.md's convention:
 //! dΠ/dt = Π × Ω + m g Γ × χ, dΓ/dt = Γ × Ω, Ω = I⁻¹Π), as test input for the zero test and CSE.
 
 use crate::symbolic::{Expr, Pool, Rational};
