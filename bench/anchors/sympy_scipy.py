@@ -1,7 +1,7 @@
 """The SymPy + SciPy anchor of bench/anchors.sh: what a user without ep would write.
 
 1. Derive the heavy top's Euler-Poincare equations in SymPy from the reduced Lagrangian
-   l = 1/2 Omega.I Omega - m g chi.Gamma with ep's conventions (DESIGN.md, "Conventions"):
+   l = 1/2 Omega.I Omega - m g chi.Gamma with ep's conventions (docs/ARCHITECTURE.md, "Conventions"):
    Legendre map mu = dl/dxi and its inverse, ad*_xi mu with so(3)'s structure constants
    c_ij^k = eps_ijk, the diamond (b <> a)_i = -b^T rho(e_i) a with rho(e_i) = hat(e_i), the
    advection da/dt = -xi.a; check the result against the closed form
@@ -68,7 +68,7 @@ def derive():
         "spin_along_gravity": sum(p[k] * gam[k] for k in range(3)),
     }
 
-    # The check of DESIGN.md: the closed form.
+    # The check of docs/ARCHITECTURE.md ("Conventions"): the closed form.
     Pi, Gam, Chi = sp.Matrix(p), sp.Matrix(gam), sp.Matrix(chi)
     Om = sp.Matrix(xi)
     closed = list(Pi.cross(Om) + m * g * Gam.cross(Chi)) + list(Gam.cross(Om))
