@@ -1,12 +1,10 @@
-//! Physical systems for ep, each declared with `#[euler_poincare]`, and the logic of the `ep`
-//! command-line program.
+//! Physical systems for ep, each declared with `#[euler_poincare]` where the theory allows.
+//! The `ep` command-line program that simulates them is the crate `ep-cli`.
 //!
 //! - [`FreeRigidBody`]: Euler's equations on so(3);
 //! - [`HeavyTop`]: the heavy top on so(3) ⋉ R^3 with gravity advected;
 //! - [`Kirchhoff`]: a rigid body in ideal fluid on se(3).
 
-pub mod cli;
-pub mod demo;
 pub mod kirchhoff;
 pub mod relativistic;
 pub mod rigid_body;

@@ -1,0 +1,211 @@
+//! The command line, declared with clap's derive. Values are parsed and range-checked here
+//! (see [`crate::values`]), so every malformed number or name is a one-line usage error
+//! before anything runs; names of systems and parameters are checked against the registry by
+//! the subcommands.
+
+use crate::values::{self, EquilibriumSpec, SweepSpec};
+use clap::{Args, Parser, Subcommand};
+use ep_core::Method;
+use std::path::PathBuf;
+
+const ABOUT: &str = "Euler-Poincaré mechanics from declared Lagrangians: simulate, show the derived equations, analyse stability, plot.";
+
+const AFTER_HELP: &str = "\
+Without a subcommand, ep runs the demonstration (the heavy top with every method).
+
+Examples:
+  ep list
+  ep equations heavy-top --latex
+  ep simulate lagrange-top --set i3=0.6 --t-end 30 --plot top.svg --out top.csv
+  ep simulate free-rigid-body --method implicit-midpoint --dt 0.1 --json
+  ep stability free-rigid-body --equilibrium axis=2,spin=1
+  ep stability lagrange-top --set i1=1 --set i3=0.5 --set m=1 --set g=1 --set l=1 --sweep spin=0..10
+
+Exit status: 0 success, 2 bad input (one line on stderr), 1 a run that failed numerically.";
+
+/// `ep`: see `ep --help`.
+#[derive(Debug, Parser)]
+#[command(name = "ep", version, about = ABOUT, after_help = AFTER_HELP)]
+pub struct Cli {
+    /// Print only results: no progress bar, no notes on stderr.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+
+    /// What to do (default: the demonstration).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The demonstration: the heavy top with every method, a summary table and a picture.
+    Demo(DemoArgs),
+    /// Every system with its algebra, state, parameters (with defaults) and equilibria.
+    List(ListArgs),
+    /// The Euler-Poincaré equations derived for a system.
+    Equations(EquationsArgs),
+    /// Integrate a system; print a summary, write the trajectory and a picture.
+    Simulate(SimulateArgs),
+    /// Eigenvalues of the linearization at an equilibrium, or where a family loses stability.
+    Stability(StabilityArgs),
+    /// The anomalous spin precession of a charged particle in a uniform magnetic field (g-2).
+    G2(G2Args),
+}
+
+/// `ep g2`.
+#[derive(Debug, Args)]
+pub struct G2Args {
+    /// The particle: muon or electron (constants in `ep_systems::relativistic::constants`).
+    #[arg(long, default_value = "muon")]
+    pub particle: String,
+    /// Override the rest energy, in MeV.
+    #[arg(long, value_name = "M")]
+    pub mass_mev: Option<f64>,
+    /// Override the charge, in units of the elementary charge.
+    #[arg(long, value_name = "Q")]
+    pub charge: Option<f64>,
+    /// Override the anomaly a = (g - 2) / 2.
+    #[arg(long, value_name = "A")]
+    pub anomaly: Option<f64>,
+    /// The magnetic field, in tesla.
+    #[arg(long, value_name = "B_TESLA")]
+    pub field: f64,
+    /// The Lorentz factor.
+    #[arg(long, value_name = "G", conflicts_with = "magic")]
+    pub gamma: Option<f64>,
+    /// Use the magic Lorentz factor sqrt(1 + 1/a).
+    #[arg(long)]
+    pub magic: bool,
+    /// Which equations move the spin: bmt, seed (corrected), reduced (full reduction).
+    #[arg(long, default_value = "bmt")]
+    pub model: String,
+    /// Cyclotron turns to integrate.
+    #[arg(long, value_name = "N", default_value_t = 10.0)]
+    pub periods: f64,
+    /// One JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `ep demo`.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Directory for the picture (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "ep-out")]
+    pub out_dir: PathBuf,
+}
+
+/// `ep list`.
+#[derive(Debug, Args)]
+pub struct ListArgs {
+    /// One JSON object on stdout instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `ep equations`.
+#[derive(Debug, Args)]
+pub struct EquationsArgs {
+    /// The system (see `ep list`).
+    pub system: String,
+    /// LaTeX instead of Unicode.
+    #[arg(long)]
+    pub latex: bool,
+}
+
+/// A state given on the command line, `V1,V2,...`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateValues(pub Vec<f64>);
+
+fn state_values(s: &str) -> Result<StateValues, String> {
+    values::state(s).map(StateValues)
+}
+
+/// `ep simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// The system (see `ep list`).
+    pub system: String,
+
+    /// Set a parameter of the system (repeatable), e.g. --set i1=2.
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = values::assignment, allow_hyphen_values = true)]
+    pub set: Vec<(String, f64)>,
+
+    /// Initial state, comma separated, momenta then advected quantities (the order of `ep list`).
+    #[arg(long, value_name = "V1,V2,...", value_parser = state_values, allow_hyphen_values = true)]
+    pub state: Option<StateValues>,
+
+    /// Method: rk4, dopri5 or dop853 (adaptive), implicit-midpoint, gauss4, gauss6 [default: per
+    /// system].
+    #[arg(long, value_name = "M", value_parser = values::method)]
+    pub method: Option<Method>,
+
+    /// Step size (the first step for dopri5 and dop853) [default: per system].
+    #[arg(long, value_name = "H", value_parser = values::positive, allow_hyphen_values = true)]
+    pub dt: Option<f64>,
+
+    /// End time, from t = 0 [default: per system].
+    #[arg(long, value_name = "T", value_parser = values::non_negative, allow_hyphen_values = true)]
+    pub t_end: Option<f64>,
+
+    /// Relative tolerance of dopri5 and dop853 [default: 1e-8].
+    #[arg(long, value_name = "R", value_parser = values::positive, allow_hyphen_values = true)]
+    pub rtol: Option<f64>,
+
+    /// Absolute tolerance of dopri5 and dop853 [default: 1e-10].
+    #[arg(long, value_name = "A", value_parser = values::positive, allow_hyphen_values = true)]
+    pub atol: Option<f64>,
+
+    /// Keep every K-th step (the first and last state are always kept).
+    #[arg(long, value_name = "K", value_parser = values::count, default_value = "1", allow_hyphen_values = true)]
+    pub record_every: usize,
+
+    /// Write the trajectory: CSV (columns t, the state, energy, invariants) or JSON, by extension.
+    #[arg(long, value_name = "FILE.csv|FILE.json")]
+    pub out: Option<PathBuf>,
+
+    /// Write an SVG picture: state, conservation (log scale), and for tops the nutation curve.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+
+    /// Print one JSON object on stdout (keys: system, method, t_end, state_names, final_state,
+    /// max_energy_deviation, max_invariant_deviation, steps, wall_time_s, ...).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `ep stability`.
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    /// The system (see `ep list`).
+    pub system: String,
+
+    /// Set a parameter of the system or of the equilibrium family (repeatable), e.g. --set spin=5.
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = values::assignment, allow_hyphen_values = true)]
+    pub set: Vec<(String, f64)>,
+
+    /// The equilibrium: FAMILY,NAME=VALUE,... with FAMILY and the assignments optional, e.g.
+    /// `upright,spin=5` or `axis=2,spin=1` (without FAMILY: the system's first family)
+    /// [default: the first family, its defaults].
+    #[arg(long, value_name = "FAMILY,NAME=VALUE,...", value_parser = values::equilibrium, allow_hyphen_values = true)]
+    pub equilibrium: Option<EquilibriumSpec>,
+
+    /// Find where the family changes stability as NAME (a system or family parameter) runs
+    /// from FROM to TO, by bisection on the largest real part.
+    #[arg(long, value_name = "NAME=FROM..TO", value_parser = values::sweep, allow_hyphen_values = true)]
+    pub sweep: Option<SweepSpec>,
+
+    /// Linearize at this state instead of a built-in equilibrium (it must be one).
+    #[arg(long, value_name = "V1,V2,...", value_parser = state_values, allow_hyphen_values = true,
+          conflicts_with_all = ["equilibrium", "sweep"])]
+    pub state: Option<StateValues>,
+
+    /// Relative width of the final bisection bracket of a sweep.
+    #[arg(long, value_name = "R", value_parser = values::positive, default_value = "1e-12", allow_hyphen_values = true)]
+    pub rtol: f64,
+
+    /// Print one JSON object on stdout (keys: eigenvalues as [re, im], and critical for a sweep).
+    #[arg(long)]
+    pub json: bool,
+}

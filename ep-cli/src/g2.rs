@@ -1,0 +1,57 @@
+//! `ep g2`: the anomalous precession frequency of a charged particle's spin relative to its
+//! momentum in a uniform magnetic field, measured by integrating one of the three models
+//! (`ep_systems::relativistic::g2`), against the closed form `a e B / (2 pi m)`.
+
+use crate::args::G2Args;
+use crate::errors::CliError;
+use ep_systems::relativistic::g2::{self, Energy, G2Config, G2Model, Particle};
+
+/// Run `ep g2`.
+pub fn run(args: &G2Args) -> Result<(), CliError> {
+    let mut particle = Particle::by_name(&args.particle).map_err(|_| {
+        CliError::usage(format!(
+            "unknown particle `{}`; known: muon, electron",
+            args.particle
+        ))
+    })?;
+    if let Some(m) = args.mass_mev {
+        particle.mass_mev = m;
+    }
+    if let Some(q) = args.charge {
+        particle.charge_e = q;
+    }
+    if let Some(a) = args.anomaly {
+        particle.anomaly = a;
+    }
+    let energy = match (args.gamma, args.magic) {
+        (Some(g), false) => Energy::Gamma(g),
+        (None, true) => Energy::Magic,
+        (None, false) => return Err(CliError::usage("give --gamma G or --magic".to_string())),
+        (Some(_), true) => {
+            return Err(CliError::usage(
+                "--gamma and --magic exclude each other".to_string(),
+            ))
+        }
+    };
+    let model: G2Model = args.model.parse()?;
+    let result = g2::run(
+        &G2Config::new(particle, args.field, energy)
+            .model(model)
+            .periods(args.periods),
+    )?;
+    if args.json {
+        say!("{}", result.to_json());
+    } else {
+        say!(
+            "{} in {} T, gamma = {:.6}, model {}: f_a = {:.6} Hz (theory a e B / 2 pi m = {:.6} Hz, relative difference {:.2e})",
+            result.particle,
+            result.field_tesla,
+            result.gamma,
+            result.model,
+            result.f_a_hz,
+            result.f_a_theory_hz,
+            result.relative_error.unwrap_or(f64::NAN)
+        );
+    }
+    Ok(())
+}

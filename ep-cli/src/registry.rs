@@ -1,0 +1,111 @@
+//! Every system the `ep` program knows, in the order `ep list` shows them: a list, one line per
+//! system; the systems themselves are in [`crate::systems`], one file per family.
+//!
+//! To add a system: its file in `systems/` (see [`crate::systems`]) and one line here.
+
+use crate::errors::{unknown_name, CliError};
+use crate::system::CliSystem;
+use crate::systems::{kirchhoff, relativistic, rigid_body, so4, tops};
+
+/// The systems declared with `#[euler_poincare]`, with their default parameters, in the
+/// order `ep list` shows them.
+pub fn declared() -> Vec<Box<dyn CliSystem>> {
+    vec![
+        rigid_body::free_rigid_body(),
+        tops::heavy_top(),
+        tops::lagrange_top(),
+        tops::kovalevskaya_top(),
+        kirchhoff::kirchhoff(),
+        so4::rigid_body_so4(),
+        so4::manakov_top(),
+    ]
+}
+
+/// The relativistic particles (each a [`Model`](relativistic::model::Model) behind the one
+/// `CliSystem` implementation for models), with their default parameters.
+pub fn relativistic() -> Vec<Box<dyn CliSystem>> {
+    vec![
+        relativistic::free::free_spinning_particle(),
+        relativistic::reduced::reduced_charged_particle(),
+        relativistic::charged::charged_spinning_particle(),
+        relativistic::bmt::bmt(),
+    ]
+}
+
+/// Every system: the declared ones, then the relativistic particles.
+pub fn all() -> Vec<Box<dyn CliSystem>> {
+    let mut all = declared();
+    all.extend(relativistic());
+    all
+}
+
+/// The names of all systems, in [`all`]'s order.
+pub fn names() -> Vec<&'static str> {
+    all().iter().map(|s| s.name()).collect()
+}
+
+/// The system called `name` (ASCII case-insensitive, `_` for `-`), or a usage error with the
+/// closest names.
+pub fn find(name: &str) -> Result<Box<dyn CliSystem>, CliError> {
+    let wanted = name.trim().to_ascii_lowercase().replace('_', "-");
+    all()
+        .into_iter()
+        .find(|s| s.name() == wanted)
+        .ok_or_else(|| unknown_name("system", name, &names()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::system::EquilibriumChoice;
+
+    #[test]
+    fn names_are_unique_kebab_case_and_found() {
+        let names = names();
+        for (k, n) in names.iter().enumerate() {
+            assert!(
+                n.chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-'),
+                "{n}"
+            );
+            assert!(!names[..k].contains(n), "{n} twice");
+            assert_eq!(find(n).unwrap().name(), *n);
+        }
+        assert_eq!(find("Heavy_Top").unwrap().name(), "heavy-top");
+        let e = find("heavy-tp").err().unwrap();
+        assert!(e.message().contains("did you mean `heavy-top`"), "{e}");
+    }
+
+    /// Every default state has the system's size, and every family's default member is an
+    /// equilibrium (the stability module checks `|f(x)|` against the Jacobian's scale).
+    #[test]
+    fn defaults_are_consistent() {
+        for sys in all() {
+            assert_eq!(
+                sys.default_state().len(),
+                sys.state_names().len(),
+                "{}",
+                sys.name()
+            );
+            // The relativistic particles have no equilibria (they move); every declared
+            // system has at least one family.
+            let declared = relativistic().iter().all(|r| r.name() != sys.name());
+            assert_eq!(
+                !sys.families().is_empty(),
+                declared,
+                "{} families",
+                sys.name()
+            );
+            for family in sys.families() {
+                let at = EquilibriumChoice {
+                    family,
+                    args: family.params.iter().map(|p| p.default).collect(),
+                };
+                let lin = sys
+                    .linearize(&at)
+                    .unwrap_or_else(|e| panic!("{} {}: {e}", sys.name(), family.name));
+                assert_eq!(lin.eigenvalues.len(), sys.state_names().len());
+            }
+        }
+    }
+}

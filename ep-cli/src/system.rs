@@ -1,0 +1,305 @@
+//! The object-safe interface between the `ep` program and one system.
+//!
+//! The program only ever sees `dyn CliSystem`: a name, parameters, a state layout, equations,
+//! and the ability to integrate from a state or linearize at a built-in equilibrium. It knows
+//! nothing of `LiePoisson` or the state size, so systems that are not Euler–Poincaré systems
+//! of the macro (the relativistic particles, whose state sizes and diagnostics differ) plug in
+//! by implementing this trait directly; [`Declared`](crate::declared_system::Declared) implements it
+//! once for every declared system.
+
+use crate::errors::CliError;
+use crate::figure::Panel;
+use ep_core::diagnostics::Deviation;
+use ep_core::{Method, Stats};
+
+/// Defaults a system chooses for `ep simulate`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunDefaults {
+    /// The method.
+    pub method: Method,
+    /// The fixed step (the first step for an adaptive method is chosen automatically).
+    pub dt: f64,
+    /// The end time.
+    pub t_end: f64,
+}
+
+impl RunDefaults {
+    /// `method` with step `dt` to `t_end`.
+    pub const fn new(method: Method, dt: f64, t_end: f64) -> Self {
+        RunDefaults { method, dt, t_end }
+    }
+}
+
+/// One parameter of a family of equilibria (not a field of the system).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FamilyParam {
+    /// Its name, e.g. `spin`.
+    pub name: &'static str,
+    /// The value used when none is given.
+    pub default: f64,
+    /// The allowed values when the parameter is a choice (e.g. `axis` in 1, 2, 3); empty for
+    /// a real parameter.
+    pub choices: &'static [f64],
+    /// What it means.
+    pub help: &'static str,
+}
+
+/// A built-in family of (relative) equilibria.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FamilyInfo {
+    /// Its name, e.g. `upright`.
+    pub name: &'static str,
+    /// What it is.
+    pub help: &'static str,
+    /// Its parameters.
+    pub params: &'static [FamilyParam],
+}
+
+/// The settings of one run, already validated by the command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSettings {
+    /// The method.
+    pub method: Method,
+    /// The step (`None`: the system's default for a fixed-step method, automatic for an
+    /// adaptive one).
+    pub dt: Option<f64>,
+    /// The end time.
+    pub t_end: f64,
+    /// Relative tolerance (adaptive methods).
+    pub rtol: f64,
+    /// Absolute tolerance (adaptive methods).
+    pub atol: f64,
+    /// Keep every k-th step.
+    pub record_every: usize,
+    /// Compute the system's extra plot panels (they may need every step internally).
+    pub panels: bool,
+    /// Show a progress bar on stderr when the run takes long.
+    pub progress: bool,
+}
+
+/// A recorded quantity along a run and its largest deviation from the initial value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Its name (`energy`, or an invariant's declared name).
+    pub name: &'static str,
+    /// One value per recorded time.
+    pub values: Vec<f64>,
+    /// `max |q(t) - q(0)|` over the recorded states, absolute and relative to `|q(0)|`.
+    pub deviation: Deviation,
+}
+
+/// What a run produced, without the state size in its type.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    /// The method used.
+    pub method: Method,
+    /// State component names.
+    pub state_names: Vec<&'static str>,
+    /// The recorded times.
+    pub times: Vec<f64>,
+    /// The recorded states, row after row (`state_names.len()` values per time).
+    pub states: Vec<f64>,
+    /// The energy, when the system has one.
+    pub energy: Option<Series>,
+    /// The declared invariants.
+    pub invariants: Vec<Series>,
+    /// Cost of the run.
+    pub stats: Stats,
+    /// System-specific pictures (e.g. a top's nutation curve), when requested.
+    pub panels: Vec<Panel>,
+    /// Remarks for the user (stderr), e.g. a picture that was skipped.
+    pub notes: Vec<String>,
+}
+
+impl RunResult {
+    /// The number of state components.
+    pub fn dim(&self) -> usize {
+        self.state_names.len()
+    }
+
+    /// The `k`-th recorded state.
+    pub fn state(&self, k: usize) -> &[f64] {
+        let n = self.dim();
+        &self.states[k * n..(k + 1) * n]
+    }
+
+    /// The final state.
+    pub fn final_state(&self) -> &[f64] {
+        self.state(self.times.len() - 1)
+    }
+}
+
+/// Which equilibrium to linearize at, with every family parameter resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EquilibriumChoice {
+    /// The family.
+    pub family: &'static FamilyInfo,
+    /// A value for every parameter of the family, in its order.
+    pub args: Vec<f64>,
+}
+
+impl EquilibriumChoice {
+    /// The value of the family parameter `name` (NaN if it has none, which cannot happen for
+    /// a choice built by the command line).
+    pub fn get(&self, name: &str) -> f64 {
+        self.family
+            .params
+            .iter()
+            .position(|p| p.name == name)
+            .and_then(|k| self.args.get(k).copied())
+            .unwrap_or(f64::NAN)
+    }
+}
+
+/// What is swept in a stability sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SweepTarget {
+    /// A parameter of the system (a struct field).
+    System(String),
+    /// A parameter of the equilibrium family, by index in [`FamilyInfo::params`].
+    Family(usize),
+}
+
+/// A sweep over `[from, to]` for the parameter where stability changes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepQuery {
+    /// What is swept.
+    pub target: SweepTarget,
+    /// Its name as the user wrote it.
+    pub name: String,
+    /// One end.
+    pub from: f64,
+    /// The other end.
+    pub to: f64,
+    /// Relative width of the final bisection bracket.
+    pub rtol: f64,
+}
+
+/// The linearization at one equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Linearization {
+    /// The equilibrium state.
+    pub state: Vec<f64>,
+    /// Eigenvalues `(re, im)`, by decreasing real part.
+    pub eigenvalues: Vec<(f64, f64)>,
+    /// `|J|_F`, the scale real parts are judged against.
+    pub jacobian_norm: f64,
+    /// No real part above the neutral tolerance times `|J|_F`.
+    pub spectrally_stable: bool,
+}
+
+/// Where stability changes along a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepResult {
+    /// The critical value (midpoint of the final bracket).
+    pub critical: f64,
+    /// The bracket end at which the family is spectrally stable.
+    pub stable_side: f64,
+    /// The end at which it is unstable.
+    pub unstable_side: f64,
+    /// Bisection steps.
+    pub iterations: usize,
+    /// The linearization at the stable end of the final bracket.
+    pub at_stable_side: Linearization,
+}
+
+/// How the equations are printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EquationFormat {
+    /// Readable Unicode.
+    Unicode,
+    /// LaTeX.
+    Latex,
+}
+
+/// One system as the `ep` program sees it. Object safe; see the [module docs](self).
+pub trait CliSystem {
+    /// The kebab-case name (`heavy-top`).
+    fn name(&self) -> &'static str;
+    /// One line on what it is.
+    fn description(&self) -> &'static str;
+    /// The Lie algebra (and advected spaces) as text, e.g. `so(3) ⋉ R^3`.
+    fn algebra(&self) -> String;
+    /// State component names in docs/ARCHITECTURE.md order (momenta, then advected quantities).
+    fn state_names(&self) -> Vec<&'static str>;
+    /// What the state's components are, with symbols, for axis labels.
+    fn state_label(&self) -> &'static str;
+    /// Names of the conserved quantities besides the energy.
+    fn invariant_names(&self) -> Vec<&'static str>;
+    /// The parameters (struct fields) with their current values.
+    fn parameters(&self) -> Vec<(&'static str, f64)>;
+    /// Set a parameter; a usage error with the closest names for an unknown one.
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), CliError>;
+    /// The initial state `ep simulate` uses without `--state`.
+    fn default_state(&self) -> Vec<f64>;
+    /// Default method, step and end time.
+    fn run_defaults(&self) -> RunDefaults;
+    /// The derived equations.
+    fn equations(&self, format: EquationFormat) -> String;
+    /// Integrate from `x0` (already checked to have the right length).
+    fn simulate(&self, x0: &[f64], settings: &RunSettings) -> Result<RunResult, CliError>;
+    /// What `energy` means when it is not the Hamiltonian `<mu, xi> - l` of a declared
+    /// system (the relativistic particles report their lab energy), for `ep list`.
+    fn energy_definition(&self) -> Option<&'static str> {
+        None
+    }
+    /// The state components the picture's time series draws (`None`: all). Large states
+    /// (a Poincaré group element) and the lab time `z0` would drown the rest.
+    fn plotted_state(&self) -> Option<Vec<usize>> {
+        None
+    }
+    /// The built-in families of equilibria; the first is the default.
+    fn families(&self) -> &'static [FamilyInfo] {
+        &[]
+    }
+    /// The linearization at an equilibrium of one of [`families`](Self::families).
+    fn linearize(&self, _at: &EquilibriumChoice) -> Result<Linearization, CliError> {
+        Err(CliError::usage(format!(
+            "{} has no built-in equilibria",
+            self.name()
+        )))
+    }
+    /// The linearization at a state the user gives as an equilibrium.
+    fn linearize_state(&self, _x: &[f64]) -> Result<Linearization, CliError> {
+        Err(CliError::usage(format!(
+            "{} has no linear stability analysis",
+            self.name()
+        )))
+    }
+    /// Where a family loses stability as one parameter runs over an interval.
+    fn sweep(&self, _at: &EquilibriumChoice, _sweep: &SweepQuery) -> Result<SweepResult, CliError> {
+        Err(CliError::usage(format!(
+            "{} has no built-in equilibria",
+            self.name()
+        )))
+    }
+    /// A copy behind a new box (the registry hands out fresh systems; sweeps vary copies).
+    fn boxed_clone(&self) -> Box<dyn CliSystem>;
+}
+
+/// `max |q(t_k) - q(t_0)|` over the recorded values, with [`ep_core::diagnostics::max_deviation`]'s
+/// conventions (NaN counts as infinite; relative to `|q(0)|` unless that is zero).
+pub fn deviation(times: &[f64], values: &[f64]) -> Deviation {
+    let initial = values.first().copied().unwrap_or(f64::NAN);
+    let mut absolute = 0.0f64;
+    let mut time = times.first().copied().unwrap_or(0.0);
+    for (&t, &v) in times.iter().zip(values) {
+        let d = (v - initial).abs();
+        let d = if d.is_nan() { f64::INFINITY } else { d };
+        if d > absolute {
+            absolute = d;
+            time = t;
+        }
+    }
+    let relative = if initial.abs() >= f64::MIN_POSITIVE {
+        absolute / initial.abs()
+    } else {
+        absolute
+    };
+    Deviation {
+        initial,
+        absolute,
+        relative,
+        time,
+    }
+}

@@ -1,0 +1,46 @@
+//! Kirchhoff's equations (a rigid body in an ideal fluid, on se(3)) in the `ep` program, with
+//! the steady screw motions along a principal axis.
+
+use super::rotation::{axis_index, spin, AXIS};
+use crate::declared_system::{Declared, Spec};
+use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, RunDefaults};
+use ep_core::nalgebra::SVector;
+use ep_core::Method;
+use ep_systems::Kirchhoff;
+
+/// Kirchhoff's body: rotation about and translation along one principal axis.
+static FAMILIES: [FamilyInfo; 1] = [FamilyInfo {
+    name: "steady",
+    help: "rotation about and translation along a principal axis: Pi = i_k spin e_k, P = m_k speed e_k",
+    params: &[
+        AXIS,
+        spin(0.0),
+        FamilyParam { name: "speed", default: 1.0, choices: &[], help: "velocity along the axis" },
+    ],
+}];
+
+static SPEC: Spec<Kirchhoff, 6> = Spec {
+    name: "kirchhoff",
+    description: "rigid body in an ideal fluid at rest (Kirchhoff's equations)",
+    algebra: None,
+    state_label: "Π = angular impulse, P = linear impulse (body frame)",
+    default_state: [0.3, 0.1, -0.2, 1.0, 0.2, 0.1],
+    defaults: RunDefaults::new(Method::Gauss4, 0.01, 50.0),
+    families: &FAMILIES,
+    equilibrium: screw,
+    panels: None,
+};
+
+/// Kirchhoff's steady screw motions along a principal axis.
+fn screw(s: &Kirchhoff, at: &EquilibriumChoice) -> Result<SVector<f64, 6>, String> {
+    let k = axis_index(at);
+    let mut x = SVector::<f64, 6>::zeros();
+    x[k] = [s.i1, s.i2, s.i3][k] * at.get("spin");
+    x[3 + k] = [s.m1, s.m2, s.m3][k] * at.get("speed");
+    Ok(x)
+}
+
+/// Kirchhoff's body with its default added masses and inertia.
+pub fn kirchhoff() -> Box<dyn CliSystem> {
+    Box::new(Declared::new(Kirchhoff::default(), &SPEC))
+}

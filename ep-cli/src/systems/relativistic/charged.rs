@@ -1,0 +1,214 @@
+//! `charged-spinning-particle`: the seed's charged spinning particle in a uniform field, in
+//! spacetime variables, with the corrected sign of the torque ([`ChargedSpinningParticle`],
+//! [`Equations::Corrected`](ep_systems::relativistic::Equations::Corrected)).
+//!
+//! State (14): the event `z`, the momentum `p = M u`, and `s = S/λ` in so(3,1) order
+//! `(s23, s31, s12, s01, s02, s03)`. The default spin `λ = 1e-3` is small against `m²/(e|B|)`,
+//! the regime of every real particle (about `4e-15` for the muon in 1.45 T), where the model
+//! agrees with BMT; a larger `λ` shows its `O(λ e F / m²)` departures (`--set spin=0.5`).
+
+use super::frame::{half_square, mdot, spatial, spin_orthogonality, transverse};
+use super::model::{About, Model, Norm, Relativistic};
+use super::params::{charged_defaults, sized, Params, DEFAULT_PROPER_SPEED, FIELD_NAMES};
+use super::phase::charged_phase;
+use super::run::{assemble, integrate, recording};
+use crate::errors::CliError;
+use crate::system::{CliSystem, EquationFormat, RunDefaults, RunResult, RunSettings};
+use ep_core::nalgebra::{SVector, Vector4};
+use ep_systems::relativistic::charged::{ChargedSpinningParticle, CHARGED_STATE};
+use ep_systems::relativistic::fields::UniformField;
+use ep_systems::relativistic::observe::SpinObservables;
+use ep_systems::relativistic::tensor::{antisym, to_matrix};
+
+const NAMES: [&str; 10] = [
+    "mass", "charge", "g", "spin", "e1", "e2", "e3", "b1", "b2", "b3",
+];
+const DEFAULTS: [f64; 10] = [1.0, 1.0, 2.4, 1e-3, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+const STATE: [&str; CHARGED_STATE] = [
+    "z0", "z1", "z2", "z3", "p0", "p1", "p2", "p3", "s23", "s31", "s12", "s01", "s02", "s03",
+];
+const INVARIANTS: [(&str, Norm); 4] = [
+    ("mass_shell", Norm::Absolute),
+    ("spin_dot_p", Norm::Absolute),
+    ("spin_norm", Norm::Initial),
+    ("pauli_lubanski", Norm::Initial),
+];
+
+const UNICODE: &str = "\
+dp^σ/dτ = e F^σ_ν ż^ν − α (u·ż) ∂^σ(S_μν F^μν)      (the gradient term vanishes in a uniform field)
+dS^μν/dτ = p^μ ż^ν − p^ν ż^μ − 2α (u·ż) (F^μ_ρ S^ρν + S^μρ F^ν_ρ)
+S^μν p_ν = 0 (closes ż),  p·ż = −M,  M = m − α S_μν F^μν,  α = e g / (4m)
+(the torque's sign corrected from the seed's typeset form; state s = S/λ; integrated in lab time t = z⁰)";
+
+/// [`ChargedSpinningParticle`] in a uniform field for the command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChargedCli {
+    params: Params,
+}
+
+impl Default for ChargedCli {
+    fn default() -> Self {
+        debug_assert_eq!(&NAMES[4..], &FIELD_NAMES);
+        ChargedCli {
+            params: Params::new(&NAMES, &DEFAULTS),
+        }
+    }
+}
+
+impl ChargedCli {
+    fn model(&self) -> Result<ChargedSpinningParticle<UniformField>, CliError> {
+        let p = &self.params;
+        Ok(ChargedSpinningParticle::new(
+            p.get("mass"),
+            p.get("charge"),
+            p.get("g"),
+            p.get("spin"),
+            p.field(),
+        )?)
+    }
+
+    /// `p` future timelike, `M > 0`, the mass shell `p·p = −M²` and `S p = 0` to `1e-9`.
+    fn check_state(
+        &self,
+        model: &ChargedSpinningParticle<UniformField>,
+        x: &SVector<f64, CHARGED_STATE>,
+    ) -> Result<(), CliError> {
+        let p = Vector4::new(x[4], x[5], x[6], x[7]);
+        if !(p[0] > 0.0 && mdot(&p, &p) < 0.0) {
+            return Err(CliError::usage(
+                "p = (p0..p3) must be future timelike (p0 > 0, p·p < 0)".to_string(),
+            ));
+        }
+        let mm = model.dynamical_mass(x);
+        if mm.is_nan() || mm <= 0.0 {
+            return Err(CliError::usage(format!(
+                "M = m − α S·F = {mm:.6e} must be positive: the field is too strong for this spin"
+            )));
+        }
+        let (sp, shell) = model.constraint_residuals(x);
+        if shell.is_nan() || shell > 1e-9 {
+            return Err(CliError::usage(format!(
+                "the state is off the mass shell p·p = −M² (relative residual {shell:.3e})"
+            )));
+        }
+        if sp.is_nan() || sp > 1e-9 {
+            return Err(CliError::usage(format!(
+                "the spin tensor must be orthogonal to p, S^μν p_ν = 0 (relative residual {sp:.3e})"
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl Model for ChargedCli {
+    const ABOUT: About = About {
+        name: "charged-spinning-particle",
+        description: "the seed's charged spinning particle in a uniform field, torque sign corrected (hand-derived)",
+        algebra: "spacetime (z, p, S) with S ∈ so(3,1)*, no reduction (hand-derived from the seed's Lagrangian)",
+        state_label: "z = event, p = momentum, s = S/λ; z0 = t not drawn",
+        energy_definition: "lab energy p⁰ − e E·x",
+        invariants: &INVARIANTS,
+    };
+
+    fn params(&self) -> &Params {
+        &self.params
+    }
+
+    fn with_params(&self, params: Params) -> Result<Self, CliError> {
+        let candidate = ChargedCli { params };
+        candidate.model().map_err(|e| e.context(Self::ABOUT.name))?;
+        Ok(candidate)
+    }
+
+    fn state_names(&self) -> Vec<&'static str> {
+        STATE.to_vec()
+    }
+
+    fn plotted_state(&self) -> Vec<usize> {
+        (1..CHARGED_STATE).collect()
+    }
+
+    fn default_state(&self) -> Vec<f64> {
+        let d = transverse(&self.params.field().b);
+        let state = self.model().and_then(|m| {
+            Ok(m.initial_state(&Vector4::zeros(), &(d * DEFAULT_PROPER_SPEED), &d)?)
+        });
+        match state {
+            Ok(x) => x.iter().copied().collect(),
+            // M <= 0: the run reports it when it checks the state.
+            Err(_) => vec![f64::NAN; CHARGED_STATE],
+        }
+    }
+
+    fn run_defaults(&self) -> RunDefaults {
+        let p = &self.params;
+        charged_defaults(p.get("mass"), p.get("charge"), &p.field())
+    }
+
+    fn equations(&self, format: EquationFormat) -> String {
+        match (format, self.model()) {
+            (EquationFormat::Latex, Ok(m)) => m.equations_latex().to_string(),
+            _ => UNICODE.to_string(),
+        }
+    }
+
+    fn simulate(&self, x0: &[f64], st: &RunSettings) -> Result<RunResult, CliError> {
+        let model = self.model()?;
+        if x0.iter().any(|v| v.is_nan()) {
+            // Only the default state can be NaN (command-line numbers are finite).
+            let p = &self.params;
+            let d = transverse(&p.field().b);
+            model.initial_state(&Vector4::zeros(), &(d * DEFAULT_PROPER_SPEED), &d)?;
+        }
+        let x0 = sized::<CHARGED_STATE>(x0)?;
+        self.check_state(&model, &x0)?;
+        let d = self.run_defaults();
+        let (record, notes) = recording(st, d.dt)?;
+        let rec = integrate(&model, x0, st, d.dt, record)?;
+        let p = &self.params;
+        let (charge, field) = (p.get("charge"), p.field());
+        let a0: [f64; CHARGED_STATE] = std::array::from_fn(|i| x0[i]);
+        let setup = charged_phase(
+            p.get("mass"),
+            charge,
+            p.get("g"),
+            &field,
+            &model.four_velocity(&a0),
+        );
+        let energy = |x: &SVector<f64, CHARGED_STATE>| {
+            let z = Vector4::new(x[0], x[1], x[2], x[3]);
+            x[4] - charge * field.e.dot(&spatial(&z))
+        };
+        let invariants = |x: &SVector<f64, CHARGED_STATE>| {
+            let p = Vector4::new(x[4], x[5], x[6], x[7]);
+            let mm = model.dynamical_mass(x);
+            let a: [f64; CHARGED_STATE] = std::array::from_fn(|i| x[i]);
+            let s = to_matrix(&antisym(&[a[8], a[9], a[10]], &[a[11], a[12], a[13]]));
+            let w = model.spin_vector(&a);
+            let w = Vector4::new(w[0], w[1], w[2], w[3]);
+            vec![
+                (mdot(&p, &p) + mm * mm) / (mm * mm),
+                spin_orthogonality(&s, &p),
+                half_square(&s),
+                mdot(&w, &w),
+            ]
+        };
+        Ok(assemble(
+            &model,
+            rec,
+            st,
+            record,
+            self.state_names(),
+            energy,
+            &INVARIANTS,
+            invariants,
+            Some(setup),
+            notes,
+        ))
+    }
+}
+
+/// The seed's charged spinning particle in spacetime variables with its default parameters, as a system of the `ep` program.
+pub fn charged_spinning_particle() -> Box<dyn CliSystem> {
+    Box::new(Relativistic(ChargedCli::default()))
+}

@@ -1,0 +1,87 @@
+//! The free rigid bodies in four dimensions (diagonal inertia, and Manakov's integrable case)
+//! in the `ep` program, with their steady rotations in a coordinate plane.
+
+use super::rotation::spin;
+use crate::declared_system::{Declared, Spec};
+use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, RunDefaults};
+use ep_core::nalgebra::SVector;
+use ep_core::Method;
+use ep_systems::{ManakovTop, RigidBodySo4};
+
+const PLANES: &[f64] = &[12.0, 13.0, 14.0, 23.0, 24.0, 34.0];
+
+/// The so(4) bodies: rotation in a coordinate plane.
+static FAMILIES: [FamilyInfo; 1] = [FamilyInfo {
+    name: "plane",
+    help: "steady rotation in the coordinate plane ij: M = I_ij spin e_ij",
+    params: &[
+        FamilyParam {
+            name: "plane",
+            default: 12.0,
+            choices: PLANES,
+            help: "the plane: 12, 13, 14, 23, 24 or 34",
+        },
+        spin(1.0),
+    ],
+}];
+
+static RIGID_BODY_SO4: Spec<RigidBodySo4, 6> = Spec {
+    name: "rigid-body-so4",
+    description: "free rigid body in four dimensions, diagonal inertia in the basis e_ij",
+    algebra: Some("so(4)"),
+    state_label: "M = body angular momentum in so(4)*",
+    default_state: [0.3, -0.5, 0.2, 0.7, 0.1, -0.4],
+    defaults: RunDefaults::new(Method::Gauss6, 0.01, 20.0),
+    families: &FAMILIES,
+    equilibrium: plane_rotation,
+    panels: None,
+};
+
+static MANAKOV_TOP: Spec<ManakovTop, 6> = Spec {
+    name: "manakov-top",
+    description: "so(4) rigid body with Manakov's integrable inertia M = J Ω + Ω J",
+    algebra: Some("so(4)"),
+    state_label: "M = body angular momentum in so(4)*",
+    default_state: [0.3, -0.5, 0.2, 0.7, 0.1, -0.4],
+    defaults: RunDefaults::new(Method::Gauss6, 0.01, 20.0),
+    families: &FAMILIES,
+    equilibrium: manakov_plane_rotation,
+    panels: None,
+};
+
+/// Index of `plane` (12, 13, ..., 34) in the basis `e12, e13, e14, e23, e24, e34`.
+fn plane_index(at: &EquilibriumChoice) -> usize {
+    let p = at.get("plane");
+    PLANES.iter().position(|&q| q == p).unwrap_or(0)
+}
+
+/// Rotation of the so(4) body in a coordinate plane.
+fn plane_rotation(s: &RigidBodySo4, at: &EquilibriumChoice) -> Result<SVector<f64, 6>, String> {
+    let k = plane_index(at);
+    let mut x = SVector::<f64, 6>::zeros();
+    x[k] = [s.i12, s.i13, s.i14, s.i23, s.i24, s.i34][k] * at.get("spin");
+    Ok(x)
+}
+
+/// Rotation of the Manakov body in a coordinate plane (`m_ij = (j_i + j_j) w_ij`).
+fn manakov_plane_rotation(
+    s: &ManakovTop,
+    at: &EquilibriumChoice,
+) -> Result<SVector<f64, 6>, String> {
+    let k = plane_index(at);
+    let j = [s.j1, s.j2, s.j3, s.j4];
+    let (a, b) = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)][k];
+    let mut x = SVector::<f64, 6>::zeros();
+    x[k] = (j[a] + j[b]) * at.get("spin");
+    Ok(x)
+}
+
+/// The so(4) body with its default inertia.
+pub fn rigid_body_so4() -> Box<dyn CliSystem> {
+    Box::new(Declared::new(RigidBodySo4::default(), &RIGID_BODY_SO4))
+}
+
+/// Manakov's top with its default inertia.
+pub fn manakov_top() -> Box<dyn CliSystem> {
+    Box::new(Declared::new(ManakovTop::default(), &MANAKOV_TOP))
+}
