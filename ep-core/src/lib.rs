@@ -70,7 +70,6 @@ pub use nalgebra;
 /// The attribute that derives and generates a system's equations; see the crate docs.
 pub use ep_macros::euler_poincare;
 
-pub mod declared;
 pub mod diagnostics;
 pub mod error;
 pub mod first_order;
@@ -83,14 +82,19 @@ pub mod self_test;
 pub mod simulation;
 pub mod stability;
 pub mod system;
+pub mod system_info;
 pub mod trajectory;
 
-pub use declared::{AdvectedInfo, EulerPoincare, LegendreInversion, SystemInfo};
+pub use system_info::{AdvectedInfo, EulerPoincare, LegendreInversion, SystemInfo};
+
 pub use error::Error;
 pub use first_order::{FirstOrder, FirstOrderFlow};
 pub use method::Method;
 pub use simulation::Simulation;
 pub use system::{FnField, FnFieldWithJacobian, LiePoisson, VectorField};
+/// The former name of [`system_info`], kept so existing paths resolve.
+#[doc(hidden)]
+pub use system_info as declared;
 pub use trajectory::{Stats, Trajectory};
 
 /// `use ep_core::prelude::*;` brings what a user needs to declare and run a system.

@@ -11,7 +11,7 @@
 //! Each check returns a message describing the first failure, so the generated test can panic
 //! with it. Hidden from the docs: only generated code calls this.
 
-use crate::declared::bracket;
+use crate::system_info::bracket;
 use crate::{EulerPoincare, Method, Simulation};
 use nalgebra::SVector;
 

@@ -15,7 +15,7 @@ use nalgebra::SVector;
 
 use super::compensated::Compensated;
 use super::controller::{self, Decision, Tolerances};
-use super::fixed::all_finite;
+use super::finite::all_finite;
 use super::RunConfig;
 use crate::trajectory::Recorder;
 use crate::{Error, Stats, Trajectory, VectorField};

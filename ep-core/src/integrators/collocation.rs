@@ -8,7 +8,7 @@
 //! ```
 //!
 //! Newton's matrix `I - h A ⊗ J` is decoupled through `A = T Λ T⁻¹` (see
-//! [`tableau`](super::tableau)): per iteration the residual `G = -Z + h (A ⊗ I) F` is transformed
+//! [`gauss_tableau`](super::gauss_tableau)): per iteration the residual `G = -Z + h (A ⊗ I) F` is transformed
 //! with `T⁻¹`, each eigenvalue's `N x N` system `(I - h λ J) w = g` is solved with the LU computed
 //! once at the step's start, and the correction is transformed back with `T`.
 //!
@@ -22,9 +22,9 @@
 
 use nalgebra::{Complex, SVector};
 
+use super::gauss_tableau::GaussTableau;
 use super::lu::Lu;
 use super::newton::{self, Monitor, NewtonSettings, Verdict};
-use super::tableau::GaussTableau;
 use super::FixedStepper;
 use crate::{Error, Stats, VectorField};
 

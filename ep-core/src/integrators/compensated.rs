@@ -10,6 +10,8 @@
 
 use nalgebra::SVector;
 
+use super::finite::all_finite;
+
 /// A state carried together with the rounding error of its last update.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Compensated<const N: usize> {
@@ -47,7 +49,7 @@ impl<const N: usize> Compensated<N> {
     /// Whether every component of the state is finite.
     #[inline]
     pub(crate) fn is_finite(&self) -> bool {
-        super::fixed::all_finite(&self.sum)
+        all_finite(&self.sum)
     }
 }
 

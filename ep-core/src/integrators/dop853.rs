@@ -33,7 +33,7 @@ use super::adaptive::{self, Attempt, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{Decision, Dop853Controller, Tolerances};
 use super::dop853_tableau::{A, B, BHH, C, E5};
-use super::fixed::all_finite;
+use super::finite::all_finite;
 use super::stages::{stage_input, weighted};
 use super::RunConfig;
 use crate::{Error, Stats, Trajectory, VectorField};

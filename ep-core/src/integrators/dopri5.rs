@@ -174,7 +174,7 @@ mod tests {
     use std::cell::Cell;
 
     use super::*;
-    use crate::integrators::fixed::all_finite;
+    use crate::integrators::finite::all_finite;
     use crate::FnField;
 
     /// A nonlinear, non-autonomous field, so that every stage input and time matters.

@@ -6,8 +6,6 @@
 //! integer is the step count, so `t_end = 100, h = 0.1` takes 1000 full steps rather than 1000
 //! steps and a sliver.
 
-use nalgebra::SVector;
-
 use super::compensated::Compensated;
 use super::{FixedStepper, RunConfig};
 use crate::trajectory::Recorder;
@@ -76,29 +74,9 @@ where
     Ok(rec.finish(*stats))
 }
 
-/// Whether every component is finite. Branch-free: `v * 0` is ±0 for a finite `v` and NaN for
-/// an infinite or NaN one, so the sum is 0 exactly when all are finite. This runs after every
-/// step of every method, so it is written to vectorize rather than exit early.
-#[inline]
-pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
-    let mut acc = 0.0;
-    for v in x.iter() {
-        acc += v * 0.0;
-    }
-    acc == 0.0
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn finiteness() {
-        assert!(all_finite(&SVector::<f64, 3>::new(1.0, -1e308, 0.0)));
-        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            assert!(!all_finite(&SVector::<f64, 3>::new(1.0, bad, 0.0)));
-        }
-    }
 
     #[test]
     fn counts_snap_to_integers_and_round_up_otherwise() {

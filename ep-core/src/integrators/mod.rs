@@ -14,12 +14,13 @@
 //!   initial-step heuristic;
 //! - `dop853` and `dop853_tableau`: adaptive Dormand–Prince 8(5,3) (Hairer's DOP853) with its
 //!   combined 5th/3rd-order error estimate and I controller;
-//! - `tableau`: Gauss–Legendre coefficients and the eigen-decomposition of their matrix `A`;
+//! - `gauss_tableau`: Gauss–Legendre coefficients and the eigen-decomposition of their matrix `A`;
 //! - `collocation` and `newton`: the Gauss–Legendre steppers and their simplified Newton
 //!   iteration;
 //! - `lu`: small static LU factorizations (real and complex);
 //! - `stages`: the explicit methods' stage sums, one pass over the nonzero tableau entries;
-//! - `compensated`: Kahan summation of the state update, used by every method.
+//! - `compensated`: Kahan summation of the state update, used by every method;
+//! - `finite`: the branch-free finiteness check every method runs after each step.
 
 pub(crate) mod adaptive;
 pub(crate) mod collocation;
@@ -28,12 +29,17 @@ pub(crate) mod controller;
 pub(crate) mod dop853;
 pub(crate) mod dop853_tableau;
 pub(crate) mod dopri5;
+pub(crate) mod finite;
 pub(crate) mod fixed;
+pub mod gauss_tableau;
 pub(crate) mod lu;
 pub(crate) mod newton;
 pub(crate) mod rk4;
 pub(crate) mod stages;
-pub mod tableau;
+
+/// The former name of [`gauss_tableau`], kept so existing paths resolve.
+#[doc(hidden)]
+pub use gauss_tableau as tableau;
 
 use nalgebra::SVector;
 

@@ -22,7 +22,7 @@
 //! The spatial momentum is `mu_s = Ad*_{g^-1} mu`, i.e. `<mu_s, eta> = <mu, Ad_{g^-1} eta>`, so
 //! in coordinates `mu_s = Ad_g^{-T} mu` ([`spatial_momentum`]; for SO(3) `R^{-T} = R`, so it is
 //! `R Pi`). For a system without advected quantities it is conserved (Noether), and implicit
-//! midpoint with [`Scheme::CayleyMidpoint`](super::Scheme::CayleyMidpoint) keeps it **exactly**
+//! midpoint with [`Scheme::CayleyMidpoint`](super::lifting::Scheme::CayleyMidpoint) keeps it **exactly**
 //! for every Lie–Poisson system, not only the rigid body. With `A = ad_{xi_mid}` (the matrix
 //! of `eta -> [xi_mid, eta]`) one has `ad*_xi mu = A^T mu`, so the midpoint step reads
 //! `(I - h A^T / 2) mu_{n+1} = (I + h A^T / 2) mu_n`. With `Q = cay(h A)`, and since the factors
@@ -41,7 +41,7 @@
 
 use nalgebra::{Matrix3, Matrix4, SMatrix, SVector, Vector3};
 
-use super::Reconstruction;
+use super::lifting::Reconstruction;
 use crate::{groups, Error, EulerPoincare};
 
 /// The adjoint representation `ad(e_i)`, `(ad e_i)_{kj} = c_ij^k`, of a `K`-dimensional algebra
