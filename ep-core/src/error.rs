@@ -56,13 +56,33 @@ pub enum Error {
         min: f64,
     },
 
-    /// The run needed more steps than the configured maximum.
-    #[error("the run exceeded {max_steps} steps at t = {t}")]
+    /// The run needed more steps than the step budget
+    /// ([`Simulation::max_steps`](crate::Simulation::max_steps)).
+    #[error(
+        "the run exceeded max_steps = {max_steps} steps at t = {t}: raise .max_steps(..) if it is meant to be that long, or take fewer steps (a larger dt, looser rtol/atol, a shorter t_end; many rejected adaptive steps mean the problem is stiff for an explicit method: use an implicit one)"
+    )]
     TooManySteps {
         /// Time reached.
         t: f64,
         /// The configured maximum.
         max_steps: usize,
+    },
+
+    /// The run would keep more states than the recording budget
+    /// ([`Simulation::max_recorded`](crate::Simulation::max_recorded)) allows. A fixed-step
+    /// run knows its count before it starts and fails before the first step (`needed` is then
+    /// that count); an adaptive run fails when the budget is full.
+    #[error(
+        "the run {} more than max_recorded = {max_recorded} states (at t = {t}): raise .max_recorded(..), keep fewer states with .record_every(..), or shorten t_end",
+        needed_words(.needed)
+    )]
+    RecordingBudgetExceeded {
+        /// Time reached (the start time when the count was known before the run).
+        t: f64,
+        /// The configured budget, in recorded states.
+        max_recorded: usize,
+        /// The number of states the run would keep, when known before the run.
+        needed: Option<usize>,
     },
 
     /// A named parameter does not exist on a system.
@@ -156,5 +176,13 @@ fn stability_word(unstable: &bool) -> &'static str {
         "unstable"
     } else {
         "spectrally stable"
+    }
+}
+
+/// The start of [`Error::RecordingBudgetExceeded`]'s message.
+fn needed_words(needed: &Option<usize>) -> String {
+    match needed {
+        Some(n) => format!("would keep {n} states,"),
+        None => "needed".to_string(),
     }
 }

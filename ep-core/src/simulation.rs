@@ -16,14 +16,61 @@ use crate::{Error, Method, Stats, Trajectory, VectorField};
 pub const DEFAULT_RTOL: f64 = 1e-8;
 /// Default absolute tolerance of the adaptive method.
 pub const DEFAULT_ATOL: f64 = 1e-10;
-/// Default cap on the number of steps (attempted steps for the adaptive method), so that a
-/// mistaken `dt` fails fast instead of running for hours.
-pub const DEFAULT_MAX_STEPS: usize = 1_000_000_000;
+/// Default step budget: the cap on the number of steps (attempted steps for the adaptive
+/// methods), so that a mistaken `dt` or a stiff problem fails within seconds instead of running
+/// for hours. Raise it with [`Simulation::max_steps`].
+pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
+/// Default recording budget in bytes: a trajectory keeps at most this much (`8 (N + 1)` bytes
+/// per recorded state: the time and the state), i.e. [`default_max_recorded`] states. Raise it
+/// with [`Simulation::max_recorded`].
+pub const DEFAULT_RECORDING_BYTES: usize = 256 << 20;
+/// The smallest relative tolerance an adaptive method accepts, `10 eps` (about `2.2e-15`): each
+/// step rounds at the level of `eps` relative, so a smaller `rtol` cannot be delivered in double
+/// precision, and asking for it only shrinks the steps until the step floor or the step budget
+/// stops the run.
+pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
+
+/// The default recording budget in states for an `N`-dimensional state:
+/// [`DEFAULT_RECORDING_BYTES`] / `(8 (N + 1))` (8.4 million states for `N = 3`).
+pub const fn default_max_recorded(n: usize) -> usize {
+    DEFAULT_RECORDING_BYTES / (8 * (n + 1))
+}
 
 /// Integrate a [`VectorField`] from an initial state. **Pinned.**
 ///
 /// Settings are checked when [`run`](Simulation::run) is called, all at once, and any that is
 /// out of its domain is an [`Error::InvalidSetting`]; nothing panics on user input.
+///
+/// # Budgets: every run is bounded in time and memory
+///
+/// - **Steps**: at most [`max_steps`](Simulation::max_steps) steps ([`DEFAULT_MAX_STEPS`],
+///   10^7; attempted steps, rejections included, for the adaptive methods), else
+///   [`Error::TooManySteps`]. A fixed-step run knows its count `(t_end - t0) / dt` and fails
+///   before the first step.
+/// - **Memory**: at most [`max_recorded`](Simulation::max_recorded) recorded states
+///   ([`default_max_recorded`]`(N)`, i.e. [`DEFAULT_RECORDING_BYTES`] = 256 MiB of states and
+///   times), else [`Error::RecordingBudgetExceeded`]. A fixed-step run knows how many states it
+///   will keep and fails before the first step; an adaptive run fails when the budget is full.
+///   The buffers never grow past the budget. Keep fewer states with
+///   [`record_every`](Simulation::record_every).
+/// - **Tolerances** an adaptive method cannot deliver are rejected up front: `rtol` must be at
+///   least [`MIN_RTOL`] (`10 eps`).
+///
+/// ```
+/// use ep_core::prelude::*;
+/// use ep_core::FnField;
+///
+/// let osc = FnField::new(|_t, x: &SVector<f64, 2>| SVector::<f64, 2>::new(x[1], -x[0]));
+/// let x0 = SVector::<f64, 2>::new(1.0, 0.0);
+/// // 10^6 steps would keep 10^6 + 1 states: over a budget of 1000, refused before any work.
+/// let sim = Simulation::new(&osc, x0).method(Method::Rk4).dt(1e-6).t_end(1.0);
+/// let err = sim.max_recorded(1000).run().unwrap_err();
+/// assert!(matches!(err, Error::RecordingBudgetExceeded { needed: Some(1_000_001), .. }));
+/// assert!(err.to_string().contains("record_every"));
+/// // Keeping every 1000th step fits.
+/// assert_eq!(sim.max_recorded(1001).record_every(1000).run()?.len(), 1001);
+/// # Ok::<(), ep_core::Error>(())
+/// ```
 ///
 /// ```
 /// use ep_core::prelude::*;
@@ -60,6 +107,7 @@ pub struct Simulation<'a, F: ?Sized, const N: usize> {
     atol: f64,
     record_every: usize,
     max_steps: usize,
+    max_recorded: usize,
     newton_tolerance: f64,
     max_newton_iterations: usize,
 }
@@ -88,6 +136,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
             atol: DEFAULT_ATOL,
             record_every: 1,
             max_steps: DEFAULT_MAX_STEPS,
+            max_recorded: default_max_recorded(N),
             newton_tolerance: DEFAULT_TOLERANCE,
             max_newton_iterations: DEFAULT_MAX_ITERATIONS,
         }
@@ -134,10 +183,20 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
         self
     }
 
-    /// Cap on the number of steps ([`DEFAULT_MAX_STEPS`] by default); a fixed-step run that
-    /// would need more fails before it starts, with [`Error::TooManySteps`].
+    /// The step budget: cap on the number of steps ([`DEFAULT_MAX_STEPS`] by default;
+    /// attempted steps for an adaptive method); a fixed-step run that would need more fails
+    /// before it starts, with [`Error::TooManySteps`].
     pub fn max_steps(mut self, n: usize) -> Self {
         self.max_steps = n;
+        self
+    }
+
+    /// The recording budget: the most states the trajectory may keep, the initial and final
+    /// ones included ([`default_max_recorded`]`(N)` by default, 256 MiB; at least 2). A run
+    /// that would keep more fails with [`Error::RecordingBudgetExceeded`], before it starts
+    /// when the count is known (fixed step).
+    pub fn max_recorded(mut self, n: usize) -> Self {
+        self.max_recorded = n;
         self
     }
 
@@ -199,6 +258,15 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
         if !(self.rtol.is_finite() && self.rtol > 0.0) {
             return Err(Error::invalid("rtol", self.rtol, "must be finite and > 0"));
         }
+        if self.rtol < MIN_RTOL {
+            return Err(Error::invalid(
+                "rtol",
+                self.rtol,
+                format!(
+                    "must be >= {MIN_RTOL:e} (10 eps): a smaller relative tolerance cannot be delivered in double precision"
+                ),
+            ));
+        }
         if !(self.atol.is_finite() && self.atol > 0.0) {
             return Err(Error::invalid("atol", self.atol, "must be finite and > 0"));
         }
@@ -207,6 +275,13 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
         }
         if self.max_steps == 0 {
             return Err(Error::invalid("max_steps", 0, "must be >= 1"));
+        }
+        if self.max_recorded < 2 {
+            return Err(Error::invalid(
+                "max_recorded",
+                self.max_recorded,
+                "must be >= 2 (the initial and the final state are always kept)",
+            ));
         }
         if !(self.newton_tolerance.is_finite() && self.newton_tolerance > 0.0) {
             return Err(Error::invalid(
@@ -228,6 +303,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
             atol: self.atol,
             record_every: self.record_every,
             max_steps: self.max_steps,
+            max_recorded: self.max_recorded,
             newton: NewtonSettings {
                 tolerance: self.newton_tolerance,
                 max_iterations: self.max_newton_iterations,
@@ -240,7 +316,8 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
     /// Errors: [`Error::InvalidSetting`] for any setting out of its domain (before any step is
     /// taken); [`Error::NonFiniteState`] when the state overflows; [`Error::NewtonDidNotConverge`]
     /// or [`Error::Singular`] when an implicit step cannot be solved; [`Error::StepSizeTooSmall`]
-    /// when the adaptive method hits its step floor; [`Error::TooManySteps`].
+    /// when the adaptive method hits its step floor; [`Error::TooManySteps`] and
+    /// [`Error::RecordingBudgetExceeded`] when a budget is exceeded (see the type's docs).
     pub fn run(&self) -> Result<Trajectory<N>, Error> {
         let cfg = self.validate()?;
         let start = Instant::now();

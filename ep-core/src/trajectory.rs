@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use nalgebra::SVector;
 
-use crate::Method;
+use crate::{Error, Method};
 
 /// What a run cost. Counters are totals over the run, including rejected steps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -132,13 +132,15 @@ impl<const N: usize> Trajectory<N> {
     }
 }
 
-/// Builds a [`Trajectory`] while a run proceeds, applying the `record_every` rule in one place
-/// so every integrator records the same way.
+/// Builds a [`Trajectory`] while a run proceeds, applying the `record_every` rule and the
+/// recording budget in one place so every integrator records the same way.
 pub(crate) struct Recorder<const N: usize> {
     every: usize,
     /// Accepted steps until the next multiple of `every` (a countdown instead of `step % every`,
     /// which would put an integer division in every step of the cheapest integrators).
     countdown: usize,
+    /// The most states the trajectory may hold ([`Simulation::max_recorded`](crate::Simulation::max_recorded)).
+    max_recorded: usize,
     traj: Trajectory<N>,
 }
 
@@ -146,47 +148,90 @@ pub(crate) struct Recorder<const N: usize> {
 /// giant allocation before the run has even started.
 const MAX_RESERVE: usize = 1 << 16;
 
+/// The number of states a fixed-step run of `steps` steps keeps with `record_every = every`:
+/// the initial state, every `every`-th step, and the last step if it is not one of those.
+pub(crate) fn recorded_count(steps: usize, every: usize) -> usize {
+    1 + steps / every + usize::from(steps % every != 0)
+}
+
 impl<const N: usize> Recorder<N> {
-    /// Start recording at `(t0, x0)`; `expected_steps` (if known) sizes the buffers.
+    /// Start recording at `(t0, x0)`; `expected_steps` (if known) sizes the buffers and, when
+    /// the run would keep more than `max_recorded` states, fails before any step is taken.
     pub(crate) fn new(
         method: Method,
         every: usize,
+        max_recorded: usize,
         t0: f64,
         x0: SVector<f64, N>,
         expected_steps: Option<usize>,
-    ) -> Self {
+    ) -> Result<Self, Error> {
+        if let Some(n) = expected_steps {
+            let needed = recorded_count(n, every);
+            if needed > max_recorded {
+                return Err(Error::RecordingBudgetExceeded {
+                    t: t0,
+                    max_recorded,
+                    needed: Some(needed),
+                });
+            }
+        }
         let cap = expected_steps
-            .map(|n| n / every + 2)
+            .map(|n| recorded_count(n, every))
             .unwrap_or(64)
-            .min(MAX_RESERVE);
+            .min(MAX_RESERVE)
+            .min(max_recorded);
         let mut times = Vec::with_capacity(cap);
         let mut states = Vec::with_capacity(cap);
         times.push(t0);
         states.push(x0);
-        Recorder {
+        Ok(Recorder {
             every,
             countdown: every,
+            max_recorded,
             traj: Trajectory {
                 method,
                 times,
                 states,
                 stats: Stats::default(),
             },
-        }
+        })
     }
 
     /// Offer the state after the next accepted step (call once per accepted step, in order);
     /// kept when its 1-based index is a multiple of `record_every` or `last` is set.
+    /// [`Error::RecordingBudgetExceeded`] when it should be kept and the budget is full.
     #[inline]
-    pub(crate) fn offer(&mut self, t: f64, x: &SVector<f64, N>, last: bool) {
+    pub(crate) fn offer(&mut self, t: f64, x: &SVector<f64, N>, last: bool) -> Result<(), Error> {
         self.countdown -= 1;
         if self.countdown == 0 || last {
             if self.countdown == 0 {
                 self.countdown = self.every;
             }
-            self.traj.times.push(t);
-            self.traj.states.push(*x);
+            self.push(t, x)?;
         }
+        Ok(())
+    }
+
+    /// Keep `(t, x)`, growing the buffers at most to the budget (doubling, but never past
+    /// `max_recorded`, so the memory held stays within the budget).
+    #[inline]
+    fn push(&mut self, t: f64, x: &SVector<f64, N>) -> Result<(), Error> {
+        let len = self.traj.states.len();
+        if len >= self.max_recorded {
+            return Err(Error::RecordingBudgetExceeded {
+                t,
+                max_recorded: self.max_recorded,
+                needed: None,
+            });
+        }
+        if len == self.traj.states.capacity() {
+            let extra = len.max(64).min(self.max_recorded - len);
+            self.traj.states.reserve_exact(extra);
+            self.traj.times.reserve_exact(extra);
+        }
+        self.traj.times.push(t);
+        self.traj.states.push(*x);
+        Ok(())
     }
 
     /// Finish with the run's statistics.

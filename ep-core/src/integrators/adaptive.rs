@@ -77,7 +77,14 @@ pub(crate) fn run<P: EmbeddedPair<N>, F: VectorField<N> + ?Sized, const N: usize
     cfg: &RunConfig<N>,
     stats: &mut Stats,
 ) -> Result<Trajectory<N>, Error> {
-    let mut rec = Recorder::new(cfg.method, cfg.record_every, cfg.t0, cfg.x0, None);
+    let mut rec = Recorder::new(
+        cfg.method,
+        cfg.record_every,
+        cfg.max_recorded,
+        cfg.t0,
+        cfg.x0,
+        None,
+    )?;
     let span = cfg.t_end - cfg.t0;
     if span <= 0.0 {
         return Ok(rec.finish(*stats));
@@ -130,7 +137,7 @@ pub(crate) fn run<P: EmbeddedPair<N>, F: VectorField<N> + ?Sized, const N: usize
                 k1 = trial.k_next;
                 stats.steps += 1;
                 t = t_new;
-                rec.offer(t, x.value(), last);
+                rec.offer(t, x.value(), last)?;
                 if last {
                     return Ok(rec.finish(*stats));
                 }

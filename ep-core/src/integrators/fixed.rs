@@ -52,7 +52,14 @@ where
     S: FixedStepper<N>,
 {
     let n = step_count(cfg.t0, cfg.t_end, h, cfg.max_steps)?;
-    let mut rec = Recorder::new(cfg.method, cfg.record_every, cfg.t0, cfg.x0, Some(n));
+    let mut rec = Recorder::new(
+        cfg.method,
+        cfg.record_every,
+        cfg.max_recorded,
+        cfg.t0,
+        cfg.x0,
+        Some(n),
+    )?;
     let mut x = Compensated::new(cfg.x0);
     let mut t = cfg.t0;
     for k in 1..=n {
@@ -68,7 +75,7 @@ where
             return Err(Error::NonFiniteState { t, step: k });
         }
         stats.steps = k;
-        rec.offer(t_next, x.value(), last);
+        rec.offer(t_next, x.value(), last)?;
         t = t_next;
     }
     Ok(rec.finish(*stats))

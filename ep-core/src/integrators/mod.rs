@@ -59,6 +59,7 @@ pub(crate) struct RunConfig<const N: usize> {
     pub(crate) atol: f64,
     pub(crate) record_every: usize,
     pub(crate) max_steps: usize,
+    pub(crate) max_recorded: usize,
     pub(crate) newton: newton::NewtonSettings,
 }
 
