@@ -70,8 +70,10 @@ pub use nalgebra;
 /// The attribute that derives and generates a system's equations; see the crate docs.
 pub use ep_macros::euler_poincare;
 
+pub(crate) mod dense;
 pub mod diagnostics;
 pub mod error;
+pub mod events;
 pub mod first_order;
 pub mod groups;
 pub mod integrators;
@@ -80,6 +82,7 @@ pub mod reconstruction;
 #[doc(hidden)]
 pub mod self_test;
 pub mod simulation;
+pub mod simulation_with_events;
 pub mod stability;
 pub mod system;
 pub mod system_info;
@@ -88,14 +91,16 @@ pub mod trajectory;
 pub use system_info::{AdvectedInfo, EulerPoincare, LegendreInversion, SystemInfo};
 
 pub use error::Error;
+pub use events::{Direction, Event};
 pub use first_order::{FirstOrder, FirstOrderFlow};
 pub use method::Method;
 pub use simulation::Simulation;
+pub use simulation_with_events::SimulationWithEvents;
 pub use system::{FnField, FnFieldWithJacobian, LiePoisson, VectorField};
 /// The former name of [`system_info`], kept so existing paths resolve.
 #[doc(hidden)]
 pub use system_info as declared;
-pub use trajectory::{Stats, Trajectory};
+pub use trajectory::{EventHit, Stats, Trajectory};
 
 /// `use ep_core::prelude::*;` brings what a user needs to declare and run a system.
 pub mod prelude {

@@ -9,6 +9,8 @@ use crate::integrators::collocation::Collocation;
 use crate::integrators::gauss_tableau::GaussTableau;
 use crate::integrators::newton::{NewtonSettings, DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE};
 use crate::integrators::rk4::Rk4;
+use crate::events::{Event, EventWatcher};
+use crate::integrators::observer::{StepObserver, Unobserved};
 use crate::integrators::{dop853, dopri5, fixed, RunConfig};
 use crate::{Error, Method, Stats, Trajectory, VectorField};
 
@@ -108,6 +110,7 @@ pub struct Simulation<'a, F: ?Sized, const N: usize> {
     record_every: usize,
     max_steps: usize,
     max_recorded: usize,
+    dense_output: bool,
     newton_tolerance: f64,
     max_newton_iterations: usize,
 }
@@ -137,6 +140,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
             record_every: 1,
             max_steps: DEFAULT_MAX_STEPS,
             max_recorded: default_max_recorded(N),
+            dense_output: false,
             newton_tolerance: DEFAULT_TOLERANCE,
             max_newton_iterations: DEFAULT_MAX_ITERATIONS,
         }
@@ -197,6 +201,23 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
     /// when the count is known (fixed step).
     pub fn max_recorded(mut self, n: usize) -> Self {
         self.max_recorded = n;
+        self
+    }
+
+    /// Store every step's interpolant, so that [`Trajectory::at`] can evaluate the solution at
+    /// any time of the run (default off). Costs memory (counted against
+    /// [`max_recorded`](Self::max_recorded) as 9 states per step) and, per step, the dense
+    /// output's own price: nothing for Gauss4/Gauss6, two evaluations for RK4 and the midpoint
+    /// rule, the step's stages again for Dopri5 (5) and Dop853 (14).
+    pub fn dense_output(mut self, on: bool) -> Self {
+        self.dense_output = on;
+        self
+    }
+
+    /// Replace the initial state (to run the same settings from many initial conditions, e.g.
+    /// for a Poincaré section; see also [`run_from`](Self::run_from)).
+    pub fn initial_state(mut self, x0: SVector<f64, N>) -> Self {
+        self.x0 = x0;
         self
     }
 
@@ -319,25 +340,49 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
     /// when the adaptive method hits its step floor; [`Error::TooManySteps`] and
     /// [`Error::RecordingBudgetExceeded`] when a budget is exceeded (see the type's docs).
     pub fn run(&self) -> Result<Trajectory<N>, Error> {
+        if self.dense_output {
+            self.run_with_events(&[])
+        } else {
+            self.run_watched(&mut Unobserved)
+        }
+    }
+
+    /// [`run`](Self::run) from another initial state, with the same settings.
+    pub fn run_from(&self, x0: SVector<f64, N>) -> Result<Trajectory<N>, Error> {
+        self.initial_state(x0).run()
+    }
+
+    /// Run watched for `events` (and dense output, if set), and attach what was found.
+    pub(crate) fn run_with_events(&self, events: &[Event<'_, N>]) -> Result<Trajectory<N>, Error> {
+        let mut watcher = EventWatcher::new(events, self.dense_output, self.max_recorded);
+        let mut traj = self.run_watched(&mut watcher)?;
+        traj.events = watcher.hits;
+        traj.dense = watcher.dense.unwrap_or_default();
+        Ok(traj)
+    }
+
+    /// Validate, then dispatch once: each arm runs a loop monomorphized for its stepper, its
+    /// field and its observer.
+    fn run_watched<O: StepObserver<N>>(&self, obs: &mut O) -> Result<Trajectory<N>, Error> {
         let cfg = self.validate()?;
         let start = Instant::now();
         let mut stats = Stats::default();
-        // Dispatch once: each arm runs a loop monomorphized for its stepper and field.
+        let (field, h) = (self.field, fixed_dt(&cfg));
         let mut traj = match cfg.method {
-            Method::Rk4 => fixed::run(self.field, &mut Rk4, &cfg, fixed_dt(&cfg), &mut stats),
-            Method::Dopri5 => dopri5::run(self.field, &cfg, &mut stats),
-            Method::Dop853 => dop853::run(self.field, &cfg, &mut stats),
+            Method::Rk4 => fixed::run(field, &mut Rk4, &cfg, h, &mut stats, obs),
+            Method::Dopri5 => dopri5::run(field, &cfg, &mut stats, obs),
+            Method::Dop853 => dop853::run(field, &cfg, &mut stats, obs),
             Method::ImplicitMidpoint => {
                 let mut s = Collocation::<N, 1>::new(GaussTableau::cached_midpoint(), cfg.newton);
-                fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
             Method::Gauss4 => {
                 let mut s = Collocation::<N, 2>::new(GaussTableau::cached_gauss4(), cfg.newton);
-                fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
             Method::Gauss6 => {
                 let mut s = Collocation::<N, 3>::new(GaussTableau::cached_gauss6(), cfg.newton);
-                fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
         }?;
         traj.stats_mut().wall_time = start.elapsed();

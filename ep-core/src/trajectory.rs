@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use nalgebra::SVector;
 
+use crate::dense::StepPolynomial;
 use crate::{Error, Method};
 
 /// What a run cost. Counters are totals over the run, including rejected steps.
@@ -64,14 +65,30 @@ impl fmt::Display for Stats {
     }
 }
 
+/// One located event: the event's name, the time of the crossing and the interpolated state
+/// there. **Pinned** (public fields).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventHit<const N: usize> {
+    /// The name given to [`Event::new`](crate::Event::new).
+    pub name: &'static str,
+    /// The time of the crossing, refined on the step's dense output.
+    pub t: f64,
+    /// The state at `t`, from the step's dense output.
+    pub x: SVector<f64, N>,
+}
+
 /// The recorded states of a run: the initial state, every `record_every`-th accepted step, and
-/// always the final state. **Pinned** (`times`, `states`, `last`, `stats`).
+/// always the final state (at `t_end`, or at a terminal event). **Pinned** (`times`, `states`,
+/// `last`, `stats`, `events`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory<const N: usize> {
     method: Method,
     times: Vec<f64>,
     states: Vec<SVector<f64, N>>,
     stats: Stats,
+    pub(crate) events: Vec<EventHit<N>>,
+    /// Every step's interpolant, when the run stored dense output.
+    pub(crate) dense: Vec<StepPolynomial<N>>,
 }
 
 impl<const N: usize> Trajectory<N> {
@@ -129,6 +146,59 @@ impl<const N: usize> Trajectory<N> {
     /// `(t, x)` pairs in order.
     pub fn iter(&self) -> impl Iterator<Item = (f64, &SVector<f64, N>)> {
         self.times.iter().copied().zip(self.states.iter())
+    }
+
+    /// The located events, in time order. **Pinned.**
+    pub fn events(&self) -> &[EventHit<N>] {
+        &self.events
+    }
+
+    /// The state at any time `t` of the run, from the dense output of the step that contains
+    /// it (the method's continuous extension: order 4 for Dopri5, 7 for Dop853, the collocation
+    /// polynomial for Gauss4/Gauss6, cubic Hermite for RK4 and the midpoint rule). Needs a run
+    /// with [`Simulation::dense_output`](crate::Simulation::dense_output); `t` must lie in
+    /// `[t0, last_time]`.
+    ///
+    /// ```
+    /// use ep_core::prelude::*;
+    /// use ep_core::FnField;
+    /// let osc = FnField::new(|_t, x: &SVector<f64, 2>| SVector::<f64, 2>::new(x[1], -x[0]));
+    /// let traj = Simulation::new(&osc, SVector::<f64, 2>::new(1.0, 0.0))
+    ///     .method(Method::Dop853)
+    ///     .tolerance(1e-12, 1e-14)
+    ///     .t_end(10.0)
+    ///     .dense_output(true)
+    ///     .run()?;
+    /// // Between the steps, to the tolerance: cos t.
+    /// assert!((traj.at(2.345)?[0] - 2.345f64.cos()).abs() < 1e-10);
+    /// assert!(traj.at(11.0).is_err());
+    /// # Ok::<(), ep_core::Error>(())
+    /// ```
+    pub fn at(&self, t: f64) -> Result<SVector<f64, N>, Error> {
+        let (first, last) = (self.times[0], self.last_time());
+        if !(t >= first && t <= last) {
+            return Err(Error::invalid(
+                "t",
+                t,
+                format!("must lie in the run's interval [{first}, {last}]"),
+            ));
+        }
+        if t == last {
+            return Ok(*self.last());
+        }
+        if self.dense.is_empty() {
+            return Err(Error::invalid(
+                "dense_output",
+                "off",
+                "Trajectory::at needs a run with .dense_output(true)",
+            ));
+        }
+        // The first step that ends after t (steps are contiguous and increasing).
+        let k = self
+            .dense
+            .partition_point(|p| p.t1() <= t)
+            .min(self.dense.len() - 1);
+        Ok(self.dense[k].at(t))
     }
 }
 
@@ -193,6 +263,8 @@ impl<const N: usize> Recorder<N> {
                 times,
                 states,
                 stats: Stats::default(),
+                events: Vec::new(),
+                dense: Vec::new(),
             },
         })
     }

@@ -16,7 +16,9 @@ use nalgebra::SVector;
 use super::compensated::Compensated;
 use super::controller::{self, Decision, Tolerances};
 use super::finite::all_finite;
+use super::observer::StepObserver;
 use super::RunConfig;
+use crate::dense::StepPolynomial;
 use crate::trajectory::Recorder;
 use crate::{Error, Stats, Trajectory, VectorField};
 
@@ -59,6 +61,22 @@ pub(crate) trait EmbeddedPair<const N: usize> {
 
     /// Accept or reject a step of size `h` with error norm `err`, and the next step size.
     fn decide(&mut self, h: f64, err: f64) -> Decision;
+
+    /// The method's continuous extension over an accepted `step` from `x0` (first stage `k1`)
+    /// to `x1` (whose derivative is `k_next`). The stages are recomputed (bit for bit the
+    /// step's own), so a run pays for them only on steps where an event changes sign or when
+    /// dense output is stored; counts its evaluations in `stats`.
+    #[allow(clippy::too_many_arguments)]
+    fn dense<F: VectorField<N> + ?Sized>(
+        &self,
+        field: &F,
+        step: Step,
+        x0: &SVector<f64, N>,
+        x1: &SVector<f64, N>,
+        k1: &SVector<f64, N>,
+        k_next: &SVector<f64, N>,
+        stats: &mut Stats,
+    ) -> StepPolynomial<N>;
 }
 
 /// The tolerances of a run.
@@ -69,14 +87,21 @@ pub(crate) fn tolerances<const N: usize>(cfg: &RunConfig<N>) -> Tolerances {
     }
 }
 
-/// Run `pair` over `[t0, t_end]`.
+/// Run `pair` over `[t0, t_end]`; `observer` sees every accepted step and may stop the run
+/// early (a terminal event).
 #[inline(always)]
-pub(crate) fn run<P: EmbeddedPair<N>, F: VectorField<N> + ?Sized, const N: usize>(
+pub(crate) fn run<P, F, O, const N: usize>(
     mut pair: P,
     field: &F,
     cfg: &RunConfig<N>,
     stats: &mut Stats,
-) -> Result<Trajectory<N>, Error> {
+    observer: &mut O,
+) -> Result<Trajectory<N>, Error>
+where
+    P: EmbeddedPair<N>,
+    F: VectorField<N> + ?Sized,
+    O: StepObserver<N>,
+{
     let mut rec = Recorder::new(
         cfg.method,
         cfg.record_every,
@@ -91,6 +116,9 @@ pub(crate) fn run<P: EmbeddedPair<N>, F: VectorField<N> + ?Sized, const N: usize
     }
     let mut x = Compensated::new(cfg.x0);
     let mut t = cfg.t0;
+    if O::ACTIVE {
+        observer.start(t, x.value());
+    }
     let mut k1 = field.derivative(t, x.value());
     stats.evaluations += 1;
     if !all_finite(&k1) {
@@ -133,9 +161,21 @@ pub(crate) fn run<P: EmbeddedPair<N>, F: VectorField<N> + ?Sized, const N: usize
         let trial = pair.attempt(field, step, &x, &k1, stats);
         match pair.decide(h_try, trial.err) {
             Decision::Accept(h_new) => {
+                let (x_prev, k1_prev) = (*x.value(), k1);
                 x = trial.x1;
                 k1 = trial.k_next;
                 stats.steps += 1;
+                if O::ACTIVE {
+                    let x1 = *x.value();
+                    let p = &pair;
+                    let stop = observer.step(t, &x_prev, t_new, &x1, || {
+                        p.dense(field, step, &x_prev, &x1, &k1_prev, &k1, stats)
+                    })?;
+                    if let Some((t_stop, x_stop)) = stop {
+                        rec.offer(t_stop, &x_stop, true)?;
+                        return Ok(rec.finish(*stats));
+                    }
+                }
                 t = t_new;
                 rec.offer(t, x.value(), last)?;
                 if last {

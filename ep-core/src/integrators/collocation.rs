@@ -25,7 +25,8 @@ use nalgebra::{Complex, SVector};
 use super::gauss_tableau::GaussTableau;
 use super::lu::Lu;
 use super::newton::{self, Monitor, NewtonSettings, Verdict};
-use super::FixedStepper;
+use super::{hermite_dense, FixedStepper};
+use crate::dense::StepPolynomial;
 use crate::{Error, Stats, VectorField};
 
 /// The Gauss–Legendre stepper with `S` stages for states of size `N`.
@@ -246,5 +247,23 @@ impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
             increment += f[i] * (h * b[i]);
         }
         Ok(increment)
+    }
+
+    /// The collocation polynomial (degree `S`, through `x0` and the stage values; no
+    /// evaluations) for `S >= 2`; the midpoint rule's is a straight line, so it gets the cubic
+    /// Hermite interpolant instead (two evaluations).
+    fn dense<F: VectorField<N> + ?Sized>(
+        &self,
+        field: &F,
+        t: f64,
+        h: f64,
+        x0: &SVector<f64, N>,
+        x1: &SVector<f64, N>,
+        stats: &mut Stats,
+    ) -> StepPolynomial<N> {
+        match &self.previous {
+            Some((z, _)) if S >= 2 => StepPolynomial::from_collocation(t, h, x0, z, self.tableau.c()),
+            _ => hermite_dense(field, t, h, x0, x1, stats),
+        }
     }
 }

@@ -32,10 +32,12 @@ use nalgebra::SVector;
 use super::adaptive::{self, Attempt, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{Decision, Dop853Controller, Tolerances};
-use super::dop853_tableau::{A, B, BHH, C, E5};
+use super::dop853_tableau::{A, A14, A15, A16, B, BHH, C, DENSE_C, DENSE_D, E5};
 use super::finite::all_finite;
+use super::observer::StepObserver;
 use super::stages::{stage_input, weighted};
 use super::RunConfig;
+use crate::dense::StepPolynomial;
 use crate::{Error, Stats, Trajectory, VectorField};
 
 /// The order of the local error the initial-step heuristic assumes (`IORD = 8` in DOP853).
@@ -50,18 +52,15 @@ struct Trial<const N: usize> {
     err: f64,
 }
 
-/// The 12 stages from `(t, x)` with step `h` (`k1 = f(t, x)` given), the new state, and the error
-/// norm of `dop853.f` (NaN or infinite when a stage was).
+/// The 12 stages `k1..k12` of a step from `(t, x0)` with step `h` (`k1 = f(t, x0)` given).
 #[inline(always)]
-fn trial<F: VectorField<N> + ?Sized, const N: usize>(
+fn stages<F: VectorField<N> + ?Sized, const N: usize>(
     field: &F,
     t: f64,
     h: f64,
-    x: &Compensated<N>,
+    x0: &SVector<f64, N>,
     k1: &SVector<f64, N>,
-    tol: Tolerances,
-) -> Trial<N> {
-    let x0 = x.value();
+) -> [SVector<f64, N>; 12] {
     let k2 = field.derivative(t + C[1] * h, &stage_input!(x0, h; A[1][0], k1));
     let k3 = field.derivative(t + C[2] * h, &stage_input!(x0, h; A[2][0], k1; A[2][1], k2));
     let k4 = field.derivative(t + C[3] * h, &stage_input!(x0, h; A[3][0], k1; A[3][2], k3));
@@ -101,6 +100,22 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
         &stage_input!(x0, h; A[11][0], k1; A[11][3], k4; A[11][4], k5; A[11][5], k6;
             A[11][6], k7; A[11][7], k8; A[11][8], k9; A[11][9], k10; A[11][10], k11),
     );
+    [*k1, k2, k3, k4, k5, k6, k7, k8, k9, k10, k11, k12]
+}
+
+/// The 12 stages from `(t, x)` with step `h` (`k1 = f(t, x)` given), the new state, and the error
+/// norm of `dop853.f` (NaN or infinite when a stage was).
+#[inline(always)]
+fn trial<F: VectorField<N> + ?Sized, const N: usize>(
+    field: &F,
+    t: f64,
+    h: f64,
+    x: &Compensated<N>,
+    k1: &SVector<f64, N>,
+    tol: Tolerances,
+) -> Trial<N> {
+    let x0 = x.value();
+    let [_, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = stages(field, t, h, x0, k1);
     // The 8th-order weights (b_2..b_5 = 0), shared by the update and the 3rd-order estimator.
     let slope = SVector::<f64, N>::from_fn(|i, _| {
         weighted!(i; B[0], k1; B[5], k6; B[6], k7; B[7], k8; B[8], k9; B[9], k10; B[10], k11;
@@ -174,19 +189,67 @@ impl<const N: usize> EmbeddedPair<N> for Dop853 {
     fn decide(&mut self, h: f64, err: f64) -> Decision {
         self.controller.decide(h, err)
     }
+
+    /// CONTD8: order-7 continuous extension from the 12 stages (recomputed), the FSAL stage 13
+    /// and three more stages; 14 evaluations.
+    fn dense<F: VectorField<N> + ?Sized>(
+        &self,
+        field: &F,
+        step: Step,
+        x0: &SVector<f64, N>,
+        x1: &SVector<f64, N>,
+        k1: &SVector<f64, N>,
+        k13: &SVector<f64, N>,
+        stats: &mut Stats,
+    ) -> StepPolynomial<N> {
+        let (t, h) = (step.t, step.h);
+        let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = stages(field, t, h, x0, k1);
+        let k13 = *k13;
+        let a = A14;
+        let k14 = field.derivative(
+            t + DENSE_C[0] * h,
+            &stage_input!(x0, h; a[0], k1; a[1], k7; a[2], k8; a[3], k9; a[4], k10; a[5], k11;
+                a[6], k12; a[7], k13),
+        );
+        let a = A15;
+        let k15 = field.derivative(
+            t + DENSE_C[1] * h,
+            &stage_input!(x0, h; a[0], k1; a[1], k6; a[2], k7; a[3], k8; a[4], k11; a[5], k12;
+                a[6], k13; a[7], k14),
+        );
+        let a = A16;
+        let k16 = field.derivative(
+            t + DENSE_C[2] * h,
+            &stage_input!(x0, h; a[0], k1; a[1], k6; a[2], k7; a[3], k8; a[4], k9; a[5], k13;
+                a[6], k14; a[7], k15),
+        );
+        stats.evaluations += TRIAL_EVALUATIONS + 3;
+        let d = x1 - x0;
+        let bspl = k1 * h - d;
+        let r4 = d - k13 * h - bspl;
+        let r = |w: &[f64; 12]| {
+            SVector::<f64, N>::from_fn(|i, _| {
+                h * weighted!(i; w[0], k1; w[1], k6; w[2], k7; w[3], k8; w[4], k9; w[5], k10;
+                    w[6], k11; w[7], k12; w[8], k13; w[9], k14; w[10], k15; w[11], k16)
+            })
+        };
+        let [d4, d5, d6, d7] = &DENSE_D;
+        StepPolynomial::from_nested(t, h, &[*x0, d, bspl, r4, r(d4), r(d5), r(d6), r(d7)])
+    }
 }
 
-/// Run DOP853 over `[t0, t_end]`.
-pub(crate) fn run<F: VectorField<N> + ?Sized, const N: usize>(
+/// Run DOP853 over `[t0, t_end]`, watched by `observer`.
+pub(crate) fn run<F: VectorField<N> + ?Sized, O: StepObserver<N>, const N: usize>(
     field: &F,
     cfg: &RunConfig<N>,
     stats: &mut Stats,
+    observer: &mut O,
 ) -> Result<Trajectory<N>, Error> {
     let pair = Dop853 {
         tol: adaptive::tolerances(cfg),
         controller: Dop853Controller::new(),
     };
-    adaptive::run(pair, field, cfg, stats)
+    adaptive::run(pair, field, cfg, stats, observer)
 }
 
 #[cfg(test)]

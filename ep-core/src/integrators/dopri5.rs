@@ -17,8 +17,10 @@ use nalgebra::SVector;
 use super::adaptive::{self, Attempt, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{self, Decision, PiController, Tolerances};
+use super::observer::StepObserver;
 use super::stages::{stage_input, weighted};
 use super::RunConfig;
+use crate::dense::StepPolynomial;
 use crate::{Error, Stats, Trajectory, VectorField};
 
 // Butcher tableau (Dormand & Prince 1980; Hairer, Nørsett & Wanner I, Table II.5.2).
@@ -54,6 +56,13 @@ const E4: f64 = 71.0 / 1920.0;
 const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
+// Dense output of order 4 (Shampine 1986, as in DOPRI5's CONTD5): `rcont5 = h sum_j d_j k_j`.
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
 
 /// Evaluations of a trial step: stages 2..=7 (the first is the previous step's last).
 const TRIAL_EVALUATIONS: usize = 6;
@@ -91,6 +100,31 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     tol: Tolerances,
 ) -> Trial<N> {
     let x0 = x.value();
+    let [k3, k4, k5, k6] = inner_stages(field, t, h, x0, k1);
+    // b2 = e2 = 0: k2 enters neither the update nor the error estimate.
+    let increment =
+        SVector::<f64, N>::from_fn(|i, _| h * weighted!(i; B1, k1; B3, k3; B4, k4; B5, k5; B6, k6));
+    let mut x1 = *x;
+    x1.add(&increment);
+    let k7 = field.derivative(t + h, x1.value());
+    let estimate = SVector::<f64, N>::from_fn(|i, _| {
+        h * weighted!(i; E1, k1; E3, k3; E4, k4; E5, k5; E6, k6; E7, k7)
+    });
+    let norm = controller::error_norm(&estimate, x0, x1.value(), tol.rtol, tol.atol);
+    let err = if x1.is_finite() { norm } else { f64::NAN };
+    Trial { x1, k7, err }
+}
+
+/// Stages 2..=6 of a step from `(t, x0)` (`k1 = f(t, x0)` given); returns `k3..k6` (`k2` has
+/// weight zero in the update, the estimate and the dense output).
+#[inline(always)]
+fn inner_stages<F: VectorField<N> + ?Sized, const N: usize>(
+    field: &F,
+    t: f64,
+    h: f64,
+    x0: &SVector<f64, N>,
+    k1: &SVector<f64, N>,
+) -> [SVector<f64, N>; 4] {
     // One term: `h a21` folded into one coefficient, one multiplication per component.
     let h21 = h * A21;
     let k2 = field.derivative(
@@ -107,18 +141,7 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
         t + h,
         &stage_input!(x0, h; A61, k1; A62, k2; A63, k3; A64, k4; A65, k5),
     );
-    // b2 = e2 = 0: k2 enters neither the update nor the error estimate.
-    let increment =
-        SVector::<f64, N>::from_fn(|i, _| h * weighted!(i; B1, k1; B3, k3; B4, k4; B5, k5; B6, k6));
-    let mut x1 = *x;
-    x1.add(&increment);
-    let k7 = field.derivative(t + h, x1.value());
-    let estimate = SVector::<f64, N>::from_fn(|i, _| {
-        h * weighted!(i; E1, k1; E3, k3; E4, k4; E5, k5; E6, k6; E7, k7)
-    });
-    let norm = controller::error_norm(&estimate, x0, x1.value(), tol.rtol, tol.atol);
-    let err = if x1.is_finite() { norm } else { f64::NAN };
-    Trial { x1, k7, err }
+    [k3, k4, k5, k6]
 }
 
 /// Dopri5 with its PI controller, for the shared [`adaptive`](super::adaptive) driver.
@@ -154,19 +177,44 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5 {
         // A non-finite error norm (see `trial`) is a rejection with the largest reduction.
         self.controller.decide(h, err)
     }
+
+    /// CONTD5: the order-4 continuous extension from the stages (recomputed, 5 evaluations)
+    /// and the FSAL stage `k7`.
+    fn dense<F: VectorField<N> + ?Sized>(
+        &self,
+        field: &F,
+        step: Step,
+        x0: &SVector<f64, N>,
+        x1: &SVector<f64, N>,
+        k1: &SVector<f64, N>,
+        k7: &SVector<f64, N>,
+        stats: &mut Stats,
+    ) -> StepPolynomial<N> {
+        let (t, h) = (step.t, step.h);
+        let [k3, k4, k5, k6] = inner_stages(field, t, h, x0, k1);
+        stats.evaluations += TRIAL_EVALUATIONS - 1;
+        let d = x1 - x0;
+        let bspl = k1 * h - d;
+        let r4 = d - k7 * h - bspl;
+        let r5 = SVector::<f64, N>::from_fn(|i, _| {
+            h * weighted!(i; D1, k1; D3, k3; D4, k4; D5, k5; D6, k6; D7, k7)
+        });
+        StepPolynomial::from_nested(t, h, &[*x0, d, bspl, r4, r5])
+    }
 }
 
-/// Run Dopri5 over `[t0, t_end]`.
-pub(crate) fn run<F: VectorField<N> + ?Sized, const N: usize>(
+/// Run Dopri5 over `[t0, t_end]`, watched by `observer`.
+pub(crate) fn run<F: VectorField<N> + ?Sized, O: StepObserver<N>, const N: usize>(
     field: &F,
     cfg: &RunConfig<N>,
     stats: &mut Stats,
+    observer: &mut O,
 ) -> Result<Trajectory<N>, Error> {
     let pair = Dopri5 {
         tol: adaptive::tolerances(cfg),
         controller: PiController::new(),
     };
-    adaptive::run(pair, field, cfg, stats)
+    adaptive::run(pair, field, cfg, stats, observer)
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 //! steps and a sliver.
 
 use super::compensated::Compensated;
+use super::observer::StepObserver;
 use super::{FixedStepper, RunConfig};
 use crate::trajectory::Recorder;
 use crate::{Error, Stats, Trajectory, VectorField};
@@ -39,17 +40,20 @@ pub(crate) fn step_count(t0: f64, t_end: f64, h: f64, max_steps: usize) -> Resul
     Ok(n)
 }
 
-/// Run a fixed-step method over `[t0, t_end]` and record the trajectory.
-pub(crate) fn run<F, S, const N: usize>(
+/// Run a fixed-step method over `[t0, t_end]` and record the trajectory; `observer` sees every
+/// step and may stop the run early (a terminal event).
+pub(crate) fn run<F, S, O, const N: usize>(
     field: &F,
     stepper: &mut S,
     cfg: &RunConfig<N>,
     h: f64,
     stats: &mut Stats,
+    observer: &mut O,
 ) -> Result<Trajectory<N>, Error>
 where
     F: VectorField<N> + ?Sized,
     S: FixedStepper<N>,
+    O: StepObserver<N>,
 {
     let n = step_count(cfg.t0, cfg.t_end, h, cfg.max_steps)?;
     let mut rec = Recorder::new(
@@ -62,6 +66,9 @@ where
     )?;
     let mut x = Compensated::new(cfg.x0);
     let mut t = cfg.t0;
+    if O::ACTIVE {
+        observer.start(t, x.value());
+    }
     for k in 1..=n {
         let last = k == n;
         let (t_next, hk) = if last {
@@ -69,12 +76,24 @@ where
         } else {
             (cfg.t0 + k as f64 * h, h)
         };
+        let x_prev = *x.value();
         let increment = stepper.step(field, t, hk, x.value(), k, stats)?;
         x.add(&increment);
         if !x.is_finite() {
             return Err(Error::NonFiniteState { t, step: k });
         }
         stats.steps = k;
+        if O::ACTIVE {
+            let x1 = *x.value();
+            let s: &S = stepper;
+            let stop = observer.step(t, &x_prev, t_next, &x1, || {
+                s.dense(field, t, hk, &x_prev, &x1, stats)
+            })?;
+            if let Some((t_stop, x_stop)) = stop {
+                rec.offer(t_stop, &x_stop, true)?;
+                return Ok(rec.finish(*stats));
+            }
+        }
         rec.offer(t_next, x.value(), last)?;
         t = t_next;
     }

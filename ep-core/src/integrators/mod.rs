@@ -19,6 +19,7 @@
 //!   iteration;
 //! - `lu`: small static LU factorizations (real and complex);
 //! - `stages`: the explicit methods' stage sums, one pass over the nonzero tableau entries;
+//! - `observer`: what the drivers report after each accepted step (events, dense output);
 //! - `compensated`: Kahan summation of the state update, used by every method;
 //! - `finite`: the branch-free finiteness check every method runs after each step.
 
@@ -34,6 +35,7 @@ pub(crate) mod fixed;
 pub mod gauss_tableau;
 pub(crate) mod lu;
 pub(crate) mod newton;
+pub(crate) mod observer;
 pub(crate) mod rk4;
 pub(crate) mod stages;
 
@@ -43,6 +45,7 @@ pub use gauss_tableau as tableau;
 
 use nalgebra::SVector;
 
+use crate::dense::StepPolynomial;
 use crate::{Error, Stats, VectorField};
 
 /// Everything a run needs, validated by [`Simulation::run`](crate::Simulation::run) before any
@@ -75,4 +78,34 @@ pub(crate) trait FixedStepper<const N: usize> {
         step: usize,
         stats: &mut Stats,
     ) -> Result<SVector<f64, N>, Error>;
+
+    /// The interpolant of the step just taken from `(t, x0)` to `(t + h, x1)`: by default the
+    /// cubic Hermite interpolant (two more evaluations of the field; called only on steps where
+    /// an event changes sign, or when dense output is stored).
+    fn dense<F: VectorField<N> + ?Sized>(
+        &self,
+        field: &F,
+        t: f64,
+        h: f64,
+        x0: &SVector<f64, N>,
+        x1: &SVector<f64, N>,
+        stats: &mut Stats,
+    ) -> StepPolynomial<N> {
+        hermite_dense(field, t, h, x0, x1, stats)
+    }
+}
+
+/// The cubic Hermite interpolant of a step, from the field at both ends (two evaluations).
+pub(crate) fn hermite_dense<F: VectorField<N> + ?Sized, const N: usize>(
+    field: &F,
+    t: f64,
+    h: f64,
+    x0: &SVector<f64, N>,
+    x1: &SVector<f64, N>,
+    stats: &mut Stats,
+) -> StepPolynomial<N> {
+    let f0 = field.derivative(t, x0);
+    let f1 = field.derivative(t + h, x1);
+    stats.evaluations += 2;
+    StepPolynomial::hermite(t, h, x0, x1, &f0, &f1)
 }

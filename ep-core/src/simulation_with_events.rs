@@ -1,0 +1,109 @@
+//! [`Simulation::event`] and the builder it returns, [`SimulationWithEvents`]: the same
+//! settings plus a list of [`Event`]s. A separate type because events own closures, while a
+//! plain [`Simulation`] stays `Copy`.
+
+use nalgebra::SVector;
+
+use crate::events::Event;
+use crate::{Error, Method, Simulation, Trajectory, VectorField};
+
+impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
+    /// Locate the zero crossings of `event` during the run (see [`Event`]); found ones are in
+    /// [`Trajectory::events`], and a terminal one ends the run. **Pinned.**
+    pub fn event(self, event: Event<'a, N>) -> SimulationWithEvents<'a, F, N> {
+        SimulationWithEvents {
+            simulation: self,
+            events: vec![event],
+        }
+    }
+}
+
+/// A [`Simulation`] with events (built by [`Simulation::event`]); every setting of
+/// `Simulation` is available here too, in any order.
+///
+/// Many initial conditions with the same events (a Poincaré section): build it once and call
+/// [`run_from`](Self::run_from) for each.
+///
+/// ```
+/// use ep_core::prelude::*;
+/// use ep_core::{Event, FnField};
+/// let osc = FnField::new(|_t, x: &SVector<f64, 2>| SVector::<f64, 2>::new(x[1], -x[0]));
+/// let section = Simulation::new(&osc, SVector::<f64, 2>::new(1.0, 0.0))
+///     .method(Method::Gauss6)
+///     .dt(0.1)
+///     .t_end(20.0)
+///     .record_every(usize::MAX)
+///     .event(Event::new("x_up", |_t, x: &SVector<f64, 2>| x[0]).rising());
+/// for a in [0.5, 1.0, 2.0] {
+///     let traj = section.run_from(SVector::<f64, 2>::new(a, 0.0))?;
+///     // x = a cos t rises through 0 at 3 pi / 2 + 2 pi k, with v = a there.
+///     assert_eq!(traj.events().len(), 3);
+///     assert!((traj.events()[0].x[1] - a).abs() < 1e-5 * a);
+/// }
+/// # Ok::<(), ep_core::Error>(())
+/// ```
+pub struct SimulationWithEvents<'a, F: ?Sized, const N: usize> {
+    simulation: Simulation<'a, F, N>,
+    events: Vec<Event<'a, N>>,
+}
+
+/// The setters of [`Simulation`], forwarded.
+macro_rules! forward {
+    ($($(#[$doc:meta])* $name:ident($($arg:ident: $ty:ty),*);)*) => {
+        $(
+            $(#[$doc])*
+            pub fn $name(mut self, $($arg: $ty),*) -> Self {
+                self.simulation = self.simulation.$name($($arg),*);
+                self
+            }
+        )*
+    };
+}
+
+impl<'a, F: VectorField<N> + ?Sized, const N: usize> SimulationWithEvents<'a, F, N> {
+    /// One more event.
+    pub fn event(mut self, event: Event<'a, N>) -> Self {
+        self.events.push(event);
+        self
+    }
+
+    forward! {
+        /// See [`Simulation::method`].
+        method(method: Method);
+        /// See [`Simulation::dt`].
+        dt(dt: f64);
+        /// See [`Simulation::t0`].
+        t0(t0: f64);
+        /// See [`Simulation::t_end`].
+        t_end(t_end: f64);
+        /// See [`Simulation::tolerance`].
+        tolerance(rtol: f64, atol: f64);
+        /// See [`Simulation::record_every`].
+        record_every(k: usize);
+        /// See [`Simulation::max_steps`].
+        max_steps(n: usize);
+        /// See [`Simulation::max_recorded`].
+        max_recorded(n: usize);
+        /// See [`Simulation::dense_output`].
+        dense_output(on: bool);
+        /// See [`Simulation::initial_state`].
+        initial_state(x0: SVector<f64, N>);
+        /// See [`Simulation::newton_tolerance`].
+        newton_tolerance(tol: f64);
+        /// See [`Simulation::max_newton_iterations`].
+        max_newton_iterations(n: usize);
+    }
+
+    /// Validate and integrate, locating the events. **Pinned.** Errors as
+    /// [`Simulation::run`]'s; the hits count against the recording budget too.
+    pub fn run(&self) -> Result<Trajectory<N>, Error> {
+        self.simulation.run_with_events(&self.events)
+    }
+
+    /// [`run`](Self::run) from another initial state, with the same settings and events.
+    pub fn run_from(&self, x0: SVector<f64, N>) -> Result<Trajectory<N>, Error> {
+        self.simulation
+            .initial_state(x0)
+            .run_with_events(&self.events)
+    }
+}
