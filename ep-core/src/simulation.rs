@@ -6,9 +6,11 @@ use std::time::Instant;
 use nalgebra::SVector;
 
 use crate::integrators::collocation::Collocation;
+use crate::integrators::gauss_tableau::GaussTableau;
 use crate::integrators::newton::{NewtonSettings, DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE};
 use crate::integrators::rk4::Rk4;
-use crate::integrators::tableau::GaussTableau;
+use crate::events::{Event, EventWatcher};
+use crate::integrators::observer::{StepObserver, Unobserved};
 use crate::integrators::{dop853, dopri5, fixed, RunConfig};
 use crate::{Error, Method, Stats, Trajectory, VectorField};
 
@@ -16,14 +18,61 @@ use crate::{Error, Method, Stats, Trajectory, VectorField};
 pub const DEFAULT_RTOL: f64 = 1e-8;
 /// Default absolute tolerance of the adaptive method.
 pub const DEFAULT_ATOL: f64 = 1e-10;
-/// Default cap on the number of steps (attempted steps for the adaptive method), so that a
-/// mistaken `dt` fails fast instead of running for hours.
-pub const DEFAULT_MAX_STEPS: usize = 1_000_000_000;
+/// Default step budget: the cap on the number of steps (attempted steps for the adaptive
+/// methods), so that a mistaken `dt` or a stiff problem fails within seconds instead of running
+/// for hours. Raise it with [`Simulation::max_steps`].
+pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
+/// Default recording budget in bytes: a trajectory keeps at most this much (`8 (N + 1)` bytes
+/// per recorded state: the time and the state), i.e. [`default_max_recorded`] states. Raise it
+/// with [`Simulation::max_recorded`].
+pub const DEFAULT_RECORDING_BYTES: usize = 256 << 20;
+/// The smallest relative tolerance an adaptive method accepts, `10 eps` (about `2.2e-15`): each
+/// step rounds at the level of `eps` relative, so a smaller `rtol` cannot be delivered in double
+/// precision, and asking for it only shrinks the steps until the step floor or the step budget
+/// stops the run.
+pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
+
+/// The default recording budget in states for an `N`-dimensional state:
+/// [`DEFAULT_RECORDING_BYTES`] / `(8 (N + 1))` (8.4 million states for `N = 3`).
+pub const fn default_max_recorded(n: usize) -> usize {
+    DEFAULT_RECORDING_BYTES / (8 * (n + 1))
+}
 
 /// Integrate a [`VectorField`] from an initial state. **Pinned.**
 ///
 /// Settings are checked when [`run`](Simulation::run) is called, all at once, and any that is
 /// out of its domain is an [`Error::InvalidSetting`]; nothing panics on user input.
+///
+/// # Budgets: every run is bounded in time and memory
+///
+/// - **Steps**: at most [`max_steps`](Simulation::max_steps) steps ([`DEFAULT_MAX_STEPS`],
+///   10^7; attempted steps, rejections included, for the adaptive methods), else
+///   [`Error::TooManySteps`]. A fixed-step run knows its count `(t_end - t0) / dt` and fails
+///   before the first step.
+/// - **Memory**: at most [`max_recorded`](Simulation::max_recorded) recorded states
+///   ([`default_max_recorded`]`(N)`, i.e. [`DEFAULT_RECORDING_BYTES`] = 256 MiB of states and
+///   times), else [`Error::RecordingBudgetExceeded`]. A fixed-step run knows how many states it
+///   will keep and fails before the first step; an adaptive run fails when the budget is full.
+///   The buffers never grow past the budget. Keep fewer states with
+///   [`record_every`](Simulation::record_every).
+/// - **Tolerances** an adaptive method cannot deliver are rejected up front: `rtol` must be at
+///   least [`MIN_RTOL`] (`10 eps`).
+///
+/// ```
+/// use ep_core::prelude::*;
+/// use ep_core::FnField;
+///
+/// let osc = FnField::new(|_t, x: &SVector<f64, 2>| SVector::<f64, 2>::new(x[1], -x[0]));
+/// let x0 = SVector::<f64, 2>::new(1.0, 0.0);
+/// // 10^6 steps would keep 10^6 + 1 states: over a budget of 1000, refused before any work.
+/// let sim = Simulation::new(&osc, x0).method(Method::Rk4).dt(1e-6).t_end(1.0);
+/// let err = sim.max_recorded(1000).run().unwrap_err();
+/// assert!(matches!(err, Error::RecordingBudgetExceeded { needed: Some(1_000_001), .. }));
+/// assert!(err.to_string().contains("record_every"));
+/// // Keeping every 1000th step fits.
+/// assert_eq!(sim.max_recorded(1001).record_every(1000).run()?.len(), 1001);
+/// # Ok::<(), ep_core::Error>(())
+/// ```
 ///
 /// ```
 /// use ep_core::prelude::*;
@@ -60,6 +109,8 @@ pub struct Simulation<'a, F: ?Sized, const N: usize> {
     atol: f64,
     record_every: usize,
     max_steps: usize,
+    max_recorded: usize,
+    dense_output: bool,
     newton_tolerance: f64,
     max_newton_iterations: usize,
 }
@@ -88,6 +139,8 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
             atol: DEFAULT_ATOL,
             record_every: 1,
             max_steps: DEFAULT_MAX_STEPS,
+            max_recorded: default_max_recorded(N),
+            dense_output: false,
             newton_tolerance: DEFAULT_TOLERANCE,
             max_newton_iterations: DEFAULT_MAX_ITERATIONS,
         }
@@ -134,10 +187,37 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
         self
     }
 
-    /// Cap on the number of steps ([`DEFAULT_MAX_STEPS`] by default); a fixed-step run that
-    /// would need more fails before it starts, with [`Error::TooManySteps`].
+    /// The step budget: cap on the number of steps ([`DEFAULT_MAX_STEPS`] by default;
+    /// attempted steps for an adaptive method); a fixed-step run that would need more fails
+    /// before it starts, with [`Error::TooManySteps`].
     pub fn max_steps(mut self, n: usize) -> Self {
         self.max_steps = n;
+        self
+    }
+
+    /// The recording budget: the most states the trajectory may keep, the initial and final
+    /// ones included ([`default_max_recorded`]`(N)` by default, 256 MiB; at least 2). A run
+    /// that would keep more fails with [`Error::RecordingBudgetExceeded`], before it starts
+    /// when the count is known (fixed step).
+    pub fn max_recorded(mut self, n: usize) -> Self {
+        self.max_recorded = n;
+        self
+    }
+
+    /// Store every step's interpolant, so that [`Trajectory::at`] can evaluate the solution at
+    /// any time of the run (default off). Costs memory (counted against
+    /// [`max_recorded`](Self::max_recorded) as 9 states per step) and, per step, the dense
+    /// output's own price: nothing for Gauss4/Gauss6, two evaluations for RK4 and the midpoint
+    /// rule, the step's stages again for Dopri5 (5) and Dop853 (14).
+    pub fn dense_output(mut self, on: bool) -> Self {
+        self.dense_output = on;
+        self
+    }
+
+    /// Replace the initial state (to run the same settings from many initial conditions, e.g.
+    /// for a Poincaré section; see also [`run_from`](Self::run_from)).
+    pub fn initial_state(mut self, x0: SVector<f64, N>) -> Self {
+        self.x0 = x0;
         self
     }
 
@@ -199,6 +279,15 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
         if !(self.rtol.is_finite() && self.rtol > 0.0) {
             return Err(Error::invalid("rtol", self.rtol, "must be finite and > 0"));
         }
+        if self.rtol < MIN_RTOL {
+            return Err(Error::invalid(
+                "rtol",
+                self.rtol,
+                format!(
+                    "must be >= {MIN_RTOL:e} (10 eps): a smaller relative tolerance cannot be delivered in double precision"
+                ),
+            ));
+        }
         if !(self.atol.is_finite() && self.atol > 0.0) {
             return Err(Error::invalid("atol", self.atol, "must be finite and > 0"));
         }
@@ -207,6 +296,13 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
         }
         if self.max_steps == 0 {
             return Err(Error::invalid("max_steps", 0, "must be >= 1"));
+        }
+        if self.max_recorded < 2 {
+            return Err(Error::invalid(
+                "max_recorded",
+                self.max_recorded,
+                "must be >= 2 (the initial and the final state are always kept)",
+            ));
         }
         if !(self.newton_tolerance.is_finite() && self.newton_tolerance > 0.0) {
             return Err(Error::invalid(
@@ -228,6 +324,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
             atol: self.atol,
             record_every: self.record_every,
             max_steps: self.max_steps,
+            max_recorded: self.max_recorded,
             newton: NewtonSettings {
                 tolerance: self.newton_tolerance,
                 max_iterations: self.max_newton_iterations,
@@ -240,27 +337,52 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
     /// Errors: [`Error::InvalidSetting`] for any setting out of its domain (before any step is
     /// taken); [`Error::NonFiniteState`] when the state overflows; [`Error::NewtonDidNotConverge`]
     /// or [`Error::Singular`] when an implicit step cannot be solved; [`Error::StepSizeTooSmall`]
-    /// when the adaptive method hits its step floor; [`Error::TooManySteps`].
+    /// when the adaptive method hits its step floor; [`Error::TooManySteps`] and
+    /// [`Error::RecordingBudgetExceeded`] when a budget is exceeded (see the type's docs).
     pub fn run(&self) -> Result<Trajectory<N>, Error> {
+        if self.dense_output {
+            self.run_with_events(&[])
+        } else {
+            self.run_watched(&mut Unobserved)
+        }
+    }
+
+    /// [`run`](Self::run) from another initial state, with the same settings.
+    pub fn run_from(&self, x0: SVector<f64, N>) -> Result<Trajectory<N>, Error> {
+        self.initial_state(x0).run()
+    }
+
+    /// Run watched for `events` (and dense output, if set), and attach what was found.
+    pub(crate) fn run_with_events(&self, events: &[Event<'_, N>]) -> Result<Trajectory<N>, Error> {
+        let mut watcher = EventWatcher::new(events, self.dense_output, self.max_recorded);
+        let mut traj = self.run_watched(&mut watcher)?;
+        traj.events = watcher.hits;
+        traj.dense = watcher.dense.unwrap_or_default();
+        Ok(traj)
+    }
+
+    /// Validate, then dispatch once: each arm runs a loop monomorphized for its stepper, its
+    /// field and its observer.
+    fn run_watched<O: StepObserver<N>>(&self, obs: &mut O) -> Result<Trajectory<N>, Error> {
         let cfg = self.validate()?;
         let start = Instant::now();
         let mut stats = Stats::default();
-        // Dispatch once: each arm runs a loop monomorphized for its stepper and field.
+        let (field, h) = (self.field, fixed_dt(&cfg));
         let mut traj = match cfg.method {
-            Method::Rk4 => fixed::run(self.field, &mut Rk4, &cfg, fixed_dt(&cfg), &mut stats),
-            Method::Dopri5 => dopri5::run(self.field, &cfg, &mut stats),
-            Method::Dop853 => dop853::run(self.field, &cfg, &mut stats),
+            Method::Rk4 => fixed::run(field, &mut Rk4, &cfg, h, &mut stats, obs),
+            Method::Dopri5 => dopri5::run(field, &cfg, &mut stats, obs),
+            Method::Dop853 => dop853::run(field, &cfg, &mut stats, obs),
             Method::ImplicitMidpoint => {
                 let mut s = Collocation::<N, 1>::new(GaussTableau::cached_midpoint(), cfg.newton);
-                fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
             Method::Gauss4 => {
                 let mut s = Collocation::<N, 2>::new(GaussTableau::cached_gauss4(), cfg.newton);
-                fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
             Method::Gauss6 => {
                 let mut s = Collocation::<N, 3>::new(GaussTableau::cached_gauss6(), cfg.newton);
-                fixed::run(self.field, &mut s, &cfg, fixed_dt(&cfg), &mut stats)
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
         }?;
         traj.stats_mut().wall_time = start.elapsed();

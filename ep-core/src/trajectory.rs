@@ -5,7 +5,8 @@ use std::time::Duration;
 
 use nalgebra::SVector;
 
-use crate::Method;
+use crate::dense::StepPolynomial;
+use crate::{Error, Method};
 
 /// What a run cost. Counters are totals over the run, including rejected steps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -64,14 +65,30 @@ impl fmt::Display for Stats {
     }
 }
 
+/// One located event: the event's name, the time of the crossing and the interpolated state
+/// there. **Pinned** (public fields).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventHit<const N: usize> {
+    /// The name given to [`Event::new`](crate::Event::new).
+    pub name: &'static str,
+    /// The time of the crossing, refined on the step's dense output.
+    pub t: f64,
+    /// The state at `t`, from the step's dense output.
+    pub x: SVector<f64, N>,
+}
+
 /// The recorded states of a run: the initial state, every `record_every`-th accepted step, and
-/// always the final state. **Pinned** (`times`, `states`, `last`, `stats`).
+/// always the final state (at `t_end`, or at a terminal event). **Pinned** (`times`, `states`,
+/// `last`, `stats`, `events`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory<const N: usize> {
     method: Method,
     times: Vec<f64>,
     states: Vec<SVector<f64, N>>,
     stats: Stats,
+    pub(crate) events: Vec<EventHit<N>>,
+    /// Every step's interpolant, when the run stored dense output.
+    pub(crate) dense: Vec<StepPolynomial<N>>,
 }
 
 impl<const N: usize> Trajectory<N> {
@@ -130,15 +147,70 @@ impl<const N: usize> Trajectory<N> {
     pub fn iter(&self) -> impl Iterator<Item = (f64, &SVector<f64, N>)> {
         self.times.iter().copied().zip(self.states.iter())
     }
+
+    /// The located events, in time order. **Pinned.**
+    pub fn events(&self) -> &[EventHit<N>] {
+        &self.events
+    }
+
+    /// The state at any time `t` of the run, from the dense output of the step that contains
+    /// it (the method's continuous extension: order 4 for Dopri5, 7 for Dop853, the collocation
+    /// polynomial for Gauss4/Gauss6, cubic Hermite for RK4 and the midpoint rule). Needs a run
+    /// with [`Simulation::dense_output`](crate::Simulation::dense_output); `t` must lie in
+    /// `[t0, last_time]`.
+    ///
+    /// ```
+    /// use ep_core::prelude::*;
+    /// use ep_core::FnField;
+    /// let osc = FnField::new(|_t, x: &SVector<f64, 2>| SVector::<f64, 2>::new(x[1], -x[0]));
+    /// let traj = Simulation::new(&osc, SVector::<f64, 2>::new(1.0, 0.0))
+    ///     .method(Method::Dop853)
+    ///     .tolerance(1e-12, 1e-14)
+    ///     .t_end(10.0)
+    ///     .dense_output(true)
+    ///     .run()?;
+    /// // Between the steps, to the tolerance: cos t.
+    /// assert!((traj.at(2.345)?[0] - 2.345f64.cos()).abs() < 1e-10);
+    /// assert!(traj.at(11.0).is_err());
+    /// # Ok::<(), ep_core::Error>(())
+    /// ```
+    pub fn at(&self, t: f64) -> Result<SVector<f64, N>, Error> {
+        let (first, last) = (self.times[0], self.last_time());
+        if !(t >= first && t <= last) {
+            return Err(Error::invalid(
+                "t",
+                t,
+                format!("must lie in the run's interval [{first}, {last}]"),
+            ));
+        }
+        if t == last {
+            return Ok(*self.last());
+        }
+        if self.dense.is_empty() {
+            return Err(Error::invalid(
+                "dense_output",
+                "off",
+                "Trajectory::at needs a run with .dense_output(true)",
+            ));
+        }
+        // The first step that ends after t (steps are contiguous and increasing).
+        let k = self
+            .dense
+            .partition_point(|p| p.t1() <= t)
+            .min(self.dense.len() - 1);
+        Ok(self.dense[k].at(t))
+    }
 }
 
-/// Builds a [`Trajectory`] while a run proceeds, applying the `record_every` rule in one place
-/// so every integrator records the same way.
+/// Builds a [`Trajectory`] while a run proceeds, applying the `record_every` rule and the
+/// recording budget in one place so every integrator records the same way.
 pub(crate) struct Recorder<const N: usize> {
     every: usize,
     /// Accepted steps until the next multiple of `every` (a countdown instead of `step % every`,
     /// which would put an integer division in every step of the cheapest integrators).
     countdown: usize,
+    /// The most states the trajectory may hold ([`Simulation::max_recorded`](crate::Simulation::max_recorded)).
+    max_recorded: usize,
     traj: Trajectory<N>,
 }
 
@@ -146,47 +218,92 @@ pub(crate) struct Recorder<const N: usize> {
 /// giant allocation before the run has even started.
 const MAX_RESERVE: usize = 1 << 16;
 
+/// The number of states a fixed-step run of `steps` steps keeps with `record_every = every`:
+/// the initial state, every `every`-th step, and the last step if it is not one of those.
+pub(crate) fn recorded_count(steps: usize, every: usize) -> usize {
+    1 + steps / every + usize::from(steps % every != 0)
+}
+
 impl<const N: usize> Recorder<N> {
-    /// Start recording at `(t0, x0)`; `expected_steps` (if known) sizes the buffers.
+    /// Start recording at `(t0, x0)`; `expected_steps` (if known) sizes the buffers and, when
+    /// the run would keep more than `max_recorded` states, fails before any step is taken.
     pub(crate) fn new(
         method: Method,
         every: usize,
+        max_recorded: usize,
         t0: f64,
         x0: SVector<f64, N>,
         expected_steps: Option<usize>,
-    ) -> Self {
+    ) -> Result<Self, Error> {
+        if let Some(n) = expected_steps {
+            let needed = recorded_count(n, every);
+            if needed > max_recorded {
+                return Err(Error::RecordingBudgetExceeded {
+                    t: t0,
+                    max_recorded,
+                    needed: Some(needed),
+                });
+            }
+        }
         let cap = expected_steps
-            .map(|n| n / every + 2)
+            .map(|n| recorded_count(n, every))
             .unwrap_or(64)
-            .min(MAX_RESERVE);
+            .min(MAX_RESERVE)
+            .min(max_recorded);
         let mut times = Vec::with_capacity(cap);
         let mut states = Vec::with_capacity(cap);
         times.push(t0);
         states.push(x0);
-        Recorder {
+        Ok(Recorder {
             every,
             countdown: every,
+            max_recorded,
             traj: Trajectory {
                 method,
                 times,
                 states,
                 stats: Stats::default(),
+                events: Vec::new(),
+                dense: Vec::new(),
             },
-        }
+        })
     }
 
     /// Offer the state after the next accepted step (call once per accepted step, in order);
     /// kept when its 1-based index is a multiple of `record_every` or `last` is set.
+    /// [`Error::RecordingBudgetExceeded`] when it should be kept and the budget is full.
     #[inline]
-    pub(crate) fn offer(&mut self, t: f64, x: &SVector<f64, N>, last: bool) {
+    pub(crate) fn offer(&mut self, t: f64, x: &SVector<f64, N>, last: bool) -> Result<(), Error> {
         self.countdown -= 1;
         if self.countdown == 0 || last {
             if self.countdown == 0 {
                 self.countdown = self.every;
             }
-            self.traj.times.push(t);
-            self.traj.states.push(*x);
+            self.push(t, x)?;
         }
+        Ok(())
+    }
+
+    /// Keep `(t, x)`, growing the buffers at most to the budget (doubling, but never past
+    /// `max_recorded`, so the memory held stays within the budget).
+    #[inline]
+    fn push(&mut self, t: f64, x: &SVector<f64, N>) -> Result<(), Error> {
+        let len = self.traj.states.len();
+        if len >= self.max_recorded {
+            return Err(Error::RecordingBudgetExceeded {
+                t,
+                max_recorded: self.max_recorded,
+                needed: None,
+            });
+        }
+        if len == self.traj.states.capacity() {
+            let extra = len.max(64).min(self.max_recorded - len);
+            self.traj.states.reserve_exact(extra);
+            self.traj.times.reserve_exact(extra);
+        }
+        self.traj.times.push(t);
+        self.traj.states.push(*x);
+        Ok(())
     }
 
     /// Finish with the run's statistics.

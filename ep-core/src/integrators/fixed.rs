@@ -6,9 +6,8 @@
 //! integer is the step count, so `t_end = 100, h = 0.1` takes 1000 full steps rather than 1000
 //! steps and a sliver.
 
-use nalgebra::SVector;
-
 use super::compensated::Compensated;
+use super::observer::StepObserver;
 use super::{FixedStepper, RunConfig};
 use crate::trajectory::Recorder;
 use crate::{Error, Stats, Trajectory, VectorField};
@@ -41,22 +40,35 @@ pub(crate) fn step_count(t0: f64, t_end: f64, h: f64, max_steps: usize) -> Resul
     Ok(n)
 }
 
-/// Run a fixed-step method over `[t0, t_end]` and record the trajectory.
-pub(crate) fn run<F, S, const N: usize>(
+/// Run a fixed-step method over `[t0, t_end]` and record the trajectory; `observer` sees every
+/// step and may stop the run early (a terminal event).
+pub(crate) fn run<F, S, O, const N: usize>(
     field: &F,
     stepper: &mut S,
     cfg: &RunConfig<N>,
     h: f64,
     stats: &mut Stats,
+    observer: &mut O,
 ) -> Result<Trajectory<N>, Error>
 where
     F: VectorField<N> + ?Sized,
     S: FixedStepper<N>,
+    O: StepObserver<N>,
 {
     let n = step_count(cfg.t0, cfg.t_end, h, cfg.max_steps)?;
-    let mut rec = Recorder::new(cfg.method, cfg.record_every, cfg.t0, cfg.x0, Some(n));
+    let mut rec = Recorder::new(
+        cfg.method,
+        cfg.record_every,
+        cfg.max_recorded,
+        cfg.t0,
+        cfg.x0,
+        Some(n),
+    )?;
     let mut x = Compensated::new(cfg.x0);
     let mut t = cfg.t0;
+    if O::ACTIVE {
+        observer.start(t, x.value());
+    }
     for k in 1..=n {
         let last = k == n;
         let (t_next, hk) = if last {
@@ -64,41 +76,33 @@ where
         } else {
             (cfg.t0 + k as f64 * h, h)
         };
+        let x_prev = *x.value();
         let increment = stepper.step(field, t, hk, x.value(), k, stats)?;
         x.add(&increment);
         if !x.is_finite() {
             return Err(Error::NonFiniteState { t, step: k });
         }
         stats.steps = k;
-        rec.offer(t_next, x.value(), last);
+        if O::ACTIVE {
+            let x1 = *x.value();
+            let s: &S = stepper;
+            let stop = observer.step(t, &x_prev, t_next, &x1, || {
+                s.dense(field, t, hk, &x_prev, &x1, stats)
+            })?;
+            if let Some((t_stop, x_stop)) = stop {
+                rec.offer(t_stop, &x_stop, true)?;
+                return Ok(rec.finish(*stats));
+            }
+        }
+        rec.offer(t_next, x.value(), last)?;
         t = t_next;
     }
     Ok(rec.finish(*stats))
 }
 
-/// Whether every component is finite. Branch-free: `v * 0` is ±0 for a finite `v` and NaN for
-/// an infinite or NaN one, so the sum is 0 exactly when all are finite. This runs after every
-/// step of every method, so it is written to vectorize rather than exit early.
-#[inline]
-pub(crate) fn all_finite<const N: usize>(x: &SVector<f64, N>) -> bool {
-    let mut acc = 0.0;
-    for v in x.iter() {
-        acc += v * 0.0;
-    }
-    acc == 0.0
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn finiteness() {
-        assert!(all_finite(&SVector::<f64, 3>::new(1.0, -1e308, 0.0)));
-        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            assert!(!all_finite(&SVector::<f64, 3>::new(1.0, bad, 0.0)));
-        }
-    }
 
     #[test]
     fn counts_snap_to_integers_and_round_up_otherwise() {
