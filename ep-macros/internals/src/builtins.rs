@@ -19,7 +19,7 @@
 use proc_macro2::Span;
 
 use crate::linalg::{self, Solve};
-use crate::model::{Algebra, Matrix};
+use crate::model::{Algebra, AlgebraKind, Matrix};
 use crate::rational::Rational;
 
 /// A built-in algebra.
@@ -86,7 +86,7 @@ impl Builtin {
         let structure = structure_from_matrices(&matrices)
             .map_err(|e| format!("internal error in built-in `{}`: {e}", self.name))?;
         Ok(Algebra {
-            name: self.name.to_string(),
+            kind: AlgebraKind::Builtin(self.name),
             span,
             basis: self
                 .basis

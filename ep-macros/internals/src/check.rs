@@ -123,17 +123,16 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         &momentum.names,
         components,
         builtin_basis,
-        built.algebra.name.clone(),
+        built.algebra.kind.name().to_string(),
     );
     let lagrangian_ast = lowerer.lower(&lagrangian, Context::Lagrangian);
     let invariants: Vec<Option<Invariant>> = conserved
         .into_iter()
         .map(|inv| {
-            let ast = lowerer.lower(&inv.expr, Context::Invariant)?;
+            let expr = lowerer.lower(&inv.expr, Context::Invariant)?;
             Some(Invariant {
                 name: inv.name,
-                expr: inv.expr,
-                ast,
+                expr,
             })
         })
         .collect();
@@ -149,13 +148,12 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         velocity: velocity.names,
         momentum: momentum.names,
         advected: built_advected,
-        lagrangian,
-        lagrangian_ast: lagrangian_ast?,
+        lagrangian: lagrangian_ast?,
+        lagrangian_span: syn::spanned::Spanned::span(&lagrangian),
         conserved: invariants.into_iter().collect::<Option<Vec<_>>>()?,
         gauge: gauge?,
         self_tests: self_tests.is_none_or(|b| b.value),
         attr_span: proc_macro2::Span::call_site(),
-        symbols: names.symbols,
     })
 }
 
@@ -234,7 +232,7 @@ fn check_gauge(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Func;
+    use crate::model::{AlgebraKind, Ast, Func, Representation};
     use crate::rational::Rational;
     use proc_macro2::TokenStream;
     use quote::quote;
@@ -256,6 +254,7 @@ mod tests {
         if let Some(d) = &decl {
             let cx = Ctxt::new();
             let raw = crate::parse::parse_attr(&cx, attr);
+            assert!(cx.finish().is_ok());
             assert_eq!(state_len_hint(&raw), Some(d.state_len()));
         }
         (decl, errors)
@@ -290,30 +289,30 @@ mod tests {
         let d = decl.unwrap();
         assert_eq!(d.name, "HeavyTop");
         assert_eq!(d.fields.len(), 8);
-        assert_eq!(d.algebra.name, "so3");
+        assert_eq!(d.algebra.kind, AlgebraKind::Builtin("so3"));
         assert_eq!(d.algebra.dim(), 3);
         assert_eq!(
             d.algebra.bracket(0, 1),
             [Rational::ZERO, Rational::ZERO, Rational::ONE]
         );
-        assert_eq!(d.advected[0].rep_name, "vector");
+        assert_eq!(d.advected[0].representation, Representation::Vector);
         assert_eq!(d.advected[0].rep.len(), 3);
         assert_eq!(d.state_len(), 6);
         assert_eq!(d.state_names(), ["p1", "p2", "p3", "g1", "g2", "g3"]);
-        let g2 = syn::Ident::new("g2", proc_macro2::Span::call_site());
-        let sym = d.classify(&g2).unwrap();
-        assert_eq!(
-            sym,
-            Symbol::Advected {
-                quantity: 0,
-                component: 1
-            }
-        );
-        assert_eq!(d.state_index(sym), Some(4));
-        assert_eq!(d.state_index(Symbol::Velocity(0)), None);
-        assert_eq!(d.symbol_ident(Symbol::Field(3)), "m");
         assert_eq!(d.conserved.len(), 2);
-        assert_eq!(d.conserved[1].ast.symbols().len(), 6);
+        // p1 * g1 + p2 * g2 + p3 * g3, resolved: momentum i times component i of gamma.
+        let gamma = |c| {
+            Box::new(Ast::Sym(Symbol::Advected {
+                quantity: 0,
+                component: c,
+            }))
+        };
+        let term = |i| Box::new(Ast::Mul(Box::new(Ast::Sym(Symbol::Momentum(i))), gamma(i)));
+        let expected = Ast::Add(Box::new(Ast::Add(term(0), term(1))), term(2));
+        assert_eq!(
+            format!("{:?}", d.conserved[1].expr),
+            format!("{expected:?}")
+        );
         assert!(d.self_tests);
         assert!(d.gauge.is_empty());
         assert!(d.algebra.matrices.is_some());
@@ -336,10 +335,10 @@ mod tests {
         );
         assert!(errors.is_empty(), "{errors:?}");
         let d = decl.unwrap();
-        assert_eq!(d.algebra.name, "declared");
+        assert_eq!(d.algebra.kind, AlgebraKind::Declared);
         assert!(d.algebra.matrices.is_none());
-        assert_eq!(d.advected[0].rep_name, "adjoint");
-        assert_eq!(d.advected[1].rep_name, "explicit");
+        assert_eq!(d.advected[0].representation, Representation::Adjoint);
+        assert_eq!(d.advected[1].representation, Representation::Explicit);
         assert_eq!(
             d.advected[1].rep[1],
             vec![vec![Rational::ZERO]],
@@ -350,7 +349,7 @@ mod tests {
         assert_eq!(d.gauge[0].value, Rational::new(1, 2).unwrap());
         assert!(!d.self_tests);
         assert!(
-            matches!(&d.lagrangian_ast, crate::model::Ast::Add(_, r) if matches!(**r, crate::model::Ast::Powi(ref s, -2) if matches!(**s, crate::model::Ast::Call(Func::Sin, _))))
+            matches!(&d.lagrangian, Ast::Add(_, r) if matches!(**r, Ast::Powi(ref s, -2, _) if matches!(**s, Ast::Call(Func::Sin, _))))
         );
     }
 

@@ -4,6 +4,9 @@
 //!
 //! The passes are gated (see [`crate::check`]): a later pass runs only when the passes it depends
 //! on found nothing, so one mistake never produces a cascade of follow-up errors.
+//!
+//! Like serde_derive's, a `Ctxt` must be consumed by [`Ctxt::finish`]: one dropped unchecked
+//! would lose its errors, which is a bug in the macro, so in debug builds the drop panics.
 
 use std::cell::RefCell;
 use std::fmt::Display;
@@ -12,9 +15,25 @@ use proc_macro2::Span;
 use quote::ToTokens;
 
 /// Collects `syn::Error`s; [`Ctxt::finish`] combines them into one.
-#[derive(Default)]
 pub struct Ctxt {
-    errors: RefCell<Vec<syn::Error>>,
+    /// `None` once [`Ctxt::finish`] took them.
+    errors: RefCell<Option<Vec<syn::Error>>>,
+}
+
+impl Default for Ctxt {
+    fn default() -> Self {
+        Ctxt {
+            errors: RefCell::new(Some(Vec::new())),
+        }
+    }
+}
+
+impl Drop for Ctxt {
+    fn drop(&mut self) {
+        if cfg!(debug_assertions) && !std::thread::panicking() && self.errors.get_mut().is_some() {
+            panic!("internal error in #[euler_poincare]: an error context was dropped without `finish()`");
+        }
+    }
 }
 
 impl Ctxt {
@@ -23,26 +42,32 @@ impl Ctxt {
         Ctxt::default()
     }
 
-    /// Report `msg` at the span of `tokens` (its first to last token).
-    pub fn error_spanned_by<T: ToTokens, M: Display>(&self, tokens: T, msg: M) {
+    fn push(&self, err: syn::Error) {
         self.errors
             .borrow_mut()
-            .push(syn::Error::new_spanned(tokens.into_token_stream(), msg));
+            .as_mut()
+            .expect("errors are reported before `finish()`")
+            .push(err);
+    }
+
+    /// Report `msg` at the span of `tokens` (its first to last token).
+    pub fn error_spanned_by<T: ToTokens, M: Display>(&self, tokens: T, msg: M) {
+        self.push(syn::Error::new_spanned(tokens.into_token_stream(), msg));
     }
 
     /// Report `msg` at `span`.
     pub fn error_at<M: Display>(&self, span: Span, msg: M) {
-        self.errors.borrow_mut().push(syn::Error::new(span, msg));
+        self.push(syn::Error::new(span, msg));
     }
 
     /// Report an error produced elsewhere (a parse error, say).
     pub fn syn_error(&self, err: syn::Error) {
-        self.errors.borrow_mut().push(err);
+        self.push(err);
     }
 
     /// How many errors so far; passes compare counts before and after to gate later passes.
     pub fn error_count(&self) -> usize {
-        self.errors.borrow().len()
+        self.errors.borrow().as_ref().map_or(0, Vec::len)
     }
 
     /// Whether any error was reported.
@@ -53,7 +78,8 @@ impl Ctxt {
     /// `Ok(())` if nothing was reported, otherwise all errors combined into one `syn::Error`
     /// (which renders as one `compile_error!` per reported error).
     pub fn finish(self) -> syn::Result<()> {
-        let mut errors = self.errors.into_inner().into_iter();
+        let errors = self.errors.borrow_mut().take().unwrap_or_default();
+        let mut errors = errors.into_iter();
         match errors.next() {
             None => Ok(()),
             Some(mut first) => {
@@ -155,6 +181,15 @@ mod tests {
     #[test]
     fn empty_context_is_ok() {
         assert!(Ctxt::new().finish().is_ok());
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "dropped without `finish()`")]
+    fn a_context_dropped_unchecked_is_a_bug() {
+        let cx = Ctxt::new();
+        cx.error_at(Span::call_site(), "lost");
+        drop(cx);
     }
 
     #[test]

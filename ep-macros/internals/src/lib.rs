@@ -25,6 +25,7 @@ pub mod derive;
 pub mod emit;
 pub mod linalg;
 pub mod model;
+pub mod modp;
 pub mod parse;
 pub mod rational;
 pub mod stub;
@@ -50,15 +51,12 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let raw = parse::parse_attr(&cx, attr);
     let len = check::state_len_hint(&raw);
     let decl = check::build(&cx, raw, &parsed);
-    if let Err(errors) = cx.finish() {
-        return stub::error_output_item(&parsed, errors, len);
-    }
-    let Some(decl) = decl else {
-        let err = syn::Error::new(
-            proc_macro2::Span::call_site(),
-            "internal error in #[euler_poincare]: the checks failed without a message",
-        );
-        return stub::error_output_item(&parsed, err, len);
+    let decl = match (cx.finish(), decl) {
+        (Ok(()), Some(decl)) => decl,
+        (Err(errors), _) => return stub::error_output_item(&parsed, errors, len),
+        // As serde_derive's `ctxt.check().unwrap_err()`: the checks return nothing only after
+        // reporting why (`check::build`'s contract, tested by its unit tests).
+        (Ok(()), None) => unreachable!("check::build returned no declaration and no error"),
     };
     match derive::derive(&decl) {
         Ok(derived) => emit::emit(&decl, derived),

@@ -2,11 +2,9 @@
 //! every compile-time check. `derive` and `emit` read only this.
 //!
 //! Every symbol keeps the `syn::Ident` the user wrote (hence its span), so later stages can
-//! still point at the user's tokens. Expressions are kept both as the user's validated
-//! `syn::Expr` (for spans) and lowered to an [`Ast`] whose leaves are resolved [`Symbol`]s and
-//! exact rational constants.
-
-use std::collections::HashMap;
+//! still point at the user's tokens. Expressions are lowered once, by [`crate::check`], to an
+//! [`Ast`] whose leaves are resolved [`Symbol`]s and exact rational constants and whose
+//! operations that can fail later (a division, a power) keep the span of the user's tokens.
 
 use proc_macro2::Span;
 
@@ -31,11 +29,11 @@ pub struct SystemDecl {
     pub momentum: Vec<syn::Ident>,
     /// The advected quantities, in declaration order.
     pub advected: Vec<Advected>,
-    /// The reduced Lagrangian l(xi, a), validated: only velocities, advected components,
-    /// fields, literals and the allowed operations.
-    pub lagrangian: syn::Expr,
-    /// [`SystemDecl::lagrangian`] lowered.
-    pub lagrangian_ast: Ast,
+    /// The reduced Lagrangian l(xi, a), lowered: only velocities, advected components,
+    /// fields, exact constants and the allowed operations.
+    pub lagrangian: Ast,
+    /// The span of the user's Lagrangian expression.
+    pub lagrangian_span: Span,
     /// The declared invariants, in declaration order.
     pub conserved: Vec<Invariant>,
     /// Velocity components fixed by `gauge(..)` (first-order Lagrangians).
@@ -44,14 +42,39 @@ pub struct SystemDecl {
     pub self_tests: bool,
     /// The span of the whole attribute (`Span::call_site()` of the macro).
     pub attr_span: Span,
-    /// Every declared symbol by name.
-    pub symbols: SymbolTable,
+}
+
+/// Where an algebra comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AlgebraKind {
+    /// A built-in, by its name in `algebra = NAME` (`so3`, `se3`, `so31`, `poincare`).
+    Builtin(&'static str),
+    /// Declared in the attribute by `algebra(basis = [..], brackets = [..])`.
+    Declared,
+}
+
+impl AlgebraKind {
+    /// The name in `SystemInfo::algebra`: the built-in's name, or `declared`.
+    pub fn name(self) -> &'static str {
+        match self {
+            AlgebraKind::Builtin(name) => name,
+            AlgebraKind::Declared => "declared",
+        }
+    }
+
+    /// How messages refer to the algebra: `` `so3` `` or `the declared algebra`.
+    pub fn describe(self) -> String {
+        match self {
+            AlgebraKind::Builtin(name) => format!("`{name}`"),
+            AlgebraKind::Declared => "the declared algebra".to_string(),
+        }
+    }
 }
 
 /// A Lie algebra with a basis and exact structure constants.
 pub struct Algebra {
-    /// `"so3"`, `"se3"`, `"so31"`, `"poincare"` or `"declared"`.
-    pub name: String,
+    /// A built-in or declared.
+    pub kind: AlgebraKind,
     /// The span of the declaration (`so3`, or the whole `algebra(..)`).
     pub span: Span,
     /// Basis names. For built-ins they are made with [`Algebra::span`].
@@ -81,21 +104,41 @@ pub struct Advected {
     pub name: syn::Ident,
     /// Names of its components, in order; their number is dim V.
     pub components: Vec<syn::Ident>,
-    /// `"vector"`, `"adjoint"` or `"explicit"`.
-    pub rep_name: String,
+    /// Which representation.
+    pub representation: Representation,
     /// `rep[i]` is rho(e_i), a dim V × dim V matrix (zero for basis elements not listed).
     /// rho([e_i, e_j]) = [rho(e_i), rho(e_j)] has been checked.
     pub rep: Vec<Matrix>,
+}
+
+/// The representation an advected quantity lives in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Representation {
+    /// `rep = vector`: a built-in algebra's defining representation.
+    Vector,
+    /// `rep = adjoint`: `rho(e_i)_kj = c_ij^k`.
+    Adjoint,
+    /// `rep(e1 = [[..]], ..)`: matrices given in the attribute.
+    Explicit,
+}
+
+impl Representation {
+    /// The name in `AdvectedInfo::rep_name`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Representation::Vector => "vector",
+            Representation::Adjoint => "adjoint",
+            Representation::Explicit => "explicit",
+        }
+    }
 }
 
 /// A declared invariant.
 pub struct Invariant {
     /// Its name, as given in `conserved(NAME = ..)`.
     pub name: syn::Ident,
-    /// The validated expression (momenta, advected components, fields, literals).
-    pub expr: syn::Expr,
-    /// [`Invariant::expr`] lowered.
-    pub ast: Ast,
+    /// The lowered expression (momenta, advected components, fields, constants).
+    pub expr: Ast,
 }
 
 /// A gauge condition `velocity component = constant`.
@@ -126,77 +169,12 @@ pub enum Symbol {
     Field(usize),
 }
 
-/// Names of the symbols an expression can use, resolved to [`Symbol`]s.
-#[derive(Clone, Debug, Default)]
-pub struct SymbolTable {
-    map: HashMap<String, Symbol>,
-}
-
-impl SymbolTable {
-    /// Record `name` as `sym`; returns the previous meaning if the name was taken.
-    pub fn insert(&mut self, name: String, sym: Symbol) -> Option<Symbol> {
-        match self.map.get(&name) {
-            Some(prev) => Some(*prev),
-            None => {
-                self.map.insert(name, sym);
-                None
-            }
-        }
-    }
-
-    /// What `name` stands for.
-    pub fn get(&self, name: &str) -> Option<Symbol> {
-        self.map.get(name).copied()
-    }
-
-    /// All names (unordered).
-    pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.map.keys().map(String::as_str)
-    }
-}
-
-/// An elementary function allowed as a method (`x.sqrt()`, ...).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Func {
-    /// `.sqrt()`
-    Sqrt,
-    /// `.sin()`
-    Sin,
-    /// `.cos()`
-    Cos,
-    /// `.exp()`
-    Exp,
-    /// `.ln()`
-    Ln,
-}
-
-impl Func {
-    /// The method name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Func::Sqrt => "sqrt",
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Exp => "exp",
-            Func::Ln => "ln",
-        }
-    }
-
-    /// The function called `name`, if allowed.
-    pub fn from_name(name: &str) -> Option<Func> {
-        Some(match name {
-            "sqrt" => Func::Sqrt,
-            "sin" => Func::Sin,
-            "cos" => Func::Cos,
-            "exp" => Func::Exp,
-            "ln" => Func::Ln,
-            _ => return None,
-        })
-    }
-}
+/// The elementary functions allowed as methods (`x.sqrt()`, ...): the symbolic engine's one
+/// table of them.
+pub use crate::symbolic::Func;
 
 /// A validated expression with resolved symbols and exact constants.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub enum Ast {
     /// An exact constant (literals are read exactly: `0.5` is 1/2).
     Num(Rational),
@@ -210,44 +188,16 @@ pub enum Ast {
     Sub(Box<Ast>, Box<Ast>),
     /// `a * b`
     Mul(Box<Ast>, Box<Ast>),
-    /// `a / b`
-    Div(Box<Ast>, Box<Ast>),
-    /// `a.powi(n)`
-    Powi(Box<Ast>, i32),
+    /// `a / b`, with the span of the user's divisor (a divisor that simplifies to zero is an
+    /// error found only after lowering).
+    Div(Box<Ast>, Box<Ast>, Span),
+    /// `a.powi(n)`, with the span of the user's call (`0.powi(-1)` is found after lowering).
+    Powi(Box<Ast>, i32, Span),
     /// `a.sqrt()`, `a.sin()`, ...
     Call(Func, Box<Ast>),
 }
 
-impl Ast {
-    /// Every symbol occurring in the expression, in order of first occurrence.
-    pub fn symbols(&self) -> Vec<Symbol> {
-        fn walk(a: &Ast, out: &mut Vec<Symbol>) {
-            match a {
-                Ast::Num(_) => {}
-                Ast::Sym(s) => {
-                    if !out.contains(s) {
-                        out.push(*s);
-                    }
-                }
-                Ast::Neg(x) | Ast::Powi(x, _) | Ast::Call(_, x) => walk(x, out),
-                Ast::Add(x, y) | Ast::Sub(x, y) | Ast::Mul(x, y) | Ast::Div(x, y) => {
-                    walk(x, out);
-                    walk(y, out);
-                }
-            }
-        }
-        let mut out = Vec::new();
-        walk(self, &mut out);
-        out
-    }
-}
-
 impl SystemDecl {
-    /// What the identifier `ident` in an expression stands for.
-    pub fn classify(&self, ident: &syn::Ident) -> Option<Symbol> {
-        self.symbols.get(&ident.to_string())
-    }
-
     /// Names of the state components: the momenta in basis order, then each advected
     /// quantity's components in declaration order (docs/ARCHITECTURE.md, "Conventions").
     pub fn state_names(&self) -> Vec<String> {
@@ -266,37 +216,5 @@ impl SystemDecl {
                 .iter()
                 .map(|a| a.components.len())
                 .sum::<usize>()
-    }
-
-    /// The position in the state x of a momentum or advected component; `None` for velocities
-    /// and fields, which are not part of the state.
-    pub fn state_index(&self, sym: Symbol) -> Option<usize> {
-        match sym {
-            Symbol::Momentum(i) => Some(i),
-            Symbol::Advected {
-                quantity,
-                component,
-            } => {
-                let before: usize = self.advected[..quantity]
-                    .iter()
-                    .map(|a| a.components.len())
-                    .sum();
-                Some(self.momentum.len() + before + component)
-            }
-            Symbol::Velocity(_) | Symbol::Field(_) => None,
-        }
-    }
-
-    /// The name the user gave `sym`.
-    pub fn symbol_ident(&self, sym: Symbol) -> &syn::Ident {
-        match sym {
-            Symbol::Velocity(i) => &self.velocity[i],
-            Symbol::Momentum(i) => &self.momentum[i],
-            Symbol::Advected {
-                quantity,
-                component,
-            } => &self.advected[quantity].components[component],
-            Symbol::Field(f) => &self.fields[f],
-        }
     }
 }

@@ -9,7 +9,7 @@ use syn::spanned::Spanned;
 use crate::builtins;
 use crate::ctxt::{did_you_mean, list, Ctxt};
 use crate::linalg;
-use crate::model::{Algebra, Matrix};
+use crate::model::{Algebra, AlgebraKind, Matrix};
 use crate::parse::{literal_value, RawAlgebra, RawBracket};
 use crate::rational::Rational;
 
@@ -279,7 +279,7 @@ pub fn build(cx: &Ctxt, raw: &RawAlgebra) -> Option<Built> {
                 c[j][i] = neg;
             }
             let algebra = Algebra {
-                name: "declared".to_string(),
+                kind: AlgebraKind::Declared,
                 span,
                 basis: basis_idents,
                 structure: c,
@@ -544,7 +544,7 @@ mod tests {
             .algebra(Span::call_site())
             .unwrap();
         assert_eq!(built.algebra.structure, so3.structure);
-        assert_eq!(built.algebra.name, "declared");
+        assert_eq!(built.algebra.kind, AlgebraKind::Declared);
     }
 
     #[test]

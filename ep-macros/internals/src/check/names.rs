@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 
 use crate::ctxt::{list, Ctxt};
-use crate::model::{Algebra, Symbol, SymbolTable};
+use crate::model::{Algebra, Symbol};
 use crate::parse::NameList;
 
 /// What a name was declared as.
@@ -105,11 +105,7 @@ pub fn check_len(cx: &Ctxt, names: &NameList, key: &str, alg: &Algebra) -> bool 
     if found == n {
         return true;
     }
-    let which = if alg.name == "declared" {
-        "the declared algebra".to_string()
-    } else {
-        format!("`{}`", alg.name)
-    };
+    let which = alg.kind.describe();
     let basis: Vec<String> = alg.basis.iter().map(|b| b.to_string()).collect();
     cx.error_at(
         names.span,
@@ -121,4 +117,33 @@ pub fn check_len(cx: &Ctxt, names: &NameList, key: &str, alg: &Algebra) -> bool 
         ),
     );
     false
+}
+
+/// Names of the symbols an expression can use, resolved to [`Symbol`]s.
+#[derive(Clone, Debug, Default)]
+pub struct SymbolTable {
+    map: HashMap<String, Symbol>,
+}
+
+impl SymbolTable {
+    /// Record `name` as `sym`; returns the previous meaning if the name was taken.
+    pub fn insert(&mut self, name: String, sym: Symbol) -> Option<Symbol> {
+        match self.map.get(&name) {
+            Some(prev) => Some(*prev),
+            None => {
+                self.map.insert(name, sym);
+                None
+            }
+        }
+    }
+
+    /// What `name` stands for.
+    pub fn get(&self, name: &str) -> Option<Symbol> {
+        self.map.get(name).copied()
+    }
+
+    /// All names (unordered).
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.map.keys().map(String::as_str)
+    }
 }

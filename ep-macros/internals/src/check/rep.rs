@@ -8,7 +8,7 @@ use super::algebra::{format_combination, rep_failure, Built, Overflow};
 use crate::builtins;
 use crate::ctxt::{did_you_mean, list, Ctxt};
 use crate::linalg::{self, format_matrix};
-use crate::model::{Advected, Matrix};
+use crate::model::{Advected, Matrix, Representation};
 use crate::parse::{RawAdvected, RawMatrix, RawRep};
 
 const REPS: &[&str] = &["vector", "adjoint"];
@@ -25,17 +25,17 @@ pub fn build(cx: &Ctxt, raw: &RawAdvected, built: &Built) -> Option<Advected> {
         );
         return None;
     }
-    let alg_name = if alg.name == "declared" {
-        "the declared algebra".to_string()
-    } else {
-        format!("`{}`", alg.name)
-    };
-    let (rep_name, rep) = match &raw.rep {
+    let alg_name = alg.kind.describe();
+    let (representation, rep) = match &raw.rep {
         RawRep::Named(rep) => {
             let text = rep.to_string();
-            let (rho, space) = match text.as_str() {
+            let (kind, rho, space) = match text.as_str() {
                 "vector" => match built.builtin {
-                    Some(b) => ((b.vector)(), b.vector_space.to_string()),
+                    Some(b) => (
+                        Representation::Vector,
+                        (b.vector)(),
+                        b.vector_space.to_string(),
+                    ),
                     None => {
                         cx.error_at(
                             rep.span(),
@@ -46,6 +46,7 @@ pub fn build(cx: &Ctxt, raw: &RawAdvected, built: &Built) -> Option<Advected> {
                     }
                 },
                 "adjoint" => (
+                    Representation::Adjoint,
                     builtins::adjoint_rep(&alg.structure),
                     "the algebra itself".to_string(),
                 ),
@@ -72,7 +73,7 @@ pub fn build(cx: &Ctxt, raw: &RawAdvected, built: &Built) -> Option<Advected> {
                 );
                 return None;
             }
-            (text, rho)
+            (kind, rho)
         }
         RawRep::Explicit { tokens, matrices } => {
             let rho = explicit(cx, raw, matrices, built)?;
@@ -104,13 +105,13 @@ pub fn build(cx: &Ctxt, raw: &RawAdvected, built: &Built) -> Option<Advected> {
                     }
                 }
             }
-            ("explicit".to_string(), rho)
+            (Representation::Explicit, rho)
         }
     };
     Some(Advected {
         name: name.clone(),
         components: raw.components.names.clone(),
-        rep_name,
+        representation,
         rep,
     })
 }
@@ -141,11 +142,7 @@ fn explicit(
                 m.element.span(),
                 format!(
                     "`{el}` is not a basis element of {}; the basis is {}{}",
-                    if alg.name == "declared" {
-                        "the declared algebra".to_string()
-                    } else {
-                        format!("`{}`", alg.name)
-                    },
+                    alg.kind.describe(),
                     list(&names),
                     did_you_mean(&el, names.iter().map(String::as_str))
                 ),

@@ -3,7 +3,7 @@
 // Index loops mirror the tensor formulas (c_ij^k, rho(e_i)_rs, Gaussian elimination).
 #![allow(clippy::needless_range_loop)]
 
-use super::{Legendre, Symbols};
+use super::symbols::Symbols;
 use crate::model::SystemDecl;
 use crate::symbolic::{Expr, Pool};
 
@@ -11,28 +11,14 @@ use crate::symbolic::{Expr, Pool};
 pub struct Equations {
     /// `(ad*_xi mu + sum_q dl/da_q ◇ a_q, -xi.a_q ...)`, state order.
     pub rhs: Vec<Expr>,
-    /// `∂F/∂x` at fixed xi.
-    pub drhs_dx: Vec<Vec<Expr>>,
-    /// `∂F/∂xi`.
-    pub drhs_dxi: Vec<Vec<Expr>>,
     /// `<mu, xi> - l(xi, a)`.
     pub energy: Expr,
     /// `ad*_xi mu`.
     pub ad_star: Vec<Expr>,
 }
 
-pub fn equations(
-    pool: &mut Pool,
-    syms: &Symbols,
-    decl: &SystemDecl,
-    l: Expr,
-    _legendre: &Legendre,
-) -> Equations {
-    lie_poisson(pool, syms, decl, l)
-}
-
-/// The same equations; they do not depend on how (or whether) the Legendre map is inverted,
-/// so the first-order path uses them too.
+/// The Lie–Poisson equations of `l`. They do not depend on how (or whether) the Legendre map
+/// is inverted, so the first-order path uses them too.
 pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr) -> Equations {
     let n = syms.velocity.len();
     let c = &decl.algebra.structure;
@@ -93,15 +79,6 @@ pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr) 
     }
 
     let rhs: Vec<Expr> = dmu.into_iter().chain(da).collect();
-    let state = syms.state();
-    let drhs_dx = rhs
-        .iter()
-        .map(|&f| state.iter().map(|&s| pool.diff(f, s)).collect())
-        .collect();
-    let drhs_dxi = rhs
-        .iter()
-        .map(|&f| syms.velocity.iter().map(|&v| pool.diff(f, v)).collect())
-        .collect();
     let pairing: Vec<Expr> = (0..n)
         .map(|i| pool.mul(syms.momentum[i], syms.velocity[i]))
         .collect();
@@ -109,8 +86,6 @@ pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr) 
     let energy = pool.sub(pairing, l);
     Equations {
         rhs,
-        drhs_dx,
-        drhs_dxi,
         energy,
         ad_star,
     }

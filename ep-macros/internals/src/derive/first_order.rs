@@ -21,11 +21,10 @@
 //! differencing anything.
 
 use super::modular::{self, Residues};
-use super::Symbols;
+use super::symbols::Symbols;
 use crate::model::SystemDecl;
 use crate::symbolic::{Expr, Pool};
 use std::collections::BTreeMap;
-use syn::spanned::Spanned;
 
 /// The first-order system: everything the emitter needs.
 pub struct FirstOrderForms {
@@ -65,7 +64,7 @@ pub fn first_order(
     let n = syms.velocity.len();
     if decl.gauge.is_empty() {
         return Err(syn::Error::new(
-            decl.lagrangian.span(),
+            decl.lagrangian_span,
             format!(
                 "the Lagrangian is linear in the velocity ({}): a first-order Lagrangian, whose EP equation is the \
                  constraint K(a) xi = b(a) with the gauge freedom in its kernel; declare which velocity components \
@@ -128,7 +127,7 @@ pub fn first_order(
             .iter()
             .map(|row| {
                 row.iter()
-                    .map(|&e| pool.eval_mod(e, &|s| point[&s], modular::PRIME))
+                    .map(|&e| pool.eval_mod(e, &|s| point[&s]))
                     .collect()
             })
             .collect();

@@ -14,12 +14,11 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::modular::{self, Residues};
-use super::Symbols;
+use super::symbols::Symbols;
 use crate::model::SystemDecl;
 use crate::rational::Rational;
 use crate::symbolic::{Expr, Pool, ZeroTest};
 use std::collections::BTreeMap;
-use syn::spanned::Spanned;
 
 /// How `xi` is obtained from `(mu, a)`.
 pub enum Inverse {
@@ -43,8 +42,6 @@ pub struct Legendre {
     pub dmu_da: Vec<Vec<Expr>>,
     /// The inverse.
     pub inverse: Inverse,
-    /// For [`Inverse::Explicit`]: `d xi^i / d x_l` in closed form, `n × N`.
-    pub dxi_dx: Option<Vec<Vec<Expr>>>,
 }
 
 /// Whether `l` is linear in the velocity: every second derivative in xi vanishes identically.
@@ -68,7 +65,7 @@ pub fn legendre(
     decl: &SystemDecl,
 ) -> syn::Result<Legendre> {
     let n = syms.velocity.len();
-    let span = decl.lagrangian.span();
+    let span = decl.lagrangian_span;
     let momentum_map: Vec<Expr> = syms.velocity.iter().map(|&v| pool.diff(l, v)).collect();
     let hessian: Vec<Vec<Expr>> = momentum_map
         .iter()
@@ -115,20 +112,11 @@ pub fn legendre(
         closed_form(pool, syms, &momentum_map, &hessian)
             .unwrap_or(Inverse::Solve { quadratic: true })
     };
-    let dxi_dx = match &inverse {
-        Inverse::Explicit(xi) => Some(
-            xi.iter()
-                .map(|&x| syms.state().iter().map(|&s| pool.diff(x, s)).collect())
-                .collect(),
-        ),
-        Inverse::Solve { .. } => None,
-    };
     Ok(Legendre {
         momentum_map,
         hessian,
         dmu_da,
         inverse,
-        dxi_dx,
     })
 }
 
@@ -231,7 +219,7 @@ fn hessian_rank(pool: &Pool, hessian: &[Vec<Expr>]) -> usize {
             .iter()
             .map(|row| {
                 row.iter()
-                    .map(|&h| pool.eval_mod(h, &|e| point[&e], modular::PRIME))
+                    .map(|&h| pool.eval_mod(h, &|e| point[&e]))
                     .collect()
             })
             .collect();

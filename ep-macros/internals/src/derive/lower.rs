@@ -1,123 +1,96 @@
-//! Lowering the user's Rust expressions (`syn::Expr`) into the symbolic engine.
-//!
-//! `check.rs` has already rejected unknown symbols, functions and syntax with spans on the
-//! user's tokens; the errors here are a second line of defence and carry spans too.
+//! Lowering the checked IR ([`Ast`], names already resolved by `check`) into the pool. The walk
+//! is iterative (an explicit stack), so the depth of the user's expression is bounded by memory,
+//! not by the macro's call stack.
 
-use crate::rational::Rational;
-use crate::symbolic::{Expr, Func, Pool};
-use std::collections::BTreeMap;
-use syn::spanned::Spanned;
+use proc_macro2::Span;
 
-/// Names visible in an expression, mapped to their symbols.
-pub type Scope = BTreeMap<String, Expr>;
+use super::symbols::Symbols;
+use crate::model::{Ast, Func};
+use crate::symbolic::{Expr, Pool};
 
-/// Lower `e` into `pool`, resolving identifiers in `scope`.
-pub fn lower(pool: &mut Pool, scope: &Scope, e: &syn::Expr) -> syn::Result<Expr> {
-    match e {
-        syn::Expr::Binary(b) => {
-            let l = lower(pool, scope, &b.left)?;
-            let r = lower(pool, scope, &b.right)?;
-            match b.op {
-                syn::BinOp::Add(_) => Ok(pool.add(l, r)),
-                syn::BinOp::Sub(_) => Ok(pool.sub(l, r)),
-                syn::BinOp::Mul(_) => Ok(pool.mul(l, r)),
-                syn::BinOp::Div(_) => pool
-                    .div(l, r)
-                    .map_err(|err| syn::Error::new(b.right.span(), format!("{err}: the divisor is identically zero"))),
-                _ => Err(syn::Error::new(b.op.span(), "only `+ - * /` are allowed here")),
-            }
-        }
-        syn::Expr::Unary(u) => match u.op {
-            syn::UnOp::Neg(_) => {
-                let a = lower(pool, scope, &u.expr)?;
-                Ok(pool.neg(a))
-            }
-            _ => Err(syn::Error::new(u.op.span(), "only unary minus is allowed here")),
-        },
-        syn::Expr::Paren(p) => lower(pool, scope, &p.expr),
-        syn::Expr::Group(g) => lower(pool, scope, &g.expr),
-        syn::Expr::Lit(l) => Ok(pool.num(literal(&l.lit)?)),
-        syn::Expr::Path(p) => {
-            let ident = p
-                .path
-                .get_ident()
-                .ok_or_else(|| syn::Error::new(p.span(), "expected a declared symbol or a field"))?;
-            scope
-                .get(&ident.to_string())
-                .copied()
-                .ok_or_else(|| syn::Error::new(ident.span(), format!("unknown symbol `{ident}`")))
-        }
-        syn::Expr::MethodCall(m) => {
-            let receiver = lower(pool, scope, &m.receiver)?;
-            let name = m.method.to_string();
-            let func = match name.as_str() {
-                "sqrt" => Some(Func::Sqrt),
-                "sin" => Some(Func::Sin),
-                "cos" => Some(Func::Cos),
-                "exp" => Some(Func::Exp),
-                "ln" => Some(Func::Ln),
-                _ => None,
-            };
-            if let Some(f) = func {
-                if !m.args.is_empty() {
-                    return Err(syn::Error::new(m.args.span(), format!("`.{name}()` takes no arguments")));
+/// An operation of one operand.
+enum Unary {
+    Neg,
+    Powi(i32, Span),
+    Call(Func),
+}
+
+/// An operation of two operands.
+enum Binary {
+    Add,
+    Sub,
+    Mul,
+    Div(Span),
+}
+
+/// One step of the post-order walk.
+enum Step<'a> {
+    /// Lower a node: push its value, or its operation and then its operands.
+    Visit(&'a Ast),
+    /// Apply an operation to the value its operand left on the value stack.
+    Unary(Unary),
+    /// Apply an operation to the two values its operands left on the value stack.
+    Binary(Binary),
+}
+
+/// Lower `ast` into `pool`; the only failures left after `check` are those that show after
+/// simplification (a divisor or a power base that is identically zero), at the user's tokens.
+pub fn lower(pool: &mut Pool, syms: &Symbols, ast: &Ast) -> syn::Result<Expr> {
+    let mut steps = vec![Step::Visit(ast)];
+    let mut values: Vec<Expr> = Vec::new();
+    while let Some(step) = steps.pop() {
+        match step {
+            Step::Visit(node) => match node {
+                Ast::Num(r) => values.push(pool.num(*r)),
+                Ast::Sym(s) => values.push(syms.of(*s)),
+                Ast::Neg(a) => steps.extend([Step::Unary(Unary::Neg), Step::Visit(a)]),
+                Ast::Powi(a, n, span) => {
+                    steps.extend([Step::Unary(Unary::Powi(*n, *span)), Step::Visit(a)])
                 }
-                return Ok(pool.func(f, receiver));
-            }
-            if name == "powi" {
-                let n = match m.args.iter().collect::<Vec<_>>().as_slice() {
-                    [arg] => integer_literal(arg)?,
-                    _ => return Err(syn::Error::new(m.method.span(), "`.powi(n)` takes one integer literal")),
+                Ast::Call(f, a) => steps.extend([Step::Unary(Unary::Call(*f)), Step::Visit(a)]),
+                Ast::Add(a, b) => visit_binary(&mut steps, Binary::Add, a, b),
+                Ast::Sub(a, b) => visit_binary(&mut steps, Binary::Sub, a, b),
+                Ast::Mul(a, b) => visit_binary(&mut steps, Binary::Mul, a, b),
+                Ast::Div(a, b, span) => visit_binary(&mut steps, Binary::Div(*span), a, b),
+            },
+            Step::Unary(op) => {
+                let a = pop(&mut values);
+                let value = match op {
+                    Unary::Neg => pool.neg(a),
+                    Unary::Powi(n, span) => pool
+                        .powi(a, n)
+                        .map_err(|err| syn::Error::new(span, err.to_string()))?,
+                    Unary::Call(f) => pool.func(f, a),
                 };
-                return pool
-                    .powi(receiver, n)
-                    .map_err(|err| syn::Error::new(m.span(), format!("{err}")));
+                values.push(value);
             }
-            Err(syn::Error::new(
-                m.method.span(),
-                format!("unknown function `.{name}()`; allowed: .powi(n), .sqrt(), .sin(), .cos(), .exp(), .ln()"),
-            ))
+            Step::Binary(op) => {
+                let b = pop(&mut values);
+                let a = pop(&mut values);
+                let value = match op {
+                    Binary::Add => pool.add(a, b),
+                    Binary::Sub => pool.sub(a, b),
+                    Binary::Mul => pool.mul(a, b),
+                    Binary::Div(span) => pool.div(a, b).map_err(|err| {
+                        syn::Error::new(span, format!("{err}: the divisor is identically zero"))
+                    })?,
+                };
+                values.push(value);
+            }
         }
-        other => Err(syn::Error::new(
-            other.span(),
-            "unsupported expression: use declared symbols, f64 fields, numeric literals, + - * /, unary minus and .powi(n) .sqrt() .sin() .cos() .exp() .ln()",
-        )),
     }
+    Ok(pop(&mut values))
 }
 
-/// A numeric literal read exactly: `0.5` is 1/2.
-pub fn literal(lit: &syn::Lit) -> syn::Result<Rational> {
-    let digits = match lit {
-        syn::Lit::Int(i) => i.base10_digits().to_string(),
-        syn::Lit::Float(f) => f.base10_digits().to_string(),
-        other => return Err(syn::Error::new(other.span(), "expected a numeric literal")),
-    };
-    Rational::parse_decimal(&digits).ok_or_else(|| {
-        syn::Error::new(
-            lit.span(),
-            "this literal does not fit an exact rational (i128 / i128)",
-        )
-    })
+/// Schedule `op(a, b)`: `a` is lowered first, so its value lies below `b`'s.
+fn visit_binary<'a>(steps: &mut Vec<Step<'a>>, op: Binary, a: &'a Ast, b: &'a Ast) {
+    steps.extend([Step::Binary(op), Step::Visit(b), Step::Visit(a)]);
 }
 
-fn integer_literal(e: &syn::Expr) -> syn::Result<i32> {
-    match e {
-        syn::Expr::Lit(syn::ExprLit {
-            lit: syn::Lit::Int(i),
-            ..
-        }) => i
-            .base10_parse::<i32>()
-            .map_err(|_| syn::Error::new(i.span(), "exponent out of range")),
-        syn::Expr::Unary(syn::ExprUnary {
-            op: syn::UnOp::Neg(_),
-            expr,
-            ..
-        }) => Ok(-integer_literal(expr)?),
-        syn::Expr::Paren(p) => integer_literal(&p.expr),
-        syn::Expr::Group(g) => integer_literal(&g.expr),
-        other => Err(syn::Error::new(
-            other.span(),
-            "`.powi(n)` needs an integer literal exponent",
-        )),
-    }
+/// The value the walk pushed last: every visited node leaves exactly one value, and an
+/// operation is applied only after its operands were visited.
+fn pop(values: &mut Vec<Expr>) -> Expr {
+    values
+        .pop()
+        .expect("post-order: operands precede their operation")
 }

@@ -8,47 +8,30 @@
 //! The right-hand side is kept as `F(mu, a, xi)` with the velocity `xi` as its own symbols: the
 //! generated code first computes `xi` (a closed form, or a run-time solve of `mu = dl/dxi`), then
 //! `F`, exactly as one writes it by hand. The Jacobian is the chain rule
-//! `dF/dx = ∂F/∂x + ∂F/∂xi · dxi/dx`, with `dxi/dx` in closed form or from the implicit-function
-//! theorem (`dxi/dmu = H^-1`, `dxi/da = -H^-1 ∂mu/∂a`, `H = ∂²l/∂xi²`), so it is exact either way.
+//! `dF/dx = ∂F/∂x + ∂F/∂xi · dxi/dx` ([`jacobian`](mod@jacobian)), with `dxi/dx` in closed form
+//! or from the implicit-function theorem (`dxi/dmu = H^-1`, `dxi/da = -H^-1 ∂mu/∂a`,
+//! `H = ∂²l/∂xi²`), so it is exact either way.
+//!
+//! The derivation reads only the checked declaration ([`crate::model`]): the expressions are
+//! lowered from its IR ([`lower`](mod@lower)), never from the user's syntax.
 
 mod equations;
 pub mod first_order;
+pub mod jacobian;
 mod legendre;
 pub mod lower;
 pub mod modular;
 mod proofs;
+pub mod symbols;
 
 pub use first_order::FirstOrderForms;
+pub use jacobian::Jacobian;
 pub use legendre::{Inverse, Legendre};
+pub use symbols::Symbols;
 
 use crate::model::SystemDecl;
 use crate::symbolic::{Expr, Pool, ZeroMethod};
-use lower::{lower, Scope};
-
-/// The symbols of a declaration, in state order.
-pub struct Symbols {
-    /// `xi^i`, basis order.
-    pub velocity: Vec<Expr>,
-    /// `mu_i`, basis order.
-    pub momentum: Vec<Expr>,
-    /// The advected components, all quantities flattened in declaration order.
-    pub advected: Vec<Expr>,
-    /// The struct's `f64` fields.
-    pub fields: Vec<Expr>,
-    /// `d xi^i / d x_l`, one symbol per entry (values bound in the generated Jacobian).
-    pub dxi_dx: Vec<Vec<Expr>>,
-}
-
-impl Symbols {
-    /// The state symbols: momenta then advected components.
-    pub fn state(&self) -> Vec<Expr> {
-        self.momentum
-            .iter()
-            .chain(&self.advected)
-            .copied()
-            .collect()
-    }
-}
+use lower::lower;
 
 /// Everything the emitter needs.
 pub struct Derived {
@@ -62,10 +45,8 @@ pub struct Derived {
     pub legendre: Legendre,
     /// `F(mu, a, xi)`: the right-hand side with the velocity as symbols, state order.
     pub rhs: Vec<Expr>,
-    /// `∂F/∂x` at fixed xi, row-major `N × N`.
-    pub drhs_dx: Vec<Vec<Expr>>,
-    /// `∂F/∂xi`, row-major `N × n`.
-    pub drhs_dxi: Vec<Vec<Expr>>,
+    /// `dF/dx`, the exact Jacobian's nonzero entries.
+    pub jacobian: Jacobian,
     /// `h(mu, a, xi) = <mu, xi> - l(xi, a)`.
     pub energy: Expr,
     /// `ad*_xi mu` in the velocity and momentum symbols.
@@ -103,53 +84,10 @@ pub enum Derivation {
 /// Derive the equations of `decl`; every failure is a `syn::Error` at the user's tokens.
 pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
     let mut pool = Pool::new();
-    let n = decl.algebra.basis.len();
-    let mut scope = Scope::new();
-    let intern = |pool: &mut Pool, scope: &mut Scope, id: &syn::Ident| {
-        let e = pool.symbol(&id.to_string());
-        scope.insert(id.to_string(), e);
-        e
-    };
-    let velocity: Vec<Expr> = decl
-        .velocity
-        .iter()
-        .map(|i| intern(&mut pool, &mut scope, i))
-        .collect();
-    let momentum: Vec<Expr> = decl
-        .momentum
-        .iter()
-        .map(|i| intern(&mut pool, &mut scope, i))
-        .collect();
-    let advected: Vec<Expr> = decl
-        .advected
-        .iter()
-        .flat_map(|q| q.components.iter())
-        .map(|i| intern(&mut pool, &mut scope, i))
-        .collect();
-    let fields: Vec<Expr> = decl
-        .fields
-        .iter()
-        .map(|i| intern(&mut pool, &mut scope, i))
-        .collect();
-    let state_len = n + advected.len();
-    let dxi_dx = (0..n)
-        .map(|i| {
-            (0..state_len)
-                .map(|l| pool.symbol(&format!("__ep_dxi_{i}_{l}")))
-                .collect()
-        })
-        .collect();
-    let syms = Symbols {
-        velocity,
-        momentum,
-        advected,
-        fields,
-        dxi_dx,
-    };
-
-    let lagrangian = lower(&mut pool, &scope, &decl.lagrangian)?;
+    let syms = Symbols::new(&mut pool, decl);
+    let lagrangian = lower(&mut pool, &syms, &decl.lagrangian)?;
     if legendre::is_first_order(&mut pool, &syms, lagrangian) {
-        return derive_first_order(pool, syms, scope, decl, lagrangian).map(Derivation::FirstOrder);
+        return derive_first_order(pool, syms, decl, lagrangian).map(Derivation::FirstOrder);
     }
     if let Some(g) = decl.gauge.first() {
         return Err(syn::Error::new(
@@ -159,17 +97,13 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         ));
     }
     let legendre = legendre::legendre(&mut pool, &syms, lagrangian, decl)?;
-    let eq = equations::equations(&mut pool, &syms, decl, lagrangian, &legendre);
-
-    let invariant_scope: Scope = scope
+    let eq = equations::lie_poisson(&mut pool, &syms, decl, lagrangian);
+    let jacobian = jacobian::jacobian(&mut pool, &syms, &legendre, &eq.rhs);
+    let invariants = decl
+        .conserved
         .iter()
-        .filter(|(_, e)| !syms.velocity.contains(e))
-        .map(|(k, v)| (k.clone(), *v))
-        .collect();
-    let mut invariants = Vec::new();
-    for inv in &decl.conserved {
-        invariants.push(lower(&mut pool, &invariant_scope, &inv.expr)?);
-    }
+        .map(|inv| lower(&mut pool, &syms, &inv.expr))
+        .collect::<syn::Result<Vec<Expr>>>()?;
     let proofs = proofs::prove_all(
         &mut pool,
         &syms,
@@ -186,8 +120,7 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         lagrangian,
         legendre,
         rhs: eq.rhs,
-        drhs_dx: eq.drhs_dx,
-        drhs_dxi: eq.drhs_dxi,
+        jacobian,
         energy: eq.energy,
         ad_star: eq.ad_star,
         invariants,
@@ -198,7 +131,6 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
 fn derive_first_order(
     mut pool: Pool,
     syms: Symbols,
-    scope: Scope,
     decl: &SystemDecl,
     lagrangian: Expr,
 ) -> syn::Result<FirstOrderDerived> {
@@ -209,7 +141,6 @@ fn derive_first_order(
              Lagrangian the conserved quantities live on the group (e.g. the spatial momentum): remove `conserved(...)`",
         ));
     }
-    let _ = scope;
     let momentum: Vec<Expr> = syms
         .velocity
         .iter()

@@ -1,50 +1,13 @@
-//! Arithmetic modulo the Mersenne prime 2^61 - 1 and a little linear algebra over it, for the
-//! randomized exact tests the derivation needs where no closed form is built (the rank of the
-//! Legendre map's Hessian; invariants of systems whose velocity is solved at run time).
-//!
-//! Evaluating a nonzero rational function of total degree `d` at a uniformly random point
-//! modulo `p` gives zero with probability at most `d / p` (Schwartz–Zippel); with `p = 2^61 - 1`
-//! and the degrees met here (< 100) one trial errs with probability below 5e-17, and every test
-//! uses several independent trials.
+//! A little linear algebra over the integers modulo [`PRIME`] (arithmetic in [`crate::modp`]) and
+//! in floating point, and the random points, for the randomized tests the derivation needs
+//! where no closed form is built (the rank of the Legendre map's Hessian, the first-order
+//! constraint's rank).
 
 // Index loops mirror the tensor formulas (c_ij^k, rho(e_i)_rs, Gaussian elimination).
 #![allow(clippy::needless_range_loop)]
 
-/// The modulus, 2^61 - 1.
-pub const PRIME: u64 = (1u64 << 61) - 1;
-
-/// `a * b mod PRIME`.
-pub fn mul(a: u64, b: u64) -> u64 {
-    ((a as u128 * b as u128) % PRIME as u128) as u64
-}
-
-/// `a + b mod PRIME`.
-pub fn add(a: u64, b: u64) -> u64 {
-    (a + b) % PRIME
-}
-
-/// `a - b mod PRIME`.
-pub fn sub(a: u64, b: u64) -> u64 {
-    (a + PRIME - b) % PRIME
-}
-
-/// `a^-1 mod PRIME` (Fermat), `None` for zero.
-pub fn inv(a: u64) -> Option<u64> {
-    if a % PRIME == 0 {
-        return None;
-    }
-    let mut result = 1u64;
-    let mut base = a % PRIME;
-    let mut e = PRIME - 2;
-    while e > 0 {
-        if e & 1 == 1 {
-            result = mul(result, base);
-        }
-        base = mul(base, base);
-        e >>= 1;
-    }
-    Some(result)
-}
+pub use crate::modp::PRIME;
+use crate::modp::{inv, mul, sub};
 
 /// Deterministic pseudo-random residues (SplitMix64), so macro output never depends on the
 /// run.
@@ -221,10 +184,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn inverse_and_solve() {
-        let a = 123_456_789u64;
-        assert_eq!(mul(a, inv(a).unwrap()), 1);
-        assert!(inv(0).is_none());
+    fn solve_over_the_prime() {
         // [[2, 1], [1, 3]] x = [3, 5] -> x = [4/5, 7/5]
         let x = solve(vec![vec![2, 1], vec![1, 3]], vec![3, 5]).unwrap();
         let five_inv = inv(5).unwrap();

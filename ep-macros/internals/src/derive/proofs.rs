@@ -13,7 +13,7 @@
 
 use super::legendre::{Inverse, Legendre};
 use super::modular::{self, Residues};
-use super::Symbols;
+use super::symbols::Symbols;
 use crate::model::SystemDecl;
 use crate::symbolic::{print, Expr, Pool, ZeroMethod, ZeroTest};
 use std::collections::BTreeMap;
@@ -146,21 +146,21 @@ fn randomized(
                 .iter()
                 .map(|row| {
                     row.iter()
-                        .map(|&e| pool.eval_mod(e, &|s| point[&s], modular::PRIME))
+                        .map(|&e| pool.eval_mod(e, &|s| point[&s]))
                         .collect()
                 })
                 .collect();
             let b: Option<Vec<u64>> = legendre
                 .momentum_map
                 .iter()
-                .map(|&e| pool.eval_mod(e, &|s| point[&s], modular::PRIME))
+                .map(|&e| pool.eval_mod(e, &|s| point[&s]))
                 .collect();
             let (Some(h), Some(b)) = (h, b) else {
                 exact = false;
                 break;
             };
             let target: Vec<u64> = (0..n)
-                .map(|i| modular::sub(point[&syms.momentum[i]], b[i]))
+                .map(|i| crate::modp::sub(point[&syms.momentum[i]], b[i]))
                 .collect();
             let Some(xi) = modular::solve(h, target) else {
                 continue; // a singular point of the Legendre map: try another
@@ -168,7 +168,7 @@ fn randomized(
             for (i, &v) in syms.velocity.iter().enumerate() {
                 point.insert(v, xi[i]);
             }
-            match pool.eval_mod(d, &|s| point[&s], modular::PRIME) {
+            match pool.eval_mod(d, &|s| point[&s]) {
                 Some(0) => {}
                 Some(_) => return Err(d),
                 None => {

@@ -1,8 +1,9 @@
 //! Building one generated function body: bind the inputs a computation uses, run CSE over its
 //! outputs, and emit straight-line `let` statements.
 
+use super::sources::Sources;
 use crate::symbolic::{cse, tokens, Expr, Pool};
-use proc_macro2::{Ident, Span, TokenStream};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 use std::collections::BTreeSet;
 
@@ -15,6 +16,29 @@ pub fn ident(name: &str) -> Ident {
 pub fn read(name: &str) -> TokenStream {
     let id = ident(name);
     quote!(#id)
+}
+
+/// An unsuffixed `usize` literal (array lengths, indices).
+pub fn lit(n: usize) -> Literal {
+    Literal::usize_unsuffixed(n)
+}
+
+/// An `f64` literal.
+pub fn f64_lit(v: f64) -> Literal {
+    Literal::f64_suffixed(v)
+}
+
+/// A body computing `outputs` from `sources` alone: the statements and one expression per
+/// output.
+pub fn straight_line(
+    pool: &mut Pool,
+    sources: &Sources,
+    outputs: &[Expr],
+) -> (TokenStream, Vec<TokenStream>) {
+    let source = |_: &Pool, e: Expr| sources.get(&e).cloned();
+    let mut body = Body::new(pool, &source);
+    let outs = body.compute(outputs);
+    (body.finish(), outs)
 }
 
 /// A function body under construction.

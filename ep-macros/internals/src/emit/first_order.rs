@@ -3,20 +3,15 @@
 //! derivatives `∂R/∂a`, `∂(-xi.a)/∂a`, `∂(-xi.a)/∂xi` that the flow's exact Jacobian is built
 //! from (one CSE over all three; only nonzero entries are assigned, in index order).
 
-use super::body::{ident, Body};
-use super::{f64_lit, info_tokens, lit, text, InfoParts, Sources};
+use super::body::{f64_lit, ident, lit, straight_line};
+use super::info::{info_tokens, InfoParts};
+use super::sources::{self, Sources};
+use super::text;
 use crate::derive::FirstOrderDerived;
 use crate::model::SystemDecl;
-use crate::symbolic::{Expr, Pool};
+use crate::symbolic::Expr;
 use proc_macro2::TokenStream;
 use quote::quote;
-
-fn body(pool: &mut Pool, sources: &Sources, outputs: &[Expr]) -> (TokenStream, Vec<TokenStream>) {
-    let source = |_: &Pool, e: Expr| sources.get(&e).cloned();
-    let mut b = Body::new(pool, &source);
-    let outs = b.compute(outputs);
-    (b.finish(), outs)
-}
 
 pub fn emit(decl: &SystemDecl, mut d: FirstOrderDerived) -> TokenStream {
     let item = &decl.item;
@@ -24,23 +19,21 @@ pub fn emit(decl: &SystemDecl, mut d: FirstOrderDerived) -> TokenStream {
     let n = d.syms.velocity.len();
     let m = d.syms.advected.len();
     let (nl, ml) = (lit(n), lit(m));
-    let mut a_src = field_sources_fo(decl, &d);
-    for (i, &s) in d.syms.advected.iter().enumerate() {
-        a_src.insert(s, quote!(a[#i]));
-    }
-    let mut axi_src = a_src.clone();
-    for (i, &s) in d.syms.velocity.iter().enumerate() {
-        axi_src.insert(s, quote!(xi[#i]));
-    }
+    let a_src = sources::fields_and(decl, &d.syms, &[("a", &d.syms.advected)]);
+    let axi_src = sources::fields_and(
+        decl,
+        &d.syms,
+        &[("a", &d.syms.advected), ("xi", &d.syms.velocity)],
+    );
 
     let mut outputs: Vec<Expr> = d.forms.constraint.iter().flatten().copied().collect();
     outputs.extend(d.forms.offset.iter().copied());
-    let (k_stmts, k_outs) = body(&mut d.pool, &a_src, &outputs);
+    let (k_stmts, k_outs) = straight_line(&mut d.pool, &a_src, &outputs);
     let (k_entries, b_entries) = k_outs.split_at(n * n);
     let momentum = d.forms.momentum.clone();
-    let (mu_stmts, mu_outs) = body(&mut d.pool, &a_src, &momentum);
+    let (mu_stmts, mu_outs) = straight_line(&mut d.pool, &a_src, &momentum);
     let advection = d.forms.advection.clone();
-    let (adv_stmts, adv_outs) = body(&mut d.pool, &axi_src, &advection);
+    let (adv_stmts, adv_outs) = straight_line(&mut d.pool, &axi_src, &advection);
     let (partial_stmts, partial_sets) = partials(&mut d, &axi_src);
 
     let gauge: Vec<TokenStream> = decl
@@ -137,21 +130,13 @@ fn partials(d: &mut FirstOrderDerived, sources: &Sources) -> (TokenStream, Vec<T
             }
         }
     }
-    let (stmts, outs) = body(&mut d.pool, sources, &outputs);
+    let (stmts, outs) = straight_line(&mut d.pool, sources, &outputs);
     let sets = targets
         .iter()
         .zip(&outs)
         .map(|((name, r, c), out)| quote! { __ep_p.#name[(#r, #c)] = #out; })
         .collect();
     (stmts, sets)
-}
-
-fn field_sources_fo(decl: &SystemDecl, d: &FirstOrderDerived) -> Sources {
-    decl.fields
-        .iter()
-        .zip(&d.syms.fields)
-        .map(|(f, &s)| (s, quote!(self.#f)))
-        .collect()
 }
 
 #[cfg(test)]

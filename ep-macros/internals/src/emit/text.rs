@@ -56,17 +56,6 @@ pub fn unicode(pool: &Pool, e: Expr) -> String {
     print::unicode(pool, e, &|s: &str| s.to_string())
 }
 
-fn state_names(decl: &SystemDecl) -> Vec<String> {
-    decl.momentum
-        .iter()
-        .map(ToString::to_string)
-        .chain(
-            decl.advected
-                .iter()
-                .flat_map(|q| q.components.iter().map(ToString::to_string)),
-        )
-        .collect()
-}
 
 /// The EP equations in LaTeX (an `aligned` block).
 pub fn equations_latex(decl: &SystemDecl, d: &Derived) -> String {
@@ -103,7 +92,7 @@ pub fn equations_latex(decl: &SystemDecl, d: &Derived) -> String {
                 .to_string(),
         ),
     }
-    for (k, name) in state_names(decl).iter().enumerate() {
+    for (k, name) in decl.state_names().iter().enumerate() {
         lines.push(format!(
             r"\dot{{{}}} &= {}",
             latex_name(name),
@@ -141,7 +130,7 @@ pub fn equations_unicode(decl: &SystemDecl, d: &Derived) -> String {
             lines.push("ξ solved from μ = ∂l/∂ξ at run time (Newton)".to_string())
         }
     }
-    for (k, name) in state_names(decl).iter().enumerate() {
+    for (k, name) in decl.state_names().iter().enumerate() {
         lines.push(format!("d{}/dt = {}", name, unicode(&d.pool, d.rhs[k])));
     }
     lines.join("\n")

@@ -3,7 +3,8 @@
 //! sorts and merges them, and hands the finished node to `Pool::intern`.
 
 use super::pool::{Pool, F_INEXACT};
-use super::{Expr, Func, Node, Rational, SymbolicError};
+use super::node::{Expr, Func, Node, SymbolicError};
+use crate::rational::Rational;
 
 /// Accumulator of one product under construction.
 struct ProdState {

@@ -3,7 +3,8 @@
 //! distinct subterms, not the tree size.
 
 use super::pool::Pool;
-use super::{Expr, Func, Node, Rational};
+use super::node::{Expr, Func, Node};
+use crate::rational::Rational;
 
 impl Pool {
     /// `∂e/∂wrt`. `wrt` must be a symbol; for anything else the result is 0 (nothing depends on

@@ -4,7 +4,8 @@
 
 use super::fxhash::FxHashMap;
 use super::pool::Pool;
-use super::{Expr, Func, Node, Rational};
+use super::node::{Expr, Func, Node};
+use crate::modp;
 
 impl Pool {
     /// The value of `e` when each symbol `s` has the value `env(s)`.
@@ -45,46 +46,42 @@ impl Pool {
         v
     }
 
-    /// The value of `e` modulo the prime `p` (`p < 2^63`) when each symbol `s` has the value
-    /// `env(s) mod p`. `None` if `e` contains a function, a division by 0 mod p occurs (also a
-    /// rational constant whose denominator is divisible by p), or `p < 2`.
-    pub fn eval_mod(&self, e: Expr, env: &dyn Fn(Expr) -> u64, p: u64) -> Option<u64> {
-        if !(2..1 << 63).contains(&p) {
-            return None;
-        }
+    /// The value of `e` modulo [`modp::PRIME`] when each symbol `s` has the value
+    /// `env(s) mod p`. `None` if `e` contains a function or a division by 0 mod p occurs (also a
+    /// rational constant whose denominator is divisible by p).
+    pub fn eval_mod(&self, e: Expr, env: &dyn Fn(Expr) -> u64) -> Option<u64> {
         let mut memo = FxHashMap::default();
-        self.eval_mod_rec(e, env, p, &mut memo)
+        self.eval_mod_rec(e, env, &mut memo)
     }
 
     fn eval_mod_rec(
         &self,
         e: Expr,
         env: &dyn Fn(Expr) -> u64,
-        p: u64,
         memo: &mut FxHashMap<Expr, Option<u64>>,
     ) -> Option<u64> {
         if let Some(&v) = memo.get(&e) {
             return v;
         }
         let v = (|| match self.node(e) {
-            Node::Num(v) => rational_mod(*v, p),
-            Node::Sym(_) => Some(env(e) % p),
+            Node::Num(v) => modp::from_rational(*v),
+            Node::Sym(_) => Some(env(e) % modp::PRIME),
             Node::Add(terms) => {
                 let mut s = 0u64;
                 for &(c, t) in terms {
-                    let term = mul_mod(rational_mod(c, p)?, self.eval_mod_rec(t, env, p, memo)?, p);
-                    s = add_mod(s, term, p);
+                    let term = modp::mul(modp::from_rational(c)?, self.eval_mod_rec(t, env, memo)?);
+                    s = modp::add(s, term);
                 }
                 Some(s)
             }
             Node::Mul(fs) => {
                 let mut acc = 1u64;
                 for &(b, k) in fs {
-                    let mut v = self.eval_mod_rec(b, env, p, memo)?;
+                    let mut v = self.eval_mod_rec(b, env, memo)?;
                     if k < 0 {
-                        v = inv_mod(v, p)?;
+                        v = modp::inv(v)?;
                     }
-                    acc = mul_mod(acc, pow_mod(v, k.unsigned_abs() as u64, p), p);
+                    acc = modp::mul(acc, modp::pow(v, k.unsigned_abs() as u64));
                 }
                 Some(acc)
             }
@@ -178,39 +175,4 @@ impl Pool {
         memo.insert(e, r);
         r
     }
-}
-
-pub(super) fn add_mod(a: u64, b: u64, p: u64) -> u64 {
-    ((a as u128 + b as u128) % p as u128) as u64
-}
-
-pub(super) fn mul_mod(a: u64, b: u64, p: u64) -> u64 {
-    ((a as u128 * b as u128) % p as u128) as u64
-}
-
-pub(super) fn pow_mod(mut a: u64, mut n: u64, p: u64) -> u64 {
-    let mut r = 1 % p;
-    a %= p;
-    while n > 0 {
-        if n & 1 == 1 {
-            r = mul_mod(r, a, p);
-        }
-        a = mul_mod(a, a, p);
-        n >>= 1;
-    }
-    r
-}
-
-/// Inverse modulo the prime `p` (Fermat); `None` for 0.
-pub(super) fn inv_mod(a: u64, p: u64) -> Option<u64> {
-    let a = a % p;
-    (a != 0).then(|| pow_mod(a, p - 2, p))
-}
-
-/// `r mod p`; `None` if p divides the denominator.
-pub(super) fn rational_mod(r: Rational, p: u64) -> Option<u64> {
-    let pi = p as i128;
-    let n = r.numer().rem_euclid(pi) as u64;
-    let d = r.denom().rem_euclid(pi) as u64;
-    Some(mul_mod(n, inv_mod(d, p)?, p))
 }

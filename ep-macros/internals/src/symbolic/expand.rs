@@ -17,7 +17,8 @@ pub const MAX_EXPANDED_POWER: i32 = 64;
 pub const MAX_PRODUCT_TERMS: usize = 250_000;
 
 use super::pool::{Pool, F_EXPANDED};
-use super::{Expr, Node, Rational};
+use super::node::{Expr, Node};
+use crate::rational::Rational;
 
 impl Pool {
     /// The expanded form of `e` (see the module docs).

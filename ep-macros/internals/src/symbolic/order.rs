@@ -6,7 +6,8 @@
 use std::cmp::Ordering;
 
 use super::pool::Pool;
-use super::{Expr, Node, Rational};
+use super::node::{Expr, Node};
+use crate::rational::Rational;
 
 /// Natural comparison: runs of digits compare by value, everything else by character.
 pub(super) fn natural_cmp(a: &str, b: &str) -> Ordering {
@@ -77,11 +78,48 @@ fn base_key(pool: &Pool, b: Expr) -> BaseKey {
         Node::Add(_) => 2,
         _ => 3,
     };
-    let text = match pool.node(b) {
-        Node::Sym(s) => s.clone(),
-        _ => super::print::unicode(pool, b, &|s: &str| s.to_string()),
-    };
+    let mut text = String::new();
+    sort_text(pool, b, &mut text);
     BaseKey { class, text }
+}
+
+/// A plain text of `e` for sorting, written here rather than by a printer so that the display
+/// order (and with it every printed formula) does not change when a printer's notation does:
+/// symbols by name, numbers as written by `Rational`, `f(x)`, products `a^k*b` and sums `(c*t + ...)` with their
+/// parts in display order.
+fn sort_text(pool: &Pool, e: Expr, out: &mut String) {
+    match pool.node(e) {
+        Node::Sym(s) => out.push_str(s),
+        Node::Num(r) => out.push_str(&r.to_string()),
+        Node::Func(f, a) => {
+            out.push_str(f.name());
+            out.push('(');
+            sort_text(pool, *a, out);
+            out.push(')');
+        }
+        Node::Mul(fs) => {
+            for (i, (b, k)) in factors_in_order(pool, fs).into_iter().enumerate() {
+                if i > 0 {
+                    out.push('*');
+                }
+                sort_text(pool, b, out);
+                if k != 1 {
+                    out.push_str(&format!("^{k}"));
+                }
+            }
+        }
+        Node::Add(terms) => {
+            out.push('(');
+            for (i, (c, t)) in terms_in_order(pool, terms).into_iter().enumerate() {
+                if i > 0 {
+                    out.push_str(" + ");
+                }
+                out.push_str(&format!("{c}*"));
+                sort_text(pool, t, out);
+            }
+            out.push(')');
+        }
+    }
 }
 
 /// A term's factors with their keys.

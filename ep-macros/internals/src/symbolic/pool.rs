@@ -9,7 +9,8 @@
 use std::collections::BTreeSet;
 
 use super::fxhash::FxHashMap;
-use super::{Expr, Node, Rational};
+use super::node::{Expr, Node};
+use crate::rational::Rational;
 
 /// Contains a `sin`/`cos`/`exp`/`ln`/`sqrt`.
 pub(super) const F_FUNC: u8 = 1;

@@ -8,7 +8,8 @@
 
 use super::order::{factors_in_order, terms_in_order};
 use super::pool::Pool;
-use super::{Expr, Func, Node, Rational};
+use super::node::{Expr, Func, Node};
+use crate::rational::Rational;
 
 // ==================================================================== Unicode
 

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 
 use super::fxhash::FxHashMap;
 use super::pool::Pool;
-use super::{Expr, Node, SymbolicError};
+use super::node::{Expr, Node, SymbolicError};
 
 impl Pool {
     /// `e` with every symbol `s` in `map` replaced by `map[s]`, simultaneously (a replacement is
@@ -56,7 +56,7 @@ impl Pool {
                     let s = self.subst_rec(t, map, mask, memo);
                     items.push((c, s));
                 }
-                self.lincomb(super::Rational::ZERO, &items)
+                self.lincomb(crate::rational::Rational::ZERO, &items)
             }
             Node::Mul(fs) => {
                 let mut items = Vec::with_capacity(fs.len());
@@ -64,7 +64,7 @@ impl Pool {
                     let s = self.subst_rec(b, map, mask, memo);
                     items.push((s, k));
                 }
-                self.product_pow(super::Rational::ONE, &items)
+                self.product_pow(crate::rational::Rational::ONE, &items)
             }
             Node::Func(f, a) => {
                 let s = self.subst_rec(a, map, mask, memo);

@@ -20,9 +20,11 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
-use super::cse::{build, Ir, Program};
+use super::cse::build;
+use super::cse::ir::{Ir, Program};
 use super::pool::Pool;
-use super::{Expr, Rational};
+use super::node::Expr;
+use crate::rational::Rational;
 
 /// `let` statements for the program's temporaries, plus one expression per output.
 pub fn emit(
@@ -327,4 +329,50 @@ fn join_mul(items: Vec<Tok>) -> TokenStream {
         out.extend(t);
     }
     out
+}
+
+/// Operation counts of a program (for benchmarks and reports).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct OpCount {
+    pub adds: usize,
+    pub muls: usize,
+    pub divs: usize,
+    pub funcs: usize,
+    pub temps: usize,
+}
+
+/// Operation counts of the code [`emit`] produces for `program` (all outputs; counted
+/// on the emitted tokens: `+`/`-` as adds, `*` as muls, `/` as divisions, method calls as
+/// functions).
+pub fn op_count(pool: &Pool, program: &Program) -> OpCount {
+    let name = |_: &str| quote::quote!(s);
+    let (lets, outs) = emit(pool, program, &name);
+    let mut c = OpCount {
+        temps: program
+            .temp_mask(&(0..program.output_nodes.len()).collect::<Vec<_>>())
+            .iter()
+            .filter(|&&t| t)
+            .count(),
+        ..OpCount::default()
+    };
+    fn walk(ts: proc_macro2::TokenStream, c: &mut OpCount) {
+        for t in ts {
+            match t {
+                proc_macro2::TokenTree::Punct(p) => match p.as_char() {
+                    '+' | '-' => c.adds += 1,
+                    '*' => c.muls += 1,
+                    '/' => c.divs += 1,
+                    '.' => c.funcs += 1,
+                    _ => {}
+                },
+                proc_macro2::TokenTree::Group(g) => walk(g.stream(), c),
+                _ => {}
+            }
+        }
+    }
+    walk(lets, &mut c);
+    for o in outs {
+        walk(o, &mut c);
+    }
+    c
 }

@@ -31,10 +31,10 @@
 //! depend on the order in which the pool's nodes were created.
 
 use super::pool::{Pool, F_EXPANDED, F_FUNC, F_INEXACT, F_NEG_SUM};
-use super::{Expr, Node};
+use super::node::{Expr, Node};
 
 /// The prime of the modular test: the Mersenne prime 2⁶¹ − 1.
-pub const MOD_PRIME: u64 = (1 << 61) - 1;
+pub const MOD_PRIME: u64 = crate::modp::PRIME;
 /// Independent trials of the modular test.
 pub const MOD_TRIALS: u32 = 4;
 /// Points of the floating-point test.
@@ -141,7 +141,7 @@ impl Pool {
                 let env = |s: Expr| {
                     draw(self.symbol_name(s).unwrap_or(""), 0x6d6f64, trial, attempt) % MOD_PRIME
                 };
-                match self.eval_mod(x, &env, MOD_PRIME) {
+                match self.eval_mod(x, &env) {
                     None => continue,
                     Some(0) => {
                         passed = true;

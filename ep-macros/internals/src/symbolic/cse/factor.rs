@@ -2,7 +2,8 @@
 
 use std::cmp::Reverse;
 
-use super::{Builder, Ir};
+use super::builder::Builder;
+use super::ir::Ir;
 use crate::symbolic::fxhash::FxHashMap;
 use crate::symbolic::Rational;
 

@@ -3,7 +3,8 @@
 use std::cmp::Reverse;
 use std::collections::BTreeSet;
 
-use super::{Builder, Ir};
+use super::builder::Builder;
+use super::ir::Ir;
 use crate::symbolic::fxhash::FxHashMap;
 
 impl Builder<'_> {

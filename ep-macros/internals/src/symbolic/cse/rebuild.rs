@@ -1,6 +1,6 @@
 //! Pass 3: hash-cons the optimized form again (identical nodes merge, trivial ones vanish).
 
-use super::Ir;
+use super::ir::Ir;
 use crate::symbolic::fxhash::FxHashMap;
 use crate::symbolic::Rational;
 

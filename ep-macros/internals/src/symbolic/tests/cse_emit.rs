@@ -79,7 +79,7 @@ fn heavy_top_shares_reciprocals_angular_velocities_and_mg() {
     assert!(prog.temps.contains(&top.mg), "m·g is a temporary");
     // What a person writes: ω = p/I (3 divisions), m·g (1 mul), Π×ω (6 mul, 3 sub),
     // m g (Γ×χ) (3·3 mul, 3 sub), Γ×ω (6 mul, 3 sub), and 3 additions.
-    let c = prog.op_count(&p);
+    let c = crate::symbolic::tokens::op_count(&p, &prog);
     assert_eq!(c.divs, 3, "{c:?}");
     assert!(c.muls <= 1 + 6 + 9 + 6, "{c:?}");
     assert!(c.adds <= 3 + 3 + 3 + 3, "{c:?}");
@@ -108,7 +108,7 @@ fn a_shared_reciprocal_is_computed_once() {
         "{}",
         text(&outs[2])
     );
-    let n = prog.op_count(&p);
+    let n = crate::symbolic::tokens::op_count(&p, &prog);
     assert_eq!((n.divs, n.muls), (1, 3));
 }
 

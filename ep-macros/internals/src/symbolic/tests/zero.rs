@@ -260,7 +260,7 @@ proptest! {
         let m = p.eval_mod(e, &|s| {
             let i = NAMES.iter().position(|n| Some(*n) == p.symbol_name(s)).unwrap();
             (v[i].rem_euclid(MOD_PRIME as i64)) as u64
-        }, MOD_PRIME);
+        });
         let pi = MOD_PRIME as i128;
         let num = exact.numer().rem_euclid(pi) as u64;
         let den = exact.denom().rem_euclid(pi) as u64;

@@ -1,0 +1,120 @@
+//! The `SystemInfo` static every generated system returns from `info()`: names, structure
+//! constants, representations and the printed equations, for regular and first-order systems.
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use super::body::f64_lit;
+use crate::model::SystemDecl;
+
+/// The parts of `SystemInfo` that depend on the derivation.
+pub struct InfoParts<'a> {
+    /// The `ep_core::LegendreInversion` variant.
+    pub legendre: TokenStream,
+    /// The equations in Unicode.
+    pub unicode: &'a str,
+    /// The Lagrangian in Unicode.
+    pub lagrangian_unicode: &'a str,
+}
+
+/// The defining matrices of a built-in algebra as `(&[&[f64]], group_dim)` tokens.
+fn matrices_tokens(decl: &SystemDecl) -> (TokenStream, usize) {
+    let Some(ms) = &decl.algebra.matrices else {
+        return (quote!(&[]), 0);
+    };
+    let g = ms.first().map_or(0, Vec::len);
+    let rows: Vec<TokenStream> = ms
+        .iter()
+        .map(|m| {
+            let entries = m.iter().flatten().map(|v| f64_lit(v.to_f64()));
+            quote!(&[#(#entries),*])
+        })
+        .collect();
+    (quote!(&[#(#rows),*]), g)
+}
+
+/// The nonzero structure constants as `(i, j, k, c_ij^k)` tokens.
+fn structure_tokens(decl: &SystemDecl) -> Vec<TokenStream> {
+    let n = decl.algebra.dim();
+    let mut sc = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            for (k, c) in decl.algebra.structure[i][j].iter().enumerate() {
+                if !c.is_zero() {
+                    let v = f64_lit(c.to_f64());
+                    sc.push(quote!((#i, #j, #k, #v)));
+                }
+            }
+        }
+    }
+    sc
+}
+
+/// One `AdvectedInfo` per advected quantity, with the nonzero entries of its representation.
+fn advected_tokens(decl: &SystemDecl) -> Vec<TokenStream> {
+    decl.advected
+        .iter()
+        .map(|q| {
+            let qn = q.name.to_string();
+            let comps: Vec<String> = q.components.iter().map(ToString::to_string).collect();
+            let rep_name = q.representation.name();
+            let mut entries = Vec::new();
+            for (i, m) in q.rep.iter().enumerate() {
+                for (r, row) in m.iter().enumerate() {
+                    for (s, v) in row.iter().enumerate() {
+                        if !v.is_zero() {
+                            let v = f64_lit(v.to_f64());
+                            entries.push(quote!((#i, #r, #s, #v)));
+                        }
+                    }
+                }
+            }
+            quote! {
+                ::ep_core::AdvectedInfo {
+                    name: #qn,
+                    components: &[#(#comps),*],
+                    rep_name: #rep_name,
+                    rep: &[#(#entries),*],
+                }
+            }
+        })
+        .collect()
+}
+
+/// `static INFO: SystemInfo = ..; &INFO`
+pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
+    let (unicode, lagrangian_unicode) = (parts.unicode, parts.lagrangian_unicode);
+    let legendre = &parts.legendre;
+    let (matrices, group_dim) = matrices_tokens(decl);
+    let name = decl.name.to_string();
+    let algebra = decl.algebra.kind.name();
+    let names = |ids: &[syn::Ident]| -> Vec<String> { ids.iter().map(ToString::to_string).collect() };
+    let basis = names(&decl.algebra.basis);
+    let sc = structure_tokens(decl);
+    let velocity = names(&decl.velocity);
+    let momentum = names(&decl.momentum);
+    let advected = advected_tokens(decl);
+    let params = names(&decl.fields);
+    let state = decl.state_names();
+    let conserved: Vec<String> = decl.conserved.iter().map(|c| c.name.to_string()).collect();
+    quote! {
+        static INFO: ::ep_core::SystemInfo = ::ep_core::SystemInfo {
+            name: #name,
+            algebra: #algebra,
+            basis: &[#(#basis),*],
+            structure_constants: &[#(#sc),*],
+            velocity: &[#(#velocity),*],
+            momentum: &[#(#momentum),*],
+            advected: &[#(#advected),*],
+            parameters: &[#(#params),*],
+            state: &[#(#state),*],
+            conserved: &[#(#conserved),*],
+            legendre: #legendre,
+            equations_unicode: #unicode,
+            lagrangian_unicode: #lagrangian_unicode,
+            matrices: #matrices,
+            group_dim: #group_dim,
+        };
+        &INFO
+    }
+}

@@ -1,0 +1,42 @@
+//! Where the symbols of a generated function body are read from: the struct's fields
+//! (`self.i1`), the state vector (`x[3]`), or the slices of the `EulerPoincare` methods
+//! (`xi[0]`, `a[2]`, `mu[1]`). One map per kind of method, shared by the regular and the
+//! first-order emitters.
+
+use std::collections::BTreeMap;
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use crate::derive::Symbols;
+use crate::model::SystemDecl;
+use crate::symbolic::Expr;
+
+/// Where each symbol of a function's inputs is read from.
+pub type Sources = BTreeMap<Expr, TokenStream>;
+
+/// The fields, read as `self.NAME`.
+pub fn fields(decl: &SystemDecl, syms: &Symbols) -> Sources {
+    decl.fields
+        .iter()
+        .zip(&syms.fields)
+        .map(|(f, &s)| (s, quote!(self.#f)))
+        .collect()
+}
+
+/// The fields and `symbols[i]` read as `SLICE[i]` (`xi`, `a`, `mu`, `x`, ...).
+pub fn fields_and(decl: &SystemDecl, syms: &Symbols, slices: &[(&str, &[Expr])]) -> Sources {
+    let mut sources = fields(decl, syms);
+    for (slice, symbols) in slices {
+        let slice = proc_macro2::Ident::new(slice, proc_macro2::Span::call_site());
+        for (i, &s) in symbols.iter().enumerate() {
+            sources.insert(s, quote!(#slice[#i]));
+        }
+    }
+    sources
+}
+
+/// Inputs of the `LiePoisson` methods: the state vector `x` and the fields.
+pub fn state(decl: &SystemDecl, syms: &Symbols) -> Sources {
+    fields_and(decl, syms, &[("x", &syms.state())])
+}
