@@ -60,19 +60,19 @@ pub struct G2Args {
     #[arg(long, default_value = "muon")]
     pub particle: String,
     /// Override the rest energy, in MeV.
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", value_parser = values::number, allow_hyphen_values = true)]
     pub mass_mev: Option<f64>,
     /// Override the charge, in units of the elementary charge.
-    #[arg(long, value_name = "Q")]
+    #[arg(long, value_name = "Q", value_parser = values::number, allow_hyphen_values = true)]
     pub charge: Option<f64>,
     /// Override the anomaly a = (g - 2) / 2.
-    #[arg(long, value_name = "A")]
+    #[arg(long, value_name = "A", value_parser = values::number, allow_hyphen_values = true)]
     pub anomaly: Option<f64>,
     /// The magnetic field, in tesla.
-    #[arg(long, value_name = "B_TESLA")]
+    #[arg(long, value_name = "B_TESLA", value_parser = values::number, allow_hyphen_values = true)]
     pub field: f64,
     /// The Lorentz factor.
-    #[arg(long, value_name = "G", conflicts_with = "magic")]
+    #[arg(long, value_name = "G", conflicts_with = "magic", value_parser = values::number, allow_hyphen_values = true)]
     pub gamma: Option<f64>,
     /// Use the magic Lorentz factor sqrt(1 + 1/a).
     #[arg(long)]
@@ -81,7 +81,7 @@ pub struct G2Args {
     #[arg(long, default_value = "bmt")]
     pub model: String,
     /// Cyclotron turns to integrate.
-    #[arg(long, value_name = "N", default_value_t = 10.0)]
+    #[arg(long, value_name = "N", default_value_t = 10.0, value_parser = values::number, allow_hyphen_values = true)]
     pub periods: f64,
     /// One JSON object on stdout.
     #[arg(long)]
@@ -160,6 +160,11 @@ pub struct SimulateArgs {
     /// Keep every K-th step (the first and last state are always kept).
     #[arg(long, value_name = "K", value_parser = values::count, default_value = "1", allow_hyphen_values = true)]
     pub record_every: usize,
+
+    /// Most steps the run may take: a fixed-step run that needs more is refused before it
+    /// starts, an adaptive one stops with an error when it gets there.
+    #[arg(long, value_name = "N", value_parser = values::count, default_value = "1e7", allow_hyphen_values = true)]
+    pub max_steps: usize,
 
     /// Write the trajectory: CSV (columns t, the state, energy, invariants) or JSON, by extension.
     #[arg(long, value_name = "FILE.csv|FILE.json")]

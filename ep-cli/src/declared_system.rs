@@ -9,10 +9,12 @@
 
 use crate::errors::{unknown_name, CliError};
 use crate::figure::Panel;
-use crate::integrate::{check_recording, fixed_steps, integrate, MAX_STEPS_FOR_PANELS};
+use crate::integrate::{
+    check_recording, check_steps, fixed_steps, integrate, MAX_STEPS_FOR_PANELS,
+};
 use crate::system::{
     deviation, CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo, Linearization,
-    RunDefaults, RunResult, RunSettings, Series, SweepQuery, SweepResult, SweepTarget,
+    ParamDomain, RunDefaults, RunResult, RunSettings, Series, SweepQuery, SweepResult, SweepTarget,
 };
 use ep_core::nalgebra::SVector;
 use ep_core::stability::{self, Spectrum, NEUTRAL_TOLERANCE};
@@ -45,6 +47,11 @@ pub struct Spec<S, const N: usize> {
     pub equilibrium: EquilibriumFn<S, N>,
     /// Extra pictures (empty for most systems).
     pub panels: Option<PanelsFn<S, N>>,
+    /// The parameters whose domain is not every finite real (`--set` outside it is exit 2).
+    pub domains: &'static [ParamDomain],
+    /// A condition on several parameters together that the run needs, when there is one
+    /// (e.g. Manakov's pair sums `j_a + j_b > 0`); the message names the parameters.
+    pub joint_domain: Option<fn(&S) -> Result<(), String>>,
 }
 
 /// A declared system with its command-line [`Spec`].
@@ -60,13 +67,23 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> Declared<S, N> {
     }
 
     /// Set a parameter of `sys`, with the closest names on a typo.
+    /// Set a parameter of `sys`, with the closest names on a typo (the message names the
+    /// system), and refuse a value outside the parameter's domain or one that breaks the joint
+    /// domain, naming the parameter (the caller adds the system's name).
     fn set_on(&self, sys: &mut S, name: &str, value: f64) -> Result<(), CliError> {
         sys.set_parameter(name, value).map_err(|e| match e {
             Error::UnknownParameter { .. } => {
                 unknown_name("parameter", name, sys.info().parameters).context(self.spec.name)
             }
             other => CliError::from(other),
-        })
+        })?;
+        if let Some(d) = self.spec.domains.iter().find(|d| d.name == name) {
+            d.check(value).map_err(CliError::usage)?;
+        }
+        if let Some(joint) = self.spec.joint_domain {
+            joint(sys).map_err(CliError::usage)?;
+        }
+        Ok(())
     }
 
     /// The state of a family member for `sys` (a usage error when there is none).
@@ -74,13 +91,26 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> Declared<S, N> {
         (self.spec.equilibrium)(sys, at).map_err(CliError::usage)
     }
 
-    fn linearization(x: &SVector<f64, N>, spectrum: Spectrum) -> Linearization {
-        Linearization {
+    /// The linearization at `x`, or a numerical error when the Jacobian or its spectrum is not
+    /// finite (an equilibrium so large that the Jacobian overflows): no verdict from inf/NaN.
+    fn linearization(x: &SVector<f64, N>, spectrum: Spectrum) -> Result<Linearization, CliError> {
+        let finite = spectrum.jacobian_norm.is_finite()
+            && spectrum
+                .eigenvalues
+                .iter()
+                .all(|z| z.re.is_finite() && z.im.is_finite());
+        if !finite {
+            return Err(CliError::numerical(format!(
+                "the Jacobian at the equilibrium is not finite in double precision (|J|_F = {:e}), so there is no stability verdict; use smaller equilibrium values (e.g. spin) or parameters",
+                spectrum.jacobian_norm
+            )));
+        }
+        Ok(Linearization {
             state: x.iter().copied().collect(),
             spectrally_stable: spectrum.is_spectrally_stable(),
             eigenvalues: spectrum.eigenvalues.iter().map(|z| (z.re, z.im)).collect(),
             jacobian_norm: spectrum.jacobian_norm,
-        }
+        })
     }
 }
 
@@ -126,7 +156,14 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
 
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), CliError> {
         let mut sys = self.sys.clone();
-        self.set_on(&mut sys, name, value)?;
+        self.set_on(&mut sys, name, value).map_err(|e| {
+            if e.message().starts_with(self.spec.name) {
+                e
+            } else {
+                // An unknown name's message names the system already.
+                e.context(self.spec.name)
+            }
+        })?;
         self.sys = sys;
         Ok(())
     }
@@ -156,7 +193,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
         }
         let x0 = SVector::<f64, N>::from_column_slice(x0);
         let steps = fixed_steps(st, self.spec.defaults.dt);
-        check_recording(steps, st)?;
+        check_steps(steps, st)?;
         let mut notes = Vec::new();
         let want_panels = st.panels && self.spec.panels.is_some();
         let full_panels = want_panels && steps <= MAX_STEPS_FOR_PANELS;
@@ -169,6 +206,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
         // Panels that reconstruct the group motion need every step; record them all and
         // keep every k-th afterwards, which is exactly what `record_every(k)` would keep.
         let record = if full_panels { 1 } else { st.record_every };
+        check_recording(steps, st, record)?;
         let traj = integrate(&self.sys, x0, st, self.spec.defaults.dt, record, None)?;
         let panels = match (full_panels, self.spec.panels) {
             (true, Some(f)) => f(&self.sys, &traj)?,
@@ -222,7 +260,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
 
     fn linearize(&self, at: &EquilibriumChoice) -> Result<Linearization, CliError> {
         let x = self.equilibrium(&self.sys, at)?;
-        Ok(Self::linearization(&x, stability::spectrum(&self.sys, &x)?))
+        Self::linearization(&x, stability::spectrum(&self.sys, &x)?)
     }
 
     fn linearize_state(&self, x: &[f64]) -> Result<Linearization, CliError> {
@@ -234,7 +272,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
             )));
         }
         let x = SVector::<f64, N>::from_column_slice(x);
-        Ok(Self::linearization(&x, stability::spectrum(&self.sys, &x)?))
+        Self::linearization(&x, stability::spectrum(&self.sys, &x)?)
     }
 
     fn sweep(&self, at: &EquilibriumChoice, q: &SweepQuery) -> Result<SweepResult, CliError> {
@@ -271,7 +309,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
             stable_side: transition.stable_side,
             unstable_side: transition.unstable_side,
             iterations: transition.iterations,
-            at_stable_side: Self::linearization(&x, stability::spectrum(&sys, &x)?),
+            at_stable_side: Self::linearization(&x, stability::spectrum(&sys, &x)?)?,
         })
     }
 

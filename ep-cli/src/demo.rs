@@ -9,7 +9,8 @@
 use crate::args::DemoArgs;
 use crate::errors::CliError;
 use crate::figure::{Curve, LineStyle, Panel, Scale, Thinning};
-use crate::output::short;
+use crate::integrate::DEFAULT_MAX_STEPS;
+use crate::numbers::short;
 use crate::plot;
 use crate::registry;
 use crate::system::{RunResult, RunSettings};
@@ -53,6 +54,7 @@ pub fn run_all(t_end: f64) -> Result<Vec<RunResult>, CliError> {
                 rtol: 1e-10,
                 atol: 1e-12,
                 record_every: 1,
+                max_steps: DEFAULT_MAX_STEPS,
                 panels: method == Method::Gauss4,
                 progress: false,
             };

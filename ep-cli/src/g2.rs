@@ -4,6 +4,7 @@
 
 use crate::args::G2Args;
 use crate::errors::CliError;
+use crate::numbers::short;
 use ep_systems::relativistic::g2::{self, Energy, G2Config, G2Model, Particle};
 
 /// Run `ep g2`.
@@ -39,6 +40,24 @@ pub fn run(args: &G2Args) -> Result<(), CliError> {
             .model(model)
             .periods(args.periods),
     )?;
+    // Numbers past double precision (a field or mass at the edge of the range) must not
+    // print `inf` or `NaN`, which is not JSON and no measurement.
+    let values = [
+        ("f_a_hz", result.f_a_hz),
+        ("f_a_theory_hz", result.f_a_theory_hz),
+        ("omega_a_rad_s", result.omega_a_rad_s),
+        ("omega_a_theory_rad_s", result.omega_a_theory_rad_s),
+        ("f_cyclotron_hz", result.f_cyclotron_hz),
+        ("f_cyclotron_theory_hz", result.f_cyclotron_theory_hz),
+        ("relative_error", result.relative_error.unwrap_or(0.0)),
+    ];
+    if let Some((name, v)) = values.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(CliError::numerical(format!(
+            "{name} = {v} is not finite in double precision for --field {}, gamma {}; use a smaller field or gamma",
+            short(args.field),
+            short(result.gamma)
+        )));
+    }
     if args.json {
         say!("{}", result.to_json());
     } else {

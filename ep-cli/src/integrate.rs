@@ -1,8 +1,22 @@
 //! Integrating a system as the command line's [`RunSettings`] say, in one place for every
 //! system: the method, step, tolerances and recording stride handed to [`Simulation`], the
 //! budgets a run must fit before it starts, and the progress bar.
+//!
+//! # Budgets
+//!
+//! Every run has bounded time and memory, decided before it starts where that is possible:
+//!
+//! - **steps**: at most `--max-steps` ([`DEFAULT_MAX_STEPS`]). A fixed-step run needs
+//!   `t_end / dt` steps, known in advance: more is refused before the run. An adaptive run's
+//!   count is not known; ep-core stops it with [`Error::TooManySteps`] at the budget.
+//! - **recorded states**: at most [`MAX_RECORDED`]. A fixed-step run records
+//!   `t_end / dt / record-every`; an adaptive one at most `max-steps / record-every`; either
+//!   beyond the budget is refused before the run, naming `--record-every`.
+//! - **tolerances**: an adaptive method cannot deliver a relative accuracy below
+//!   [`MIN_RTOL`] in double precision; asking for it would only exhaust the step budget.
 
 use crate::errors::CliError;
+use crate::numbers::short;
 use crate::progress::{Progress, Tracked};
 use crate::system::RunSettings;
 use ep_core::nalgebra::SVector;
@@ -11,6 +25,15 @@ use ep_core::{Error, Simulation, Trajectory, VectorField};
 /// The most states a run may record (about 1 GB for a state of size 6 with its diagnostics);
 /// beyond it the run is refused before it starts, asking for `--record-every`.
 pub const MAX_RECORDED: f64 = 2e7;
+
+/// The default of `--max-steps`. A step of a small system costs 0.1 to a few microseconds, so
+/// the budget is reached in seconds; a fixed-step run that needs more is refused at once.
+pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
+
+/// The smallest relative tolerance an adaptive method is given: 10 machine epsilons, the limit
+/// Hairer's DOPRI5 and DOP853 codes enforce (`rtol > 10 uround`), below which the error
+/// estimate is round-off and the step size collapses.
+pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
 
 /// Extra panels that need every step (the reconstruction of a top's attitude, the unwrapped
 /// spin phase) are skipped or thinned for runs longer than this, with a note.
@@ -26,15 +49,62 @@ pub fn fixed_steps(st: &RunSettings, default_dt: f64) -> f64 {
     }
 }
 
-/// Refuse, before it starts, a run of `steps` steps that would record more than
-/// [`MAX_RECORDED`] states.
-pub fn check_recording(steps: f64, st: &RunSettings) -> Result<(), CliError> {
-    if steps / st.record_every as f64 > MAX_RECORDED {
+/// Check the run against its step budget before it starts: `steps` (from [`fixed_steps`]; 0
+/// for an adaptive method) against `--max-steps`, and an adaptive method's `rtol` against
+/// [`MIN_RTOL`]. The refusal names the setting to change.
+pub fn check_steps(steps: f64, st: &RunSettings) -> Result<(), CliError> {
+    if st.method.is_adaptive() {
+        if st.rtol < MIN_RTOL {
+            return Err(CliError::usage(format!(
+                "--rtol {} is below what double precision can deliver: rtol must be at least {MIN_RTOL:.1e} (10 machine epsilons)",
+                short(st.rtol)
+            )));
+        }
+    } else if steps > st.max_steps as f64 {
+        let steps = if steps.is_finite() {
+            format!("{steps:.3e}")
+        } else {
+            "more than 1e308".to_string()
+        };
+        return Err(CliError::usage(format!(
+            "the run would take {steps} steps (t_end / dt), more than --max-steps {}; raise --max-steps, raise --dt or shorten --t-end",
+            st.max_steps
+        )));
+    }
+    Ok(())
+}
+
+/// Refuse, before it starts, a run that would record more than [`MAX_RECORDED`] states when it
+/// keeps every `record`-th step: `steps / record` for a fixed-step run, up to
+/// `max-steps / record` for an adaptive one.
+pub fn check_recording(steps: f64, st: &RunSettings, record: usize) -> Result<(), CliError> {
+    let record = record.max(1) as f64;
+    if st.method.is_adaptive() {
+        let most = st.max_steps as f64 / record;
+        if most > MAX_RECORDED {
+            return Err(CliError::usage(format!(
+                "an adaptive run may record up to --max-steps / record-every = {most:.3e} states, more than the budget of {MAX_RECORDED:e}; raise --record-every or lower --max-steps"
+            )));
+        }
+    } else if steps / record > MAX_RECORDED {
         return Err(CliError::usage(format!(
             "the run would record {steps:.3e} states (t_end / dt / record-every); raise --record-every or --dt"
         )));
     }
     Ok(())
+}
+
+/// An integration failure as the command line reports it: a step budget that ran out names
+/// `--max-steps` (and what else would help); everything else is ep-core's message.
+fn run_error(e: Error) -> CliError {
+    match e {
+        Error::TooManySteps { .. } => CliError::numerical(format!(
+            "{e}; raise --max-steps, loosen --rtol/--atol or shorten --t-end"
+        )),
+        // RECORDING BUDGET: when ep-core has a recording budget error
+        // (`Error::RecordingBudget`), name `--record-every` here the same way.
+        other => CliError::from(other),
+    }
 }
 
 /// What a run asks of a [`Simulation`] besides its field and initial state.
@@ -56,7 +126,11 @@ impl Setup<'_> {
             .method(self.st.method)
             .t_end(self.st.t_end)
             .tolerance(self.st.rtol, self.st.atol)
-            .record_every(self.record_every);
+            .record_every(self.record_every)
+            .max_steps(self.st.max_steps);
+        // RECORDING BUDGET: the one place to hand the recording budget to ep-core once
+        // `Simulation::max_recorded(n)` exists: `let sim = sim.max_recorded(MAX_RECORDED as usize);`
+        // (check_recording already refuses runs that could exceed it, before they start).
         if let Some(dt) = self.dt {
             sim = sim.dt(dt);
         }
@@ -77,7 +151,7 @@ pub fn integrate<F: VectorField<N>, const N: usize>(
     default_dt: f64,
     record_every: usize,
     newton_tolerance: Option<f64>,
-) -> Result<Trajectory<N>, Error> {
+) -> Result<Trajectory<N>, CliError> {
     let setup = Setup {
         st,
         dt: st.dt.or((!st.method.is_adaptive()).then_some(default_dt)),
@@ -89,8 +163,11 @@ pub fn integrate<F: VectorField<N>, const N: usize>(
         let tracked = Tracked::new(field, &progress);
         let result = setup.apply(Simulation::new(&tracked, x0)).run();
         progress.finish();
-        result
+        result.map_err(run_error)
     } else {
-        setup.apply(Simulation::new(field, x0)).run()
+        setup
+            .apply(Simulation::new(field, x0))
+            .run()
+            .map_err(run_error)
     }
 }

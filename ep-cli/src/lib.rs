@@ -2,7 +2,7 @@
 //!
 //! The modules, each depending only on those listed before it:
 //!
-//! - [`console`] (stdout and stderr that cannot panic), [`errors`] (exit status and one-line
+//! - [`console`] (stdout and stderr that cannot panic), [`numbers`] (numbers in text), [`errors`] (exit status and one-line
 //!   messages), [`values`] (parsers for the command line's values), [`args`] (the command
 //!   line, clap derive);
 //! - [`figure`] (what a picture shows), [`system`] (the object-safe
@@ -27,6 +27,7 @@ pub mod figure;
 pub mod g2;
 pub mod integrate;
 pub mod list;
+pub mod numbers;
 pub mod nutation;
 pub mod output;
 pub mod plot;

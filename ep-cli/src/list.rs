@@ -2,7 +2,8 @@
 
 use crate::args::ListArgs;
 use crate::errors::CliError;
-use crate::output::{assignments, short};
+use crate::numbers::short;
+use crate::output::assignments;
 use crate::registry;
 use crate::system::{CliSystem, FamilyInfo};
 use serde_json::{json, Value};

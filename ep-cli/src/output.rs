@@ -3,6 +3,7 @@
 //! before a run starts, so a long run is never lost to a typo in a directory name.
 
 use crate::errors::CliError;
+use crate::numbers::short;
 use crate::system::{CliSystem, Linearization, RunResult, Series};
 use serde_json::{json, Map, Value};
 use std::fs::{File, OpenOptions};
@@ -229,24 +230,6 @@ pub fn linearization_json(state_names: &[&str], lin: &Linearization) -> Map<Stri
     );
     m.insert("spectrally_stable".into(), json!(lin.spectrally_stable));
     m
-}
-
-/// A number for people: at most 6 significant digits, no trailing zeros.
-pub fn short(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let mag = v.abs().log10().floor() as i32;
-    if !(-4..6).contains(&mag) {
-        return format!("{v:.5e}").replace(".00000e", "e");
-    }
-    let decimals = (5 - mag).max(0) as usize;
-    let s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
 }
 
 /// `name=value` pairs for people.

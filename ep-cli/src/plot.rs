@@ -110,7 +110,7 @@ pub fn deviation_panel(run: &RunResult) -> Panel {
 
 /// A tick label: no `-0.0`, no round-off digits.
 fn tick(v: f64) -> String {
-    crate::output::short(if v.abs() < 1e-12 { 0.0 } else { v })
+    crate::numbers::short(if v.abs() < 1e-12 { 0.0 } else { v })
 }
 
 /// Whether any curve has an exact zero after its first point (drawn at the log axis' floor).

@@ -3,7 +3,8 @@
 
 use crate::args::SimulateArgs;
 use crate::errors::CliError;
-use crate::output::{self, assignments, short, Format, OutputFile};
+use crate::numbers::short;
+use crate::output::{self, assignments, Format, OutputFile};
 use crate::plot;
 use crate::registry;
 use crate::system::{CliSystem, RunResult, RunSettings};
@@ -47,6 +48,7 @@ fn settings_json(st: &RunSettings) -> Value {
         "rtol": st.rtol,
         "atol": st.atol,
         "record_every": st.record_every,
+        "max_steps": st.max_steps,
     })
 }
 
@@ -63,6 +65,7 @@ pub fn run(args: &SimulateArgs, quiet: bool) -> Result<(), CliError> {
         rtol: args.rtol.unwrap_or(DEFAULT_RTOL),
         atol: args.atol.unwrap_or(DEFAULT_ATOL),
         record_every: args.record_every,
+        max_steps: args.max_steps,
         panels: args.plot.is_some(),
         progress: !quiet && std::io::stderr().is_terminal(),
     };

@@ -7,7 +7,8 @@
 
 use crate::args::StabilityArgs;
 use crate::errors::{unknown_name, CliError};
-use crate::output::{self, assignments, short};
+use crate::numbers::short;
+use crate::output::{self, assignments};
 use crate::simulate::configured_system;
 use crate::system::{
     CliSystem, EquilibriumChoice, FamilyInfo, Linearization, SweepQuery, SweepTarget,

@@ -9,6 +9,7 @@
 
 use crate::errors::CliError;
 use crate::figure::Panel;
+use crate::numbers::short;
 use ep_core::diagnostics::Deviation;
 use ep_core::{Method, Stats};
 
@@ -27,6 +28,65 @@ impl RunDefaults {
     /// `method` with step `dt` to `t_end`.
     pub const fn new(method: Method, dt: f64, t_end: f64) -> Self {
         RunDefaults { method, dt, t_end }
+    }
+}
+
+/// Where a system parameter's values make the run defined (every value is finite already:
+/// the command line reads no other); parameters a system does not list are any finite real.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Domain {
+    /// `> 0`: a moment of inertia, a mass (the Legendre map divides by it).
+    Positive,
+    /// `>= 0`: e.g. one entry of a mass tensor whose pair sums are what must not vanish.
+    NonNegative,
+}
+
+/// A parameter's domain, with what the parameter is (for the message).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ParamDomain {
+    /// The parameter (a struct field).
+    pub name: &'static str,
+    /// Its domain.
+    pub domain: Domain,
+    /// What it is, e.g. `a principal moment of inertia`.
+    pub what: &'static str,
+}
+
+impl ParamDomain {
+    /// `name` must be `> 0`.
+    pub const fn positive(name: &'static str, what: &'static str) -> Self {
+        ParamDomain {
+            name,
+            domain: Domain::Positive,
+            what,
+        }
+    }
+
+    /// `name` must be `>= 0`.
+    pub const fn non_negative(name: &'static str, what: &'static str) -> Self {
+        ParamDomain {
+            name,
+            domain: Domain::NonNegative,
+            what,
+        }
+    }
+
+    /// A usage error naming the parameter unless `value` is in the domain.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        let (ok, bound) = match self.domain {
+            Domain::Positive => (value > 0.0, "> 0"),
+            Domain::NonNegative => (value >= 0.0, ">= 0"),
+        };
+        if ok && value.is_finite() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} = {} must be {bound} ({})",
+                self.name,
+                short(value),
+                self.what
+            ))
+        }
     }
 }
 
@@ -71,6 +131,8 @@ pub struct RunSettings {
     pub atol: f64,
     /// Keep every k-th step.
     pub record_every: usize,
+    /// Most steps the run may take (`--max-steps`).
+    pub max_steps: usize,
     /// Compute the system's extra plot panels (they may need every step internally).
     pub panels: bool,
     /// Show a progress bar on stderr when the run takes long.

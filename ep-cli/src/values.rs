@@ -38,12 +38,21 @@ pub fn non_negative(s: &str) -> Result<f64, String> {
     }
 }
 
-/// A count `>= 1` (`--record-every`).
+/// A count `>= 1` (`--record-every`, `--max-steps`); `1e7` is accepted for a whole number.
 pub fn count(s: &str) -> Result<usize, String> {
-    let v: usize = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}` is not a whole number"))?;
+    let t = s.trim();
+    let v: usize = match t.parse() {
+        Ok(v) => v,
+        Err(_) => match t.parse::<f64>() {
+            Ok(x) if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < usize::MAX as f64 => {
+                x as usize
+            }
+            Ok(x) if x.is_finite() && x.fract() == 0.0 && x > 0.0 => {
+                return Err(format!("`{s}` is too large"))
+            }
+            _ => return Err(format!("`{s}` is not a whole number")),
+        },
+    };
     if v >= 1 {
         Ok(v)
     } else {
@@ -100,6 +109,12 @@ pub fn sweep(s: &str) -> Result<SweepSpec, String> {
     let (from, to) = range
         .split_once("..")
         .ok_or_else(|| format!("expected a range FROM..TO after `=`, got `{range}`"))?;
+    // `0...10` would otherwise read as 0..0.1: a dot next to `..` is a malformed range.
+    if from.trim_end().ends_with('.') || to.trim_start().starts_with('.') || to.contains("..") {
+        return Err(format!(
+            "malformed range `{range}`: expected FROM..TO with two dots, e.g. 0..10"
+        ));
+    }
     let (from, to) = (number(from)?, number(to)?);
     if from == to {
         return Err(format!("the ends of `{range}` must differ"));
@@ -154,6 +169,9 @@ mod tests {
         assert!(non_negative("0").is_ok() && non_negative("-0.5").is_err());
         assert_eq!(count("3"), Ok(3));
         assert!(count("0").is_err() && count("1.5").is_err());
+        assert_eq!(count("1e7"), Ok(10_000_000));
+        assert!(count("1e300").unwrap_err().contains("too large"));
+        assert!(count("-3").is_err() && count("nan").is_err() && count("inf").is_err());
     }
 
     #[test]
@@ -178,6 +196,16 @@ mod tests {
         assert_eq!(sweep("i1=-1.5..2.5").unwrap().from, -1.5);
         assert!(sweep("spin=1..1").is_err());
         assert!(sweep("spin=0-10").is_err());
+        // Issue 12: three dots read as 0..0.1 before.
+        for bad in [
+            "spin=0...10",
+            "spin=0. ..10",
+            "spin=0..10..20",
+            "spin=0....10",
+        ] {
+            assert!(sweep(bad).unwrap_err().contains("malformed range"), "{bad}");
+        }
+        assert_eq!(sweep("spin=-10..-0.5").unwrap().to, -0.5);
         let e = equilibrium("upright,spin=5").unwrap();
         assert_eq!(e.family.as_deref(), Some("upright"));
         assert_eq!(e.args, vec![("spin".to_string(), 5.0)]);

@@ -3,10 +3,15 @@
 
 use super::rotation::{axis_index, spin, AXIS};
 use crate::declared_system::{Declared, Spec};
-use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, RunDefaults};
+use crate::system::{
+    CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, ParamDomain, RunDefaults,
+};
 use ep_core::nalgebra::SVector;
 use ep_core::Method;
 use ep_systems::Kirchhoff;
+
+const ADDED_MASS: &str = "a mass of the body with its added mass";
+const INERTIA: &str = "a principal moment of inertia";
 
 /// Kirchhoff's body: rotation about and translation along one principal axis.
 static FAMILIES: [FamilyInfo; 1] = [FamilyInfo {
@@ -29,6 +34,15 @@ static SPEC: Spec<Kirchhoff, 6> = Spec {
     families: &FAMILIES,
     equilibrium: screw,
     panels: None,
+    domains: &[
+        ParamDomain::positive("i1", INERTIA),
+        ParamDomain::positive("i2", INERTIA),
+        ParamDomain::positive("i3", INERTIA),
+        ParamDomain::positive("m1", ADDED_MASS),
+        ParamDomain::positive("m2", ADDED_MASS),
+        ParamDomain::positive("m3", ADDED_MASS),
+    ],
+    joint_domain: None,
 };
 
 /// Kirchhoff's steady screw motions along a principal axis.

@@ -3,10 +3,12 @@
 
 use super::rotation::{axis_index, spin, AXIS};
 use crate::declared_system::{Declared, Spec};
-use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, RunDefaults};
+use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::SVector;
 use ep_core::Method;
 use ep_systems::FreeRigidBody;
+
+const INERTIA: &str = "a principal moment of inertia";
 
 /// The free rigid body's steady rotations.
 static FAMILIES: [FamilyInfo; 1] = [FamilyInfo {
@@ -26,6 +28,12 @@ static SPEC: Spec<FreeRigidBody, 3> = Spec {
     families: &FAMILIES,
     equilibrium: steady,
     panels: None,
+    domains: &[
+        ParamDomain::positive("i1", INERTIA),
+        ParamDomain::positive("i2", INERTIA),
+        ParamDomain::positive("i3", INERTIA),
+    ],
+    joint_domain: None,
 };
 
 /// Steady rotation of the free rigid body.

@@ -3,10 +3,15 @@
 
 use super::rotation::spin;
 use crate::declared_system::{Declared, Spec};
-use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, RunDefaults};
+use crate::system::{
+    CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, ParamDomain, RunDefaults,
+};
 use ep_core::nalgebra::SVector;
 use ep_core::Method;
 use ep_systems::{ManakovTop, RigidBodySo4};
+
+const INERTIA: &str = "a principal moment of inertia";
+const MASS_TENSOR: &str = "an eigenvalue of the mass tensor J";
 
 const PLANES: &[f64] = &[12.0, 13.0, 14.0, 23.0, 24.0, 34.0];
 
@@ -35,6 +40,15 @@ static RIGID_BODY_SO4: Spec<RigidBodySo4, 6> = Spec {
     families: &FAMILIES,
     equilibrium: plane_rotation,
     panels: None,
+    domains: &[
+        ParamDomain::positive("i12", INERTIA),
+        ParamDomain::positive("i13", INERTIA),
+        ParamDomain::positive("i14", INERTIA),
+        ParamDomain::positive("i23", INERTIA),
+        ParamDomain::positive("i24", INERTIA),
+        ParamDomain::positive("i34", INERTIA),
+    ],
+    joint_domain: None,
 };
 
 static MANAKOV_TOP: Spec<ManakovTop, 6> = Spec {
@@ -47,6 +61,13 @@ static MANAKOV_TOP: Spec<ManakovTop, 6> = Spec {
     families: &FAMILIES,
     equilibrium: manakov_plane_rotation,
     panels: None,
+    domains: &[
+        ParamDomain::non_negative("j1", MASS_TENSOR),
+        ParamDomain::non_negative("j2", MASS_TENSOR),
+        ParamDomain::non_negative("j3", MASS_TENSOR),
+        ParamDomain::non_negative("j4", MASS_TENSOR),
+    ],
+    joint_domain: Some(manakov_pair_sums),
 };
 
 /// Index of `plane` (12, 13, ..., 34) in the basis `e12, e13, e14, e23, e24, e34`.
@@ -74,6 +95,27 @@ fn manakov_plane_rotation(
     let mut x = SVector::<f64, 6>::zeros();
     x[k] = (j[a] + j[b]) * at.get("spin");
     Ok(x)
+}
+
+/// Manakov's inertia of the plane `ab` is `j_a + j_b`: the run needs every one of them `> 0`
+/// (with every `j >= 0`, no two may vanish together).
+fn manakov_pair_sums(s: &ManakovTop) -> Result<(), String> {
+    let j = [s.j1, s.j2, s.j3, s.j4];
+    for a in 0..4 {
+        for b in a + 1..4 {
+            if !(j[a] + j[b] > 0.0) {
+                return Err(format!(
+                    "j{} + j{} = {} must be > 0 (the inertia of the plane {}{})",
+                    a + 1,
+                    b + 1,
+                    j[a] + j[b],
+                    a + 1,
+                    b + 1
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The so(4) body with its default inertia.

@@ -5,10 +5,13 @@ use super::rotation::spin;
 use crate::declared_system::{Declared, Spec};
 use crate::figure::Panel;
 use crate::nutation;
-use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, RunDefaults};
+use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::{Error, Method, Trajectory};
 use ep_systems::{HeavyTop, KovalevskayaTop, LagrangeTop};
+
+const INERTIA: &str = "a principal moment of inertia";
+const MASS: &str = "the mass";
 
 /// A top's upright and hanging equilibria, with the given default spin.
 macro_rules! top_families {
@@ -54,6 +57,13 @@ static HEAVY_TOP: Spec<HeavyTop, 6> = Spec {
     families: &HEAVY_TOP_FAMILIES,
     equilibrium: heavy_top_equilibrium,
     panels: Some(heavy_top_panels),
+    domains: &[
+        ParamDomain::positive("i1", INERTIA),
+        ParamDomain::positive("i2", INERTIA),
+        ParamDomain::positive("i3", INERTIA),
+        ParamDomain::positive("m", MASS),
+    ],
+    joint_domain: None,
 };
 
 /// A fast top released with its axis at rest, tilted by 0.5 rad: cusped nutation.
@@ -74,6 +84,12 @@ static LAGRANGE_TOP: Spec<LagrangeTop, 6> = Spec {
     families: &LAGRANGE_TOP_FAMILIES,
     equilibrium: lagrange_top_equilibrium,
     panels: Some(lagrange_top_panels),
+    domains: &[
+        ParamDomain::positive("i1", INERTIA),
+        ParamDomain::positive("i3", INERTIA),
+        ParamDomain::positive("m", MASS),
+    ],
+    joint_domain: None,
 };
 
 static KOVALEVSKAYA_TOP: Spec<KovalevskayaTop, 6> = Spec {
@@ -86,6 +102,8 @@ static KOVALEVSKAYA_TOP: Spec<KovalevskayaTop, 6> = Spec {
     families: &KOVALEVSKAYA_TOP_FAMILIES,
     equilibrium: kovalevskaya_top_equilibrium,
     panels: Some(kovalevskaya_top_panels),
+    domains: &[ParamDomain::positive("m", MASS)],
+    joint_domain: None,
 };
 
 /// A top with inertia `diag(inertia)` and centre of mass `chi` spinning at `spin` about

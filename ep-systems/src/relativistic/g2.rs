@@ -325,7 +325,19 @@ pub fn uniform_b_plan(
         ));
     }
     let fastest = fastest_rate(a, gamma);
-    let steps = periods * steps_per_turn as f64 * fastest;
+    let per_turn = steps_per_turn as f64 * fastest;
+    if per_turn > MAX_STEPS {
+        // Even one turn is too long: the Lorentz factor (with the anomaly) sets the rate the
+        // step must resolve, so that is the setting to change, not the number of turns.
+        return Err(Error::invalid(
+            "gamma",
+            format!("{gamma:e}"),
+            format!(
+                "one cyclotron turn would take {per_turn:.3e} steps (limit {MAX_STEPS:e}) at anomaly {a}; use a smaller gamma"
+            ),
+        ));
+    }
+    let steps = periods * per_turn;
     if steps > MAX_STEPS {
         return Err(Error::invalid(
             "periods",
@@ -364,6 +376,16 @@ pub fn run(config: &G2Config) -> Result<G2Result, Error> {
     }
     // Natural units: omega_0 = |Q| e B / m in rad/s.
     let omega0 = p.charge_e.abs() * b * SPEED_OF_LIGHT * SPEED_OF_LIGHT / (p.mass_mev * 1e6);
+    if !(omega0.is_finite() && omega0 > 0.0) {
+        return Err(Error::invalid(
+            "field",
+            format!("{b:e}"),
+            format!(
+                "the cyclotron frequency |Q| e B / m = {omega0:e} rad/s is not a finite positive number in double precision (charge {:e}, mass {:e} MeV); use a smaller field",
+                p.charge_e, p.mass_mev
+            ),
+        ));
+    }
     let e_nat = p.charge_e.signum();
     let a = p.anomaly;
     let plan = uniform_b_plan(a, gamma, 1.0, config.periods, config.steps_per_turn)?;

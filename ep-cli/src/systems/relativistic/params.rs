@@ -3,7 +3,7 @@
 //! charged particle, and the checks of values and states.
 
 use crate::errors::{unknown_name, CliError};
-use crate::output::short;
+use crate::numbers::short;
 use crate::system::RunDefaults;
 use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::Method;

@@ -5,7 +5,7 @@
 
 use super::frame::transverse;
 use crate::figure::{Curve, LineStyle, Panel, Scale, Thinning};
-use crate::output::short;
+use crate::numbers::short;
 use ep_core::nalgebra::{SVector, Vector3};
 use ep_systems::relativistic::fields::UniformField;
 use ep_systems::relativistic::observe::{

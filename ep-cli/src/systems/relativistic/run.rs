@@ -8,7 +8,7 @@ use crate::integrate::{self, MAX_STEPS_FOR_PANELS};
 use crate::system::{deviation, RunResult, RunSettings, Series};
 use ep_core::diagnostics::Deviation;
 use ep_core::nalgebra::SVector;
-use ep_core::{Error, Stats, VectorField};
+use ep_core::{Stats, VectorField};
 use ep_systems::relativistic::observe::{
     LabTimeField, SpinObservables, PRECESSION_NEWTON_TOLERANCE,
 };
@@ -30,7 +30,7 @@ pub fn integrate<S, const N: usize>(
     st: &RunSettings,
     default_dt: f64,
     record: usize,
-) -> Result<Recorded<N>, Error>
+) -> Result<Recorded<N>, CliError>
 where
     S: VectorField<N> + SpinObservables<N>,
 {
@@ -64,19 +64,25 @@ where
 
 /// How often a run records: every step when the phase picture is wanted and the run is not too
 /// long (the unwrapped phase needs consecutive samples less than π apart), else as asked.
-/// Refuses runs that would record more than [`MAX_RECORDED`](integrate::MAX_RECORDED) states.
+/// Refuses runs beyond the step and recording budgets ([`integrate::check_steps`],
+/// [`integrate::check_recording`]).
 pub fn recording(st: &RunSettings, dt: f64) -> Result<(usize, Vec<String>), CliError> {
     let steps = integrate::fixed_steps(st, dt);
-    integrate::check_recording(steps, st)?;
+    integrate::check_steps(steps, st)?;
     let mut notes = Vec::new();
-    if st.panels && steps > MAX_STEPS_FOR_PANELS {
+    let record = if st.panels && steps > MAX_STEPS_FOR_PANELS {
         notes.push(format!(
             "the spin-phase picture uses every {}-th step of {steps:.3e}: the unwrapped phase may alias",
             st.record_every
         ));
-        return Ok((st.record_every, notes));
-    }
-    Ok((if st.panels { 1 } else { st.record_every }, notes))
+        st.record_every
+    } else if st.panels {
+        1
+    } else {
+        st.record_every
+    };
+    integrate::check_recording(steps, st, record)?;
+    Ok((record, notes))
 }
 
 /// A series with its deviation judged as `norm` says.
