@@ -162,9 +162,10 @@ pub struct SimulateArgs {
     pub record_every: usize,
 
     /// Most steps the run may take: a fixed-step run that needs more is refused before it
-    /// starts, an adaptive one stops with an error when it gets there.
-    #[arg(long, value_name = "N", value_parser = values::count, default_value = "1e7", allow_hyphen_values = true)]
-    pub max_steps: usize,
+    /// starts, an adaptive one stops with an error when it gets there [default: per system,
+    /// about ten seconds of work: 1e7 for the declared systems].
+    #[arg(long, value_name = "N", value_parser = values::count, allow_hyphen_values = true)]
+    pub max_steps: Option<usize>,
 
     /// Write the trajectory: CSV (columns t, the state, energy, invariants) or JSON, by extension.
     #[arg(long, value_name = "FILE.csv|FILE.json")]

@@ -9,11 +9,10 @@
 use crate::args::DemoArgs;
 use crate::errors::CliError;
 use crate::figure::{Curve, LineStyle, Panel, Scale, Thinning};
-use crate::integrate::DEFAULT_MAX_STEPS;
 use crate::numbers::short;
 use crate::plot;
 use crate::registry;
-use crate::system::{RunResult, RunSettings};
+use crate::system::{RunResult, RunSettings, DEFAULT_MAX_STEPS};
 use ep_core::Method;
 use std::fmt::Write as _;
 use std::path::PathBuf;

@@ -6,7 +6,9 @@
 //!
 //! Every run has bounded time and memory, decided before it starts where that is possible:
 //!
-//! - **steps**: at most `--max-steps` ([`DEFAULT_MAX_STEPS`]). A fixed-step run needs
+//! - **steps**: at most `--max-steps` (by default the system's
+//!   [`default_max_steps`](crate::system::CliSystem::default_max_steps), about ten seconds of
+//!   work). A fixed-step run needs
 //!   `t_end / dt` steps, known in advance: more is refused before the run. An adaptive run's
 //!   count is not known; ep-core stops it with [`Error::TooManySteps`] at the budget.
 //! - **recorded states**: at most [`MAX_RECORDED`]. A fixed-step run records
@@ -25,10 +27,6 @@ use ep_core::{Error, Simulation, Trajectory, VectorField};
 /// The most states a run may record (about 1 GB for a state of size 6 with its diagnostics);
 /// beyond it the run is refused before it starts, asking for `--record-every`.
 pub const MAX_RECORDED: f64 = 2e7;
-
-/// The default of `--max-steps`. A step of a small system costs 0.1 to a few microseconds, so
-/// the budget is reached in seconds; a fixed-step run that needs more is refused at once.
-pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
 
 /// The smallest relative tolerance an adaptive method is given: 10 machine epsilons, the limit
 /// Hairer's DOPRI5 and DOP853 codes enforce (`rtol > 10 uround`), below which the error

@@ -65,7 +65,7 @@ pub fn run(args: &SimulateArgs, quiet: bool) -> Result<(), CliError> {
         rtol: args.rtol.unwrap_or(DEFAULT_RTOL),
         atol: args.atol.unwrap_or(DEFAULT_ATOL),
         record_every: args.record_every,
-        max_steps: args.max_steps,
+        max_steps: args.max_steps.unwrap_or(sys.default_max_steps()),
         panels: args.plot.is_some(),
         progress: !quiet && std::io::stderr().is_terminal(),
     };

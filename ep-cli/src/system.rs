@@ -24,6 +24,11 @@ pub struct RunDefaults {
     pub t_end: f64,
 }
 
+/// The default of `--max-steps` for a system that states no other: a step of a declared system
+/// costs 0.3 to 2 microseconds (heavy top, Dormand–Prince to Gauss6), so the budget is ten or
+/// twenty seconds of work; a fixed-step run that needs more is refused at once.
+pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
+
 impl RunDefaults {
     /// `method` with step `dt` to `t_end`.
     pub const fn new(method: Method, dt: f64, t_end: f64) -> Self {
@@ -309,6 +314,11 @@ pub trait CliSystem {
     /// (a Poincaré group element) and the lab time `z0` would drown the rest.
     fn plotted_state(&self) -> Option<Vec<usize>> {
         None
+    }
+    /// The step budget `ep simulate` uses without `--max-steps`: about ten seconds of this
+    /// system's steps.
+    fn default_max_steps(&self) -> usize {
+        DEFAULT_MAX_STEPS
     }
     /// The built-in families of equilibria; the first is the default.
     fn families(&self) -> &'static [FamilyInfo] {

@@ -207,11 +207,209 @@ fn unwritable_or_misnamed_outputs_fail_before_the_run() {
         2,
         &["cannot write"],
     );
-    // A run too long to record is refused up front.
+    // A run too long to record is refused up front...
+    fails(
+        &[
+            "simulate",
+            "heavy-top",
+            "--dt",
+            "1e-6",
+            "--max-steps",
+            "1e9",
+        ],
+        2,
+        &[
+            "would record 5.000e7 states",
+            "raise --record-every or --dt",
+        ],
+    );
+    // ...and one with more steps than the step budget, naming the budget (issue 12).
     fails(
         &["simulate", "heavy-top", "--dt", "1e-9"],
         2,
-        &["raise --record-every or --dt"],
+        &[
+            "would take 5.000e10 steps",
+            "more than --max-steps 10000000",
+            "raise --max-steps, raise --dt or shorten --t-end",
+        ],
+    );
+}
+
+/// Issue 12: negative numbers are values, each value is checked against its own domain with a
+/// message naming the setting, and every run's work is bounded before it starts where it can be.
+#[test]
+fn negative_values_domains_and_budgets() {
+    // Negative numbers reach the value parsers (not "unexpected argument '-1'") and are judged
+    // by the domain of what they set.
+    fails(
+        &["g2", "--field", "-1.45", "--magic"],
+        2,
+        &["`field` = -1.45", "> 0"],
+    );
+    fails(
+        &["g2", "--field", "1.45", "--magic", "--anomaly", "-0.5"],
+        2,
+        &["`anomaly` = -0.5", "needs a > 0"],
+    );
+    fails(
+        &["g2", "--field", "1.45", "--magic", "--mass-mev", "-105"],
+        2,
+        &["`mass_mev` = -105"],
+    );
+    // A negative charge is physics: accepted (the positive muon's antiparticle).
+    let o = ep(&[
+        "g2", "--field", "1.45", "--magic", "--charge", "-1", "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // A negative field component of a relativistic system is physics too.
+    let o = ep(&["simulate", "bmt", "--set", "b3=-1", "--t-end", "0.5"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // Malformed ranges are refused, not read as 0..0.1.
+    fails(
+        &["stability", "lagrange-top", "--sweep", "spin=0...10"],
+        2,
+        &["malformed range `0...10`"],
+    );
+    // Domains: an inertia must be > 0, named; zero is bad input, not a singular Newton matrix.
+    fails(
+        &["simulate", "heavy-top", "--set", "i1=-1"],
+        2,
+        &["heavy-top: i1 = -1 must be > 0", "moment of inertia"],
+    );
+    fails(
+        &["simulate", "heavy-top", "--set", "i1=0"],
+        2,
+        &["i1 = 0 must be > 0"],
+    );
+    fails(&["simulate", "kirchhoff", "--set", "m2=0"], 2, &["m2 = 0"]);
+    fails(
+        &["simulate", "manakov-top", "--set", "j1=0", "--set", "j2=0"],
+        2,
+        &["j1 + j2 = 0 must be > 0"],
+    );
+    fails(
+        &["stability", "free-rigid-body", "--sweep", "i1=-1..2"],
+        2,
+        &["free-rigid-body: i1 = -1 must be > 0"],
+    );
+    // A field, gravity, a centre of mass: any finite real, negative included.
+    let o = ep(&[
+        "simulate",
+        "heavy-top",
+        "--set",
+        "g=-9.81",
+        "--set",
+        "chi1=-1",
+        "--t-end",
+        "1",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // Tolerances below what double precision delivers are refused before the run...
+    fails(
+        &[
+            "simulate",
+            "heavy-top",
+            "--method",
+            "dopri5",
+            "--rtol",
+            "1e-30",
+            "--atol",
+            "5e-324",
+            "--t-end",
+            "1",
+        ],
+        2,
+        &["rtol must be at least 2.2e-15"],
+    );
+    // ...and an adaptive run that needs more steps than its budget stops there, naming it
+    // (the stiff top of the issue, with a small budget to keep the test short).
+    fails(
+        &[
+            "simulate",
+            "heavy-top",
+            "--set",
+            "g=1e10",
+            "--method",
+            "dopri5",
+            "--t-end",
+            "100",
+            "--max-steps",
+            "1e5",
+        ],
+        1,
+        &["exceeded 100000 steps", "raise --max-steps"],
+    );
+    fails(
+        &[
+            "simulate",
+            "heavy-top",
+            "--method",
+            "dopri5",
+            "--max-steps",
+            "1e9",
+        ],
+        2,
+        &[
+            "may record up to",
+            "raise --record-every or lower --max-steps",
+        ],
+    );
+    // A large field: the step follows the cyclotron period, so the run is refused with an
+    // estimate instead of stalling (the relativistic defaults are about ten seconds of work).
+    for system in [
+        "reduced-charged-particle",
+        "bmt",
+        "charged-spinning-particle",
+    ] {
+        fails(
+            &["simulate", system, "--set", "b3=1e6", "--t-end", "1"],
+            2,
+            &["the run would take 2.000e7 steps", "raise --max-steps"],
+        );
+    }
+}
+
+/// Issue 12: non-finite numbers are an error, never a verdict or `inf` in JSON, and messages
+/// name the setting the user gave.
+#[test]
+fn non_finite_results_are_errors() {
+    // A Jacobian that overflows: no "spectrally stable" from inf.
+    fails(
+        &[
+            "stability",
+            "free-rigid-body",
+            "--equilibrium",
+            "axis=2,spin=1e155",
+        ],
+        1,
+        &["not finite", "no stability verdict"],
+    );
+    fails(
+        &[
+            "stability",
+            "free-rigid-body",
+            "--equilibrium",
+            "axis=2,spin=1e155",
+            "--json",
+        ],
+        1,
+        &["no stability verdict"],
+    );
+    fails(
+        &["g2", "--field", "1e300", "--magic", "--json"],
+        2,
+        &["`field` = 1e300", "use a smaller field"],
+    );
+    // The Lorentz factor, not the number of periods, is what makes this run too long.
+    fails(
+        &["g2", "--gamma", "1e300", "--field", "1.45"],
+        2,
+        &["`gamma` = 1e300", "use a smaller gamma"],
+    );
+    fails(
+        &["g2", "--field", "1.45", "--magic", "--periods", "1e9"],
+        2,
+        &["`periods`", "ask for fewer"],
     );
 }
 

@@ -88,6 +88,8 @@ impl Model for BmtCli {
         state_label: "z = event, u = 4-velocity, W = spin 4-vector; z0 = t not drawn",
         energy_definition: "lab energy m u⁰ − e E·x",
         invariants: &INVARIANTS,
+        // About 16 µs a step (measured, test profile): about ten seconds of work.
+        max_steps: 500_000,
     };
 
     fn params(&self) -> &Params {

@@ -108,6 +108,8 @@ impl Model for ChargedCli {
         state_label: "z = event, p = momentum, s = S/λ; z0 = t not drawn",
         energy_definition: "lab energy p⁰ − e E·x",
         invariants: &INVARIANTS,
+        // About 55 µs a step (measured, test profile): about ten seconds of work.
+        max_steps: 200_000,
     };
 
     fn params(&self) -> &Params {

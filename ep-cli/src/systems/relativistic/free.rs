@@ -124,6 +124,8 @@ impl Model for FreeCli {
         state_label: "g = [[Λ, z], [0, 1]]: drawn z1..z3, u = Λe0 (L00..L30), spin axis Λe3 (L03..L33)",
         energy_definition: "lab energy p⁰ = m Λ⁰₀",
         invariants: &INVARIANTS,
+        // About 50 µs a step (measured, test profile): about ten seconds of work.
+        max_steps: 200_000,
     };
 
     fn params(&self) -> &Params {

@@ -30,6 +30,8 @@ pub struct About {
     pub energy_definition: &'static str,
     /// The conserved quantities and how their deviations are judged.
     pub invariants: &'static [(&'static str, Norm)],
+    /// The default step budget (`--max-steps`): about ten seconds of this model's steps.
+    pub max_steps: usize,
 }
 
 /// The part of a relativistic system that differs from one to the next.
@@ -91,6 +93,10 @@ impl<M: Model> CliSystem for Relativistic<M> {
 
     fn plotted_state(&self) -> Option<Vec<usize>> {
         Some(self.0.plotted_state())
+    }
+
+    fn default_max_steps(&self) -> usize {
+        M::ABOUT.max_steps
     }
 
     fn parameters(&self) -> Vec<(&'static str, f64)> {

@@ -124,6 +124,8 @@ impl Model for ReducedCli {
         state_label: "drawn z1..z3, u = Λe0 (L00..L30), spin axis Λe3 (L03..L33); all 35 in the CSV",
         energy_definition: "lab energy p⁰ − e E·x, p = M Λe0, M = m + e g λ fj3 / (2m)",
         invariants: &INVARIANTS,
+        // About 210 µs a step (measured, test profile): about ten seconds of work.
+        max_steps: 50_000,
     };
 
     fn params(&self) -> &Params {
