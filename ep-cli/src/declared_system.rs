@@ -27,6 +27,9 @@ pub type EquilibriumFn<S, const N: usize> =
 /// System-specific pictures from a trajectory recorded at every step.
 pub type PanelsFn<S, const N: usize> = fn(&S, &Trajectory<N>) -> Result<Vec<Panel>, Error>;
 
+/// A condition on several parameters together: `Err` names them and says why.
+pub type JointDomainFn<S> = fn(&S) -> Result<(), String>;
+
 /// What the command line knows of a declared system beyond its declaration.
 pub struct Spec<S, const N: usize> {
     /// Kebab-case name.
@@ -51,7 +54,7 @@ pub struct Spec<S, const N: usize> {
     pub domains: &'static [ParamDomain],
     /// A condition on several parameters together that the run needs, when there is one
     /// (e.g. Manakov's pair sums `j_a + j_b > 0`); the message names the parameters.
-    pub joint_domain: Option<fn(&S) -> Result<(), String>>,
+    pub joint_domain: Option<JointDomainFn<S>>,
 }
 
 /// A declared system with its command-line [`Spec`].

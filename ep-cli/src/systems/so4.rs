@@ -103,7 +103,8 @@ fn manakov_pair_sums(s: &ManakovTop) -> Result<(), String> {
     let j = [s.j1, s.j2, s.j3, s.j4];
     for a in 0..4 {
         for b in a + 1..4 {
-            if !(j[a] + j[b] > 0.0) {
+            // `<= 0` or NaN: the plane has no inertia.
+            if (j[a] + j[b]).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return Err(format!(
                     "j{} + j{} = {} must be > 0 (the inertia of the plane {}{})",
                     a + 1,
