@@ -70,13 +70,13 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> Declared<S, N> {
     }
 
     /// Set a parameter of `sys`, with the closest names on a typo.
-    /// Set a parameter of `sys`, with the closest names on a typo (the message names the
-    /// system), and refuse a value outside the parameter's domain or one that breaks the joint
-    /// domain, naming the parameter (the caller adds the system's name).
+    /// Set a parameter of `sys`, with the closest names on a typo, and refuse a value outside
+    /// the parameter's domain or one that breaks the joint domain, naming the parameter (the
+    /// caller adds the system's name).
     fn set_on(&self, sys: &mut S, name: &str, value: f64) -> Result<(), CliError> {
         sys.set_parameter(name, value).map_err(|e| match e {
             Error::UnknownParameter { .. } => {
-                unknown_name("parameter", name, sys.info().parameters).context(self.spec.name)
+                unknown_name("parameter", name, sys.info().parameters)
             }
             other => CliError::from(other),
         })?;
@@ -159,14 +159,8 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
 
     fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), CliError> {
         let mut sys = self.sys.clone();
-        self.set_on(&mut sys, name, value).map_err(|e| {
-            if e.message().starts_with(self.spec.name) {
-                e
-            } else {
-                // An unknown name's message names the system already.
-                e.context(self.spec.name)
-            }
-        })?;
+        self.set_on(&mut sys, name, value)
+            .map_err(|e| e.context(self.spec.name))?;
         self.sys = sys;
         Ok(())
     }
