@@ -30,9 +30,9 @@ use ep_core::Error;
 use super::charged::{
     check_parameters, momentum_direction, momentum_state, spin_of, unpack, CHARGED_STATE,
 };
-use super::fields::{field_at, ExternalField};
+use super::fields::{self, field_at, ExternalField};
 use super::observe::SpinObservables;
-use super::real::{self, Real};
+use super::real::Real;
 use super::tensor::{
     antisym_parts, contract, lower, lower_first, mat_mul, mat_vec, mdot, solve4, wedge, ETA, M4, V4,
 };
@@ -157,7 +157,7 @@ impl<F: ExternalField> AlternativeSpinningParticle<F> {
     }
 }
 
-real::real_vector_field!(AlternativeSpinningParticle, ALTERNATIVE_STATE);
+fields::real_vector_field!(AlternativeSpinningParticle, ALTERNATIVE_STATE);
 
 impl<F: ExternalField> SpinObservables<ALTERNATIVE_STATE> for AlternativeSpinningParticle<F> {
     fn four_velocity<T: Real>(&self, x: &[T; ALTERNATIVE_STATE]) -> V4<T> {

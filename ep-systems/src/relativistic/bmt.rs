@@ -17,9 +17,9 @@ use ep_core::nalgebra::{SVector, Vector3, Vector4};
 use ep_core::Error;
 
 use super::charged::check_parameters;
-use super::fields::{field_at, ExternalField};
+use super::fields::{self, field_at, ExternalField};
 use super::observe::SpinObservables;
-use super::real::{self, Real};
+use super::real::Real;
 use super::tensor::{boost_to, mat_vec, mdot, V4};
 
 /// Size of the state `(z^0..z^3, u^0..u^3, W^0..W^3)`.
@@ -107,7 +107,7 @@ impl<F: ExternalField> Bmt<F> {
     }
 }
 
-real::real_vector_field!(Bmt, BMT_STATE);
+fields::real_vector_field!(Bmt, BMT_STATE);
 
 impl<F: ExternalField> SpinObservables<BMT_STATE> for Bmt<F> {
     fn four_velocity<T: Real>(&self, x: &[T; BMT_STATE]) -> V4<T> {

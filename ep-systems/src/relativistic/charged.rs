@@ -7,9 +7,9 @@
 use ep_core::nalgebra::{SVector, Vector3, Vector4};
 use ep_core::Error;
 
-use super::fields::{field_at, ExternalField};
+use super::fields::{self, field_at, ExternalField};
 use super::observe::SpinObservables;
-use super::real::{self, Real};
+use super::real::Real;
 use super::tensor::{
     add4, antisym, antisym_parts, boost_to, contract, four_velocity, from_vector, lower,
     lower_first, mat_mul, mat_vec, mdot, scale4, solve4, spin_vector, to_matrix, wedge, M4, V4,
@@ -297,7 +297,7 @@ pub(crate) fn unpack<T: Real>(x: &[T; CHARGED_STATE]) -> (V4<T>, V4<T>, M4<T>) {
     )
 }
 
-real::real_vector_field!(ChargedSpinningParticle, CHARGED_STATE);
+fields::real_vector_field!(ChargedSpinningParticle, CHARGED_STATE);
 
 /// The state `(z, M u, S/lambda)` of the spacetime models (this one and the seed's alternative
 /// coupling) at event `position`, 4-velocity of spatial part `proper_velocity`, rest-frame spin

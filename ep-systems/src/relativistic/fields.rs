@@ -298,3 +298,36 @@ pub(crate) fn field_at<T: Real, F: ExternalField + ?Sized>(field: &F, z: &V4<T>)
     };
     FieldAt { f, df, uniform }
 }
+
+/// `ep_core::VectorField` for a model in an external field whose right-hand side
+/// `rhs<T: Real>(&self, &[T; N]) -> [T; N]` is written once for numbers and dual numbers: the
+/// derivative evaluates it on `f64`, the exact Jacobian on [`Dual`] (forward mode, exact to
+/// rounding), so the implicit methods never fall back to finite differences. It lives with the
+/// fields (not with [`Real`]) so that `real` stays below `fields`.
+macro_rules! real_vector_field {
+    ($model:ident, $n:expr) => {
+        impl<F: $crate::relativistic::fields::ExternalField> ::ep_core::VectorField<$n>
+            for $model<F>
+        {
+            fn derivative(
+                &self,
+                _t: f64,
+                x: &::ep_core::nalgebra::SVector<f64, $n>,
+            ) -> ::ep_core::nalgebra::SVector<f64, $n> {
+                let a: [f64; $n] = ::std::array::from_fn(|i| x[i]);
+                ::ep_core::nalgebra::SVector::<f64, $n>::from(self.rhs(&a))
+            }
+
+            fn exact_jacobian(
+                &self,
+                _t: f64,
+                x: &::ep_core::nalgebra::SVector<f64, $n>,
+            ) -> ::core::option::Option<::ep_core::nalgebra::SMatrix<f64, $n, $n>> {
+                ::core::option::Option::Some($crate::relativistic::real::jacobian(x, |xd| {
+                    self.rhs(xd)
+                }))
+            }
+        }
+    };
+}
+pub(crate) use real_vector_field;
