@@ -9,10 +9,10 @@
 use crate::args::DemoArgs;
 use crate::errors::CliError;
 use crate::figure::{Curve, LineStyle, Panel, Scale, Thinning};
-use crate::output::short;
+use crate::numbers::short;
 use crate::plot;
 use crate::registry;
-use crate::system::{RunResult, RunSettings};
+use crate::system::{RunResult, RunSettings, DEFAULT_MAX_STEPS};
 use ep_core::Method;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -53,6 +53,7 @@ pub fn run_all(t_end: f64) -> Result<Vec<RunResult>, CliError> {
                 rtol: 1e-10,
                 atol: 1e-12,
                 record_every: 1,
+                max_steps: DEFAULT_MAX_STEPS,
                 panels: method == Method::Gauss4,
                 progress: false,
             };

@@ -9,6 +9,7 @@
 
 use crate::errors::CliError;
 use crate::figure::Panel;
+use crate::numbers::short;
 use ep_core::diagnostics::Deviation;
 use ep_core::{Method, Stats};
 
@@ -23,10 +24,74 @@ pub struct RunDefaults {
     pub t_end: f64,
 }
 
+/// The default of `--max-steps` for a system that states no other: a step of a declared system
+/// costs 0.3 to 2 microseconds (heavy top, Dormand–Prince to Gauss6), so the budget is ten or
+/// twenty seconds of work; a fixed-step run that needs more is refused at once.
+pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
+
 impl RunDefaults {
     /// `method` with step `dt` to `t_end`.
     pub const fn new(method: Method, dt: f64, t_end: f64) -> Self {
         RunDefaults { method, dt, t_end }
+    }
+}
+
+/// Where a system parameter's values make the run defined (every value is finite already:
+/// the command line reads no other); parameters a system does not list are any finite real.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Domain {
+    /// `> 0`: a moment of inertia, a mass (the Legendre map divides by it).
+    Positive,
+    /// `>= 0`: e.g. one entry of a mass tensor whose pair sums are what must not vanish.
+    NonNegative,
+}
+
+/// A parameter's domain, with what the parameter is (for the message).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ParamDomain {
+    /// The parameter (a struct field).
+    pub name: &'static str,
+    /// Its domain.
+    pub domain: Domain,
+    /// What it is, e.g. `a principal moment of inertia`.
+    pub what: &'static str,
+}
+
+impl ParamDomain {
+    /// `name` must be `> 0`.
+    pub const fn positive(name: &'static str, what: &'static str) -> Self {
+        ParamDomain {
+            name,
+            domain: Domain::Positive,
+            what,
+        }
+    }
+
+    /// `name` must be `>= 0`.
+    pub const fn non_negative(name: &'static str, what: &'static str) -> Self {
+        ParamDomain {
+            name,
+            domain: Domain::NonNegative,
+            what,
+        }
+    }
+
+    /// A usage error naming the parameter unless `value` is in the domain.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        let (ok, bound) = match self.domain {
+            Domain::Positive => (value > 0.0, "> 0"),
+            Domain::NonNegative => (value >= 0.0, ">= 0"),
+        };
+        if ok && value.is_finite() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} = {} must be {bound} ({})",
+                self.name,
+                short(value),
+                self.what
+            ))
+        }
     }
 }
 
@@ -71,6 +136,8 @@ pub struct RunSettings {
     pub atol: f64,
     /// Keep every k-th step.
     pub record_every: usize,
+    /// Most steps the run may take (`--max-steps`).
+    pub max_steps: usize,
     /// Compute the system's extra plot panels (they may need every step internally).
     pub panels: bool,
     /// Show a progress bar on stderr when the run takes long.
@@ -247,6 +314,11 @@ pub trait CliSystem {
     /// (a Poincaré group element) and the lab time `z0` would drown the rest.
     fn plotted_state(&self) -> Option<Vec<usize>> {
         None
+    }
+    /// The step budget `ep simulate` uses without `--max-steps`: about ten seconds of this
+    /// system's steps.
+    fn default_max_steps(&self) -> usize {
+        DEFAULT_MAX_STEPS
     }
     /// The built-in families of equilibria; the first is the default.
     fn families(&self) -> &'static [FamilyInfo] {
