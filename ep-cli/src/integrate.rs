@@ -99,8 +99,11 @@ fn run_error(e: Error) -> CliError {
         Error::TooManySteps { .. } => CliError::numerical(format!(
             "{e}; raise --max-steps, loosen --rtol/--atol or shorten --t-end"
         )),
-        // RECORDING BUDGET: when ep-core has a recording budget error
-        // (`Error::RecordingBudget`), name `--record-every` here the same way.
+        // ep-core's own recording budget (256 MiB of states by default, whatever N is): the
+        // command line's way to keep fewer states is `--record-every`.
+        Error::RecordingBudgetExceeded { .. } => CliError::usage(format!(
+            "{e}; on the command line: raise --record-every, or shorten --t-end"
+        )),
         other => CliError::from(other),
     }
 }
@@ -126,9 +129,8 @@ impl Setup<'_> {
             .tolerance(self.st.rtol, self.st.atol)
             .record_every(self.record_every)
             .max_steps(self.st.max_steps);
-        // RECORDING BUDGET: the one place to hand the recording budget to ep-core once
-        // `Simulation::max_recorded(n)` exists: `let sim = sim.max_recorded(MAX_RECORDED as usize);`
-        // (check_recording already refuses runs that could exceed it, before they start).
+        // The recording budget is ep-core's default (`Simulation::max_recorded`, 256 MiB of
+        // states), on top of `check_recording`'s refusal before the run.
         if let Some(dt) = self.dt {
             sim = sim.dt(dt);
         }
