@@ -2,9 +2,10 @@
 //!
 //! After every accepted step the watcher evaluates each event function at the step's end and
 //! compares its sign with the value at the step's start. Only when the sign changes (in a
-//! direction the event asks for) does it build the step's interpolant (see
-//! [`dense`](crate::dense): free for the Gauss methods, recomputed stages for the adaptive
-//! ones, two evaluations for RK4 and the midpoint rule) and refine the crossing time by the
+//! direction the event asks for) does it build the step's interpolant (the method's dense
+//! output, see [`Trajectory::at`](crate::Trajectory::at): free for the Gauss methods,
+//! recomputed stages for the adaptive ones, two evaluations for RK4 and the midpoint rule) and
+//! refine the crossing time by the
 //! Illinois method on `G(t) = g(t, p(t))`, to a bracket of a few ulps of `t`. The time is then
 //! as accurate as the interpolant: the method's dense order, not its step order.
 //!
