@@ -35,8 +35,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| black_box(sim.run().unwrap()))
         });
         // |Pi| = 1, so Pi_1 - 2 never changes sign.
-        let watched =
-            sim.event(Event::new("never", |_t, x: &SVector<f64, 3>| x[0] - 2.0).rising());
+        let watched = sim.event(Event::new("never", |_t, x: &SVector<f64, 3>| x[0] - 2.0).rising());
         group.bench_function(format!("{}/one_event_never_firing", method.name()), |b| {
             b.iter(|| {
                 let traj = watched.run().unwrap();

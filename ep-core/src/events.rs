@@ -23,7 +23,7 @@
 use nalgebra::SVector;
 
 use crate::dense::StepPolynomial;
-use crate::integrators::observer::{Stop, StepObserver};
+use crate::integrators::observer::{StepObserver, Stop};
 use crate::trajectory::EventHit;
 use crate::Error;
 
@@ -37,6 +37,9 @@ pub enum Direction {
     /// Both (the default).
     Both,
 }
+
+/// The type of an event function `g(t, x)`.
+type EventFunction<'f, const N: usize> = dyn Fn(f64, &SVector<f64, N>) -> f64 + 'f;
 
 /// A zero crossing to locate during a run: `g(t, x) = 0`. **Pinned.**
 ///
@@ -64,7 +67,7 @@ pub enum Direction {
 /// ```
 pub struct Event<'f, const N: usize> {
     pub(crate) name: &'static str,
-    g: Box<dyn Fn(f64, &SVector<f64, N>) -> f64 + 'f>,
+    g: Box<EventFunction<'f, N>>,
     pub(crate) direction: Direction,
     pub(crate) terminal: bool,
 }

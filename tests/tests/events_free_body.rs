@@ -131,7 +131,10 @@ fn period_from_successive_crossings_converges_at_the_dense_order() {
             // Measured: at most 6.6 rtol (Dopri5), 2.1 rtol (Dop853); and falling with the
             // tolerance.
             assert!(e <= 15.0 * rtol, "{m} rtol = {rtol}: {e:e}");
-            assert!(e < previous / 10.0, "{m} rtol = {rtol}: {e:e} vs {previous:e}");
+            assert!(
+                e < previous / 10.0,
+                "{m} rtol = {rtol}: {e:e} vs {previous:e}"
+            );
             previous = e;
         }
     }
@@ -209,7 +212,11 @@ fn a_terminal_event_stops_exactly_at_the_crossing() {
         assert_eq!(hit.name, "tilt");
         assert_eq!(traj.last_time(), hit.t, "{m}");
         assert_eq!(*traj.last(), hit.x, "{m}");
-        assert!((traj.last()[1] - threshold).abs() < 1e-12, "{m}: {}", traj.last()[1]);
+        assert!(
+            (traj.last()[1] - threshold).abs() < 1e-12,
+            "{m}: {}",
+            traj.last()[1]
+        );
         assert!(traj.times().iter().all(|&t| t <= hit.t), "{m}");
         // The time itself, to the method's accuracy: the first time Pi_2 reaches 0.3 on the
         // closed form, by bisection.
