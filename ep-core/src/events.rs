@@ -2,9 +2,10 @@
 //!
 //! After every accepted step the watcher evaluates each event function at the step's end and
 //! compares its sign with the value at the step's start. Only when the sign changes (in a
-//! direction the event asks for) does it build the step's interpolant (see
-//! [`dense`](crate::dense): free for the Gauss methods, recomputed stages for the adaptive
-//! ones, two evaluations for RK4 and the midpoint rule) and refine the crossing time by the
+//! direction the event asks for) does it build the step's interpolant (the method's dense
+//! output, see [`Trajectory::at`](crate::Trajectory::at): free for the Gauss methods,
+//! recomputed stages for the adaptive ones, two evaluations for RK4 and the midpoint rule) and
+//! refine the crossing time by the
 //! Illinois method on `G(t) = g(t, p(t))`, to a bracket of a few ulps of `t`. The time is then
 //! as accurate as the interpolant: the method's dense order, not its step order.
 //!
@@ -22,7 +23,7 @@
 use nalgebra::SVector;
 
 use crate::dense::StepPolynomial;
-use crate::integrators::observer::{Stop, StepObserver};
+use crate::integrators::observer::{StepObserver, Stop};
 use crate::trajectory::EventHit;
 use crate::Error;
 
@@ -36,6 +37,9 @@ pub enum Direction {
     /// Both (the default).
     Both,
 }
+
+/// The type of an event function `g(t, x)`.
+type EventFunction<'f, const N: usize> = dyn Fn(f64, &SVector<f64, N>) -> f64 + 'f;
 
 /// A zero crossing to locate during a run: `g(t, x) = 0`. **Pinned.**
 ///
@@ -63,7 +67,7 @@ pub enum Direction {
 /// ```
 pub struct Event<'f, const N: usize> {
     pub(crate) name: &'static str,
-    g: Box<dyn Fn(f64, &SVector<f64, N>) -> f64 + 'f>,
+    g: Box<EventFunction<'f, N>>,
     pub(crate) direction: Direction,
     pub(crate) terminal: bool,
 }
