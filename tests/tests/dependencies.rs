@@ -80,7 +80,9 @@ fn requirements(path: &Path, text: &str) -> Vec<Requirement> {
     let mut in_deps = false;
     for line in text.lines().map(str::trim) {
         if line.starts_with('[') {
-            in_deps = line.trim_matches(|c| c == '[' || c == ']').ends_with("dependencies");
+            in_deps = line
+                .trim_matches(|c| c == '[' || c == ']')
+                .ends_with("dependencies");
             continue;
         }
         if !in_deps || line.starts_with('#') || line.is_empty() {
@@ -165,7 +167,10 @@ fn no_manifest_holds_a_dependency_back() {
                 .chars()
                 .all(|c| c.is_ascii_digit() || c == '.');
             if !plain {
-                held.push(format!("{}: {} = \"{}\"", req.manifest, req.name, req.version));
+                held.push(format!(
+                    "{}: {} = \"{}\"",
+                    req.manifest, req.name, req.version
+                ));
             }
         }
     }
@@ -215,7 +220,11 @@ fn the_manifest_reader_sees_holds_and_majors() {
         .collect();
     assert_eq!(
         found,
-        [("thiserror", ">=2.0, <2.0.19"), ("clap", "~4.5"), ("syn", "3")]
+        [
+            ("thiserror", ">=2.0, <2.0.19"),
+            ("clap", "~4.5"),
+            ("syn", "3")
+        ]
     );
     assert_eq!(major("0.35.0"), "0.35");
     assert_eq!(major("2.0.21"), "2");
