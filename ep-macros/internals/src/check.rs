@@ -349,7 +349,7 @@ mod tests {
         assert_eq!(d.gauge[0].value, Rational::new(1, 2).unwrap());
         assert!(!d.self_tests);
         assert!(
-            matches!(&d.lagrangian, Ast::Add(_, r) if matches!(**r, Ast::Powi(ref s, -2, _) if matches!(**s, Ast::Call(Func::Sin, _))))
+            matches!(&d.lagrangian, Ast::Add(_, r) if matches!(**r, Ast::Powi(ref s, -2, _) if matches!(**s, Ast::Call(Func::Sin, _, _))))
         );
     }
 

@@ -23,11 +23,13 @@ pub mod check;
 pub mod ctxt;
 pub mod derive;
 pub mod emit;
+pub mod limits;
 pub mod linalg;
 pub mod model;
 pub mod modp;
 pub mod parse;
 pub mod rational;
+pub mod raw;
 pub mod stub;
 pub mod symbolic;
 
@@ -40,6 +42,13 @@ use proc_macro2::TokenStream;
 /// On any error the output is the item unchanged, one `compile_error!` per independent
 /// mistake, and stub impls (see [`stub`]), so that the user sees only the errors.
 pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
+    let bounded = limits::check_tokens(&attr);
+    let attr = if bounded.is_ok() {
+        raw::unraw_tokens(attr)
+    } else {
+        attr
+    };
+    let item = raw::unraw_tokens(item);
     let parsed: syn::Item = match syn::parse2(item.clone()) {
         Ok(parsed) => parsed,
         Err(err) => {
@@ -47,6 +56,9 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
             return quote::quote! { #item #err };
         }
     };
+    if let Err(err) = bounded {
+        return stub::error_output_item(&parsed, err, None);
+    }
     let cx = ctxt::Ctxt::new();
     let raw = parse::parse_attr(&cx, attr);
     let len = check::state_len_hint(&raw);

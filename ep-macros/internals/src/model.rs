@@ -193,8 +193,9 @@ pub enum Ast {
     Div(Box<Ast>, Box<Ast>, Span),
     /// `a.powi(n)`, with the span of the user's call (`0.powi(-1)` is found after lowering).
     Powi(Box<Ast>, i32, Span),
-    /// `a.sqrt()`, `a.sin()`, ...
-    Call(Func, Box<Ast>),
+    /// `a.sqrt()`, `a.sin()`, ..., with the span of the user's call (`(-1).sqrt()` is found
+    /// after lowering).
+    Call(Func, Box<Ast>, Span),
 }
 
 impl SystemDecl {
@@ -204,7 +205,7 @@ impl SystemDecl {
         self.momentum
             .iter()
             .chain(self.advected.iter().flat_map(|a| a.components.iter()))
-            .map(|i| i.to_string())
+            .map(display_name)
             .collect()
     }
 
@@ -216,5 +217,16 @@ impl SystemDecl {
                 .iter()
                 .map(|a| a.components.len())
                 .sum::<usize>()
+    }
+}
+
+/// The name an identifier spells: `r#type` is `type` (what `parameters()`, `SystemInfo` and the
+/// printed equations show). Raw identifiers that are not keywords never get here: the
+/// attribute's `r#w1` is rewritten to `w1` before parsing ([`crate::raw`]).
+pub fn display_name(ident: &syn::Ident) -> String {
+    let text = ident.to_string();
+    match text.strip_prefix("r#") {
+        Some(name) => name.to_string(),
+        None => text,
     }
 }

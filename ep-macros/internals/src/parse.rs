@@ -208,7 +208,9 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                     .map(|a| raw.advected.push(a)),
                 "lagrangian" => parse_with(rest, |input| {
                     eq_then(&key, input)?;
-                    input.parse::<syn::Expr>()
+                    let e = input.parse::<syn::Expr>()?;
+                    crate::limits::check_expression_depth(&e)?;
+                    Ok(e)
                 })
                 .map(|e| raw.lagrangian = Some(e)),
                 "conserved" => parse_with(rest, |input| {
@@ -621,6 +623,7 @@ fn parse_invariants(input: ParseStream) -> syn::Result<Vec<RawInvariant>> {
             .map_err(|_| input.error("expected `NAME = EXPR` inside `conserved(..)`"))?;
         eq_then(&name, input)?;
         let expr: syn::Expr = input.parse()?;
+        crate::limits::check_expression_depth(&expr)?;
         out.push(RawInvariant { name, expr });
         if input.is_empty() {
             break;
@@ -666,12 +669,28 @@ pub fn literal_value(lit: &syn::Lit) -> syn::Result<Rational> {
             format!("the suffix `{suffix}` is not allowed: every quantity is an f64; write the number without a suffix"),
         ));
     }
-    Rational::parse_decimal(digits).ok_or_else(|| {
-        syn::Error::new(
+    let exponent = digits
+        .find(['e', 'E'])
+        .and_then(|i| digits[i + 1..].parse::<i64>().ok());
+    if let Some(e) = exponent.filter(|e| e.abs() > crate::limits::MAX_LITERAL_EXPONENT) {
+        return Err(syn::Error::new(
             lit.span(),
-            format!("`{digits}` cannot be represented exactly as a ratio of 128-bit integers"),
-        )
-    })
+            format!(
+                "the exponent {e} of this literal is beyond MAX_LITERAL_EXPONENT = {}, the bound on \
+                 literals (every quantity is an f64, whose range ends near 1e308)",
+                crate::limits::MAX_LITERAL_EXPONENT
+            ),
+        ));
+    }
+    let value = Rational::parse_decimal(digits)
+        .ok_or_else(|| syn::Error::new(lit.span(), format!("`{digits}` is not a decimal number")))?;
+    if !value.to_f64().is_finite() {
+        return Err(syn::Error::new(
+            lit.span(),
+            format!("`{digits}` is beyond the range of f64 (about 1.8e308): every quantity is an f64"),
+        ));
+    }
+    Ok(value)
 }
 
 /// A constant written with literals, `+ - * /`, unary minus and parentheses: `-1`, `1/2`,

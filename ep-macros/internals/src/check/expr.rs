@@ -4,13 +4,14 @@
 //! Every problem in an expression is reported (each unknown name once per declaration), with a
 //! message that says what is allowed instead.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::collections::HashSet;
 
 use quote::ToTokens;
 
 use super::names::{Kind, Names};
 use crate::ctxt::{did_you_mean, list, Ctxt};
+use crate::limits::MAX_EXPONENT;
 use crate::model::{Ast, Func, Symbol};
 use crate::parse::literal_value;
 use crate::rational::Rational;
@@ -45,6 +46,9 @@ pub struct Lowerer<'a> {
     reported: RefCell<HashSet<String>>,
     /// Symbols of the wrong kind met in the expression being lowered.
     misused: RefCell<Vec<syn::Ident>>,
+    /// The product of the exponents of the powers enclosing the node being lowered (bounded by
+    /// [`MAX_EXPONENT`]: `x.powi(1000).powi(1000)` is `x^1000000`).
+    exponent_scale: Cell<i64>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -68,6 +72,7 @@ impl<'a> Lowerer<'a> {
             algebra_name,
             reported: RefCell::new(HashSet::new()),
             misused: RefCell::new(Vec::new()),
+            exponent_scale: Cell::new(1),
         }
     }
 
@@ -333,28 +338,15 @@ impl<'a> Lowerer<'a> {
     }
 
     fn method(&self, m: &syn::ExprMethodCall, ctx: Context) -> Option<Ast> {
-        let receiver = self.walk(&m.receiver, ctx);
         let name = m.method.to_string();
+        if name == "powi" && m.turbofish.is_none() {
+            return self.power(m, ctx);
+        }
+        let receiver = self.walk(&m.receiver, ctx);
         if let Some(t) = &m.turbofish {
             self.cx
                 .error_spanned_by(t, format!("`.{name}` takes no generic arguments"));
             return None;
-        }
-        if name == "powi" {
-            let args: Vec<&syn::Expr> = m.args.iter().collect();
-            let [arg] = args.as_slice() else {
-                self.cx.error_spanned_by(
-                    &m.method,
-                    format!("`.powi(n)` takes one integer exponent, e.g. `.powi(2)`; found {} arguments", args.len()),
-                );
-                return None;
-            };
-            let n = self.exponent(arg)?;
-            return Some(Ast::Powi(
-                Box::new(receiver?),
-                n,
-                syn::spanned::Spanned::span(m),
-            ));
         }
         let Some(func) = Func::from_name(&name) else {
             let hint = match name.as_str() {
@@ -379,7 +371,62 @@ impl<'a> Lowerer<'a> {
                 .error_spanned_by(&m.args, format!("`.{name}()` takes no arguments"));
             return None;
         }
-        Some(Ast::Call(func, Box::new(receiver?)))
+        Some(Ast::Call(
+            func,
+            Box::new(receiver?),
+            syn::spanned::Spanned::span(m),
+        ))
+    }
+
+    /// `x.powi(n)`: the exponent is checked (and bounded) before the base is lowered, so that
+    /// nested powers are bounded by the product of their exponents.
+    fn power(&self, m: &syn::ExprMethodCall, ctx: Context) -> Option<Ast> {
+        let args: Vec<&syn::Expr> = m.args.iter().collect();
+        let [arg] = args.as_slice() else {
+            self.walk(&m.receiver, ctx);
+            self.cx.error_spanned_by(
+                &m.method,
+                format!(
+                    "`.powi(n)` takes one integer exponent, e.g. `.powi(2)`; found {} arguments",
+                    args.len()
+                ),
+            );
+            return None;
+        };
+        let Some(n) = self.exponent(arg) else {
+            self.walk(&m.receiver, ctx);
+            return None;
+        };
+        let outer = self.exponent_scale.get();
+        let scale = outer.saturating_mul(i64::from(n).abs().max(1));
+        if i64::from(n).abs() > MAX_EXPONENT {
+            self.cx.error_spanned_by(
+                arg,
+                format!(
+                    "the exponent {n} is beyond MAX_EXPONENT = {MAX_EXPONENT}, the bound on powers in a \
+                     declaration"
+                ),
+            );
+            return None;
+        }
+        if scale > MAX_EXPONENT {
+            self.cx.error_spanned_by(
+                arg,
+                format!(
+                    "nested powers multiply their exponents to {scale}, beyond MAX_EXPONENT = \
+                     {MAX_EXPONENT}, the bound on powers in a declaration"
+                ),
+            );
+            return None;
+        }
+        self.exponent_scale.set(scale);
+        let receiver = self.walk(&m.receiver, ctx);
+        self.exponent_scale.set(outer);
+        Some(Ast::Powi(
+            Box::new(receiver?),
+            n,
+            syn::spanned::Spanned::span(m),
+        ))
     }
 
     /// The exponent of `.powi(n)`: an integer literal, possibly negated or parenthesized.
@@ -568,10 +615,12 @@ mod tests {
                             quantity: 0,
                             component: 0,
                         })),
+                        Span::call_site(),
                     )),
                     Box::new(Ast::Neg(Box::new(Ast::Call(
                         Func::Sin,
                         Box::new(Ast::Sym(Symbol::Velocity(1))),
+                        Span::call_site(),
                     )))),
                 )),
                 num(4, 1),

@@ -12,7 +12,7 @@ use crate::symbolic::{Expr, Pool};
 enum Unary {
     Neg,
     Powi(i32, Span),
-    Call(Func),
+    Call(Func, Span),
 }
 
 /// An operation of two operands.
@@ -47,7 +47,9 @@ pub fn lower(pool: &mut Pool, syms: &Symbols, ast: &Ast) -> syn::Result<Expr> {
                 Ast::Powi(a, n, span) => {
                     steps.extend([Step::Unary(Unary::Powi(*n, *span)), Step::Visit(a)])
                 }
-                Ast::Call(f, a) => steps.extend([Step::Unary(Unary::Call(*f)), Step::Visit(a)]),
+                Ast::Call(f, a, span) => {
+                    steps.extend([Step::Unary(Unary::Call(*f, *span)), Step::Visit(a)])
+                }
                 Ast::Add(a, b) => visit_binary(&mut steps, Binary::Add, a, b),
                 Ast::Sub(a, b) => visit_binary(&mut steps, Binary::Sub, a, b),
                 Ast::Mul(a, b) => visit_binary(&mut steps, Binary::Mul, a, b),
@@ -60,7 +62,22 @@ pub fn lower(pool: &mut Pool, syms: &Symbols, ast: &Ast) -> syn::Result<Expr> {
                     Unary::Powi(n, span) => pool
                         .powi(a, n)
                         .map_err(|err| syn::Error::new(span, err.to_string()))?,
-                    Unary::Call(f) => pool.func(f, a),
+                    Unary::Call(f, span) => {
+                        if let Some(c) = pool.as_rational(a) {
+                            let value = f.apply(c.to_f64());
+                            if !value.is_finite() {
+                                return Err(syn::Error::new(
+                                    span,
+                                    format!(
+                                        "`.{}()` of the constant {c} is {value}: a constant must be a \
+                                         finite number",
+                                        f.name()
+                                    ),
+                                ));
+                            }
+                        }
+                        pool.func(f, a)
+                    }
                 };
                 values.push(value);
             }

@@ -104,6 +104,16 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         .iter()
         .map(|inv| lower(&mut pool, &syms, &inv.expr))
         .collect::<syn::Result<Vec<Expr>>>()?;
+    let mut outputs = vec![lagrangian, eq.energy];
+    outputs.extend(&eq.rhs);
+    outputs.extend(&invariants);
+    outputs.extend(&legendre.momentum_map);
+    outputs.extend(legendre.hessian.iter().flatten());
+    outputs.extend(jacobian.entries.iter().map(|e| e.2));
+    if let Inverse::Explicit(xi) = &legendre.inverse {
+        outputs.extend(xi);
+    }
+    finite_constants(&pool, &outputs, decl)?;
     let proofs = proofs::prove_all(
         &mut pool,
         &syms,
@@ -128,6 +138,22 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
     }))
 }
 
+/// Every constant of the generated code must be a finite f64 (`1e300 * w1 * w1` has the
+/// momentum `2e300 w1`, but `1e308 * w1 * w1` would have `2e308 w1`).
+fn finite_constants(pool: &Pool, outputs: &[Expr], decl: &SystemDecl) -> syn::Result<()> {
+    match pool.non_finite_constant(outputs) {
+        None => Ok(()),
+        Some(c) => Err(syn::Error::new(
+            decl.lagrangian_span,
+            format!(
+                "the derived equations contain a constant beyond the range of f64 (about 1.8e308, \
+                 here {}): rescale the Lagrangian's constants",
+                c.to_f64()
+            ),
+        )),
+    }
+}
+
 fn derive_first_order(
     mut pool: Pool,
     syms: Symbols,
@@ -148,6 +174,15 @@ fn derive_first_order(
         .collect();
     let eq = equations::lie_poisson(&mut pool, &syms, decl, lagrangian);
     let forms = first_order::first_order(&mut pool, &syms, decl, &momentum, &eq.rhs)?;
+    let mut outputs = vec![lagrangian];
+    outputs.extend(&forms.momentum);
+    outputs.extend(forms.constraint.iter().flatten());
+    outputs.extend(&forms.offset);
+    outputs.extend(&forms.advection);
+    for m in [&forms.residual_da, &forms.advection_da, &forms.advection_dxi] {
+        outputs.extend(m.iter().flatten());
+    }
+    finite_constants(&pool, &outputs, decl)?;
     Ok(FirstOrderDerived {
         pool,
         syms,

@@ -3,13 +3,13 @@
 
 use super::sources::Sources;
 use crate::symbolic::{cse, tokens, Expr, Pool};
-use proc_macro2::{Ident, Literal, Span, TokenStream};
+use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 use std::collections::BTreeSet;
 
-/// The identifier a symbol is read through in generated code.
+/// The identifier a symbol is read through in generated code (raw for a keyword).
 pub fn ident(name: &str) -> Ident {
-    Ident::new(name, Span::call_site())
+    crate::raw::ident(name)
 }
 
 /// Tokens reading symbol `name` (a local bound earlier in the body).

@@ -5,7 +5,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::body::f64_lit;
-use crate::model::SystemDecl;
+use crate::model::{display_name, SystemDecl};
 
 /// The parts of `SystemInfo` that depend on the derivation.
 pub struct InfoParts<'a> {
@@ -55,8 +55,8 @@ fn advected_tokens(decl: &SystemDecl) -> Vec<TokenStream> {
     decl.advected
         .iter()
         .map(|q| {
-            let qn = q.name.to_string();
-            let comps: Vec<String> = q.components.iter().map(ToString::to_string).collect();
+            let qn = display_name(&q.name);
+            let comps: Vec<String> = q.components.iter().map(display_name).collect();
             let rep_name = q.representation.name();
             let mut entries = Vec::new();
             for (i, m) in q.rep.iter().enumerate() {
@@ -86,10 +86,10 @@ pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
     let (unicode, lagrangian_unicode) = (parts.unicode, parts.lagrangian_unicode);
     let legendre = &parts.legendre;
     let (matrices, group_dim) = matrices_tokens(decl);
-    let name = decl.name.to_string();
+    let name = display_name(&decl.name);
     let algebra = decl.algebra.kind.name();
     let names =
-        |ids: &[syn::Ident]| -> Vec<String> { ids.iter().map(ToString::to_string).collect() };
+        |ids: &[syn::Ident]| -> Vec<String> { ids.iter().map(display_name).collect() };
     let basis = names(&decl.algebra.basis);
     let sc = structure_tokens(decl);
     let velocity = names(&decl.velocity);
@@ -97,7 +97,7 @@ pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
     let advected = advected_tokens(decl);
     let params = names(&decl.fields);
     let state = decl.state_names();
-    let conserved: Vec<String> = decl.conserved.iter().map(|c| c.name.to_string()).collect();
+    let conserved: Vec<String> = decl.conserved.iter().map(|c| display_name(&c.name)).collect();
     quote! {
         static INFO: ::ep_core::SystemInfo = ::ep_core::SystemInfo {
             name: #name,

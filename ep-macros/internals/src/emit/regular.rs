@@ -10,7 +10,7 @@ use super::info::{info_tokens, InfoParts};
 use super::sources::{self, Sources};
 use super::{self_tests, text, velocity};
 use crate::derive::{Derived, Inverse};
-use crate::model::SystemDecl;
+use crate::model::{display_name, SystemDecl};
 use crate::symbolic::{Expr, Pool};
 
 /// The `SVector<f64, N>` and `SMatrix<f64, N, N>` types of the state.
@@ -100,7 +100,7 @@ fn conserved_methods(
 ) -> TokenStream {
     let invariants = d.invariants.clone();
     let (stmts, outs) = state_body(d, state, false, false, &invariants);
-    let names: Vec<String> = decl.conserved.iter().map(|c| c.name.to_string()).collect();
+    let names: Vec<String> = decl.conserved.iter().map(|c| display_name(&c.name)).collect();
     let vector = &ty.vector;
     quote! {
         fn conserved(&self, x: &#vector) -> ::std::vec::Vec<f64> {
@@ -172,9 +172,10 @@ fn ad_star_method(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
     }
 }
 
-/// `parameters()` and `set_parameter(name, value)` over the struct's fields.
+/// `parameters()` and `set_parameter(name, value)` over the struct's fields (each arm returns,
+/// so a struct without fields has no unreachable code).
 fn parameter_methods(decl: &SystemDecl) -> TokenStream {
-    let params: Vec<String> = decl.fields.iter().map(ToString::to_string).collect();
+    let params: Vec<String> = decl.fields.iter().map(display_name).collect();
     let fields = &decl.fields;
     quote! {
         fn parameters(&self) -> ::std::vec::Vec<(&'static str, f64)> {
@@ -183,10 +184,12 @@ fn parameter_methods(decl: &SystemDecl) -> TokenStream {
 
         fn set_parameter(&mut self, name: &str, value: f64) -> ::core::result::Result<(), ::ep_core::Error> {
             match name {
-                #(#params => self.#fields = value,)*
-                _ => return ::core::result::Result::Err(::ep_core::Error::UnknownParameter { name: name.to_string() }),
+                #(#params => {
+                    self.#fields = value;
+                    ::core::result::Result::Ok(())
+                })*
+                _ => ::core::result::Result::Err(::ep_core::Error::UnknownParameter { name: name.to_string() }),
             }
-            ::core::result::Result::Ok(())
         }
     }
 }

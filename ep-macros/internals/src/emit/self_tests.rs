@@ -2,14 +2,16 @@
 //! `ep_core::self_test::check_all` on an instance with seeded pseudo-random parameters in
 //! `[0.5, 2)`, so `cargo test` in the user's crate tests the generated code.
 
-use crate::model::SystemDecl;
+use crate::model::{display_name, SystemDecl};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
+/// The module is named after the struct exactly as written (`MyTop` and `Mytop` in one module
+/// get different modules), and allows what a struct without fields leaves unused.
 pub fn module(decl: &SystemDecl, big_n: usize) -> TokenStream {
     let name = &decl.name;
     let module = Ident::new(
-        &format!("__ep_self_tests_{}", name.to_string().to_lowercase()),
+        &format!("__ep_self_tests_{}", display_name(name)),
         Span::call_site(),
     );
     let fields = &decl.fields;
@@ -17,7 +19,7 @@ pub fn module(decl: &SystemDecl, big_n: usize) -> TokenStream {
     let message = format!("self-test of the code #[euler_poincare] generated for `{name}` failed");
     quote! {
         #[cfg(test)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unused_mut, unused_variables)]
         mod #module {
             use super::*;
 

@@ -31,6 +31,7 @@ fn split_subscript(name: &str) -> (&str, &str) {
 
 /// LaTeX for a symbol name: Greek letter names become letters, trailing digits subscripts.
 pub fn latex_name(name: &str) -> String {
+    let name = name.strip_prefix("r#").unwrap_or(name);
     let (base, sub) = split_subscript(name);
     let base = if GREEK.contains(&base) {
         format!("\\{base}")
@@ -53,7 +54,7 @@ pub fn latex(pool: &Pool, e: Expr) -> String {
 
 /// Unicode of an expression (symbols as written).
 pub fn unicode(pool: &Pool, e: Expr) -> String {
-    print::unicode(pool, e, &|s: &str| s.to_string())
+    print::unicode(pool, e, &|s: &str| s.strip_prefix("r#").unwrap_or(s).to_string())
 }
 
 /// The EP equations in LaTeX (an `aligned` block).

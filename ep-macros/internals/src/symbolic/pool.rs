@@ -290,6 +290,32 @@ impl Pool {
         }
     }
 
+    /// A constant inside `roots` that is not a finite `f64` (a coefficient beyond 1.8e308, or a
+    /// function of a constant such as `ln 0` or `√-1`), in the printed form of the node holding
+    /// it; `None` if every constant is finite. Iterative, each node visited once.
+    pub fn non_finite_constant(&self, roots: &[Expr]) -> Option<Rational> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<Expr> = roots.to_vec();
+        while let Some(e) = stack.pop() {
+            if std::mem::replace(&mut seen[e.index()], true) {
+                continue;
+            }
+            match self.node(e) {
+                Node::Num(r) if !r.to_f64().is_finite() => return Some(*r),
+                Node::Num(_) | Node::Sym(_) => {}
+                Node::Add(terms) => {
+                    if let Some(&(c, _)) = terms.iter().find(|(c, _)| !c.to_f64().is_finite()) {
+                        return Some(c);
+                    }
+                    stack.extend(terms.iter().map(|t| t.1));
+                }
+                Node::Mul(fs) => stack.extend(fs.iter().map(|f| f.0)),
+                Node::Func(_, a) => stack.push(*a),
+            }
+        }
+        None
+    }
+
     /// Whether `e` is structurally 0 (cheap; see `zero_test` for the real question).
     pub fn is_zero_node(&self, e: Expr) -> bool {
         e == self.zero
