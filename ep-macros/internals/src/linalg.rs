@@ -179,10 +179,12 @@ mod tests {
     }
 
     #[test]
-    fn overflow_is_reported() {
+    fn products_past_i128_are_exact() {
         let big = Rational::int(i128::MAX / 2);
         let a = vec![vec![big, big], vec![big, big]];
-        assert!(mul(&a, &a).is_none());
+        let product = mul(&a, &a).expect("exact arithmetic has no overflow");
+        // Each entry is 2·big², far past i128.
+        assert_eq!(product[0][1] / big / big, Rational::int(2));
     }
 
     #[test]

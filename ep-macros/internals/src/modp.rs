@@ -50,8 +50,18 @@ pub fn inv(a: u64) -> Option<u64> {
 /// `r mod PRIME`; `None` if the prime divides the denominator.
 pub fn from_rational(r: Rational) -> Option<u64> {
     let p = PRIME as i128;
-    let n = r.numer().rem_euclid(p) as u64;
-    let d = r.denom().rem_euclid(p) as u64;
+    let (n, d) = match r.small_parts() {
+        Some((n, d)) => (n.rem_euclid(p) as u64, d.rem_euclid(p) as u64),
+        None => {
+            let (n, d) = r.to_big();
+            let big_p = num_bigint::BigInt::from(PRIME);
+            let reduce = |x: num_bigint::BigInt| {
+                num_traits::ToPrimitive::to_u64(&num_integer::Integer::mod_floor(&x, &big_p))
+                    .expect("a residue is below the prime")
+            };
+            (reduce(n), reduce(d))
+        }
+    };
     Some(mul(n, inv(d)?))
 }
 

@@ -5,6 +5,9 @@
 use super::node::{Expr, Func, Node, SymbolicError};
 use super::pool::{Pool, F_INEXACT};
 use crate::rational::Rational;
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Zero};
 
 /// Accumulator of one product under construction.
 struct ProdState {
@@ -49,46 +52,22 @@ impl Pool {
     /// `constant + Σ cᵢ·eᵢ`, canonical. The general sum constructor.
     pub fn lincomb(&mut self, constant: Rational, items: &[(Rational, Expr)]) -> Expr {
         let mut k = constant;
-        let mut inexact = false;
         let mut terms: Vec<(Expr, Rational)> = Vec::with_capacity(items.len() + 2);
         for &(c, e) in items {
             if c.is_zero() {
                 continue;
             }
             match &self.nodes[e.index()] {
-                Node::Num(v) => match c.checked_mul(*v).and_then(|x| k.checked_add(x)) {
-                    Some(s) => k = s,
-                    None => {
-                        terms.push((e, c));
-                        inexact = true;
-                    }
-                },
-                Node::Add(ts) => {
-                    let scaled: Option<Vec<(Expr, Rational)>> = ts
-                        .iter()
-                        .map(|&(ci, ti)| c.checked_mul(ci).map(|x| (ti, x)))
-                        .collect();
-                    match scaled {
-                        // The constant comes along as the term `1` and is merged below.
-                        Some(s) => terms.extend(s),
-                        None => {
-                            terms.push((e, c));
-                            inexact = true;
-                        }
-                    }
-                }
+                Node::Num(v) => k = k + c * *v,
+                // The constant comes along as the term `1` and is merged below.
+                Node::Add(ts) => terms.extend(ts.iter().map(|&(ci, ti)| (ti, c * ci))),
                 _ => terms.push((e, c)),
             }
         }
-        self.finish_sum(k, terms, inexact)
+        self.finish_sum(k, terms)
     }
 
-    fn finish_sum(
-        &mut self,
-        k: Rational,
-        mut terms: Vec<(Expr, Rational)>,
-        mut inexact: bool,
-    ) -> Expr {
+    fn finish_sum(&mut self, k: Rational, mut terms: Vec<(Expr, Rational)>) -> Expr {
         if !k.is_zero() {
             terms.push((self.one, k));
         }
@@ -96,13 +75,7 @@ impl Pool {
         let mut out: Vec<(Rational, Expr)> = Vec::with_capacity(terms.len());
         for (e, c) in terms {
             match out.last_mut() {
-                Some(last) if last.1 == e => match last.0.checked_add(c) {
-                    Some(s) => last.0 = s,
-                    None => {
-                        out.push((c, e));
-                        inexact = true;
-                    }
-                },
+                Some(last) if last.1 == e => last.0 = last.0 + c,
                 _ => out.push((c, e)),
             }
         }
@@ -113,7 +86,7 @@ impl Pool {
             [(c, t)] if c.is_one() => return *t,
             _ => {}
         }
-        self.intern(Node::Add(out), if inexact { F_INEXACT } else { 0 })
+        self.intern(Node::Add(out), 0)
     }
 
     /// The constant of a sum's terms (the coefficient of the term `1`) and the other terms.
@@ -186,17 +159,11 @@ impl Pool {
         // Move the rational content of sum bases into the coefficient: (2x + 2y)^k = 2^k (x + y)^k.
         let sums = std::mem::take(&mut st.sums);
         for (s, k) in sums {
-            match self.primitive_part(s) {
-                Some((g, prim)) => match g.checked_powi(k).and_then(|p| st.coef.checked_mul(p)) {
-                    Some(c) => {
-                        st.coef = c;
-                        st.factors.push((prim, k));
-                    }
-                    None => {
-                        st.factors.push((s, k));
-                        st.inexact = true;
-                    }
-                },
+            match self.primitive_part(s).and_then(|(g, prim)| Some((g.checked_powi(k)?, prim))) {
+                Some((power, prim)) => {
+                    st.coef = st.coef * power;
+                    st.factors.push((prim, k));
+                }
                 None => st.factors.push((s, k)),
             }
         }
@@ -218,12 +185,10 @@ impl Pool {
                     }
                     return;
                 }
-                match v.checked_powi(k).and_then(|p| st.coef.checked_mul(p)) {
-                    Some(c) => st.coef = c,
-                    None => {
-                        st.factors.push((e, k));
-                        st.inexact = true;
-                    }
+                // Nonzero, so the power exists.
+                match v.checked_powi(k) {
+                    Some(p) => st.coef = st.coef * p,
+                    None => st.factors.push((e, k)),
                 }
             }
             Node::Mul(fs) => {
@@ -241,15 +206,13 @@ impl Pool {
             }
             Node::Add(terms) if terms.len() == 1 => {
                 let (c, t) = terms[0];
-                match c.checked_powi(k).and_then(|p| st.coef.checked_mul(p)) {
-                    Some(cc) => {
-                        st.coef = cc;
+                // A sum's coefficients are nonzero, so the power exists.
+                match c.checked_powi(k) {
+                    Some(p) => {
+                        st.coef = st.coef * p;
                         work.push((t, k));
                     }
-                    None => {
-                        st.factors.push((e, k));
-                        st.inexact = true;
-                    }
+                    None => st.factors.push((e, k)),
                 }
             }
             Node::Add(_) => st.sums.push((e, k)),
@@ -271,24 +234,24 @@ impl Pool {
         let Node::Add(terms) = self.node(s) else {
             return None;
         };
-        let mut nums: i128 = 0;
-        let mut dens: i128 = 1;
+        // g = gcd of the numerators / lcm of the denominators.
+        let (mut nums, mut dens) = (BigInt::zero(), BigInt::one());
         for c in terms.iter().map(|t| t.0) {
-            nums = gcd_i128(nums, c.numer());
-            let g = gcd_i128(dens, c.denom());
-            dens = (dens / g.max(1)).checked_mul(c.denom())?;
+            let (n, d) = c.to_big();
+            nums = nums.gcd(&n);
+            dens = dens.lcm(&d);
         }
-        let g = Rational::new(nums, dens)?;
-        if g.is_one() || g.is_zero() {
+        if nums.is_zero() {
+            return None;
+        }
+        let g = Rational::from_big(nums, dens);
+        if g.is_one() {
             return None;
         }
         let inv = g.checked_recip()?;
         let terms = terms.clone();
-        let items: Option<Vec<(Rational, Expr)>> = terms
-            .iter()
-            .map(|&(c, t)| c.checked_mul(inv).map(|x| (x, t)))
-            .collect();
-        let prim = self.lincomb(Rational::ZERO, &items?);
+        let items: Vec<(Rational, Expr)> = terms.iter().map(|&(c, t)| (c * inv, t)).collect();
+        let prim = self.lincomb(Rational::ZERO, &items);
         Some((g, prim))
     }
 
@@ -344,10 +307,7 @@ impl Pool {
                 Func::Sin if v.is_zero() => Some(Rational::ZERO),
                 Func::Cos | Func::Exp if v.is_zero() => Some(Rational::ONE),
                 Func::Ln if v.is_one() => Some(Rational::ZERO),
-                Func::Sqrt if !v.is_negative() => match (isqrt(v.numer()), isqrt(v.denom())) {
-                    (Some(n), Some(d)) => Rational::new(n, d),
-                    _ => None,
-                },
+                Func::Sqrt => v.sqrt_exact(),
                 _ => None,
             };
             if let Some(r) = folded {
@@ -356,31 +316,4 @@ impl Pool {
         }
         self.intern(Node::Func(f, a), 0)
     }
-}
-
-fn gcd_i128(a: i128, b: i128) -> i128 {
-    let (mut a, mut b) = (a.unsigned_abs(), b.unsigned_abs());
-    while b != 0 {
-        let t = a % b;
-        a = b;
-        b = t;
-    }
-    i128::try_from(a).unwrap_or(1)
-}
-
-/// Exact integer square root of a nonnegative `n`, if `n` is a perfect square.
-fn isqrt(n: i128) -> Option<i128> {
-    if n < 0 {
-        return None;
-    }
-    let n = n as u128;
-    let mut x = (n as f64).sqrt() as u128;
-    // Correct the floating-point estimate by a few steps either way.
-    while x.checked_mul(x).is_none_or(|sq| sq > n) {
-        x -= 1;
-    }
-    while (x + 1).checked_mul(x + 1).is_some_and(|sq| sq <= n) {
-        x += 1;
-    }
-    (x * x == n).then_some(x as i128)
 }

@@ -80,27 +80,12 @@ impl Pool {
             return self.mul(a, b);
         }
         let mut items: Vec<(Rational, Expr)> = Vec::with_capacity((ta.len() + 1) * (tb.len() + 1));
-        let mut constant = Rational::ZERO;
-        match ka.checked_mul(kb) {
-            Some(c) => constant = c,
-            None => {
-                let n = self.num(kb);
-                items.push((ka, n));
-            }
-        }
+        let constant = ka * kb;
         for (k, ts) in [(kb, &ta), (ka, &tb)] {
             if k.is_zero() {
                 continue;
             }
-            for &(c, t) in ts {
-                match c.checked_mul(k) {
-                    Some(x) => items.push((x, t)),
-                    None => {
-                        let q = self.scale(k, t);
-                        items.push((c, q));
-                    }
-                }
-            }
+            items.extend(ts.iter().map(|&(c, t)| (c * k, t)));
         }
         for &(c1, t1) in &ta {
             for &(c2, t2) in &tb {
@@ -109,13 +94,7 @@ impl Pool {
                     // Only √s·√s = s with s a sum can get here.
                     p = self.expand(p);
                 }
-                match c1.checked_mul(c2) {
-                    Some(c) => items.push((c, p)),
-                    None => {
-                        let q = self.scale(c2, p);
-                        items.push((c1, q));
-                    }
-                }
+                items.push((c1 * c2, p));
             }
         }
         self.lincomb(constant, &items)

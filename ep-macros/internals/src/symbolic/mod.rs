@@ -14,9 +14,11 @@
 //! - a sum of one term with coefficient 1 is that term, a product of one factor `b¹` is `b`, a
 //!   number times a sum is distributed (`2·(x + y) = 2x + 2y`).
 //!
-//! Rational arithmetic is checked; when a coefficient would overflow `i128` the operation is left
-//! unfolded (the result stays correct, only less simplified) and the node is flagged, so the zero
-//! test never trusts a normal form that may not be unique. Nothing panics on user input.
+//! Coefficients are exact rationals of any size ([`Rational`]: an `i128` fast path with a
+//! big-integer fallback), so constant folding never overflows. Only an `i32` exponent overflow
+//! (which the checks' exponent bound rules out) would leave a product unfolded and flagged, so
+//! that the zero test never trusts a normal form that may not be unique. Nothing panics on user
+//! input.
 //!
 //! Submodules: `pool` (nodes, hash-consing, queries), `canon` (canonical construction), `diff`,
 //! `substitute`, `expand`, `eval` (f64 and mod p), `zero` (the zero test), [`cse`] (common

@@ -18,8 +18,9 @@ pub(super) const F_FUNC: u8 = 1;
 pub(super) const F_EXPANDED: u8 = 2;
 /// Some product inside has a sum base with a negative exponent (a rational, not Laurent, form).
 pub(super) const F_NEG_SUM: u8 = 4;
-/// Some arithmetic inside overflowed `i128` and was left unfolded, so this form may not be the
-/// unique canonical one.
+/// Some exponent inside would overflow `i32` and its product was left unfolded, so this form
+/// may not be the unique canonical one (the checks bound exponents far below that, see
+/// `crate::limits::MAX_EXPONENT`; coefficients are exact of any size and never unfold).
 pub(super) const F_INEXACT: u8 = 8;
 
 #[derive(Clone, Copy)]

@@ -73,7 +73,7 @@ fn push_sign(negative: bool, first: bool, out: &mut String) {
 
 /// `|c|·t` (the sign is printed by the caller).
 fn u_term(pool: &Pool, c: Rational, t: Expr, sym: &dyn Fn(&str) -> String, out: &mut String) {
-    let mag_is_one = c.numer().unsigned_abs() == 1 && c.denom() == 1;
+    let mag_is_one = c.abs().is_one();
     if !mag_is_one {
         if c.is_integer() {
             out.push_str(&rational_abs_text(c));
@@ -144,8 +144,8 @@ fn superscript(k: i32) -> String {
 
 /// `|r|` as `n` or `n/d`.
 fn rational_abs_text(r: Rational) -> String {
-    let n = r.numer().unsigned_abs();
-    if r.denom() == 1 {
+    let n = r.numer().magnitude().clone();
+    if r.is_integer() {
         n.to_string()
     } else {
         format!("{n}/{}", r.denom())
@@ -197,8 +197,8 @@ fn l_sign(negative: bool, first: bool, out: &mut String) {
 }
 
 fn latex_rational_abs(r: Rational) -> String {
-    let n = r.numer().unsigned_abs();
-    if r.denom() == 1 {
+    let n = r.numer().magnitude().clone();
+    if r.is_integer() {
         n.to_string()
     } else {
         format!("\\frac{{{n}}}{{{}}}", r.denom())
@@ -216,11 +216,11 @@ fn l_term(pool: &Pool, c: Rational, t: Expr, sym: &dyn Fn(&str) -> String, out: 
     // when it stands alone in a numerator or denominator.
     let mut num: Vec<(String, Option<String>)> = Vec::new();
     let mut den: Vec<(String, Option<String>)> = Vec::new();
-    let (cn, cd) = (c.numer().unsigned_abs(), c.denom());
-    if cn != 1 {
+    let (cn, cd) = (c.numer().magnitude().clone(), c.denom());
+    if cn != num_bigint::BigUint::from(1u8) {
         num.push((cn.to_string(), None));
     }
-    if cd != 1 {
+    if cd != num_bigint::BigInt::from(1) {
         den.push((cd.to_string(), None));
     }
     for (b, k) in factors {

@@ -150,7 +150,7 @@ fn number(r: Rational) -> Tok {
 }
 
 fn is_unit(c: Rational) -> bool {
-    c.numer().unsigned_abs() == 1 && c.denom() == 1
+    c.abs().is_one()
 }
 
 impl Emitter<'_> {

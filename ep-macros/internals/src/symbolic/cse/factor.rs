@@ -75,7 +75,7 @@ impl Builder<'_> {
             }
             let c0 = group[0].0;
             let same_mag = group.iter().all(|g| {
-                g.0.numer().unsigned_abs() == c0.numer().unsigned_abs() && g.0.denom() == c0.denom()
+                g.0.abs() == c0.abs()
             });
             let outer = if same_mag { c0 } else { Rational::ONE };
             let inner: Vec<(Rational, u32)> = group

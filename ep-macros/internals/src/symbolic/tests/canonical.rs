@@ -187,7 +187,7 @@ fn errors_instead_of_panics() {
 }
 
 #[test]
-fn coefficient_overflow_is_left_unfolded_and_stays_correct() {
+fn coefficients_past_i128_fold_exactly() {
     let mut p = Pool::new();
     let (x, y, _) = xyz(&mut p);
     let c = Rational::int(1i128 << 100);
@@ -199,7 +199,7 @@ fn coefficient_overflow_is_left_unfolded_and_stays_correct() {
     assert!((v - want).abs() <= 1e-12 * want, "{v} vs {want}");
     let huge = Rational::int(i128::MAX / 2 + 1);
     let h1 = p.scale(huge, x);
-    let s = p.add(h1, h1); // 2·huge overflows: kept as two terms
+    let s = p.add(h1, h1); // 2·huge is past i128: folds exactly into one term
     let v = p.eval_f64(s, &|_| 1.0);
     assert!((v - 2.0 * huge.to_f64()).abs() <= 1e-12 * v.abs());
     let d = p.diff(s, x);
@@ -208,8 +208,9 @@ fn coefficient_overflow_is_left_unfolded_and_stays_correct() {
     let big_num = p.num(huge);
     let two = p.int(2);
     let t = p.product(&[two, big_num, x]);
+    assert_eq!(s, t, "one canonical form: 2·huge·x");
     let zero = p.sub(s, t);
-    assert!(p.zero_test(zero).is_zero(), "{:?}", p.zero_test(zero));
+    assert!(p.is_zero_node(zero));
 }
 
 #[test]

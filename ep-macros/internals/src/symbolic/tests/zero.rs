@@ -261,9 +261,14 @@ proptest! {
             let i = NAMES.iter().position(|n| Some(*n) == p.symbol_name(s)).unwrap();
             (v[i].rem_euclid(MOD_PRIME as i64)) as u64
         });
-        let pi = MOD_PRIME as i128;
-        let num = exact.numer().rem_euclid(pi) as u64;
-        let den = exact.denom().rem_euclid(pi) as u64;
+        // Reduced independently of `modp` (big-integer remainder).
+        let p_big = num_bigint::BigInt::from(MOD_PRIME);
+        let reduce = |x: num_bigint::BigInt| -> u64 {
+            let r = ((x % &p_big) + &p_big) % &p_big;
+            u64::try_from(r).unwrap()
+        };
+        let num = reduce(exact.numer());
+        let den = reduce(exact.denom());
         // m·den ≡ num (mod p)
         let m = m.expect("no division by zero mod p at a regular point");
         prop_assert_eq!(((m as u128 * den as u128) % MOD_PRIME as u128) as u64, num);
