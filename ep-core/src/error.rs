@@ -125,6 +125,15 @@ pub enum Error {
         /// How many directions remain undetermined.
         free_directions: usize,
     },
+    /// The Legendre map `mu = dl/dxi` of a non-quadratic Lagrangian could not be inverted at
+    /// this state: damped Newton from every start of [`crate::legendre::invert`] failed (no
+    /// velocity has this momentum, or it lies where the Hessian is singular).
+    #[error("the Legendre map mu = dl/dxi could not be inverted at this state (best residual {residual:e})")]
+    LegendreInversion {
+        /// The smallest max-norm residual `|dl/dxi - mu|` any start reached.
+        residual: f64,
+    },
+
     /// The constraint `K(a) xi = b(a)` of a first-order system has no solution at this state:
     /// with the gauge fixed, the equations left over do not hold (`b` is not in the range of
     /// `K`), so there is no velocity, not even a gauge-dependent one.

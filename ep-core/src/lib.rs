@@ -76,6 +76,7 @@ pub mod error;
 pub mod first_order;
 pub mod groups;
 pub mod integrators;
+pub mod legendre;
 pub mod method;
 pub mod reconstruction;
 #[doc(hidden)]

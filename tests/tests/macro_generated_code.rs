@@ -93,3 +93,29 @@ fn raw_identifiers_are_the_names_they_spell() {
     assert_eq!(s.velocity(&x), vec![1.0, 2.0, -0.5]);
     assert_eq!(s.conserved(&x), vec![84.0]);
 }
+
+/// Physical constants as literals (issue 12, item 4): read exactly, whatever their size. The
+/// generated self-test is off: it compares the Jacobian with central differences at states of
+/// order one, where velocities of order 1e30 leave the differences nothing but rounding.
+#[euler_poincare(
+    algebra = so3,
+    velocity = [w1, w2, w3],
+    momentum = [p1, p2, p3],
+    lagrangian = 0.5 * 9.1093837015e-31 * (w1 * w1 + w2 * w2 + w3 * w3)
+        + 6.62607015e-34 * w1 + 1e40 * 2e200 * 1e-240 * w2,
+    self_tests = false,
+)]
+pub struct PhysicalConstants {}
+
+#[test]
+fn physical_constants_are_read_exactly() {
+    let s = PhysicalConstants {};
+    // Closed form: w = (p - b) / m with b = (h, 1e40 · 2e200 · 1e-240 = 2, 0), m the electron mass.
+    let m = 9.1093837015e-31;
+    let x = SVector::<f64, 3>::new(1e-30, 3e-30, 5e-31);
+    let w = s.velocity(&x);
+    let expected = [(1e-30 - 6.62607015e-34) / m, (3e-30 - 2.0) / m, 5e-31 / m];
+    for (wi, e) in w.iter().zip(expected) {
+        assert!((wi - e).abs() <= 1e-14 * e.abs(), "{w:?} vs {expected:?}");
+    }
+}

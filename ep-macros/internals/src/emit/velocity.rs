@@ -86,6 +86,11 @@ pub fn solve_items(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
     outputs.extend(d.legendre.hessian.iter().flatten().copied());
     let (stmts, outs) = straight_line(&mut d.pool, &src, &outputs);
     let (res, hess) = outs.split_at(n);
+    let velocity_fn = if quadratic {
+        linear_solve_tokens(n, big_n)
+    } else {
+        newton_tokens(n, big_n)
+    };
     quote! {
         #[automatically_derived]
         #[allow(unused_variables, clippy::all, clippy::pedantic)]
@@ -105,39 +110,61 @@ pub fn solve_items(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
                 )
             }
 
-            /// The velocity solved from `mu = dl/dxi(xi, a)` by Newton's method from `xi = 0`
-            /// (exact after one step when `l` is quadratic in xi), with the Hessian at the
-            /// solution. A singular Hessian or no convergence in 50 steps gives NaN, which the
-            /// integrators report as `Error::NonFiniteState`: never a silently wrong velocity.
-            #[doc(hidden)]
-            fn __ep_velocity(
-                &self,
-                x: &::ep_core::nalgebra::SVector<f64, #bl>,
-            ) -> (::ep_core::nalgebra::SVector<f64, #nl>, ::ep_core::nalgebra::SMatrix<f64, #nl, #nl>) {
-                let mut xi = ::ep_core::nalgebra::SVector::<f64, #nl>::zeros();
-                let mut iterations = 0usize;
-                loop {
-                    let (r, h) = self.__ep_legendre(x, &xi);
-                    let step = match h.lu().solve(&r) {
-                        ::core::option::Option::Some(s) => s,
-                        ::core::option::Option::None => {
-                            return (::ep_core::nalgebra::SVector::<f64, #nl>::repeat(f64::NAN), h)
-                        }
-                    };
-                    xi -= step;
-                    iterations += 1;
-                    let converged = step.amax() <= 8.0 * f64::EPSILON * xi.amax();
-                    if #quadratic && iterations == 2 {
-                        return (xi, h);
-                    }
-                    if converged {
-                        let (_, h) = self.__ep_legendre(x, &xi);
-                        return (xi, h);
-                    }
-                    if iterations >= 50 || !xi.iter().all(|v| v.is_finite()) {
-                        return (::ep_core::nalgebra::SVector::<f64, #nl>::repeat(f64::NAN), h);
+            #velocity_fn
+        }
+    }
+}
+
+/// `__ep_velocity` for a Hessian independent of xi: one Newton step from `xi = 0` is exact (a
+/// second one polishes the rounding). A singular Hessian gives NaN.
+fn linear_solve_tokens(n: usize, big_n: usize) -> TokenStream {
+    let (nl, bl) = (lit(n), lit(big_n));
+    quote! {
+        /// The velocity solved from `mu = dl/dxi(xi, a)` (linear in xi: two Newton steps from
+        /// `xi = 0`), with the Hessian. A singular Hessian gives NaN, which the integrators
+        /// report as `Error::NonFiniteState`: never a silently wrong velocity.
+        #[doc(hidden)]
+        fn __ep_velocity(
+            &self,
+            x: &::ep_core::nalgebra::SVector<f64, #bl>,
+        ) -> (::ep_core::nalgebra::SVector<f64, #nl>, ::ep_core::nalgebra::SMatrix<f64, #nl, #nl>) {
+            let mut xi = ::ep_core::nalgebra::SVector::<f64, #nl>::zeros();
+            let mut h = ::ep_core::nalgebra::SMatrix::<f64, #nl, #nl>::zeros();
+            for _ in 0..2 {
+                let (r, hessian) = self.__ep_legendre(x, &xi);
+                h = hessian;
+                match h.lu().solve(&r) {
+                    ::core::option::Option::Some(step) => xi -= step,
+                    ::core::option::Option::None => {
+                        return (::ep_core::nalgebra::SVector::<f64, #nl>::repeat(f64::NAN), h)
                     }
                 }
+            }
+            (xi, h)
+        }
+    }
+}
+
+/// `__ep_velocity` for a non-quadratic Lagrangian: `ep_core::legendre::invert` (damped Newton
+/// from several starts). A failed inversion gives NaN (see that module for how it surfaces).
+fn newton_tokens(n: usize, big_n: usize) -> TokenStream {
+    let (nl, bl) = (lit(n), lit(big_n));
+    quote! {
+        /// The velocity solved from `mu = dl/dxi(xi, a)` by `ep_core::legendre::invert`, with
+        /// the Hessian at the solution; NaN where no velocity is found, which the integrators
+        /// report as `Error::NonFiniteState`: never a silently wrong velocity.
+        #[doc(hidden)]
+        fn __ep_velocity(
+            &self,
+            x: &::ep_core::nalgebra::SVector<f64, #bl>,
+        ) -> (::ep_core::nalgebra::SVector<f64, #nl>, ::ep_core::nalgebra::SMatrix<f64, #nl, #nl>) {
+            let mu = ::ep_core::nalgebra::SVector::<f64, #nl>::from_fn(|i, _| x[i]);
+            match ::ep_core::legendre::invert(&mu, |xi| self.__ep_legendre(x, xi)) {
+                ::core::result::Result::Ok(found) => found,
+                ::core::result::Result::Err(_) => (
+                    ::ep_core::nalgebra::SVector::<f64, #nl>::repeat(f64::NAN),
+                    ::ep_core::nalgebra::SMatrix::<f64, #nl, #nl>::repeat(f64::NAN),
+                ),
             }
         }
     }

@@ -1,0 +1,12 @@
+use ep_core::prelude::*;
+
+/// A literal beyond the range of f64.
+#[euler_poincare(
+    algebra = so3,
+    velocity = [w1, w2, w3],
+    momentum = [p1, p2, p3],
+    lagrangian = 0.5 * (w1 * w1 + w2 * w2 + w3 * w3) + 1e999 * w1,
+)]
+pub struct Top {}
+
+fn main() {}
