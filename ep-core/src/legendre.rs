@@ -34,7 +34,11 @@ pub fn invert<const N: usize>(
     let starts = [
         SVector::<f64, N>::zeros(),
         *mu,
-        if norm > 0.0 { mu / norm.powf(2.0 / 3.0) } else { *mu },
+        if norm > 0.0 {
+            mu / norm.powf(2.0 / 3.0)
+        } else {
+            *mu
+        },
     ];
     let mut best = f64::INFINITY;
     for start in starts {
@@ -112,7 +116,10 @@ mod tests {
         })
         .unwrap();
         let expected = mu.map(f64::cbrt);
-        assert!((xi - expected).amax() <= 1e-12 * expected.amax(), "{xi} vs {expected}");
+        assert!(
+            (xi - expected).amax() <= 1e-12 * expected.amax(),
+            "{xi} vs {expected}"
+        );
     }
 
     /// `mu = w + 1/(2 sqrt w)` has no solution below its minimum 3/4^(1/3) ≈ 1.19: an error, not
@@ -126,6 +133,9 @@ mod tests {
             let h = SMatrix::<f64, 1, 1>::new(1.0 - 0.25 * w.powf(-1.5));
             (r, h)
         });
-        assert!(matches!(out, Err(Error::LegendreInversion { .. })), "{out:?}");
+        assert!(
+            matches!(out, Err(Error::LegendreInversion { .. })),
+            "{out:?}"
+        );
     }
 }

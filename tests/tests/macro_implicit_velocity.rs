@@ -98,6 +98,10 @@ fn root_velocity_and_a_momentum_without_velocity() {
         Err(Error::LegendreInversion { .. })
     ));
     // A run from there stops with an error instead of integrating NaN.
-    let run = Simulation::new(&s, x).dt(0.01).t_end(0.1).method(Method::Gauss6).run();
+    let run = Simulation::new(&s, x)
+        .dt(0.01)
+        .t_end(0.1)
+        .method(Method::Gauss6)
+        .run();
     assert!(run.is_err(), "{run:?}");
 }

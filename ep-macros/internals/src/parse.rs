@@ -682,12 +682,15 @@ pub fn literal_value(lit: &syn::Lit) -> syn::Result<Rational> {
             ),
         ));
     }
-    let value = Rational::parse_decimal(digits)
-        .ok_or_else(|| syn::Error::new(lit.span(), format!("`{digits}` is not a decimal number")))?;
+    let value = Rational::parse_decimal(digits).ok_or_else(|| {
+        syn::Error::new(lit.span(), format!("`{digits}` is not a decimal number"))
+    })?;
     if !value.to_f64().is_finite() {
         return Err(syn::Error::new(
             lit.span(),
-            format!("`{digits}` is beyond the range of f64 (about 1.8e308): every quantity is an f64"),
+            format!(
+                "`{digits}` is beyond the range of f64 (about 1.8e308): every quantity is an f64"
+            ),
         ));
     }
     Ok(value)

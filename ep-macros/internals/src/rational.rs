@@ -405,7 +405,10 @@ impl std::ops::Neg for Rational {
     type Output = Rational;
     fn neg(self) -> Rational {
         match (self.is_big(), self.num.checked_neg()) {
-            (false, Some(n)) => Rational { num: n, den: self.den },
+            (false, Some(n)) => Rational {
+                num: n,
+                den: self.den,
+            },
             _ => {
                 let (n, d) = self.to_big();
                 Rational::from_big(-n, d)
@@ -453,7 +456,10 @@ mod tests {
         assert_eq!(r(0, -7), Rational::ZERO);
         assert_eq!(r(-6, -9).to_string(), "2/3");
         assert!(Rational::new(1, 0).is_none());
-        assert_eq!(r(i128::MIN, -1).to_string(), "170141183460469231731687303715884105728");
+        assert_eq!(
+            r(i128::MIN, -1).to_string(),
+            "170141183460469231731687303715884105728"
+        );
     }
 
     #[test]
@@ -476,12 +482,18 @@ mod tests {
     fn no_overflow_past_i128() {
         let big = Rational::int(i128::MAX / 2 + 1);
         let four_times = big * Rational::int(4);
-        assert_eq!(four_times.to_string(), "340282366920938463463374607431768211456");
+        assert_eq!(
+            four_times.to_string(),
+            "340282366920938463463374607431768211456"
+        );
         assert_eq!(four_times / Rational::int(4), big);
         assert_eq!((big + big) - big, big);
         let tiny = Rational::parse_decimal("1e-40").unwrap();
         assert_eq!(tiny.to_string(), format!("1/1{}", "0".repeat(40)));
-        assert_eq!(tiny * Rational::parse_decimal("1e40").unwrap(), Rational::ONE);
+        assert_eq!(
+            tiny * Rational::parse_decimal("1e40").unwrap(),
+            Rational::ONE
+        );
         assert!(tiny < big && -big < tiny && tiny > Rational::ZERO);
         assert_eq!(Rational::int(2).checked_powi(200).unwrap().bits(), 201);
         // Equal big values are equal as values, built two ways.
@@ -508,7 +520,12 @@ mod tests {
         assert_eq!(h.to_string(), format!("132521403/2{}", "0".repeat(41)));
         // Planck's constant as f64 is the literal's own f64 (CODATA 2018, exact by definition).
         assert_eq!(h.to_f64(), 6.62607015e-34);
-        assert_eq!(Rational::parse_decimal("9.1093837015e-31").unwrap().to_f64(), 9.1093837015e-31);
+        assert_eq!(
+            Rational::parse_decimal("9.1093837015e-31")
+                .unwrap()
+                .to_f64(),
+            9.1093837015e-31
+        );
         assert_eq!(Rational::parse_decimal("2e200").unwrap().to_f64(), 2e200);
         assert_eq!(Rational::parse_decimal("1e40").unwrap().to_f64(), 1e40);
     }

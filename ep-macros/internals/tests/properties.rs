@@ -22,11 +22,35 @@ const NAMES: &[&str] = &[
 ];
 
 const LITERALS: &[&str] = &[
-    "0", "1", "2", "0.5", "3.25", "1e-3", "6.62607015e-34", "9.1093837015e-31", "1e40", "2e200",
-    "1e308", "1e-320", "0.0", "170141183460469231731687303715884105727", "1e999",
+    "0",
+    "1",
+    "2",
+    "0.5",
+    "3.25",
+    "1e-3",
+    "6.62607015e-34",
+    "9.1093837015e-31",
+    "1e40",
+    "2e200",
+    "1e308",
+    "1e-320",
+    "0.0",
+    "170141183460469231731687303715884105727",
+    "1e999",
 ];
 
-const EXPONENTS: &[&str] = &["2", "-1", "3", "0", "-2", "7", "2147483647", "-2147483648", "1025", "64"];
+const EXPONENTS: &[&str] = &[
+    "2",
+    "-1",
+    "3",
+    "0",
+    "-2",
+    "7",
+    "2147483647",
+    "-2147483648",
+    "1025",
+    "64",
+];
 
 fn name() -> impl Strategy<Value = String> {
     prop::sample::select(NAMES).prop_map(str::to_string)
@@ -40,7 +64,11 @@ fn expression(leaves: Vec<String>, depth: u32) -> BoxedStrategy<String> {
     ];
     leaf.prop_recursive(depth, 24, 2, |inner| {
         prop_oneof![
-            (inner.clone(), prop::sample::select(&["+", "-", "*", "/"][..]), inner.clone())
+            (
+                inner.clone(),
+                prop::sample::select(&["+", "-", "*", "/"][..]),
+                inner.clone()
+            )
                 .prop_map(|(a, op, b)| format!("({a} {op} {b})")),
             inner.clone().prop_map(|a| format!("-{a}")),
             (inner.clone(), prop::sample::select(EXPONENTS))
@@ -61,7 +89,10 @@ fn algebra() -> impl Strategy<Value = (String, usize)> {
         Just(("so3".to_string(), 3)),
         Just(("se3".to_string(), 6)),
         Just(("so31".to_string(), 6)),
-        (1usize..=3, prop::collection::vec((0usize..3, 0usize..3, 0usize..3, -2i32..=2), 0..4))
+        (
+            1usize..=3,
+            prop::collection::vec((0usize..3, 0usize..3, 0usize..3, -2i32..=2), 0..4)
+        )
             .prop_map(|(n, brackets)| {
                 let basis: Vec<String> = (0..n).map(|i| format!("e{}", i + 1)).collect();
                 let brackets: Vec<String> = brackets
@@ -117,7 +148,14 @@ fn declaration() -> impl Strategy<Value = (String, String)> {
                 expression(lag_leaves, 4),
                 expression(inv_leaves, 3),
                 prop::bool::ANY,
-                Just((alg, velocity, momentum, advected, fields, quadratic.join(" + "))),
+                Just((
+                    alg,
+                    velocity,
+                    momentum,
+                    advected,
+                    fields,
+                    quadratic.join(" + "),
+                )),
             )
         })
         .prop_map(
@@ -143,7 +181,8 @@ fn declaration() -> impl Strategy<Value = (String, String)> {
 
 /// Expand and time one declaration; an `Err` says why the property failed.
 fn expands_in_budget(attr: &str, item: &str) -> Result<(), String> {
-    let (Ok(attr_tokens), Ok(item_tokens)) = (TokenStream::from_str(attr), TokenStream::from_str(item))
+    let (Ok(attr_tokens), Ok(item_tokens)) =
+        (TokenStream::from_str(attr), TokenStream::from_str(item))
     else {
         // Not valid Rust tokens at all (the compiler would reject them before the macro).
         return Ok(());

@@ -29,6 +29,7 @@ pub use jacobian::Jacobian;
 pub use legendre::{Inverse, Legendre};
 pub use symbols::Symbols;
 
+use crate::limits::MAX_DERIVATION_NODES;
 use crate::model::SystemDecl;
 use crate::symbolic::{Expr, Pool, ZeroMethod};
 use lower::lower;
@@ -97,8 +98,10 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         ));
     }
     let legendre = legendre::legendre(&mut pool, &syms, lagrangian, decl)?;
+    within_budget(&pool, decl)?;
     let eq = equations::lie_poisson(&mut pool, &syms, decl, lagrangian);
     let jacobian = jacobian::jacobian(&mut pool, &syms, &legendre, &eq.rhs);
+    within_budget(&pool, decl)?;
     let invariants = decl
         .conserved
         .iter()
@@ -123,6 +126,7 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         eq.energy,
         &invariants,
     )?;
+    within_budget(&pool, decl)?;
 
     Ok(Derivation::Regular(Derived {
         pool,
@@ -136,6 +140,22 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         invariants,
         proofs,
     }))
+}
+
+/// The derivation may build at most [`MAX_DERIVATION_NODES`] distinct expressions (checked
+/// between its stages, each of which is bounded by the declaration's size).
+fn within_budget(pool: &Pool, decl: &SystemDecl) -> syn::Result<()> {
+    if pool.len() <= MAX_DERIVATION_NODES {
+        return Ok(());
+    }
+    Err(syn::Error::new(
+        decl.lagrangian_span,
+        format!(
+            "deriving these equations needs {} distinct expressions, more than \
+             MAX_DERIVATION_NODES = {MAX_DERIVATION_NODES}, the bound on the work of one declaration",
+            pool.len()
+        ),
+    ))
 }
 
 /// Every constant of the generated code must be a finite f64 (`1e300 * w1 * w1` has the
@@ -179,7 +199,11 @@ fn derive_first_order(
     outputs.extend(forms.constraint.iter().flatten());
     outputs.extend(&forms.offset);
     outputs.extend(&forms.advection);
-    for m in [&forms.residual_da, &forms.advection_da, &forms.advection_dxi] {
+    for m in [
+        &forms.residual_da,
+        &forms.advection_da,
+        &forms.advection_dxi,
+    ] {
         outputs.extend(m.iter().flatten());
     }
     finite_constants(&pool, &outputs, decl)?;

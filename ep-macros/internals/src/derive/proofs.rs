@@ -14,8 +14,9 @@
 
 use super::legendre::{Inverse, Legendre};
 use super::symbols::Symbols;
+use crate::limits::MAX_PROOF_TERMS;
 use crate::model::SystemDecl;
-use crate::symbolic::{print, Expr, Pool, ZeroMethod, ZeroTest};
+use crate::symbolic::{print, Expr, Node, Pool, ZeroMethod, ZeroTest};
 use std::collections::BTreeMap;
 
 /// `∇q · F`, velocity kept as symbols.
@@ -61,27 +62,32 @@ pub fn prove_all(
     }
     let mut proofs = Vec::with_capacity(invariants.len());
     for (inv, &q) in decl.conserved.iter().zip(invariants) {
-        let result = match &legendre.inverse {
-            Inverse::Explicit(_) => {
-                let d = time_derivative_closed(pool, syms, legendre, q, rhs);
-                match pool.zero_test(d) {
-                    ZeroTest::Zero { how } => Ok(how),
-                    ZeroTest::NonZero { simplified } => Err(simplified),
-                }
-            }
+        let d = match &legendre.inverse {
+            Inverse::Explicit(_) => time_derivative_closed(pool, syms, legendre, q, rhs),
             Inverse::Solve { .. } => {
                 let d = time_derivative(pool, syms, q, rhs);
-                let d = through_the_velocity(pool, syms, legendre, d);
-                match pool.zero_test(d) {
-                    ZeroTest::Zero { how } => Ok(how),
-                    ZeroTest::NonZero { simplified } => Err(simplified),
-                }
+                through_the_velocity(pool, syms, legendre, d)
             }
         };
-        match result {
-            Ok(how) => proofs.push(how),
-            Err(derivative) => {
-                let shown = print::unicode(pool, derivative, &|s: &str| s.to_string());
+        let expanded = pool.expand(d);
+        let terms = match pool.node(expanded) {
+            Node::Add(terms) => terms.len(),
+            _ => 1,
+        };
+        if terms > MAX_PROOF_TERMS {
+            return Err(syn::Error::new(
+                inv.name.span(),
+                format!(
+                    "the proof that `{}` is conserved needs {terms} terms, more than \
+                     MAX_PROOF_TERMS = {MAX_PROOF_TERMS}, the bound on the work of one proof",
+                    inv.name
+                ),
+            ));
+        }
+        match pool.zero_test(d) {
+            ZeroTest::Zero { how } => proofs.push(how),
+            ZeroTest::NonZero { simplified } => {
+                let shown = print::unicode(pool, simplified, &|s: &str| s.to_string());
                 return Err(syn::Error::new(
                     inv.name.span(),
                     format!(

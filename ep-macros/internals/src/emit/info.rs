@@ -88,8 +88,7 @@ pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
     let (matrices, group_dim) = matrices_tokens(decl);
     let name = display_name(&decl.name);
     let algebra = decl.algebra.kind.name();
-    let names =
-        |ids: &[syn::Ident]| -> Vec<String> { ids.iter().map(display_name).collect() };
+    let names = |ids: &[syn::Ident]| -> Vec<String> { ids.iter().map(display_name).collect() };
     let basis = names(&decl.algebra.basis);
     let sc = structure_tokens(decl);
     let velocity = names(&decl.velocity);
@@ -97,7 +96,11 @@ pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
     let advected = advected_tokens(decl);
     let params = names(&decl.fields);
     let state = decl.state_names();
-    let conserved: Vec<String> = decl.conserved.iter().map(|c| display_name(&c.name)).collect();
+    let conserved: Vec<String> = decl
+        .conserved
+        .iter()
+        .map(|c| display_name(&c.name))
+        .collect();
     quote! {
         static INFO: ::ep_core::SystemInfo = ::ep_core::SystemInfo {
             name: #name,

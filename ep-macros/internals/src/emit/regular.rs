@@ -100,7 +100,11 @@ fn conserved_methods(
 ) -> TokenStream {
     let invariants = d.invariants.clone();
     let (stmts, outs) = state_body(d, state, false, false, &invariants);
-    let names: Vec<String> = decl.conserved.iter().map(|c| display_name(&c.name)).collect();
+    let names: Vec<String> = decl
+        .conserved
+        .iter()
+        .map(|c| display_name(&c.name))
+        .collect();
     let vector = &ty.vector;
     quote! {
         fn conserved(&self, x: &#vector) -> ::std::vec::Vec<f64> {

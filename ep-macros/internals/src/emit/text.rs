@@ -54,7 +54,9 @@ pub fn latex(pool: &Pool, e: Expr) -> String {
 
 /// Unicode of an expression (symbols as written).
 pub fn unicode(pool: &Pool, e: Expr) -> String {
-    print::unicode(pool, e, &|s: &str| s.strip_prefix("r#").unwrap_or(s).to_string())
+    print::unicode(pool, e, &|s: &str| {
+        s.strip_prefix("r#").unwrap_or(s).to_string()
+    })
 }
 
 /// The EP equations in LaTeX (an `aligned` block).

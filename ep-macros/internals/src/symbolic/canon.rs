@@ -159,7 +159,10 @@ impl Pool {
         // Move the rational content of sum bases into the coefficient: (2x + 2y)^k = 2^k (x + y)^k.
         let sums = std::mem::take(&mut st.sums);
         for (s, k) in sums {
-            match self.primitive_part(s).and_then(|(g, prim)| Some((g.checked_powi(k)?, prim))) {
+            match self
+                .primitive_part(s)
+                .and_then(|(g, prim)| Some((g.checked_powi(k)?, prim)))
+            {
                 Some((power, prim)) => {
                     st.coef = st.coef * power;
                     st.factors.push((prim, k));

@@ -74,9 +74,7 @@ impl Builder<'_> {
                 }
             }
             let c0 = group[0].0;
-            let same_mag = group.iter().all(|g| {
-                g.0.abs() == c0.abs()
-            });
+            let same_mag = group.iter().all(|g| g.0.abs() == c0.abs());
             let outer = if same_mag { c0 } else { Rational::ONE };
             let inner: Vec<(Rational, u32)> = group
                 .into_iter()
