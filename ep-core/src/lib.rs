@@ -77,6 +77,7 @@ pub mod events;
 pub mod first_order;
 pub mod groups;
 pub mod integrators;
+pub mod legendre;
 pub mod method;
 pub mod reconstruction;
 #[doc(hidden)]

@@ -18,8 +18,9 @@ pub(super) const F_FUNC: u8 = 1;
 pub(super) const F_EXPANDED: u8 = 2;
 /// Some product inside has a sum base with a negative exponent (a rational, not Laurent, form).
 pub(super) const F_NEG_SUM: u8 = 4;
-/// Some arithmetic inside overflowed `i128` and was left unfolded, so this form may not be the
-/// unique canonical one.
+/// Some exponent inside would overflow `i32` and its product was left unfolded, so this form
+/// may not be the unique canonical one (the checks bound exponents far below that, see
+/// `crate::limits::MAX_EXPONENT`; coefficients are exact of any size and never unfold).
 pub(super) const F_INEXACT: u8 = 8;
 
 #[derive(Clone, Copy)]
@@ -288,6 +289,32 @@ impl Pool {
             Node::Num(r) => Some(*r),
             _ => None,
         }
+    }
+
+    /// A constant inside `roots` that is not a finite `f64` (a coefficient beyond 1.8e308, or a
+    /// function of a constant such as `ln 0` or `√-1`), in the printed form of the node holding
+    /// it; `None` if every constant is finite. Iterative, each node visited once.
+    pub fn non_finite_constant(&self, roots: &[Expr]) -> Option<Rational> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<Expr> = roots.to_vec();
+        while let Some(e) = stack.pop() {
+            if std::mem::replace(&mut seen[e.index()], true) {
+                continue;
+            }
+            match self.node(e) {
+                Node::Num(r) if !r.to_f64().is_finite() => return Some(*r),
+                Node::Num(_) | Node::Sym(_) => {}
+                Node::Add(terms) => {
+                    if let Some(&(c, _)) = terms.iter().find(|(c, _)| !c.to_f64().is_finite()) {
+                        return Some(c);
+                    }
+                    stack.extend(terms.iter().map(|t| t.1));
+                }
+                Node::Mul(fs) => stack.extend(fs.iter().map(|f| f.0)),
+                Node::Func(_, a) => stack.push(*a),
+            }
+        }
+        None
     }
 
     /// Whether `e` is structurally 0 (cheap; see `zero_test` for the real question).

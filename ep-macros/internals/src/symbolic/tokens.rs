@@ -22,8 +22,8 @@ use quote::quote;
 
 use super::cse::build;
 use super::cse::ir::{Ir, Program};
-use super::pool::Pool;
 use super::node::Expr;
+use super::pool::Pool;
 use crate::rational::Rational;
 
 /// `let` statements for the program's temporaries, plus one expression per output.
@@ -150,7 +150,7 @@ fn number(r: Rational) -> Tok {
 }
 
 fn is_unit(c: Rational) -> bool {
-    c.numer().unsigned_abs() == 1 && c.denom() == 1
+    c.abs().is_one()
 }
 
 impl Emitter<'_> {
