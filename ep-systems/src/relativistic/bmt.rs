@@ -17,7 +17,7 @@ use ep_core::nalgebra::{SVector, Vector3, Vector4};
 use ep_core::Error;
 
 use super::charged::check_parameters;
-use super::fields::{field_at, ExternalField};
+use super::fields::{tensor_at, ExternalField};
 use super::observe::SpinObservables;
 use super::real::{self, Real};
 use super::tensor::{boost_to, mat_vec, mdot, V4};
@@ -91,10 +91,10 @@ impl<F: ExternalField> Bmt<F> {
         let z = [x[0], x[1], x[2], x[3]];
         let u = [x[4], x[5], x[6], x[7]];
         let w = [x[8], x[9], x[10], x[11]];
-        let field = field_at(&self.field, &z);
+        let f = tensor_at(&self.field, &z);
         let (e, m, g) = (self.charge, self.mass, self.g);
-        let fu = mat_vec(&field.f, &u);
-        let fw = mat_vec(&field.f, &w);
+        let fu = mat_vec(&f, &u);
+        let fw = mat_vec(&f, &w);
         let ufw = mdot(&u, &fw);
         let mut out = [T::cst(0.0); BMT_STATE];
         for i in 0..4 {

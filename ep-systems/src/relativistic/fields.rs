@@ -257,6 +257,24 @@ pub(crate) struct FieldAt<T> {
     pub(crate) uniform: bool,
 }
 
+/// The field tensor alone at a (possibly dual) event, for models without a Stern–Gerlach term
+/// (BMT): the gradient is evaluated only to carry a dual event's first-order change, so a plain
+/// evaluation costs one [`ExternalField::tensor`] call.
+pub(crate) fn tensor_at<T: Real, F: ExternalField + ?Sized>(field: &F, z: &V4<T>) -> M4<T> {
+    let zr = Vector4::new(z[0].re(), z[1].re(), z[2].re(), z[3].re());
+    let f0 = field.tensor(&zr);
+    if !T::IS_DUAL || field.is_uniform() {
+        return std::array::from_fn(|r| std::array::from_fn(|c| T::cst(f0[(r, c)])));
+    }
+    let g = field.gradient(&zr);
+    let dz: V4<T> = std::array::from_fn(|i| z[i].infinitesimal());
+    std::array::from_fn(|r| {
+        std::array::from_fn(|c| {
+            (0..4).fold(T::cst(f0[(r, c)]), |v, s| v + dz[s].scale(g[s][(r, c)]))
+        })
+    })
+}
+
 pub(crate) fn field_at<T: Real, F: ExternalField + ?Sized>(field: &F, z: &V4<T>) -> FieldAt<T> {
     let zr = Vector4::new(z[0].re(), z[1].re(), z[2].re(), z[3].re());
     let dz: V4<T> = std::array::from_fn(|i| z[i].infinitesimal());

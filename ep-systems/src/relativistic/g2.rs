@@ -95,7 +95,7 @@ impl Particle {
         Ok((1.0 + 1.0 / self.anomaly).sqrt())
     }
 
-    fn validate(&self) -> Result<(), Error> {
+    pub(crate) fn validate(&self) -> Result<(), Error> {
         if !(self.mass_mev.is_finite() && self.mass_mev > 0.0) {
             return Err(Error::invalid(
                 "mass_mev",

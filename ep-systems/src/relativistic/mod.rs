@@ -136,6 +136,7 @@ pub mod fields;
 pub mod g2;
 pub mod observe;
 pub mod real;
+pub mod ring;
 pub mod tensor;
 
 pub use alternative::AlternativeSpinningParticle;

@@ -1,0 +1,322 @@
+//! The ring g-2 measurement in SI units: what `ep g2 --ring` runs.
+//!
+//! A particle of the given momentum offset and betatron amplitudes is tracked for `turns` turns
+//! with BMT or the seed's model; `f_a` is the windowed mean rate of the angle between the
+//! horizontal projections of the momentum direction and the rest-frame spin
+//! ([`super::window`]), and it is reported beside `a e B0 / (2 pi m)` and the analytic
+//! corrections of [`super::estimates`] it should fall short of it by.
+
+use ep_core::{Error, Method};
+use serde_json::{json, Value};
+
+use crate::relativistic::bmt::Bmt;
+use crate::relativistic::charged::ChargedSpinningParticle;
+use crate::relativistic::constants::{ELEMENTARY_CHARGE, HBAR, SPEED_OF_LIGHT};
+use crate::relativistic::g2::{fastest_rate, G2Model, Particle};
+
+use super::estimates::{electric_correction, pitch_correction};
+use super::lattice::Ring;
+use super::particle::BeamParticle;
+use super::track::{track, TrackPlan, Tracked};
+
+/// The pinned default vertical field, tesla.
+pub const DEFAULT_FIELD_TESLA: f64 = 1.4513;
+/// The pinned default field index.
+pub const DEFAULT_FIELD_INDEX: f64 = 0.108;
+/// Default number of turns: about seven g-2 periods of the muon, enough for the windowed mean
+/// to be converged to `1e-10` (test `ring_convergence`).
+pub const DEFAULT_TURNS: usize = 200;
+/// Default integration steps per turn for BMT with a fixed-step method (Gauss6: `omega_a` to
+/// `1e-9`; an adaptive method starts each sample interval with this step).
+pub const DEFAULT_BMT_STEPS_PER_TURN: usize = 64;
+
+/// The default tolerance of the adaptive integrator.
+pub const DEFAULT_RTOL: f64 = 1e-12;
+
+/// The default integrator: for both models Dop853 at [`DEFAULT_RTOL`] measures `omega_a` to
+/// `1e-10` relative with a fraction of the evaluations of Gauss6 (which needs an exact Jacobian
+/// per step; the seed model's fast modes make it 200 times slower there).
+pub const DEFAULT_METHOD: Method = Method::Dop853;
+
+/// A ring run. Lengths in metres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RingConfig {
+    /// The particle (its magic momentum sets the ring).
+    pub particle: Particle,
+    /// The vertical field `B0` in tesla (ignored when `radius_m` is set).
+    pub field_tesla: f64,
+    /// The nominal radius; `None`: `R0 = p_magic / (e B0)`. When set, `B0 = p_magic / (e R0)`.
+    pub radius_m: Option<f64>,
+    /// The field index `n`.
+    pub field_index: f64,
+    /// The momentum offset `delta = dp / p` (on the particle's closed orbit).
+    pub momentum_offset: f64,
+    /// The vertical betatron amplitude `A`, metres.
+    pub vertical_amplitude_m: f64,
+    /// The radial betatron amplitude about the closed orbit, metres.
+    pub radial_amplitude_m: f64,
+    /// Turns tracked.
+    pub turns: usize,
+    /// The model (`bmt` or `seed`; `reduced` is refused).
+    pub model: G2Model,
+    /// Steps per turn; `None`: [`DEFAULT_BMT_STEPS_PER_TURN`] for BMT, and for the seed model
+    /// 32 per turn of its fastest mode ([`fastest_rate`]).
+    pub steps_per_turn: Option<usize>,
+    /// The fixed-step integrator.
+    pub method: Method,
+    /// Relative (and absolute) tolerance of an adaptive method.
+    pub rtol: f64,
+}
+
+impl RingConfig {
+    /// The pinned defaults for `particle`: 1.4513 T, `n = 0.108`, on the magic orbit, no
+    /// betatron motion, BMT, [`DEFAULT_TURNS`] turns.
+    pub fn new(particle: Particle) -> Self {
+        RingConfig {
+            particle,
+            field_tesla: DEFAULT_FIELD_TESLA,
+            radius_m: None,
+            field_index: DEFAULT_FIELD_INDEX,
+            momentum_offset: 0.0,
+            vertical_amplitude_m: 0.0,
+            radial_amplitude_m: 0.0,
+            turns: DEFAULT_TURNS,
+            model: G2Model::Bmt,
+            steps_per_turn: None,
+            method: DEFAULT_METHOD,
+            rtol: DEFAULT_RTOL,
+        }
+    }
+}
+
+/// The ring and its units, resolved from a configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RingUnits {
+    /// The ring in natural units.
+    pub ring: Ring,
+    /// `B0`, tesla.
+    pub field_tesla: f64,
+    /// The natural unit of length `m c / (|e| B0)`, metres.
+    pub length_m: f64,
+    /// `omega_0 = |e| B0 / m`, rad/s.
+    pub omega0: f64,
+}
+
+impl RingUnits {
+    /// Resolve `config`'s ring. Errors on a bad particle, field, radius or field index.
+    pub fn new(config: &RingConfig) -> Result<Self, Error> {
+        let p = &config.particle;
+        p.validate()?;
+        let gamma = p.magic_gamma()?;
+        let ring = Ring::new(config.field_index, gamma, p.charge_e.signum())?;
+        let rest_ev = p.mass_mev * 1e6;
+        let q = p.charge_e.abs();
+        let field_tesla = match config.radius_m {
+            None => config.field_tesla,
+            Some(r) if r.is_finite() && r > 0.0 => {
+                ring.magic_momentum() * rest_ev / (q * SPEED_OF_LIGHT * r)
+            }
+            Some(r) => return Err(Error::invalid("radius", r, "must be finite and > 0 (m)")),
+        };
+        if !(field_tesla.is_finite() && field_tesla > 0.0) {
+            return Err(Error::invalid(
+                "field",
+                field_tesla,
+                "must be finite and > 0 (tesla)",
+            ));
+        }
+        Ok(RingUnits {
+            ring,
+            field_tesla,
+            length_m: rest_ev / (q * SPEED_OF_LIGHT * field_tesla),
+            omega0: q * field_tesla * SPEED_OF_LIGHT * SPEED_OF_LIGHT / rest_ev,
+        })
+    }
+
+    /// The spin `lambda = hbar omega_0 / (2 m c^2)` of the seed model in natural units.
+    pub fn spin_natural(&self, mass_mev: f64) -> f64 {
+        HBAR * self.omega0 / (2.0 * mass_mev * 1e6 * ELEMENTARY_CHARGE)
+    }
+}
+
+/// What a ring run measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RingResult {
+    /// The particle's label.
+    pub particle: String,
+    /// The model that ran.
+    pub model: G2Model,
+    /// The magic Lorentz factor.
+    pub gamma: f64,
+    /// `B0`, tesla.
+    pub field_tesla: f64,
+    /// `R0`, metres.
+    pub radius_m: f64,
+    /// The field index `n`.
+    pub field_index: f64,
+    /// `delta = dp / p`.
+    pub momentum_offset: f64,
+    /// Vertical amplitude, metres.
+    pub vertical_amplitude_m: f64,
+    /// Radial amplitude, metres.
+    pub radial_amplitude_m: f64,
+    /// The exact closed-orbit offset `rho_e`, metres.
+    pub closed_orbit_m: f64,
+    /// Measured `f_a`, Hz.
+    pub f_a_hz: f64,
+    /// `a e B0 / (2 pi m)`, Hz.
+    pub f_a_theory_hz: f64,
+    /// `1 - f_a / f_a_theory`: the measured fractional shift.
+    pub measured_shift: f64,
+    /// The estimate `C_p = n A^2 / (4 R0^2)`.
+    pub pitch_correction: f64,
+    /// The estimate `C_e = 2 n (1 - n) beta^2 rho_e^2 / R0^2`.
+    pub electric_correction: f64,
+    /// Measured radial tune (betatron frequency over revolution frequency), when the particle
+    /// oscillates radially.
+    pub tune_radial: Option<f64>,
+    /// Measured vertical tune, when it oscillates vertically.
+    pub tune_vertical: Option<f64>,
+    /// `(sqrt(1 - n), sqrt(n))`.
+    pub tunes_theory: (f64, f64),
+    /// Turns tracked.
+    pub turns: usize,
+    /// The tracker's output (natural units) with the integrator's counters.
+    pub tracked: Tracked,
+}
+
+impl RingResult {
+    /// The result as JSON (keys `f_a_hz`, `f_a_theory_hz`, `pitch_correction`,
+    /// `electric_correction` are pinned).
+    pub fn to_json_value(&self) -> Value {
+        json!({
+            "particle": self.particle,
+            "model": self.model.name(),
+            "gamma": self.gamma,
+            "field_tesla": self.field_tesla,
+            "radius_m": self.radius_m,
+            "field_index": self.field_index,
+            "momentum_offset": self.momentum_offset,
+            "vertical_amplitude_m": self.vertical_amplitude_m,
+            "radial_amplitude_m": self.radial_amplitude_m,
+            "closed_orbit_m": self.closed_orbit_m,
+            "f_a_hz": self.f_a_hz,
+            "f_a_theory_hz": self.f_a_theory_hz,
+            "measured_shift": self.measured_shift,
+            "pitch_correction": self.pitch_correction,
+            "electric_correction": self.electric_correction,
+            "tune_radial": self.tune_radial,
+            "tune_vertical": self.tune_vertical,
+            "tune_radial_theory": self.tunes_theory.0,
+            "tune_vertical_theory": self.tunes_theory.1,
+            "turns": self.turns,
+            "steps": self.tracked.stats.steps,
+            "evaluations": self.tracked.stats.evaluations,
+        })
+    }
+}
+
+/// Track one particle of `config` through the ring (see the [module docs](self)).
+pub fn run(config: &RingConfig) -> Result<RingResult, Error> {
+    let units = RingUnits::new(config)?;
+    let start = BeamParticle::with_amplitudes(
+        config.momentum_offset,
+        config.radial_amplitude_m / units.length_m,
+        config.vertical_amplitude_m / units.length_m,
+    );
+    let tracked = track_particle(config, &units, &start)?;
+    Ok(result(config, &units, &start, tracked))
+}
+
+/// Track `start` in the ring of `config` with its model. Errors for the reduced model (it needs
+/// a homogeneous field) and whatever the tracking reports.
+pub fn track_particle(
+    config: &RingConfig,
+    units: &RingUnits,
+    start: &BeamParticle,
+) -> Result<Tracked, Error> {
+    let ring = &units.ring;
+    let p = &config.particle;
+    let launch = start.launch(ring)?;
+    let spin = launch.proper_velocity;
+    let gamma = ring.gamma_magic;
+    let plan = |default: usize| TrackPlan {
+        turns: config.turns,
+        steps_per_turn: config.steps_per_turn.unwrap_or(default),
+        turn_duration: std::f64::consts::TAU * gamma,
+        method: config.method,
+        rtol: config.rtol,
+        atol: config.rtol,
+    };
+    let radius = ring.radius();
+    match config.model {
+        G2Model::Bmt => {
+            let sys = Bmt::new(1.0, ring.charge, p.g(), ring.field)?;
+            let x0 = sys.initial_state(&launch.position, &launch.proper_velocity, &spin)?;
+            track(
+                &sys,
+                x0,
+                radius,
+                launch.closed_orbit,
+                &plan(DEFAULT_BMT_STEPS_PER_TURN),
+            )
+        }
+        G2Model::Seed => {
+            let lambda = units.spin_natural(p.mass_mev);
+            let sys = ChargedSpinningParticle::new(1.0, ring.charge, p.g(), lambda, ring.field)?;
+            let x0 = sys.initial_state(&launch.position, &launch.proper_velocity, &spin)?;
+            let fastest = (32.0 * fastest_rate(p.anomaly, gamma) * gamma).ceil() as usize;
+            track(&sys, x0, radius, launch.closed_orbit, &plan(fastest))
+        }
+        G2Model::Reduced => Err(Error::invalid(
+            "model",
+            "reduced",
+            "the fully reduced model needs a homogeneous field; the ring's quadrupole is not \
+             (use bmt or seed)",
+        )),
+    }
+}
+
+fn result(
+    config: &RingConfig,
+    units: &RingUnits,
+    start: &BeamParticle,
+    tracked: Tracked,
+) -> RingResult {
+    let ring = &units.ring;
+    let a = config.particle.anomaly;
+    let gamma = ring.gamma_magic;
+    let beta = ring.magic_momentum() / gamma;
+    let radius = ring.radius();
+    let rho_e = ring.closed_orbit(start.delta).unwrap_or(f64::NAN);
+    let tau = std::f64::consts::TAU;
+    let f_a_theory_hz = (a * units.omega0).abs() / tau;
+    let f_a_hz = (tracked.omega_a * units.omega0).abs() / tau;
+    // A tune is reported for a plane whose betatron motion was asked for: the radius of a
+    // particle started with only a vertical amplitude also moves (its kinetic energy changes
+    // with height), but as a mixture of frequencies that is not the radial betatron motion.
+    let tune =
+        |f: Option<f64>, excited: bool| f.filter(|_| excited).map(|f| f / tracked.revolution);
+    RingResult {
+        particle: config.particle.name.clone(),
+        model: config.model,
+        gamma,
+        field_tesla: units.field_tesla,
+        radius_m: radius * units.length_m,
+        field_index: config.field_index,
+        momentum_offset: start.delta,
+        vertical_amplitude_m: config.vertical_amplitude_m,
+        radial_amplitude_m: config.radial_amplitude_m,
+        closed_orbit_m: rho_e * units.length_m,
+        f_a_hz,
+        f_a_theory_hz,
+        measured_shift: 1.0 - f_a_hz / f_a_theory_hz,
+        pitch_correction: pitch_correction(config.field_index, start.y, radius),
+        electric_correction: electric_correction(config.field_index, beta, rho_e, radius),
+        tune_radial: tune(tracked.radial, start.x != 0.0 || start.x_slope != 0.0),
+        tune_vertical: tune(tracked.vertical, start.y != 0.0 || start.y_slope != 0.0),
+        tunes_theory: ring.linear_tunes(),
+        turns: config.turns,
+        tracked,
+    }
+}
