@@ -72,6 +72,7 @@ pub use ep_macros::euler_poincare;
 
 pub(crate) mod dense;
 pub mod diagnostics;
+pub mod ensemble;
 pub mod error;
 pub mod events;
 pub mod first_order;
