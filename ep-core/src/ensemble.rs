@@ -408,7 +408,9 @@ mod tests {
     #[test]
     fn shards_partition_the_ensemble() {
         let n = 1001;
-        let parts: Vec<_> = (1..=7).map(|i| Shard::new(i, 7).unwrap().range(n)).collect();
+        let parts: Vec<_> = (1..=7)
+            .map(|i| Shard::new(i, 7).unwrap().range(n))
+            .collect();
         assert_eq!(parts[0].start, 0);
         assert_eq!(parts[6].end, n);
         assert!(parts.windows(2).all(|w| w[0].end == w[1].start));

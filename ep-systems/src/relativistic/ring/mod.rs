@@ -10,6 +10,7 @@
 //! exists for a homogeneous field (the reduction uses the field's invariance under
 //! translations); the ring's quadrupole is not homogeneous, so [`run`] refuses it with an error.
 
+pub mod beam;
 pub mod estimates;
 pub mod field;
 pub mod lattice;
@@ -18,6 +19,7 @@ pub mod particle;
 pub mod track;
 pub mod window;
 
+pub use beam::{beam_result, merge_partials, partial_json, run_beam_shard, BeamConfig, BeamSums};
 pub use field::RingField;
 pub use lattice::Ring;
 pub use measure::{run, RingConfig, RingResult};
