@@ -22,7 +22,7 @@
 use nalgebra::SVector;
 
 use crate::dense::StepPolynomial;
-use crate::integrators::observer::{Stop, StepObserver};
+use crate::integrators::observer::{StepObserver, Stop};
 use crate::trajectory::EventHit;
 use crate::Error;
 

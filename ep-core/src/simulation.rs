@@ -5,12 +5,12 @@ use std::time::Instant;
 
 use nalgebra::SVector;
 
+use crate::events::{Event, EventWatcher};
 use crate::integrators::collocation::Collocation;
 use crate::integrators::gauss_tableau::GaussTableau;
 use crate::integrators::newton::{NewtonSettings, DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE};
-use crate::integrators::rk4::Rk4;
-use crate::events::{Event, EventWatcher};
 use crate::integrators::observer::{StepObserver, Unobserved};
+use crate::integrators::rk4::Rk4;
 use crate::integrators::{dop853, dopri5, fixed, RunConfig};
 use crate::{Error, Method, Stats, Trajectory, VectorField};
 

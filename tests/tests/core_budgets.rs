@@ -126,7 +126,13 @@ fn a_stiff_top_with_an_explicit_method_stops_within_the_budgets() {
     let (r, peak) = peak_bytes_during(|| sim.max_steps(20_000).run());
     let err = r.unwrap_err();
     assert!(
-        matches!(err, Error::TooManySteps { max_steps: 20_000, .. }),
+        matches!(
+            err,
+            Error::TooManySteps {
+                max_steps: 20_000,
+                ..
+            }
+        ),
         "{err}"
     );
     assert!(err.to_string().contains(".max_steps("), "{err}");
@@ -212,7 +218,13 @@ fn fixed_step_budgets_are_checked_before_any_work() {
         assert!(peak < 4096, "{m}: peak {peak} bytes");
         let r = sim.max_steps(99_999).run();
         assert!(
-            matches!(r, Err(Error::TooManySteps { max_steps: 99_999, .. })),
+            matches!(
+                r,
+                Err(Error::TooManySteps {
+                    max_steps: 99_999,
+                    ..
+                })
+            ),
             "{m}: {r:?}"
         );
         assert_eq!(calls.get(), 0, "{m}");
@@ -245,7 +257,11 @@ fn raising_the_step_budget_lets_a_long_run_through() {
     // Against the closed form cos t (RK4's global error ~ t h^4 / 120, negligible here; what
     // remains is round-off, kept small by the compensated sum).
     let t = traj.last_time();
-    assert!((traj.last()[0] - t.cos()).abs() < 1e-9, "{}", traj.last()[0]);
+    assert!(
+        (traj.last()[0] - t.cos()).abs() < 1e-9,
+        "{}",
+        traj.last()[0]
+    );
 }
 
 /// The budgets' own domains.

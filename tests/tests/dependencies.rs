@@ -26,6 +26,7 @@ const CURRENT_MAJORS: &[(&str, &str)] = &[
     ("proc-macro2", "1"),
     ("proptest", "1"),
     ("quote", "1"),
+    ("rayon", "1"),
     ("serde_json", "1"),
     ("syn", "3"),
     ("thiserror", "2"),
@@ -80,7 +81,9 @@ fn requirements(path: &Path, text: &str) -> Vec<Requirement> {
     let mut in_deps = false;
     for line in text.lines().map(str::trim) {
         if line.starts_with('[') {
-            in_deps = line.trim_matches(|c| c == '[' || c == ']').ends_with("dependencies");
+            in_deps = line
+                .trim_matches(|c| c == '[' || c == ']')
+                .ends_with("dependencies");
             continue;
         }
         if !in_deps || line.starts_with('#') || line.is_empty() {
@@ -165,7 +168,10 @@ fn no_manifest_holds_a_dependency_back() {
                 .chars()
                 .all(|c| c.is_ascii_digit() || c == '.');
             if !plain {
-                held.push(format!("{}: {} = \"{}\"", req.manifest, req.name, req.version));
+                held.push(format!(
+                    "{}: {} = \"{}\"",
+                    req.manifest, req.name, req.version
+                ));
             }
         }
     }
@@ -215,7 +221,11 @@ fn the_manifest_reader_sees_holds_and_majors() {
         .collect();
     assert_eq!(
         found,
-        [("thiserror", ">=2.0, <2.0.19"), ("clap", "~4.5"), ("syn", "3")]
+        [
+            ("thiserror", ">=2.0, <2.0.19"),
+            ("clap", "~4.5"),
+            ("syn", "3")
+        ]
     );
     assert_eq!(major("0.35.0"), "0.35");
     assert_eq!(major("2.0.21"), "2");
@@ -241,8 +251,9 @@ const MANIFESTS: [(&str, &str); 4] = [
 /// indicatif, serde_json) lives in `ep-cli`.
 const ALLOWED_EXTERNAL: [(&str, &[&str]); 4] = [
     ("ep-systems", &[]),
-    // Linear algebra for the states and Jacobians; the error enum's derive.
-    ("ep-core", &["nalgebra", "thiserror"]),
+    // Linear algebra for the states and Jacobians; the error enum's derive; the thread pool of
+    // the beam ensembles (ensemble.rs).
+    ("ep-core", &["nalgebra", "rayon", "thiserror"]),
     // The proc-macro entry point hands token streams to the engine.
     ("ep-macros", &["proc-macro2"]),
     // The engine parses the declaration and emits tokens.

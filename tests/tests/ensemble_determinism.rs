@@ -5,7 +5,7 @@
 use ep_core::ensemble::{run_ensemble, ExactSum, Reduction, Shard, SplitMix64};
 use ep_systems::relativistic::g2::Particle;
 use ep_systems::relativistic::ring::{
-    beam_result, merge_partials, partial_json, run_beam_shard, BeamConfig, BeamSums, RingConfig,
+    beam_result, merge_partials, run_beam_shard, BeamConfig, BeamPartial, BeamSums, RingConfig,
 };
 
 fn beam() -> BeamConfig {
@@ -31,9 +31,10 @@ fn beam_result_does_not_depend_on_the_thread_count() {
     for threads in [2, 3] {
         let other = beam_result(&config, &run(&config, Shard::WHOLE, threads)).unwrap();
         assert_eq!(one, other, "{threads} threads");
+        assert_eq!(one.f_a_hz.to_bits(), other.f_a_hz.to_bits());
     }
-    assert_eq!(one["particles"], 13);
-    assert!(one["pitch_correction"].as_f64().unwrap() > 0.0);
+    assert_eq!(one.particles, 13);
+    assert!(one.pitch_correction > 0.0 && one.electric_correction > 0.0);
 }
 
 #[test]
@@ -41,16 +42,20 @@ fn merged_shards_are_the_unsharded_run_bit_for_bit() {
     let config = beam();
     let whole = beam_result(&config, &run(&config, Shard::WHOLE, 2)).unwrap();
     // Through the text form the files carry, in a scrambled order.
-    let parts: Vec<serde_json::Value> = [3, 1, 4, 2]
-        .iter()
-        .map(|&i| {
-            let shard = Shard::new(i, 4).unwrap();
-            let text = partial_json(&config, shard, &run(&config, shard, 1)).to_string();
-            serde_json::from_str(&text).unwrap()
-        })
-        .collect();
-    let (_, merged) = merge_partials(&parts).unwrap();
-    assert_eq!(beam_result(&config, &merged).unwrap(), whole);
+    let part = |config: &BeamConfig, i: u64| {
+        let shard = Shard::new(i, 4).unwrap();
+        let text = run(config, shard, 1).encode();
+        BeamPartial {
+            fingerprint: config.fingerprint(),
+            shard,
+            sums: BeamSums::decode(&text).unwrap(),
+        }
+    };
+    let parts: Vec<BeamPartial> = [3, 1, 4, 2].iter().map(|&i| part(&config, i)).collect();
+    let merged = merge_partials(&parts).unwrap();
+    let result = beam_result(&config, &merged).unwrap();
+    assert_eq!(result, whole);
+    assert_eq!(result.f_a_hz.to_bits(), whole.f_a_hz.to_bits());
     // Bad merges are errors: a shard missing, given twice, or from another configuration.
     assert!(merge_partials(&parts[..3]).is_err());
     let mut twice = parts.clone();
@@ -59,8 +64,7 @@ fn merged_shards_are_the_unsharded_run_bit_for_bit() {
     let mut other = beam();
     other.seed = 7;
     let mut mixed = parts.clone();
-    let shard = Shard::new(3, 4).unwrap();
-    mixed[0] = partial_json(&other, shard, &run(&other, shard, 1));
+    mixed[0] = part(&other, 3);
     assert!(merge_partials(&mixed).is_err());
 }
 

@@ -262,7 +262,9 @@ impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
         stats: &mut Stats,
     ) -> StepPolynomial<N> {
         match &self.previous {
-            Some((z, _)) if S >= 2 => StepPolynomial::from_collocation(t, h, x0, z, self.tableau.c()),
+            Some((z, _)) if S >= 2 => {
+                StepPolynomial::from_collocation(t, h, x0, z, self.tableau.c())
+            }
             _ => hermite_dense(field, t, h, x0, x1, stats),
         }
     }

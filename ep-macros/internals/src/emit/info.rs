@@ -88,7 +88,8 @@ pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
     let (matrices, group_dim) = matrices_tokens(decl);
     let name = decl.name.to_string();
     let algebra = decl.algebra.kind.name();
-    let names = |ids: &[syn::Ident]| -> Vec<String> { ids.iter().map(ToString::to_string).collect() };
+    let names =
+        |ids: &[syn::Ident]| -> Vec<String> { ids.iter().map(ToString::to_string).collect() };
     let basis = names(&decl.algebra.basis);
     let sc = structure_tokens(decl);
     let velocity = names(&decl.velocity);

@@ -56,7 +56,6 @@ pub fn unicode(pool: &Pool, e: Expr) -> String {
     print::unicode(pool, e, &|s: &str| s.to_string())
 }
 
-
 /// The EP equations in LaTeX (an `aligned` block).
 pub fn equations_latex(decl: &SystemDecl, d: &Derived) -> String {
     let mut lines = Vec::new();

@@ -73,7 +73,11 @@ pub fn solve_items(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
     let big_n = d.syms.state().len();
     let (nl, bl) = (lit(n), lit(big_n));
     let state = d.syms.state();
-    let src = sources::fields_and(decl, &d.syms, &[("x", &state), ("__ep_v", &d.syms.velocity)]);
+    let src = sources::fields_and(
+        decl,
+        &d.syms,
+        &[("x", &state), ("__ep_v", &d.syms.velocity)],
+    );
     let mut outputs = Vec::new();
     for i in 0..n {
         let r = d.pool.sub(d.legendre.momentum_map[i], d.syms.momentum[i]);

@@ -2,8 +2,8 @@
 //! `symbolic` for the canonical form). Every constructor collects its operands in one pass,
 //! sorts and merges them, and hands the finished node to `Pool::intern`.
 
-use super::pool::{Pool, F_INEXACT};
 use super::node::{Expr, Func, Node, SymbolicError};
+use super::pool::{Pool, F_INEXACT};
 use crate::rational::Rational;
 
 /// Accumulator of one product under construction.

@@ -2,8 +2,8 @@
 //! Jacobian of a right-hand side (n² derivatives sharing subterms) costs about as much as the
 //! distinct subterms, not the tree size.
 
-use super::pool::Pool;
 use super::node::{Expr, Func, Node};
+use super::pool::Pool;
 use crate::rational::Rational;
 
 impl Pool {

@@ -3,8 +3,8 @@
 //! memoizes per node, so a shared DAG costs its number of distinct nodes.
 
 use super::fxhash::FxHashMap;
-use super::pool::Pool;
 use super::node::{Expr, Func, Node};
+use super::pool::Pool;
 use crate::modp;
 
 impl Pool {

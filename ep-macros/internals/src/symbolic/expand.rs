@@ -16,8 +16,8 @@ pub const MAX_EXPANDED_POWER: i32 = 64;
 /// Largest number of pairwise term products in one distribution step.
 pub const MAX_PRODUCT_TERMS: usize = 250_000;
 
-use super::pool::{Pool, F_EXPANDED};
 use super::node::{Expr, Node};
+use super::pool::{Pool, F_EXPANDED};
 use crate::rational::Rational;
 
 impl Pool {

@@ -44,4 +44,3 @@ pub use crate::rational::Rational;
 pub use node::{Expr, Func, Node, SymbolicError};
 pub use pool::Pool;
 pub use zero::{ZeroMethod, ZeroTest, FLOAT_TOLERANCE, FLOAT_TRIALS, MOD_PRIME, MOD_TRIALS};
-

@@ -5,8 +5,8 @@
 
 use std::cmp::Ordering;
 
-use super::pool::Pool;
 use super::node::{Expr, Node};
+use super::pool::Pool;
 use crate::rational::Rational;
 
 /// Natural comparison: runs of digits compare by value, everything else by character.

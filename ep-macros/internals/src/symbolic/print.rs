@@ -6,9 +6,9 @@
 //! Printing walks the expression as a tree: it is meant for formulas a person reads, not for
 //! huge shared DAGs.
 
+use super::node::{Expr, Func, Node};
 use super::order::{factors_in_order, terms_in_order};
 use super::pool::Pool;
-use super::node::{Expr, Func, Node};
 use crate::rational::Rational;
 
 // ==================================================================== Unicode

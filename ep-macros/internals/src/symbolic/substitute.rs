@@ -5,8 +5,8 @@
 use std::collections::BTreeMap;
 
 use super::fxhash::FxHashMap;
-use super::pool::Pool;
 use super::node::{Expr, Node, SymbolicError};
+use super::pool::Pool;
 
 impl Pool {
     /// `e` with every symbol `s` in `map` replaced by `map[s]`, simultaneously (a replacement is

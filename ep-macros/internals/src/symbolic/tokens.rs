@@ -22,8 +22,8 @@ use quote::quote;
 
 use super::cse::build;
 use super::cse::ir::{Ir, Program};
-use super::pool::Pool;
 use super::node::Expr;
+use super::pool::Pool;
 use crate::rational::Rational;
 
 /// `let` statements for the program's temporaries, plus one expression per output.

@@ -30,8 +30,8 @@
 //! number (SplitMix64), so the verdict (and the macro's output) is reproducible and does not
 //! depend on the order in which the pool's nodes were created.
 
-use super::pool::{Pool, F_EXPANDED, F_FUNC, F_INEXACT, F_NEG_SUM};
 use super::node::{Expr, Node};
+use super::pool::{Pool, F_EXPANDED, F_FUNC, F_INEXACT, F_NEG_SUM};
 
 /// The prime of the modular test: the Mersenne prime 2⁶¹ − 1.
 pub const MOD_PRIME: u64 = crate::modp::PRIME;

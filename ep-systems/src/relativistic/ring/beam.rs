@@ -11,7 +11,6 @@
 
 use ep_core::ensemble::{run_ensemble, ExactSum, Reduction, Shard, SplitMix64};
 use ep_core::Error;
-use serde_json::{json, Value};
 
 use super::estimates::{electric_correction, pitch_correction};
 use super::measure::{track_particle, RingConfig, RingUnits};
@@ -76,19 +75,10 @@ impl BeamConfig {
         )
     }
 
-    /// A fingerprint of everything that determines the physics, for checking that partial
-    /// results belong together.
-    pub fn fingerprint(&self) -> Value {
-        let r = &self.ring;
-        json!({
-            "particle": r.particle.name, "mass_mev": r.particle.mass_mev,
-            "charge": r.particle.charge_e, "anomaly": r.particle.anomaly,
-            "field_tesla": r.field_tesla, "radius_m": r.radius_m, "field_index": r.field_index,
-            "turns": r.turns, "model": r.model.name(), "steps_per_turn": r.steps_per_turn,
-            "method": r.method.name(), "rtol": r.rtol,
-            "particles": self.particles, "sigma_delta": self.sigma_delta,
-            "sigma_y": self.sigma_y, "seed": self.seed,
-        })
+    /// A fingerprint of everything that determines the physics (the configuration's debug
+    /// form, which names every field), for checking that partial results belong together.
+    pub fn fingerprint(&self) -> String {
+        format!("{self:?}")
     }
 }
 
@@ -123,46 +113,47 @@ impl Reduction for BeamSums {
     }
 }
 
-const SUM_KEYS: [&str; 4] = ["omega_a", "omega_a_sq", "amplitude_sq", "closed_orbit_sq"];
-
 impl BeamSums {
-    fn sums(&self) -> [&ExactSum; 4] {
-        [
-            &self.omega_a,
-            &self.omega_a_sq,
-            &self.amplitude_sq,
-            &self.closed_orbit_sq,
-        ]
+    /// A one-line text form that [`decode`](Self::decode) reads back exactly:
+    /// `particles:N steps:N evaluations:N omega_a:SUM omega_a_sq:SUM amplitude_sq:SUM
+    /// closed_orbit_sq:SUM` with [`ExactSum::encode`]'s sums.
+    pub fn encode(&self) -> String {
+        format!(
+            "particles:{} steps:{} evaluations:{} omega_a:{} omega_a_sq:{} amplitude_sq:{} closed_orbit_sq:{}",
+            self.particles,
+            self.steps,
+            self.evaluations,
+            self.omega_a.encode(),
+            self.omega_a_sq.encode(),
+            self.amplitude_sq.encode(),
+            self.closed_orbit_sq.encode()
+        )
     }
 
-    fn to_json(&self) -> Value {
-        let mut m = serde_json::Map::new();
-        for (k, s) in SUM_KEYS.iter().zip(self.sums()) {
-            m.insert((*k).into(), s.encode().into());
-        }
-        m.insert("particles".into(), self.particles.into());
-        m.insert("steps".into(), self.steps.into());
-        m.insert("evaluations".into(), self.evaluations.into());
-        Value::Object(m)
-    }
-
-    fn from_json(v: &Value) -> Result<Self, Error> {
-        let bad = |k: &str| Error::invalid("partial result", k.to_string(), "missing or malformed");
-        let sum = |k: &str| {
-            v.get(k)
-                .and_then(Value::as_str)
-                .ok_or_else(|| bad(k))
-                .and_then(ExactSum::decode)
+    /// Read [`encode`](Self::encode)'s form. Errors on anything else.
+    pub fn decode(text: &str) -> Result<Self, Error> {
+        let bad = || Error::invalid("beam sums", text, "is not an encoded BeamSums");
+        let fields: Vec<(&str, &str)> = text
+            .split_whitespace()
+            .map(|f| f.split_once(':').ok_or_else(bad))
+            .collect::<Result<_, _>>()?;
+        let get = |k: &str| {
+            fields
+                .iter()
+                .find(|(name, _)| *name == k)
+                .map(|(_, v)| *v)
+                .ok_or_else(bad)
         };
-        let int = |k: &str| v.get(k).and_then(Value::as_u64).ok_or_else(|| bad(k));
+        let int = |k: &str| get(k)?.parse::<u64>().map_err(|_| bad());
+        let sum = |k: &str| ExactSum::decode(get(k)?);
         Ok(BeamSums {
             particles: int("particles")?,
-            omega_a: sum(SUM_KEYS[0])?,
-            omega_a_sq: sum(SUM_KEYS[1])?,
-            amplitude_sq: sum(SUM_KEYS[2])?,
-            closed_orbit_sq: sum(SUM_KEYS[3])?,
             steps: int("steps")?,
             evaluations: int("evaluations")?,
+            omega_a: sum("omega_a")?,
+            omega_a_sq: sum("omega_a_sq")?,
+            amplitude_sq: sum("amplitude_sq")?,
+            closed_orbit_sq: sum("closed_orbit_sq")?,
         })
     }
 }
@@ -201,66 +192,53 @@ pub fn run_beam_shard(
     )
 }
 
-/// The partial result of a shard, as written to a file by `ep g2 --ring --beam N --shard I/N`.
-pub fn partial_json(config: &BeamConfig, shard: Shard, sums: &BeamSums) -> Value {
-    json!({
-        "ep_partial": "g2-ring-beam",
-        "config": config.fingerprint(),
-        "shard": shard.to_string(),
-        "sums": sums.to_json(),
-    })
+/// The partial result of one shard: what `ep g2 --ring --beam N --shard I/N` writes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamPartial {
+    /// [`BeamConfig::fingerprint`] of the run.
+    pub fingerprint: String,
+    /// The shard.
+    pub shard: Shard,
+    /// Its sums.
+    pub sums: BeamSums,
 }
 
 /// Merge partial results: they must share one configuration and together be shards `1..N` of
-/// one `N`, each once. Returns the configuration fingerprint and the merged sums.
-pub fn merge_partials(parts: &[Value]) -> Result<(Value, BeamSums), Error> {
+/// one `N`, each once. The merged sums are exactly those of the unsharded run.
+pub fn merge_partials(parts: &[BeamPartial]) -> Result<BeamSums, Error> {
     let first = parts
         .first()
         .ok_or_else(|| Error::invalid("merge", "no parts", "give at least one partial result"))?;
-    let config = first.get("config").cloned().unwrap_or(Value::Null);
+    let count = first.shard.count;
     let mut seen: Vec<u64> = Vec::new();
-    let mut count = None;
     let mut total = BeamSums::default();
     for (k, part) in parts.iter().enumerate() {
-        if part.get("ep_partial").and_then(Value::as_str) != Some("g2-ring-beam") {
+        if part.fingerprint != first.fingerprint {
             return Err(Error::invalid(
                 "merge",
-                format!("part {}", k + 1),
-                "is not a g2 beam partial result",
+                format!("part {} (shard {})", k + 1, part.shard),
+                "was run with another configuration than part 1",
             ));
         }
-        if part.get("config") != Some(&config) {
+        if part.shard.count != count {
             return Err(Error::invalid(
                 "merge",
-                format!("part {}", k + 1),
-                "was run with another configuration",
+                part.shard,
+                format!(
+                    "the parts split the beam into different numbers of shards ({count} in part 1)"
+                ),
             ));
         }
-        let shard: Shard = part
-            .get("shard")
-            .and_then(Value::as_str)
-            .ok_or_else(|| Error::invalid("merge", format!("part {}", k + 1), "has no shard"))?
-            .parse()?;
-        if *count.get_or_insert(shard.count) != shard.count {
-            return Err(Error::invalid(
-                "merge",
-                shard,
-                "the parts split the beam into different numbers of shards",
-            ));
+        if seen.contains(&part.shard.index) {
+            return Err(Error::invalid("merge", part.shard, "is given twice"));
         }
-        if seen.contains(&shard.index) {
-            return Err(Error::invalid("merge", shard, "is given twice"));
-        }
-        seen.push(shard.index);
-        total.merge(BeamSums::from_json(
-            part.get("sums").unwrap_or(&Value::Null),
-        )?);
+        seen.push(part.shard.index);
+        total.merge(part.sums.clone());
     }
-    let n = count.unwrap_or(1);
-    if seen.len() as u64 != n {
-        let missing: Vec<String> = (1..=n)
+    if seen.len() as u64 != count {
+        let missing: Vec<String> = (1..=count)
             .filter(|i| !seen.contains(i))
-            .map(|i| format!("{i}/{n}"))
+            .map(|i| format!("{i}/{count}"))
             .collect();
         return Err(Error::invalid(
             "merge",
@@ -268,12 +246,41 @@ pub fn merge_partials(parts: &[Value]) -> Result<(Value, BeamSums), Error> {
             "every shard must be given",
         ));
     }
-    Ok((config, total))
+    Ok(total)
 }
 
-/// The beam's result from its merged sums (the same numbers for a whole run and for merged
-/// shards): `f_a_hz` is the beam mean, the corrections the estimates from the sampled moments.
-pub fn beam_result(config: &BeamConfig, sums: &BeamSums) -> Result<Value, Error> {
+/// A beam's result, from its (merged) sums: the same numbers for a whole run and for merged
+/// shards.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamResult {
+    /// Particles tracked.
+    pub particles: u64,
+    /// The beam-mean `f_a`, Hz.
+    pub f_a_hz: f64,
+    /// `a e B0 / (2 pi m)`, Hz.
+    pub f_a_theory_hz: f64,
+    /// RMS spread of the particles' `f_a`, Hz.
+    pub f_a_spread_hz: f64,
+    /// `1 - f_a / f_a_theory`.
+    pub measured_shift: f64,
+    /// `C_p = n <A^2> / (4 R0^2)` from the sampled amplitudes.
+    pub pitch_correction: f64,
+    /// `C_e = 2 n (1 - n) beta^2 <rho_e^2> / R0^2` from the sampled closed orbits.
+    pub electric_correction: f64,
+    /// `B0`, tesla.
+    pub field_tesla: f64,
+    /// `R0`, metres.
+    pub radius_m: f64,
+    /// Particles times turns.
+    pub particle_turns: u64,
+    /// Integration steps, all particles.
+    pub steps: u64,
+    /// Right-hand-side evaluations, all particles.
+    pub evaluations: u64,
+}
+
+/// The beam's result from its merged sums.
+pub fn beam_result(config: &BeamConfig, sums: &BeamSums) -> Result<BeamResult, Error> {
     let units = RingUnits::new(&config.ring)?;
     let ring = &units.ring;
     let n = sums.particles as f64;
@@ -286,25 +293,18 @@ pub fn beam_result(config: &BeamConfig, sums: &BeamSums) -> Result<Value, Error>
     let beta = ring.magic_momentum() / ring.gamma_magic;
     let amplitude_rms = (sums.amplitude_sq.value() / n).sqrt();
     let rho_rms = (sums.closed_orbit_sq.value() / n).sqrt();
-    Ok(json!({
-        "particle": config.ring.particle.name,
-        "model": config.ring.model.name(),
-        "particles": sums.particles,
-        "seed": config.seed,
-        "sigma_delta": config.sigma_delta,
-        "sigma_y_m": config.sigma_y,
-        "field_tesla": units.field_tesla,
-        "radius_m": radius * units.length_m,
-        "field_index": config.ring.field_index,
-        "turns": config.ring.turns,
-        "f_a_hz": f_a_hz,
-        "f_a_theory_hz": f_a_theory_hz,
-        "f_a_spread_hz": spread * units.omega0 / tau,
-        "measured_shift": 1.0 - f_a_hz / f_a_theory_hz,
-        "pitch_correction": pitch_correction(config.ring.field_index, amplitude_rms, radius),
-        "electric_correction": electric_correction(config.ring.field_index, beta, rho_rms, radius),
-        "particle_turns": sums.particles * config.ring.turns as u64,
-        "steps": sums.steps,
-        "evaluations": sums.evaluations,
-    }))
+    Ok(BeamResult {
+        particles: sums.particles,
+        f_a_hz,
+        f_a_theory_hz,
+        f_a_spread_hz: spread * units.omega0 / tau,
+        measured_shift: 1.0 - f_a_hz / f_a_theory_hz,
+        pitch_correction: pitch_correction(config.ring.field_index, amplitude_rms, radius),
+        electric_correction: electric_correction(config.ring.field_index, beta, rho_rms, radius),
+        field_tesla: units.field_tesla,
+        radius_m: radius * units.length_m,
+        particle_turns: sums.particles * config.ring.turns as u64,
+        steps: sums.steps,
+        evaluations: sums.evaluations,
+    })
 }

@@ -7,7 +7,6 @@
 //! corrections of [`super::estimates`] it should fall short of it by.
 
 use ep_core::{Error, Method};
-use serde_json::{json, Value};
 
 use crate::relativistic::bmt::Bmt;
 use crate::relativistic::charged::ChargedSpinningParticle;
@@ -183,37 +182,6 @@ pub struct RingResult {
     pub turns: usize,
     /// The tracker's output (natural units) with the integrator's counters.
     pub tracked: Tracked,
-}
-
-impl RingResult {
-    /// The result as JSON (keys `f_a_hz`, `f_a_theory_hz`, `pitch_correction`,
-    /// `electric_correction` are pinned).
-    pub fn to_json_value(&self) -> Value {
-        json!({
-            "particle": self.particle,
-            "model": self.model.name(),
-            "gamma": self.gamma,
-            "field_tesla": self.field_tesla,
-            "radius_m": self.radius_m,
-            "field_index": self.field_index,
-            "momentum_offset": self.momentum_offset,
-            "vertical_amplitude_m": self.vertical_amplitude_m,
-            "radial_amplitude_m": self.radial_amplitude_m,
-            "closed_orbit_m": self.closed_orbit_m,
-            "f_a_hz": self.f_a_hz,
-            "f_a_theory_hz": self.f_a_theory_hz,
-            "measured_shift": self.measured_shift,
-            "pitch_correction": self.pitch_correction,
-            "electric_correction": self.electric_correction,
-            "tune_radial": self.tune_radial,
-            "tune_vertical": self.tune_vertical,
-            "tune_radial_theory": self.tunes_theory.0,
-            "tune_vertical_theory": self.tunes_theory.1,
-            "turns": self.turns,
-            "steps": self.tracked.stats.steps,
-            "evaluations": self.tracked.stats.evaluations,
-        })
-    }
 }
 
 /// Track one particle of `config` through the ring (see the [module docs](self)).

@@ -19,7 +19,9 @@ pub mod particle;
 pub mod track;
 pub mod window;
 
-pub use beam::{beam_result, merge_partials, partial_json, run_beam_shard, BeamConfig, BeamSums};
+pub use beam::{
+    beam_result, merge_partials, run_beam_shard, BeamConfig, BeamPartial, BeamResult, BeamSums,
+};
 pub use field::RingField;
 pub use lattice::Ring;
 pub use measure::{run, RingConfig, RingResult};

@@ -115,5 +115,4 @@ impl Program {
             .map(|i| live[i] && !self.ir[i].is_leaf() && (uses[i] >= 2 || forced[i]))
             .collect()
     }
-
 }

@@ -89,4 +89,3 @@ pub(in crate::symbolic) fn build(pool: &Pool, outputs: &[Expr]) -> (Vec<Ir>, Vec
     b.factor_sums(&roots);
     rebuild(&b.ir, &roots)
 }
-
