@@ -51,6 +51,16 @@ pub enum Command {
     Stability(StabilityArgs),
     /// The anomalous spin precession of a charged particle in a uniform magnetic field (g-2).
     G2(G2Args),
+    /// Merge the partial results of `ep g2 --ring --beam N --shard I/N` into the full beam's.
+    Merge(MergeArgs),
+}
+
+/// `ep merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The partial-result files (JSON), one per shard, in any order.
+    #[arg(value_name = "PARTS", required = true)]
+    pub parts: Vec<PathBuf>,
 }
 
 /// `ep g2`.
@@ -68,9 +78,9 @@ pub struct G2Args {
     /// Override the anomaly a = (g - 2) / 2.
     #[arg(long, value_name = "A")]
     pub anomaly: Option<f64>,
-    /// The magnetic field, in tesla.
+    /// The magnetic field, in tesla (required without --ring; with --ring 1.4513 by default).
     #[arg(long, value_name = "B_TESLA")]
-    pub field: f64,
+    pub field: Option<f64>,
     /// The Lorentz factor.
     #[arg(long, value_name = "G", conflicts_with = "magic")]
     pub gamma: Option<f64>,
@@ -86,6 +96,68 @@ pub struct G2Args {
     /// One JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// The storage ring: uniform vertical B0 and a continuous electrostatic quadrupole.
+    #[command(flatten)]
+    pub ring: RingArgs,
+}
+
+/// The `--ring` options of `ep g2`.
+#[derive(Debug, Args)]
+pub struct RingArgs {
+    /// Track in the storage ring (needs --magic).
+    #[arg(long)]
+    pub ring: bool,
+    /// The field index n of the quadrupole.
+    #[arg(
+        long = "n",
+        value_name = "N",
+        default_value_t = 0.108,
+        requires = "ring"
+    )]
+    pub field_index: f64,
+    /// The nominal radius R0 in metres (B0 then follows from the magic momentum).
+    #[arg(long, value_name = "R0", requires = "ring", conflicts_with = "field")]
+    pub radius: Option<f64>,
+    /// Vertical betatron amplitude, metres.
+    #[arg(
+        long,
+        value_name = "A_METRES",
+        default_value_t = 0.0,
+        requires = "ring"
+    )]
+    pub vertical_amplitude: f64,
+    /// Radial betatron amplitude about the closed orbit, metres.
+    #[arg(
+        long,
+        value_name = "A_METRES",
+        default_value_t = 0.0,
+        requires = "ring"
+    )]
+    pub radial_amplitude: f64,
+    /// Momentum offset dp/p (the particle starts on its closed orbit).
+    #[arg(long, value_name = "DELTA", default_value_t = 0.0, requires = "ring")]
+    pub momentum_offset: f64,
+    /// Turns tracked (the f_a window).
+    #[arg(long, value_name = "K", default_value_t = 200, requires = "ring")]
+    pub turns: usize,
+    /// Track a sampled beam of N particles instead of one.
+    #[arg(long, value_name = "N", requires = "ring")]
+    pub beam: Option<u64>,
+    /// RMS momentum offset of the beam.
+    #[arg(long, value_name = "S", default_value_t = 0.0, requires = "beam")]
+    pub sigma_delta: f64,
+    /// RMS height of the beam, metres.
+    #[arg(long, value_name = "S", default_value_t = 0.0, requires = "beam")]
+    pub sigma_y: f64,
+    /// Sampling seed.
+    #[arg(long, value_name = "K", default_value_t = 1, requires = "beam")]
+    pub seed: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "T", requires = "beam")]
+    pub threads: Option<usize>,
+    /// Run only shard I of N and print its partial result (for `ep merge`).
+    #[arg(long, value_name = "I/N", requires = "beam")]
+    pub shard: Option<String>,
 }
 
 /// `ep demo`.

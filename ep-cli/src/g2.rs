@@ -23,6 +23,12 @@ pub fn run(args: &G2Args) -> Result<(), CliError> {
     if let Some(a) = args.anomaly {
         particle.anomaly = a;
     }
+    if args.ring.ring {
+        return crate::g2_ring::run(args, particle);
+    }
+    let field = args
+        .field
+        .ok_or_else(|| CliError::usage("give --field B_TESLA (or --ring)".to_string()))?;
     let energy = match (args.gamma, args.magic) {
         (Some(g), false) => Energy::Gamma(g),
         (None, true) => Energy::Magic,
@@ -35,7 +41,7 @@ pub fn run(args: &G2Args) -> Result<(), CliError> {
     };
     let model: G2Model = args.model.parse()?;
     let result = g2::run(
-        &G2Config::new(particle, args.field, energy)
+        &G2Config::new(particle, field, energy)
             .model(model)
             .periods(args.periods),
     )?;

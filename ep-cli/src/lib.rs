@@ -19,14 +19,17 @@
 pub mod console;
 
 pub mod args;
+pub mod beam_json;
 pub mod declared_system;
 pub mod demo;
 pub mod equations;
 pub mod errors;
 pub mod figure;
 pub mod g2;
+pub mod g2_ring;
 pub mod integrate;
 pub mod list;
+pub mod merge;
 pub mod nutation;
 pub mod output;
 pub mod plot;
@@ -113,6 +116,7 @@ where
         Some(Command::Simulate(a)) => simulate::run(a, quiet),
         Some(Command::Stability(a)) => stability::run(a),
         Some(Command::G2(a)) => g2::run(a),
+        Some(Command::Merge(a)) => merge::run(a),
     }
 }
 

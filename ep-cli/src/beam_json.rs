@@ -1,0 +1,161 @@
+//! The JSON of the ring measurements: results, and the partial results of beam shards that
+//! `ep merge` reads back (they carry the beam's configuration so the merge can check it and
+//! compute the result).
+
+use ep_core::ensemble::Shard;
+use ep_core::Method;
+use ep_systems::relativistic::g2::{G2Model, Particle};
+use ep_systems::relativistic::ring::{
+    BeamConfig, BeamPartial, BeamResult, BeamSums, RingConfig, RingResult,
+};
+use serde_json::{json, Value};
+
+use crate::errors::CliError;
+
+/// The marker of a partial-result file.
+pub const PARTIAL_KIND: &str = "ep g2 --ring --beam partial result";
+
+/// One particle's ring result (keys `f_a_hz`, `f_a_theory_hz`, `pitch_correction`,
+/// `electric_correction` pinned).
+pub fn ring_result_json(r: &RingResult) -> Value {
+    json!({
+        "particle": r.particle,
+        "model": r.model.name(),
+        "gamma": r.gamma,
+        "field_tesla": r.field_tesla,
+        "radius_m": r.radius_m,
+        "field_index": r.field_index,
+        "momentum_offset": r.momentum_offset,
+        "vertical_amplitude_m": r.vertical_amplitude_m,
+        "radial_amplitude_m": r.radial_amplitude_m,
+        "closed_orbit_m": r.closed_orbit_m,
+        "f_a_hz": r.f_a_hz,
+        "f_a_theory_hz": r.f_a_theory_hz,
+        "measured_shift": r.measured_shift,
+        "pitch_correction": r.pitch_correction,
+        "electric_correction": r.electric_correction,
+        "tune_radial": r.tune_radial,
+        "tune_vertical": r.tune_vertical,
+        "tune_radial_theory": r.tunes_theory.0,
+        "tune_vertical_theory": r.tunes_theory.1,
+        "turns": r.turns,
+        "steps": r.tracked.stats.steps,
+        "evaluations": r.tracked.stats.evaluations,
+    })
+}
+
+/// A beam's result (the same keys for a whole run and for `ep merge`).
+pub fn beam_result_json(config: &BeamConfig, r: &BeamResult) -> Value {
+    json!({
+        "particle": config.ring.particle.name,
+        "model": config.ring.model.name(),
+        "particles": r.particles,
+        "seed": config.seed,
+        "sigma_delta": config.sigma_delta,
+        "sigma_y_m": config.sigma_y,
+        "field_tesla": r.field_tesla,
+        "radius_m": r.radius_m,
+        "field_index": config.ring.field_index,
+        "turns": config.ring.turns,
+        "f_a_hz": r.f_a_hz,
+        "f_a_theory_hz": r.f_a_theory_hz,
+        "f_a_spread_hz": r.f_a_spread_hz,
+        "measured_shift": r.measured_shift,
+        "pitch_correction": r.pitch_correction,
+        "electric_correction": r.electric_correction,
+        "particle_turns": r.particle_turns,
+        "steps": r.steps,
+        "evaluations": r.evaluations,
+    })
+}
+
+/// The configuration as JSON (every number round-trips exactly through serde_json).
+pub fn beam_config_json(c: &BeamConfig) -> Value {
+    let r = &c.ring;
+    json!({
+        "particle": r.particle.name, "mass_mev": r.particle.mass_mev,
+        "charge": r.particle.charge_e, "anomaly": r.particle.anomaly,
+        "field_tesla": r.field_tesla, "radius_m": r.radius_m, "field_index": r.field_index,
+        "turns": r.turns, "model": r.model.name(), "steps_per_turn": r.steps_per_turn,
+        "method": r.method.name(), "rtol": r.rtol,
+        "particles": c.particles, "sigma_delta": c.sigma_delta, "sigma_y": c.sigma_y,
+        "seed": c.seed,
+    })
+}
+
+fn bad(what: &str) -> CliError {
+    CliError::usage(format!(
+        "not a partial result of `ep g2 --ring --beam`: {what}"
+    ))
+}
+
+fn number(v: &Value, key: &str) -> Result<f64, CliError> {
+    v.get(key).and_then(Value::as_f64).ok_or_else(|| bad(key))
+}
+
+fn integer(v: &Value, key: &str) -> Result<u64, CliError> {
+    v.get(key).and_then(Value::as_u64).ok_or_else(|| bad(key))
+}
+
+fn text<'a>(v: &'a Value, key: &str) -> Result<&'a str, CliError> {
+    v.get(key).and_then(Value::as_str).ok_or_else(|| bad(key))
+}
+
+/// Read [`beam_config_json`] back.
+pub fn beam_config_from_json(v: &Value) -> Result<BeamConfig, CliError> {
+    let particle = Particle {
+        name: text(v, "particle")?.to_string(),
+        mass_mev: number(v, "mass_mev")?,
+        charge_e: number(v, "charge")?,
+        anomaly: number(v, "anomaly")?,
+    };
+    let model: G2Model = text(v, "model")?.parse()?;
+    let method: Method = text(v, "method")?.parse()?;
+    let mut ring = RingConfig::new(particle);
+    ring.field_tesla = number(v, "field_tesla")?;
+    ring.radius_m = v.get("radius_m").and_then(Value::as_f64);
+    ring.field_index = number(v, "field_index")?;
+    ring.turns = integer(v, "turns")? as usize;
+    ring.model = model;
+    ring.steps_per_turn = v
+        .get("steps_per_turn")
+        .and_then(Value::as_u64)
+        .map(|s| s as usize);
+    ring.method = method;
+    ring.rtol = number(v, "rtol")?;
+    Ok(BeamConfig {
+        ring,
+        particles: integer(v, "particles")?,
+        sigma_delta: number(v, "sigma_delta")?,
+        sigma_y: number(v, "sigma_y")?,
+        seed: integer(v, "seed")?,
+    })
+}
+
+/// A shard's partial result.
+pub fn partial_json(config: &BeamConfig, shard: Shard, sums: &BeamSums) -> Value {
+    json!({
+        "kind": PARTIAL_KIND,
+        "config": beam_config_json(config),
+        "shard": shard.to_string(),
+        "sums": sums.encode(),
+    })
+}
+
+/// Read a partial result back: the configuration and the shard's part.
+pub fn partial_from_json(v: &Value) -> Result<(BeamConfig, BeamPartial), CliError> {
+    if v.get("kind").and_then(Value::as_str) != Some(PARTIAL_KIND) {
+        return Err(bad("no `kind` marker"));
+    }
+    let config = beam_config_from_json(v.get("config").ok_or_else(|| bad("config"))?)?;
+    let shard: Shard = text(v, "shard")?.parse()?;
+    let sums = BeamSums::decode(text(v, "sums")?)?;
+    Ok((
+        config.clone(),
+        BeamPartial {
+            fingerprint: config.fingerprint(),
+            shard,
+            sums,
+        },
+    ))
+}
