@@ -29,6 +29,7 @@ const CURRENT_MAJORS: &[(&str, &str)] = &[
     ("proc-macro2", "1"),
     ("proptest", "1"),
     ("quote", "1"),
+    ("rayon", "1"),
     ("serde_json", "1"),
     ("syn", "3"),
     ("thiserror", "2"),
@@ -253,8 +254,9 @@ const MANIFESTS: [(&str, &str); 4] = [
 /// indicatif, serde_json) lives in `ep-cli`.
 const ALLOWED_EXTERNAL: [(&str, &[&str]); 4] = [
     ("ep-systems", &[]),
-    // Linear algebra for the states and Jacobians; the error enum's derive.
-    ("ep-core", &["nalgebra", "thiserror"]),
+    // Linear algebra for the states and Jacobians; the error enum's derive; the thread pool of
+    // the beam ensembles (ensemble.rs).
+    ("ep-core", &["nalgebra", "rayon", "thiserror"]),
     // The proc-macro entry point hands token streams to the engine.
     ("ep-macros", &["proc-macro2"]),
     // The engine parses the declaration and emits tokens.
