@@ -79,7 +79,7 @@ impl BeamParticle {
         let gamma = gamma_e
             + ring.charge
                 * (f.potential(ring.radius() + rho_e, 0.0, 0.0) - f.potential(r, self.y, 0.0));
-        if !(gamma > 1.0) {
+        if gamma.is_nan() || gamma <= 1.0 {
             return Err(Error::invalid(
                 "betatron amplitude",
                 format!("x {}, y {}", self.x, self.y),
