@@ -76,17 +76,14 @@ impl Rational {
     /// `num / den` (`den != 0`) reduced, small if it fits.
     fn small_or_big(num: i128, den: i128) -> Rational {
         let g = gcd(num, den);
-        match (i128::try_from(g), den < 0) {
-            (Ok(g), negative) => {
-                let (n, d) = (num / g, den / g);
-                if !negative {
-                    return Rational { num: n, den: d };
-                }
-                if let (Some(n), Some(d)) = (n.checked_neg(), d.checked_neg()) {
-                    return Rational { num: n, den: d };
-                }
+        if let Ok(g) = i128::try_from(g) {
+            let (n, d) = (num / g, den / g);
+            if d > 0 {
+                return Rational { num: n, den: d };
             }
-            _ => {}
+            if let (Some(n), Some(d)) = (n.checked_neg(), d.checked_neg()) {
+                return Rational { num: n, den: d };
+            }
         }
         Rational::from_big(BigInt::from(num), BigInt::from(den))
     }
