@@ -2,12 +2,12 @@
 //!
 //! - `impl ::ep_core::LiePoisson<N>`: `rhs`, `jacobian`, `energy`, `conserved`, `velocity`, ...,
 //!   each straight-line `f64` arithmetic after common-subexpression elimination, allocating
-//!   nothing in `rhs` and `jacobian` ([`regular`](mod@regular));
+//!   nothing in `rhs` and `jacobian` (`regular.rs`);
 //! - `impl ::ep_core::EulerPoincare<N>`: the metadata and direct evaluations of the declared `l`;
 //! - for a velocity solved at run time, two hidden inherent methods (the Legendre residual with
-//!   its Hessian, and the Newton solve) ([`velocity`](mod@velocity));
+//!   its Hessian, and the Newton solve) (`velocity.rs`);
 //! - for a first-order Lagrangian, `impl ::ep_core::FirstOrder<A, D>` instead
-//!   ([`first_order`](mod@first_order));
+//!   (`first_order.rs`);
 //! - unless `self_tests = false`, a `#[cfg(test)]` module checking the generated code.
 //!
 //! Generated code names only `::ep_core::...` paths, and binds only the symbols it uses, in

@@ -6,7 +6,7 @@ use std::fmt;
 
 use crate::rational::Rational;
 
-/// Handle to a hash-consed node in a [`Pool`]. Cheap to copy; within one pool, equal handles
+/// Handle to a hash-consed node in a [`Pool`](super::Pool). Cheap to copy; within one pool, equal handles
 /// ⇔ structurally equal canonical expressions. `Ord` (creation order) is the canonical order of
 /// terms inside sums and factors inside products; printing uses its own name-based order.
 #[derive(Copy, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
@@ -71,7 +71,7 @@ pub enum Node {
     /// `Σ coeff·term`: flattened, terms sorted by handle, like terms collected, coefficients
     /// nonzero; at least two terms, or one term (not `1`) with a coefficient ≠ 1. The constant
     /// is the coefficient of the term `1` (the node `Num(1)`), which then comes first; use
-    /// [`Pool::split_constant`] to get it apart.
+    /// [`Pool::split_constant`](super::Pool::split_constant) to get it apart.
     Add(Vec<(Rational, Expr)>),
     /// `Π base^exponent` with nonzero integer exponents, flattened, sorted by base, collected;
     /// at least two factors or one factor with exponent ≠ 1.

@@ -1,10 +1,10 @@
 //! Spin tracking in a storage ring (issue 17): the pinned ring field ([`RingField`]), the ring's
 //! closed orbits and linear tunes ([`Ring`]), the initial conditions a beam physicist gives
-//! ([`BeamParticle`]), the tracking and its streaming reduction ([`track`]), the analytic
+//! ([`BeamParticle`]), the tracking and its streaming reduction ([`track`](mod@track)), the analytic
 //! beam-dynamics corrections ([`estimates`]) and the measurement in SI units ([`run`]).
 //!
 //! Models: [`crate::relativistic::Bmt`] and the seed's particle
-//! [`crate::relativistic::ChargedSpinningParticle`] take the ring as an [`ExternalField`]
+//! [`crate::relativistic::ChargedSpinningParticle`] take the ring as an [`ExternalField`](crate::relativistic::ExternalField)
 //! (`crate::relativistic::ExternalField`) with exact gradients. The fully reduced model
 //! (`crate::spinning::ReducedChargedParticle`) is a system on the Poincaré algebra that only
 //! exists for a homogeneous field (the reduction uses the field's invariance under
