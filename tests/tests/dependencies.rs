@@ -259,8 +259,19 @@ const ALLOWED_EXTERNAL: [(&str, &[&str]); 4] = [
     ("ep-core", &["nalgebra", "rayon", "thiserror"]),
     // The proc-macro entry point hands token streams to the engine.
     ("ep-macros", &["proc-macro2"]),
-    // The engine parses the declaration and emits tokens.
-    ("ep-macros-internals", &["proc-macro2", "quote", "syn"]),
+    // The engine parses the declaration and emits tokens; exact rationals of any size fall
+    // back from i128 to num-bigint (with its integer and trait crates, which it pulls anyway).
+    (
+        "ep-macros-internals",
+        &[
+            "num-bigint",
+            "num-integer",
+            "num-traits",
+            "proc-macro2",
+            "quote",
+            "syn",
+        ],
+    ),
 ];
 
 /// The names under `[workspace.dependencies]` that are the workspace's own crates (`path = ...`).
