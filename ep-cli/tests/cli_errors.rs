@@ -337,7 +337,7 @@ fn negative_values_domains_and_budgets() {
             "1e5",
         ],
         1,
-        &["exceeded 100000 steps", "raise --max-steps"],
+        &["exceeded max_steps = 100000 steps", "raise --max-steps"],
     );
     fails(
         &[
