@@ -4,7 +4,7 @@
 
 mod cli_support;
 
-use cli_support::{ep, scratch, stderr};
+use cli_support::{ep, json, scratch, stderr};
 
 /// Run `ep args`, expect exit status `code`, empty stdout and exactly one stderr line
 /// containing every `hint`.
@@ -241,10 +241,29 @@ fn unwritable_or_misnamed_outputs_fail_before_the_run() {
 fn negative_values_domains_and_budgets() {
     // Negative numbers reach the value parsers (not "unexpected argument '-1'") and are judged
     // by the domain of what they set.
+    // A negative field is the field reversed (along -z): the anomalous precession has the same
+    // rate a e |B| / 2 pi m (Jackson 11.11) in the other sense. Compared with the +1.45 T run,
+    // an independent run of the same physics; zero is no field at all and is refused.
+    let reversed = json(&["g2", "--field", "-1.45", "--magic", "--json"]);
+    let forward = json(&["g2", "--field", "1.45", "--magic", "--json"]);
+    let rate = |v: &serde_json::Value, key: &str| v[key].as_f64().expect("a number");
+    let (f_rev, f_fwd) = (rate(&reversed, "f_a_hz"), rate(&forward, "f_a_hz"));
+    assert!(
+        (f_rev - f_fwd).abs() <= 1e-9 * f_fwd,
+        "{f_rev} against {f_fwd}"
+    );
+    let (w_rev, w_fwd) = (
+        rate(&reversed, "omega_a_rad_s"),
+        rate(&forward, "omega_a_rad_s"),
+    );
+    assert!(
+        w_rev * w_fwd < 0.0,
+        "the sense reverses: {w_rev} against {w_fwd}"
+    );
     fails(
-        &["g2", "--field", "-1.45", "--magic"],
+        &["g2", "--field", "0", "--magic"],
         2,
-        &["`field` = -1.45", "> 0"],
+        &["`field` = 0", "nonzero"],
     );
     fails(
         &["g2", "--field", "1.45", "--magic", "--anomaly", "-0.5"],

@@ -63,7 +63,7 @@ fn bad_g2_input_is_one_line_and_status_2() {
     for args in [
         &["g2", "--particle", "tauon", "--field", "1", "--magic"][..],
         &["g2", "--field", "1"][..],
-        &["g2", "--field", "-1", "--magic"][..],
+        &["g2", "--field", "0", "--magic"][..],
         &["g2", "--field", "1", "--magic", "--model", "dirac"][..],
     ] {
         let o = ep(args);

@@ -176,7 +176,8 @@ impl FromStr for G2Model {
 pub struct G2Config {
     /// The particle.
     pub particle: Particle,
-    /// The magnetic field in tesla (`> 0`, along `+z`).
+    /// The magnetic field in tesla along `+z` (nonzero; a negative value is the field
+    /// reversed, along `-z`: the same |f_a|, the precession in the other sense).
     pub field_tesla: f64,
     /// The beam energy.
     pub energy: Energy,
@@ -359,10 +360,17 @@ pub fn uniform_b_plan(
 pub fn run(config: &G2Config) -> Result<G2Result, Error> {
     let p = &config.particle;
     p.validate()?;
-    let b = config.field_tesla;
-    if !(b.is_finite() && b > 0.0) {
-        return Err(Error::invalid("field", b, "must be finite and > 0 (tesla)"));
+    let b_signed = config.field_tesla;
+    if !(b_signed.is_finite() && b_signed != 0.0) {
+        return Err(Error::invalid(
+            "field",
+            b_signed,
+            "must be finite and nonzero (tesla; negative: the field reversed, along -z)",
+        ));
     }
+    // The field is along +z or, for a negative value, -z: the dynamics in units of the
+    // cyclotron frequency of |B| depend on its direction only.
+    let (b, along) = (b_signed.abs(), b_signed.signum());
     let gamma = match config.energy {
         Energy::Gamma(g) => g,
         Energy::Magic => p.magic_gamma()?,
@@ -389,7 +397,7 @@ pub fn run(config: &G2Config) -> Result<G2Result, Error> {
     let e_nat = p.charge_e.signum();
     let a = p.anomaly;
     let plan = uniform_b_plan(a, gamma, 1.0, config.periods, config.steps_per_turn)?;
-    let field = UniformField::magnetic(Vector3::z());
+    let field = UniformField::magnetic(Vector3::z() * along);
     let origin = Vector4::zeros();
     let velocity = Vector3::x() * (gamma * gamma - 1.0).sqrt();
     let spin = Vector3::x();
@@ -428,21 +436,21 @@ pub fn run(config: &G2Config) -> Result<G2Result, Error> {
             turn[(3, 3)] = 0.0;
             turn[(1, 3)] = 1.0;
             turn[(3, 1)] = -1.0;
-            let f = field_tensor([0.0; 3], [0.0, 0.0, 1.0]);
+            let f = field_tensor([0.0; 3], [0.0, 0.0, along]);
             let x0 = flow.initial_state(&f, &(boost * turn), &origin)?;
             (measure_precession(&flow, x0, &plan)?, lambda)
         }
     };
     let tau = std::f64::consts::TAU;
     let omega_a = m.omega_a * omega0;
-    let omega_a_theory = -e_nat * a * omega0;
+    let omega_a_theory = -e_nat * along * a * omega0;
     let f_a_hz = omega_a.abs() / tau;
     let f_a_theory_hz = omega_a_theory.abs() / tau;
     Ok(G2Result {
         particle: p.name.clone(),
         model: config.model,
         gamma,
-        field_tesla: b,
+        field_tesla: b_signed,
         f_a_hz,
         f_a_theory_hz,
         omega_a_rad_s: omega_a,
