@@ -19,6 +19,7 @@ Examples:
   ep simulate lagrange-top --set i3=0.6 --t-end 30 --plot top.svg --out top.csv
   ep simulate free-rigid-body --method implicit-midpoint --dt 0.1 --json
   ep stability free-rigid-body --equilibrium axis=2,spin=1
+  ep section heavy-top --plane g3=0 --direction rising --count 2000 --axes g1,p3 --plot section.svg --out section.csv
   ep stability lagrange-top --set i1=1 --set i3=0.5 --set m=1 --set g=1 --set l=1 --sweep spin=0..10
 
 Exit status: 0 success, 2 bad input (one line on stderr), 1 a run that failed numerically.";
@@ -51,6 +52,8 @@ pub enum Command {
     Stability(StabilityArgs),
     /// The anomalous spin precession of a charged particle in a uniform magnetic field (g-2).
     G2(G2Args),
+    /// A Poincaré section: many orbits on one energy surface, their crossings of a plane.
+    Section(SectionArgs),
     /// Merge the partial results of `ep g2 --ring --beam N --shard I/N` into the full beam's.
     Merge(MergeArgs),
 }
@@ -249,6 +252,104 @@ pub struct SimulateArgs {
 
     /// Print one JSON object on stdout (keys: system, method, t_end, state_names, final_state,
     /// max_energy_deviation, max_invariant_deviation, steps, wall_time_s, ...).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Which crossings of the plane `ep section` keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum DirectionArg {
+    /// The plane's coordinate increasing.
+    Rising,
+    /// Decreasing.
+    Falling,
+    /// Either way.
+    Both,
+}
+
+/// `ep section`.
+#[derive(Debug, Args)]
+pub struct SectionArgs {
+    /// The system (see `ep list`); a declared one, whose generated energy and invariants fix
+    /// the surface.
+    pub system: String,
+
+    /// The plane: a state component and its value, e.g. `g3=0`.
+    #[arg(long, value_name = "NAME=VALUE", value_parser = values::assignment, allow_hyphen_values = true)]
+    pub plane: (String, f64),
+
+    /// Which crossings count.
+    #[arg(long, value_enum, default_value = "rising")]
+    pub direction: DirectionArg,
+
+    /// Crossings to collect in all.
+    #[arg(long, value_name = "N", value_parser = values::count, default_value = "2000", allow_hyphen_values = true)]
+    pub count: usize,
+
+    /// Orbits (initial conditions) the crossings are spread over.
+    #[arg(long, value_name = "K", value_parser = values::count, default_value = "40", allow_hyphen_values = true)]
+    pub orbits: usize,
+
+    /// The energy surface [default: the energy of the base state].
+    #[arg(long, value_name = "E", value_parser = values::number, allow_hyphen_values = true)]
+    pub energy: Option<f64>,
+
+    /// The base state the initial conditions scatter about; it fixes the invariants
+    /// (Casimirs) shared by every orbit [default: the system's default state].
+    #[arg(long, value_name = "V1,V2,...", value_parser = state_values, allow_hyphen_values = true)]
+    pub state: Option<StateValues>,
+
+    /// The scatter about the base state, relative to its size.
+    #[arg(long, value_name = "S", value_parser = values::positive, default_value = "0.3", allow_hyphen_values = true)]
+    pub spread: f64,
+
+    /// The seed of the scatter.
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub seed: u64,
+
+    /// The longest time one orbit is followed [default: 100 times the system's run length].
+    #[arg(long, value_name = "T", value_parser = values::positive, allow_hyphen_values = true)]
+    pub t_max: Option<f64>,
+
+    /// The two state components plotted, e.g. `p1,p2` [default: the first two besides the
+    /// plane's].
+    #[arg(long, value_name = "X,Y", value_parser = values::name_pair)]
+    pub axes: Option<(String, String)>,
+
+    /// Set a parameter of the system (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = values::assignment, allow_hyphen_values = true)]
+    pub set: Vec<(String, f64)>,
+
+    /// Method [default: per system].
+    #[arg(long, value_name = "M", value_parser = values::method)]
+    pub method: Option<Method>,
+
+    /// Step size (the first step for dopri5 and dop853) [default: per system].
+    #[arg(long, value_name = "H", value_parser = values::positive, allow_hyphen_values = true)]
+    pub dt: Option<f64>,
+
+    /// Relative tolerance of dopri5 and dop853 [default: 1e-10].
+    #[arg(long, value_name = "R", value_parser = values::positive, allow_hyphen_values = true)]
+    pub rtol: Option<f64>,
+
+    /// Absolute tolerance of dopri5 and dop853 [default: 1e-12].
+    #[arg(long, value_name = "A", value_parser = values::positive, allow_hyphen_values = true)]
+    pub atol: Option<f64>,
+
+    /// Most steps all orbits together may take [default: per system].
+    #[arg(long, value_name = "N", value_parser = values::count, allow_hyphen_values = true)]
+    pub max_steps: Option<usize>,
+
+    /// Write the crossings as CSV: orbit, t, the state.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+
+    /// Write the section as an SVG scatter plot, one colour per orbit.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+
+    /// Print one JSON object on stdout (keys: system, plane, direction, energy, invariants,
+    /// points, orbits, short_orbits, energy_drift, steps, wall_time_s).
     #[arg(long)]
     pub json: bool,
 }

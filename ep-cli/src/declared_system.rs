@@ -12,9 +12,11 @@ use crate::figure::Panel;
 use crate::integrate::{
     check_recording, check_steps, fixed_steps, integrate, MAX_STEPS_FOR_PANELS,
 };
+use crate::poincare_section;
 use crate::system::{
     deviation, CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo, Linearization,
-    ParamDomain, RunDefaults, RunResult, RunSettings, Series, SweepQuery, SweepResult, SweepTarget,
+    ParamDomain, RunDefaults, RunResult, RunSettings, SectionQuery, SectionResult, Series,
+    SweepQuery, SweepResult, SweepTarget,
 };
 use ep_core::nalgebra::SVector;
 use ep_core::stability::{self, Spectrum, NEUTRAL_TOLERANCE};
@@ -308,6 +310,16 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
             iterations: transition.iterations,
             at_stable_side: Self::linearization(&x, stability::spectrum(&sys, &x)?)?,
         })
+    }
+
+    fn section(&self, q: &SectionQuery) -> Result<SectionResult, CliError> {
+        poincare_section::section(
+            &self.sys,
+            self.spec.name,
+            q,
+            self.spec.defaults.dt,
+            self.spec.defaults.t_end,
+        )
     }
 
     fn boxed_clone(&self) -> Box<dyn CliSystem> {

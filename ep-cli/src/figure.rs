@@ -34,6 +34,9 @@ pub enum LineStyle {
     /// circles at about [`MARKERS`] points so that the curve under them stays visible; in the
     /// legend. Drawn as a line on a log axis.
     Markers,
+    /// A scatter of small filled dots, one per point and none thinned away (a Poincaré
+    /// section); not in the legend.
+    Dots,
 }
 
 /// Circles drawn along a [`LineStyle::Markers`] curve.

@@ -12,7 +12,9 @@
 //! - [`declared_system`] (the one `CliSystem` implementation for `#[euler_poincare]` systems),
 //!   [`nutation`] (the tops' space-frame picture), [`systems`] (one file per family of
 //!   systems), [`registry`] (the list of systems);
-//! - the subcommands [`list`], [`equations`], [`simulate`], [`stability`], [`g2`] and the
+//! - [`energy_surface`] (a state onto a level set of the energy and invariants) and
+//!   [`poincare_section`] (the section of a declared system), below [`declared_system`];
+//! - the subcommands [`list`], [`equations`], [`simulate`], [`stability`], [`section`], [`g2`] and the
 //!   [demonstration](demo); this file dispatches to them.
 
 #[macro_use]
@@ -22,6 +24,7 @@ pub mod args;
 pub mod beam_json;
 pub mod declared_system;
 pub mod demo;
+pub mod energy_surface;
 pub mod equations;
 pub mod errors;
 pub mod figure;
@@ -34,8 +37,10 @@ pub mod numbers;
 pub mod nutation;
 pub mod output;
 pub mod plot;
+pub mod poincare_section;
 pub mod progress;
 pub mod registry;
+pub mod section;
 pub mod simulate;
 pub mod stability;
 pub mod system;
@@ -117,6 +122,7 @@ where
         Some(Command::Simulate(a)) => simulate::run(a, quiet),
         Some(Command::Stability(a)) => stability::run(a),
         Some(Command::G2(a)) => g2::run(a),
+        Some(Command::Section(a)) => section::run(a),
         Some(Command::Merge(a)) => merge::run(a),
     }
 }

@@ -402,11 +402,19 @@ where
             for c in &panel.curves {
                 let style = match c.style {
                     LineStyle::Guide => BLACK.mix(0.35).stroke_width(1),
-                    LineStyle::Solid | LineStyle::Markers => {
+                    LineStyle::Solid | LineStyle::Markers | LineStyle::Dots => {
                         k += 1;
                         COLOURS[(k - 1) % COLOURS.len()].stroke_width(2)
                     }
                 };
+                if c.style == LineStyle::Dots {
+                    let finite = c
+                        .points
+                        .iter()
+                        .filter(|p| p.0.is_finite() && p.1.is_finite());
+                    chart.draw_series(finite.map(|&p| Circle::new(p, 1, style.color.filled())))?;
+                    continue;
+                }
                 if c.style == LineStyle::Markers {
                     let pts = thin(&segments(&c.points).concat(), Thinning::Stride, MARKERS);
                     let series =

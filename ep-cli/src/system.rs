@@ -270,6 +270,74 @@ pub struct SweepResult {
     pub at_stable_side: Linearization,
 }
 
+/// Which crossings of the section's plane count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Crossing {
+    /// The plane's coordinate increasing through its value.
+    Rising,
+    /// Decreasing through it.
+    Falling,
+    /// Either way.
+    Both,
+}
+
+/// A Poincaré section to compute: many orbits on one level set of the energy and the
+/// invariants, and their crossings of the plane `x[plane] = value`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionQuery {
+    /// The state component that defines the plane, by index in the state.
+    pub plane: usize,
+    /// The plane's value.
+    pub value: f64,
+    /// Which crossings count.
+    pub crossing: Crossing,
+    /// The crossings to collect in all.
+    pub count: usize,
+    /// The orbits (initial conditions) they are spread over.
+    pub orbits: usize,
+    /// The energy surface (`None`: the energy of the base state).
+    pub energy: Option<f64>,
+    /// The base state the initial conditions scatter about (it fixes the invariants).
+    pub base: Vec<f64>,
+    /// Relative size of the scatter about the base state.
+    pub spread: f64,
+    /// The seed of the scatter.
+    pub seed: u64,
+    /// The longest time one orbit is followed.
+    pub t_max: f64,
+    /// Method, step and tolerances (`t_end` unused).
+    pub settings: RunSettings,
+}
+
+/// One crossing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionPoint {
+    /// The orbit it belongs to (0-based).
+    pub orbit: usize,
+    /// The located time.
+    pub t: f64,
+    /// The state there.
+    pub state: Vec<f64>,
+}
+
+/// What a section produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionResult {
+    /// The energy surface.
+    pub energy: f64,
+    /// The invariants' values shared by every orbit, with their names.
+    pub invariants: Vec<(&'static str, f64)>,
+    /// The crossings, orbit by orbit, in time order within each.
+    pub points: Vec<SectionPoint>,
+    /// The largest `|h(x) - energy| / max(1, |energy|)` over the crossings: how well the
+    /// method kept the surface.
+    pub energy_drift: f64,
+    /// Orbits that ended (after `t_max`) with fewer crossings than their share.
+    pub short_orbits: usize,
+    /// Cost of all runs together.
+    pub stats: Stats,
+}
+
 /// How the equations are printed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EquationFormat {
@@ -342,6 +410,14 @@ pub trait CliSystem {
     fn sweep(&self, _at: &EquilibriumChoice, _sweep: &SweepQuery) -> Result<SweepResult, CliError> {
         Err(CliError::usage(format!(
             "{} has no built-in equilibria",
+            self.name()
+        )))
+    }
+    /// A Poincaré section (see [`SectionQuery`]); systems without a generated energy and
+    /// invariants have none.
+    fn section(&self, _query: &SectionQuery) -> Result<SectionResult, CliError> {
+        Err(CliError::usage(format!(
+            "{} has no Poincaré sections in ep: they need the generated energy and invariants of a declared system",
             self.name()
         )))
     }

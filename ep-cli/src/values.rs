@@ -60,6 +60,14 @@ pub fn count(s: &str) -> Result<usize, String> {
     }
 }
 
+/// `X,Y`: two names (state components, for `ep section --axes`).
+pub fn name_pair(s: &str) -> Result<(String, String), String> {
+    match s.split(',').map(str::trim).collect::<Vec<_>>().as_slice() {
+        [x, y] if !x.is_empty() && !y.is_empty() => Ok((x.to_string(), y.to_string())),
+        _ => Err(format!("`{s}` is not two names X,Y")),
+    }
+}
+
 /// `NAME=VALUE` with a finite number as the value.
 pub fn assignment(s: &str) -> Result<(String, f64), String> {
     let (name, value) = s

@@ -1,0 +1,190 @@
+//! A Poincaré section of a declared system, generically: initial conditions scattered about a
+//! base state and moved onto one level set of the generated energy and invariants (and onto the
+//! plane), then each orbit followed with a section event until it has crossed the plane often
+//! enough (see [`SectionQuery`]).
+//!
+//! One [`SimulationWithEvents`](ep_core::SimulationWithEvents) per stretch of an orbit, with
+//! `record_every(usize::MAX)`: only the crossings are kept, so memory grows with the number of
+//! points, not with the number of steps. Orbits are followed in order with draws keyed by
+//! (seed, orbit), so the section is the same on every machine.
+
+use crate::energy_surface::{project, ProjectionFailure};
+use crate::errors::CliError;
+use crate::numbers::short;
+use crate::system::{Crossing, SectionPoint, SectionQuery, SectionResult};
+use ep_core::ensemble::SplitMix64;
+use ep_core::nalgebra::SVector;
+use ep_core::{Error, EulerPoincare, Event, Simulation, Stats};
+
+/// Draws of a starting point per orbit before giving up: a draw fails when Gauss–Newton does
+/// not reach the level set from it (far from it, or where the constraints are dependent).
+const DRAWS_PER_ORBIT: usize = 50;
+
+/// The scaled residual a start must reach on the level set.
+const LEVEL_TOLERANCE: f64 = 1e-13;
+
+/// `total` plus `part`, counter by counter (the largest per-step Newton count is a maximum).
+fn add_stats(total: &mut Stats, part: &Stats) {
+    total.steps += part.steps;
+    total.evaluations += part.evaluations;
+    total.jacobian_evaluations += part.jacobian_evaluations;
+    total.finite_difference_jacobians += part.finite_difference_jacobians;
+    total.factorizations += part.factorizations;
+    total.rejections += part.rejections;
+    total.newton_iterations += part.newton_iterations;
+    total.max_newton_iterations_per_step = total
+        .max_newton_iterations_per_step
+        .max(part.max_newton_iterations_per_step);
+    total.wall_time += part.wall_time;
+}
+
+/// The section of `sys` that `q` asks for; `default_dt` is the system's step for a fixed-step
+/// method without `--dt`, `stretch` the time one run covers before the orbit's crossings are
+/// counted (a restart costs one step's setup).
+pub fn section<S: EulerPoincare<N>, const N: usize>(
+    sys: &S,
+    name: &str,
+    q: &SectionQuery,
+    default_dt: f64,
+    stretch: f64,
+) -> Result<SectionResult, CliError> {
+    if q.base.len() != N {
+        return Err(CliError::usage(format!(
+            "{name}: the state has {} components, expected {N}",
+            q.base.len()
+        )));
+    }
+    let base = SVector::<f64, N>::from_column_slice(&q.base);
+    let energy = q.energy.unwrap_or_else(|| sys.energy(&base));
+    let invariant_values = sys.conserved(&base);
+    if !energy.is_finite() || invariant_values.iter().any(|v| !v.is_finite()) {
+        return Err(CliError::usage(format!(
+            "{name}: the energy or an invariant of the base state is not finite"
+        )));
+    }
+    let mut targets = vec![energy];
+    targets.extend(&invariant_values);
+    targets.push(q.value);
+    let constraints = |x: &[f64]| {
+        let v = SVector::<f64, N>::from_column_slice(x);
+        let mut c = vec![sys.energy(&v)];
+        c.extend(sys.conserved(&v));
+        c.push(x[q.plane]);
+        c
+    };
+    let st = &q.settings;
+    let dt = st.dt.unwrap_or(default_dt);
+    let per_orbit = q.count.div_ceil(q.orbits);
+    let scale = q.spread * base.norm().max(1.0);
+    let mut points: Vec<SectionPoint> = Vec::with_capacity(q.count);
+    let mut stats = Stats::default();
+    let mut short_orbits = 0;
+    let mut energy_drift = 0.0f64;
+    for orbit in 0..q.orbits {
+        let mut rng = SplitMix64::for_particle(q.seed, orbit as u64);
+        let mut start = None;
+        let mut last_failure = ProjectionFailure::Singular;
+        for _ in 0..DRAWS_PER_ORBIT {
+            let trial: Vec<f64> = base
+                .iter()
+                .map(|b| b + scale * rng.standard_normal())
+                .collect();
+            match project(&constraints, &trial, &targets, LEVEL_TOLERANCE) {
+                Ok(x) => {
+                    start = Some(SVector::<f64, N>::from_column_slice(&x));
+                    break;
+                }
+                Err(e) => last_failure = e,
+            }
+        }
+        let Some(mut x) = start else {
+            return Err(CliError::usage(format!(
+                "{name}: no start on the level set energy = {}{} with {} = {} was found in {DRAWS_PER_ORBIT} draws ({last_failure:?}); choose another --energy, --state or a smaller --spread",
+                short(energy),
+                describe_invariants(sys.conserved_names(), &invariant_values),
+                sys.info().state[q.plane],
+                short(q.value),
+            )));
+        };
+        let mut t = 0.0;
+        let mut found = 0;
+        while found < per_orbit && t < q.t_max {
+            let t1 = (t + stretch).min(q.t_max);
+            let budget = st.max_steps.saturating_sub(stats.steps);
+            if budget == 0 {
+                return Err(CliError::numerical(format!(
+                    "{name}: the section used its step budget (--max-steps {}) after {} crossings; raise --max-steps or lower --count",
+                    st.max_steps,
+                    points.len()
+                )));
+            }
+            let plane = q.plane;
+            let value = q.value;
+            let event = Event::new("section", move |_t, x: &SVector<f64, N>| x[plane] - value);
+            let event = match q.crossing {
+                Crossing::Rising => event.rising(),
+                Crossing::Falling => event.falling(),
+                Crossing::Both => event,
+            };
+            let sim = Simulation::new(sys, x)
+                .method(st.method)
+                .t0(t)
+                .t_end(t1)
+                .tolerance(st.rtol, st.atol)
+                .record_every(usize::MAX)
+                .max_steps(budget)
+                .dt(dt)
+                .event(event);
+            let traj = sim.run().map_err(|e| match e {
+                Error::TooManySteps { .. } => CliError::numerical(format!(
+                    "{name}: the section used its step budget (--max-steps {}); raise --max-steps or lower --count",
+                    st.max_steps
+                )),
+                other => CliError::from(other),
+            })?;
+            add_stats(&mut stats, traj.stats());
+            for hit in traj.events() {
+                // A start that sits on the plane is not one of the orbit's crossings.
+                if found == per_orbit || (t == 0.0 && hit.t <= 1e-12 * dt) {
+                    continue;
+                }
+                let drift = (sys.energy(&hit.x) - energy).abs() / energy.abs().max(1.0);
+                energy_drift = energy_drift.max(drift);
+                points.push(SectionPoint {
+                    orbit,
+                    t: hit.t,
+                    state: hit.x.iter().copied().collect(),
+                });
+                found += 1;
+            }
+            x = *traj.last();
+            t = traj.last_time();
+        }
+        if found < per_orbit {
+            short_orbits += 1;
+        }
+    }
+    let invariants = sys
+        .conserved_names()
+        .iter()
+        .copied()
+        .zip(invariant_values)
+        .collect();
+    Ok(SectionResult {
+        energy,
+        invariants,
+        points,
+        energy_drift,
+        short_orbits,
+        stats,
+    })
+}
+
+/// `, name = value` for every invariant, for messages.
+fn describe_invariants(names: &[&str], values: &[f64]) -> String {
+    names
+        .iter()
+        .zip(values)
+        .map(|(n, v)| format!(", {n} = {}", short(*v)))
+        .collect()
+}
