@@ -163,12 +163,23 @@ pub const WIDTH: u32 = 1200;
 /// Height of one row of panels.
 pub const ROW_HEIGHT: u32 = 430;
 
-/// Draw a figure (rows of panels under a title) as an SVG document.
+/// Draw a figure (rows of panels under a title) as an SVG document, [`WIDTH`] wide with rows
+/// [`ROW_HEIGHT`] high.
 pub fn render_svg(title: &str, rows: &[Vec<Panel>]) -> Result<String, CliError> {
-    let height = 40 + ROW_HEIGHT * rows.len() as u32;
+    render_svg_sized(title, rows, WIDTH, ROW_HEIGHT)
+}
+
+/// [`render_svg`] at another size (a Poincaré section is drawn nearly square).
+pub fn render_svg_sized(
+    title: &str,
+    rows: &[Vec<Panel>],
+    width: u32,
+    row_height: u32,
+) -> Result<String, CliError> {
+    let height = 40 + row_height * rows.len() as u32;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         draw_figure(&root, title, rows)
             .map_err(|e| CliError::numerical(format!("cannot draw the plot: {e}")))?;
         root.present()

@@ -17,6 +17,10 @@ use std::fmt::Write as _;
 /// beyond it the command is refused before anything runs.
 pub const MAX_POINTS: usize = 1_000_000;
 
+/// The picture's size in pixels: nearly square, since both axes are coordinates.
+const SVG_WIDTH: u32 = 1000;
+const SVG_HEIGHT: u32 = 860;
+
 /// The default `--t-max`, in units of the system's default run length.
 const T_MAX_RUNS: f64 = 100.0;
 
@@ -183,7 +187,8 @@ pub fn run(args: &SectionArgs) -> Result<(), CliError> {
     }
     if let Some(f) = svg {
         let title = format!("{}: {}", sys.name(), sys.description());
-        let doc = plot::render_svg(&title, &[vec![panel(sys.as_ref(), &query, &result, axes)]])?;
+        let rows = [vec![panel(sys.as_ref(), &query, &result, axes)]];
+        let doc = plot::render_svg_sized(&title, &rows, SVG_WIDTH, SVG_HEIGHT)?;
         wrote.push(("plot", f.path().display().to_string()));
         f.write_all(doc.as_bytes())?;
     }
