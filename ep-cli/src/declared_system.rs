@@ -14,10 +14,11 @@ use crate::integrate::{
 };
 use crate::poincare_section;
 use crate::system::{
-    deviation, CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo, Linearization,
-    ParamDomain, RunDefaults, RunResult, RunSettings, SectionQuery, SectionResult, Series,
-    SweepQuery, SweepResult, SweepTarget,
+    CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo, Linearization, ParamDomain,
+    RunDefaults, RunResult, RunSettings, SectionQuery, SectionResult, Series, SweepQuery,
+    SweepResult, SweepTarget,
 };
+use ep_core::diagnostics::series_deviation;
 use ep_core::nalgebra::SVector;
 use ep_core::stability::{self, Spectrum, NEUTRAL_TOLERANCE};
 use ep_core::{Error, EulerPoincare, Trajectory};
@@ -231,7 +232,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
                     .collect();
                 Series {
                     name,
-                    deviation: deviation(&times, &values),
+                    deviation: series_deviation(&times, &values),
                     values,
                 }
             })
@@ -242,7 +243,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
             states: kept.iter().flat_map(|x| x.iter().copied()).collect(),
             energy: Some(Series {
                 name: "energy",
-                deviation: deviation(&times, &energy),
+                deviation: series_deviation(&times, &energy),
                 values: energy,
             }),
             times,

@@ -424,30 +424,3 @@ pub trait CliSystem {
     /// A copy behind a new box (the registry hands out fresh systems; sweeps vary copies).
     fn boxed_clone(&self) -> Box<dyn CliSystem>;
 }
-
-/// `max |q(t_k) - q(t_0)|` over the recorded values, with [`ep_core::diagnostics::max_deviation`]'s
-/// conventions (NaN counts as infinite; relative to `|q(0)|` unless that is zero).
-pub fn deviation(times: &[f64], values: &[f64]) -> Deviation {
-    let initial = values.first().copied().unwrap_or(f64::NAN);
-    let mut absolute = 0.0f64;
-    let mut time = times.first().copied().unwrap_or(0.0);
-    for (&t, &v) in times.iter().zip(values) {
-        let d = (v - initial).abs();
-        let d = if d.is_nan() { f64::INFINITY } else { d };
-        if d > absolute {
-            absolute = d;
-            time = t;
-        }
-    }
-    let relative = if initial.abs() >= f64::MIN_POSITIVE {
-        absolute / initial.abs()
-    } else {
-        absolute
-    };
-    Deviation {
-        initial,
-        absolute,
-        relative,
-        time,
-    }
-}

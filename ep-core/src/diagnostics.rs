@@ -31,11 +31,25 @@ pub fn max_deviation<const N: usize>(
     traj: &Trajectory<N>,
     q: impl Fn(&SVector<f64, N>) -> f64,
 ) -> Deviation {
-    let initial = q(traj.first());
+    let values: Vec<f64> = traj.states().iter().map(q).collect();
+    series_deviation(traj.times(), &values)
+}
+
+/// `max |q(t_k) - q(t_0)|` over recorded values `q(t_k)` at `times` (the first value is the
+/// reference), with [`max_deviation`]'s conventions: NaN counts as infinite; relative to
+/// `|q(t_0)|` unless that is zero (then absolute). Empty input gives a NaN initial value and
+/// no deviation.
+///
+/// ```
+/// let d = ep_core::diagnostics::series_deviation(&[0.0, 1.0, 2.0], &[2.0, 2.5, 1.0]);
+/// assert_eq!((d.absolute, d.relative, d.time), (1.0, 0.5, 2.0));
+/// ```
+pub fn series_deviation(times: &[f64], values: &[f64]) -> Deviation {
+    let initial = values.first().copied().unwrap_or(f64::NAN);
     let mut absolute = 0.0f64;
-    let mut time = traj.times()[0];
-    for (t, x) in traj.iter() {
-        let d = (q(x) - initial).abs();
+    let mut time = times.first().copied().unwrap_or(0.0);
+    for (&t, &v) in times.iter().zip(values) {
+        let d = (v - initial).abs();
         let d = if d.is_nan() { f64::INFINITY } else { d };
         if d > absolute {
             absolute = d;

@@ -5,7 +5,8 @@ use super::model::Norm;
 use super::phase::{phase, PhaseSetup};
 use crate::errors::CliError;
 use crate::integrate::{self, MAX_STEPS_FOR_PANELS};
-use crate::system::{deviation, RunResult, RunSettings, Series};
+use crate::system::{RunResult, RunSettings, Series};
+use ep_core::diagnostics::series_deviation;
 use ep_core::diagnostics::Deviation;
 use ep_core::nalgebra::SVector;
 use ep_core::{Stats, VectorField};
@@ -87,7 +88,7 @@ pub fn recording(st: &RunSettings, dt: f64) -> Result<(usize, Vec<String>), CliE
 
 /// A series with its deviation judged as `norm` says.
 pub fn series(name: &'static str, times: &[f64], values: Vec<f64>, norm: Norm) -> Series {
-    let mut d = deviation(times, &values);
+    let mut d = series_deviation(times, &values);
     if norm == Norm::Absolute {
         d = Deviation {
             relative: d.absolute,
