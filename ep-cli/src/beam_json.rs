@@ -77,6 +77,7 @@ pub fn beam_config_json(c: &BeamConfig) -> Value {
         "charge": r.particle.charge_e, "anomaly": r.particle.anomaly,
         "field_tesla": r.field_tesla, "radius_m": r.radius_m, "field_index": r.field_index,
         "turns": r.turns, "model": r.model.name(), "steps_per_turn": r.steps_per_turn,
+        "samples_per_turn": r.samples_per_turn,
         "method": r.method.name(), "rtol": r.rtol,
         "particles": c.particles, "sigma_delta": c.sigma_delta, "sigma_y": c.sigma_y,
         "seed": c.seed,
@@ -121,6 +122,7 @@ pub fn beam_config_from_json(v: &Value) -> Result<BeamConfig, CliError> {
         .get("steps_per_turn")
         .and_then(Value::as_u64)
         .map(|s| s as usize);
+    ring.samples_per_turn = integer(v, "samples_per_turn")? as usize;
     ring.method = method;
     ring.rtol = number(v, "rtol")?;
     Ok(BeamConfig {

@@ -16,7 +16,7 @@ use crate::relativistic::g2::{fastest_rate, G2Model, Particle};
 use super::estimates::{electric_correction, pitch_correction};
 use super::lattice::Ring;
 use super::particle::BeamParticle;
-use super::track::{track, TrackPlan, Tracked};
+use super::track::{track, TrackPlan, Tracked, SAMPLES_PER_TURN};
 
 /// The pinned default vertical field, tesla.
 pub const DEFAULT_FIELD_TESLA: f64 = 1.4513;
@@ -25,12 +25,16 @@ pub const DEFAULT_FIELD_INDEX: f64 = 0.108;
 /// Default number of turns: about seven g-2 periods of the muon, enough for the windowed mean
 /// to be converged to `1e-10` (test `ring_convergence`).
 pub const DEFAULT_TURNS: usize = 200;
-/// Default integration steps per turn for BMT with a fixed-step method (Gauss6: `omega_a` to
-/// `1e-9`; an adaptive method starts each sample interval with this step).
+/// Default integration steps per turn for BMT with a fixed-step method (an adaptive method
+/// starts with this step).
 pub const DEFAULT_BMT_STEPS_PER_TURN: usize = 64;
 
-/// The default tolerance of the adaptive integrator.
-pub const DEFAULT_RTOL: f64 = 1e-12;
+/// The default relative tolerance of the adaptive integrator (the absolute one is `rtol
+/// gamma_m`, the scale of the state's components: positions near `R0 = beta_m gamma_m`, the
+/// 4-velocity and the spin 4-vector near `gamma_m`). In the turning frame
+/// ([`super::rotating`]) DOP853 at `1e-9` measures `f_a` to `1.5e-11` relative or better
+/// against `rtol = 1e-13` (test `ring_convergence`), in 2 to 5 steps a turn.
+pub const DEFAULT_RTOL: f64 = 1e-9;
 
 /// The default integrator: for both models Dop853 at [`DEFAULT_RTOL`] measures `omega_a` to
 /// `1e-10` relative with a fraction of the evaluations of Gauss6 (which needs an exact Jacobian
@@ -61,7 +65,9 @@ pub struct RingConfig {
     /// Steps per turn; `None`: [`DEFAULT_BMT_STEPS_PER_TURN`] for BMT, and for the seed model
     /// 32 per turn of its fastest mode ([`fastest_rate`]).
     pub steps_per_turn: Option<usize>,
-    /// The fixed-step integrator.
+    /// Samples of the observables per turn ([`SAMPLES_PER_TURN`] by default).
+    pub samples_per_turn: usize,
+    /// The integrator.
     pub method: Method,
     /// Relative (and absolute) tolerance of an adaptive method.
     pub rtol: f64,
@@ -82,6 +88,7 @@ impl RingConfig {
             turns: DEFAULT_TURNS,
             model: G2Model::Bmt,
             steps_per_turn: None,
+            samples_per_turn: SAMPLES_PER_TURN,
             method: DEFAULT_METHOD,
             rtol: DEFAULT_RTOL,
         }
@@ -211,10 +218,11 @@ pub fn track_particle(
     let plan = |default: usize| TrackPlan {
         turns: config.turns,
         steps_per_turn: config.steps_per_turn.unwrap_or(default),
+        samples_per_turn: config.samples_per_turn,
         turn_duration: std::f64::consts::TAU * gamma,
         method: config.method,
         rtol: config.rtol,
-        atol: config.rtol,
+        atol: config.rtol * gamma,
     };
     let radius = ring.radius();
     match config.model {

@@ -16,6 +16,7 @@ pub mod field;
 pub mod lattice;
 pub mod measure;
 pub mod particle;
+pub mod rotating;
 pub mod track;
 pub mod window;
 

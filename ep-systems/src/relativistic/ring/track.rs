@@ -2,8 +2,23 @@
 //! analysis needs: the mean spin-momentum precession rate (windowed, [`WindowedMean`]), the
 //! revolution frequency and the betatron frequencies ([`CrossingCounter`]).
 //!
-//! The run is integrated in lab time ([`LabTimeField`]) one turn at a time with a fixed step,
-//! so memory is that of one turn's samples however many turns are tracked.
+//! # One continuous integration in the turning frame, sampled from the dense output
+//!
+//! The run is integrated in lab time ([`LabTimeField`]) and in the frame turning with the beam
+//! ([`RotatingFrame`], an exact change of variables that takes the known rotation out, so the
+//! integrator resolves only the betatron motion and the spin's slow precession). It is one
+//! continuous trajectory: the integrator takes the steps its tolerance needs, never a step cut
+//! short for a sample. The observables are sampled `samples_per_turn` times a turn, equally
+//! spaced, from each step's interpolant (the method's dense output, [`ep_core::Trajectory::at`]),
+//! mapped back to the lab. The trajectory is handed over in segments of [`TURNS_PER_SEGMENT`]
+//! turns, each started with the last full step of the one before, so memory is that of one
+//! segment's interpolants however many turns are tracked.
+//!
+//! What that bought (BMT, DOP853, `delta = 1e-3`, `A = 4 cm`, 100 turns, `f_a` against a run at
+//! `rtol = 1e-13`): the first version restarted the integrator at each of 16 samples a turn in
+//! the lab frame, 592 evaluations a turn for a relative error of `1e-11` at `rtol = 1e-12`;
+//! continuous in the lab it needs 34 steps a turn for the same; in the turning frame 2.3 steps
+//! (62 evaluations, the dense output's 14 a step included) give `1e-11` at `rtol = 1e-9`.
 
 use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::{Error, Method, Simulation, Stats, VectorField};
@@ -12,12 +27,18 @@ use crate::relativistic::observe::{
     instantaneous_rates, LabTimeField, SpinObservables, PRECESSION_NEWTON_TOLERANCE,
 };
 
+use super::rotating::{RotatingFrame, SpatialVectors};
 use super::window::{CrossingCounter, WindowedMean};
 
-/// Samples of the observables per turn.
-pub const SAMPLES_PER_TURN: usize = 16;
+/// The default samples of the observables per turn. The rate's betatron modulation lies below
+/// 4 cycles a turn, so 8 samples resolve it: the windowed mean is the same at 8 and 32 samples
+/// to `1e-14` relative (test `ring_convergence`).
+pub const SAMPLES_PER_TURN: usize = 8;
 
-/// Runs longer than this many integration steps are refused.
+/// Turns integrated per segment (see the [module docs](self)).
+pub const TURNS_PER_SEGMENT: usize = 20;
+
+/// Runs longer than this many integration steps (or samples) are refused.
 pub const MAX_TRACK_STEPS: f64 = 2.0e8;
 
 /// How to track.
@@ -25,12 +46,14 @@ pub const MAX_TRACK_STEPS: f64 = 2.0e8;
 pub struct TrackPlan {
     /// Turns to track (the window of the f_a measurement).
     pub turns: usize,
-    /// Integration steps per nominal turn (rounded up to a multiple of [`SAMPLES_PER_TURN`]).
+    /// Integration steps per nominal turn: the step of a fixed-step method, the first step of
+    /// an adaptive one.
     pub steps_per_turn: usize,
+    /// Samples of the observables per turn (at least 4).
+    pub samples_per_turn: usize,
     /// The lab time of one nominal turn, `2 pi gamma_m` in natural units.
     pub turn_duration: f64,
-    /// The integrator. A fixed-step method takes `steps_per_turn` steps per turn; an adaptive one
-    /// starts each sample interval with that step and keeps `rtol` and `atol`.
+    /// The integrator.
     pub method: Method,
     /// Relative tolerance of an adaptive method.
     pub rtol: f64,
@@ -39,19 +62,22 @@ pub struct TrackPlan {
 }
 
 impl TrackPlan {
-    fn validate(&self) -> Result<usize, Error> {
+    fn validate(&self) -> Result<(), Error> {
         if self.turns < 4 {
             return Err(Error::invalid("turns", self.turns, "must be >= 4"));
         }
-        if self.steps_per_turn < 8 {
+        if self.steps_per_turn < 1 {
+            return Err(Error::invalid("steps_per_turn", 0, "must be >= 1"));
+        }
+        if self.samples_per_turn < 4 {
             return Err(Error::invalid(
-                "steps_per_turn",
-                self.steps_per_turn,
-                "must be >= 8",
+                "samples_per_turn",
+                self.samples_per_turn,
+                "must be >= 4",
             ));
         }
-        let per_sample = self.steps_per_turn.div_ceil(SAMPLES_PER_TURN);
-        let total = (per_sample * SAMPLES_PER_TURN) as f64 * self.turns as f64;
+        let per_turn = self.steps_per_turn.max(self.samples_per_turn) as f64;
+        let total = per_turn * self.turns as f64;
         if total > MAX_TRACK_STEPS {
             return Err(Error::invalid(
                 "turns",
@@ -59,7 +85,7 @@ impl TrackPlan {
                 format!("the run would take {total:.3e} steps (limit {MAX_TRACK_STEPS:e})"),
             ));
         }
-        Ok(per_sample)
+        Ok(())
     }
 }
 
@@ -74,8 +100,53 @@ pub struct Tracked {
     pub radial: Option<f64>,
     /// Vertical betatron frequency, when the particle oscillates vertically.
     pub vertical: Option<f64>,
-    /// The integrator's counters, summed over the turns.
+    /// The integrator's counters, summed over the segments.
     pub stats: Stats,
+}
+
+/// The streaming reduction of the samples: the windowed precession rate, the crossings of the
+/// closed orbit and of the midplane, and the unwrapped azimuth.
+struct SampleReduction {
+    window: WindowedMean,
+    radial: CrossingCounter,
+    vertical: CrossingCounter,
+    azimuth: f64,
+    last_angle: Option<f64>,
+}
+
+impl SampleReduction {
+    /// Add the lab state `x` at lab time `t` (the event starts at component `k`).
+    fn push<S, const N: usize>(&mut self, sys: &S, k: usize, t: f64, x: &SVector<f64, N>)
+    where
+        S: SpinObservables<N> + VectorField<N>,
+    {
+        let rates = instantaneous_rates(sys, x, &Vector3::y());
+        self.window.push(t, rates.precession);
+        let (px, py, pz) = (x[k + 1], x[k + 2], x[k + 3]);
+        self.radial.push(t, px.hypot(pz));
+        self.vertical.push(t, py);
+        let angle = pz.atan2(px);
+        if let Some(prev) = self.last_angle {
+            let d = angle - prev;
+            self.azimuth += d - (d / std::f64::consts::TAU).round() * std::f64::consts::TAU;
+        }
+        self.last_angle = Some(angle);
+    }
+}
+
+/// Add `s`'s counters to `total`.
+fn accumulate(total: &mut Stats, s: &Stats) {
+    total.steps += s.steps;
+    total.evaluations += s.evaluations;
+    total.jacobian_evaluations += s.jacobian_evaluations;
+    total.finite_difference_jacobians += s.finite_difference_jacobians;
+    total.factorizations += s.factorizations;
+    total.rejections += s.rejections;
+    total.newton_iterations += s.newton_iterations;
+    total.max_newton_iterations_per_step = total
+        .max_newton_iterations_per_step
+        .max(s.max_newton_iterations_per_step);
+    total.wall_time += s.wall_time;
 }
 
 /// Track `sys` from `x0` (lab time `x0[0]`; event at components `0..4`) around a ring of
@@ -88,76 +159,68 @@ pub fn track<S, const N: usize>(
     plan: &TrackPlan,
 ) -> Result<Tracked, Error>
 where
-    S: SpinObservables<N> + VectorField<N>,
+    S: SpinObservables<N> + VectorField<N> + SpatialVectors,
 {
-    let per_sample = plan.validate()?;
+    plan.validate()?;
     let k = sys.lab_time_index();
-    let steps = per_sample * SAMPLES_PER_TURN;
-    let dt = plan.turn_duration / steps as f64;
-    let axis = Vector3::y();
     let t_start = x0[k];
     let duration = plan.turn_duration * plan.turns as f64;
-    let mut window = WindowedMean::new(t_start, duration);
-    let mut radial = CrossingCounter::new(radius + closed_orbit);
-    let mut vertical = CrossingCounter::new(0.0);
-    let (mut azimuth, mut last_angle) = (0.0, None::<f64>);
-    let mut stats = Stats::default();
-    let field = LabTimeField::new(sys, k);
-    let mut y = x0;
-    y[k] = 0.0;
-    let mut t = t_start;
-    let mut observe = |t: f64, y: &SVector<f64, N>| {
-        let mut x = *y;
-        x[k] += t;
-        let rates = instantaneous_rates(sys, &x, &axis);
-        window.push(t, rates.precession);
-        let (px, py, pz) = (x[k + 1], x[k + 2], x[k + 3]);
-        radial.push(t, px.hypot(pz));
-        vertical.push(t, py);
-        let angle = pz.atan2(px);
-        if let Some(prev) = last_angle {
-            let d = angle - prev;
-            azimuth += d - (d / std::f64::consts::TAU).round() * std::f64::consts::TAU;
-        }
-        last_angle = Some(angle);
+    let mut reduction = SampleReduction {
+        window: WindowedMean::new(t_start, duration),
+        radial: CrossingCounter::new(radius + closed_orbit),
+        vertical: CrossingCounter::new(0.0),
+        azimuth: 0.0,
+        last_angle: None,
     };
-    observe(t, &y);
-    let samples = plan.turns * SAMPLES_PER_TURN;
-    let sample_duration = plan.turn_duration / SAMPLES_PER_TURN as f64;
-    for sample in 0..samples {
-        // Each sample interval is its own run, so the samples are equally spaced whatever the
-        // method (an adaptive method lands on the interval's end).
-        let t_end = t_start + sample_duration * (sample + 1) as f64;
-        let traj = Simulation::new(&field, y)
+    reduction.push(sys, k, t_start, &x0);
+    let lab = LabTimeField::new(sys, k);
+    // The frame turns at the nominal revolution frequency, in the sense of the start's angular
+    // momentum about +y.
+    let (r, v) = (S::STARTS[0], S::STARTS[1]);
+    let sense = (x0[r + 2] * x0[v] - x0[r] * x0[v + 2]).signum();
+    let omega = sense * std::f64::consts::TAU / plan.turn_duration;
+    let frame = RotatingFrame::new(&lab, omega, S::STARTS);
+    let mut start = x0;
+    start[k] = 0.0;
+    let mut y = frame.from_lab(t_start, &start);
+    let samples = plan.turns * plan.samples_per_turn;
+    let sample_time = |s: usize| t_start + duration * (s as f64 / samples as f64);
+    let mut dt = plan.turn_duration / plan.steps_per_turn as f64;
+    let mut stats = Stats::default();
+    let per_segment = TURNS_PER_SEGMENT * plan.samples_per_turn;
+    let mut done = 0;
+    while done < samples {
+        let end = (done + per_segment).min(samples);
+        let traj = Simulation::new(&frame, y)
             .method(plan.method)
             .dt(dt)
             .tolerance(plan.rtol, plan.atol)
             .newton_tolerance(PRECESSION_NEWTON_TOLERANCE)
-            .t0(t)
-            .t_end(t_end)
-            .record_every(usize::MAX)
+            .t0(sample_time(done))
+            .t_end(sample_time(end))
+            .dense_output(true)
             .run()?;
+        for s in done + 1..=end {
+            let t = sample_time(s);
+            let mut x = frame.to_lab(t, &traj.at(t)?);
+            x[k] += t;
+            reduction.push(sys, k, t, &x);
+        }
         y = *traj.last();
-        t = traj.last_time();
-        observe(t, &y);
-        let s = traj.stats();
-        stats.steps += s.steps;
-        stats.evaluations += s.evaluations;
-        stats.jacobian_evaluations += s.jacobian_evaluations;
-        stats.factorizations += s.factorizations;
-        stats.rejections += s.rejections;
-        stats.newton_iterations += s.newton_iterations;
-        stats.max_newton_iterations_per_step = stats
-            .max_newton_iterations_per_step
-            .max(s.max_newton_iterations_per_step);
-        stats.wall_time += s.wall_time;
+        let times = traj.times();
+        if plan.method.is_adaptive() && times.len() >= 3 {
+            // The next segment starts with the last step that was not clipped to land here.
+            dt = times[times.len() - 2] - times[times.len() - 3];
+        }
+        accumulate(&mut stats, traj.stats());
+        done = end;
     }
     let min_excursion = 1e-9 * radius;
     Ok(Tracked {
-        omega_a: window.mean(),
-        revolution: azimuth.abs() / std::f64::consts::TAU / duration,
-        radial: radial.frequency(min_excursion),
-        vertical: vertical.frequency(min_excursion),
+        omega_a: reduction.window.mean(),
+        revolution: reduction.azimuth.abs() / std::f64::consts::TAU / duration,
+        radial: reduction.radial.frequency(min_excursion),
+        vertical: reduction.vertical.frequency(min_excursion),
         stats,
     })
 }
