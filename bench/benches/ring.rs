@@ -1,8 +1,9 @@
 //! Spin tracking in the storage ring (issue 17): particle-turns per second for BMT and the
-//! seed's model on 1 and 2 threads (a beam through `ep_core::ensemble`), and the time of one
-//! right-hand side of each model in the ring field. Evaluations per turn are printed once
-//! (they do not depend on the machine): with those and the time per right-hand side the reader
-//! sees how close a turn is to its floor.
+//! seed's model on 1 and 2 threads (a beam through `ep_core::ensemble`, side by side in one run
+//! so the parallel efficiency is a ratio of neighbours), and the time of one right-hand side of
+//! each model in the ring field, in the lab and in the turning frame the tracker integrates.
+//! Evaluations per turn are printed once (they do not depend on the machine): with those and
+//! the time per right-hand side the reader sees how close a turn is to its floor.
 //!
 //! `cargo bench -p ep-bench --bench ring -- --warm-up-time 1 --measurement-time 3`
 
@@ -13,11 +14,13 @@ use ep_core::ensemble::Shard;
 use ep_core::nalgebra::SVector;
 use ep_core::VectorField;
 use ep_systems::relativistic::g2::{G2Model, Particle};
+use ep_systems::relativistic::observe::LabTimeField;
+use ep_systems::relativistic::ring::rotating::{RotatingFrame, SpatialVectors};
 use ep_systems::relativistic::ring::{run_beam_shard, BeamConfig, BeamParticle, Ring, RingConfig};
 use ep_systems::relativistic::{Bmt, ChargedSpinningParticle};
 
-const TURNS: usize = 20;
-const PARTICLES: u64 = 4;
+const TURNS: usize = 100;
+const PARTICLES: u64 = 16;
 
 fn beam(model: G2Model) -> BeamConfig {
     let mut ring = RingConfig::new(Particle::muon());
@@ -28,6 +31,7 @@ fn beam(model: G2Model) -> BeamConfig {
         particles: PARTICLES,
         sigma_delta: 1e-3,
         sigma_y: 0.01,
+        sigma_x: 0.0,
         seed: 1,
     }
 }
@@ -36,26 +40,23 @@ fn tracking(c: &mut Criterion) {
     let mut group = c.benchmark_group("ring particle-turns");
     group.sample_size(10);
     group.throughput(Throughput::Elements(PARTICLES * TURNS as u64));
-    for (model, threads) in [
-        (G2Model::Bmt, 1),
-        (G2Model::Bmt, 2),
-        (G2Model::Seed, 1),
-        (G2Model::Seed, 2),
-    ] {
+    for model in [G2Model::Bmt, G2Model::Seed] {
         let config = beam(model);
-        let sums = run_beam_shard(&config, Shard::WHOLE, Some(threads), &|_| {}).unwrap();
-        if threads == 1 {
-            println!(
-                "{model}: {:.0} evaluations and {:.1} steps per turn",
-                sums.evaluations as f64 / (PARTICLES as f64 * TURNS as f64),
-                sums.steps as f64 / (PARTICLES as f64 * TURNS as f64)
-            );
+        let sums = run_beam_shard(&config, Shard::WHOLE, Some(1), &|_| {}).unwrap();
+        let particle_turns = PARTICLES as f64 * TURNS as f64;
+        println!(
+            "{model}: {:.1} evaluations and {:.2} steps per turn",
+            sums.evaluations as f64 / particle_turns,
+            sums.steps as f64 / particle_turns
+        );
+        for threads in [1, 2] {
+            group.bench_function(format!("{model} {threads} thread(s)"), |b| {
+                b.iter(|| {
+                    run_beam_shard(black_box(&config), Shard::WHOLE, Some(threads), &|_| {})
+                        .unwrap()
+                })
+            });
         }
-        group.bench_function(format!("{model} {threads} thread(s)"), |b| {
-            b.iter(|| {
-                run_beam_shard(black_box(&config), Shard::WHOLE, Some(threads), &|_| {}).unwrap()
-            })
-        });
     }
     group.finish();
 }
@@ -82,9 +83,20 @@ fn rhs(c: &mut Criterion) {
             &launch.proper_velocity,
         )
         .unwrap();
+    let omega = -1.0 / ring.gamma_magic;
+    let bmt_lab = LabTimeField::new(&bmt, 0);
+    let bmt_frame = RotatingFrame::new(&bmt_lab, omega, Bmt::<()>::STARTS);
+    let seed_lab = LabTimeField::new(&seed, 0);
+    let seed_frame = RotatingFrame::new(&seed_lab, omega, ChargedSpinningParticle::<()>::STARTS);
     let mut group = c.benchmark_group("ring rhs");
     group.bench_function("bmt", |b| b.iter(|| bmt.derivative(0.0, black_box(&xb))));
+    group.bench_function("bmt turning frame", |b| {
+        b.iter(|| bmt_frame.derivative(black_box(3.0), black_box(&xb)))
+    });
     group.bench_function("seed", |b| b.iter(|| seed.derivative(0.0, black_box(&xs))));
+    group.bench_function("seed turning frame", |b| {
+        b.iter(|| seed_frame.derivative(black_box(3.0), black_box(&xs)))
+    });
     group.finish();
     let _: (SVector<f64, 12>, SVector<f64, 14>) = (xb, xs);
 }

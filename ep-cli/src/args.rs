@@ -143,12 +143,27 @@ pub struct RingArgs {
     /// Track a sampled beam of N particles instead of one.
     #[arg(long, value_name = "N", requires = "ring")]
     pub beam: Option<u64>,
+    /// Track one particle per value of a quantity and print the measured shift beside the
+    /// estimate: vertical-amplitude=A1,A2,.. (metres), radial-amplitude=.., momentum-offset=..
+    #[arg(
+        long,
+        value_name = "QUANTITY=V1,V2,..",
+        requires = "ring",
+        conflicts_with = "beam"
+    )]
+    pub scan: Option<String>,
+    /// With --scan: draw the measured shift and the estimate against the quantity (SVG).
+    #[arg(long, value_name = "FILE", requires = "scan")]
+    pub plot: Option<PathBuf>,
     /// RMS momentum offset of the beam.
     #[arg(long, value_name = "S", default_value_t = 0.0, requires = "beam")]
     pub sigma_delta: f64,
     /// RMS height of the beam, metres.
     #[arg(long, value_name = "S", default_value_t = 0.0, requires = "beam")]
     pub sigma_y: f64,
+    /// RMS radial betatron offset of the beam from its closed orbits, metres.
+    #[arg(long, value_name = "S", default_value_t = 0.0, requires = "beam")]
+    pub sigma_x: f64,
     /// Sampling seed.
     #[arg(long, value_name = "K", default_value_t = 1, requires = "beam")]
     pub seed: u64,

@@ -53,6 +53,7 @@ pub fn beam_result_json(config: &BeamConfig, r: &BeamResult) -> Value {
         "seed": config.seed,
         "sigma_delta": config.sigma_delta,
         "sigma_y_m": config.sigma_y,
+        "sigma_x_m": config.sigma_x,
         "field_tesla": r.field_tesla,
         "radius_m": r.radius_m,
         "field_index": config.ring.field_index,
@@ -80,6 +81,7 @@ pub fn beam_config_json(c: &BeamConfig) -> Value {
         "samples_per_turn": r.samples_per_turn,
         "method": r.method.name(), "rtol": r.rtol,
         "particles": c.particles, "sigma_delta": c.sigma_delta, "sigma_y": c.sigma_y,
+        "sigma_x": c.sigma_x,
         "seed": c.seed,
     })
 }
@@ -130,6 +132,7 @@ pub fn beam_config_from_json(v: &Value) -> Result<BeamConfig, CliError> {
         particles: integer(v, "particles")?,
         sigma_delta: number(v, "sigma_delta")?,
         sigma_y: number(v, "sigma_y")?,
+        sigma_x: number(v, "sigma_x")?,
         seed: integer(v, "seed")?,
     })
 }

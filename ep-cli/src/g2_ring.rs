@@ -35,6 +35,9 @@ pub fn run(args: &G2Args, particle: Particle) -> Result<(), CliError> {
     config.radial_amplitude_m = r.radial_amplitude;
     config.turns = r.turns;
     config.model = model;
+    if let Some(scan) = &r.scan {
+        return crate::g2_scan::run(args, &config, scan, r.plot.as_deref());
+    }
     match r.beam {
         None => single(args, &config),
         Some(particles) => beam(args, config, particles),
@@ -70,6 +73,7 @@ fn beam(args: &G2Args, ring: RingConfig, particles: u64) -> Result<(), CliError>
         particles,
         sigma_delta: r.sigma_delta,
         sigma_y: r.sigma_y,
+        sigma_x: r.sigma_x,
         seed: r.seed,
     };
     let shard: Shard = match &r.shard {

@@ -27,6 +27,7 @@ pub mod errors;
 pub mod figure;
 pub mod g2;
 pub mod g2_ring;
+pub mod g2_scan;
 pub mod integrate;
 pub mod list;
 pub mod merge;

@@ -4,7 +4,7 @@
 
 mod cli_support;
 
-use cli_support::{ep, ep_in, json, scratch, stderr, stdout};
+use cli_support::{check_xml, ep, ep_in, json, scratch, stderr, stdout};
 
 #[test]
 fn ring_json_has_the_pinned_keys_and_the_shift_matches_the_estimates() {
@@ -59,6 +59,8 @@ fn sharded_beam_merges_into_the_unsharded_result() {
         "0.001",
         "--sigma-y",
         "0.01",
+        "--sigma-x",
+        "0.003",
         "--seed",
         "5",
         "--turns",
@@ -105,10 +107,46 @@ fn bad_ring_input_is_one_line_and_status_2() {
         &["g2", "--ring", "--magic", "--n", "1.5"][..],
         &["g2", "--ring", "--magic", "--beam", "4", "--shard", "5/4"][..],
         &["g2", "--ring", "--magic", "--beam", "4", "--threads", "0"][..],
+        &["g2", "--ring", "--magic", "--scan", "pitch=0.01,0.02"][..],
+        &["g2", "--ring", "--magic", "--scan", "vertical-amplitude=0.01"][..],
+        &["g2", "--ring", "--magic", "--scan", "momentum-offset=0.01,x"][..],
     ] {
         let o = ep(args);
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "ep {args:?}: {err}");
         assert_eq!(err.trim_end().lines().count(), 1, "ep {args:?}: {err}");
     }
+}
+
+/// The scan's points against the closed form it prints beside them (C_p = n A^2 / 4 R0^2), and
+/// the picture it draws.
+#[test]
+fn a_vertical_amplitude_scan_tracks_the_pitch_estimate_and_draws_it() {
+    let dir = scratch("cli_ring_scan");
+    let svg = dir.join("pitch.svg");
+    let svg_arg = svg.display().to_string();
+    let v = json(&[
+        "g2",
+        "--magic",
+        "--ring",
+        "--turns",
+        "100",
+        "--scan",
+        "vertical-amplitude=0.02,0.05",
+        "--plot",
+        &svg_arg,
+        "--json",
+    ]);
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2);
+    for (p, a) in points.iter().zip([0.02, 0.05]) {
+        assert_eq!(p["value"].as_f64(), Some(a));
+        let c_p = 0.108 * a * a / (4.0 * 7.111996f64.powi(2));
+        assert!((p["pitch_correction"].as_f64().unwrap() / c_p - 1.0).abs() < 1e-5);
+        let ratio = p["measured_shift"].as_f64().unwrap() / c_p;
+        assert!((ratio - 1.0).abs() < 1e-3, "A = {a}: {ratio}");
+    }
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("estimate"), "{}", &text[..100]);
+    assert!(check_xml(&text) > 50);
 }

@@ -16,6 +16,7 @@ fn beam() -> BeamConfig {
         particles: 13,
         sigma_delta: 1e-3,
         sigma_y: 0.01,
+        sigma_x: 0.005,
         seed: 42,
     }
 }

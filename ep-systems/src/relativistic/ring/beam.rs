@@ -5,9 +5,14 @@
 //! Sampling (particle `i` of seed `s` draws from `SplitMix64::for_particle(s, i)`): the momentum
 //! offset `delta ~ N(0, sigma_delta)`, each particle on its closed orbit; the vertical phase space
 //! matched to the linear optics, `y ~ N(0, sigma_y)` and `y' ~ N(0, sigma_y sqrt(n) / R0)`, so
-//! the betatron amplitude `A^2 = y^2 + (y' R0 / sqrt(n))^2` has `<A^2> = 2 sigma_y^2`. The
-//! corrections are estimated from the sampled moments: `C_p = n <A^2> / (4 R0^2)`, `C_e =
-//! 2 n (1 - n) beta^2 <rho_e^2> / R0^2`.
+//! the betatron amplitude `A^2 = y^2 + (y' R0 / sqrt(n))^2` has `<A^2> = 2 sigma_y^2`; the
+//! radial phase space about the closed orbit likewise, `x ~ N(0, sigma_x)` and `x' ~ N(0,
+//! sigma_x sqrt(1 - n) / R0)` (drawn after the vertical numbers, so a beam without radial
+//! spread samples exactly what it did before `sigma_x` existed). The corrections are estimated
+//! from the sampled moments: `C_p = n <A^2> / (4 R0^2)`, `C_e = 2 n (1 - n) beta^2 <rho_e^2> /
+//! R0^2` (the radial betatron motion about the closed orbit has no first-order estimate of its
+//! own: the electric term averages over it; what tracking measures beyond that is its own
+//! answer).
 
 use ep_core::ensemble::{run_ensemble, ExactSum, Reduction, Shard, SplitMix64};
 use ep_core::Error;
@@ -27,6 +32,8 @@ pub struct BeamConfig {
     pub sigma_delta: f64,
     /// RMS height, metres.
     pub sigma_y: f64,
+    /// RMS radial betatron offset from the closed orbit, metres.
+    pub sigma_x: f64,
     /// The sampling seed.
     pub seed: u64,
 }
@@ -43,12 +50,10 @@ impl BeamConfig {
                 "must be finite and >= 0",
             ));
         }
-        if !(self.sigma_y.is_finite() && self.sigma_y >= 0.0) {
-            return Err(Error::invalid(
-                "sigma_y",
-                self.sigma_y,
-                "must be finite and >= 0 (m)",
-            ));
+        for (name, sigma) in [("sigma_y", self.sigma_y), ("sigma_x", self.sigma_x)] {
+            if !(sigma.is_finite() && sigma >= 0.0) {
+                return Err(Error::invalid(name, sigma, "must be finite and >= 0 (m)"));
+            }
         }
         Ok(())
     }
@@ -59,17 +64,21 @@ impl BeamConfig {
         let mut rng = SplitMix64::for_particle(self.seed, index);
         let ring = &units.ring;
         let sigma_y = self.sigma_y / units.length_m;
-        let nu = ring.field_index.sqrt();
+        let sigma_x = self.sigma_x / units.length_m;
+        let (nu_x, nu_y) = ring.linear_tunes();
         let delta = self.sigma_delta * rng.standard_normal();
         let y = sigma_y * rng.standard_normal();
-        let y_slope = sigma_y * nu / ring.radius() * rng.standard_normal();
-        let amplitude_sq = y * y + (y_slope * ring.radius() / nu).powi(2);
+        let y_slope = sigma_y * nu_y / ring.radius() * rng.standard_normal();
+        let amplitude_sq = y * y + (y_slope * ring.radius() / nu_y).powi(2);
+        let x = sigma_x * rng.standard_normal();
+        let x_slope = sigma_x * nu_x / ring.radius() * rng.standard_normal();
         (
             BeamParticle {
                 delta,
+                x,
+                x_slope,
                 y,
                 y_slope,
-                ..BeamParticle::default()
             },
             amplitude_sq,
         )
