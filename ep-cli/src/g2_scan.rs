@@ -109,7 +109,12 @@ fn figure(label: &str, model: &str, points: &[(f64, RingResult)]) -> Vec<Vec<Pan
             label: "tracked / (C_p + C_e)".to_string(),
             points: points
                 .iter()
-                .map(|(v, r)| (*v, r.measured_shift / (r.pitch_correction + r.electric_correction)))
+                .map(|(v, r)| {
+                    (
+                        *v,
+                        r.measured_shift / (r.pitch_correction + r.electric_correction),
+                    )
+                })
                 .collect(),
             style: LineStyle::Markers,
         }],
@@ -148,7 +153,13 @@ pub fn run(
         let rows: Vec<Value> = points.iter().map(|(v, r)| point_json(*v, r)).collect();
         say!("{}", json!({ "scan": name, "points": rows }));
     } else {
-        say!("{name:>20} {:>16} {:>14} {:>14} {:>10}", "f_a_hz", "shift", "estimate", "ratio");
+        say!(
+            "{name:>20} {:>16} {:>14} {:>14} {:>10}",
+            "f_a_hz",
+            "shift",
+            "estimate",
+            "ratio"
+        );
         for (v, r) in &points {
             let estimate = r.pitch_correction + r.electric_correction;
             say!(

@@ -108,8 +108,20 @@ fn bad_ring_input_is_one_line_and_status_2() {
         &["g2", "--ring", "--magic", "--beam", "4", "--shard", "5/4"][..],
         &["g2", "--ring", "--magic", "--beam", "4", "--threads", "0"][..],
         &["g2", "--ring", "--magic", "--scan", "pitch=0.01,0.02"][..],
-        &["g2", "--ring", "--magic", "--scan", "vertical-amplitude=0.01"][..],
-        &["g2", "--ring", "--magic", "--scan", "momentum-offset=0.01,x"][..],
+        &[
+            "g2",
+            "--ring",
+            "--magic",
+            "--scan",
+            "vertical-amplitude=0.01",
+        ][..],
+        &[
+            "g2",
+            "--ring",
+            "--magic",
+            "--scan",
+            "momentum-offset=0.01,x",
+        ][..],
     ] {
         let o = ep(args);
         let err = stderr(&o);
@@ -147,6 +159,10 @@ fn a_vertical_amplitude_scan_tracks_the_pitch_estimate_and_draws_it() {
         assert!((ratio - 1.0).abs() < 1e-3, "A = {a}: {ratio}");
     }
     let text = std::fs::read_to_string(&svg).unwrap();
-    assert!(text.starts_with("<svg") && text.contains("estimate"), "{}", &text[..100]);
+    assert!(
+        text.starts_with("<svg") && text.contains("estimate"),
+        "{}",
+        &text[..100]
+    );
     assert!(check_xml(&text) > 50);
 }

@@ -134,14 +134,22 @@ mod tests {
     use crate::relativistic::Bmt;
     use ep_core::{Method, Simulation};
 
-    fn muon_in_ring() -> (Bmt<crate::relativistic::ring::RingField>, SVector<f64, 12>, f64) {
+    fn muon_in_ring() -> (
+        Bmt<crate::relativistic::ring::RingField>,
+        SVector<f64, 12>,
+        f64,
+    ) {
         let p = Particle::muon();
         let ring = Ring::new(0.108, p.magic_gamma().unwrap(), 1.0).unwrap();
         let start = BeamParticle::with_amplitudes(2e-3, 0.05, 0.1);
         let launch = start.launch(&ring).unwrap();
         let sys = Bmt::new(1.0, 1.0, p.g(), ring.field).unwrap();
         let x0 = sys
-            .initial_state(&launch.position, &launch.proper_velocity, &launch.proper_velocity)
+            .initial_state(
+                &launch.position,
+                &launch.proper_velocity,
+                &launch.proper_velocity,
+            )
             .unwrap();
         (sys, x0, ring.gamma_magic)
     }
@@ -169,7 +177,11 @@ mod tests {
         let in_lab = *run(&lab, y0).last();
         let turned = run(&frame, frame.from_lab(0.0, &y0));
         let back = frame.to_lab(t_end, turned.last());
-        assert!((back - in_lab).amax() < 1e-9 * in_lab.amax(), "{}", back - in_lab);
+        assert!(
+            (back - in_lab).amax() < 1e-9 * in_lab.amax(),
+            "{}",
+            back - in_lab
+        );
         // The frame state moves far less than the lab state: that is the point.
         assert!((turned.last() - turned.first()).amax() < 0.1 * (in_lab - y0).amax());
         let round_trip = frame.to_lab(3.0, &frame.from_lab(3.0, &x0));
