@@ -1,6 +1,7 @@
 //! Spin tracking in a storage ring (issue 17): the pinned ring field ([`RingField`]), the ring's
 //! closed orbits and linear tunes ([`Ring`]), the initial conditions a beam physicist gives
-//! ([`BeamParticle`]), the tracking and its streaming reduction ([`track`](mod@track)), the analytic
+//! ([`BeamParticle`]), the tracking in the frame turning with the beam ([`rotating`]) and its
+//! streaming reduction ([`track`](mod@track)), the analytic
 //! beam-dynamics corrections ([`estimates`]) and the measurement in SI units ([`run`]).
 //!
 //! Models: [`crate::relativistic::Bmt`] and the seed's particle
