@@ -11,9 +11,10 @@
 //! Each check returns a message describing the first failure, so the generated test can panic
 //! with it. Hidden from the docs: only generated code calls this.
 
-use crate::system_info::bracket;
+use crate::groups::expm;
+use crate::system_info::{bracket, SystemInfo};
 use crate::{EulerPoincare, Method, Simulation};
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 /// A small deterministic generator (SplitMix64), so self-tests are reproducible without a
 /// dependency.
@@ -44,6 +45,41 @@ fn close(a: f64, b: f64, rel: f64, abs: f64) -> bool {
 /// A random state with components in `[-1, 1]`, away from zero-measure special points.
 pub fn random_state<const N: usize>(rng: &mut SplitMix) -> SVector<f64, N> {
     SVector::<f64, N>::from_fn(|_, _| rng.uniform(-1.0, 1.0))
+}
+
+/// `exp(sum_i c_i E_i)` for random `c_i` in `[-1, 1]` and the defining matrices `E_i`, as `D × D`
+/// entries row by row; `None` if the exponential fails.
+fn random_group_matrix<const D: usize>(info: &SystemInfo, rng: &mut SplitMix) -> Option<Vec<f64>> {
+    let mut a = SMatrix::<f64, D, D>::zeros();
+    for m in info.matrices {
+        let c = rng.uniform(-1.0, 1.0);
+        a += SMatrix::<f64, D, D>::from_row_slice(m) * c;
+    }
+    let g = expm(&a)?;
+    Some((0..D).flat_map(|r| (0..D).map(move |c| g[(r, c)])).collect())
+}
+
+/// A random state whose group entries (a declaration with `group = [..]`) lie on the group, so
+/// that invariants which hold only there are tested where they hold; otherwise [`random_state`].
+pub fn random_state_on_group<const N: usize>(info: &SystemInfo, rng: &mut SplitMix) -> SVector<f64, N> {
+    let mut x = random_state(rng);
+    if info.group.is_empty() {
+        return x;
+    }
+    let entries = match info.group_dim {
+        3 => random_group_matrix::<3>(info, rng),
+        4 => random_group_matrix::<4>(info, rng),
+        5 => random_group_matrix::<5>(info, rng),
+        _ => None,
+    };
+    if let Some(entries) = entries {
+        // The named entries are the first rows of g, row by row, at the end of the state.
+        let start = N - info.group.len();
+        for (k, v) in entries.iter().take(info.group.len()).enumerate() {
+            x[start + k] = *v;
+        }
+    }
+    x
 }
 
 /// Run every check on `system` at `samples` random states. `Err` describes the first failure.
@@ -114,7 +150,7 @@ where
     }
 
     // Conservation along a short Gauss6 run.
-    let x0: SVector<f64, N> = random_state(&mut rng);
+    let x0: SVector<f64, N> = random_state_on_group(info, &mut rng);
     let traj = Simulation::new(system, x0)
         .method(Method::Gauss6)
         .dt(0.01)

@@ -52,9 +52,13 @@ pub struct SystemInfo {
     pub momentum: &'static [&'static str],
     /// The advected quantities in declaration order.
     pub advected: &'static [AdvectedInfo],
+    /// The group element's entries when the Lagrangian depends on g (`group = [..]`), row by
+    /// row in the defining representation ([`SystemInfo::matrices`]; an affine matrix's
+    /// constant last row left out); empty for an invariant Lagrangian.
+    pub group: &'static [&'static str],
     /// The struct's `f64` fields (the parameters), declaration order.
     pub parameters: &'static [&'static str],
-    /// State component names: momenta, then advected components.
+    /// State component names: momenta, then advected components, then group entries.
     pub state: &'static [&'static str],
     /// Declared invariant names.
     pub conserved: &'static [&'static str],
@@ -78,7 +82,8 @@ pub trait EulerPoincare<const N: usize>: LiePoisson<N> {
     /// The declaration's metadata.
     fn info(&self) -> &'static SystemInfo;
 
-    /// The reduced Lagrangian `l(xi, a)` as declared (not derived), for checks.
+    /// The reduced Lagrangian `l(xi, a)` as declared (not derived), for checks; `a` is the state
+    /// after the momenta (advected components, then group entries).
     fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64;
 
     /// The Legendre map `mu = dl/dxi (xi, a)`.

@@ -16,4 +16,4 @@ pub use kirchhoff::Kirchhoff;
 pub use rigid_body::FreeRigidBody;
 pub use so4::{ManakovTop, RigidBodySo4};
 pub use spinning::{FreeSpinningParticle, ReducedChargedParticle};
-pub use tops::{HeavyTop, KovalevskayaTop, LagrangeTop};
+pub use tops::{HeavyTop, HeavyTopInSpace, KovalevskayaTop, LagrangeTop};

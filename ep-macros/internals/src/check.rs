@@ -17,6 +17,7 @@
 
 pub mod algebra;
 pub mod expr;
+pub mod group;
 pub mod item;
 pub mod names;
 pub mod rep;
@@ -42,6 +43,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         velocity: Some(velocity),
         momentum: Some(momentum),
         advected,
+        group,
         lagrangian: Some(lagrangian),
         conserved,
         gauge,
@@ -83,12 +85,19 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
             names.declare(cx, comp, Kind::Component(a.name.to_string()), Some(sym));
         }
     }
+    for (k, entry) in group.iter().flat_map(|g| g.names.iter()).enumerate() {
+        names.declare(cx, entry, Kind::GroupEntry, Some(Symbol::Group(k)));
+    }
     for inv in &conserved {
         names.declare(cx, &inv.name, Kind::Invariant, None);
     }
     let gauge = check_gauge(cx, &names, &velocity.names, gauge);
     let mut built_advected = Vec::new();
+    let mut built_group = None;
     if let Some(b) = &built {
+        if let Some(raw_group) = &group {
+            built_group = group::build(cx, raw_group, b);
+        }
         names::check_len(cx, &velocity, "velocity", &b.algebra);
         names::check_len(cx, &momentum, "momentum", &b.algebra);
         for a in &advected {
@@ -148,6 +157,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         velocity: velocity.names,
         momentum: momentum.names,
         advected: built_advected,
+        group: built_group,
         lagrangian: lagrangian_ast?,
         lagrangian_span: syn::spanned::Spanned::span(&lagrangian),
         conserved: invariants.into_iter().collect::<Option<Vec<_>>>()?,
@@ -173,7 +183,8 @@ pub fn state_len_hint(raw: &RawAttr) -> Option<usize> {
             .advected
             .iter()
             .map(|a| a.components.names.len())
-            .sum::<usize>(),
+            .sum::<usize>()
+            + raw.group.as_ref().map_or(0, |g| g.names.len()),
     )
 }
 

@@ -29,6 +29,8 @@ pub struct SystemDecl {
     pub momentum: Vec<syn::Ident>,
     /// The advected quantities, in declaration order.
     pub advected: Vec<Advected>,
+    /// The group element's entries, when the Lagrangian depends on g (`group = [..]`).
+    pub group: Option<Group>,
     /// The reduced Lagrangian l(xi, a), lowered: only velocities, advected components,
     /// fields, exact constants and the allowed operations.
     pub lagrangian: Ast,
@@ -133,6 +135,29 @@ impl Representation {
     }
 }
 
+/// The group element g in the algebra's defining representation, named entry by entry
+/// (`group = [..]`), for a Lagrangian `l(xi, a, g)` that is not invariant.
+///
+/// `g` is `rows × size`; an affine representation (every generator's last row zero: `se3`,
+/// `poincare`) leaves out g's constant last row `(0, .., 0, 1)`, so `rows = size - 1`.
+pub struct Group {
+    /// The entry names, row by row.
+    pub names: Vec<syn::Ident>,
+    /// The rows of g that are state (all, or all but an affine matrix's constant last row).
+    pub rows: usize,
+    /// The size of the defining matrices.
+    pub size: usize,
+    /// `generators[i]` is rho(e_i), `size × size`.
+    pub generators: Vec<Matrix>,
+}
+
+impl Group {
+    /// The symbol index of entry `(row, col)`.
+    pub fn index(&self, row: usize, col: usize) -> usize {
+        row * self.size + col
+    }
+}
+
 /// A declared invariant.
 pub struct Invariant {
     /// Its name, as given in `conserved(NAME = ..)`.
@@ -167,6 +192,8 @@ pub enum Symbol {
     },
     /// Field `f` of the struct (a parameter).
     Field(usize),
+    /// Entry `k` (row-major) of the group element ([`SystemDecl::group`]).
+    Group(usize),
 }
 
 /// The elementary functions allowed as methods (`x.sqrt()`, ...): the symbolic engine's one
@@ -200,16 +227,23 @@ pub enum Ast {
 
 impl SystemDecl {
     /// Names of the state components: the momenta in basis order, then each advected
-    /// quantity's components in declaration order (docs/ARCHITECTURE.md, "Conventions").
+    /// quantity's components in declaration order, then the group entries as listed
+    /// (docs/ARCHITECTURE.md, "Conventions").
     pub fn state_names(&self) -> Vec<String> {
         self.momentum
             .iter()
             .chain(self.advected.iter().flat_map(|a| a.components.iter()))
+            .chain(self.group_names())
             .map(display_name)
             .collect()
     }
 
-    /// N, the length of the state x = (mu, a).
+    /// The group entries' names (none without `group = [..]`).
+    pub fn group_names(&self) -> &[syn::Ident] {
+        self.group.as_ref().map_or(&[], |g| &g.names)
+    }
+
+    /// N, the length of the state x = (mu, a, g).
     pub fn state_len(&self) -> usize {
         self.momentum.len()
             + self
@@ -217,6 +251,7 @@ impl SystemDecl {
                 .iter()
                 .map(|a| a.components.len())
                 .sum::<usize>()
+            + self.group_names().len()
     }
 }
 

@@ -21,6 +21,7 @@ pub const KEYS: &[&str] = &[
     "velocity",
     "momentum",
     "advected",
+    "group",
     "lagrangian",
     "conserved",
     "gauge",
@@ -41,6 +42,8 @@ pub struct RawAttr {
     pub momentum: Option<NameList>,
     /// Every `advected(..)`, in order.
     pub advected: Vec<RawAdvected>,
+    /// `group = [..]`: the group element's entries, row by row.
+    pub group: Option<NameList>,
     /// `lagrangian = EXPR`.
     pub lagrangian: Option<syn::Expr>,
     /// `conserved(..)`.
@@ -206,6 +209,11 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                 .map(|l| raw.momentum = Some(l)),
                 "advected" => parse_with(rest, |input| parse_advected(&key, input))
                     .map(|a| raw.advected.push(a)),
+                "group" => parse_with(rest, |input| {
+                    eq_then(&key, input)?;
+                    parse_name_list(input, "the group element's entries")
+                })
+                .map(|l| raw.group = Some(l)),
                 "lagrangian" => parse_with(rest, |input| {
                     eq_then(&key, input)?;
                     let e = input.parse::<syn::Expr>()?;

@@ -25,6 +25,8 @@ pub enum Kind {
     Component(String),
     /// The name of a declared invariant.
     Invariant,
+    /// An entry of the group element (`group = [..]`).
+    GroupEntry,
 }
 
 /// The declared names, with what each one is.
@@ -60,7 +62,7 @@ impl Names {
                 ident.span(),
                 format!(
                     "the name `{name}` is used twice: it is already {}; velocities, momenta, advected \
-                     quantities and their components, invariants and the struct's fields all need \
+                     quantities and their components, group entries, invariants and the struct's fields all need \
                      distinct names",
                     self.describe(prev)
                 ),
@@ -94,6 +96,7 @@ impl Names {
             Kind::Quantity => "the name of an advected quantity".to_string(),
             Kind::Component(q) => format!("a component of the advected quantity `{q}`"),
             Kind::Invariant => "the name of a conserved quantity".to_string(),
+            Kind::GroupEntry => "an entry of the group element".to_string(),
         }
     }
 }

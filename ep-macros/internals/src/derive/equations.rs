@@ -3,13 +3,15 @@
 // Index loops mirror the tensor formulas (c_ij^k, rho(e_i)_rs, Gaussian elimination).
 #![allow(clippy::needless_range_loop)]
 
+use super::group::group_terms;
 use super::symbols::Symbols;
 use crate::model::SystemDecl;
 use crate::symbolic::{Expr, Pool};
 
 /// The derived equations, velocity kept as symbols.
 pub struct Equations {
-    /// `(ad*_xi mu + sum_q dl/da_q ◇ a_q, -xi.a_q ...)`, state order.
+    /// `(ad*_xi mu + sum_q dl/da_q ◇ a_q + T_e^*L_g(dl/dg), -xi.a_q ..., g rho(xi))`, state
+    /// order.
     pub rhs: Vec<Expr>,
     /// `<mu, xi> - l(xi, a)`.
     pub energy: Expr,
@@ -78,7 +80,17 @@ pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr) 
         offset += d;
     }
 
-    let rhs: Vec<Expr> = dmu.into_iter().chain(da).collect();
+    // T_e^*L_g(dl/dg) and dg/dt = g rho(xi), when l depends on g.
+    let mut dg = Vec::new();
+    if let Some(group) = &decl.group {
+        let terms = group_terms(pool, syms, group, l);
+        for (dmu_j, &t) in dmu.iter_mut().zip(&terms.torque) {
+            *dmu_j = pool.add(*dmu_j, t);
+        }
+        dg = terms.motion;
+    }
+
+    let rhs: Vec<Expr> = dmu.into_iter().chain(da).chain(dg).collect();
     let pairing: Vec<Expr> = (0..n)
         .map(|i| pool.mul(syms.momentum[i], syms.velocity[i]))
         .collect();

@@ -38,7 +38,7 @@ pub struct Legendre {
     pub momentum_map: Vec<Expr>,
     /// `H_ij = ∂mu_i/∂xi^j (xi, a)`.
     pub hessian: Vec<Vec<Expr>>,
-    /// `∂mu_i/∂a_l (xi, a)`, `n × (number of advected components)`.
+    /// `∂mu_i/∂a_l (xi, a)`, `n × (number of advected components and group entries)`.
     pub dmu_da: Vec<Vec<Expr>>,
     /// The inverse.
     pub inverse: Inverse,
@@ -73,7 +73,10 @@ pub fn legendre(
         .collect();
     let dmu_da: Vec<Vec<Expr>> = momentum_map
         .iter()
-        .map(|&m| syms.advected.iter().map(|&a| pool.diff(m, a)).collect())
+        .map(|&m| {
+            let configuration = syms.configuration();
+            configuration.iter().map(|&a| pool.diff(m, a)).collect()
+        })
         .collect();
 
     let names: Vec<String> = decl.velocity.iter().map(ToString::to_string).collect();

@@ -17,6 +17,7 @@
 
 mod equations;
 pub mod first_order;
+mod group;
 pub mod jacobian;
 mod legendre;
 pub mod lower;
@@ -180,6 +181,13 @@ fn derive_first_order(
     decl: &SystemDecl,
     lagrangian: Expr,
 ) -> syn::Result<FirstOrderDerived> {
+    if let Some(entry) = decl.group_names().first() {
+        return Err(syn::Error::new(
+            entry.span(),
+            "`group = [..]` is supported for regular Lagrangians (second order in the velocity) only; \
+             this Lagrangian is linear in the velocity (first order)",
+        ));
+    }
     if let Some(inv) = decl.conserved.first() {
         return Err(syn::Error::new(
             inv.name.span(),

@@ -12,6 +12,8 @@ pub struct Symbols {
     pub momentum: Vec<Expr>,
     /// The advected components, all quantities flattened in declaration order.
     pub advected: Vec<Expr>,
+    /// The group element's entries as listed (empty without `group = [..]`).
+    pub group: Vec<Expr>,
     /// Where each advected quantity's components start in [`Symbols::advected`].
     pub quantity_offsets: Vec<usize>,
     /// The struct's `f64` fields.
@@ -30,6 +32,7 @@ impl Symbols {
         let velocity = intern(&mut decl.velocity.iter());
         let momentum = intern(&mut decl.momentum.iter());
         let advected = intern(&mut decl.advected.iter().flat_map(|q| q.components.iter()));
+        let group = intern(&mut decl.group_names().iter());
         let fields = intern(&mut decl.fields.iter());
         let quantity_offsets = decl
             .advected
@@ -40,7 +43,7 @@ impl Symbols {
                 Some(here)
             })
             .collect();
-        let state_len = momentum.len() + advected.len();
+        let state_len = momentum.len() + advected.len() + group.len();
         let dxi_dx = (0..velocity.len())
             .map(|i| {
                 (0..state_len)
@@ -52,19 +55,26 @@ impl Symbols {
             velocity,
             momentum,
             advected,
+            group,
             quantity_offsets,
             fields,
             dxi_dx,
         }
     }
 
-    /// The state symbols: momenta then advected components.
+    /// The state symbols: momenta, advected components, group entries.
     pub fn state(&self) -> Vec<Expr> {
         self.momentum
             .iter()
-            .chain(&self.advected)
+            .chain(&self.configuration())
             .copied()
             .collect()
+    }
+
+    /// The state after the momenta (advected components, then group entries): what the
+    /// Lagrangian depends on besides the velocity, the `a` of `EulerPoincare::lagrangian`.
+    pub fn configuration(&self) -> Vec<Expr> {
+        self.advected.iter().chain(&self.group).copied().collect()
     }
 
     /// The expression of a resolved symbol.
@@ -77,6 +87,7 @@ impl Symbols {
                 component,
             } => self.advected[self.quantity_offsets[quantity] + component],
             Symbol::Field(f) => self.fields[f],
+            Symbol::Group(k) => self.group[k],
         }
     }
 }

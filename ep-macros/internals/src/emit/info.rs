@@ -96,6 +96,7 @@ pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
     let advected = advected_tokens(decl);
     let params = names(&decl.fields);
     let state = decl.state_names();
+    let group = names(decl.group_names());
     let conserved: Vec<String> = decl
         .conserved
         .iter()
@@ -110,6 +111,7 @@ pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
             velocity: &[#(#velocity),*],
             momentum: &[#(#momentum),*],
             advected: &[#(#advected),*],
+            group: &[#(#group),*],
             parameters: &[#(#params),*],
             state: &[#(#state),*],
             conserved: &[#(#conserved),*],

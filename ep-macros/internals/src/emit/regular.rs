@@ -135,19 +135,22 @@ fn velocity_method(
     }
 }
 
-/// `lagrangian(xi, a)` and `momentum(xi, a)`: the declared `l` and its Legendre map.
+/// `lagrangian(xi, a)` and `momentum(xi, a)`: the declared `l` and its Legendre map (`a` the
+/// state after the momenta: advected components, then group entries).
 fn lagrangian_methods(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
+    let configuration = d.syms.configuration();
     let slices = sources::fields_and(
         decl,
         &d.syms,
-        &[("xi", &d.syms.velocity), ("a", &d.syms.advected)],
+        &[("xi", &d.syms.velocity), ("a", &configuration)],
     );
     let (lag_stmts, lag_outs) = straight_line(&mut d.pool, &slices, &[d.lagrangian]);
     let lag_out = &lag_outs[0];
     let momentum_map = d.legendre.momentum_map.clone();
     let (mom_stmts, mom_outs) = straight_line(&mut d.pool, &slices, &momentum_map);
     quote! {
-        /// `xi` has the algebra's dimension and `a` the advected components' count.
+        /// `xi` has the algebra's dimension and `a` the advected components then the group
+        /// entries (the state after the momenta).
         fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64 {
             #lag_stmts
             #lag_out

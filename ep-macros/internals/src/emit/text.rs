@@ -62,14 +62,20 @@ pub fn unicode(pool: &Pool, e: Expr) -> String {
 /// The EP equations in LaTeX (an `aligned` block).
 pub fn equations_latex(decl: &SystemDecl, d: &Derived) -> String {
     let mut lines = Vec::new();
-    if decl.advected.is_empty() {
-        lines.push(r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi}".to_string());
-    } else {
-        lines.push(
-            r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a, \qquad \dot a = -\xi \cdot a"
-                .to_string(),
-        );
+    let mut head = r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi}".to_string();
+    if !decl.advected.is_empty() {
+        head.push_str(r" + \frac{\partial l}{\partial a} \diamond a");
     }
+    if decl.group.is_some() {
+        head.push_str(r" + T_e^{*}L_g\,\frac{\partial l}{\partial g}");
+    }
+    if !decl.advected.is_empty() {
+        head.push_str(r", \qquad \dot a = -\xi \cdot a");
+    }
+    if decl.group.is_some() {
+        head.push_str(r", \qquad \dot g = g\,\xi");
+    }
+    lines.push(head);
     lines.push(format!("l &= {}", latex(&d.pool, d.lagrangian)));
     for (i, v) in decl.velocity.iter().enumerate() {
         lines.push(format!(
