@@ -3,8 +3,11 @@
 //!
 //! - [`FreeRigidBody`]: Euler's equations on so(3);
 //! - [`HeavyTop`]: the heavy top on so(3) ⋉ R^3 with gravity advected;
+//! - [`HeavyTopInSpace`]: the same top with the attitude R in the state (`group = [..]`);
+//! - [`GravityGradientBody`]: a rigid body in a gravity gradient, `V(R)` through the attitude;
 //! - [`Kirchhoff`]: a rigid body in ideal fluid on se(3).
 
+pub mod gravity_gradient;
 pub mod kirchhoff;
 pub mod relativistic;
 pub mod rigid_body;
@@ -12,6 +15,7 @@ pub mod so4;
 pub mod spinning;
 pub mod tops;
 
+pub use gravity_gradient::GravityGradientBody;
 pub use kirchhoff::Kirchhoff;
 pub use rigid_body::FreeRigidBody;
 pub use so4::{ManakovTop, RigidBodySo4};
