@@ -22,6 +22,7 @@ pub mod jacobian;
 mod legendre;
 pub mod lower;
 pub mod modular;
+mod on_group;
 mod proofs;
 pub mod symbols;
 

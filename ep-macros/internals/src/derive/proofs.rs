@@ -13,6 +13,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::legendre::{Inverse, Legendre};
+use super::on_group;
 use super::symbols::Symbols;
 use crate::limits::MAX_PROOF_TERMS;
 use crate::model::SystemDecl;
@@ -87,12 +88,26 @@ pub fn prove_all(
         match pool.zero_test(d) {
             ZeroTest::Zero { how } => proofs.push(how),
             ZeroTest::NonZero { simplified } => {
+                // Not an identity in the entries of g: it may still hold on the group.
+                let on_group = decl
+                    .group
+                    .as_ref()
+                    .and_then(|group| on_group::vanishes_on_group(pool, syms, group, d));
+                if let Some(how) = on_group {
+                    proofs.push(how);
+                    continue;
+                }
                 let shown = print::unicode(pool, simplified, &|s: &str| s.to_string());
+                let group_note = if decl.group.is_some() {
+                    ", nor zero for g on the group (g^T eta g = eta)"
+                } else {
+                    ""
+                };
                 return Err(syn::Error::new(
                     inv.name.span(),
                     format!(
                         "the declared invariant `{}` is not conserved by the derived equations: \
-                         along the flow d/dt {} = {}, which is not identically zero",
+                         along the flow d/dt {} = {}, which is not identically zero{group_note}",
                         inv.name, inv.name, shown
                     ),
                 ));

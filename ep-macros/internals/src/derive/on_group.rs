@@ -1,0 +1,180 @@
+//! Proofs modulo the group relations: an invariant whose time derivative is not identically
+//! zero in the entries of g may still vanish on the group, where `g^T eta g = eta` (`eta = 1` for
+//! SO(3), the Lorentz metric for SO(3,1); the rotation or Lorentz block of an affine g).
+//!
+//! The derivative is an analytic function of g. It vanishes on the group O(eta) exactly when it
+//! vanishes on a dense subset of every connected component. The Cayley transform
+//! `C(s) = (1 - A)^-1 (1 + A)`, `A = sum_i s_i rho(e_i)`, maps the algebra onto the elements of
+//! the identity component without eigenvalue -1: the complement of an analytic hypersurface,
+//! dense in that component. Every component of O(eta) contains a diagonal sign matrix D (which
+//! preserves a diagonal eta), so `g = D C(s)` over all `2^m` sign matrices and all s reaches a
+//! dense subset of the whole group. The derivative with g replaced by `D C(s)` is a function of
+//! s, the momenta, the advected components and the fields, and the engine's zero test decides
+//! it as it decides every other identity (exactly, or by randomized evaluation with its stated
+//! error bound). Group entries are only replaced, never assumed orthogonal elsewhere, so a
+//! proof found here says: conserved for every g on the group.
+
+use std::collections::BTreeMap;
+
+use super::symbols::Symbols;
+use crate::model::{Group, Matrix};
+use crate::rational::Rational;
+use crate::symbolic::{Expr, Pool, ZeroMethod, ZeroTest};
+
+/// The diagonal metric `eta` (with `eta_0 = 1`) of the generators' linear `m × m` block, from
+/// `rho^T eta + eta rho = 0`; `None` if the generators preserve no diagonal metric.
+fn diagonal_metric(generators: &[Matrix], m: usize) -> Option<Vec<Rational>> {
+    let mut eta: Vec<Option<Rational>> = vec![None; m];
+    eta[0] = Some(Rational::ONE);
+    // Propagate eta_b = -eta_a rho_ab / rho_ba along nonzero pairs until nothing changes.
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for rho in generators {
+            for a in 0..m {
+                for b in 0..m {
+                    let (ab, ba) = (rho[a][b], rho[b][a]);
+                    if a == b || ab.is_zero() || ba.is_zero() {
+                        continue;
+                    }
+                    if let (Some(ea), None) = (eta[a], eta[b]) {
+                        eta[b] = Some(ea.checked_mul(ab)?.checked_div(ba)?.checked_neg()?);
+                        changed = true;
+                    }
+                }
+            }
+        }
+    }
+    let eta: Vec<Rational> = eta.into_iter().collect::<Option<_>>()?;
+    // Check rho^T eta + eta rho = 0 on the whole block.
+    let preserved = generators.iter().all(|rho| {
+        (0..m).all(|a| {
+            (0..m).all(|b| {
+                let lhs = rho[b][a].checked_mul(eta[b]);
+                let rhs = eta[a].checked_mul(rho[a][b]);
+                matches!((lhs, rhs), (Some(l), Some(r)) if l.checked_add(r).is_some_and(Rational::is_zero))
+            })
+        })
+    });
+    preserved.then_some(eta)
+}
+
+/// `(1 - A)^-1 (1 + A)` by Gauss–Jordan elimination in the pool; `None` if a pivot vanishes
+/// identically.
+fn cayley(pool: &mut Pool, a: &[Vec<Expr>]) -> Option<Vec<Vec<Expr>>> {
+    let n = a.len();
+    let one = pool.one();
+    let mut left: Vec<Vec<Expr>> = (0..n)
+        .map(|r| {
+            (0..n)
+                .map(|c| {
+                    let id = if r == c { one } else { pool.zero() };
+                    pool.sub(id, a[r][c])
+                })
+                .collect()
+        })
+        .collect();
+    let mut right: Vec<Vec<Expr>> = (0..n)
+        .map(|r| {
+            (0..n)
+                .map(|c| {
+                    let id = if r == c { one } else { pool.zero() };
+                    pool.add(id, a[r][c])
+                })
+                .collect()
+        })
+        .collect();
+    for p in 0..n {
+        let pivot = left[p][p];
+        if pool.zero_test(pivot).is_zero() {
+            return None;
+        }
+        for c in 0..n {
+            left[p][c] = pool.div(left[p][c], pivot).ok()?;
+            right[p][c] = pool.div(right[p][c], pivot).ok()?;
+        }
+        for r in (0..n).filter(|&r| r != p) {
+            let factor = left[r][p];
+            if pool.is_zero_node(factor) {
+                continue;
+            }
+            for c in 0..n {
+                let t = pool.mul(factor, left[p][c]);
+                left[r][c] = pool.sub(left[r][c], t);
+                let t = pool.mul(factor, right[p][c]);
+                right[r][c] = pool.sub(right[r][c], t);
+            }
+        }
+    }
+    Some(right)
+}
+
+/// The substitutions `g -> D C(s)`, one per diagonal sign matrix D of the linear block; `None`
+/// if the group's relations are not of the form `g^T eta g = eta` with a diagonal eta.
+pub fn parametrizations(
+    pool: &mut Pool,
+    syms: &Symbols,
+    group: &Group,
+) -> Option<Vec<BTreeMap<Expr, Expr>>> {
+    let m = group.rows.min(group.size);
+    diagonal_metric(&group.generators, m)?;
+    let s: Vec<Expr> = (0..group.generators.len())
+        .map(|i| pool.symbol(&format!("__ep_cayley_{i}")))
+        .collect();
+    let a: Vec<Vec<Expr>> = (0..group.size)
+        .map(|r| {
+            (0..group.size)
+                .map(|c| {
+                    let terms: Vec<Expr> = group
+                        .generators
+                        .iter()
+                        .zip(&s)
+                        .filter(|(rho, _)| !rho[r][c].is_zero())
+                        .map(|(rho, &si)| pool.scale(rho[r][c], si))
+                        .collect();
+                    pool.sum(&terms)
+                })
+                .collect()
+        })
+        .collect();
+    let c = cayley(pool, &a)?;
+    let maps = (0u32..1 << m)
+        .map(|signs| {
+            let mut map = BTreeMap::new();
+            for row in 0..group.rows {
+                let flip = row < m && signs & (1 << row) != 0;
+                for col in 0..group.size {
+                    let entry = if flip { pool.neg(c[row][col]) } else { c[row][col] };
+                    map.insert(syms.group[group.index(row, col)], entry);
+                }
+            }
+            map
+        })
+        .collect();
+    Some(maps)
+}
+
+/// How `d` was shown to vanish on the whole group (see the module docs): the weakest method
+/// any of the substituted identities needed; `None` if it does not vanish there, or if the
+/// group's relations are not of the supported form.
+pub fn vanishes_on_group(
+    pool: &mut Pool,
+    syms: &Symbols,
+    group: &Group,
+    d: Expr,
+) -> Option<ZeroMethod> {
+    let maps = parametrizations(pool, syms, group)?;
+    let mut weakest = ZeroMethod::ExactNormalForm;
+    for map in &maps {
+        let on_group = pool.substitute(d, map);
+        match pool.zero_test(on_group) {
+            ZeroTest::Zero { how } => {
+                if how != ZeroMethod::ExactNormalForm {
+                    weakest = how;
+                }
+            }
+            ZeroTest::NonZero { .. } => return None,
+        }
+    }
+    Some(weakest)
+}
