@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 /// Every system the CLI must know, in `ep list` order.
-pub const SYSTEMS: [&str; 7] = [
+pub const SYSTEMS: [&str; 8] = [
     "free-rigid-body",
     "heavy-top",
     "lagrange-top",
@@ -14,6 +14,7 @@ pub const SYSTEMS: [&str; 7] = [
     "kirchhoff",
     "rigid-body-so4",
     "manakov-top",
+    "gravity-gradient",
 ];
 
 /// The relativistic systems, listed after [`SYSTEMS`] (they implement the CLI's system trait
