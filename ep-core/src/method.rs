@@ -28,9 +28,12 @@ use crate::Error;
 /// tolerances (its error falls like `h^8`); `Dopri5` can be cheaper at loose ones.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
-    /// Classical fourth-order Runge–Kutta, fixed step.
+    /// Classical fourth-order Runge–Kutta, fixed step. Explicit: it keeps no quadratic first
+    /// integral exactly, so a group element in the state (`group = [..]`) drifts off the group
+    /// (`g g^T != 1`) with the truncation error; the Gauss methods keep it there to round-off.
     Rk4,
-    /// Dormand–Prince 5(4), adaptive step with a PI controller (Hairer's DOPRI5).
+    /// Dormand–Prince 5(4), adaptive step with a PI controller (Hairer's DOPRI5). Explicit, like
+    /// `Rk4`: a group element in the state drifts off the group within the tolerance.
     Dopri5,
     /// Dormand–Prince 8(5,3), adaptive step with Hairer's DOP853 controller and its combined
     /// 5th/3rd-order error estimate; 12 evaluations per accepted step.

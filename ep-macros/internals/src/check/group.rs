@@ -59,3 +59,76 @@ pub fn build(cx: &Ctxt, raw: &NameList, built: &Built) -> Option<Group> {
         generators: generators.clone(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::ctxt::Ctxt;
+    use proc_macro2::TokenStream;
+    use quote::quote;
+
+    /// `(state names, errors)` of `attr` on a struct with the field `k`.
+    fn run(attr: TokenStream) -> (Option<Vec<String>>, Vec<String>) {
+        let cx = Ctxt::new();
+        let item: syn::Item = syn::parse2(quote!(struct S { k: f64 })).unwrap();
+        let raw = crate::parse::parse_attr(&cx, attr.clone());
+        let hint = crate::check::state_len_hint(&raw);
+        let decl = crate::check::build(&cx, raw, &item);
+        let errors = match cx.finish() {
+            Ok(()) => Vec::new(),
+            Err(e) => e.into_iter().map(|e| e.to_string()).collect(),
+        };
+        let names = decl.map(|d| {
+            assert_eq!(hint, Some(d.state_len()));
+            d.state_names()
+        });
+        (names, errors)
+    }
+
+    #[test]
+    fn group_entries_follow_the_momenta_and_advected_components() {
+        let (names, errors) = run(quote! {
+            algebra = so3,
+            group = [r11, r12, r13, r21, r22, r23, r31, r32, r33],
+            velocity = [w1, w2, w3],
+            momentum = [p1, p2, p3],
+            advected(b = [b1, b2, b3], rep = vector),
+            lagrangian = 0.5 * (w1 * w1 + w2 * w2 + w3 * w3) - k * r33 * b1,
+        });
+        assert!(errors.is_empty(), "{errors:?}");
+        let names = names.unwrap();
+        assert_eq!(names.len(), 15);
+        assert_eq!(&names[..7], ["p1", "p2", "p3", "b1", "b2", "b3", "r11"]);
+        assert_eq!(names[14], "r33");
+    }
+
+    #[test]
+    fn affine_groups_leave_out_the_constant_last_row() {
+        let names: Vec<syn::Ident> = (0..12).map(|i| quote::format_ident!("g{i}")).collect();
+        let (state, errors) = run(quote! {
+            algebra = se3,
+            group = [#(#names),*],
+            velocity = [w1, w2, w3, v1, v2, v3],
+            momentum = [p1, p2, p3, q1, q2, q3],
+            lagrangian = 0.5 * (w1 * w1 + w2 * w2 + w3 * w3 + v1 * v1 + v2 * v2 + v3 * v3) - k * g11,
+        });
+        assert!(errors.is_empty(), "{errors:?}");
+        assert_eq!(state.unwrap().len(), 18);
+        let (_, errors) = run(quote! {
+            algebra = poincare,
+            group = [a, b],
+            velocity = [x0, x1, x2, x3, x4, x5, x6, x7, x8, x9],
+            momentum = [y0, y1, y2, y3, y4, y5, y6, y7, y8, y9],
+            lagrangian = x0 * x0,
+        });
+        assert_eq!(errors.len(), 1, "{errors:?}");
+        assert!(errors[0].contains("has 20 group entries") && errors[0].contains("top 4 rows"), "{errors:?}");
+        let (_, errors) = run(quote! {
+            algebra = so31,
+            group = [a, b],
+            velocity = [x0, x1, x2, x3, x4, x5],
+            momentum = [y0, y1, y2, y3, y4, y5],
+            lagrangian = x0 * x0,
+        });
+        assert!(errors[0].contains("has 16 group entries") && errors[0].contains("4×4 matrix"), "{errors:?}");
+    }
+}
