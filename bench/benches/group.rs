@@ -47,7 +47,10 @@ fn group_dependent_rhs(c: &mut Criterion) {
         }
     }
     let err = (top.rhs(&x0) - hand_rhs(&top, &x0)).amax();
-    assert!(err < 1e-14, "the hand-written rhs differs from the generated one by {err:e}");
+    assert!(
+        err < 1e-14,
+        "the hand-written rhs differs from the generated one by {err:e}"
+    );
     let mut group = c.benchmark_group("heavy_top_in_space");
     group.bench_function("rhs/generated", |b| {
         let mut i = 0u32;

@@ -479,7 +479,13 @@ fn gravity_gradient_stabilizes_the_least_inertia_axis() {
     // ep-systems/src/gravity_gradient.rs). Axis 1, the least inertia, is the stable one
     // (gravity-gradient stabilization, Hughes, "Spacecraft Attitude Dynamics"); axis 2 grows at
     // sqrt(3 (2 - 1) / 3) = 1, axis 3 at sqrt(3 (3 - 2) / 1) = sqrt(3).
-    let stable = json(&["stability", "gravity-gradient", "--equilibrium", "axis=1", "--json"]);
+    let stable = json(&[
+        "stability",
+        "gravity-gradient",
+        "--equilibrium",
+        "axis=1",
+        "--json",
+    ]);
     assert_eq!(stable["spectrally_stable"], true, "{stable}");
     for (axis, rate) in [("2", 1.0), ("3", 3f64.sqrt())] {
         let v = json(&[
@@ -490,8 +496,14 @@ fn gravity_gradient_stabilizes_the_least_inertia_axis() {
             "--json",
         ]);
         assert_eq!(v["spectrally_stable"], false, "axis {axis}: {v}");
-        assert!((f(&v["largest_real_part"]) - rate).abs() < 1e-9, "axis {axis}: {v}");
+        assert!(
+            (f(&v["largest_real_part"]) - rate).abs() < 1e-9,
+            "axis {axis}: {v}"
+        );
     }
     let text = ok(&["equations", "gravity-gradient"]);
-    assert!(text.contains("dr11/dt") && text.contains("dp1/dt"), "{text}");
+    assert!(
+        text.contains("dr11/dt") && text.contains("dp1/dt"),
+        "{text}"
+    );
 }

@@ -56,12 +56,19 @@ fn random_group_matrix<const D: usize>(info: &SystemInfo, rng: &mut SplitMix) ->
         a += SMatrix::<f64, D, D>::from_row_slice(m) * c;
     }
     let g = expm(&a)?;
-    Some((0..D).flat_map(|r| (0..D).map(move |c| g[(r, c)])).collect())
+    Some(
+        (0..D)
+            .flat_map(|r| (0..D).map(move |c| g[(r, c)]))
+            .collect(),
+    )
 }
 
 /// A random state whose group entries (a declaration with `group = [..]`) lie on the group, so
 /// that invariants which hold only there are tested where they hold; otherwise [`random_state`].
-pub fn random_state_on_group<const N: usize>(info: &SystemInfo, rng: &mut SplitMix) -> SVector<f64, N> {
+pub fn random_state_on_group<const N: usize>(
+    info: &SystemInfo,
+    rng: &mut SplitMix,
+) -> SVector<f64, N> {
     let mut x = random_state(rng);
     if info.group.is_empty() {
         return x;

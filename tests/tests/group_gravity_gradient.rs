@@ -103,7 +103,12 @@ fn minimum_inertia_axis_is_the_stable_one() {
             squares.sort_by(f64::total_cmp);
             let mut want = vec![expected[0], expected[0], expected[1], expected[1]];
             want.sort_by(f64::total_cmp);
-            assert_eq!(squares.len(), 4, "I = {inertia:?}, axis {j}: {:?}", spectrum.eigenvalues);
+            assert_eq!(
+                squares.len(),
+                4,
+                "I = {inertia:?}, axis {j}: {:?}",
+                spectrum.eigenvalues
+            );
             for (got, w) in squares.iter().zip(&want) {
                 assert!(
                     (got - w).abs() < 1e-9 * w.abs().max(1.0),
@@ -130,7 +135,12 @@ fn libration_about_the_stable_attitude_stays_bounded() {
     let mut x0 = axis_along(e, 0);
     x0[1] = 0.05;
     x0[2] = -0.03;
-    let traj = Simulation::new(&b, x0).method(Method::Gauss6).dt(0.01).t_end(50.0).run().unwrap();
+    let traj = Simulation::new(&b, x0)
+        .method(Method::Gauss6)
+        .dt(0.01)
+        .t_end(50.0)
+        .run()
+        .unwrap();
     let (e0, c0) = (b.energy(&x0), b.conserved(&x0));
     let mut worst_tilt: f64 = 0.0;
     for x in traj.states() {
@@ -142,5 +152,8 @@ fn libration_about_the_stable_attitude_stays_bounded() {
         worst_tilt = worst_tilt.max(1.0 - x[9].abs());
     }
     println!("largest 1 - cos(tilt) over the run: {worst_tilt:.3e}");
-    assert!(worst_tilt < 0.05, "the minimum axis left the vertical: {worst_tilt}");
+    assert!(
+        worst_tilt < 0.05,
+        "the minimum axis left the vertical: {worst_tilt}"
+    );
 }

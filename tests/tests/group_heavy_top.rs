@@ -77,11 +77,17 @@ fn rhs_equals_the_semidirect_heavy_top_pointwise() {
         let f = top.rhs(&x);
         let reference = oracle.rhs(&reduced(&x));
         let err = (reduced(&f) - reference).amax();
-        assert!(err < 1e-13, "sample {sample}: (Pi, Gamma) rates differ by {err:e}");
+        assert!(
+            err < 1e-13,
+            "sample {sample}: (Pi, Gamma) rates differ by {err:e}"
+        );
         let omega = Vector3::new(pi.x / oracle.i1, pi.y / oracle.i2, pi.z / oracle.i3);
         let dr = r * so3::hat(&omega);
         let err = (attitude(&f) - dr).amax();
-        assert!(err < 1e-13, "sample {sample}: dR/dt differs from R hat(Omega) by {err:e}");
+        assert!(
+            err < 1e-13,
+            "sample {sample}: dR/dt differs from R hat(Omega) by {err:e}"
+        );
 
         let j = top.jacobian(&x);
         let jo = oracle.jacobian(&reduced(&x));
@@ -89,13 +95,20 @@ fn rhs_equals_the_semidirect_heavy_top_pointwise() {
         for (ro, &r_full) in rows.iter().enumerate() {
             for (co, &c_full) in rows.iter().enumerate() {
                 let d = (j[(r_full, c_full)] - jo[(ro, co)]).abs();
-                assert!(d < 1e-13, "sample {sample}: Jacobian ({r_full}, {c_full}) differs by {d:e}");
+                assert!(
+                    d < 1e-13,
+                    "sample {sample}: Jacobian ({r_full}, {c_full}) differs by {d:e}"
+                );
             }
         }
         // dPi/dt does not depend on the first two rows of R (gravity sees only R^T e3).
         for row in 0..3 {
             for col in 3..9 {
-                assert_eq!(j[(row, col)], 0.0, "sample {sample}: dPi/dt depends on entry {col}");
+                assert_eq!(
+                    j[(row, col)],
+                    0.0,
+                    "sample {sample}: dPi/dt depends on entry {col}"
+                );
             }
         }
     }
@@ -140,8 +153,18 @@ fn trajectory_equals_the_oracle_step_by_step() {
     let r0 = so3::exp(&Vector3::new(0.3, -1.1, 0.7));
     let x0 = state(Vector3::new(0.4, -0.3, 2.0), &r0);
     let run = |dt| {
-        let a = Simulation::new(&top, x0).method(Method::Gauss6).dt(dt).t_end(20.0).run().unwrap();
-        let b = Simulation::new(&oracle, reduced(&x0)).method(Method::Gauss6).dt(dt).t_end(20.0).run().unwrap();
+        let a = Simulation::new(&top, x0)
+            .method(Method::Gauss6)
+            .dt(dt)
+            .t_end(20.0)
+            .run()
+            .unwrap();
+        let b = Simulation::new(&oracle, reduced(&x0))
+            .method(Method::Gauss6)
+            .dt(dt)
+            .t_end(20.0)
+            .run()
+            .unwrap();
         a.states()
             .iter()
             .zip(b.states())

@@ -58,7 +58,12 @@ fn with_rotation(pi: [f64; 3], r: &Matrix3<f64>) -> SVector<f64, 12> {
 
 /// The largest change of each invariant along a Gauss6 run from `x0`.
 fn drift<S: LiePoisson<N>, const N: usize>(s: &S, x0: SVector<f64, N>) -> Vec<f64> {
-    let traj = Simulation::new(s, x0).method(Method::Gauss6).dt(0.01).t_end(10.0).run().unwrap();
+    let traj = Simulation::new(s, x0)
+        .method(Method::Gauss6)
+        .dt(0.01)
+        .t_end(10.0)
+        .run()
+        .unwrap();
     let c0 = s.conserved(&x0);
     let mut worst = vec![0.0f64; c0.len()];
     for x in traj.states() {
@@ -71,16 +76,27 @@ fn drift<S: LiePoisson<N>, const N: usize>(s: &S, x0: SVector<f64, N>) -> Vec<f6
 
 #[test]
 fn column_invariants_hold_on_so3_and_fail_off_it() {
-    let body = BodyWithColumns { i1: 1.0, i2: 2.0, i3: 3.0, k: 0.7 };
+    let body = BodyWithColumns {
+        i1: 1.0,
+        i2: 2.0,
+        i3: 3.0,
+        k: 0.7,
+    };
     let on = with_rotation([0.3, 1.0, -0.5], &so3::exp(&Vector3::new(0.4, -0.9, 1.3)));
     // -R is in O(3) but not SO(3): the other component.
-    let reflected = with_rotation([0.3, 1.0, -0.5], &(-so3::exp(&Vector3::new(1.1, 0.2, -0.6))));
+    let reflected = with_rotation(
+        [0.3, 1.0, -0.5],
+        &(-so3::exp(&Vector3::new(1.1, 0.2, -0.6))),
+    );
     for x0 in [on, reflected] {
         let d = drift(&body, x0);
         println!("on the group: drift {d:?}");
         assert!(d.iter().all(|&v| v < 1e-12), "{d:?}");
     }
-    let off = with_rotation([0.3, 1.0, -0.5], &Matrix3::new(1.0, 0.2, 0.0, 0.1, 0.9, 0.3, 0.0, -0.2, 1.1));
+    let off = with_rotation(
+        [0.3, 1.0, -0.5],
+        &Matrix3::new(1.0, 0.2, 0.0, 0.1, 0.9, 0.3, 0.0, -0.2, 1.1),
+    );
     let d = drift(&body, off);
     println!("off the group: drift {d:?}");
     assert!(d.iter().all(|&v| v > 1e-3), "{d:?}");

@@ -9,6 +9,19 @@ use ep_core::nalgebra::{Matrix3, SVector, Vector3};
 use ep_core::prelude::*;
 use ep_core::self_test::SplitMix;
 
+/// The struct both declarations share: inertia, weight and centre of mass, dipole strength and
+/// direction, and the quadratic term's strength and axis.
+macro_rules! top_struct {
+    ($(#[$attr:meta])* $name:ident) => {
+        $(#[$attr])*
+        struct $name {
+            i1: f64, i2: f64, i3: f64, mg: f64, x1: f64, x2: f64, x3: f64,
+            b: f64, d1: f64, d2: f64, d3: f64, k: f64, n1: f64, n2: f64, n3: f64,
+        }
+    };
+}
+
+top_struct! {
 #[euler_poincare(
     algebra = so3,
     group = [r11, r12, r13, r21, r22, r23, r31, r32, r33],
@@ -20,11 +33,10 @@ use ep_core::self_test::SplitMix;
         - 0.5 * k * (n1 * r31 + n2 * r32 + n3 * r33).powi(2),
     conserved(rows_orthogonal = r11 * r31 + r12 * r32 + r13 * r33),
 )]
-struct TopInFields {
-    i1: f64, i2: f64, i3: f64, mg: f64, x1: f64, x2: f64, x3: f64,
-    b: f64, d1: f64, d2: f64, d3: f64, k: f64, n1: f64, n2: f64, n3: f64,
+TopInFields
 }
 
+top_struct! {
 #[euler_poincare(
     algebra = so3,
     velocity = [w1, w2, w3],
@@ -37,16 +49,27 @@ struct TopInFields {
         - 0.5 * k * (n1 * g1 + n2 * g2 + n3 * g3).powi(2),
     conserved(orthogonal = f1 * g1 + f2 * g2 + f3 * g3),
 )]
-struct TopInFieldsReduced {
-    i1: f64, i2: f64, i3: f64, mg: f64, x1: f64, x2: f64, x3: f64,
-    b: f64, d1: f64, d2: f64, d3: f64, k: f64, n1: f64, n2: f64, n3: f64,
+TopInFieldsReduced
 }
 
 macro_rules! parameters {
     ($ty:ident) => {
         $ty {
-            i1: 1.0, i2: 1.7, i3: 2.3, mg: 0.8, x1: 0.1, x2: -0.2, x3: 0.6,
-            b: 1.3, d1: 0.4, d2: 0.9, d3: -0.1, k: 0.7, n1: 0.3, n2: 0.5, n3: 0.8,
+            i1: 1.0,
+            i2: 1.7,
+            i3: 2.3,
+            mg: 0.8,
+            x1: 0.1,
+            x2: -0.2,
+            x3: 0.6,
+            b: 1.3,
+            d1: 0.4,
+            d2: 0.9,
+            d3: -0.1,
+            k: 0.7,
+            n1: 0.3,
+            n2: 0.5,
+            n3: 0.8,
         }
     };
 }
@@ -86,7 +109,10 @@ fn group_form_equals_the_two_vector_reduction_pointwise() {
         for (a, &ra) in REDUCED.iter().enumerate() {
             for (c, &rc) in REDUCED.iter().enumerate() {
                 let d = (jf[(ra, rc)] - jr[(a, c)]).abs();
-                assert!(d < 1e-12, "sample {sample}: Jacobian ({ra}, {rc}) differs by {d:e}");
+                assert!(
+                    d < 1e-12,
+                    "sample {sample}: Jacobian ({ra}, {rc}) differs by {d:e}"
+                );
             }
         }
         assert!((full.energy(&x) - red.energy(&reduced(&x))).abs() < 1e-13);
@@ -97,9 +123,22 @@ fn group_form_equals_the_two_vector_reduction_pointwise() {
 fn group_form_equals_the_two_vector_reduction_along_a_run() {
     let full = parameters!(TopInFields);
     let red = parameters!(TopInFieldsReduced);
-    let x0 = state(Vector3::new(0.5, -1.0, 1.5), &so3::exp(&Vector3::new(0.4, 1.2, -0.3)));
-    let a = Simulation::new(&full, x0).method(Method::Gauss6).dt(0.01).t_end(20.0).run().unwrap();
-    let b = Simulation::new(&red, reduced(&x0)).method(Method::Gauss6).dt(0.01).t_end(20.0).run().unwrap();
+    let x0 = state(
+        Vector3::new(0.5, -1.0, 1.5),
+        &so3::exp(&Vector3::new(0.4, 1.2, -0.3)),
+    );
+    let a = Simulation::new(&full, x0)
+        .method(Method::Gauss6)
+        .dt(0.01)
+        .t_end(20.0)
+        .run()
+        .unwrap();
+    let b = Simulation::new(&red, reduced(&x0))
+        .method(Method::Gauss6)
+        .dt(0.01)
+        .t_end(20.0)
+        .run()
+        .unwrap();
     let worst = a
         .states()
         .iter()

@@ -13,7 +13,8 @@ const INERTIA: &str = "a principal moment of inertia";
 
 static FAMILIES: [FamilyInfo; 1] = [FamilyInfo {
     name: "vertical-axis",
-    help: "at rest with principal axis k along the vertical e (stable for the axis of least inertia)",
+    help:
+        "at rest with principal axis k along the vertical e (stable for the axis of least inertia)",
     params: &[AXIS],
 }];
 
@@ -40,14 +41,21 @@ static SPEC: Spec<GravityGradientBody, 12> = Spec {
 
 /// At rest with body axis k along e: R's column k is e / |e| (R body-to-space), completed to a
 /// rotation.
-fn vertical_axis(s: &GravityGradientBody, at: &EquilibriumChoice) -> Result<SVector<f64, 12>, String> {
+fn vertical_axis(
+    s: &GravityGradientBody,
+    at: &EquilibriumChoice,
+) -> Result<SVector<f64, 12>, String> {
     let e = Vector3::new(s.e1, s.e2, s.e3);
     let norm = e.norm();
     if !(norm > 0.0 && norm.is_finite()) {
         return Err("the vertical (e1, e2, e3) is zero, so no attitude is singled out".into());
     }
     let e = e / norm;
-    let helper = if e.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let helper = if e.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
     let u = e.cross(&helper).normalize();
     let v = e.cross(&u);
     let k = axis_index(at);

@@ -31,7 +31,11 @@ pub fn build(cx: &Ctxt, raw: &NameList, built: &Built) -> Option<Group> {
         return None;
     };
     let size = generators.first().map_or(0, Vec::len);
-    let rows = if is_affine(generators) { size - 1 } else { size };
+    let rows = if is_affine(generators) {
+        size - 1
+    } else {
+        size
+    };
     let expected = rows * size;
     let found = raw.names.len();
     if found != expected {
@@ -69,7 +73,12 @@ mod tests {
     /// `(state names, errors)` of `attr` on a struct with the field `k`.
     fn run(attr: TokenStream) -> (Option<Vec<String>>, Vec<String>) {
         let cx = Ctxt::new();
-        let item: syn::Item = syn::parse2(quote!(struct S { k: f64 })).unwrap();
+        let item: syn::Item = syn::parse2(quote!(
+            struct S {
+                k: f64,
+            }
+        ))
+        .unwrap();
         let raw = crate::parse::parse_attr(&cx, attr.clone());
         let hint = crate::check::state_len_hint(&raw);
         let decl = crate::check::build(&cx, raw, &item);
@@ -121,7 +130,10 @@ mod tests {
             lagrangian = x0 * x0,
         });
         assert_eq!(errors.len(), 1, "{errors:?}");
-        assert!(errors[0].contains("has 20 group entries") && errors[0].contains("top 4 rows"), "{errors:?}");
+        assert!(
+            errors[0].contains("has 20 group entries") && errors[0].contains("top 4 rows"),
+            "{errors:?}"
+        );
         let (_, errors) = run(quote! {
             algebra = so31,
             group = [a, b],
@@ -129,6 +141,9 @@ mod tests {
             momentum = [y0, y1, y2, y3, y4, y5],
             lagrangian = x0 * x0,
         });
-        assert!(errors[0].contains("has 16 group entries") && errors[0].contains("4×4 matrix"), "{errors:?}");
+        assert!(
+            errors[0].contains("has 16 group entries") && errors[0].contains("4×4 matrix"),
+            "{errors:?}"
+        );
     }
 }

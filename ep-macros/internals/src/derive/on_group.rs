@@ -141,10 +141,10 @@ pub fn parametrizations(
     let maps = (0u32..1 << m)
         .map(|signs| {
             let mut map = BTreeMap::new();
-            for row in 0..group.rows {
+            for (row, c_row) in c.iter().enumerate().take(group.rows) {
                 let flip = row < m && signs & (1 << row) != 0;
-                for col in 0..group.size {
-                    let entry = if flip { pool.neg(c[row][col]) } else { c[row][col] };
+                for (col, &entry) in c_row.iter().enumerate() {
+                    let entry = if flip { pool.neg(entry) } else { entry };
                     map.insert(syms.group[group.index(row, col)], entry);
                 }
             }
