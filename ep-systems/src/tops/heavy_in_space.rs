@@ -73,7 +73,7 @@ pub struct HeavyTopInSpace {
 impl Default for HeavyTopInSpace {
     /// The parameters of [`super::HeavyTop::default`].
     fn default() -> Self {
-        let top = super::HeavyTop::default();
+        let top = super::heavy::HeavyTop::default();
         HeavyTopInSpace {
             i1: top.i1,
             i2: top.i2,
