@@ -49,6 +49,23 @@ fn poincare_vector_adjoint() -> (proc_macro2::TokenStream, proc_macro2::TokenStr
     (attr, item)
 }
 
+/// so31 with the Lorentz matrix in the state (`group = [..]`, 16 entries) and an invariant that
+/// holds only on the group: the worst case of the proof modulo `g^T eta g = eta` (16 sign
+/// components, each a Cayley substitution).
+fn lorentz_group_invariant() -> (proc_macro2::TokenStream, proc_macro2::TokenStream) {
+    let attr = quote! {
+        algebra = so31,
+        group = [l00, l01, l02, l03, l10, l11, l12, l13, l20, l21, l22, l23, l30, l31, l32, l33],
+        velocity = [w1, w2, w3, b1, b2, b3],
+        momentum = [j1, j2, j3, k1, k2, k3],
+        lagrangian = 0.5 * (w1 * w1 + 2 * w2 * w2 + 3 * w3 * w3 + b1 * b1 + b2 * b2 + b3 * b3)
+            - c * l00,
+        conserved(column_norm = l00 * l00 - l10 * l10 - l20 * l20 - l30 * l30),
+    };
+    let item = quote! { pub struct LorentzTop { pub c: f64 } };
+    (attr, item)
+}
+
 fn expansion(c: &mut Criterion) {
     let (attr, item) = heavy_top();
     let out = ep_macros_internals::expand(attr.clone(), item.clone()).to_string();
@@ -68,6 +85,15 @@ fn expansion(c: &mut Criterion) {
     let mut group = c.benchmark_group("expand");
     group.sample_size(10);
     group.bench_function("poincare_vector_adjoint", |b| {
+        b.iter(|| ep_macros_internals::expand(black_box(attr.clone()), black_box(item.clone())))
+    });
+    let (attr, item) = lorentz_group_invariant();
+    let out = ep_macros_internals::expand(attr.clone(), item.clone()).to_string();
+    assert!(
+        !out.contains("compile_error"),
+        "the Lorentz top must expand cleanly: {out}"
+    );
+    group.bench_function("lorentz_group_invariant", |b| {
         b.iter(|| ep_macros_internals::expand(black_box(attr.clone()), black_box(item.clone())))
     });
     group.finish();

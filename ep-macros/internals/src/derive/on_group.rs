@@ -9,13 +9,17 @@
 //! dense in that component. Every component of O(eta) contains a diagonal sign matrix D (which
 //! preserves a diagonal eta), so `g = D C(s)` over all `2^m` sign matrices and all s reaches a
 //! dense subset of the whole group. The derivative with g replaced by `D C(s)` is a function of
-//! s, the momenta, the advected components and the fields, and the engine's zero test decides
-//! it as it decides every other identity (exactly, or by randomized evaluation with its stated
-//! error bound). Group entries are only replaced, never assumed orthogonal elsewhere, so a
-//! proof found here says: conserved for every g on the group.
+//! s, the momenta, the advected components and the fields. It is evaluated at random integer
+//! points s (exact rationals; [`POINTS`] per component, error bound at [`POINTS`]) and each
+//! resulting identity in the other symbols is decided by the engine's zero test as every other
+//! identity is (exactly, or by randomized evaluation with its stated bound). Group entries are
+//! only replaced, never assumed orthogonal elsewhere, so a proof found here says: conserved for
+//! every g on the group. (Symbolic s would make the zero test expand rational functions of
+//! degree 2m in six variables for SO(3,1), seconds per declaration; numbers keep it to ms.)
 
 use std::collections::BTreeMap;
 
+use super::modular::Residues;
 use super::symbols::Symbols;
 use crate::model::{Group, Matrix};
 use crate::rational::Rational;
@@ -109,13 +113,17 @@ fn cayley(pool: &mut Pool, a: &[Vec<Expr>]) -> Option<Vec<Vec<Expr>>> {
     Some(right)
 }
 
-/// The substitutions `g -> D C(s)`, one per diagonal sign matrix D of the linear block; `None`
-/// if the group's relations are not of the form `g^T eta g = eta` with a diagonal eta.
-pub fn parametrizations(
-    pool: &mut Pool,
-    syms: &Symbols,
-    group: &Group,
-) -> Option<Vec<BTreeMap<Expr, Expr>>> {
+/// The Cayley parametrization of the identity component: the symbols s and the entries of
+/// `C(s)`, with the size m of the linear block whose sign matrices reach the other components.
+struct Cayley {
+    s: Vec<Expr>,
+    c: Vec<Vec<Expr>>,
+    m: usize,
+}
+
+/// `C(s)` for the group's generators; `None` if the group's relations are not of the form
+/// `g^T eta g = eta` with a diagonal eta.
+fn parametrization(pool: &mut Pool, group: &Group) -> Option<Cayley> {
     let m = group.rows.min(group.size);
     diagonal_metric(&group.generators, m)?;
     let s: Vec<Expr> = (0..group.generators.len())
@@ -138,43 +146,83 @@ pub fn parametrizations(
         })
         .collect();
     let c = cayley(pool, &a)?;
-    let maps = (0u32..1 << m)
-        .map(|signs| {
-            let mut map = BTreeMap::new();
-            for (row, c_row) in c.iter().enumerate().take(group.rows) {
-                let flip = row < m && signs & (1 << row) != 0;
-                for (col, &entry) in c_row.iter().enumerate() {
-                    let entry = if flip { pool.neg(entry) } else { entry };
-                    map.insert(syms.group[group.index(row, col)], entry);
-                }
-            }
-            map
-        })
-        .collect();
-    Some(maps)
+    Some(Cayley { s, c, m })
 }
 
-/// How `d` was shown to vanish on the whole group (see the module docs): the weakest method
-/// any of the substituted identities needed; `None` if it does not vanish there, or if the
-/// group's relations are not of the supported form.
+/// Random points s per component: an identity that fails on the group fails at a random point
+/// with probability at least `1 - delta / SAMPLE_SPAN` (Schwartz–Zippel, `delta` the degree in
+/// s of the derivative's numerator), so all of them pass with probability at most
+/// `(delta / SAMPLE_SPAN)^POINTS`.
+const POINTS: usize = 3;
+
+/// The integers s_i are drawn from `[-2^20, 2^20]`.
+const SAMPLE_SPAN: u64 = (1 << 21) + 1;
+
+/// Seed of the deterministic random points (the macro's output never depends on the run).
+const SEED: u64 = 0x6f6e_5f67_726f_7570;
+
+/// Random attempts allowed per point (a point where `1 - A` is singular is drawn again).
+const ATTEMPTS: usize = 8;
+
+/// How `d` was shown to vanish on the whole group (see the module docs): `d` with g replaced by
+/// `D C(s)`, for every diagonal sign matrix D and [`POINTS`] random integer points s, passes
+/// the engine's zero test (in the remaining symbols); the weakest method any case needed.
+/// `None` if a case fails, or if the group's relations are not of the supported form.
 pub fn vanishes_on_group(
     pool: &mut Pool,
     syms: &Symbols,
     group: &Group,
     d: Expr,
 ) -> Option<ZeroMethod> {
-    let maps = parametrizations(pool, syms, group)?;
+    let cayley = parametrization(pool, group)?;
+    let mut rng = Residues::new(SEED);
     let mut weakest = ZeroMethod::ExactNormalForm;
-    for map in &maps {
-        let on_group = pool.substitute(d, map);
-        match pool.zero_test(on_group) {
-            ZeroTest::Zero { how } => {
-                if how != ZeroMethod::ExactNormalForm {
-                    weakest = how;
+    for _ in 0..POINTS {
+        let c = (0..ATTEMPTS).find_map(|_| cayley_at_random_point(pool, &cayley, &mut rng))?;
+        for signs in 0u32..1 << cayley.m {
+            let mut map = BTreeMap::new();
+            for (row, c_row) in c.iter().enumerate().take(group.rows) {
+                let flip = row < cayley.m && signs & (1 << row) != 0;
+                for (col, &entry) in c_row.iter().enumerate() {
+                    let entry = if flip { pool.neg(entry) } else { entry };
+                    map.insert(syms.group[group.index(row, col)], entry);
                 }
             }
-            ZeroTest::NonZero { .. } => return None,
+            let on_group = pool.try_substitute(d, &map).ok()?;
+            match pool.zero_test(on_group) {
+                ZeroTest::Zero { how } => {
+                    if how != ZeroMethod::ExactNormalForm {
+                        weakest = how;
+                    }
+                }
+                ZeroTest::NonZero { .. } => return None,
+            }
         }
     }
     Some(weakest)
+}
+
+/// `C(s)` at random integers s (exact rationals); `None` where `1 - A(s)` is singular.
+fn cayley_at_random_point(
+    pool: &mut Pool,
+    cayley: &Cayley,
+    rng: &mut Residues,
+) -> Option<Vec<Vec<Expr>>> {
+    let map: BTreeMap<Expr, Expr> = cayley
+        .s
+        .iter()
+        .map(|&s| {
+            let k = (rng.next_u64() % SAMPLE_SPAN) as i64 - (1 << 20);
+            (s, pool.int(k))
+        })
+        .collect();
+    cayley
+        .c
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|&e| pool.try_substitute(e, &map).ok())
+                .collect()
+        })
+        .collect()
 }
