@@ -226,3 +226,40 @@ fn cayley_at_random_point(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::diagonal_metric;
+    use crate::builtins;
+    use crate::rational::Rational;
+
+    fn metric(name: &str, m: usize) -> Option<Vec<Rational>> {
+        let b = builtins::lookup(name).unwrap();
+        diagonal_metric(&(b.matrices)(), m)
+    }
+
+    #[test]
+    fn metrics_of_the_built_in_groups() {
+        let one = Rational::ONE;
+        assert_eq!(metric("so3", 3), Some(vec![one; 3]));
+        // se3: the rotation block of the affine matrices.
+        assert_eq!(metric("se3", 3), Some(vec![one; 3]));
+        // so(3,1): one sign differs from the other three (Minkowski), whichever the convention.
+        let eta = metric("so31", 4).unwrap();
+        let negatives = eta.iter().filter(|e| e.is_negative()).count();
+        assert!(negatives == 1 || negatives == 3, "{eta:?}");
+        assert!(eta.iter().all(|e| e.abs() == one), "{eta:?}");
+        assert_eq!(metric("poincare", 4), Some(eta));
+    }
+
+    #[test]
+    fn generators_preserving_no_diagonal_metric_are_refused() {
+        // The antisymmetric generator needs eta_1 = eta_0, the symmetric one eta_1 = -eta_0:
+        // together they preserve no diagonal metric.
+        let r = |n: i128| Rational::new(n, 1).unwrap();
+        let antisymmetric = vec![vec![r(0), r(-1)], vec![r(1), r(0)]];
+        let symmetric = vec![vec![r(0), r(1)], vec![r(1), r(0)]];
+        assert!(diagonal_metric(std::slice::from_ref(&antisymmetric), 2).is_some());
+        assert!(diagonal_metric(&[antisymmetric, symmetric], 2).is_none());
+    }
+}
