@@ -120,6 +120,18 @@ impl<F: VectorField<N> + ?Sized, const N: usize> VectorField<N> for Tracked<'_, 
     fn exact_jacobian(&self, t: f64, x: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
         self.field.exact_jacobian(t, x)
     }
+
+    #[inline]
+    fn algebra_info(&self) -> Option<&'static ep_core::SystemInfo> {
+        self.field.algebra_info()
+    }
+
+    /// Counted like an evaluation: it is what `rkmk4` evaluates at each stage.
+    #[inline]
+    fn algebra_generator(&self, t: f64, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        self.progress.tick(t);
+        self.field.algebra_generator(t, x)
+    }
 }
 
 #[cfg(test)]
@@ -135,7 +147,7 @@ mod tests {
         let x0 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]);
         let progress = Progress::new(0.0, 5.0);
         let tracked = Tracked::new(&top, &progress);
-        for method in [Method::Gauss4, Method::Dopri5] {
+        for method in [Method::Gauss4, Method::Dopri5, Method::Rkmk4] {
             let plain = Simulation::new(&top, x0)
                 .method(method)
                 .dt(0.01)

@@ -386,13 +386,19 @@ fn free_particle_moves_straight_and_keeps_everything() {
     assert!((at("z2") + 1.0).abs() < 1e-12);
     assert!((at("z3") - 10.0 * 0.8 / gamma).abs() < 1e-12);
     for m in ep_core::Method::ALL {
-        let v = json(&[
+        let args = [
             "simulate",
             "free-spinning-particle",
             "--method",
             m.name(),
             "--json",
-        ]);
+        ];
+        if m.steps_on_coadjoint_orbit() {
+            // A first-order system has no coadjoint generator: refused as bad input.
+            fails(&args, 2, "rkmk4");
+            continue;
+        }
+        let v = json(&args);
         assert_eq!(v["method"], m.name());
         for (k, d) in v["max_invariant_deviation"].as_object().unwrap() {
             assert!(f(d) < 1e-13, "{}: {k} = {d}", m.name());
@@ -407,7 +413,7 @@ fn free_particle_moves_straight_and_keeps_everything() {
 fn every_method_runs_on_every_charged_system() {
     for name in &RELATIVISTIC[1..] {
         for m in ep_core::Method::ALL {
-            let v = json(&[
+            let args = [
                 "simulate",
                 name,
                 "--method",
@@ -415,7 +421,13 @@ fn every_method_runs_on_every_charged_system() {
                 "--t-end",
                 "4",
                 "--json",
-            ]);
+            ];
+            if m.steps_on_coadjoint_orbit() {
+                // The charged particles' fields are written by hand, with no algebra to act by.
+                fails(&args, 2, "rkmk4");
+                continue;
+            }
+            let v = json(&args);
             assert_eq!(v["method"], m.name());
             assert!(
                 f(&v["max_energy_deviation"]) < 1e-9,

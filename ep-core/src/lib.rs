@@ -80,6 +80,7 @@ pub mod groups;
 pub mod integrators;
 pub mod legendre;
 pub mod method;
+pub mod orbit_algebra;
 pub mod reconstruction;
 #[doc(hidden)]
 pub mod self_test;

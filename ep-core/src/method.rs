@@ -18,6 +18,7 @@ use crate::Error;
 /// | [`ImplicitMidpoint`](Method::ImplicitMidpoint) | 2 | implicit, fixed step | yes |
 /// | [`Gauss4`](Method::Gauss4) | 4 | implicit, fixed step | yes |
 /// | [`Gauss6`](Method::Gauss6) | 6 | implicit, fixed step | yes |
+/// | [`Rkmk4`](Method::Rkmk4) | 4 | explicit, fixed step, on the coadjoint orbit | Casimirs only |
 ///
 /// The implicit methods are Gauss–Legendre collocation with 1, 2 and 3 stages. They are
 /// symplectic and keep every quadratic invariant (the Casimir `|Pi|^2` of a rigid body, the
@@ -26,6 +27,11 @@ use crate::Error;
 ///
 /// Of the adaptive methods, `Dop853` needs far fewer evaluations than `Dopri5` at tight
 /// tolerances (its error falls like `h^8`); `Dopri5` can be cheaper at loose ones.
+///
+/// `Rkmk4` steps by the coadjoint action of the declared algebra, so it keeps *every* Casimir to
+/// round-off (the quartic `tr M^4` of so(5), the cubic one of sl(3), `Pi·Gamma` of the heavy
+/// top), which no Runge–Kutta method does beyond quadratic ones; it needs a system declared with
+/// `#[euler_poincare]` ([`Method::steps_on_coadjoint_orbit`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Classical fourth-order Runge–Kutta, fixed step.
@@ -41,21 +47,26 @@ pub enum Method {
     Gauss4,
     /// 3-stage Gauss–Legendre collocation, order 6.
     Gauss6,
+    /// Runge–Kutta–Munthe-Kaas of order 4 on the coadjoint orbit, fixed step: explicit, four
+    /// evaluations of the generating algebra element and four exponentials of the coadjoint
+    /// action per step. **Pinned** (command-line name `rkmk4`).
+    Rkmk4,
 }
 
 impl Method {
     /// Every method, in a stable order (the order of [`Method::name`] in error messages).
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 7] = [
         Method::Rk4,
         Method::Dopri5,
         Method::Dop853,
         Method::ImplicitMidpoint,
         Method::Gauss4,
         Method::Gauss6,
+        Method::Rkmk4,
     ];
 
     /// The method's name as the command line spells it: `"rk4"`, `"dopri5"`, `"dop853"`,
-    /// `"implicit-midpoint"`, `"gauss4"`, `"gauss6"`.
+    /// `"implicit-midpoint"`, `"gauss4"`, `"gauss6"`, `"rkmk4"`.
     pub const fn name(self) -> &'static str {
         match self {
             Method::Rk4 => "rk4",
@@ -64,6 +75,7 @@ impl Method {
             Method::ImplicitMidpoint => "implicit-midpoint",
             Method::Gauss4 => "gauss4",
             Method::Gauss6 => "gauss6",
+            Method::Rkmk4 => "rkmk4",
         }
     }
 
@@ -77,6 +89,7 @@ impl Method {
             Method::ImplicitMidpoint => 2,
             Method::Gauss4 => 4,
             Method::Gauss6 => 6,
+            Method::Rkmk4 => 4,
         }
     }
 
@@ -96,6 +109,13 @@ impl Method {
     /// Whether the method keeps quadratic invariants exactly (up to round-off).
     pub const fn preserves_quadratic_invariants(self) -> bool {
         self.is_implicit()
+    }
+
+    /// Whether the method steps by the coadjoint action of the system's algebra (keeping every
+    /// Casimir to round-off). Such a method needs a system declared with `#[euler_poincare]`
+    /// with a regular Lagrangian; on any other field it is an [`Error::InvalidSetting`].
+    pub const fn steps_on_coadjoint_orbit(self) -> bool {
+        matches!(self, Method::Rkmk4)
     }
 
     /// The valid names, comma separated, for error messages.
@@ -167,7 +187,10 @@ mod tests {
 
     #[test]
     fn classification() {
-        assert_eq!(Method::ALL.map(Method::order), [4, 5, 8, 2, 4, 6]);
+        assert_eq!(Method::ALL.map(Method::order), [4, 5, 8, 2, 4, 6, 4]);
+        assert!(Method::Rkmk4.steps_on_coadjoint_orbit());
+        assert!(!Method::Rkmk4.is_implicit() && !Method::Rkmk4.is_adaptive());
+        assert_eq!("rkmk4".parse::<Method>(), Ok(Method::Rkmk4));
         assert!(Method::Gauss6.is_implicit() && !Method::Gauss6.is_adaptive());
         assert!(Method::Dopri5.is_adaptive() && !Method::Dopri5.is_implicit());
         assert!(Method::Dop853.is_adaptive() && !Method::Dop853.is_implicit());

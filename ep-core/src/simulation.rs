@@ -11,6 +11,7 @@ use crate::integrators::gauss_tableau::GaussTableau;
 use crate::integrators::newton::{NewtonSettings, DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE};
 use crate::integrators::observer::{StepObserver, Unobserved};
 use crate::integrators::rk4::Rk4;
+use crate::integrators::rkmk::Rkmk4;
 use crate::integrators::{dop853, dopri5, fixed, RunConfig};
 use crate::{Error, Method, Stats, Trajectory, VectorField};
 
@@ -382,6 +383,10 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
             }
             Method::Gauss6 => {
                 let mut s = Collocation::<N, 3>::new(GaussTableau::cached_gauss6(), cfg.newton);
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
+            }
+            Method::Rkmk4 => {
+                let mut s = Rkmk4::for_field(field, cfg.t0, &cfg.x0)?;
                 fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
         }?;

@@ -13,6 +13,8 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use crate::SystemInfo;
+
 /// Reduced Euler–Poincaré equations in Lie–Poisson (momentum) form. **Pinned.**
 ///
 /// The state is `x = (mu_1..mu_n, a_1..)`: the momenta in basis order, then each advected
@@ -32,6 +34,22 @@ pub trait LiePoisson<const N: usize> {
     fn velocity(&self, x: &SVector<f64, N>) -> Vec<f64>;
     /// The derived Euler–Poincaré equations in LaTeX.
     fn equations_latex(&self) -> &'static str;
+
+    /// The algebra element whose action generates the flow at `x`: `(xi, then dl/da for each
+    /// advected component)`, zeros for any further state entries. With it `dx/dt = A(z) x`, where
+    /// `A` is the coadjoint action of the semidirect product built from
+    /// [`system_info`](Self::system_info), which is what [`Method::Rkmk4`](crate::Method::Rkmk4)
+    /// steps by. `#[euler_poincare]` emits it; a hand-written system keeps the default `None`
+    /// (and `Rkmk4` then refuses it with a clear error).
+    fn coadjoint_generator(&self, _x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        None
+    }
+
+    /// The declaration's metadata (structure constants, representations), for methods that need
+    /// the algebra; `Some` for every system `#[euler_poincare]` generates.
+    fn system_info(&self) -> Option<&'static SystemInfo> {
+        None
+    }
 }
 
 /// A vector field `dx/dt = f(t, x)` on `R^N`, autonomous or time-dependent.
@@ -48,6 +66,18 @@ pub trait VectorField<const N: usize> {
     fn exact_jacobian(&self, _t: f64, _x: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
         None
     }
+
+    /// The algebra this field is a Lie–Poisson flow on, if it is one: forwarded from
+    /// [`LiePoisson::system_info`] (named differently so that both traits can be in scope).
+    fn algebra_info(&self) -> Option<&'static SystemInfo> {
+        None
+    }
+
+    /// The generating algebra element at `x`, if the field has one: forwarded from
+    /// [`LiePoisson::coadjoint_generator`].
+    fn algebra_generator(&self, _t: f64, _x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        None
+    }
 }
 
 impl<S, const N: usize> VectorField<N> for S
@@ -62,6 +92,16 @@ where
     #[inline]
     fn exact_jacobian(&self, _t: f64, x: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
         Some(self.jacobian(x))
+    }
+
+    #[inline]
+    fn algebra_info(&self) -> Option<&'static SystemInfo> {
+        self.system_info()
+    }
+
+    #[inline]
+    fn algebra_generator(&self, _t: f64, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        self.coadjoint_generator(x)
     }
 }
 

@@ -6,5 +6,6 @@
 
 pub mod alloc_count;
 pub mod elliptic;
+pub mod lie_algebras;
 pub mod oracles;
 pub mod reference;

@@ -201,7 +201,11 @@ fn fixed_step_budgets_are_checked_before_any_work() {
         SVector::<f64, 2>::new(x[1], -x[0])
     });
     let x0 = SVector::<f64, 2>::new(1.0, 0.0);
-    for m in Method::ALL.into_iter().filter(|m| !m.is_adaptive()) {
+    // A closure field has no coadjoint generator: Rkmk4 refuses it before any work too.
+    for m in Method::ALL
+        .into_iter()
+        .filter(|m| !m.is_adaptive() && !m.steps_on_coadjoint_orbit())
+    {
         let sim = Simulation::new(&osc, x0).method(m).dt(1e-4).t_end(10.0);
         let (r, peak) = peak_bytes_during(|| sim.max_recorded(50_000).run());
         assert!(

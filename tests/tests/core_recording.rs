@@ -11,7 +11,12 @@ use ep_tests::oracles::{HeavyTop, RigidBody};
 fn record_every_keeps_multiples_and_the_last() {
     let body = RigidBody::hlw();
     let x0 = RigidBody::hlw_initial_state();
-    for m in Method::ALL.into_iter().filter(|m| !m.is_adaptive()) {
+    // The hand-written oracles have no coadjoint generator, so Rkmk4 refuses them
+    // (rkmk_casimirs.rs runs it on declared systems).
+    for m in Method::ALL
+        .into_iter()
+        .filter(|m| !m.is_adaptive() && !m.steps_on_coadjoint_orbit())
+    {
         let all = Simulation::new(&body, x0)
             .method(m)
             .dt(0.1)
@@ -51,7 +56,7 @@ fn t_end_is_hit_exactly_and_never_exceeded() {
     let top = HeavyTop::reference();
     let x0 = SVector::<f64, 6>::new(0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964);
     for t_end in [1.0, 0.73, 2.0 / 3.0, 1.0e-3, 10.000000001] {
-        for m in Method::ALL {
+        for m in Method::ALL.into_iter().filter(|m| !m.steps_on_coadjoint_orbit()) {
             let traj = Simulation::new(&top, x0)
                 .method(m)
                 .dt(0.07)

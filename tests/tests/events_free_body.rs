@@ -46,7 +46,11 @@ fn dense_order(m: Method) -> i32 {
 }
 
 fn fixed_methods() -> impl Iterator<Item = Method> {
-    Method::ALL.into_iter().filter(|m| !m.is_adaptive())
+    // The hand-written oracle has no coadjoint generator, so Rkmk4 refuses it; its events and
+    // dense output (the shared Hermite interpolant) are tested on a declared body in rkmk_casimirs.rs.
+    Method::ALL
+        .into_iter()
+        .filter(|m| !m.is_adaptive() && !m.steps_on_coadjoint_orbit())
 }
 
 /// A run of `m` over five periods and a bit, with step `h` or tolerance `rtol = setting`,
@@ -193,7 +197,7 @@ fn dense_output_is_accurate_between_steps() {
 #[test]
 fn a_terminal_event_stops_exactly_at_the_crossing() {
     let threshold = 0.3;
-    for m in Method::ALL {
+    for m in Method::ALL.into_iter().filter(|m| !m.steps_on_coadjoint_orbit()) {
         let setting = if m.is_adaptive() { 1e-10 } else { 0.05 };
         let b = body();
         let sim = Simulation::new(&b, p0()).method(m).t_end(100.0);

@@ -8,6 +8,8 @@
 //! - `fixed`: the fixed-step driver (step count, exact `t_end`, recording, finiteness checks)
 //!   shared by the explicit and implicit fixed-step methods;
 //! - `rk4`: classical Runge–Kutta;
+//! - `rkmk`: Runge–Kutta–Munthe-Kaas of order 4 on the coadjoint orbit, through
+//!   [`orbit_algebra`](crate::orbit_algebra);
 //! - `adaptive`: the driver shared by the adaptive explicit methods (first step, floor, landing
 //!   on `t_end`, accept/reject, recording);
 //! - `dopri5` and `controller`: adaptive Dormand–Prince 5(4) with Hairer's PI controller and
@@ -37,6 +39,7 @@ pub(crate) mod lu;
 pub(crate) mod newton;
 pub(crate) mod observer;
 pub(crate) mod rk4;
+pub(crate) mod rkmk;
 pub(crate) mod stages;
 
 /// The former name of [`gauss_tableau`], kept so existing paths resolve.

@@ -15,6 +15,9 @@ pub struct Equations {
     pub energy: Expr,
     /// `ad*_xi mu`.
     pub ad_star: Vec<Expr>,
+    /// `dl/da` at fixed xi, every advected component in state order: with xi, the algebra
+    /// element whose coadjoint action generates the flow (what `Method::Rkmk4` steps by).
+    pub advected_gradient: Vec<Expr>,
 }
 
 /// The Lie–Poisson equations of `l`. They do not depend on how (or whether) the Legendre map
@@ -42,6 +45,7 @@ pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr) 
 
     let mut dmu = ad_star.clone();
     let mut da = Vec::new();
+    let mut advected_gradient = Vec::new();
     let mut offset = 0;
     for q in &decl.advected {
         let d = q.components.len();
@@ -75,6 +79,7 @@ pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr) 
             }
             da.push(pool.sum(&terms));
         }
+        advected_gradient.extend(b);
         offset += d;
     }
 
@@ -88,5 +93,6 @@ pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr) 
         rhs,
         energy,
         ad_star,
+        advected_gradient,
     }
 }

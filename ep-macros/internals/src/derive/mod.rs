@@ -52,6 +52,8 @@ pub struct Derived {
     pub energy: Expr,
     /// `ad*_xi mu` in the velocity and momentum symbols.
     pub ad_star: Vec<Expr>,
+    /// `dl/da` at fixed xi, every advected component in state order.
+    pub advected_gradient: Vec<Expr>,
     /// The declared invariants, in `(mu, a)` and fields.
     pub invariants: Vec<Expr>,
     /// How each invariant was proved conserved.
@@ -137,6 +139,7 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         jacobian,
         energy: eq.energy,
         ad_star: eq.ad_star,
+        advected_gradient: eq.advected_gradient,
         invariants,
         proofs,
     }))

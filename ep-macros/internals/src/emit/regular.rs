@@ -135,6 +135,33 @@ fn velocity_method(
     }
 }
 
+/// `coadjoint_generator(x)`: `(xi, dl/da)` at the state, the algebra element a coadjoint-orbit
+/// method steps by (zeros pad any further state entries), and `system_info()`.
+fn orbit_methods(
+    decl: &SystemDecl,
+    d: &mut Derived,
+    state: &Sources,
+    ty: &StateTypes,
+    big_n: usize,
+) -> TokenStream {
+    let gradient = d.advected_gradient.clone();
+    let (stmts, outs) = state_body(d, state, true, false, &gradient);
+    let xi = decl.velocity.iter().map(|v| ident(&v.to_string()));
+    let padding = (decl.velocity.len() + outs.len()..big_n).map(|_| quote!(0.0));
+    let vector = &ty.vector;
+    let bl = lit(big_n);
+    quote! {
+        fn coadjoint_generator(&self, x: &#vector) -> ::core::option::Option<#vector> {
+            #stmts
+            ::core::option::Option::Some(<#vector>::from([#(#xi,)* #(#outs,)* #(#padding),*]))
+        }
+
+        fn system_info(&self) -> ::core::option::Option<&'static ::ep_core::SystemInfo> {
+            ::core::option::Option::Some(<Self as ::ep_core::EulerPoincare<#bl>>::info(self))
+        }
+    }
+}
+
 /// `lagrangian(xi, a)` and `momentum(xi, a)`: the declared `l` and its Legendre map.
 fn lagrangian_methods(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
     let slices = sources::fields_and(
@@ -237,6 +264,7 @@ pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     let energy = energy_method(&mut d, &state, &ty);
     let conserved = conserved_methods(decl, &mut d, &state, &ty);
     let velocity = velocity_method(decl, &mut d, &state, &ty);
+    let orbit = orbit_methods(decl, &mut d, &state, &ty, big_n);
     let lagrangian = lagrangian_methods(decl, &mut d);
     let ad_star = ad_star_method(decl, &mut d);
     let parameters = parameter_methods(decl);
@@ -260,6 +288,7 @@ pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
             #energy
             #conserved
             #velocity
+            #orbit
 
             fn equations_latex(&self) -> &'static str {
                 #latex

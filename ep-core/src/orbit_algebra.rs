@@ -1,0 +1,389 @@
+//! The coadjoint action of a declared algebra, extended by its advected representations (and, as
+//! a hook, by group entries of the state), as matrices acting on the state vector: what the
+//! methods that step on the coadjoint orbit ([`Method::Rkmk4`](crate::Method::Rkmk4)) need.
+//!
+//! # Why a matrix action on the whole state
+//!
+//! With the conventions of docs/ARCHITECTURE.md ("Conventions"), the Lie–Poisson equations are
+//! linear in the state once the algebra element `z = (xi, b)`, `b = dl/da`, is frozen:
+//!
+//! ```text
+//! d/dt (mu, a, g) = A(z) (mu, a, g),
+//! A(z) = [[ad*_xi, D(b), 0], [0, -rho(xi), 0], [0, 0, right multiplication by rho_def(xi)]],
+//! D(b) a = b ◇ a,   (b ◇ a)_i = -b^T rho(e_i) a.
+//! ```
+//!
+//! The matrices `A(z)` form a Lie algebra: a direct computation from the representation property
+//! `rho([e_i, e_j]) = [rho(e_i), rho(e_j)]` gives `[A(z1), A(z2)] = A(z3)` with
+//!
+//! ```text
+//! xi3 = [xi2, xi1],   b3 = rho(xi1)^T b2 - rho(xi2)^T b1
+//! ```
+//!
+//! ([`OrbitAlgebra::bracket`]; the test `bracket_is_the_commutator_of_the_action` checks it
+//! against the matrix commutator). It is the semidirect product `g ⋉ V*` acting on `g* × V` by
+//! its coadjoint representation, so `exp(A(theta))` maps a state to a state on the same
+//! coadjoint orbit: every Casimir (for the heavy top `|Gamma|^2` and `Pi·Gamma`) is unchanged, and
+//! the advected part moves by the group action `a -> exp(-rho(theta)) a` exactly. The group
+//! entries, if any, move by `g -> g exp(rho_def(theta))` and stay on the group.
+
+use nalgebra::{SMatrix, SVector, Vector3};
+
+use crate::groups::{expm, so3};
+use crate::{Error, SystemInfo};
+
+/// Where the group entries `g` (row by row of the defining representation) sit in the state, and
+/// the defining matrices they are multiplied by. The lead wires this from the declaration once
+/// `SystemInfo` describes group entries; until then [`OrbitAlgebra::from_info`] is called with
+/// `None` and a state with extra entries is refused.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroupBlock {
+    /// Index of `g_11` in the state.
+    pub offset: usize,
+    /// One `dim × dim` row-major matrix per basis element.
+    pub matrices: &'static [&'static [f64]],
+    /// The size of the defining matrices.
+    pub dim: usize,
+}
+
+/// How `exp(A(theta))` is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Exponential {
+    /// so(3) with `[e_i, e_j] = eps_ijk e_k` and nothing advected: `A(theta) = -hat(theta)`,
+    /// Rodrigues' formula.
+    Rodrigues,
+    /// Scaling and squaring with Padé approximants ([`expm`]).
+    Pade,
+}
+
+/// The algebra of the matrices `A(z)` on an `N`-component state, precomputed once per run.
+#[derive(Debug, Clone)]
+pub struct OrbitAlgebra<const N: usize> {
+    /// Dimension `n` of the declared algebra.
+    algebra_dim: usize,
+    /// The nonzero `(i, j, k, c_ij^k)`.
+    structure: Vec<(usize, usize, usize, f64)>,
+    /// Every advected representation's nonzero `(i, r, s, rho(e_i)_rs)`, with `r`, `s` counted
+    /// over all advected components (0-based after the momenta).
+    rep: Vec<(usize, usize, usize, f64)>,
+    /// For each coordinate `p` of `z`, the nonzero entries `(row, column, value)` of `A(e_p)`.
+    action: Vec<Vec<(usize, usize, f64)>>,
+    exponential: Exponential,
+}
+
+/// The refusal of a state layout the algebra does not account for.
+fn layout_error(reason: String) -> Error {
+    Error::invalid("method", "rkmk4", reason)
+}
+
+impl<const N: usize> OrbitAlgebra<N> {
+    /// The action of `info`'s algebra and advected quantities (and `group`, if given) on an
+    /// `N`-component state; [`Error::InvalidSetting`] if they do not account for exactly `N`
+    /// components or an index is out of range.
+    pub fn from_info(info: &SystemInfo, group: Option<GroupBlock>) -> Result<Self, Error> {
+        let n = info.basis.len();
+        let d: usize = info.advected.iter().map(|q| q.components.len()).sum();
+        let g = group.map_or(0, |b| b.dim * b.dim);
+        if n + d + g != N {
+            return Err(layout_error(format!(
+                "the state of {} has {N} components, but its algebra ({n}) and advected \
+                 quantities ({d}) account for {}{}: rkmk4 steps by the coadjoint action and \
+                 does not know how the other components move",
+                info.name,
+                n + d + g,
+                if group.is_some() { " with the group entries" } else { "" },
+            )));
+        }
+        let mut rep = Vec::new();
+        let mut offset = 0;
+        for q in info.advected {
+            rep.extend(q.rep.iter().map(|&(i, r, s, v)| (i, offset + r, offset + s, v)));
+            offset += q.components.len();
+        }
+        let structure = info.structure_constants.to_vec();
+        let in_range = structure.iter().all(|&(i, j, k, _)| i < n && j < n && k < n)
+            && rep.iter().all(|&(i, r, s, _)| i < n && r < d && s < d);
+        if !in_range {
+            return Err(layout_error(format!(
+                "the structure constants or representations of {} index past the algebra's \
+                 dimension {n} or the {d} advected components",
+                info.name
+            )));
+        }
+        let mut action = vec![Vec::new(); n + d];
+        for &(i, j, k, c) in &structure {
+            // (ad*_xi mu)_j = sum xi^i c_ij^k mu_k
+            action[i].push((j, k, c));
+        }
+        for &(i, r, s, v) in &rep {
+            // -rho(xi) a: row n + r, column n + s.
+            action[i].push((n + r, n + s, -v));
+            // (b ◇ a)_i = -sum_rs b_r rho(e_i)_rs a_s: coordinate n + r of z, row i, column n + s.
+            action[n + r].push((i, n + s, -v));
+        }
+        if let Some(block) = group {
+            add_group_action(&mut action, &block, n)?;
+        }
+        let exponential = if n == 3 && d == 0 && group.is_none() && is_so3(&structure) {
+            Exponential::Rodrigues
+        } else {
+            Exponential::Pade
+        };
+        Ok(OrbitAlgebra {
+            algebra_dim: n,
+            structure,
+            rep,
+            action,
+            exponential,
+        })
+    }
+
+    /// The matrix `A(z)` acting on the state.
+    pub fn action_matrix(&self, z: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+        let mut a = SMatrix::<f64, N, N>::zeros();
+        for (p, entries) in self.action.iter().enumerate() {
+            let zp = z[p];
+            if zp != 0.0 {
+                for &(r, c, v) in entries {
+                    a[(r, c)] += v * zp;
+                }
+            }
+        }
+        a
+    }
+
+    /// The coordinates of the commutator `[A(u), A(v)]` (see the module docs): `xi = [v_xi,
+    /// u_xi]`, `b = rho(u_xi)^T v_b - rho(v_xi)^T u_b`, zero group part.
+    pub fn bracket(&self, u: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
+        let n = self.algebra_dim;
+        let mut out = SVector::<f64, N>::zeros();
+        for &(i, j, k, c) in &self.structure {
+            out[k] += c * v[i] * u[j];
+        }
+        for &(i, r, s, val) in &self.rep {
+            out[n + s] += val * (u[i] * v[n + r] - v[i] * u[n + r]);
+        }
+        out
+    }
+
+    /// `dexp^{-1}_u (k)` truncated after the second commutator, `k - [u, k]/2 + [u, [u, k]]/12`:
+    /// the next term is `[u, [u, [u, [u, k]]]]/720`, `O(h^5)` for `u, k = O(h)`, which is what an
+    /// order-4 Runge–Kutta–Munthe-Kaas method needs (Munthe-Kaas 1998; Iserles, Munthe-Kaas,
+    /// Nørsett, Zanna, "Lie-group methods", Acta Numerica 2000, §4).
+    pub fn dexp_inv(&self, u: &SVector<f64, N>, k: &SVector<f64, N>) -> SVector<f64, N> {
+        let uk = self.bracket(u, k);
+        let uuk = self.bracket(u, &uk);
+        k - uk * 0.5 + uuk * (1.0 / 12.0)
+    }
+
+    /// `exp(A(theta))`, `None` if it is not finite.
+    pub fn exp_action(&self, theta: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
+        match self.exponential {
+            Exponential::Rodrigues => {
+                let r = so3::exp(&-Vector3::new(theta[0], theta[1], theta[2]));
+                let mut m = SMatrix::<f64, N, N>::zeros();
+                for (row, col) in (0..3).flat_map(|i| (0..3).map(move |j| (i, j))) {
+                    m[(row, col)] = r[(row, col)];
+                }
+                m.iter().all(|v| v.is_finite()).then_some(m)
+            }
+            Exponential::Pade => expm(&self.action_matrix(theta)),
+        }
+    }
+}
+
+/// `g -> g rho_def(xi)` on the row-major entries: `(g E_i)_ab = sum_c g_ac (E_i)_cb`.
+fn add_group_action(
+    action: &mut [Vec<(usize, usize, f64)>],
+    block: &GroupBlock,
+    n: usize,
+) -> Result<(), Error> {
+    let dim = block.dim;
+    if block.matrices.len() != n || block.matrices.iter().any(|m| m.len() != dim * dim) {
+        return Err(layout_error(format!(
+            "the group block needs {n} defining matrices of {dim}x{dim} entries"
+        )));
+    }
+    for (i, e) in block.matrices.iter().enumerate() {
+        for a in 0..dim {
+            for c in 0..dim {
+                for b in 0..dim {
+                    let v = e[c * dim + b];
+                    if v != 0.0 {
+                        let row = block.offset + a * dim + b;
+                        let col = block.offset + a * dim + c;
+                        action[i].push((row, col, v));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether the structure constants are exactly `[e_i, e_j] = eps_ijk e_k`.
+fn is_so3(structure: &[(usize, usize, usize, f64)]) -> bool {
+    let mut c = [[[0.0; 3]; 3]; 3];
+    for &(i, j, k, v) in structure {
+        c[i][j][k] += v;
+    }
+    let eps = |i: usize, j: usize, k: usize| -> f64 {
+        match (i, j, k) {
+            (0, 1, 2) | (1, 2, 0) | (2, 0, 1) => 1.0,
+            (0, 2, 1) | (2, 1, 0) | (1, 0, 2) => -1.0,
+            _ => 0.0,
+        }
+    };
+    (0..27).all(|t| c[t / 9][t / 3 % 3][t % 3] == eps(t / 9, t / 3 % 3, t % 3))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::AdvectedInfo;
+
+    const EPS: [(usize, usize, usize, f64); 6] = [
+        (0, 1, 2, 1.0),
+        (1, 2, 0, 1.0),
+        (2, 0, 1, 1.0),
+        (1, 0, 2, -1.0),
+        (2, 1, 0, -1.0),
+        (0, 2, 1, -1.0),
+    ];
+    /// hat(e_i) as (i, r, s, v): the vector representation of so(3).
+    const HAT: [(usize, usize, usize, f64); 6] = [
+        (0, 2, 1, 1.0),
+        (0, 1, 2, -1.0),
+        (1, 0, 2, 1.0),
+        (1, 2, 0, -1.0),
+        (2, 1, 0, 1.0),
+        (2, 0, 1, -1.0),
+    ];
+
+    fn info(advected: &'static [AdvectedInfo]) -> SystemInfo {
+        SystemInfo {
+            name: "test",
+            algebra: "so3",
+            basis: &["e1", "e2", "e3"],
+            structure_constants: &EPS,
+            velocity: &["w1", "w2", "w3"],
+            momentum: &["m1", "m2", "m3"],
+            advected,
+            parameters: &[],
+            state: &[],
+            conserved: &[],
+            legendre: crate::LegendreInversion::Explicit,
+            equations_unicode: "",
+            lagrangian_unicode: "",
+            matrices: &[],
+            group_dim: 0,
+        }
+    }
+
+    static GAMMA: [AdvectedInfo; 1] = [AdvectedInfo {
+        name: "gamma",
+        components: &["g1", "g2", "g3"],
+        rep_name: "vector",
+        rep: &HAT,
+    }];
+
+    fn pseudo_random<const N: usize>(seed: u64) -> SVector<f64, N> {
+        let mut s = seed;
+        SVector::<f64, N>::from_fn(|_, _| {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        })
+    }
+
+    /// The heavy top's action is the one the conventions give: `Pi' = Pi × Omega + b × Gamma`,
+    /// `Gamma' = Gamma × Omega` (docs/ARCHITECTURE.md, "The check every derivation must pass").
+    #[test]
+    fn heavy_top_action_is_the_documented_rhs() {
+        let alg = OrbitAlgebra::<6>::from_info(&info(&GAMMA), None).unwrap();
+        let (z, x) = (pseudo_random::<6>(1), pseudo_random::<6>(2));
+        let (w, b) = (z.fixed_rows::<3>(0), z.fixed_rows::<3>(3));
+        let (pi, gamma) = (x.fixed_rows::<3>(0), x.fixed_rows::<3>(3));
+        let ax = alg.action_matrix(&z) * x;
+        let dpi = pi.cross(&w) + b.cross(&gamma);
+        let dgamma = gamma.cross(&w);
+        assert!((ax.fixed_rows::<3>(0) - dpi).norm() < 1e-15);
+        assert!((ax.fixed_rows::<3>(3) - dgamma).norm() < 1e-15);
+    }
+
+    /// The coordinate bracket is the matrix commutator, for the heavy top's semidirect product
+    /// and for so(3) with a group block (the rotation matrix of a rigid body).
+    #[test]
+    fn bracket_is_the_commutator_of_the_action() {
+        let alg = OrbitAlgebra::<6>::from_info(&info(&GAMMA), None).unwrap();
+        for seed in 0..5 {
+            let (u, v) = (pseudo_random::<6>(2 * seed), pseudo_random::<6>(2 * seed + 1));
+            let (au, av) = (alg.action_matrix(&u), alg.action_matrix(&v));
+            let commutator = au * av - av * au;
+            assert!((alg.action_matrix(&alg.bracket(&u, &v)) - commutator).abs().max() < 1e-15);
+        }
+        let alg = OrbitAlgebra::<12>::from_info(&info(&[]), Some(so3_block())).unwrap();
+        let mut u = pseudo_random::<12>(7);
+        let mut v = pseudo_random::<12>(8);
+        for k in 3..12 {
+            u[k] = 0.0;
+            v[k] = 0.0;
+        }
+        let (au, av) = (alg.action_matrix(&u), alg.action_matrix(&v));
+        let commutator = au * av - av * au;
+        assert!((alg.action_matrix(&alg.bracket(&u, &v)) - commutator).abs().max() < 1e-15);
+    }
+
+    static SO3_MATRICES: [&[f64]; 3] = [
+        &[0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0],
+        &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
+        &[0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    ];
+
+    fn so3_block() -> GroupBlock {
+        GroupBlock {
+            offset: 3,
+            matrices: &SO3_MATRICES,
+            dim: 3,
+        }
+    }
+
+    /// The group block moves `g` to `g exp(hat theta)` (Rodrigues, independently), and the
+    /// momentum to `exp(-hat theta) mu` by the closed form, which the Padé path reproduces.
+    #[test]
+    fn exponential_moves_momentum_and_group_as_documented() {
+        let theta = Vector3::new(0.3, -0.7, 0.45);
+        let g0 = so3::exp(&Vector3::new(-0.2, 0.1, 0.9));
+        let mu = Vector3::new(1.0, 2.0, -0.5);
+        let alg = OrbitAlgebra::<12>::from_info(&info(&[]), Some(so3_block())).unwrap();
+        let mut z = SVector::<f64, 12>::zeros();
+        let mut x = SVector::<f64, 12>::zeros();
+        for i in 0..3 {
+            z[i] = theta[i];
+            x[i] = mu[i];
+            for j in 0..3 {
+                x[3 + 3 * i + j] = g0[(i, j)];
+            }
+        }
+        let x1 = alg.exp_action(&z).unwrap() * x;
+        let g1 = g0 * so3::exp(&theta);
+        let mu1 = so3::exp(&-theta) * mu;
+        for i in 0..3 {
+            assert!((x1[i] - mu1[i]).abs() < 1e-15);
+            for j in 0..3 {
+                assert!((x1[3 + 3 * i + j] - g1[(i, j)]).abs() < 1e-15);
+            }
+        }
+        let closed = OrbitAlgebra::<3>::from_info(&info(&[]), None).unwrap();
+        assert_eq!(closed.exponential, Exponential::Rodrigues);
+        let z3 = SVector::<f64, 3>::from_fn(|i, _| theta[i]);
+        let m3 = SVector::<f64, 3>::from_fn(|i, _| mu[i]);
+        assert!((closed.exp_action(&z3).unwrap() * m3 - mu1).norm() < 1e-15);
+    }
+
+    #[test]
+    fn a_state_the_algebra_does_not_account_for_is_refused() {
+        let err = OrbitAlgebra::<9>::from_info(&info(&GAMMA), None).unwrap_err();
+        assert!(matches!(err, Error::InvalidSetting { name: "method", .. }));
+        assert!(err.to_string().contains("9 components"), "{err}");
+    }
+}
