@@ -3,7 +3,9 @@
 //!
 //! The point it makes is the one ep is built for: the Gauss–Legendre methods (implicit
 //! midpoint included) keep the energy and both Casimirs to round-off for all time, while the
-//! explicit methods drift, however accurate they are per step. It goes through the same
+//! explicit methods drift, however accurate they are per step; `rkmk4`, stepping by the
+//! coadjoint action, keeps both Casimirs to round-off while its energy error is of order 4
+//! (`lie-poisson-variational` is left out: it takes no advected quantities). It goes through the same
 //! registry and adapter as `ep simulate heavy-top`, so what it shows is what the program does.
 
 use crate::args::DemoArgs;
@@ -45,6 +47,7 @@ pub fn run_all(t_end: f64) -> Result<Vec<RunResult>, CliError> {
     let x0 = sys.default_state();
     Method::ALL
         .iter()
+        .filter(|m| m.handles_advected_quantities())
         .map(|&method| {
             let settings = RunSettings {
                 method,
@@ -86,14 +89,14 @@ pub fn format_table(rows: &[DemoRow]) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{:<10} {:<18} {:>7}  {:<44} {:>10} {:>10} {:>10}",
+        "{:<10} {:<23} {:>7}  {:<44} {:>10} {:>10} {:>10}",
         "system", "method", "steps", "final state (Pi, Gamma)", "max |dE/E|", "max |dC|", "steps/s"
     );
     for r in rows {
         let state: Vec<String> = r.final_state.iter().map(|v| format!("{v:+.3}")).collect();
         let _ = writeln!(
             out,
-            "{:<10} {:<18} {:>7}  {:<44} {:>10.2e} {:>10.2e} {:>10.2e}",
+            "{:<10} {:<23} {:>7}  {:<44} {:>10.2e} {:>10.2e} {:>10.2e}",
             "heavy-top",
             r.method.name(),
             r.steps,

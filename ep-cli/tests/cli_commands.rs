@@ -61,6 +61,15 @@ fn no_arguments_runs_the_demo_table_and_picture() {
             assert!(de > 1e-12 && dc > 1e-12, "{row}");
         }
     }
+    // rkmk4 steps by the coadjoint action: both Casimirs to round-off, the energy to O(h^4).
+    let row = out
+        .lines()
+        .find(|l| l.starts_with("heavy-top") && l.split_whitespace().nth(1) == Some("rkmk4"))
+        .unwrap_or_else(|| panic!("no row for rkmk4: {out}"));
+    let cols: Vec<&str> = row.split_whitespace().collect();
+    let n = cols.len();
+    let (de, dc): (f64, f64) = (cols[n - 3].parse().unwrap(), cols[n - 2].parse().unwrap());
+    assert!(dc < 1e-13 && de < 1e-7, "{row}");
     assert!(out.contains("wrote picture: ep-out/heavy-top.svg"), "{out}");
     let svg = std::fs::read_to_string(dir.join("ep-out/heavy-top.svg")).expect("the demo's SVG");
     assert!(svg.starts_with("<svg") && check_xml(&svg) > 100);

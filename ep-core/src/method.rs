@@ -19,6 +19,7 @@ use crate::Error;
 /// | [`Gauss4`](Method::Gauss4) | 4 | implicit, fixed step | yes |
 /// | [`Gauss6`](Method::Gauss6) | 6 | implicit, fixed step | yes |
 /// | [`Rkmk4`](Method::Rkmk4) | 4 | explicit, fixed step, on the coadjoint orbit | Casimirs only |
+/// | [`LiePoissonVariational`](Method::LiePoissonVariational) | 2 | implicit, fixed step, on the coadjoint orbit, Poisson | Casimirs only (energy bounded) |
 ///
 /// The implicit methods are Gauss–Legendre collocation with 1, 2 and 3 stages. They are
 /// symplectic and keep every quadratic invariant (the Casimir `|Pi|^2` of a rigid body, the
@@ -51,11 +52,17 @@ pub enum Method {
     /// evaluations of the generating algebra element and four exponentials of the coadjoint
     /// action per step. **Pinned** (command-line name `rkmk4`).
     Rkmk4,
+    /// The discrete Euler–Poincaré (Lie–Poisson variational) integrator with the exponential
+    /// retraction, order 2, implicit (simplified Newton on the generated Jacobian), symmetric:
+    /// a Poisson map on the coadjoint orbit, so every Casimir is kept to round-off and the
+    /// energy error stays bounded over long runs. For systems on `g*` without advected
+    /// quantities (command-line name `lie-poisson-variational`).
+    LiePoissonVariational,
 }
 
 impl Method {
     /// Every method, in a stable order (the order of [`Method::name`] in error messages).
-    pub const ALL: [Method; 7] = [
+    pub const ALL: [Method; 8] = [
         Method::Rk4,
         Method::Dopri5,
         Method::Dop853,
@@ -63,10 +70,11 @@ impl Method {
         Method::Gauss4,
         Method::Gauss6,
         Method::Rkmk4,
+        Method::LiePoissonVariational,
     ];
 
     /// The method's name as the command line spells it: `"rk4"`, `"dopri5"`, `"dop853"`,
-    /// `"implicit-midpoint"`, `"gauss4"`, `"gauss6"`, `"rkmk4"`.
+    /// `"implicit-midpoint"`, `"gauss4"`, `"gauss6"`, `"rkmk4"`, `"lie-poisson-variational"`.
     pub const fn name(self) -> &'static str {
         match self {
             Method::Rk4 => "rk4",
@@ -76,6 +84,7 @@ impl Method {
             Method::Gauss4 => "gauss4",
             Method::Gauss6 => "gauss6",
             Method::Rkmk4 => "rkmk4",
+            Method::LiePoissonVariational => "lie-poisson-variational",
         }
     }
 
@@ -90,6 +99,7 @@ impl Method {
             Method::Gauss4 => 4,
             Method::Gauss6 => 6,
             Method::Rkmk4 => 4,
+            Method::LiePoissonVariational => 2,
         }
     }
 
@@ -97,7 +107,10 @@ impl Method {
     pub const fn is_implicit(self) -> bool {
         matches!(
             self,
-            Method::ImplicitMidpoint | Method::Gauss4 | Method::Gauss6
+            Method::ImplicitMidpoint
+                | Method::Gauss4
+                | Method::Gauss6
+                | Method::LiePoissonVariational
         )
     }
 
@@ -106,16 +119,28 @@ impl Method {
         matches!(self, Method::Dopri5 | Method::Dop853)
     }
 
-    /// Whether the method keeps quadratic invariants exactly (up to round-off).
+    /// Whether the method keeps every quadratic invariant exactly (up to round-off): the
+    /// Gauss–Legendre methods. The coadjoint-orbit methods keep the Casimirs, quadratic or not,
+    /// but not a quadratic energy.
     pub const fn preserves_quadratic_invariants(self) -> bool {
-        self.is_implicit()
+        matches!(
+            self,
+            Method::ImplicitMidpoint | Method::Gauss4 | Method::Gauss6
+        )
     }
 
     /// Whether the method steps by the coadjoint action of the system's algebra (keeping every
     /// Casimir to round-off). Such a method needs a system declared with `#[euler_poincare]`
     /// with a regular Lagrangian; on any other field it is an [`Error::InvalidSetting`].
     pub const fn steps_on_coadjoint_orbit(self) -> bool {
-        matches!(self, Method::Rkmk4)
+        matches!(self, Method::Rkmk4 | Method::LiePoissonVariational)
+    }
+
+    /// Whether the method integrates systems with advected quantities (the heavy top): all but
+    /// [`LiePoissonVariational`](Method::LiePoissonVariational), whose discrete variational
+    /// principle needs a Lagrangian of the velocity alone.
+    pub const fn handles_advected_quantities(self) -> bool {
+        !matches!(self, Method::LiePoissonVariational)
     }
 
     /// The valid names, comma separated, for error messages.
@@ -187,7 +212,11 @@ mod tests {
 
     #[test]
     fn classification() {
-        assert_eq!(Method::ALL.map(Method::order), [4, 5, 8, 2, 4, 6, 4]);
+        assert_eq!(Method::ALL.map(Method::order), [4, 5, 8, 2, 4, 6, 4, 2]);
+        assert!(Method::LiePoissonVariational.is_implicit());
+        assert!(!Method::LiePoissonVariational.preserves_quadratic_invariants());
+        assert!(!Method::LiePoissonVariational.handles_advected_quantities());
+        assert!(Method::Rkmk4.handles_advected_quantities());
         assert!(Method::Rkmk4.steps_on_coadjoint_orbit());
         assert!(!Method::Rkmk4.is_implicit() && !Method::Rkmk4.is_adaptive());
         assert_eq!("rkmk4".parse::<Method>(), Ok(Method::Rkmk4));

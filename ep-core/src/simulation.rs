@@ -11,6 +11,7 @@ use crate::integrators::gauss_tableau::GaussTableau;
 use crate::integrators::newton::{NewtonSettings, DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE};
 use crate::integrators::observer::{StepObserver, Unobserved};
 use crate::integrators::rk4::Rk4;
+use crate::integrators::lie_poisson_variational::LiePoissonVariational;
 use crate::integrators::rkmk::Rkmk4;
 use crate::integrators::{dop853, dopri5, fixed, RunConfig};
 use crate::{Error, Method, Stats, Trajectory, VectorField};
@@ -387,6 +388,10 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
             }
             Method::Rkmk4 => {
                 let mut s = Rkmk4::for_field(field, cfg.t0, &cfg.x0)?;
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
+            }
+            Method::LiePoissonVariational => {
+                let mut s = LiePoissonVariational::for_field(field, cfg.t0, &cfg.x0, cfg.newton)?;
                 fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
         }?;

@@ -8,7 +8,8 @@
 use ep_core::nalgebra::Matrix3;
 use ep_core::prelude::*;
 
-/// The free rigid body on so(5) with Manakov's inertia `I_ab = j_a + j_b`, declared by brackets;
+/// A free rigid body on so(5) with the inertia `I_ab = j_a j_b` (not Manakov's integrable
+/// `j_a + j_b`), declared by brackets;
 /// state `m_ab`, `a < b`, lexicographic.
 #[euler_poincare(
     algebra(
@@ -28,7 +29,7 @@ use ep_core::prelude::*;
     ),
     velocity = [w12, w13, w14, w15, w23, w24, w25, w34, w35, w45],
     momentum = [m12, m13, m14, m15, m23, m24, m25, m34, m35, m45],
-    lagrangian = 0.5 * ((j1 + j2) * w12 * w12 + (j1 + j3) * w13 * w13 + (j1 + j4) * w14 * w14 + (j1 + j5) * w15 * w15 + (j2 + j3) * w23 * w23 + (j2 + j4) * w24 * w24 + (j2 + j5) * w25 * w25 + (j3 + j4) * w34 * w34 + (j3 + j5) * w35 * w35 + (j4 + j5) * w45 * w45),
+    lagrangian = 0.5 * (j1 * j2 * w12 * w12 + j1 * j3 * w13 * w13 + j1 * j4 * w14 * w14 + j1 * j5 * w15 * w15 + j2 * j3 * w23 * w23 + j2 * j4 * w24 * w24 + j2 * j5 * w25 * w25 + j3 * j4 * w34 * w34 + j3 * j5 * w35 * w35 + j4 * j5 * w45 * w45),
     conserved(casimir = m12 * m12 + m13 * m13 + m14 * m14 + m15 * m15 + m23 * m23 + m24 * m24 + m25 * m25 + m34 * m34 + m35 * m35 + m45 * m45),
 )]
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -38,6 +38,12 @@ fn rkmk4<S: LiePoisson<N>, const N: usize>(
         .last()
 }
 
+/// `[1.234e-5, ..]`, for messages.
+fn sci(xs: &[f64]) -> String {
+    let parts: Vec<String> = xs.iter().map(|x| format!("{x:.3e}")).collect();
+    format!("[{}]", parts.join(", "))
+}
+
 /// log2 of the ratios of successive errors as `h` halves.
 fn observed_orders(errors: &[f64]) -> Vec<f64> {
     errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
@@ -45,9 +51,9 @@ fn observed_orders(errors: &[f64]) -> Vec<f64> {
 
 fn assert_order_four(what: &str, errors: &[f64]) {
     let orders = observed_orders(errors);
-    eprintln!("{what}: errors {errors:.3e?}, observed orders {orders:.3?}");
+    eprintln!("{what}: errors {}, observed orders {orders:.3?}", sci(errors));
     for p in orders {
-        assert!((3.7..4.4).contains(&p), "{what}: observed order {p} ({errors:e?})");
+        assert!((3.7..4.4).contains(&p), "{what}: observed order {p} ({})", sci(errors));
     }
 }
 
@@ -74,24 +80,43 @@ fn state_error_is_fourth_order() {
     assert_order_four("so(5) state", &errors);
 }
 
-/// The energy is not kept exactly (only the Casimirs are): its error is of the method's order.
+/// The largest energy error over a run of `rkmk4` with step `h` to `t_end`.
+fn worst_energy_error<S: LiePoisson<N>, const N: usize>(
+    sys: &S,
+    x0: SVector<f64, N>,
+    h: f64,
+    t_end: f64,
+) -> f64 {
+    let e0 = sys.energy(&x0);
+    Simulation::new(sys, x0)
+        .method(Method::Rkmk4)
+        .dt(h)
+        .t_end(t_end)
+        .run()
+        .unwrap()
+        .states()
+        .iter()
+        .map(|x| (sys.energy(x) - e0).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The energy is not kept exactly (only the Casimirs are): its largest error over the run is of
+/// the method's order.
 #[test]
 fn energy_error_is_fourth_order() {
     let top = HeavyTop::default();
     let x0 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]);
-    let e0 = top.energy(&x0);
     let errors: Vec<f64> = STEPS
         .iter()
-        .map(|&h| (top.energy(&rkmk4(&top, x0, h, 10.0)) - e0).abs())
+        .map(|&h| worst_energy_error(&top, x0, h, 10.0))
         .collect();
     assert_order_four("heavy top energy", &errors);
 
     let body = Kirchhoff::default();
     let x0 = SVector::<f64, 6>::from([0.3, 0.1, -0.2, 1.0, 0.2, 0.1]);
-    let e0 = body.energy(&x0);
     let errors: Vec<f64> = [0.2, 0.1, 0.05]
         .iter()
-        .map(|&h| (body.energy(&rkmk4(&body, x0, h, 10.0)) - e0).abs())
+        .map(|&h| worst_energy_error(&body, x0, h, 10.0))
         .collect();
     assert_order_four("kirchhoff energy", &errors);
 }

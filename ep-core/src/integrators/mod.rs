@@ -8,6 +8,8 @@
 //! - `fixed`: the fixed-step driver (step count, exact `t_end`, recording, finiteness checks)
 //!   shared by the explicit and implicit fixed-step methods;
 //! - `rk4`: classical Runge–Kutta;
+//! - `lie_poisson_variational`: the discrete Euler–Poincaré integrator (implicit, Poisson, on
+//!   the coadjoint orbit);
 //! - `rkmk`: Runge–Kutta–Munthe-Kaas of order 4 on the coadjoint orbit, through
 //!   [`orbit_algebra`](crate::orbit_algebra);
 //! - `adaptive`: the driver shared by the adaptive explicit methods (first step, floor, landing
@@ -34,6 +36,7 @@ pub(crate) mod dop853_tableau;
 pub(crate) mod dopri5;
 pub(crate) mod finite;
 pub(crate) mod fixed;
+pub(crate) mod lie_poisson_variational;
 pub mod gauss_tableau;
 pub(crate) mod lu;
 pub(crate) mod newton;
