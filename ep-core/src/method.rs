@@ -33,6 +33,32 @@ use crate::Error;
 /// round-off (the quartic `tr M^4` of so(5), the cubic one of sl(3), `Pi·Gamma` of the heavy
 /// top), which no Runge–Kutta method does beyond quadratic ones; it needs a system declared with
 /// `#[euler_poincare]` ([`Method::steps_on_coadjoint_orbit`]).
+///
+/// ```
+/// use ep_core::prelude::*;
+/// // The heavy top on so(3) ⋉ R^3: Gamma is advected, |Gamma|^2 and Pi·Gamma are Casimirs.
+/// #[euler_poincare(
+///     algebra = so3,
+///     velocity = [w1, w2, w3],
+///     momentum = [p1, p2, p3],
+///     advected(gamma = [g1, g2, g3], rep = vector),
+///     lagrangian = 0.5 * (w1 * w1 + 1.5 * w2 * w2 + 2.5 * w3 * w3) - mg * (0.1 * g1 + 0.9 * g3),
+/// )]
+/// struct Top { mg: f64 }
+/// let x0 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.97]);
+/// let casimirs = |x: &SVector<f64, 6>| {
+///     (x.fixed_rows::<3>(3).norm_squared(), x.fixed_rows::<3>(0).dot(&x.fixed_rows::<3>(3)))
+/// };
+/// let traj = Simulation::new(&Top { mg: 1.0 }, x0).method(Method::Rkmk4).dt(0.1).t_end(50.0).run()?;
+/// let ((n0, s0), (n1, s1)) = (casimirs(&x0), casimirs(traj.last()));
+/// assert!((n1 - n0).abs() < 1e-13 && (s1 - s0).abs() < 1e-13);
+/// // A field that does not describe its algebra is refused, before any step.
+/// let osc = ep_core::FnField::new(|_t, x: &SVector<f64, 2>| SVector::<f64, 2>::new(x[1], -x[0]));
+/// let err = Simulation::new(&osc, SVector::<f64, 2>::new(1.0, 0.0))
+///     .method(Method::Rkmk4).dt(0.1).t_end(1.0).run().unwrap_err();
+/// assert!(err.to_string().contains("#[euler_poincare]"));
+/// # Ok::<(), ep_core::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Classical fourth-order Runge–Kutta, fixed step.
