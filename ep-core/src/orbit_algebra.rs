@@ -29,7 +29,8 @@
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
-use crate::groups::{expm, so3};
+use crate::groups::expm::{self, expm};
+use crate::groups::so3;
 use crate::{Error, SystemInfo};
 
 /// Where the group entries `g` (row by row of the defining representation) sit in the state, and
@@ -176,6 +177,30 @@ impl<const N: usize> OrbitAlgebra<N> {
         k - uk * 0.5 + uuk * (1.0 / 12.0)
     }
 
+    /// `exp(A(theta)) v` without forming the exponential: the Taylor series of `exp(A/2^s) v`
+    /// to round-off, applied `2^s` times with `|A|_1 / 2^s <= 1/2` (the Padé exponential
+    /// beyond `|A|_1 = 8`). About `N^2` work per term
+    /// against the `N^3` of a Padé approximant; what the Runge–Kutta–Munthe-Kaas stages use
+    /// (the update itself goes through [`exp_action`](Self::exp_action)).
+    pub fn exp_times(&self, theta: &SVector<f64, N>, v: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        if self.exponential == Exponential::Rodrigues {
+            return self.exp_action(theta).map(|m| m * v);
+        }
+        let a = self.action_matrix(theta);
+        let norm = expm::norm1(&a);
+        if !(norm <= MAX_SERIES_NORM) {
+            // Large (or non-finite) arguments: squaring matrices is cheaper than 2^s passes.
+            return self.exp_action(theta).map(|m| m * v);
+        }
+        let squarings = (norm / 0.5).log2().ceil().max(0.0) as u32;
+        let a = a * 0.5f64.powi(squarings as i32);
+        let mut out = *v;
+        for _ in 0..(1u64 << squarings) {
+            out = taylor_action(&a, &out, 0)?;
+        }
+        Some(out)
+    }
+
     /// `exp(A(theta))`, `None` if it is not finite.
     pub fn exp_action(&self, theta: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
         match self.exponential {
@@ -190,6 +215,33 @@ impl<const N: usize> OrbitAlgebra<N> {
             Exponential::Pade => expm(&self.action_matrix(theta)),
         }
     }
+}
+
+/// Above this `|A|_1`, [`OrbitAlgebra::exp_times`] forms the exponential instead.
+const MAX_SERIES_NORM: f64 = 8.0;
+
+/// Most terms of a [`taylor_action`] series: enough for `|a|_1` up to about 10 (a scaled
+/// exponential needs about 20 at `|a|_1 = 1/2`).
+const MAX_SERIES_TERMS: usize = 80;
+
+/// `sum_{j >= 0} a^j v / ((j + shift)! / shift!)` to round-off: `exp(a) v` for `shift = 0`,
+/// `(e^a - 1)/a v` for `shift = 1`. `None` if it does not settle within [`MAX_SERIES_TERMS`]
+/// or is not finite.
+pub fn taylor_action<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    v: &SVector<f64, N>,
+    shift: usize,
+) -> Option<SVector<f64, N>> {
+    let mut term = *v;
+    let mut sum = *v;
+    for j in 1..MAX_SERIES_TERMS {
+        term = a * term / (j + shift) as f64;
+        sum += term;
+        if term.amax() <= 0.25 * f64::EPSILON * sum.amax() {
+            return sum.iter().all(|c| c.is_finite()).then_some(sum);
+        }
+    }
+    None
 }
 
 /// `g -> g rho_def(xi)` on the row-major entries: `(g E_i)_ab = sum_c g_ac (E_i)_cb`.
@@ -378,6 +430,25 @@ mod tests {
         let z3 = SVector::<f64, 3>::from_fn(|i, _| theta[i]);
         let m3 = SVector::<f64, 3>::from_fn(|i, _| mu[i]);
         assert!((closed.exp_action(&z3).unwrap() * m3 - mu1).norm() < 1e-15);
+    }
+
+    /// The series paths agree with the Padé exponential, scaled or not, and `psi` with its
+    /// definition `(e^a - 1)/a` on an invertible `a`.
+    #[test]
+    fn series_actions_agree_with_the_pade_exponential() {
+        let alg = OrbitAlgebra::<6>::from_info(&info(&GAMMA), None).unwrap();
+        let v = pseudo_random::<6>(11);
+        for scale in [0.05, 1.0, 6.0] {
+            let theta = pseudo_random::<6>(12) * scale;
+            let pade = alg.exp_action(&theta).unwrap() * v;
+            let series = alg.exp_times(&theta, &v).unwrap();
+            assert!((pade - series).amax() < 1e-14 * pade.amax().max(1.0), "{scale}");
+        }
+        let a = SMatrix::<f64, 3, 3>::new(0.3, -0.2, 0.1, 0.4, 0.5, -0.3, 0.0, 0.2, -0.6);
+        let w = SVector::<f64, 3>::new(1.0, -2.0, 0.5);
+        let psi = taylor_action(&a, &w, 1).unwrap();
+        let direct = a.lu().solve(&((expm(&a).unwrap() - SMatrix::identity()) * w)).unwrap();
+        assert!((psi - direct).amax() < 1e-14);
     }
 
     #[test]

@@ -32,12 +32,8 @@ use nalgebra::{SMatrix, SVector};
 use super::lu::Lu;
 use super::newton::{self, Monitor, NewtonSettings, Verdict};
 use super::FixedStepper;
-use crate::orbit_algebra::OrbitAlgebra;
+use crate::orbit_algebra::{taylor_action, OrbitAlgebra};
 use crate::{Error, Stats, VectorField};
-
-/// Most terms of the series `psi(X) v = sum X^j v / (j + 1)!` (reached only for `|X| >~ 10`;
-/// `|h xi| ~ 1` needs about 20).
-const MAX_SERIES_TERMS: usize = 80;
 
 /// The stepper with its run's algebra and Newton settings.
 pub(crate) struct LiePoissonVariational<const N: usize> {
@@ -86,20 +82,6 @@ impl<const N: usize> LiePoissonVariational<N> {
             lu: Lu::empty(),
         })
     }
-
-    /// `psi(X) v = (e^X - 1)/X v` by its series, to round-off.
-    fn psi(x: &SMatrix<f64, N, N>, v: &SVector<f64, N>) -> Option<SVector<f64, N>> {
-        let mut term = *v;
-        let mut sum = *v;
-        for j in 1..MAX_SERIES_TERMS {
-            term = x * term / (j as f64 + 1.0);
-            sum += term;
-            if term.amax() <= f64::EPSILON * 0.25 * sum.amax() {
-                return sum.iter().all(|c| c.is_finite()).then_some(sum);
-            }
-        }
-        None
-    }
 }
 
 impl<const N: usize> FixedStepper<N> for LiePoissonVariational<N> {
@@ -120,7 +102,7 @@ impl<const N: usize> FixedStepper<N> for LiePoissonVariational<N> {
             Ok(alg.action_matrix(&(z * h)))
         };
         // Predictor: psi(X(M_k)) M_k, the midpoint momentum to O(h^2).
-        let mut m = Self::psi(&action_at(x, stats)?, x).ok_or_else(non_finite)?;
+        let mut m = taylor_action(&action_at(x, stats)?, x, 1).ok_or_else(non_finite)?;
         let jac = newton::jacobian(field, t + 0.5 * h, &m, stats);
         let generator = action_at(&m, stats)?;
         let iteration =
@@ -138,7 +120,7 @@ impl<const N: usize> FixedStepper<N> for LiePoissonVariational<N> {
         let mut converged = false;
         let mut residual = f64::INFINITY;
         for iteration in 1..=self.newton.max_iterations {
-            let target = Self::psi(&action_at(&m, stats)?, x).ok_or_else(non_finite)?;
+            let target = taylor_action(&action_at(&m, stats)?, x, 1).ok_or_else(non_finite)?;
             let delta = lu.solve(&(target - m));
             m += delta;
             stats.newton_iterations += 1;

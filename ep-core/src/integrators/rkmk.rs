@@ -92,9 +92,8 @@ impl<const N: usize> FixedStepper<N> for Rkmk4<N> {
         let alg = &self.algebra;
         let non_finite = || Error::NonFiniteState { t, step };
         let half = 0.5 * h;
-        let flow = |u: &SVector<f64, N>| -> Result<SVector<f64, N>, Error> {
-            Ok(alg.exp_action(u).ok_or_else(non_finite)? * x)
-        };
+        // The stages need exp(A(u)) x only; the update is the full exponential.
+        let flow = |u: &SVector<f64, N>| alg.exp_times(u, x).ok_or_else(non_finite);
         let k1 = Self::generator(field, t, x, stats)? * h;
         let u2 = k1 * 0.5;
         let k2 = alg.dexp_inv(&u2, &(Self::generator(field, t + half, &flow(&u2)?, stats)? * h));
@@ -103,6 +102,6 @@ impl<const N: usize> FixedStepper<N> for Rkmk4<N> {
         let u4 = k3;
         let k4 = alg.dexp_inv(&u4, &(Self::generator(field, t + h, &flow(&u4)?, stats)? * h));
         let theta = (k1 + (k2 + k3) * 2.0 + k4) * SIXTH;
-        Ok(flow(&theta)? - x)
+        Ok(alg.exp_action(&theta).ok_or_else(non_finite)? * x - x)
     }
 }
