@@ -32,7 +32,12 @@ fn run<S: LiePoisson<N>, const N: usize>(sys: &S, x0: SVector<f64, N>, method: M
     traj.last()[0]
 }
 
-fn group<S: LiePoisson<N>, const N: usize>(c: &mut Criterion, name: &str, sys: &S, x0: SVector<f64, N>) {
+fn group<S: LiePoisson<N>, const N: usize>(
+    c: &mut Criterion,
+    name: &str,
+    sys: &S,
+    x0: SVector<f64, N>,
+) {
     let mut g = c.benchmark_group(format!("orbit/{name}"));
     g.throughput(Throughput::Elements(STEPS as u64));
     for method in METHODS {
@@ -45,7 +50,12 @@ fn group<S: LiePoisson<N>, const N: usize>(c: &mut Criterion, name: &str, sys: &
 
 fn orbit(c: &mut Criterion) {
     let body = FreeRigidBody::default();
-    group(c, "free-rigid-body", &body, SVector::<f64, 3>::new(0.4, 0.0, 0.9));
+    group(
+        c,
+        "free-rigid-body",
+        &body,
+        SVector::<f64, 3>::new(0.4, 0.0, 0.9),
+    );
     let top = HeavyTop::default();
     let x0 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]);
     group(c, "heavy-top", &top, x0);

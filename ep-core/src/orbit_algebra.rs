@@ -92,17 +92,27 @@ impl<const N: usize> OrbitAlgebra<N> {
                  does not know how the other components move",
                 info.name,
                 n + d + g,
-                if group.is_some() { " with the group entries" } else { "" },
+                if group.is_some() {
+                    " with the group entries"
+                } else {
+                    ""
+                },
             )));
         }
         let mut rep = Vec::new();
         let mut offset = 0;
         for q in info.advected {
-            rep.extend(q.rep.iter().map(|&(i, r, s, v)| (i, offset + r, offset + s, v)));
+            rep.extend(
+                q.rep
+                    .iter()
+                    .map(|&(i, r, s, v)| (i, offset + r, offset + s, v)),
+            );
             offset += q.components.len();
         }
         let structure = info.structure_constants.to_vec();
-        let in_range = structure.iter().all(|&(i, j, k, _)| i < n && j < n && k < n)
+        let in_range = structure
+            .iter()
+            .all(|&(i, j, k, _)| i < n && j < n && k < n)
             && rep.iter().all(|&(i, r, s, _)| i < n && r < d && s < d);
         if !in_range {
             return Err(layout_error(format!(
@@ -182,13 +192,17 @@ impl<const N: usize> OrbitAlgebra<N> {
     /// beyond `|A|_1 = 8`). About `N^2` work per term
     /// against the `N^3` of a Padé approximant; what the Runge–Kutta–Munthe-Kaas stages use
     /// (the update itself goes through [`exp_action`](Self::exp_action)).
-    pub fn exp_times(&self, theta: &SVector<f64, N>, v: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+    pub fn exp_times(
+        &self,
+        theta: &SVector<f64, N>,
+        v: &SVector<f64, N>,
+    ) -> Option<SVector<f64, N>> {
         if self.exponential == Exponential::Rodrigues {
             return self.exp_action(theta).map(|m| m * v);
         }
         let a = self.action_matrix(theta);
         let norm = expm::norm1(&a);
-        if !(norm <= MAX_SERIES_NORM) {
+        if norm.is_nan() || norm > MAX_SERIES_NORM {
             // Large (or non-finite) arguments: squaring matrices is cheaper than 2^s passes.
             return self.exp_action(theta).map(|m| m * v);
         }
@@ -342,7 +356,9 @@ mod tests {
     fn pseudo_random<const N: usize>(seed: u64) -> SVector<f64, N> {
         let mut s = seed;
         SVector::<f64, N>::from_fn(|_, _| {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         })
     }
@@ -368,10 +384,18 @@ mod tests {
     fn bracket_is_the_commutator_of_the_action() {
         let alg = OrbitAlgebra::<6>::from_info(&info(&GAMMA), None).unwrap();
         for seed in 0..5 {
-            let (u, v) = (pseudo_random::<6>(2 * seed), pseudo_random::<6>(2 * seed + 1));
+            let (u, v) = (
+                pseudo_random::<6>(2 * seed),
+                pseudo_random::<6>(2 * seed + 1),
+            );
             let (au, av) = (alg.action_matrix(&u), alg.action_matrix(&v));
             let commutator = au * av - av * au;
-            assert!((alg.action_matrix(&alg.bracket(&u, &v)) - commutator).abs().max() < 1e-15);
+            assert!(
+                (alg.action_matrix(&alg.bracket(&u, &v)) - commutator)
+                    .abs()
+                    .max()
+                    < 1e-15
+            );
         }
         let alg = OrbitAlgebra::<12>::from_info(&info(&[]), Some(so3_block())).unwrap();
         let mut u = pseudo_random::<12>(7);
@@ -382,7 +406,12 @@ mod tests {
         }
         let (au, av) = (alg.action_matrix(&u), alg.action_matrix(&v));
         let commutator = au * av - av * au;
-        assert!((alg.action_matrix(&alg.bracket(&u, &v)) - commutator).abs().max() < 1e-15);
+        assert!(
+            (alg.action_matrix(&alg.bracket(&u, &v)) - commutator)
+                .abs()
+                .max()
+                < 1e-15
+        );
     }
 
     static SO3_MATRICES: [&[f64]; 3] = [
@@ -442,12 +471,18 @@ mod tests {
             let theta = pseudo_random::<6>(12) * scale;
             let pade = alg.exp_action(&theta).unwrap() * v;
             let series = alg.exp_times(&theta, &v).unwrap();
-            assert!((pade - series).amax() < 1e-14 * pade.amax().max(1.0), "{scale}");
+            assert!(
+                (pade - series).amax() < 1e-14 * pade.amax().max(1.0),
+                "{scale}"
+            );
         }
         let a = SMatrix::<f64, 3, 3>::new(0.3, -0.2, 0.1, 0.4, 0.5, -0.3, 0.0, 0.2, -0.6);
         let w = SVector::<f64, 3>::new(1.0, -2.0, 0.5);
         let psi = taylor_action(&a, &w, 1).unwrap();
-        let direct = a.lu().solve(&((expm(&a).unwrap() - SMatrix::identity()) * w)).unwrap();
+        let direct = a
+            .lu()
+            .solve(&((expm(&a).unwrap() - SMatrix::identity()) * w))
+            .unwrap();
         assert!((psi - direct).amax() < 1e-14);
     }
 

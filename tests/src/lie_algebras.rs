@@ -48,7 +48,13 @@ pub struct So5Body {
 
 impl Default for So5Body {
     fn default() -> Self {
-        So5Body { j1: 0.5, j2: 0.9, j3: 1.4, j4: 2.0, j5: 2.7 }
+        So5Body {
+            j1: 0.5,
+            j2: 0.9,
+            j3: 1.4,
+            j4: 2.0,
+            j5: 2.7,
+        }
     }
 }
 
@@ -109,7 +115,16 @@ pub struct Sl3Body {
 
 impl Default for Sl3Body {
     fn default() -> Self {
-        Sl3Body { k1: 1.0, k2: 1.3, k3: 0.8, k4: 1.7, k5: 1.1, k6: 0.9, k7: 1.5, k8: 1.2 }
+        Sl3Body {
+            k1: 1.0,
+            k2: 1.3,
+            k3: 0.8,
+            k4: 1.7,
+            k5: 1.1,
+            k6: 0.9,
+            k7: 1.5,
+            k8: 1.2,
+        }
     }
 }
 

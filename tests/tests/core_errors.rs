@@ -84,7 +84,10 @@ fn t_end_must_be_finite_and_not_before_t0() {
 fn t_end_equal_to_t0_is_a_zero_length_run() {
     let b = body();
     // The hand-written oracle has no coadjoint generator, so Rkmk4 refuses it (rkmk_casimirs.rs).
-    for m in Method::ALL.into_iter().filter(|m| !m.steps_on_coadjoint_orbit()) {
+    for m in Method::ALL
+        .into_iter()
+        .filter(|m| !m.steps_on_coadjoint_orbit())
+    {
         let traj = Simulation::new(&b, x0())
             .method(m)
             .dt(0.1)

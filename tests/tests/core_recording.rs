@@ -56,7 +56,10 @@ fn t_end_is_hit_exactly_and_never_exceeded() {
     let top = HeavyTop::reference();
     let x0 = SVector::<f64, 6>::new(0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964);
     for t_end in [1.0, 0.73, 2.0 / 3.0, 1.0e-3, 10.000000001] {
-        for m in Method::ALL.into_iter().filter(|m| !m.steps_on_coadjoint_orbit()) {
+        for m in Method::ALL
+            .into_iter()
+            .filter(|m| !m.steps_on_coadjoint_orbit())
+        {
             let traj = Simulation::new(&top, x0)
                 .method(m)
                 .dt(0.07)

@@ -197,7 +197,10 @@ fn dense_output_is_accurate_between_steps() {
 #[test]
 fn a_terminal_event_stops_exactly_at_the_crossing() {
     let threshold = 0.3;
-    for m in Method::ALL.into_iter().filter(|m| !m.steps_on_coadjoint_orbit()) {
+    for m in Method::ALL
+        .into_iter()
+        .filter(|m| !m.steps_on_coadjoint_orbit())
+    {
         let setting = if m.is_adaptive() { 1e-10 } else { 0.05 };
         let b = body();
         let sim = Simulation::new(&b, p0()).method(m).t_end(100.0);

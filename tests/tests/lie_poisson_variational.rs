@@ -53,7 +53,14 @@ fn so5_poisson_tensor(x: &SVector<f64, 10>) -> SMatrix<f64, 10, 10> {
 #[test]
 fn so5_casimirs_are_kept_to_round_off() {
     let body = So5Body::default();
-    let traj = one_run(&body, so5_state(), Method::LiePoissonVariational, 0.2, 50.0, 5);
+    let traj = one_run(
+        &body,
+        so5_state(),
+        Method::LiePoissonVariational,
+        0.2,
+        50.0,
+        5,
+    );
     for (name, power) in [("tr M^2", 2), ("tr M^4", 4)] {
         let c = |x: &SVector<f64, 10>| so5_matrix(x).pow(power).trace();
         let c0 = c(&so5_state());
@@ -113,7 +120,9 @@ fn the_step_is_a_poisson_map_and_rkmk4_is_not() {
         (lhs - so5_poisson_tensor(&step(x))).amax()
     };
     let (variational, rkmk) = (defect(Method::LiePoissonVariational), defect(Method::Rkmk4));
-    eprintln!("Poisson defect at h = {h}: lie-poisson-variational {variational:.2e}, rkmk4 {rkmk:.2e}");
+    eprintln!(
+        "Poisson defect at h = {h}: lie-poisson-variational {variational:.2e}, rkmk4 {rkmk:.2e}"
+    );
     assert!(variational < 1e-7, "{variational:e}");
     assert!(rkmk > 100.0 * variational, "{rkmk:e} vs {variational:e}");
 }
@@ -149,6 +158,9 @@ fn advected_quantities_are_refused_clearly() {
         .t_end(1.0)
         .run()
         .unwrap_err();
-    assert!(matches!(err, Error::InvalidSetting { name: "method", .. }), "{err}");
+    assert!(
+        matches!(err, Error::InvalidSetting { name: "method", .. }),
+        "{err}"
+    );
     assert!(err.to_string().contains("advected"), "{err}");
 }

@@ -51,9 +51,14 @@ fn so5_quadratic_and_quartic_casimirs_are_kept_where_gauss6_drifts() {
     let gauss = run(&body, so5_state(), Method::Gauss6, 0.2, 50.0);
     let (q, quartic) = (drift(&rkmk, tr2), drift(&rkmk, tr4));
     let gauss_quartic = drift(&gauss, tr4);
-    eprintln!("so(5): rkmk4 tr M^2 {q:.2e} tr M^4 {quartic:.2e}; gauss6 tr M^4 {gauss_quartic:.2e}");
+    eprintln!(
+        "so(5): rkmk4 tr M^2 {q:.2e} tr M^4 {quartic:.2e}; gauss6 tr M^4 {gauss_quartic:.2e}"
+    );
     assert!(q < 1e-13 && quartic < 1e-13, "{q:e} {quartic:e}");
-    assert!(gauss_quartic > 1e-10, "Gauss6 should drift in tr M^4: {gauss_quartic:e}");
+    assert!(
+        gauss_quartic > 1e-10,
+        "Gauss6 should drift in tr M^4: {gauss_quartic:e}"
+    );
     // The macro's proved quadratic Casimir agrees.
     assert!(drift(&rkmk, |x| body.conserved(x)[0]) < 1e-13);
     assert_eq!(rkmk.stats().steps, 250);
@@ -66,13 +71,19 @@ fn sl3_cubic_casimir_is_kept_where_gauss6_drifts() {
     let x0 = x0 * (3.0 / x0.norm());
     let tr2 = |x: &SVector<f64, 8>| (sl3_matrix(x).pow(2)).trace();
     let tr3 = |x: &SVector<f64, 8>| (sl3_matrix(x).pow(3)).trace();
-    assert!(tr3(&x0).abs() > 1.0, "a state with a sizeable cubic Casimir");
+    assert!(
+        tr3(&x0).abs() > 1.0,
+        "a state with a sizeable cubic Casimir"
+    );
     let rkmk = run(&body, x0, Method::Rkmk4, 0.2, 50.0);
     let gauss = run(&body, x0, Method::Gauss6, 0.2, 50.0);
     let (q, cubic, gauss_cubic) = (drift(&rkmk, tr2), drift(&rkmk, tr3), drift(&gauss, tr3));
     eprintln!("sl(3): rkmk4 tr X^2 {q:.2e} tr X^3 {cubic:.2e}; gauss6 tr X^3 {gauss_cubic:.2e}");
     assert!(q < 1e-13 && cubic < 1e-13, "{q:e} {cubic:e}");
-    assert!(gauss_cubic > 1e-10, "Gauss6 should drift in tr X^3: {gauss_cubic:e}");
+    assert!(
+        gauss_cubic > 1e-10,
+        "Gauss6 should drift in tr X^3: {gauss_cubic:e}"
+    );
 }
 
 /// The semidirect products: the heavy top's `|Gamma|^2` and `Pi·Gamma` (advected Gamma moved by
@@ -118,9 +129,15 @@ fn fields_without_an_algebra_are_refused_clearly() {
             .unwrap_err(),
     ];
     for err in errors {
-        assert!(matches!(err, Error::InvalidSetting { name: "method", .. }), "{err}");
+        assert!(
+            matches!(err, Error::InvalidSetting { name: "method", .. }),
+            "{err}"
+        );
         let msg = err.to_string();
-        assert!(msg.contains("#[euler_poincare]") && msg.contains("coadjoint"), "{msg}");
+        assert!(
+            msg.contains("#[euler_poincare]") && msg.contains("coadjoint"),
+            "{msg}"
+        );
     }
 }
 

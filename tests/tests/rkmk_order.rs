@@ -51,9 +51,16 @@ fn observed_orders(errors: &[f64]) -> Vec<f64> {
 
 fn assert_order_four(what: &str, errors: &[f64]) {
     let orders = observed_orders(errors);
-    eprintln!("{what}: errors {}, observed orders {orders:.3?}", sci(errors));
+    eprintln!(
+        "{what}: errors {}, observed orders {orders:.3?}",
+        sci(errors)
+    );
     for p in orders {
-        assert!((3.7..4.4).contains(&p), "{what}: observed order {p} ({})", sci(errors));
+        assert!(
+            (3.7..4.4).contains(&p),
+            "{what}: observed order {p} ({})",
+            sci(errors)
+        );
     }
 }
 

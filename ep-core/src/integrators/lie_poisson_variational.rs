@@ -105,8 +105,7 @@ impl<const N: usize> FixedStepper<N> for LiePoissonVariational<N> {
         let mut m = taylor_action(&action_at(x, stats)?, x, 1).ok_or_else(non_finite)?;
         let jac = newton::jacobian(field, t + 0.5 * h, &m, stats);
         let generator = action_at(&m, stats)?;
-        let iteration =
-            SMatrix::<f64, N, N>::identity() - (jac * h - generator) * 0.5;
+        let iteration = SMatrix::<f64, N, N>::identity() - (jac * h - generator) * 0.5;
         stats.factorizations += 1;
         if !self.lu.refactor(|i, j| iteration[(i, j)]) {
             return Err(Error::Singular {

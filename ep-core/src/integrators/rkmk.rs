@@ -61,7 +61,9 @@ impl<const N: usize> Rkmk4<N> {
             .ok_or_else(|| no_generator("this system does not describe its algebra"))?;
         let algebra = OrbitAlgebra::from_info(info, None)?;
         if field.algebra_generator(t0, x0).is_none() {
-            return Err(no_generator("this system has no generating algebra element"));
+            return Err(no_generator(
+                "this system has no generating algebra element",
+            ));
         }
         Ok(Rkmk4 { algebra })
     }
@@ -96,11 +98,20 @@ impl<const N: usize> FixedStepper<N> for Rkmk4<N> {
         let flow = |u: &SVector<f64, N>| alg.exp_times(u, x).ok_or_else(non_finite);
         let k1 = Self::generator(field, t, x, stats)? * h;
         let u2 = k1 * 0.5;
-        let k2 = alg.dexp_inv(&u2, &(Self::generator(field, t + half, &flow(&u2)?, stats)? * h));
+        let k2 = alg.dexp_inv(
+            &u2,
+            &(Self::generator(field, t + half, &flow(&u2)?, stats)? * h),
+        );
         let u3 = k2 * 0.5;
-        let k3 = alg.dexp_inv(&u3, &(Self::generator(field, t + half, &flow(&u3)?, stats)? * h));
+        let k3 = alg.dexp_inv(
+            &u3,
+            &(Self::generator(field, t + half, &flow(&u3)?, stats)? * h),
+        );
         let u4 = k3;
-        let k4 = alg.dexp_inv(&u4, &(Self::generator(field, t + h, &flow(&u4)?, stats)? * h));
+        let k4 = alg.dexp_inv(
+            &u4,
+            &(Self::generator(field, t + h, &flow(&u4)?, stats)? * h),
+        );
         let theta = (k1 + (k2 + k3) * 2.0 + k4) * SIXTH;
         Ok(alg.exp_action(&theta).ok_or_else(non_finite)? * x - x)
     }
