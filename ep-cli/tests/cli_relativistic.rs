@@ -395,7 +395,7 @@ fn free_particle_moves_straight_and_keeps_everything() {
         ];
         if m.steps_on_coadjoint_orbit() {
             // A first-order system has no coadjoint generator: refused as bad input.
-            fails(&args, 2, "rkmk4");
+            fails(&args, 2, m.name());
             continue;
         }
         let v = json(&args);
@@ -424,7 +424,7 @@ fn every_method_runs_on_every_charged_system() {
             ];
             if m.steps_on_coadjoint_orbit() {
                 // The charged particles' fields are written by hand, with no algebra to act by.
-                fails(&args, 2, "rkmk4");
+                fails(&args, 2, m.name());
                 continue;
             }
             let v = json(&args);

@@ -304,11 +304,12 @@ fn is_so3(structure: &[(usize, usize, usize, f64)]) -> bool {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::AdvectedInfo;
 
-    const EPS: [(usize, usize, usize, f64); 6] = [
+    /// `[e_i, e_j] = eps_ijk e_k`, for the tests here and in `integrators::rkmk`.
+    pub(crate) const EPS: [(usize, usize, usize, f64); 6] = [
         (0, 1, 2, 1.0),
         (1, 2, 0, 1.0),
         (2, 0, 1, 1.0),
@@ -326,23 +327,29 @@ mod tests {
         (2, 0, 1, -1.0),
     ];
 
+    /// so(3) with nothing advected, for the tests here and in `integrators::rkmk`.
+    pub(crate) const SO3_INFO: SystemInfo = SystemInfo {
+        name: "test",
+        algebra: "so3",
+        basis: &["e1", "e2", "e3"],
+        structure_constants: &EPS,
+        velocity: &["w1", "w2", "w3"],
+        momentum: &["m1", "m2", "m3"],
+        advected: &[],
+        parameters: &[],
+        state: &[],
+        conserved: &[],
+        legendre: crate::LegendreInversion::Explicit,
+        equations_unicode: "",
+        lagrangian_unicode: "",
+        matrices: &[],
+        group_dim: 0,
+    };
+
     fn info(advected: &'static [AdvectedInfo]) -> SystemInfo {
         SystemInfo {
-            name: "test",
-            algebra: "so3",
-            basis: &["e1", "e2", "e3"],
-            structure_constants: &EPS,
-            velocity: &["w1", "w2", "w3"],
-            momentum: &["m1", "m2", "m3"],
             advected,
-            parameters: &[],
-            state: &[],
-            conserved: &[],
-            legendre: crate::LegendreInversion::Explicit,
-            equations_unicode: "",
-            lagrangian_unicode: "",
-            matrices: &[],
-            group_dim: 0,
+            ..SO3_INFO
         }
     }
 
@@ -414,7 +421,8 @@ mod tests {
         );
     }
 
-    static SO3_MATRICES: [&[f64]; 3] = [
+    /// `hat(e_i)` row-major, the defining matrices of so(3).
+    pub(crate) static SO3_MATRICES: [&[f64]; 3] = [
         &[0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0],
         &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
         &[0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0],

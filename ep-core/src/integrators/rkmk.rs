@@ -24,7 +24,7 @@
 use nalgebra::SVector;
 
 use super::FixedStepper;
-use crate::orbit_algebra::OrbitAlgebra;
+use crate::orbit_algebra::{GroupBlock, OrbitAlgebra};
 use crate::{Error, Stats, VectorField};
 
 const SIXTH: f64 = 1.0 / 6.0;
@@ -56,10 +56,23 @@ impl<const N: usize> Rkmk4<N> {
         t0: f64,
         x0: &SVector<f64, N>,
     ) -> Result<Self, Error> {
+        // The hook for group entries in the state (issue 13): pass their `GroupBlock` here once
+        // `SystemInfo` describes them; `g` then moves by `g exp(rho_def(Theta))`.
+        Self::with_group(field, t0, x0, None)
+    }
+
+    /// [`for_field`](Self::for_field) for a state whose entries from `group.offset` on are a
+    /// group element, row by row of the defining representation.
+    pub(crate) fn with_group<F: VectorField<N> + ?Sized>(
+        field: &F,
+        t0: f64,
+        x0: &SVector<f64, N>,
+        group: Option<GroupBlock>,
+    ) -> Result<Self, Error> {
         let info = field
             .algebra_info()
             .ok_or_else(|| no_generator("this system does not describe its algebra"))?;
-        let algebra = OrbitAlgebra::from_info(info, None)?;
+        let algebra = OrbitAlgebra::from_info(info, group)?;
         if field.algebra_generator(t0, x0).is_none() {
             return Err(no_generator(
                 "this system has no generating algebra element",
@@ -114,5 +127,110 @@ impl<const N: usize> FixedStepper<N> for Rkmk4<N> {
         );
         let theta = (k1 + (k2 + k3) * 2.0 + k4) * SIXTH;
         Ok(alg.exp_action(&theta).ok_or_else(non_finite)? * x - x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrators::rk4::Rk4;
+    use crate::orbit_algebra::tests::{SO3_INFO, SO3_MATRICES};
+    use crate::{LiePoisson, SystemInfo};
+    use nalgebra::{Matrix3, SMatrix, Vector3};
+
+    static SO3: SystemInfo = SystemInfo {
+        name: "body-with-rotation",
+        ..SO3_INFO
+    };
+
+    /// A free rigid body with its attitude in the state, written by hand: `Pi' = Pi × Omega`,
+    /// `R' = R hat(Omega)`, `R` row by row after `Pi` — the layout of issue 13's group entries.
+    struct BodyWithRotation;
+
+    impl BodyWithRotation {
+        fn omega(x: &SVector<f64, 12>) -> Vector3<f64> {
+            Vector3::new(x[0] / 2.0, x[1], x[2] * 1.5)
+        }
+    }
+
+    impl LiePoisson<12> for BodyWithRotation {
+        fn rhs(&self, x: &SVector<f64, 12>) -> SVector<f64, 12> {
+            let w = Self::omega(x);
+            let pi = Vector3::new(x[0], x[1], x[2]);
+            let r = Matrix3::from_fn(|i, j| x[3 + 3 * i + j]);
+            let dr = r * crate::groups::so3::hat(&w);
+            let dpi = pi.cross(&w);
+            SVector::<f64, 12>::from_fn(|k, _| {
+                if k < 3 {
+                    dpi[k]
+                } else {
+                    dr[((k - 3) / 3, (k - 3) % 3)]
+                }
+            })
+        }
+        fn jacobian(&self, _x: &SVector<f64, 12>) -> SMatrix<f64, 12, 12> {
+            SMatrix::zeros()
+        }
+        fn energy(&self, x: &SVector<f64, 12>) -> f64 {
+            0.5 * Self::omega(x).dot(&Vector3::new(x[0], x[1], x[2]))
+        }
+        fn conserved(&self, _x: &SVector<f64, 12>) -> Vec<f64> {
+            Vec::new()
+        }
+        fn conserved_names(&self) -> &'static [&'static str] {
+            &[]
+        }
+        fn velocity(&self, x: &SVector<f64, 12>) -> Vec<f64> {
+            Self::omega(x).as_slice().to_vec()
+        }
+        fn equations_latex(&self) -> &'static str {
+            ""
+        }
+        fn coadjoint_generator(&self, x: &SVector<f64, 12>) -> Option<SVector<f64, 12>> {
+            let w = Self::omega(x);
+            Some(SVector::<f64, 12>::from_fn(
+                |k, _| if k < 3 { w[k] } else { 0.0 },
+            ))
+        }
+        fn system_info(&self) -> Option<&'static SystemInfo> {
+            Some(&SO3)
+        }
+    }
+
+    fn orthogonality_defect(x: &SVector<f64, 12>) -> f64 {
+        let r = Matrix3::from_fn(|i, j| x[3 + 3 * i + j]);
+        (r.transpose() * r - Matrix3::identity()).amax()
+    }
+
+    /// With the group block, Rkmk4 keeps `R` on SO(3) to round-off over 2000 steps of 0.05,
+    /// where RK4 drifts off it; and without the block the 12-component state is refused.
+    #[test]
+    fn group_entries_stay_on_the_group() {
+        let body = BodyWithRotation;
+        let mut x0 = SVector::<f64, 12>::zeros();
+        x0[0] = 0.4;
+        x0[1] = -0.8;
+        x0[2] = 0.6;
+        for i in 0..3 {
+            x0[3 + 4 * i] = 1.0;
+        }
+        let block = GroupBlock {
+            offset: 3,
+            matrices: &SO3_MATRICES,
+            dim: 3,
+        };
+        let mut stats = Stats::default();
+        let mut rkmk = Rkmk4::with_group(&body, 0.0, &x0, Some(block)).unwrap();
+        let (mut x, mut y) = (x0, x0);
+        for k in 1..=2000 {
+            x += rkmk.step(&body, 0.0, 0.05, &x, k, &mut stats).unwrap();
+            y += Rk4.step(&body, 0.0, 0.05, &y, k, &mut stats).unwrap();
+        }
+        let (on, off) = (orthogonality_defect(&x), orthogonality_defect(&y));
+        assert!(on < 1e-13, "rkmk4: {on:e}");
+        assert!(off > 1e-9, "rk4 should drift off SO(3): {off:e}");
+        // The two agree as trajectories (same flow, both of order 4).
+        assert!((x - y).amax() < 1e-3, "{}", (x - y).amax());
+        assert!(Rkmk4::for_field(&body, 0.0, &x0).is_err());
     }
 }
