@@ -53,7 +53,7 @@ enum Exponential {
     /// so(3) with `[e_i, e_j] = eps_ijk e_k` and nothing advected: `A(theta) = -hat(theta)`,
     /// Rodrigues' formula.
     Rodrigues,
-    /// Scaling and squaring with Padé approximants ([`expm`]).
+    /// Scaling and squaring with Padé approximants ([`crate::groups::expm()`]).
     Pade,
 }
 
@@ -239,7 +239,7 @@ const MAX_SERIES_NORM: f64 = 8.0;
 const MAX_SERIES_TERMS: usize = 80;
 
 /// `sum_{j >= 0} a^j v / ((j + shift)! / shift!)` to round-off: `exp(a) v` for `shift = 0`,
-/// `(e^a - 1)/a v` for `shift = 1`. `None` if it does not settle within [`MAX_SERIES_TERMS`]
+/// `(e^a - 1)/a v` for `shift = 1`. `None` if it does not settle within 80 terms
 /// or is not finite.
 pub fn taylor_action<const N: usize>(
     a: &SMatrix<f64, N, N>,
