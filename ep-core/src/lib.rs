@@ -80,9 +80,11 @@ pub mod groups;
 pub mod integrators;
 pub mod legendre;
 pub mod method;
+pub mod param_jacobian;
 pub mod reconstruction;
 #[doc(hidden)]
 pub mod self_test;
+pub mod sensitivity;
 pub mod simulation;
 pub mod simulation_with_events;
 pub mod stability;
@@ -96,6 +98,8 @@ pub use error::Error;
 pub use events::{Direction, Event};
 pub use first_order::{FirstOrder, FirstOrderFlow};
 pub use method::Method;
+pub use param_jacobian::ParamJacobian;
+pub use sensitivity::ParamSensitivity;
 pub use simulation::Simulation;
 pub use simulation_with_events::SimulationWithEvents;
 pub use system::{FnField, FnFieldWithJacobian, LiePoisson, VectorField};
@@ -107,7 +111,9 @@ pub use trajectory::{EventHit, Stats, Trajectory};
 /// `use ep_core::prelude::*;` brings what a user needs to declare and run a system.
 pub mod prelude {
     pub use crate::euler_poincare;
-    pub use crate::{Error, LiePoisson, Method, Simulation, Trajectory, VectorField};
+    pub use crate::{
+        Error, LiePoisson, Method, ParamJacobian, Simulation, Trajectory, VectorField,
+    };
     pub use nalgebra::{SMatrix, SVector};
 }
 

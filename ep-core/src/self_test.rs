@@ -6,13 +6,18 @@
 //! - `<ad*_xi mu, eta> = <mu, [xi, eta]>` for the generated `ad*` against the bracket table;
 //! - the Legendre map and its inverse: `dl/dxi (xi(mu, a), a) = mu`;
 //! - the energy identity `h = <mu, xi> - l(xi, a)` with `l` evaluated as declared;
-//! - energy and declared invariants constant along a short `Gauss6` run.
+//! - for a forced system, the energy balance `dh/dt = <f, xi>` (the generated `power`) against
+//!   a central difference of the energy along the flow;
+//! - the energy (unforced systems only) and the declared invariants constant along a short
+//!   `Gauss6` run;
+//! - the generated parameter Jacobian against central differences in each field
+//!   ([`check_param_jacobian`]).
 //!
 //! Each check returns a message describing the first failure, so the generated test can panic
 //! with it. Hidden from the docs: only generated code calls this.
 
 use crate::system_info::bracket;
-use crate::{EulerPoincare, Method, Simulation};
+use crate::{EulerPoincare, Method, ParamJacobian, Simulation};
 use nalgebra::SVector;
 
 /// A small deterministic generator (SplitMix64), so self-tests are reproducible without a
@@ -54,6 +59,7 @@ where
     let info = system.info();
     let n = info.basis.len();
     let mut rng = SplitMix::new(seed);
+    let mut forced = false;
     for sample in 0..samples {
         let x: SVector<f64, N> = random_state(&mut rng);
         let mu: Vec<f64> = x.iter().take(n).copied().collect();
@@ -111,6 +117,18 @@ where
                 "sample {sample}: energy() = {h} but <mu, xi> - l = {h_expected}"
             ));
         }
+
+        // Energy balance dh/dt = <f, xi>: the energy's central difference along the flow.
+        let power = system.power(&x);
+        forced |= power != 0.0;
+        let f = system.rhs(&x);
+        let eps = 1e-6 / f.amax().max(1.0);
+        let dh = (system.energy(&(x + f * eps)) - system.energy(&(x - f * eps))) / (2.0 * eps);
+        if !close(dh, power, 1e-6, 1e-6) {
+            return Err(format!(
+                "sample {sample}: dh/dt along the flow is {dh} but the power <f, xi> is {power}"
+            ));
+        }
     }
 
     // Conservation along a short Gauss6 run.
@@ -125,7 +143,7 @@ where
     let c0 = system.conserved(&x0);
     for x in traj.states() {
         let e = system.energy(x);
-        if !close(e, e0, 1e-9, 1e-11) {
+        if !forced && !close(e, e0, 1e-9, 1e-11) {
             return Err(format!(
                 "energy drifted from {e0} to {e} along a Gauss6 run"
             ));
@@ -136,6 +154,46 @@ where
                     "invariant `{}` drifted from {} to {c} along a Gauss6 run",
                     info.conserved[k], c0[k]
                 ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The generated `param_jacobian` against central differences of `rhs` in each parameter (a
+/// relative step; every field is restored afterwards), at `samples` random states.
+pub fn check_param_jacobian<S, const N: usize, const P: usize>(
+    system: &mut S,
+    seed: u64,
+    samples: usize,
+) -> Result<(), String>
+where
+    S: EulerPoincare<N> + ParamJacobian<N, P>,
+{
+    let params = system.parameters();
+    let mut rng = SplitMix::new(seed);
+    for sample in 0..samples {
+        let x: SVector<f64, N> = random_state(&mut rng);
+        let exact = system.param_jacobian(&x);
+        for (k, &(name, value)) in params.iter().enumerate() {
+            let h = 1e-6 * value.abs().max(1.0);
+            let set = |s: &mut S, v: f64| {
+                s.set_parameter(name, v)
+                    .map_err(|e| format!("set_parameter({name}): {e}"))
+            };
+            set(system, value + h)?;
+            let plus = system.rhs(&x);
+            set(system, value - h)?;
+            let minus = system.rhs(&x);
+            set(system, value)?;
+            let fd = (plus - minus) / (2.0 * h);
+            for i in 0..N {
+                if !close(exact[(i, k)], fd[i], 1e-6, 1e-6) {
+                    return Err(format!(
+                        "sample {sample}: parameter Jacobian entry d(rhs {i})/d{name} = {} but central differences give {}",
+                        exact[(i, k)], fd[i]
+                    ));
+                }
             }
         }
     }

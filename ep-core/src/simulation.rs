@@ -99,9 +99,9 @@ pub const fn default_max_recorded(n: usize) -> usize {
 /// # Ok::<(), ep_core::Error>(())
 /// ```
 pub struct Simulation<'a, F: ?Sized, const N: usize> {
-    field: &'a F,
+    pub(crate) field: &'a F,
     x0: SVector<f64, N>,
-    method: Method,
+    pub(crate) method: Method,
     t0: f64,
     t_end: Option<f64>,
     dt: Option<f64>,
@@ -363,7 +363,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
 
     /// Validate, then dispatch once: each arm runs a loop monomorphized for its stepper, its
     /// field and its observer.
-    fn run_watched<O: StepObserver<N>>(&self, obs: &mut O) -> Result<Trajectory<N>, Error> {
+    pub(crate) fn run_watched<O: StepObserver<N>>(&self, obs: &mut O) -> Result<Trajectory<N>, Error> {
         let cfg = self.validate()?;
         let start = Instant::now();
         let mut stats = Stats::default();

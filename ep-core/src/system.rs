@@ -24,6 +24,12 @@ pub trait LiePoisson<const N: usize> {
     fn jacobian(&self, x: &SVector<f64, N>) -> SMatrix<f64, N, N>;
     /// The energy `h(mu, a) = <mu, xi> - l(xi, a)`.
     fn energy(&self, x: &SVector<f64, N>) -> f64;
+    /// The power of the declared force, `dh/dt = <f, xi>` (Lagrange–d'Alembert): how fast the
+    /// energy changes along the flow. Zero, the default, for a system without `force = [..]`,
+    /// whose energy is conserved.
+    fn power(&self, _x: &SVector<f64, N>) -> f64 {
+        0.0
+    }
     /// The declared invariants, in declaration order.
     fn conserved(&self, x: &SVector<f64, N>) -> Vec<f64>;
     /// Names of the declared invariants, in declaration order.

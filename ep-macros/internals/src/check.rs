@@ -17,6 +17,7 @@
 
 pub mod algebra;
 pub mod expr;
+pub mod force;
 pub mod item;
 pub mod names;
 pub mod rep;
@@ -43,6 +44,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         momentum: Some(momentum),
         advected,
         lagrangian: Some(lagrangian),
+        force,
         conserved,
         gauge,
         self_tests,
@@ -136,6 +138,8 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
             })
         })
         .collect();
+    let force_span = force.as_ref().map_or_else(proc_macro2::Span::call_site, |f| f.span);
+    let force = force::lower(cx, &lowerer, force.as_ref(), &momentum.names);
     drop(lowerer);
     if cx.has_errors() {
         return None;
@@ -151,6 +155,8 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         lagrangian: lagrangian_ast?,
         lagrangian_span: syn::spanned::Spanned::span(&lagrangian),
         conserved: invariants.into_iter().collect::<Option<Vec<_>>>()?,
+        force: force?,
+        force_span,
         gauge: gauge?,
         self_tests: self_tests.is_none_or(|b| b.value),
         attr_span: proc_macro2::Span::call_site(),

@@ -36,6 +36,11 @@ pub struct SystemDecl {
     pub lagrangian_span: Span,
     /// The declared invariants, in declaration order.
     pub conserved: Vec<Invariant>,
+    /// `force = [..]`, lowered: one body-frame component per momentum (over velocities,
+    /// momenta, advected components, fields); empty when the system is unforced.
+    pub force: Vec<Ast>,
+    /// The span of the user's `[..]` after `force =` (the call site when there is none).
+    pub force_span: Span,
     /// Velocity components fixed by `gauge(..)` (first-order Lagrangians).
     pub gauge: Vec<GaugeFix>,
     /// Whether to emit the `#[cfg(test)]` self-tests (`self_tests = false` turns them off).

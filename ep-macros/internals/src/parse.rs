@@ -22,6 +22,7 @@ pub const KEYS: &[&str] = &[
     "momentum",
     "advected",
     "lagrangian",
+    "force",
     "conserved",
     "gauge",
     "self_tests",
@@ -43,12 +44,22 @@ pub struct RawAttr {
     pub advected: Vec<RawAdvected>,
     /// `lagrangian = EXPR`.
     pub lagrangian: Option<syn::Expr>,
+    /// `force = [EXPR, ..]`.
+    pub force: Option<RawForce>,
     /// `conserved(..)`.
     pub conserved: Vec<RawInvariant>,
     /// `gauge(..)`.
     pub gauge: Vec<RawGauge>,
     /// `self_tests = ..`.
     pub self_tests: Option<syn::LitBool>,
+}
+
+/// `force = [EXPR, ..]`: one expression per momentum component.
+pub struct RawForce {
+    /// The span of the whole `[..]`.
+    pub span: Span,
+    /// The components, in order.
+    pub components: Vec<syn::Expr>,
 }
 
 /// A bracketed list of names `[a, b, c]`.
@@ -213,6 +224,11 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                     Ok(e)
                 })
                 .map(|e| raw.lagrangian = Some(e)),
+                "force" => parse_with(rest, |input| {
+                    eq_then(&key, input)?;
+                    parse_force(input)
+                })
+                .map(|f| raw.force = Some(f)),
                 "conserved" => parse_with(rest, |input| {
                     let content = paren_body(&key, input, "conserved(NAME = EXPR, ..)")?;
                     parse_invariants(&content)
@@ -362,6 +378,26 @@ fn parse_name_list(input: ParseStream, what: &str) -> syn::Result<NameList> {
     Ok(NameList {
         span: bracket.span.join(),
         names,
+    })
+}
+
+/// `[EXPR, ..]` after `force =`.
+fn parse_force(input: ParseStream) -> syn::Result<RawForce> {
+    if !input.peek(syn::token::Bracket) {
+        return Err(input.error(
+            "expected a list `[EXPR, ..]` of force components, one per momentum component",
+        ));
+    }
+    let content;
+    let bracket = bracketed!(content in input);
+    let list = content.parse_terminated(<syn::Expr as syn::parse::Parse>::parse, Token![,])?;
+    let components: Vec<syn::Expr> = list.into_iter().collect();
+    for e in &components {
+        crate::limits::check_expression_depth(e)?;
+    }
+    Ok(RawForce {
+        span: bracket.span.join(),
+        components,
     })
 }
 

@@ -23,6 +23,8 @@ pub enum Context {
     Lagrangian,
     /// A conserved quantity, a function on the state: momenta, advected components, fields.
     Invariant,
+    /// A force component: velocities, momenta, advected components, fields.
+    Force,
 }
 
 const FUNCTIONS: &[&str] = &[".powi(n)", ".sqrt()", ".sin()", ".cos()", ".exp()", ".ln()"];
@@ -98,6 +100,7 @@ impl<'a> Lowerer<'a> {
                 (Context::Lagrangian, _) => format!("{} are momentum components", list(&names)),
                 (Context::Invariant, 1) => format!("`{}` is a velocity component", names[0]),
                 (Context::Invariant, _) => format!("{} are velocity components", list(&names)),
+                (Context::Force, _) => unreachable!("a force may use every declared symbol"),
             };
             let msg = match ctx {
                 Context::Lagrangian => format!(
@@ -110,6 +113,7 @@ impl<'a> Lowerer<'a> {
                      momentum components ({}), the advected components and the fields",
                     list(&self.momentum)
                 ),
+                Context::Force => unreachable!("a force may use every declared symbol"),
             };
             self.cx.error_at(first.span(), msg);
             return None;
@@ -243,10 +247,16 @@ impl<'a> Lowerer<'a> {
         let what = match ctx {
             Context::Lagrangian => "the Lagrangian",
             Context::Invariant => "a conserved quantity",
+            Context::Force => "a force",
         };
         let uses = match ctx {
             Context::Lagrangian => format!("the velocity components ({})", list(&self.velocity)),
             Context::Invariant => format!("the momentum components ({})", list(&self.momentum)),
+            Context::Force => format!(
+                "the velocity components ({}), the momentum components ({})",
+                list(&self.velocity),
+                list(&self.momentum)
+            ),
         };
         let msg = match self.names.kind(&name) {
             Some(Kind::Quantity) => {
@@ -287,6 +297,7 @@ impl<'a> Lowerer<'a> {
                 let kinds = match ctx {
                     Context::Lagrangian => "a velocity component, an advected component",
                     Context::Invariant => "a momentum component, an advected component",
+                    Context::Force => "a velocity or momentum component, an advected component",
                 };
                 format!(
                     "unknown symbol `{name}`: it is not {kinds} or a field of `{}`{}",

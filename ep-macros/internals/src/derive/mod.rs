@@ -17,16 +17,19 @@
 
 mod equations;
 pub mod first_order;
+mod forces;
 pub mod jacobian;
 mod legendre;
 pub mod lower;
 pub mod modular;
+pub mod params;
 mod proofs;
 pub mod symbols;
 
 pub use first_order::FirstOrderForms;
 pub use jacobian::Jacobian;
 pub use legendre::{Inverse, Legendre};
+pub use params::ParamJacobian;
 pub use symbols::Symbols;
 
 use crate::limits::MAX_DERIVATION_NODES;
@@ -50,6 +53,10 @@ pub struct Derived {
     pub jacobian: Jacobian,
     /// `h(mu, a, xi) = <mu, xi> - l(xi, a)`.
     pub energy: Expr,
+    /// `<f, xi>`, the power of the declared force: `dh/dt` (zero for an unforced system).
+    pub power: Expr,
+    /// `dF/dp` for the struct's fields.
+    pub param_jacobian: ParamJacobian,
     /// `ad*_xi mu` in the velocity and momentum symbols.
     pub ad_star: Vec<Expr>,
     /// The declared invariants, in `(mu, a)` and fields.
@@ -99,8 +106,10 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
     }
     let legendre = legendre::legendre(&mut pool, &syms, lagrangian, decl)?;
     within_budget(&pool, decl)?;
-    let eq = equations::lie_poisson(&mut pool, &syms, decl, lagrangian);
+    let mut eq = equations::lie_poisson(&mut pool, &syms, decl, lagrangian);
+    let power = forces::add_force(&mut pool, &syms, decl, &mut eq.rhs)?;
     let jacobian = jacobian::jacobian(&mut pool, &syms, &legendre, &eq.rhs);
+    let param_jacobian = params::param_jacobian(&mut pool, &syms, &legendre, &eq.rhs);
     within_budget(&pool, decl)?;
     let invariants = decl
         .conserved
@@ -113,6 +122,8 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
     outputs.extend(&legendre.momentum_map);
     outputs.extend(legendre.hessian.iter().flatten());
     outputs.extend(jacobian.entries.iter().map(|e| e.2));
+    outputs.extend(param_jacobian.entries.iter().map(|e| e.2));
+    outputs.push(power);
     if let Inverse::Explicit(xi) = &legendre.inverse {
         outputs.extend(xi);
     }
@@ -124,6 +135,7 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         &legendre,
         &eq.rhs,
         eq.energy,
+        power,
         &invariants,
     )?;
     within_budget(&pool, decl)?;
@@ -136,6 +148,8 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         rhs: eq.rhs,
         jacobian,
         energy: eq.energy,
+        power,
+        param_jacobian,
         ad_star: eq.ad_star,
         invariants,
         proofs,
@@ -180,6 +194,13 @@ fn derive_first_order(
     decl: &SystemDecl,
     lagrangian: Expr,
 ) -> syn::Result<FirstOrderDerived> {
+    if !decl.force.is_empty() {
+        return Err(syn::Error::new(
+            decl.force_span,
+            "`force` is added to the momentum equation of a regular Lagrangian; this Lagrangian is \
+             first order (linear in the velocity), whose momentum is fixed by the constraint: remove `force`",
+        ));
+    }
     if let Some(inv) = decl.conserved.first() {
         return Err(syn::Error::new(
             inv.name.span(),

@@ -40,15 +40,24 @@ pub fn prove_all(
     legendre: &Legendre,
     rhs: &[Expr],
     energy: Expr,
+    power: Expr,
     invariants: &[Expr],
 ) -> syn::Result<Vec<ZeroMethod>> {
-    // The energy is conserved by every EP system: a failure here is a bug in ep, not the
-    // user's, and stops the expansion rather than emitting wrong equations.
+    // Every EP system balances its energy, dh/dt = <f, xi> (conserved without a force): a
+    // failure here is a bug in ep, not the user's, and stops the expansion rather than emitting
+    // wrong equations.
     {
-        let d = match legendre.inverse {
-            Inverse::Explicit(_) => time_derivative_closed(pool, syms, legendre, energy, rhs),
+        let d = match &legendre.inverse {
+            Inverse::Explicit(xi) => {
+                let dh = time_derivative_closed(pool, syms, legendre, energy, rhs);
+                let map: BTreeMap<Expr, Expr> =
+                    syms.velocity.iter().copied().zip(xi.iter().copied()).collect();
+                let power = pool.substitute(power, &map);
+                pool.sub(dh, power)
+            }
             Inverse::Solve { .. } => {
-                let d = time_derivative(pool, syms, energy, rhs);
+                let dh = time_derivative(pool, syms, energy, rhs);
+                let d = pool.sub(dh, power);
                 through_the_velocity(pool, syms, legendre, d)
             }
         };
@@ -56,10 +65,15 @@ pub fn prove_all(
             let shown = print::unicode(pool, simplified, &|s: &str| s.to_string());
             return Err(syn::Error::new(
                 decl.attr_span,
-                format!("internal error in ep: the derived energy is not conserved (dh/dt = {shown}); please report this declaration"),
+                format!("internal error in ep: the derived energy does not balance the power of the force (dh/dt - <f, xi> = {shown}); please report this declaration"),
             ));
         }
     }
+    let along = if decl.force.is_empty() {
+        "the flow"
+    } else {
+        "the forced flow (with the declared `force`)"
+    };
     let mut proofs = Vec::with_capacity(invariants.len());
     for (inv, &q) in decl.conserved.iter().zip(invariants) {
         let d = match &legendre.inverse {
@@ -92,7 +106,7 @@ pub fn prove_all(
                     inv.name.span(),
                     format!(
                         "the declared invariant `{}` is not conserved by the derived equations: \
-                         along the flow d/dt {} = {}, which is not identically zero",
+                         along {along} d/dt {} = {}, which is not identically zero",
                         inv.name, inv.name, shown
                     ),
                 ));

@@ -17,6 +17,7 @@
 mod body;
 mod first_order;
 mod info;
+mod params;
 mod regular;
 mod self_tests;
 mod sources;

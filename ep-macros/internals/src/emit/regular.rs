@@ -8,7 +8,7 @@ use quote::quote;
 use super::body::{ident, lit, straight_line, Body};
 use super::info::{info_tokens, InfoParts};
 use super::sources::{self, Sources};
-use super::{self_tests, text, velocity};
+use super::{params, self_tests, text, velocity};
 use crate::derive::{Derived, Inverse};
 use crate::model::{display_name, SystemDecl};
 use crate::symbolic::{Expr, Pool};
@@ -86,6 +86,22 @@ fn energy_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStre
     let (vector, out) = (&ty.vector, &outs[0]);
     quote! {
         fn energy(&self, x: &#vector) -> f64 {
+            #stmts
+            #out
+        }
+    }
+}
+
+/// `power(x) = <f, xi>` for a forced system (the trait's default, 0, otherwise).
+fn power_method(decl: &SystemDecl, d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream {
+    if decl.force.is_empty() {
+        return TokenStream::new();
+    }
+    let power = d.power;
+    let (stmts, outs) = state_body(d, state, true, false, &[power]);
+    let (vector, out) = (&ty.vector, &outs[0]);
+    quote! {
+        fn power(&self, x: &#vector) -> f64 {
             #stmts
             #out
         }
@@ -235,6 +251,8 @@ pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     let rhs = rhs_method(&mut d, &state, &ty);
     let jacobian = jacobian_method(&mut d, &state, &ty);
     let energy = energy_method(&mut d, &state, &ty);
+    let power = power_method(decl, &mut d, &state, &ty);
+    let param_jacobian = params::param_jacobian_impl(decl, &mut d, &state);
     let conserved = conserved_methods(decl, &mut d, &state, &ty);
     let velocity = velocity_method(decl, &mut d, &state, &ty);
     let lagrangian = lagrangian_methods(decl, &mut d);
@@ -258,6 +276,7 @@ pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
             #rhs
             #jacobian
             #energy
+            #power
             #conserved
             #velocity
 
@@ -274,6 +293,8 @@ pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
             #ad_star
             #parameters
         }
+
+        #param_jacobian
 
         #self_tests
     }

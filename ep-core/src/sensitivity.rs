@@ -1,0 +1,161 @@
+//! Sensitivities of a run: `dx(t_end)/dx0` and `dx(t_end)/dp` beside the trajectory.
+//!
+//! The run is the plain run (same steps, same trajectory, bit for bit); an observer carries the
+//! derivative of each step's discrete map along ([`step_derivative`]), with the exact Jacobian
+//! of the field (the generated one for `#[euler_poincare]` systems) and, for parameters, the
+//! generated [`ParamJacobian`]. For the Gauss–Legendre methods the stage values are the
+//! integrator's converged stages (read back from its collocation polynomial, or the midpoint
+//! `(x0 + x1) / 2`), and the linearized stage equations are solved for their derivatives, so
+//! the result is the derivative of the numerical solution map and agrees with differences of
+//! whole runs to the Newton tolerance. For the adaptive methods the accepted step sizes are
+//! held fixed (internal differentiation): the dependence of the step-size choice on `x0` is
+//! left out, which changes the result by about the local error tolerance.
+//!
+//! Cost per step: one Jacobian per stage (explicit methods also re-evaluate their stages) and,
+//! for Gauss–Legendre, one LU of an `sN x sN` matrix with `N + P` right-hand sides.
+
+mod step_derivative;
+mod tableaus;
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::dense::StepPolynomial;
+use crate::integrators::observer::{StepObserver, Stop};
+use crate::{Error, ParamJacobian, Simulation, Stats, Trajectory, VectorField};
+use step_derivative::{Forcing, StepAt, Tangent};
+use tableaus::Tableau;
+
+/// A run with its sensitivities to the initial state and the parameters; see
+/// [`Simulation::run_with_param_sensitivity`].
+#[derive(Debug, Clone)]
+pub struct ParamSensitivity<const N: usize, const P: usize> {
+    /// The trajectory, identical to that of [`Simulation::run`].
+    pub trajectory: Trajectory<N>,
+    /// `dx(t_end) / dx0`.
+    pub dx_dx0: SMatrix<f64, N, N>,
+    /// `dx(t_end) / dp`, columns in the order of [`ParamJacobian`]'s (the struct's fields).
+    pub dx_dp: SMatrix<f64, N, P>,
+}
+
+/// The observer that carries the tangent along the accepted steps.
+struct TangentObserver<'f, F: ?Sized, const N: usize, const P: usize> {
+    field: &'f F,
+    tableau: Tableau,
+    forcing: Forcing<'f, N, P>,
+    tangent: Tangent<N, P>,
+    stats: Stats,
+}
+
+impl<F: VectorField<N> + ?Sized, const N: usize, const P: usize> StepObserver<N>
+    for TangentObserver<'_, F, N, P>
+{
+    const ACTIVE: bool = true;
+
+    fn start(&mut self, _t0: f64, _x0: &SVector<f64, N>) {}
+
+    fn step<D: FnMut() -> StepPolynomial<N>>(
+        &mut self,
+        t0: f64,
+        x0: &SVector<f64, N>,
+        t1: f64,
+        x1: &SVector<f64, N>,
+        mut dense: D,
+    ) -> Result<Stop<N>, Error> {
+        let h = t1 - t0;
+        let stages: Option<Vec<SVector<f64, N>>> = if !self.tableau.implicit {
+            None
+        } else if self.tableau.c.len() == 1 {
+            // The midpoint rule's one stage: x1 = x0 + h f(Y) and Y - x0 = (h/2) f(Y).
+            Some(vec![(x0 + x1) * 0.5])
+        } else {
+            // The collocation polynomial passes through the converged stages.
+            let poly = dense();
+            Some(self.tableau.c.iter().map(|&c| poly.at(t0 + c * h)).collect())
+        };
+        let at = StepAt {
+            t: t0,
+            h,
+            x0,
+            stages: stages.as_deref(),
+        };
+        self.tangent = step_derivative::advance(
+            self.field,
+            &self.tableau,
+            self.forcing,
+            &at,
+            &self.tangent,
+            &mut self.stats,
+        )?;
+        Ok(None)
+    }
+}
+
+impl<F: VectorField<N> + ?Sized, const N: usize> Simulation<'_, F, N> {
+    /// Run, and return beside the trajectory `dx(t_end)/dx0`, the derivative of the numerical
+    /// solution with respect to the initial state. **Pinned.**
+    ///
+    /// Computed from the discrete variational equation with the field's exact Jacobian (finite
+    /// differences if it has none); for the implicit methods it is the derivative of the
+    /// discrete map itself, so it matches differences of whole runs. Dense output and events
+    /// are not watched in this run. Errors: those of [`run`](Self::run), and
+    /// [`Error::Singular`] if a linearized stage system cannot be solved.
+    ///
+    /// ```
+    /// use ep_core::prelude::*;
+    /// use ep_core::FnField;
+    /// // dx/dt = -2x: x(t) = x0 e^{-2t}, so dx(1)/dx0 = e^{-2}.
+    /// let decay = FnField::new(|_t, x: &SVector<f64, 1>| x * -2.0)
+    ///     .with_jacobian(|_t, _x: &SVector<f64, 1>| SMatrix::<f64, 1, 1>::new(-2.0));
+    /// let (traj, dx_dx0) = Simulation::new(&decay, SVector::<f64, 1>::new(3.0))
+    ///     .method(Method::Gauss6)
+    ///     .dt(0.05)
+    ///     .t_end(1.0)
+    ///     .run_with_sensitivity()?;
+    /// assert!((dx_dx0[(0, 0)] - (-2.0f64).exp()).abs() < 1e-12);
+    /// assert!((traj.last()[0] - 3.0 * (-2.0f64).exp()).abs() < 1e-12);
+    /// # Ok::<(), ep_core::Error>(())
+    /// ```
+    pub fn run_with_sensitivity(&self) -> Result<(Trajectory<N>, SMatrix<f64, N, N>), Error> {
+        let no_parameters = |_: f64, _: &SVector<f64, N>| SMatrix::<f64, N, 0>::zeros();
+        let (traj, tangent) = self.run_tangent(&no_parameters)?;
+        Ok((traj, tangent.phi))
+    }
+
+    /// Run, and return beside the trajectory `dx(t_end)/dx0` and `dx(t_end)/dp`, the derivative
+    /// with respect to the system's parameters (the columns of its [`ParamJacobian`]; for a
+    /// generated system, its `f64` fields in declaration order). Same method as
+    /// [`run_with_sensitivity`](Self::run_with_sensitivity), with `df/dp` forcing the tangent.
+    pub fn run_with_param_sensitivity<const P: usize>(
+        &self,
+    ) -> Result<ParamSensitivity<N, P>, Error>
+    where
+        F: ParamJacobian<N, P>,
+    {
+        let field = self.field;
+        let forcing = |_: f64, x: &SVector<f64, N>| field.param_jacobian(x);
+        let (trajectory, tangent) = self.run_tangent(&forcing)?;
+        Ok(ParamSensitivity {
+            trajectory,
+            dx_dx0: tangent.phi,
+            dx_dp: tangent.psi,
+        })
+    }
+
+    fn run_tangent<const P: usize>(
+        &self,
+        forcing: Forcing<'_, N, P>,
+    ) -> Result<(Trajectory<N>, Tangent<N, P>), Error> {
+        let mut observer = TangentObserver {
+            field: self.field,
+            tableau: tableaus::of(self.method),
+            forcing,
+            tangent: Tangent {
+                phi: SMatrix::identity(),
+                psi: SMatrix::zeros(),
+            },
+            stats: Stats::default(),
+        };
+        let traj = self.run_watched(&mut observer)?;
+        Ok((traj, observer.tangent))
+    }
+}
