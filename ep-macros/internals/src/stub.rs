@@ -69,6 +69,11 @@ fn stub_impls(ident: &syn::Ident, generics: &syn::Generics, len: Option<usize>) 
             quote!(#n)
         }
     };
+    let mut param_params = impl_params.clone();
+    param_params
+        .params
+        .push(syn::parse_quote!(const __EP_P: usize));
+    let (param_generics, _, _) = param_params.split_for_impl();
     let (impl_generics, _, _) = impl_params.split_for_impl();
     let (_, ty_generics, where_clause) = generics.split_for_impl();
     let vector = quote!(::ep_core::nalgebra::SVector<f64, #n>);
@@ -92,6 +97,13 @@ fn stub_impls(ident: &syn::Ident, generics: &syn::Generics, len: Option<usize>) 
             fn ad_star(&self, xi: &[f64], mu: &[f64]) -> ::std::vec::Vec<f64> { ::core::unreachable!() }
             fn parameters(&self) -> ::std::vec::Vec<(&'static str, f64)> { ::core::unreachable!() }
             fn set_parameter(&mut self, name: &str, value: f64) -> ::core::result::Result<(), ::ep_core::Error> {
+                ::core::unreachable!()
+            }
+        }
+
+        #[allow(unused_variables, clippy::all)]
+        impl #param_generics ::ep_core::ParamJacobian<#n, __EP_P> for #ident #ty_generics #where_clause {
+            fn param_jacobian(&self, x: &#vector) -> ::ep_core::nalgebra::SMatrix<f64, #n, __EP_P> {
                 ::core::unreachable!()
             }
         }
