@@ -27,7 +27,7 @@ pub fn error_output_with_len(
     n: Option<usize>,
 ) -> TokenStream {
     let errors = errors.to_compile_error();
-    let stubs = stub_impls(&item.ident, &item.generics, n);
+    let stubs = stub_impls(&item.ident, &item.generics, n, item.fields.len());
     quote! {
         #item
         #errors
@@ -39,13 +39,13 @@ pub fn error_output_with_len(
 /// items a user could go on to use as a system.
 pub fn error_output_item(item: &syn::Item, errors: syn::Error, n: Option<usize>) -> TokenStream {
     let target = match item {
-        syn::Item::Struct(s) => Some((&s.ident, &s.generics)),
-        syn::Item::Enum(e) => Some((&e.ident, &e.generics)),
-        syn::Item::Union(u) => Some((&u.ident, &u.generics)),
+        syn::Item::Struct(s) => Some((&s.ident, &s.generics, s.fields.len())),
+        syn::Item::Enum(e) => Some((&e.ident, &e.generics, 0)),
+        syn::Item::Union(u) => Some((&u.ident, &u.generics, u.fields.named.len())),
         _ => None,
     };
     let errors = errors.to_compile_error();
-    let stubs = target.map(|(ident, generics)| stub_impls(ident, generics, n));
+    let stubs = target.map(|(ident, generics, p)| stub_impls(ident, generics, n, p));
     quote! {
         #item
         #errors
@@ -55,8 +55,13 @@ pub fn error_output_item(item: &syn::Item, errors: syn::Error, n: Option<usize>)
 
 /// `impl<..> LiePoisson<N> for Name<..>` (and `EulerPoincare<N>`), bodies `unreachable!()`, for
 /// the given N or, if unknown, for every N through a const parameter with a name no user generic
-/// will have.
-fn stub_impls(ident: &syn::Ident, generics: &syn::Generics, len: Option<usize>) -> TokenStream {
+/// will have; `ParamJacobian<N, P>` with `P` the number of fields (what a real impl would have).
+fn stub_impls(
+    ident: &syn::Ident,
+    generics: &syn::Generics,
+    len: Option<usize>,
+    params: usize,
+) -> TokenStream {
     let mut impl_params = generics.clone();
     let n = match len {
         Some(len) => {
@@ -69,11 +74,7 @@ fn stub_impls(ident: &syn::Ident, generics: &syn::Generics, len: Option<usize>) 
             quote!(#n)
         }
     };
-    let mut param_params = impl_params.clone();
-    param_params
-        .params
-        .push(syn::parse_quote!(const __EP_P: usize));
-    let (param_generics, _, _) = param_params.split_for_impl();
+    let p = proc_macro2::Literal::usize_unsuffixed(params);
     let (impl_generics, _, _) = impl_params.split_for_impl();
     let (_, ty_generics, where_clause) = generics.split_for_impl();
     let vector = quote!(::ep_core::nalgebra::SVector<f64, #n>);
@@ -102,8 +103,8 @@ fn stub_impls(ident: &syn::Ident, generics: &syn::Generics, len: Option<usize>) 
         }
 
         #[allow(unused_variables, clippy::all)]
-        impl #param_generics ::ep_core::ParamJacobian<#n, __EP_P> for #ident #ty_generics #where_clause {
-            fn param_jacobian(&self, x: &#vector) -> ::ep_core::nalgebra::SMatrix<f64, #n, __EP_P> {
+        impl #impl_generics ::ep_core::ParamJacobian<#n, #p> for #ident #ty_generics #where_clause {
+            fn param_jacobian(&self, x: &#vector) -> ::ep_core::nalgebra::SMatrix<f64, #n, #p> {
                 ::core::unreachable!()
             }
         }
