@@ -13,11 +13,11 @@
 //!
 //! Explicit tableaus give `D_i` by forward substitution; Gauss–Legendre collocation gives one
 //! linear system `(I - h (A ⊗ I) diag(J)) D = h (A ⊗ I) (J W + [0 | F])` of size `s N`, solved
-//! with the `N + P` columns at once. The result is the derivative of the discrete map itself
+//! by block elimination over static `N x N` blocks with the `N + P` columns at once. The result is the derivative of the discrete map itself
 //! (with the step sizes held fixed), so it agrees with differences of whole numerical runs, not
 //! only with the exact flow's derivative.
 
-use nalgebra::{DMatrix, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 
 use super::tableaus::Tableau;
 use crate::integrators::newton;
@@ -117,50 +117,91 @@ where
     F: VectorField<N> + ?Sized,
 {
     let s = tableau.b.len();
-    let (h, m) = (step.h, N + P);
-    let mut w_dyn = DMatrix::<f64>::zeros(N, m);
-    w_dyn.view_mut((0, 0), (N, N)).copy_from(&w.phi);
-    w_dyn.view_mut((0, N), (N, P)).copy_from(&w.psi);
-    let mut jacobians = Vec::with_capacity(s);
-    let mut g = Vec::with_capacity(s);
-    for (i, y) in stages.iter().enumerate() {
-        let ti = step.t + tableau.c[i] * h;
-        let jac = newton::jacobian(field, ti, y, stats);
-        let jac = DMatrix::<f64>::from_column_slice(N, N, jac.as_slice());
-        let mut gi = &jac * &w_dyn;
-        let f = forcing(ti, y);
-        let mut forced = gi.view_mut((0, N), (N, P));
-        forced += DMatrix::<f64>::from_column_slice(N, P, f.as_slice());
-        jacobians.push(jac);
-        g.push(gi);
-    }
-    // M = I - h (A ⊗ I) diag(J), rhs = h (A ⊗ I) G.
-    let mut matrix = DMatrix::<f64>::identity(s * N, s * N);
-    let mut rhs = DMatrix::<f64>::zeros(s * N, m);
-    for i in 0..s {
-        for j in 0..s {
-            let ha = h * tableau.a[i][j];
-            if ha == 0.0 {
-                continue;
-            }
-            let mut block = matrix.view_mut((i * N, j * N), (N, N));
-            block -= &jacobians[j] * ha;
-            let mut r = rhs.view_mut((i * N, 0), (N, m));
-            r += &g[j] * ha;
-        }
-    }
-    let d = matrix.lu().solve(&rhs).ok_or(Error::Singular {
+    let h = step.h;
+    let singular = || Error::Singular {
         what: "the linearized stage equations I - h (A ⊗ I) diag(J) of a sensitivity step",
         t: step.t,
-    })?;
-    let mut w1 = w_dyn;
+    };
+    // G_j = J_j W + [0 | F_j], the stage derivatives' forcing, split into its two blocks.
+    let mut jacobians = Vec::with_capacity(s);
+    let mut g = Vec::with_capacity(s);
+    for (j, y) in stages.iter().enumerate() {
+        let tj = step.t + tableau.c[j] * h;
+        let jac = newton::jacobian(field, tj, y, stats);
+        g.push(Tangent {
+            phi: jac * w.phi,
+            psi: jac * w.psi + forcing(tj, y),
+        });
+        jacobians.push(jac);
+    }
+    // Blocks M_ij = delta_ij I - h a_ij J_j and right-hand sides R_i = h sum_j a_ij G_j.
+    let mut m: Vec<Vec<SMatrix<f64, N, N>>> = (0..s)
+        .map(|i| {
+            (0..s)
+                .map(|j| {
+                    let d = if i == j {
+                        SMatrix::identity()
+                    } else {
+                        SMatrix::zeros()
+                    };
+                    d - jacobians[j] * (h * tableau.a[i][j])
+                })
+                .collect()
+        })
+        .collect();
+    let mut r: Vec<Tangent<N, P>> = (0..s)
+        .map(|i| {
+            let mut acc = Tangent {
+                phi: SMatrix::zeros(),
+                psi: SMatrix::zeros(),
+            };
+            for (j, gj) in g.iter().enumerate() {
+                let ha = h * tableau.a[i][j];
+                acc.phi += gj.phi * ha;
+                acc.psi += gj.psi * ha;
+            }
+            acc
+        })
+        .collect();
+    // Block Gaussian elimination (the diagonal blocks are I - O(h) J, invertible for the step
+    // sizes the Newton iteration converged with), then back substitution.
+    let mut inverses = Vec::with_capacity(s);
+    for k in 0..s {
+        let inv = m[k][k].try_inverse().ok_or_else(singular)?;
+        for i in k + 1..s {
+            let l = m[i][k] * inv;
+            for j in k + 1..s {
+                let update = l * m[k][j];
+                m[i][j] -= update;
+            }
+            let (phi, psi) = (l * r[k].phi, l * r[k].psi);
+            r[i].phi -= phi;
+            r[i].psi -= psi;
+        }
+        inverses.push(inv);
+    }
+    let mut d = r.clone();
+    for k in (0..s).rev() {
+        let mut acc = r[k];
+        for j in k + 1..s {
+            acc.phi -= m[k][j] * d[j].phi;
+            acc.psi -= m[k][j] * d[j].psi;
+        }
+        d[k] = Tangent {
+            phi: inverses[k] * acc.phi,
+            psi: inverses[k] * acc.psi,
+        };
+    }
+    // W1 = W + h sum_i b_i (G_i + J_i D_i).
+    let mut out = *w;
     for i in 0..s {
         let hb = h * tableau.b[i];
-        let di = d.view((i * N, 0), (N, m));
-        w1 += (&g[i] + &jacobians[i] * di) * hb;
+        out.phi += (g[i].phi + jacobians[i] * d[i].phi) * hb;
+        out.psi += (g[i].psi + jacobians[i] * d[i].psi) * hb;
     }
-    Ok(Tangent {
-        phi: SMatrix::<f64, N, N>::from_fn(|r, c| w1[(r, c)]),
-        psi: SMatrix::<f64, N, P>::from_fn(|r, c| w1[(r, N + c)]),
-    })
+    if out.phi.iter().chain(out.psi.iter()).all(|v| v.is_finite()) {
+        Ok(out)
+    } else {
+        Err(singular())
+    }
 }
