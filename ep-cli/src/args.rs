@@ -19,6 +19,7 @@ Examples:
   ep simulate lagrange-top --set i3=0.6 --t-end 30 --plot top.svg --out top.csv
   ep simulate free-rigid-body --method implicit-midpoint --dt 0.1 --json
   ep stability free-rigid-body --equilibrium axis=2,spin=1
+  ep sensitivity heavy-top --method gauss6 --dt 0.01 --t-end 5
   ep stability lagrange-top --set i1=1 --set i3=0.5 --set m=1 --set g=1 --set l=1 --sweep spin=0..10
 
 Exit status: 0 success, 2 bad input (one line on stderr), 1 a run that failed numerically.";
@@ -49,6 +50,8 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Eigenvalues of the linearization at an equilibrium, or where a family loses stability.
     Stability(StabilityArgs),
+    /// dx(T)/dx0 and dx(T)/dp of one run, as JSON (exact generated Jacobians).
+    Sensitivity(SensitivityArgs),
     /// The anomalous spin precession of a charged particle in a uniform magnetic field (g-2).
     G2(G2Args),
     /// Merge the partial results of `ep g2 --ring --beam N --shard I/N` into the full beam's.
@@ -251,6 +254,46 @@ pub struct SimulateArgs {
     /// max_energy_deviation, max_invariant_deviation, steps, wall_time_s, ...).
     #[arg(long)]
     pub json: bool,
+}
+
+/// `ep sensitivity`.
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// The system (see `ep list`).
+    pub system: String,
+
+    /// Set a parameter of the system (repeatable), e.g. --set i1=2.
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = values::assignment, allow_hyphen_values = true)]
+    pub set: Vec<(String, f64)>,
+
+    /// Initial state, comma separated, momenta then advected quantities (the order of `ep list`).
+    #[arg(long, value_name = "V1,V2,...", value_parser = state_values, allow_hyphen_values = true)]
+    pub state: Option<StateValues>,
+
+    /// Method: rk4, dopri5 or dop853 (adaptive), implicit-midpoint, gauss4, gauss6 [default: per
+    /// system].
+    #[arg(long, value_name = "M", value_parser = values::method)]
+    pub method: Option<Method>,
+
+    /// Step size (the first step for dopri5 and dop853) [default: per system].
+    #[arg(long, value_name = "H", value_parser = values::positive, allow_hyphen_values = true)]
+    pub dt: Option<f64>,
+
+    /// End time T, from t = 0 [default: per system].
+    #[arg(long, value_name = "T", value_parser = values::non_negative, allow_hyphen_values = true)]
+    pub t_end: Option<f64>,
+
+    /// Relative tolerance of dopri5 and dop853 [default: 1e-8].
+    #[arg(long, value_name = "R", value_parser = values::positive, allow_hyphen_values = true)]
+    pub rtol: Option<f64>,
+
+    /// Absolute tolerance of dopri5 and dop853 [default: 1e-10].
+    #[arg(long, value_name = "A", value_parser = values::positive, allow_hyphen_values = true)]
+    pub atol: Option<f64>,
+
+    /// Most steps the run may take [default: per system].
+    #[arg(long, value_name = "N", value_parser = values::count, allow_hyphen_values = true)]
+    pub max_steps: Option<usize>,
 }
 
 /// `ep stability`.

@@ -13,8 +13,9 @@ use crate::integrate::{
     check_recording, check_steps, fixed_steps, integrate, MAX_STEPS_FOR_PANELS,
 };
 use crate::system::{
-    deviation, CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo, Linearization,
-    ParamDomain, RunDefaults, RunResult, RunSettings, Series, SweepQuery, SweepResult, SweepTarget,
+    deviation, no_sensitivity, CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo,
+    Linearization, ParamDomain, RunDefaults, RunResult, RunSettings, SensitivityResult, Series,
+    SweepQuery, SweepResult, SweepTarget,
 };
 use ep_core::nalgebra::SVector;
 use ep_core::stability::{self, Spectrum, NEUTRAL_TOLERANCE};
@@ -26,6 +27,11 @@ pub type EquilibriumFn<S, const N: usize> =
 
 /// System-specific pictures from a trajectory recorded at every step.
 pub type PanelsFn<S, const N: usize> = fn(&S, &Trajectory<N>) -> Result<Vec<Panel>, Error>;
+
+/// A run with its sensitivities (`ep sensitivity`): [`crate::integrate::sensitivity_of`] for
+/// the system's parameter count.
+pub type SensitivityFn<S, const N: usize> =
+    fn(&S, SVector<f64, N>, &RunSettings, f64) -> Result<SensitivityResult, CliError>;
 
 /// A condition on several parameters together: `Err` names them and says why.
 pub type JointDomainFn<S> = fn(&S) -> Result<(), String>;
@@ -55,6 +61,8 @@ pub struct Spec<S, const N: usize> {
     /// A condition on several parameters together that the run needs, when there is one
     /// (e.g. Manakov's pair sums `j_a + j_b > 0`); the message names the parameters.
     pub joint_domain: Option<JointDomainFn<S>>,
+    /// `ep sensitivity` for this system (`sensitivity_of::<S, N, P>` with `P` its field count).
+    pub sensitivity: Option<SensitivityFn<S, N>>,
 }
 
 /// A declared system with its command-line [`Spec`].
@@ -178,6 +186,21 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
             EquationFormat::Unicode => self.sys.info().equations_unicode.to_string(),
             EquationFormat::Latex => self.sys.equations_latex().to_string(),
         }
+    }
+
+    fn sensitivity(&self, x0: &[f64], st: &RunSettings) -> Result<SensitivityResult, CliError> {
+        let Some(run) = self.spec.sensitivity else {
+            return Err(no_sensitivity(self.spec.name));
+        };
+        if x0.len() != N {
+            return Err(CliError::usage(format!(
+                "{}: the state has {} components, expected {N}",
+                self.spec.name,
+                x0.len()
+            )));
+        }
+        check_steps(fixed_steps(st, self.spec.defaults.dt), st)?;
+        run(&self.sys, SVector::<f64, N>::from_column_slice(x0), st, self.spec.defaults.dt)
     }
 
     fn simulate(&self, x0: &[f64], st: &RunSettings) -> Result<RunResult, CliError> {

@@ -20,9 +20,9 @@
 use crate::errors::CliError;
 use crate::numbers::short;
 use crate::progress::{Progress, Tracked};
-use crate::system::RunSettings;
-use ep_core::nalgebra::SVector;
-use ep_core::{Error, Simulation, Trajectory, VectorField};
+use crate::system::{RunSettings, SensitivityResult};
+use ep_core::nalgebra::{SMatrix, SVector};
+use ep_core::{Error, ParamJacobian, Simulation, Trajectory, VectorField};
 
 /// The most states a run may record (about 1 GB for a state of size 6 with its diagnostics);
 /// beyond it the run is refused before it starts, asking for `--record-every`.
@@ -170,4 +170,39 @@ pub fn integrate<F: VectorField<N>, const N: usize>(
             .run()
             .map_err(run_error)
     }
+}
+
+/// Rows of a matrix.
+fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
+    (0..R).map(|r| (0..C).map(|c| m[(r, c)]).collect()).collect()
+}
+
+/// Integrate `system` from `x0` with `dx/dx0` and `dx/dp` carried along
+/// (`Simulation::run_with_param_sensitivity`), `default_dt` for a fixed-step method without
+/// `--dt`. Only the final state is kept.
+pub fn sensitivity_of<S, const N: usize, const P: usize>(
+    system: &S,
+    x0: SVector<f64, N>,
+    st: &RunSettings,
+    default_dt: f64,
+) -> Result<SensitivityResult, CliError>
+where
+    S: VectorField<N> + ParamJacobian<N, P>,
+{
+    let setup = Setup {
+        st,
+        dt: st.dt.or((!st.method.is_adaptive()).then_some(default_dt)),
+        record_every: usize::MAX,
+        newton_tolerance: None,
+    };
+    let s = setup
+        .apply(Simulation::new(system, x0))
+        .run_with_param_sensitivity::<P>()
+        .map_err(run_error)?;
+    Ok(SensitivityResult {
+        final_state: s.trajectory.last().iter().copied().collect(),
+        dx_dx0: rows(&s.dx_dx0),
+        dx_dp: rows(&s.dx_dp),
+        stats: *s.trajectory.stats(),
+    })
 }

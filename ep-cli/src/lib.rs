@@ -36,6 +36,7 @@ pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod registry;
+pub mod sensitivity;
 pub mod simulate;
 pub mod stability;
 pub mod system;
@@ -116,6 +117,7 @@ where
         Some(Command::Equations(a)) => equations::run(a),
         Some(Command::Simulate(a)) => simulate::run(a, quiet),
         Some(Command::Stability(a)) => stability::run(a),
+        Some(Command::Sensitivity(a)) => sensitivity::run(a),
         Some(Command::G2(a)) => g2::run(a),
         Some(Command::Merge(a)) => merge::run(a),
     }

@@ -196,6 +196,29 @@ impl RunResult {
     }
 }
 
+/// What `ep sensitivity` reports: the final state of a run and its derivatives with respect to
+/// the initial state and the parameters (rows: state components; columns: initial state
+/// components, or parameters in the order of [`CliSystem::parameters`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensitivityResult {
+    /// `x(T)`.
+    pub final_state: Vec<f64>,
+    /// `dx(T)/dx0`, row by row.
+    pub dx_dx0: Vec<Vec<f64>>,
+    /// `dx(T)/dp`, row by row.
+    pub dx_dp: Vec<Vec<f64>>,
+    /// Cost of the run.
+    pub stats: Stats,
+}
+
+/// The usage error of a system without a generated parameter Jacobian.
+pub fn no_sensitivity(system: &str) -> CliError {
+    CliError::usage(format!(
+        "{system} has no generated parameter Jacobian, so `ep sensitivity` cannot run it; \
+         the systems declared with #[euler_poincare] can (see `ep list`)"
+    ))
+}
+
 /// Which equilibrium to linearize at, with every family parameter resolved.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EquilibriumChoice {
@@ -305,6 +328,15 @@ pub trait CliSystem {
     fn equations(&self, format: EquationFormat) -> String;
     /// Integrate from `x0` (already checked to have the right length).
     fn simulate(&self, x0: &[f64], settings: &RunSettings) -> Result<RunResult, CliError>;
+    /// Integrate from `x0` carrying `dx/dx0` and `dx/dp` along (`ep sensitivity`); a usage
+    /// error for systems without a generated parameter Jacobian.
+    fn sensitivity(
+        &self,
+        _x0: &[f64],
+        _settings: &RunSettings,
+    ) -> Result<SensitivityResult, CliError> {
+        Err(no_sensitivity(self.name()))
+    }
     /// What `energy` means when it is not the Hamiltonian `<mu, xi> - l` of a declared
     /// system (the relativistic particles report their lab energy), for `ep list`.
     fn energy_definition(&self) -> Option<&'static str> {

@@ -27,6 +27,8 @@
 //!     advected(NAME = [..], rep = vector | adjoint),            // zero or more
 //!     advected(NAME = [..], rep(e1 = [[..], ..], e2 = [[..], ..])),
 //!     lagrangian = EXPR,                // over velocities, advected components, f64 fields
+//!     force = [EXPR, ..],               // one per momentum, body frame; over velocities,
+//!                                       // momenta, advected components, fields
 //!     conserved(NAME = EXPR, ..),       // over momenta, advected components, fields; proved
 //!     gauge(COMPONENT = VALUE, ..),     // first-order Lagrangians only
 //!     self_tests = false,               // default true
@@ -46,9 +48,14 @@
 //! ## What is generated
 //!
 //! For a regular Lagrangian: `impl LiePoisson<N>` (straight-line `rhs`, exact `jacobian`,
-//! `energy`, `conserved`, `velocity`, `equations_latex`; no allocation in `rhs` and `jacobian`)
-//! and `impl EulerPoincare<N>` (metadata, the declared `l`, the Legendre map, `ad*`, parameters
-//! by name). The velocity is a closed form when the Hessian `d²l/dxi²` is diagonal or a matrix
+//! `energy`, `conserved`, `velocity`, `equations_latex`; no allocation in `rhs` and `jacobian`),
+//! `impl EulerPoincare<N>` (metadata, the declared `l`, the Legendre map, `ad*`, parameters
+//! by name) and `impl ParamJacobian<N, P>` (the exact `d rhs / d p` for the `P` fields, in
+//! field order). A `force = [..]` is added to the momentum equation (Lagrange–d'Alembert,
+//! `d/dt dl/dxi = ad*_xi dl/dxi + dl/da ◇ a + f`): the energy then changes at the derived power
+//! `LiePoisson::power` `= <f, xi>`, and declared invariants are proved along the forced flow.
+//! [`Simulation::run_with_sensitivity`] and [`Simulation::run_with_param_sensitivity`] carry
+//! `dx/dx0` and `dx/dp` along a run ([`sensitivity`]). The velocity is a closed form when the Hessian `d²l/dxi²` is diagonal or a matrix
 //! of numbers, a generated linear solve when it is constant otherwise, and Newton's method when
 //! `l` is not quadratic; the Jacobian is exact in every case (implicit-function theorem). For a
 //! Lagrangian linear in the velocity (first order): `impl FirstOrder<A, D>` with the constraint

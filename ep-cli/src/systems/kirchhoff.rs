@@ -2,6 +2,7 @@
 //! the steady screw motions along a principal axis.
 
 use super::rotation::{axis_index, spin, AXIS};
+use crate::integrate::sensitivity_of;
 use crate::declared_system::{Declared, Spec};
 use crate::system::{
     CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, ParamDomain, RunDefaults,
@@ -43,6 +44,7 @@ static SPEC: Spec<Kirchhoff, 6> = Spec {
         ParamDomain::positive("m3", ADDED_MASS),
     ],
     joint_domain: None,
+    sensitivity: Some(sensitivity_of::<Kirchhoff, 6, 6>),
 };
 
 /// Kirchhoff's steady screw motions along a principal axis.

@@ -2,6 +2,7 @@
 //! rotations about the principal axes.
 
 use super::rotation::{axis_index, spin, AXIS};
+use crate::integrate::sensitivity_of;
 use crate::declared_system::{Declared, Spec};
 use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::SVector;
@@ -34,6 +35,7 @@ static SPEC: Spec<FreeRigidBody, 3> = Spec {
         ParamDomain::positive("i3", INERTIA),
     ],
     joint_domain: None,
+    sensitivity: Some(sensitivity_of::<FreeRigidBody, 3, 3>),
 };
 
 /// Steady rotation of the free rigid body.

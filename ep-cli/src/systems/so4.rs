@@ -2,6 +2,7 @@
 //! in the `ep` program, with their steady rotations in a coordinate plane.
 
 use super::rotation::spin;
+use crate::integrate::sensitivity_of;
 use crate::declared_system::{Declared, Spec};
 use crate::system::{
     CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, ParamDomain, RunDefaults,
@@ -49,6 +50,7 @@ static RIGID_BODY_SO4: Spec<RigidBodySo4, 6> = Spec {
         ParamDomain::positive("i34", INERTIA),
     ],
     joint_domain: None,
+    sensitivity: Some(sensitivity_of::<RigidBodySo4, 6, 6>),
 };
 
 static MANAKOV_TOP: Spec<ManakovTop, 6> = Spec {
@@ -68,6 +70,7 @@ static MANAKOV_TOP: Spec<ManakovTop, 6> = Spec {
         ParamDomain::non_negative("j4", MASS_TENSOR),
     ],
     joint_domain: Some(manakov_pair_sums),
+    sensitivity: Some(sensitivity_of::<ManakovTop, 6, 4>),
 };
 
 /// Index of `plane` (12, 13, ..., 34) in the basis `e12, e13, e14, e23, e24, e34`.

@@ -2,6 +2,7 @@
 //! with their upright and hanging equilibria and the nutation picture of the symmetry axis.
 
 use super::rotation::spin;
+use crate::integrate::sensitivity_of;
 use crate::declared_system::{Declared, Spec};
 use crate::figure::Panel;
 use crate::nutation;
@@ -64,6 +65,7 @@ static HEAVY_TOP: Spec<HeavyTop, 6> = Spec {
         ParamDomain::positive("m", MASS),
     ],
     joint_domain: None,
+    sensitivity: Some(sensitivity_of::<HeavyTop, 6, 8>),
 };
 
 /// A fast top released with its axis at rest, tilted by 0.5 rad: cusped nutation.
@@ -90,6 +92,7 @@ static LAGRANGE_TOP: Spec<LagrangeTop, 6> = Spec {
         ParamDomain::positive("m", MASS),
     ],
     joint_domain: None,
+    sensitivity: Some(sensitivity_of::<LagrangeTop, 6, 5>),
 };
 
 static KOVALEVSKAYA_TOP: Spec<KovalevskayaTop, 6> = Spec {
@@ -104,6 +107,7 @@ static KOVALEVSKAYA_TOP: Spec<KovalevskayaTop, 6> = Spec {
     panels: Some(kovalevskaya_top_panels),
     domains: &[ParamDomain::positive("m", MASS)],
     joint_domain: None,
+    sensitivity: Some(sensitivity_of::<KovalevskayaTop, 6, 3>),
 };
 
 /// A top with inertia `diag(inertia)` and centre of mass `chi` spinning at `spin` about

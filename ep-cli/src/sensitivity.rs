@@ -1,0 +1,48 @@
+//! `ep sensitivity`: one run of a declared system with `dx(T)/dx0` and `dx(T)/dp` carried
+//! along (ep-core's `run_with_param_sensitivity` with the generated Jacobian and parameter
+//! Jacobian), printed as one JSON object.
+
+use crate::args::SensitivityArgs;
+use crate::errors::CliError;
+use crate::simulate::{configured_system, initial_state};
+use crate::system::RunSettings;
+use ep_core::simulation::{DEFAULT_ATOL, DEFAULT_RTOL};
+use serde_json::json;
+
+/// Run `ep sensitivity`.
+pub fn run(args: &SensitivityArgs) -> Result<(), CliError> {
+    let sys = configured_system(&args.system, &args.set)?;
+    let x0 = initial_state(sys.as_ref(), args.state.as_ref().map(|s| s.0.as_slice()))?;
+    let d = sys.run_defaults();
+    let method = args.method.unwrap_or(d.method);
+    let settings = RunSettings {
+        method,
+        dt: args.dt.or((!method.is_adaptive()).then_some(d.dt)),
+        t_end: args.t_end.unwrap_or(d.t_end),
+        rtol: args.rtol.unwrap_or(DEFAULT_RTOL),
+        atol: args.atol.unwrap_or(DEFAULT_ATOL),
+        record_every: 1,
+        max_steps: args.max_steps.unwrap_or(sys.default_max_steps()),
+        panels: false,
+        progress: false,
+    };
+    let result = sys
+        .sensitivity(&x0, &settings)
+        .map_err(|e| e.context(sys.name()))?;
+    let parameters: Vec<&str> = sys.parameters().iter().map(|(name, _)| *name).collect();
+    let out = json!({
+        "system": sys.name(),
+        "method": method.name(),
+        "t_end": settings.t_end,
+        "dt": settings.dt,
+        "state_names": sys.state_names(),
+        "parameters": parameters,
+        "initial_state": x0,
+        "final_state": result.final_state,
+        "dx_dx0": result.dx_dx0,
+        "dx_dp": result.dx_dp,
+        "steps": result.stats.steps,
+    });
+    println!("{out}");
+    Ok(())
+}
