@@ -31,13 +31,16 @@ fn hand_param_jacobian(top: &HeavyTop, x: &SVector<f64, 6>) -> SMatrix<f64, 6, 8
         out.fixed_view_mut::<3, 1>(3, k).copy_from(&dgamma);
     }
     let torque = gamma.cross(&chi);
-    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&(torque * top.g));
-    out.fixed_view_mut::<3, 1>(0, 4).copy_from(&(torque * top.m));
+    out.fixed_view_mut::<3, 1>(0, 3)
+        .copy_from(&(torque * top.g));
+    out.fixed_view_mut::<3, 1>(0, 4)
+        .copy_from(&(torque * top.m));
     let mg = top.m * top.g;
     for k in 0..3 {
         let mut e = Vector3::zeros();
         e[k] = mg;
-        out.fixed_view_mut::<3, 1>(0, 5 + k).copy_from(&gamma.cross(&e));
+        out.fixed_view_mut::<3, 1>(0, 5 + k)
+            .copy_from(&gamma.cross(&e));
     }
     out
 }

@@ -200,7 +200,12 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
             )));
         }
         check_steps(fixed_steps(st, self.spec.defaults.dt), st)?;
-        run(&self.sys, SVector::<f64, N>::from_column_slice(x0), st, self.spec.defaults.dt)
+        run(
+            &self.sys,
+            SVector::<f64, N>::from_column_slice(x0),
+            st,
+            self.spec.defaults.dt,
+        )
     }
 
     fn simulate(&self, x0: &[f64], st: &RunSettings) -> Result<RunResult, CliError> {

@@ -174,7 +174,9 @@ pub fn integrate<F: VectorField<N>, const N: usize>(
 
 /// Rows of a matrix.
 fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
-    (0..R).map(|r| (0..C).map(|c| m[(r, c)]).collect()).collect()
+    (0..R)
+        .map(|r| (0..C).map(|c| m[(r, c)]).collect())
+        .collect()
 }
 
 /// Integrate `system` from `x0` with `dx/dx0` and `dx/dp` carried along

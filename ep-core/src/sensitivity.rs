@@ -70,7 +70,13 @@ impl<F: VectorField<N> + ?Sized, const N: usize, const P: usize> StepObserver<N>
         } else {
             // The collocation polynomial passes through the converged stages.
             let poly = dense();
-            Some(self.tableau.c.iter().map(|&c| poly.at(t0 + c * h)).collect())
+            Some(
+                self.tableau
+                    .c
+                    .iter()
+                    .map(|&c| poly.at(t0 + c * h))
+                    .collect(),
+            )
         };
         let at = StepAt {
             t: t0,

@@ -363,7 +363,10 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
 
     /// Validate, then dispatch once: each arm runs a loop monomorphized for its stepper, its
     /// field and its observer.
-    pub(crate) fn run_watched<O: StepObserver<N>>(&self, obs: &mut O) -> Result<Trajectory<N>, Error> {
+    pub(crate) fn run_watched<O: StepObserver<N>>(
+        &self,
+        obs: &mut O,
+    ) -> Result<Trajectory<N>, Error> {
         let cfg = self.validate()?;
         let start = Instant::now();
         let mut stats = Stats::default();

@@ -112,7 +112,10 @@ fn spacecraft_spins_up_and_its_transverse_rate_turns_and_decays() {
         let w2 = shrink * (w0[0] * sin + w0[1] * cos);
         let got = [x[0] / sc.a, x[1] / sc.a, x[2] / sc.c];
         for (g, e) in got.iter().zip([w1, w2, w3]) {
-            assert!((g - e).abs() < 1e-11, "t = {t}: {got:?} vs ({w1}, {w2}, {w3})");
+            assert!(
+                (g - e).abs() < 1e-11,
+                "t = {t}: {got:?} vs ({w1}, {w2}, {w3})"
+            );
         }
     }
     // The spin-up is real: w3 went from 0.1 towards tau/k = 1.6.
@@ -148,7 +151,11 @@ fn friction_top_loses_energy_at_the_derived_power() {
     assert_eq!(states.len() % 2, 1, "Simpson needs an even number of steps");
     let mut integral = 0.0;
     for pair in 0..states.len() / 2 {
-        let (a, m, b) = (&states[2 * pair], &states[2 * pair + 1], &states[2 * pair + 2]);
+        let (a, m, b) = (
+            &states[2 * pair],
+            &states[2 * pair + 1],
+            &states[2 * pair + 2],
+        );
         integral += dt / 3.0 * (power(a) + 4.0 * power(m) + power(b));
         assert!((top.power(m) - power(m)).abs() < 1e-14);
     }

@@ -113,8 +113,11 @@ fn assert_close<const R: usize, const C: usize>(
     );
 }
 
-fn check_param_jacobian<S, const N: usize, const P: usize>(name: &str, system: &S, x: &SVector<f64, N>)
-where
+fn check_param_jacobian<S, const N: usize, const P: usize>(
+    name: &str,
+    system: &S,
+    x: &SVector<f64, N>,
+) where
     S: EulerPoincare<N> + ParamJacobian<N, P> + Clone,
 {
     let exact = system.param_jacobian(x);
@@ -181,7 +184,12 @@ fn state_differences<F: VectorField<N>, const N: usize>(
         let (mut xp, mut xm) = (x0, x0);
         xp[k] += delta;
         xm[k] -= delta;
-        let run = |x| *settings(Simulation::new(field, x), method).run().unwrap().last();
+        let run = |x| {
+            *settings(Simulation::new(field, x), method)
+                .run()
+                .unwrap()
+                .last()
+        };
         out.set_column(k, &((run(xp) - run(xm)) / (2.0 * delta)));
     }
     out
@@ -203,7 +211,10 @@ where
         let run = |v: f64| {
             let mut s = system.clone();
             s.set_parameter(name, v).unwrap();
-            *settings(Simulation::new(&s, x0), method).run().unwrap().last()
+            *settings(Simulation::new(&s, x0), method)
+                .run()
+                .unwrap()
+                .last()
         };
         out.set_column(k, &((run(value + h) - run(value - h)) / (2.0 * h)));
     }
@@ -230,12 +241,19 @@ where
         let sim = settings(Simulation::new(system, x0), method);
         let (traj, dx_dx0) = sim.run_with_sensitivity().unwrap();
         let plain = sim.run().unwrap();
-        assert_eq!(traj.states(), plain.states(), "{name} {method}: same trajectory");
+        assert_eq!(
+            traj.states(),
+            plain.states(),
+            "{name} {method}: same trajectory"
+        );
         let reference = state_differences(system, x0, method, delta);
         assert_close(&format!("{name} {method} dx/dx0"), &dx_dx0, &reference, tol);
 
-        let ParamSensitivity { dx_dx0: again, dx_dp, .. } =
-            sim.run_with_param_sensitivity::<P>().unwrap();
+        let ParamSensitivity {
+            dx_dx0: again,
+            dx_dp,
+            ..
+        } = sim.run_with_param_sensitivity::<P>().unwrap();
         assert_eq!(again, dx_dx0, "{name} {method}: the same state sensitivity");
         let reference = parameter_differences::<S, N, P>(system, x0, method, delta);
         assert_close(&format!("{name} {method} dx/dp"), &dx_dp, &reference, tol);

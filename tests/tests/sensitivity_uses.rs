@@ -14,8 +14,8 @@
 //!   the feedback `u = -K (Pi1, Pi3)` (which returns to the spin, where the uncontrolled body
 //!   tumbles) are the checks.
 
-use ep_core::prelude::*;
 use ep_core::nalgebra::{self, DMatrix, Matrix2};
+use ep_core::prelude::*;
 use ep_systems::HeavyTop;
 
 #[euler_poincare(
@@ -140,7 +140,8 @@ fn care(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: f64) -> DMatrix
     }
     let id = DMatrix::<f64>::identity(n, n);
     let mut lhs = DMatrix::<f64>::zeros(2 * n, n);
-    lhs.view_mut((0, 0), (n, n)).copy_from(&z.view((0, n), (n, n)));
+    lhs.view_mut((0, 0), (n, n))
+        .copy_from(&z.view((0, n), (n, n)));
     lhs.view_mut((n, 0), (n, n))
         .copy_from(&(z.view((n, n), (n, n)) + &id));
     let mut rhs = DMatrix::<f64>::zeros(2 * n, n);
@@ -148,7 +149,10 @@ fn care(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: f64) -> DMatrix
         .copy_from(&(-(z.view((0, 0), (n, n)) + &id)));
     rhs.view_mut((n, 0), (n, n))
         .copy_from(&(-z.view((n, 0), (n, n))));
-    let x = (lhs.transpose() * &lhs).lu().solve(&(lhs.transpose() * rhs)).unwrap();
+    let x = (lhs.transpose() * &lhs)
+        .lu()
+        .solve(&(lhs.transpose() * rhs))
+        .unwrap();
     (&x + x.transpose()) * 0.5
 }
 
@@ -163,13 +167,17 @@ fn lqr_from_the_generated_jacobians_stabilizes_the_intermediate_axis() {
     let spin = 1.0;
     let eq = SVector::<f64, 3>::new(0.0, spin, 0.0);
     assert!(body.rhs(&eq).amax() == 0.0, "an equilibrium");
-    let (full_a, full_b) = (body.jacobian(&eq), body.param_jacobian(&eq).column(3).into_owned());
+    let (full_a, full_b) = (
+        body.jacobian(&eq),
+        body.param_jacobian(&eq).column(3).into_owned(),
+    );
     // The controllable block (Pi1, Pi3); Pi2 moves only at second order.
     let idx = [0, 2];
     let a = DMatrix::<f64>::from_fn(2, 2, |r, c| full_a[(idx[r], idx[c])]);
     let b = DMatrix::<f64>::from_fn(2, 1, |r, _| full_b[idx[r]]);
     // The open loop is a saddle: eigenvalues +-sqrt(m^2 (1/i1 - 1/i2)(1/i2 - 1/i3)).
-    let growth = (spin * spin * (1.0 / body.i1 - 1.0 / body.i2) * (1.0 / body.i2 - 1.0 / body.i3)).sqrt();
+    let growth =
+        (spin * spin * (1.0 / body.i1 - 1.0 / body.i2) * (1.0 / body.i2 - 1.0 / body.i3)).sqrt();
     let open = Matrix2::new(a[(0, 0)], a[(0, 1)], a[(1, 0)], a[(1, 1)]);
     assert!((open.determinant() + growth * growth).abs() < 1e-14);
 
@@ -179,9 +187,17 @@ fn lqr_from_the_generated_jacobians_stabilizes_the_intermediate_axis() {
     assert!(residual.amax() < 1e-10, "Riccati residual {residual}");
     let k = b.transpose() * &x / r;
     let closed = &a - &b * &k;
-    let closed = Matrix2::new(closed[(0, 0)], closed[(0, 1)], closed[(1, 0)], closed[(1, 1)]);
+    let closed = Matrix2::new(
+        closed[(0, 0)],
+        closed[(0, 1)],
+        closed[(1, 0)],
+        closed[(1, 1)],
+    );
     // A 2x2 matrix is Hurwitz exactly when its trace is negative and its determinant positive.
-    assert!(closed.trace() < 0.0 && closed.determinant() > 0.0, "{closed}");
+    assert!(
+        closed.trace() < 0.0 && closed.determinant() > 0.0,
+        "{closed}"
+    );
 
     let (k1, k3) = (k[(0, 0)], k[(0, 1)]);
     let controlled = ep_core::FnField::new(move |_t, x: &SVector<f64, 3>| {
@@ -202,8 +218,14 @@ fn lqr_from_the_generated_jacobians_stabilizes_the_intermediate_axis() {
             .last()
     };
     let with = settle(&controlled);
-    assert!(with[0].abs() < 1e-6 && with[2].abs() < 1e-6, "controlled: {with}");
+    assert!(
+        with[0].abs() < 1e-6 && with[2].abs() < 1e-6,
+        "controlled: {with}"
+    );
     assert!(with[1] > 0.9 * spin, "still spinning about axis 2: {with}");
     let without = settle(&body);
-    assert!(without[0].abs().max(without[2].abs()) > 0.1, "uncontrolled tumbles: {without}");
+    assert!(
+        without[0].abs().max(without[2].abs()) > 0.1,
+        "uncontrolled tumbles: {without}"
+    );
 }

@@ -2,8 +2,8 @@
 //! the steady screw motions along a principal axis.
 
 use super::rotation::{axis_index, spin, AXIS};
-use crate::integrate::sensitivity_of;
 use crate::declared_system::{Declared, Spec};
+use crate::integrate::sensitivity_of;
 use crate::system::{
     CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, ParamDomain, RunDefaults,
 };

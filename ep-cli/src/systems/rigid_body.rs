@@ -2,8 +2,8 @@
 //! rotations about the principal axes.
 
 use super::rotation::{axis_index, spin, AXIS};
-use crate::integrate::sensitivity_of;
 use crate::declared_system::{Declared, Spec};
+use crate::integrate::sensitivity_of;
 use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::SVector;
 use ep_core::Method;

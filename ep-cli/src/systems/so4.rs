@@ -2,8 +2,8 @@
 //! in the `ep` program, with their steady rotations in a coordinate plane.
 
 use super::rotation::spin;
-use crate::integrate::sensitivity_of;
 use crate::declared_system::{Declared, Spec};
+use crate::integrate::sensitivity_of;
 use crate::system::{
     CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, ParamDomain, RunDefaults,
 };

@@ -2,9 +2,9 @@
 //! with their upright and hanging equilibria and the nutation picture of the symmetry axis.
 
 use super::rotation::spin;
-use crate::integrate::sensitivity_of;
 use crate::declared_system::{Declared, Spec};
 use crate::figure::Panel;
+use crate::integrate::sensitivity_of;
 use crate::nutation;
 use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::{SVector, Vector3};

@@ -138,7 +138,9 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
             })
         })
         .collect();
-    let force_span = force.as_ref().map_or_else(proc_macro2::Span::call_site, |f| f.span);
+    let force_span = force
+        .as_ref()
+        .map_or_else(proc_macro2::Span::call_site, |f| f.span);
     let force = force::lower(cx, &lowerer, force.as_ref(), &momentum.names);
     drop(lowerer);
     if cx.has_errors() {

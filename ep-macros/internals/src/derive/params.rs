@@ -43,8 +43,12 @@ pub fn param_jacobian(
                 .iter()
                 .map(|&x| syms.fields.iter().map(|&p| pool.diff(x, p)).collect())
                 .collect();
-            let map: BTreeMap<Expr, Expr> =
-                syms.velocity.iter().copied().zip(xi.iter().copied()).collect();
+            let map: BTreeMap<Expr, Expr> = syms
+                .velocity
+                .iter()
+                .copied()
+                .zip(xi.iter().copied())
+                .collect();
             (dxi_dp, Some(map), None)
         }
         Inverse::Solve { .. } => {

@@ -50,8 +50,12 @@ pub fn prove_all(
         let d = match &legendre.inverse {
             Inverse::Explicit(xi) => {
                 let dh = time_derivative_closed(pool, syms, legendre, energy, rhs);
-                let map: BTreeMap<Expr, Expr> =
-                    syms.velocity.iter().copied().zip(xi.iter().copied()).collect();
+                let map: BTreeMap<Expr, Expr> = syms
+                    .velocity
+                    .iter()
+                    .copied()
+                    .zip(xi.iter().copied())
+                    .collect();
                 let power = pool.substitute(power, &map);
                 pool.sub(dh, power)
             }

@@ -93,7 +93,12 @@ fn energy_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStre
 }
 
 /// `power(x) = <f, xi>` for a forced system (the trait's default, 0, otherwise).
-fn power_method(decl: &SystemDecl, d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream {
+fn power_method(
+    decl: &SystemDecl,
+    d: &mut Derived,
+    state: &Sources,
+    ty: &StateTypes,
+) -> TokenStream {
     if decl.force.is_empty() {
         return TokenStream::new();
     }
