@@ -17,6 +17,9 @@
 //! (with the step sizes held fixed), so it agrees with differences of whole numerical runs, not
 //! only with the exact flow's derivative.
 
+// Index loops mirror the block elimination (M_ij -= L M_kj reads row k while writing row i).
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{SMatrix, SVector};
 
 use super::tableaus::Tableau;

@@ -134,8 +134,10 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         decl,
         &legendre,
         &eq.rhs,
-        eq.energy,
-        power,
+        proofs::EnergyBalance {
+            energy: eq.energy,
+            power,
+        },
         &invariants,
     )?;
     within_budget(&pool, decl)?;

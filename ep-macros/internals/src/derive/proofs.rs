@@ -33,16 +33,24 @@ fn time_derivative(pool: &mut Pool, syms: &Symbols, q: Expr, rhs: &[Expr]) -> Ex
     pool.sum(&terms)
 }
 
+/// The energy `h` and the power `<f, xi>` of the force, which must balance: `dh/dt = <f, xi>`.
+pub struct EnergyBalance {
+    /// `h = <mu, xi> - l`.
+    pub energy: Expr,
+    /// `<f, xi>` (zero without a force).
+    pub power: Expr,
+}
+
 pub fn prove_all(
     pool: &mut Pool,
     syms: &Symbols,
     decl: &SystemDecl,
     legendre: &Legendre,
     rhs: &[Expr],
-    energy: Expr,
-    power: Expr,
+    balance: EnergyBalance,
     invariants: &[Expr],
 ) -> syn::Result<Vec<ZeroMethod>> {
+    let EnergyBalance { energy, power } = balance;
     // Every EP system balances its energy, dh/dt = <f, xi> (conserved without a force): a
     // failure here is a bug in ep, not the user's, and stops the expansion rather than emitting
     // wrong equations.
