@@ -138,13 +138,17 @@ mod tests {
             out.contains(":: ep_core :: EulerPoincare < __EP_N > for Top"),
             "{out}"
         );
-        // The output parses as items.
+        assert!(
+            out.contains(":: ep_core :: ParamJacobian < __EP_N , 1 > for Top"),
+            "{out}"
+        );
+        // The output parses as items: the struct, the error and three stub impls.
         let file: syn::File = syn::parse2(error_output(
             &item,
             syn::Error::new(proc_macro2::Span::call_site(), "bad"),
         ))
         .unwrap();
-        assert_eq!(file.items.len(), 4);
+        assert_eq!(file.items.len(), 5);
     }
 
     #[test]
