@@ -117,8 +117,10 @@ impl<F: VectorField<N> + ?Sized, const N: usize> Simulation<'_, F, N> {
     ///     .dt(0.05)
     ///     .t_end(1.0)
     ///     .run_with_sensitivity()?;
-    /// assert!((dx_dx0[(0, 0)] - (-2.0f64).exp()).abs() < 1e-12);
-    /// assert!((traj.last()[0] - 3.0 * (-2.0f64).exp()).abs() < 1e-12);
+    /// // The exact flow's derivative, to the method's error (20 steps of order 6) ...
+    /// assert!((dx_dx0[(0, 0)] - (-2.0f64).exp()).abs() < 1e-9);
+    /// // ... and exactly the discrete map's: for a linear field x(T) = dx(T)/dx0 x0.
+    /// assert!((dx_dx0[(0, 0)] - traj.last()[0] / 3.0).abs() < 1e-15);
     /// # Ok::<(), ep_core::Error>(())
     /// ```
     pub fn run_with_sensitivity(&self) -> Result<(Trajectory<N>, SMatrix<f64, N, N>), Error> {

@@ -73,7 +73,9 @@ pub fn param_jacobian_impl(decl: &SystemDecl, d: &mut Derived, state: &Sources) 
         .map(|(&(r, c, _), out)| quote! { __ep_dp[(#r, #c)] = #out; });
     quote! {
         #[automatically_derived]
-        #[allow(unused_variables, clippy::all, clippy::pedantic)]
+        // `unused_mut`: a struct without fields (or parameters that do not move the rhs)
+        // assigns no entry.
+        #[allow(unused_variables, unused_mut, clippy::all, clippy::pedantic)]
         impl ::ep_core::ParamJacobian<#bl, #pl> for #name {
             #[inline]
             fn param_jacobian(
