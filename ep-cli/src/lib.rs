@@ -42,6 +42,7 @@ pub mod poincare_section;
 pub mod progress;
 pub mod registry;
 pub mod section;
+pub mod sensitivity;
 pub mod simulate;
 pub mod stability;
 pub mod system;
@@ -122,6 +123,7 @@ where
         Some(Command::Equations(a)) => equations::run(a),
         Some(Command::Simulate(a)) => simulate::run(a, quiet),
         Some(Command::Stability(a)) => stability::run(a),
+        Some(Command::Sensitivity(a)) => sensitivity::run(a),
         Some(Command::G2(a)) => g2::run(a),
         Some(Command::Section(a)) => section::run(a),
         Some(Command::Merge(a)) => merge::run(a),

@@ -45,7 +45,10 @@ fn attitude_crossings_of_a_spinning_sphere_match_the_closed_form() {
     let w = 1.3;
     let mut x0 = SVector::<f64, 12>::zeros();
     x0[2] = body.i * w; // p3 = i w: spin about e3
-    for (k, &v) in [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0].iter().enumerate() {
+    for (k, &v) in [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+        .iter()
+        .enumerate()
+    {
         x0[3 + k] = v;
     }
     for (method, dt, tol) in [
@@ -66,7 +69,11 @@ fn attitude_crossings_of_a_spinning_sphere_match_the_closed_form() {
         assert_eq!(hits.len(), 3, "{method:?}");
         for (k, hit) in hits.iter().enumerate() {
             let exact = (k + 1) as f64 * std::f64::consts::PI / w;
-            assert!((hit.t - exact).abs() < tol, "{method:?}: {} vs {exact}", hit.t);
+            assert!(
+                (hit.t - exact).abs() < tol,
+                "{method:?}: {} vs {exact}",
+                hit.t
+            );
         }
     }
 }
@@ -97,7 +104,8 @@ fn the_top_through_r_crosses_where_the_semidirect_top_does() {
     let (s, c) = 0.3f64.sin_cos();
     let r0 = [1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c];
     let p0 = [0.4, -0.3, 2.0];
-    let advected = SVector::<f64, 6>::from_column_slice(&[p0[0], p0[1], p0[2], r0[6], r0[7], r0[8]]);
+    let advected =
+        SVector::<f64, 6>::from_column_slice(&[p0[0], p0[1], p0[2], r0[6], r0[7], r0[8]]);
     let mut with_r = SVector::<f64, 12>::zeros();
     with_r.fixed_rows_mut::<3>(0).copy_from_slice(&p0);
     with_r.fixed_rows_mut::<9>(3).copy_from_slice(&r0);
@@ -156,7 +164,11 @@ fn a_terminal_event_stops_a_damped_sphere_at_the_closed_form_time() {
             .unwrap();
         let hits = traj.events();
         assert_eq!(hits.len(), 1, "{method:?}");
-        assert!((hits[0].t - exact).abs() < tol, "{method:?}: {} vs {exact}", hits[0].t);
+        assert!(
+            (hits[0].t - exact).abs() < tol,
+            "{method:?}: {} vs {exact}",
+            hits[0].t
+        );
         assert_eq!(traj.last_time(), hits[0].t);
         assert!((traj.last().norm() - target).abs() < tol);
     }

@@ -4,6 +4,7 @@
 
 use super::rotation::{axis_index, AXIS};
 use crate::declared_system::{Declared, Spec};
+use crate::integrate::sensitivity_of;
 use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::{Matrix3, SVector, Vector3};
 use ep_core::Method;
@@ -37,6 +38,7 @@ static SPEC: Spec<GravityGradientBody, 12> = Spec {
         ParamDomain::positive("r", "the distance from the attracting mass"),
     ],
     joint_domain: None,
+    sensitivity: Some(sensitivity_of::<GravityGradientBody, 12, 8>),
 };
 
 /// At rest with body axis k along e: R's column k is e / |e| (R body-to-space), completed to a

@@ -17,6 +17,7 @@
 
 pub mod algebra;
 pub mod expr;
+pub mod force;
 pub mod group;
 pub mod item;
 pub mod names;
@@ -45,6 +46,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         advected,
         group,
         lagrangian: Some(lagrangian),
+        force,
         conserved,
         gauge,
         self_tests,
@@ -145,6 +147,10 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
             })
         })
         .collect();
+    let force_span = force
+        .as_ref()
+        .map_or_else(proc_macro2::Span::call_site, |f| f.span);
+    let force = force::lower(cx, &lowerer, force.as_ref(), &momentum.names);
     drop(lowerer);
     if cx.has_errors() {
         return None;
@@ -161,6 +167,8 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         lagrangian: lagrangian_ast?,
         lagrangian_span: syn::spanned::Spanned::span(&lagrangian),
         conserved: invariants.into_iter().collect::<Option<Vec<_>>>()?,
+        force: force?,
+        force_span,
         gauge: gauge?,
         self_tests: self_tests.is_none_or(|b| b.value),
         attr_span: proc_macro2::Span::call_site(),

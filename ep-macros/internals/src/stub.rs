@@ -27,7 +27,7 @@ pub fn error_output_with_len(
     n: Option<usize>,
 ) -> TokenStream {
     let errors = errors.to_compile_error();
-    let stubs = stub_impls(&item.ident, &item.generics, n);
+    let stubs = stub_impls(&item.ident, &item.generics, n, item.fields.len());
     quote! {
         #item
         #errors
@@ -39,13 +39,13 @@ pub fn error_output_with_len(
 /// items a user could go on to use as a system.
 pub fn error_output_item(item: &syn::Item, errors: syn::Error, n: Option<usize>) -> TokenStream {
     let target = match item {
-        syn::Item::Struct(s) => Some((&s.ident, &s.generics)),
-        syn::Item::Enum(e) => Some((&e.ident, &e.generics)),
-        syn::Item::Union(u) => Some((&u.ident, &u.generics)),
+        syn::Item::Struct(s) => Some((&s.ident, &s.generics, s.fields.len())),
+        syn::Item::Enum(e) => Some((&e.ident, &e.generics, 0)),
+        syn::Item::Union(u) => Some((&u.ident, &u.generics, u.fields.named.len())),
         _ => None,
     };
     let errors = errors.to_compile_error();
-    let stubs = target.map(|(ident, generics)| stub_impls(ident, generics, n));
+    let stubs = target.map(|(ident, generics, p)| stub_impls(ident, generics, n, p));
     quote! {
         #item
         #errors
@@ -55,8 +55,13 @@ pub fn error_output_item(item: &syn::Item, errors: syn::Error, n: Option<usize>)
 
 /// `impl<..> LiePoisson<N> for Name<..>` (and `EulerPoincare<N>`), bodies `unreachable!()`, for
 /// the given N or, if unknown, for every N through a const parameter with a name no user generic
-/// will have.
-fn stub_impls(ident: &syn::Ident, generics: &syn::Generics, len: Option<usize>) -> TokenStream {
+/// will have; `ParamJacobian<N, P>` with `P` the number of fields (what a real impl would have).
+fn stub_impls(
+    ident: &syn::Ident,
+    generics: &syn::Generics,
+    len: Option<usize>,
+    params: usize,
+) -> TokenStream {
     let mut impl_params = generics.clone();
     let n = match len {
         Some(len) => {
@@ -69,6 +74,7 @@ fn stub_impls(ident: &syn::Ident, generics: &syn::Generics, len: Option<usize>) 
             quote!(#n)
         }
     };
+    let p = proc_macro2::Literal::usize_unsuffixed(params);
     let (impl_generics, _, _) = impl_params.split_for_impl();
     let (_, ty_generics, where_clause) = generics.split_for_impl();
     let vector = quote!(::ep_core::nalgebra::SVector<f64, #n>);
@@ -92,6 +98,13 @@ fn stub_impls(ident: &syn::Ident, generics: &syn::Generics, len: Option<usize>) 
             fn ad_star(&self, xi: &[f64], mu: &[f64]) -> ::std::vec::Vec<f64> { ::core::unreachable!() }
             fn parameters(&self) -> ::std::vec::Vec<(&'static str, f64)> { ::core::unreachable!() }
             fn set_parameter(&mut self, name: &str, value: f64) -> ::core::result::Result<(), ::ep_core::Error> {
+                ::core::unreachable!()
+            }
+        }
+
+        #[allow(unused_variables, clippy::all)]
+        impl #impl_generics ::ep_core::ParamJacobian<#n, #p> for #ident #ty_generics #where_clause {
+            fn param_jacobian(&self, x: &#vector) -> ::ep_core::nalgebra::SMatrix<f64, #n, #p> {
                 ::core::unreachable!()
             }
         }
@@ -125,13 +138,17 @@ mod tests {
             out.contains(":: ep_core :: EulerPoincare < __EP_N > for Top"),
             "{out}"
         );
-        // The output parses as items.
+        assert!(
+            out.contains(":: ep_core :: ParamJacobian < __EP_N , 1 > for Top"),
+            "{out}"
+        );
+        // The output parses as items: the struct, the error and three stub impls.
         let file: syn::File = syn::parse2(error_output(
             &item,
             syn::Error::new(proc_macro2::Span::call_site(), "bad"),
         ))
         .unwrap();
-        assert_eq!(file.items.len(), 4);
+        assert_eq!(file.items.len(), 5);
     }
 
     #[test]

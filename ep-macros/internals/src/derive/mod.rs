@@ -17,18 +17,21 @@
 
 mod equations;
 pub mod first_order;
+mod forces;
 mod group;
 pub mod jacobian;
 mod legendre;
 pub mod lower;
 pub mod modular;
 mod on_group;
+pub mod params;
 mod proofs;
 pub mod symbols;
 
 pub use first_order::FirstOrderForms;
 pub use jacobian::Jacobian;
 pub use legendre::{Inverse, Legendre};
+pub use params::ParamJacobian;
 pub use symbols::Symbols;
 
 use crate::limits::MAX_DERIVATION_NODES;
@@ -52,6 +55,10 @@ pub struct Derived {
     pub jacobian: Jacobian,
     /// `h(mu, a, xi) = <mu, xi> - l(xi, a)`.
     pub energy: Expr,
+    /// `<f, xi>`, the power of the declared force: `dh/dt` (zero for an unforced system).
+    pub power: Expr,
+    /// `dF/dp` for the struct's fields.
+    pub param_jacobian: ParamJacobian,
     /// `ad*_xi mu` in the velocity and momentum symbols.
     pub ad_star: Vec<Expr>,
     /// `dl/da` at fixed xi, every advected component in state order.
@@ -103,8 +110,10 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
     }
     let legendre = legendre::legendre(&mut pool, &syms, lagrangian, decl)?;
     within_budget(&pool, decl)?;
-    let eq = equations::lie_poisson(&mut pool, &syms, decl, lagrangian);
+    let mut eq = equations::lie_poisson(&mut pool, &syms, decl, lagrangian);
+    let power = forces::add_force(&mut pool, &syms, decl, &mut eq.rhs)?;
     let jacobian = jacobian::jacobian(&mut pool, &syms, &legendre, &eq.rhs);
+    let param_jacobian = params::param_jacobian(&mut pool, &syms, &legendre, &eq.rhs);
     within_budget(&pool, decl)?;
     let invariants = decl
         .conserved
@@ -117,6 +126,8 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
     outputs.extend(&legendre.momentum_map);
     outputs.extend(legendre.hessian.iter().flatten());
     outputs.extend(jacobian.entries.iter().map(|e| e.2));
+    outputs.extend(param_jacobian.entries.iter().map(|e| e.2));
+    outputs.push(power);
     if let Inverse::Explicit(xi) = &legendre.inverse {
         outputs.extend(xi);
     }
@@ -127,7 +138,10 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         decl,
         &legendre,
         &eq.rhs,
-        eq.energy,
+        proofs::EnergyBalance {
+            energy: eq.energy,
+            power,
+        },
         &invariants,
     )?;
     within_budget(&pool, decl)?;
@@ -140,6 +154,8 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         rhs: eq.rhs,
         jacobian,
         energy: eq.energy,
+        power,
+        param_jacobian,
         ad_star: eq.ad_star,
         advected_gradient: eq.advected_gradient,
         invariants,
@@ -190,6 +206,13 @@ fn derive_first_order(
             entry.span(),
             "`group = [..]` is supported for regular Lagrangians (second order in the velocity) only; \
              this Lagrangian is linear in the velocity (first order)",
+        ));
+    }
+    if !decl.force.is_empty() {
+        return Err(syn::Error::new(
+            decl.force_span,
+            "`force` is added to the momentum equation of a regular Lagrangian; this Lagrangian is \
+             first order (linear in the velocity), whose momentum is fixed by the constraint: remove `force`",
         ));
     }
     if let Some(inv) = decl.conserved.first() {
