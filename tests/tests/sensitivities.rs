@@ -239,6 +239,16 @@ where
     for method in Method::ALL {
         let (delta, tol) = tolerance_of(method);
         let sim = settings(Simulation::new(system, x0), method);
+        if method.steps_on_coadjoint_orbit() {
+            // The orbit methods' discrete maps are exponentials of the algebra's action, whose
+            // derivative is not implemented: refused with a reason, never a wrong matrix.
+            let err = sim.run_with_sensitivity().unwrap_err();
+            assert!(
+                matches!(err, ep_core::Error::InvalidSetting { name: "method", .. }),
+                "{name} {method}: {err}"
+            );
+            continue;
+        }
         let (traj, dx_dx0) = sim.run_with_sensitivity().unwrap();
         let plain = sim.run().unwrap();
         assert_eq!(
