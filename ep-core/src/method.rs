@@ -32,7 +32,11 @@ use crate::Error;
 /// `Rkmk4` steps by the coadjoint action of the declared algebra, so it keeps *every* Casimir to
 /// round-off (the quartic `tr M^4` of so(5), the cubic one of sl(3), `Pi·Gamma` of the heavy
 /// top), which no Runge–Kutta method does beyond quadratic ones; it needs a system declared with
-/// `#[euler_poincare]` ([`Method::steps_on_coadjoint_orbit`]).
+/// `#[euler_poincare]` ([`Method::steps_on_coadjoint_orbit`]). A system that carries its group
+/// element (`group = [..]`) and whose Lagrangian may depend on it is stepped on `R^m × G`
+/// instead: RK4 in the momenta and advected quantities, and g by right multiplication with an
+/// exact exponential, so g stays on the group to round-off (see docs/ARCHITECTURE.md, "Group
+/// dependence").
 ///
 /// ```
 /// use ep_core::prelude::*;

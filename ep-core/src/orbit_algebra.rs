@@ -89,8 +89,9 @@ impl<const N: usize> OrbitAlgebra<N> {
             // other equations.
             return Err(layout_error(format!(
                 "{} carries its group element in the state (group = [..]) and its Lagrangian may \
-                 depend on it, which moves the momentum off its coadjoint orbit: rkmk4 does not \
-                 step such systems yet; use gauss6, which keeps g on the group to round-off",
+                 depend on it, which moves the momentum off its coadjoint orbit: the coadjoint \
+                 action does not describe its motion (Method::Rkmk4 steps such systems on \
+                 R^m × G instead)",
                 info.name
             )));
         }

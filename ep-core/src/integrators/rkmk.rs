@@ -23,6 +23,7 @@
 
 use nalgebra::SVector;
 
+use super::group_product::GroupProduct;
 use super::FixedStepper;
 use crate::orbit_algebra::{GroupBlock, OrbitAlgebra};
 use crate::{Error, Stats, VectorField};
@@ -32,7 +33,18 @@ const SIXTH: f64 = 1.0 / 6.0;
 /// The RKMK4 stepper with its run's precomputed algebra.
 #[derive(Debug, Clone)]
 pub(crate) struct Rkmk4<const N: usize> {
-    algebra: OrbitAlgebra<N>,
+    mode: Mode<N>,
+}
+
+/// What the algebra moves.
+#[derive(Debug, Clone)]
+enum Mode<const N: usize> {
+    /// The whole state, by the coadjoint action (nothing but momenta and advected quantities,
+    /// or group entries that only follow the motion, [`GroupBlock`]).
+    Orbit(OrbitAlgebra<N>),
+    /// A state with its group element, whose Lagrangian may depend on it: the momenta and
+    /// advected quantities by RK4, g by right multiplication (see [`GroupProduct`]).
+    Group(GroupProduct),
 }
 
 /// Why a field cannot be stepped by its coadjoint action.
@@ -56,9 +68,22 @@ impl<const N: usize> Rkmk4<N> {
         t0: f64,
         x0: &SVector<f64, N>,
     ) -> Result<Self, Error> {
-        // The hook for group entries in the state (issue 13): pass their `GroupBlock` here once
-        // `SystemInfo` describes them; `g` then moves by `g exp(rho_def(Theta))`.
-        Self::with_group(field, t0, x0, None)
+        let info = field
+            .algebra_info()
+            .ok_or_else(|| no_generator("this system does not describe its algebra"))?;
+        match GroupProduct::from_info(info, N)? {
+            Some(group) => {
+                if field.algebra_generator(t0, x0).is_none() {
+                    return Err(no_generator(
+                        "this system has no generating algebra element",
+                    ));
+                }
+                Ok(Rkmk4 {
+                    mode: Mode::Group(group),
+                })
+            }
+            None => Self::with_group(field, t0, x0, None),
+        }
     }
 
     /// [`for_field`](Self::for_field) for a state whose entries from `group.offset` on are a
@@ -78,7 +103,9 @@ impl<const N: usize> Rkmk4<N> {
                 "this system has no generating algebra element",
             ));
         }
-        Ok(Rkmk4 { algebra })
+        Ok(Rkmk4 {
+            mode: Mode::Orbit(algebra),
+        })
     }
 
     fn generator<F: VectorField<N> + ?Sized>(
@@ -94,9 +121,10 @@ impl<const N: usize> Rkmk4<N> {
     }
 }
 
-impl<const N: usize> FixedStepper<N> for Rkmk4<N> {
-    fn step<F: VectorField<N> + ?Sized>(
-        &mut self,
+impl<const N: usize> Rkmk4<N> {
+    /// One step on the coadjoint orbit.
+    fn orbit_step<F: VectorField<N> + ?Sized>(
+        alg: &OrbitAlgebra<N>,
         field: &F,
         t: f64,
         h: f64,
@@ -104,7 +132,6 @@ impl<const N: usize> FixedStepper<N> for Rkmk4<N> {
         step: usize,
         stats: &mut Stats,
     ) -> Result<SVector<f64, N>, Error> {
-        let alg = &self.algebra;
         let non_finite = || Error::NonFiniteState { t, step };
         let half = 0.5 * h;
         // The stages need exp(A(u)) x only; the update is the full exponential.
@@ -127,6 +154,62 @@ impl<const N: usize> FixedStepper<N> for Rkmk4<N> {
         );
         let theta = (k1 + (k2 + k3) * 2.0 + k4) * SIXTH;
         Ok(alg.exp_action(&theta).ok_or_else(non_finite)? * x - x)
+    }
+
+    /// One step on `R^m × G`: RK4 in the momenta and advected quantities, RKMK4 in g.
+    #[allow(clippy::too_many_arguments)]
+    fn group_step<F: VectorField<N> + ?Sized>(
+        group: &GroupProduct,
+        field: &F,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        step: usize,
+        stats: &mut Stats,
+    ) -> Result<SVector<f64, N>, Error> {
+        let non_finite = || Error::NonFiniteState { t, step };
+        let offset = group.offset();
+        // (h f_y(x), h xi(x)) at a stage: the rate of the vector part and the algebra element.
+        let mut rates = |s: f64, at: &SVector<f64, N>| -> Result<_, Error> {
+            stats.evaluations += 1;
+            let f = field.derivative(s, at);
+            let y = SVector::<f64, N>::from_fn(|k, _| if k < offset { h * f[k] } else { 0.0 });
+            let xi = group.algebra_part(&Self::generator(field, s, at, stats)?) * h;
+            Ok((y, xi))
+        };
+        let stage = |uy: &SVector<f64, N>, ut: &SVector<f64, N>| {
+            group.move_group(&(x + uy), ut).ok_or_else(non_finite)
+        };
+        let half = 0.5 * h;
+        let (k1y, k1t) = rates(t, x)?;
+        let (u2y, u2t) = (k1y * 0.5, k1t * 0.5);
+        let (k2y, xi2) = rates(t + half, &stage(&u2y, &u2t)?)?;
+        let k2t = group.dexp_inv(&u2t, &xi2);
+        let (u3y, u3t) = (k2y * 0.5, k2t * 0.5);
+        let (k3y, xi3) = rates(t + half, &stage(&u3y, &u3t)?)?;
+        let k3t = group.dexp_inv(&u3t, &xi3);
+        let (k4y, xi4) = rates(t + h, &stage(&k3y, &k3t)?)?;
+        let k4t = group.dexp_inv(&k3t, &xi4);
+        let theta_y = (k1y + (k2y + k3y) * 2.0 + k4y) * SIXTH;
+        let theta_t = (k1t + (k2t + k3t) * 2.0 + k4t) * SIXTH;
+        Ok(stage(&theta_y, &theta_t)? - x)
+    }
+}
+
+impl<const N: usize> FixedStepper<N> for Rkmk4<N> {
+    fn step<F: VectorField<N> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        step: usize,
+        stats: &mut Stats,
+    ) -> Result<SVector<f64, N>, Error> {
+        match &self.mode {
+            Mode::Orbit(alg) => Self::orbit_step(alg, field, t, h, x, step, stats),
+            Mode::Group(group) => Self::group_step(group, field, t, h, x, step, stats),
+        }
     }
 }
 
