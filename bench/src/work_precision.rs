@@ -119,7 +119,8 @@ pub struct Point {
 type Abscissa = fn(&Point) -> f64;
 
 fn colour(i: usize) -> RGBColor {
-    const PALETTE: [RGBColor; 7] = [
+    // Ten distinct colours: one per method of `Method::ALL` (8) with room to spare.
+    const PALETTE: [RGBColor; 10] = [
         RGBColor(31, 119, 180),
         RGBColor(255, 127, 14),
         RGBColor(44, 160, 44),
@@ -127,6 +128,9 @@ fn colour(i: usize) -> RGBColor {
         RGBColor(148, 103, 189),
         RGBColor(140, 86, 75),
         RGBColor(227, 119, 194),
+        RGBColor(23, 190, 207),
+        RGBColor(188, 189, 34),
+        RGBColor(127, 127, 127),
     ];
     PALETTE[i % PALETTE.len()]
 }

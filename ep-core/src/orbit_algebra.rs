@@ -72,9 +72,10 @@ pub struct OrbitAlgebra<const N: usize> {
     exponential: Exponential,
 }
 
-/// The refusal of a state layout the algebra does not account for.
+/// The refusal of a state layout the algebra does not account for (by either orbit method:
+/// rkmk4 and lie-poisson-variational both build their action here).
 fn layout_error(reason: String) -> Error {
-    Error::invalid("method", "rkmk4", reason)
+    Error::invalid("method", "a coadjoint-orbit method", reason)
 }
 
 impl<const N: usize> OrbitAlgebra<N> {
@@ -89,9 +90,9 @@ impl<const N: usize> OrbitAlgebra<N> {
             // other equations.
             return Err(layout_error(format!(
                 "{} carries its group element in the state (group = [..]) and its Lagrangian may \
-                 depend on it, which moves the momentum off its coadjoint orbit: the coadjoint \
-                 action does not describe its motion (Method::Rkmk4 steps such systems on \
-                 R^m × G instead)",
+                 depend on it, which moves the momentum off its coadjoint orbit, so the \
+                 coadjoint action does not describe its motion: use rkmk4 (it steps such systems \
+                 on R^m × G, g by exact exponentials) or gauss6 (g on the group to round-off)",
                 info.name
             )));
         }
@@ -100,8 +101,8 @@ impl<const N: usize> OrbitAlgebra<N> {
         if n + d + g != N {
             return Err(layout_error(format!(
                 "the state of {} has {N} components, but its algebra ({n}) and advected \
-                 quantities ({d}) account for {}{}: rkmk4 steps by the coadjoint action and \
-                 does not know how the other components move",
+                 quantities ({d}) account for {}{}: the orbit methods step by the coadjoint \
+                 action and do not know how the other components move",
                 info.name,
                 n + d + g,
                 if group.is_some() {
