@@ -1,7 +1,7 @@
 //! Sensitivities of a run: `dx(t_end)/dx0` and `dx(t_end)/dp` beside the trajectory.
 //!
 //! The run is the plain run (same steps, same trajectory, bit for bit); an observer carries the
-//! derivative of each step's discrete map along ([`step_derivative`]), with the exact Jacobian
+//! derivative of each step's discrete map along (`sensitivity/step_derivative.rs`), with the exact Jacobian
 //! of the field (the generated one for `#[euler_poincare]` systems) and, for parameters, the
 //! generated [`ParamJacobian`]. For the Gauss–Legendre methods the stage values are the
 //! integrator's converged stages (read back from its collocation polynomial, or the midpoint
