@@ -23,21 +23,6 @@ const DRAWS_PER_ORBIT: usize = 50;
 /// The scaled residual a start must reach on the level set.
 const LEVEL_TOLERANCE: f64 = 1e-13;
 
-/// `total` plus `part`, counter by counter (the largest per-step Newton count is a maximum).
-fn add_stats(total: &mut Stats, part: &Stats) {
-    total.steps += part.steps;
-    total.evaluations += part.evaluations;
-    total.jacobian_evaluations += part.jacobian_evaluations;
-    total.finite_difference_jacobians += part.finite_difference_jacobians;
-    total.factorizations += part.factorizations;
-    total.rejections += part.rejections;
-    total.newton_iterations += part.newton_iterations;
-    total.max_newton_iterations_per_step = total
-        .max_newton_iterations_per_step
-        .max(part.max_newton_iterations_per_step);
-    total.wall_time += part.wall_time;
-}
-
 /// The section of `sys` that `q` asks for; `default_dt` is the system's step for a fixed-step
 /// method without `--dt`, `stretch` the time one run covers before the orbit's crossings are
 /// counted (a restart costs one step's setup).
@@ -142,7 +127,7 @@ pub fn section<S: EulerPoincare<N>, const N: usize>(
                 )),
                 other => CliError::from(other),
             })?;
-            add_stats(&mut stats, traj.stats());
+            stats.absorb(traj.stats());
             for hit in traj.events() {
                 // A start that sits on the plane is not one of the orbit's crossings.
                 if found == per_orbit || (t == 0.0 && hit.t <= 1e-12 * dt) {

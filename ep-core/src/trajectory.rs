@@ -33,6 +33,30 @@ pub struct Stats {
 }
 
 impl Stats {
+    /// Add `other`'s counters to these (several runs counted as one: the stretches of a long
+    /// orbit, the particles of a beam); the largest Newton count per step is a maximum.
+    ///
+    /// ```
+    /// let mut total = ep_core::Stats::default();
+    /// let part = ep_core::Stats { steps: 3, max_newton_iterations_per_step: 2, ..Default::default() };
+    /// total.absorb(&part);
+    /// total.absorb(&part);
+    /// assert_eq!((total.steps, total.max_newton_iterations_per_step), (6, 2));
+    /// ```
+    pub fn absorb(&mut self, other: &Stats) {
+        self.steps += other.steps;
+        self.evaluations += other.evaluations;
+        self.jacobian_evaluations += other.jacobian_evaluations;
+        self.finite_difference_jacobians += other.finite_difference_jacobians;
+        self.factorizations += other.factorizations;
+        self.rejections += other.rejections;
+        self.newton_iterations += other.newton_iterations;
+        self.max_newton_iterations_per_step = self
+            .max_newton_iterations_per_step
+            .max(other.max_newton_iterations_per_step);
+        self.wall_time += other.wall_time;
+    }
+
     /// Accepted steps per second of wall time (0 for an instantaneous run).
     pub fn steps_per_second(&self) -> f64 {
         let secs = self.wall_time.as_secs_f64();

@@ -134,21 +134,6 @@ impl SampleReduction {
     }
 }
 
-/// Add `s`'s counters to `total`.
-fn accumulate(total: &mut Stats, s: &Stats) {
-    total.steps += s.steps;
-    total.evaluations += s.evaluations;
-    total.jacobian_evaluations += s.jacobian_evaluations;
-    total.finite_difference_jacobians += s.finite_difference_jacobians;
-    total.factorizations += s.factorizations;
-    total.rejections += s.rejections;
-    total.newton_iterations += s.newton_iterations;
-    total.max_newton_iterations_per_step = total
-        .max_newton_iterations_per_step
-        .max(s.max_newton_iterations_per_step);
-    total.wall_time += s.wall_time;
-}
-
 /// Track `sys` from `x0` (lab time `x0[0]`; event at components `0..4`) around a ring of
 /// nominal radius `radius` whose closed orbit for this particle is `radius + closed_orbit`.
 pub fn track<S, const N: usize>(
@@ -212,7 +197,7 @@ where
             // The next segment starts with the last step that was not clipped to land here.
             dt = times[times.len() - 2] - times[times.len() - 3];
         }
-        accumulate(&mut stats, traj.stats());
+        stats.absorb(traj.stats());
         done = end;
     }
     let min_excursion = 1e-9 * radius;
