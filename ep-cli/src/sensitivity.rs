@@ -4,28 +4,22 @@
 
 use crate::args::SensitivityArgs;
 use crate::errors::CliError;
-use crate::simulate::{configured_system, initial_state};
-use crate::system::RunSettings;
-use ep_core::simulation::{DEFAULT_ATOL, DEFAULT_RTOL};
+use crate::simulate::{configured_system, initial_state, run_settings};
 use serde_json::json;
 
 /// Run `ep sensitivity`.
 pub fn run(args: &SensitivityArgs) -> Result<(), CliError> {
     let sys = configured_system(&args.system, &args.set)?;
     let x0 = initial_state(sys.as_ref(), args.state.as_ref().map(|s| s.0.as_slice()))?;
-    let d = sys.run_defaults();
-    let method = args.method.unwrap_or(d.method);
-    let settings = RunSettings {
-        method,
-        dt: args.dt.or((!method.is_adaptive()).then_some(d.dt)),
-        t_end: args.t_end.unwrap_or(d.t_end),
-        rtol: args.rtol.unwrap_or(DEFAULT_RTOL),
-        atol: args.atol.unwrap_or(DEFAULT_ATOL),
-        record_every: 1,
-        max_steps: args.max_steps.unwrap_or(sys.default_max_steps()),
-        panels: false,
-        progress: false,
-    };
+    let settings = run_settings(
+        sys.as_ref(),
+        args.method,
+        args.dt,
+        args.t_end,
+        (args.rtol, args.atol),
+        args.max_steps,
+    );
+    let method = settings.method;
     let result = sys
         .sensitivity(&x0, &settings)
         .map_err(|e| e.context(sys.name()))?;

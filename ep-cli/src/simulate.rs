@@ -9,6 +9,7 @@ use crate::plot;
 use crate::registry;
 use crate::system::{CliSystem, RunResult, RunSettings};
 use ep_core::simulation::{DEFAULT_ATOL, DEFAULT_RTOL};
+use ep_core::Method;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -41,6 +42,32 @@ pub fn initial_state(sys: &dyn CliSystem, given: Option<&[f64]>) -> Result<Vec<f
     }
 }
 
+/// The settings of one run from the command line's choices, each `None` replaced by the
+/// system's default (method, step, end time, step budget) or ep-core's (tolerances); every
+/// run records each step, with no panels and no progress bar, unless the caller says more.
+pub fn run_settings(
+    sys: &dyn CliSystem,
+    method: Option<Method>,
+    dt: Option<f64>,
+    t_end: Option<f64>,
+    (rtol, atol): (Option<f64>, Option<f64>),
+    max_steps: Option<usize>,
+) -> RunSettings {
+    let d = sys.run_defaults();
+    let method = method.unwrap_or(d.method);
+    RunSettings {
+        method,
+        dt: dt.or((!method.is_adaptive()).then_some(d.dt)),
+        t_end: t_end.unwrap_or(d.t_end),
+        rtol: rtol.unwrap_or(DEFAULT_RTOL),
+        atol: atol.unwrap_or(DEFAULT_ATOL),
+        record_every: 1,
+        max_steps: max_steps.unwrap_or(sys.default_max_steps()),
+        panels: false,
+        progress: false,
+    }
+}
+
 /// The settings as JSON, for the summary.
 fn settings_json(st: &RunSettings) -> Value {
     json!({
@@ -56,18 +83,18 @@ fn settings_json(st: &RunSettings) -> Value {
 pub fn run(args: &SimulateArgs, quiet: bool) -> Result<(), CliError> {
     let sys = configured_system(&args.system, &args.set)?;
     let x0 = initial_state(sys.as_ref(), args.state.as_ref().map(|s| s.0.as_slice()))?;
-    let d = sys.run_defaults();
-    let method = args.method.unwrap_or(d.method);
     let settings = RunSettings {
-        method,
-        dt: args.dt.or((!method.is_adaptive()).then_some(d.dt)),
-        t_end: args.t_end.unwrap_or(d.t_end),
-        rtol: args.rtol.unwrap_or(DEFAULT_RTOL),
-        atol: args.atol.unwrap_or(DEFAULT_ATOL),
         record_every: args.record_every,
-        max_steps: args.max_steps.unwrap_or(sys.default_max_steps()),
         panels: args.plot.is_some(),
         progress: !quiet && std::io::stderr().is_terminal(),
+        ..run_settings(
+            sys.as_ref(),
+            args.method,
+            args.dt,
+            args.t_end,
+            (args.rtol, args.atol),
+            args.max_steps,
+        )
     };
     // Open the outputs first: an unwritable path must not cost a run.
     let out = args
