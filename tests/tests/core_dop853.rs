@@ -203,6 +203,39 @@ fn rejections_are_counted_and_evaluations_exact() {
     assert!((auto.last() - traj.last()).amax() < 1e-10);
 }
 
+/// Dense output reuses the accepted step's own stages: storing the CONTD8 extension of every
+/// step costs exactly its three extra stages (not the twelve of a recomputation), and does not
+/// change the steps (the same states bit for bit). The interpolant at a step's nodes is the
+/// step's end points, and between nodes it agrees with a run that stops there (at a 1000
+/// times tighter tolerance) to the tolerance.
+#[test]
+fn dense_output_costs_three_evaluations_per_step() {
+    let top = HeavyTop::reference();
+    let sim = Simulation::new(&top, heavy_top_x0())
+        .method(Method::Dop853)
+        .tolerance(RTOL, ATOL)
+        .t_end(10.0);
+    let plain = sim.run().unwrap();
+    let dense = sim.clone().dense_output(true).run().unwrap();
+    let (p, d) = (*plain.stats(), *dense.stats());
+    assert_eq!(p.steps, d.steps);
+    assert_eq!(plain.last(), dense.last(), "dense output changed the steps");
+    assert_eq!(d.evaluations, p.evaluations + 3 * d.steps, "plain {p}, dense {d}");
+    for k in [1, dense.len() / 2, dense.len() - 1] {
+        let at_node = dense.at(dense.times()[k]).unwrap();
+        assert!((at_node - dense.states()[k]).amax() < 1e-14, "node {k}");
+    }
+    let t_mid = 0.5 * (dense.times()[1] + dense.times()[2]);
+    let x_mid = dense.at(t_mid).unwrap();
+    let back = Simulation::new(&top, heavy_top_x0())
+        .method(Method::Dop853)
+        .tolerance(1e-13, 1e-15)
+        .t_end(t_mid)
+        .run()
+        .unwrap();
+    assert!((x_mid - back.last()).amax() < 1e-9, "{:e}", (x_mid - back.last()).amax());
+}
+
 /// A non-autonomous field from t0 != 0: `x' = cos t`, exact `x(t) = 1 + sin t - sin t0`. A wrong
 /// stage time would make the error first order.
 #[test]

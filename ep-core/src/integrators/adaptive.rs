@@ -34,7 +34,7 @@ pub(crate) struct Attempt<const N: usize> {
 }
 
 /// Where a trial step starts and ends.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Step {
     /// The start time.
     pub(crate) t: f64,
@@ -63,9 +63,10 @@ pub(crate) trait EmbeddedPair<const N: usize> {
     fn decide(&mut self, h: f64, err: f64) -> Decision;
 
     /// The method's continuous extension over an accepted `step` from `x0` (first stage `k1`)
-    /// to `x1` (whose derivative is `k_next`). The stages are recomputed (bit for bit the
-    /// step's own), so a run pays for them only on steps where an event changes sign or when
-    /// dense output is stored; counts its evaluations in `stats`.
+    /// to `x1` (whose derivative is `k_next`). Called only for the step just accepted, so a
+    /// method may reuse that attempt's stages (bit for bit the step's own); a run pays for the
+    /// extension only on steps where an event changes sign or when dense output is stored;
+    /// counts its evaluations in `stats`.
     #[allow(clippy::too_many_arguments)]
     fn dense<F: VectorField<N> + ?Sized>(
         &self,

@@ -46,10 +46,12 @@ const ORDER: u32 = 8;
 /// Evaluations of a trial step before the FSAL one (stages 2..=12).
 const TRIAL_EVALUATIONS: usize = 11;
 
-/// One trial step: the compensated new state and the combined error norm.
+/// One trial step: the compensated new state, the combined error norm, and the stages (kept
+/// for the continuous extension of the step, should it be accepted and asked for).
 struct Trial<const N: usize> {
     x1: Compensated<N>,
     err: f64,
+    stages: [SVector<f64, N>; 12],
 }
 
 /// The 12 stages `k1..k12` of a step from `(t, x0)` with step `h` (`k1 = f(t, x0)` given).
@@ -115,7 +117,8 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     tol: Tolerances,
 ) -> Trial<N> {
     let x0 = x.value();
-    let [_, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = stages(field, t, h, x0, k1);
+    let all = stages(field, t, h, x0, k1);
+    let [_, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = &all;
     // The 8th-order weights (b_2..b_5 = 0), shared by the update and the 3rd-order estimator.
     let slope = SVector::<f64, N>::from_fn(|i, _| {
         weighted!(i; B[0], k1; B[5], k6; B[6], k7; B[7], k8; B[8], k9; B[9], k10; B[10], k11;
@@ -144,16 +147,28 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     } else {
         h * sum5 / (N as f64 * denominator).sqrt()
     };
-    Trial { x1, err }
+    Trial {
+        x1,
+        err,
+        stages: all,
+    }
 }
 
 /// DOP853 with its controller, for the shared [`adaptive`](super::adaptive) driver.
-struct Dop853 {
+///
+/// It keeps the stages of its latest attempt: the driver asks for the continuous extension
+/// only of the step it has just accepted, so [`EmbeddedPair::dense`] reuses them and pays only
+/// the three extra stages of CONTD8 instead of recomputing all twelve (the stages are the
+/// step's own either way, bit for bit; the saving is 11 of 14 evaluations per dense step,
+/// which is what the ring's sampled tracking spends most of its time on).
+struct Dop853<const N: usize> {
     tol: Tolerances,
     controller: Dop853Controller,
+    /// The stages of the latest attempt and the step they belong to.
+    last: Option<(Step, [SVector<f64, N>; 12])>,
 }
 
-impl<const N: usize> EmbeddedPair<N> for Dop853 {
+impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
     const ORDER: u32 = ORDER;
 
     #[inline(always)]
@@ -167,6 +182,7 @@ impl<const N: usize> EmbeddedPair<N> for Dop853 {
     ) -> Attempt<N> {
         let tr = trial(field, step.t, step.h, x, k1, self.tol);
         stats.evaluations += TRIAL_EVALUATIONS;
+        self.last = Some((step, tr.stages));
         let mut err = tr.err;
         let mut k_next = *k1;
         if err <= 1.0 {
@@ -190,8 +206,9 @@ impl<const N: usize> EmbeddedPair<N> for Dop853 {
         self.controller.decide(h, err)
     }
 
-    /// CONTD8: order-7 continuous extension from the 12 stages (recomputed), the FSAL stage 13
-    /// and three more stages; 14 evaluations.
+    /// CONTD8: order-7 continuous extension from the step's 12 stages (kept from its attempt;
+    /// recomputed, 11 evaluations, only if asked for another step), the FSAL stage 13 and
+    /// three more stages.
     fn dense<F: VectorField<N> + ?Sized>(
         &self,
         field: &F,
@@ -203,7 +220,14 @@ impl<const N: usize> EmbeddedPair<N> for Dop853 {
         stats: &mut Stats,
     ) -> StepPolynomial<N> {
         let (t, h) = (step.t, step.h);
-        let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = stages(field, t, h, x0, k1);
+        let kept = match &self.last {
+            Some((s, k)) if *s == step => *k,
+            _ => {
+                stats.evaluations += TRIAL_EVALUATIONS;
+                stages(field, t, h, x0, k1)
+            }
+        };
+        let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = kept;
         let k13 = *k13;
         let a = A14;
         let k14 = field.derivative(
@@ -223,7 +247,7 @@ impl<const N: usize> EmbeddedPair<N> for Dop853 {
             &stage_input!(x0, h; a[0], k1; a[1], k6; a[2], k7; a[3], k8; a[4], k9; a[5], k13;
                 a[6], k14; a[7], k15),
         );
-        stats.evaluations += TRIAL_EVALUATIONS + 3;
+        stats.evaluations += 3;
         let d = x1 - x0;
         let bspl = k1 * h - d;
         let r4 = d - k13 * h - bspl;
@@ -248,6 +272,7 @@ pub(crate) fn run<F: VectorField<N> + ?Sized, O: StepObserver<N>, const N: usize
     let pair = Dop853 {
         tol: adaptive::tolerances(cfg),
         controller: Dop853Controller::new(),
+        last: None,
     };
     adaptive::run(pair, field, cfg, stats, observer)
 }
