@@ -220,7 +220,11 @@ fn dense_output_costs_three_evaluations_per_step() {
     let (p, d) = (*plain.stats(), *dense.stats());
     assert_eq!(p.steps, d.steps);
     assert_eq!(plain.last(), dense.last(), "dense output changed the steps");
-    assert_eq!(d.evaluations, p.evaluations + 3 * d.steps, "plain {p}, dense {d}");
+    assert_eq!(
+        d.evaluations,
+        p.evaluations + 3 * d.steps,
+        "plain {p}, dense {d}"
+    );
     for k in [1, dense.len() / 2, dense.len() - 1] {
         let at_node = dense.at(dense.times()[k]).unwrap();
         assert!((at_node - dense.states()[k]).amax() < 1e-14, "node {k}");
@@ -233,7 +237,11 @@ fn dense_output_costs_three_evaluations_per_step() {
         .t_end(t_mid)
         .run()
         .unwrap();
-    assert!((x_mid - back.last()).amax() < 1e-9, "{:e}", (x_mid - back.last()).amax());
+    assert!(
+        (x_mid - back.last()).amax() < 1e-9,
+        "{:e}",
+        (x_mid - back.last()).amax()
+    );
 }
 
 /// A non-autonomous field from t0 != 0: `x' = cos t`, exact `x(t) = 1 + sin t - sin t0`. A wrong

@@ -46,67 +46,69 @@ const ORDER: u32 = 8;
 /// Evaluations of a trial step before the FSAL one (stages 2..=12).
 const TRIAL_EVALUATIONS: usize = 11;
 
-/// One trial step: the compensated new state, the combined error norm, and the stages (kept
-/// for the continuous extension of the step, should it be accepted and asked for).
+/// One trial step: the compensated new state and the combined error norm.
 struct Trial<const N: usize> {
     x1: Compensated<N>,
     err: f64,
-    stages: [SVector<f64, N>; 12],
 }
 
-/// The 12 stages `k1..k12` of a step from `(t, x0)` with step `h` (`k1 = f(t, x0)` given).
+/// The 12 stages `k1..k12` of a step from `(t, x0)` with step `h` (`k1 = f(t, x0)` given),
+/// written into `out` in place (the pair keeps them for the step's continuous extension, and
+/// a copy of twelve vectors per attempt would cost about as much as the extension saves).
 #[inline(always)]
 fn stages<F: VectorField<N> + ?Sized, const N: usize>(
     field: &F,
     t: f64,
     h: f64,
     x0: &SVector<f64, N>,
-    k1: &SVector<f64, N>,
-) -> [SVector<f64, N>; 12] {
-    let k2 = field.derivative(t + C[1] * h, &stage_input!(x0, h; A[1][0], k1));
-    let k3 = field.derivative(t + C[2] * h, &stage_input!(x0, h; A[2][0], k1; A[2][1], k2));
-    let k4 = field.derivative(t + C[3] * h, &stage_input!(x0, h; A[3][0], k1; A[3][2], k3));
-    let k5 = field.derivative(
+    first: &SVector<f64, N>,
+    out: &mut [SVector<f64, N>; 12],
+) {
+    let [k1, k2, k3, k4, k5, k6, k7, k8, k9, k10, k11, k12] = out;
+    *k1 = *first;
+    *k2 = field.derivative(t + C[1] * h, &stage_input!(x0, h; A[1][0], k1));
+    *k3 = field.derivative(t + C[2] * h, &stage_input!(x0, h; A[2][0], k1; A[2][1], k2));
+    *k4 = field.derivative(t + C[3] * h, &stage_input!(x0, h; A[3][0], k1; A[3][2], k3));
+    *k5 = field.derivative(
         t + C[4] * h,
         &stage_input!(x0, h; A[4][0], k1; A[4][2], k3; A[4][3], k4),
     );
-    let k6 = field.derivative(
+    *k6 = field.derivative(
         t + C[5] * h,
         &stage_input!(x0, h; A[5][0], k1; A[5][3], k4; A[5][4], k5),
     );
-    let k7 = field.derivative(
+    *k7 = field.derivative(
         t + C[6] * h,
         &stage_input!(x0, h; A[6][0], k1; A[6][3], k4; A[6][4], k5; A[6][5], k6),
     );
-    let k8 = field.derivative(
+    *k8 = field.derivative(
         t + C[7] * h,
         &stage_input!(x0, h; A[7][0], k1; A[7][3], k4; A[7][4], k5; A[7][5], k6; A[7][6], k7),
     );
-    let k9 = field.derivative(
+    *k9 = field.derivative(
         t + C[8] * h,
         &stage_input!(x0, h; A[8][0], k1; A[8][3], k4; A[8][4], k5; A[8][5], k6; A[8][6], k7;
             A[8][7], k8),
     );
-    let k10 = field.derivative(
+    *k10 = field.derivative(
         t + C[9] * h,
         &stage_input!(x0, h; A[9][0], k1; A[9][3], k4; A[9][4], k5; A[9][5], k6; A[9][6], k7;
             A[9][7], k8; A[9][8], k9),
     );
-    let k11 = field.derivative(
+    *k11 = field.derivative(
         t + C[10] * h,
         &stage_input!(x0, h; A[10][0], k1; A[10][3], k4; A[10][4], k5; A[10][5], k6;
             A[10][6], k7; A[10][7], k8; A[10][8], k9; A[10][9], k10),
     );
-    let k12 = field.derivative(
+    *k12 = field.derivative(
         t + C[11] * h,
         &stage_input!(x0, h; A[11][0], k1; A[11][3], k4; A[11][4], k5; A[11][5], k6;
             A[11][6], k7; A[11][7], k8; A[11][8], k9; A[11][9], k10; A[11][10], k11),
     );
-    [*k1, k2, k3, k4, k5, k6, k7, k8, k9, k10, k11, k12]
 }
 
-/// The 12 stages from `(t, x)` with step `h` (`k1 = f(t, x)` given), the new state, and the error
-/// norm of `dop853.f` (NaN or infinite when a stage was).
+/// The 12 stages from `(t, x)` with step `h` (`k1 = f(t, x)` given, the stages left in
+/// `all`), the new state, and the error norm of `dop853.f` (NaN or infinite when a stage was).
 #[inline(always)]
 fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     field: &F,
@@ -115,10 +117,11 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     x: &Compensated<N>,
     k1: &SVector<f64, N>,
     tol: Tolerances,
+    all: &mut [SVector<f64, N>; 12],
 ) -> Trial<N> {
     let x0 = x.value();
-    let all = stages(field, t, h, x0, k1);
-    let [_, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = &all;
+    stages(field, t, h, x0, k1, all);
+    let [_, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = &*all;
     // The 8th-order weights (b_2..b_5 = 0), shared by the update and the 3rd-order estimator.
     let slope = SVector::<f64, N>::from_fn(|i, _| {
         weighted!(i; B[0], k1; B[5], k6; B[6], k7; B[7], k8; B[8], k9; B[9], k10; B[10], k11;
@@ -147,11 +150,7 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     } else {
         h * sum5 / (N as f64 * denominator).sqrt()
     };
-    Trial {
-        x1,
-        err,
-        stages: all,
-    }
+    Trial { x1, err }
 }
 
 /// DOP853 with its controller, for the shared [`adaptive`](super::adaptive) driver.
@@ -164,8 +163,9 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
 struct Dop853<const N: usize> {
     tol: Tolerances,
     controller: Dop853Controller,
-    /// The stages of the latest attempt and the step they belong to.
-    last: Option<(Step, [SVector<f64, N>; 12])>,
+    /// The stages of the latest attempt, and the step they belong to (none before the first).
+    stages: [SVector<f64, N>; 12],
+    stages_of: Option<Step>,
 }
 
 impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
@@ -180,9 +180,9 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         k1: &SVector<f64, N>,
         stats: &mut Stats,
     ) -> Attempt<N> {
-        let tr = trial(field, step.t, step.h, x, k1, self.tol);
+        let tr = trial(field, step.t, step.h, x, k1, self.tol, &mut self.stages);
         stats.evaluations += TRIAL_EVALUATIONS;
-        self.last = Some((step, tr.stages));
+        self.stages_of = Some(step);
         let mut err = tr.err;
         let mut k_next = *k1;
         if err <= 1.0 {
@@ -220,12 +220,14 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         stats: &mut Stats,
     ) -> StepPolynomial<N> {
         let (t, h) = (step.t, step.h);
-        let kept = match &self.last {
-            Some((s, k)) if *s == step => *k,
-            _ => {
-                stats.evaluations += TRIAL_EVALUATIONS;
-                stages(field, t, h, x0, k1)
-            }
+        let mut recomputed;
+        let kept = if self.stages_of == Some(step) {
+            &self.stages
+        } else {
+            stats.evaluations += TRIAL_EVALUATIONS;
+            recomputed = [SVector::<f64, N>::zeros(); 12];
+            stages(field, t, h, x0, k1, &mut recomputed);
+            &recomputed
         };
         let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = kept;
         let k13 = *k13;
@@ -272,7 +274,8 @@ pub(crate) fn run<F: VectorField<N> + ?Sized, O: StepObserver<N>, const N: usize
     let pair = Dop853 {
         tol: adaptive::tolerances(cfg),
         controller: Dop853Controller::new(),
-        last: None,
+        stages: [SVector::<f64, N>::zeros(); 12],
+        stages_of: None,
     };
     adaptive::run(pair, field, cfg, stats, observer)
 }
@@ -327,7 +330,15 @@ mod tests {
             rtol: 1e-8,
             atol: 1e-10,
         };
-        let tr = trial(&f, t, h, &Compensated::new(x), &k1, tol);
+        let tr = trial(
+            &f,
+            t,
+            h,
+            &Compensated::new(x),
+            &k1,
+            tol,
+            &mut [SVector::zeros(); 12],
+        );
         let expected = reference_step(&f, t, h, &x);
         let diff = (tr.x1.value() - expected).amax();
         assert!(diff < 1e-15, "difference {diff:e}");
@@ -345,7 +356,18 @@ mod tests {
             rtol: 1e-10,
             atol: 1e-10,
         };
-        let e = |h: f64| trial(&f, 0.0, h, &Compensated::new(x), &k1, tol).err;
+        let e = |h: f64| {
+            trial(
+                &f,
+                0.0,
+                h,
+                &Compensated::new(x),
+                &k1,
+                tol,
+                &mut [SVector::zeros(); 12],
+            )
+            .err
+        };
         let ratio = e(0.02) / e(0.01);
         println!("err(0.02) / err(0.01) = {ratio}");
         assert!((200.0..320.0).contains(&ratio), "ratio {ratio}");
