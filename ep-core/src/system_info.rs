@@ -70,10 +70,11 @@ pub struct SystemInfo {
     pub lagrangian_unicode: &'static str,
     /// The defining matrices of a built-in algebra (one per basis element, row-major, each
     /// `group_dim × group_dim`), from which its structure constants were computed: what the
-    /// group reconstruction `dg/dt = g xi` multiplies. Empty for a declared algebra.
+    /// group reconstruction `dg/dt = g xi` multiplies. For a declared algebra, the faithful
+    /// representation given in `group(names = [..], rep(..))`, or empty without one.
     pub matrices: &'static [&'static [f64]],
-    /// The size of the defining matrices (3 for so3, 4 for se3 and so31, 5 for poincare; 0 for a
-    /// declared algebra).
+    /// The size of the defining matrices (3 for so3, 4 for se3 and so31, 5 for poincare; for a
+    /// declared algebra that of its group representation, or 0 without one).
     pub group_dim: usize,
 }
 

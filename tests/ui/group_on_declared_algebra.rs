@@ -1,6 +1,7 @@
 use ep_core::prelude::*;
 
-/// A declared algebra has structure constants but no defining matrices, so no g to name.
+/// A declared algebra has structure constants but no defining matrices: `group = [..]` needs
+/// `group(names = [..], rep(..))` there.
 #[euler_poincare(
     algebra(basis = [a, b], brackets = [[a, b] = b]),
     group = [g11, g12, g21, g22],

@@ -19,6 +19,7 @@ pub mod algebra;
 pub mod expr;
 pub mod force;
 pub mod group;
+pub mod group_rep;
 pub mod item;
 pub mod names;
 pub mod rep;
@@ -45,6 +46,8 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         momentum: Some(momentum),
         advected,
         group,
+        group_rep,
+        external,
         lagrangian: Some(lagrangian),
         force,
         conserved,
@@ -98,7 +101,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
     let mut built_group = None;
     if let Some(b) = &built {
         if let Some(raw_group) = &group {
-            built_group = group::build(cx, raw_group, b);
+            built_group = group::build(cx, raw_group, group_rep.as_ref(), b);
         }
         names::check_len(cx, &velocity, "velocity", &b.algebra);
         names::check_len(cx, &momentum, "momentum", &b.algebra);

@@ -22,6 +22,7 @@ pub const KEYS: &[&str] = &[
     "momentum",
     "advected",
     "group",
+    "external",
     "lagrangian",
     "force",
     "conserved",
@@ -43,8 +44,14 @@ pub struct RawAttr {
     pub momentum: Option<NameList>,
     /// Every `advected(..)`, in order.
     pub advected: Vec<RawAdvected>,
-    /// `group = [..]`: the group element's entries, row by row.
+    /// `group = [..]` or `group(names = [..], rep(..))`: the group element's entries, row by
+    /// row.
     pub group: Option<NameList>,
+    /// The `rep(..)` of `group(names = [..], rep(..))`: a faithful matrix representation of a
+    /// declared algebra, in which g is written.
+    pub group_rep: Option<RawGroupRep>,
+    /// `external(f(x, y), ..)`: functions whose values the struct supplies at run time.
+    pub external: Vec<RawExternal>,
     /// `lagrangian = EXPR`.
     pub lagrangian: Option<syn::Expr>,
     /// `force = [EXPR, ..]`.
@@ -63,6 +70,24 @@ pub struct RawForce {
     pub span: Span,
     /// The components, in order.
     pub components: Vec<syn::Expr>,
+}
+
+/// The `rep(e1 = [[..]], ..)` inside `group(names = [..], rep(..))`.
+pub struct RawGroupRep {
+    /// `rep(..)` as written, for spans.
+    pub tokens: TokenStream,
+    /// One matrix per listed basis element.
+    pub matrices: Vec<RawMatrix>,
+}
+
+/// One `NAME(ARG, ..)` in `external(..)`: an opaque function of named arguments.
+pub struct RawExternal {
+    /// The function's name.
+    pub name: Ident,
+    /// The argument names (only for messages and printing: the calls pass expressions).
+    pub args: Vec<Ident>,
+    /// The span of `NAME(ARG, ..)`.
+    pub span: Span,
 }
 
 /// A bracketed list of names `[a, b, c]`.
@@ -220,11 +245,16 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                 .map(|l| raw.momentum = Some(l)),
                 "advected" => parse_with(rest, |input| parse_advected(&key, input))
                     .map(|a| raw.advected.push(a)),
-                "group" => parse_with(rest, |input| {
-                    eq_then(&key, input)?;
-                    parse_name_list(input, "the group element's entries")
+                "group" => parse_with(rest, |input| parse_group(&key, input))
+                    .map(|(l, rep)| {
+                        raw.group = Some(l);
+                        raw.group_rep = rep;
+                    }),
+                "external" => parse_with(rest, |input| {
+                    let content = paren_body(&key, input, "external(NAME(ARG, ..), ..)")?;
+                    parse_externals(&content)
                 })
-                .map(|l| raw.group = Some(l)),
+                .map(|e| raw.external = e),
                 "lagrangian" => parse_with(rest, |input| {
                     eq_then(&key, input)?;
                     let e = input.parse::<syn::Expr>()?;
@@ -649,6 +679,103 @@ fn parse_rep_matrices(input: ParseStream) -> syn::Result<Vec<RawMatrix>> {
             element,
             span: outer.span.join(),
             rows,
+        });
+        if input.is_empty() {
+            break;
+        }
+        input.parse::<Token![,]>()?;
+    }
+    Ok(out)
+}
+
+/// `= [..]` (a built-in algebra's defining representation) or `(names = [..], rep(e1 = [[..]],
+/// ..))` (a declared algebra, with the matrices of a faithful representation in the syntax of
+/// an advected quantity's `rep(..)`) after `group`.
+fn parse_group(key: &Ident, input: ParseStream) -> syn::Result<(NameList, Option<RawGroupRep>)> {
+    let form = "group(names = [g11, g12, ..], rep(e1 = [[..], ..], ..))";
+    if !input.peek(syn::token::Paren) {
+        eq_then(key, input)?;
+        return Ok((parse_name_list(input, "the group element's entries")?, None));
+    }
+    let content = paren_body(key, input, form)?;
+    let mut names = None;
+    let mut rep = None;
+    while !content.is_empty() {
+        let inner: Ident = content
+            .parse()
+            .map_err(|_| content.error(format!("expected `{form}`")))?;
+        match inner.to_string().as_str() {
+            "names" if names.is_none() => {
+                eq_then(&inner, &content)?;
+                names = Some(parse_name_list(&content, "the group element's entries")?);
+            }
+            "rep" if rep.is_none() && content.peek(syn::token::Paren) => {
+                let mut tokens = inner.to_token_stream();
+                tokens.extend([content.fork().parse::<TokenTree>()?]);
+                let body;
+                parenthesized!(body in content);
+                rep = Some(RawGroupRep {
+                    tokens,
+                    matrices: parse_rep_matrices(&body)?,
+                });
+            }
+            "names" | "rep" => {
+                return Err(syn::Error::new(
+                    inner.span(),
+                    format!("duplicate or malformed `{inner}` in `group(..)`; expected `{form}`"),
+                ))
+            }
+            other => {
+                return Err(syn::Error::new(
+                    inner.span(),
+                    format!(
+                        "unknown key `{other}` in `group(..)`; expected `{form}`{}",
+                        did_you_mean(other, ["names", "rep"])
+                    ),
+                ))
+            }
+        }
+        if content.is_empty() {
+            break;
+        }
+        content.parse::<Token![,]>()?;
+    }
+    match (names, rep) {
+        (Some(names), Some(rep)) => Ok((names, Some(rep))),
+        _ => Err(syn::Error::new(
+            key.span(),
+            format!("`group(..)` needs both the entry names and the representation: `{form}`"),
+        )),
+    }
+}
+
+/// `NAME(ARG, ..), ..` inside `external(..)`.
+fn parse_externals(input: ParseStream) -> syn::Result<Vec<RawExternal>> {
+    let mut out = Vec::new();
+    while !input.is_empty() {
+        let start = input.span();
+        let name: Ident = input
+            .parse()
+            .map_err(|_| input.error("expected `NAME(ARG, ..)` inside `external(..)`"))?;
+        if !input.peek(syn::token::Paren) {
+            return Err(input.error(format!(
+                "expected the argument names of `{name}`: `{name}(x, y, ..)`"
+            )));
+        }
+        let body;
+        let paren = parenthesized!(body in input);
+        let args = body.parse_terminated(<Ident as syn::parse::Parse>::parse, Token![,])?;
+        let args: Vec<Ident> = args.into_iter().collect();
+        if args.is_empty() {
+            return Err(syn::Error::new(
+                paren.span.join(),
+                format!("`{name}` needs at least one argument: `{name}(x, ..)`"),
+            ));
+        }
+        out.push(RawExternal {
+            name,
+            args,
+            span: start.join(paren.span.join()).unwrap_or(start),
         });
         if input.is_empty() {
             break;

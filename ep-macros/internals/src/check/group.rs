@@ -1,12 +1,13 @@
 //! `group = [..]`: the group element's entries in the algebra's defining representation, row by
-//! row. Only an algebra with defining matrices (the built-ins) has a group element to name; the
-//! number of names must be that of g's non-constant entries (all of a linear group's `size²`,
-//! the top `size - 1` rows of an affine one).
+//! row; on a declared algebra `group(names = [..], rep(e1 = [[..]], ..))` gives the matrices of
+//! a faithful representation to write g in ([`super::group_rep`]). The number of names must be
+//! that of g's non-constant entries (all of a linear group's `size²`, the top `size - 1` rows of
+//! an affine one, recognized by every generator's last row being zero).
 
 use super::algebra::Built;
 use crate::ctxt::Ctxt;
 use crate::model::{Group, Matrix};
-use crate::parse::NameList;
+use crate::parse::{NameList, RawGroupRep};
 
 /// Whether every generator's last row is zero: then g's last row is the constant `(0, .., 0, 1)`
 /// of an affine matrix and is not part of the state.
@@ -17,19 +18,38 @@ fn is_affine(generators: &[Matrix]) -> bool {
 }
 
 /// Check `group = [..]` against the algebra; `None` after reporting at the user's tokens.
-pub fn build(cx: &Ctxt, raw: &NameList, built: &Built) -> Option<Group> {
+pub fn build(
+    cx: &Ctxt,
+    raw: &NameList,
+    rep: Option<&RawGroupRep>,
+    built: &Built,
+) -> Option<Group> {
     let alg = &built.algebra;
-    let Some(generators) = &alg.matrices else {
-        cx.error_at(
-            raw.span,
-            format!(
-                "`group = [..]` names the entries of g in the algebra's defining matrix representation, \
-                 and {} has none: group dependence needs a built-in algebra (so3, se3, so31, poincare)",
-                alg.kind.describe()
-            ),
-        );
-        return None;
+    let generators = match (&alg.matrices, rep) {
+        (Some(defining), None) => defining.clone(),
+        (None, Some(rep)) => super::group_rep::build(cx, rep, built)?,
+        (Some(_), Some(rep)) => {
+            cx.error_spanned_by(
+                &rep.tokens,
+                format!(
+                    "{} has its defining representation, in which g is written: drop `rep(..)` \
+                     and write `group = [..]`",
+                    alg.kind.describe()
+                ),
+            );
+            return None;
+        }
+        (None, None) => {
+            cx.error_at(
+                raw.span,
+                "a declared algebra has no defining matrices to write g in: give the matrices of \
+                 a faithful representation, `group(names = [g11, g12, ..], rep(e1 = [[..], ..], ..))` \
+                 (g is then a matrix of their size, named row by row)",
+            );
+            return None;
+        }
     };
+    let generators = &generators;
     let size = generators.first().map_or(0, Vec::len);
     let rows = if is_affine(generators) {
         size - 1

@@ -17,9 +17,11 @@ pub struct InfoParts<'a> {
     pub lagrangian_unicode: &'a str,
 }
 
-/// The defining matrices of a built-in algebra as `(&[&[f64]], group_dim)` tokens.
+/// The defining matrices of a built-in algebra, or the group representation a declared one
+/// gave in `group(names = [..], rep(..))`, as `(&[&[f64]], group_dim)` tokens.
 fn matrices_tokens(decl: &SystemDecl) -> (TokenStream, usize) {
-    let Some(ms) = &decl.algebra.matrices else {
+    let from_group = decl.group.as_ref().map(|g| &g.generators);
+    let Some(ms) = decl.algebra.matrices.as_ref().or(from_group) else {
         return (quote!(&[]), 0);
     };
     let g = ms.first().map_or(0, Vec::len);
