@@ -82,6 +82,7 @@ pub mod diagnostics;
 pub mod ensemble;
 pub mod error;
 pub mod events;
+pub mod external;
 pub mod first_order;
 pub mod groups;
 pub mod integrators;
@@ -104,6 +105,7 @@ pub use system_info::{AdvectedInfo, EulerPoincare, LegendreInversion, SystemInfo
 
 pub use error::Error;
 pub use events::{Direction, Event};
+pub use external::ExternalFunctions;
 pub use first_order::{FirstOrder, FirstOrderFlow};
 pub use method::Method;
 pub use param_jacobian::ParamJacobian;
@@ -120,7 +122,8 @@ pub use trajectory::{EventHit, Stats, Trajectory};
 pub mod prelude {
     pub use crate::euler_poincare;
     pub use crate::{
-        Error, LiePoisson, Method, ParamJacobian, Simulation, Trajectory, VectorField,
+        Error, ExternalFunctions, LiePoisson, Method, ParamJacobian, Simulation, Trajectory,
+        VectorField,
     };
     pub use nalgebra::{SMatrix, SVector};
 }

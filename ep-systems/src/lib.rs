@@ -7,6 +7,8 @@
 //! - [`GravityGradientBody`]: a rigid body in a gravity gradient, `V(R)` through the attitude;
 //! - [`Kirchhoff`]: a rigid body in ideal fluid on se(3).
 
+pub mod dipole_in_field;
+pub mod field_map;
 pub mod gravity_gradient;
 pub mod kirchhoff;
 pub mod relativistic;

@@ -17,6 +17,7 @@
 
 pub mod algebra;
 pub mod expr;
+pub mod external;
 pub mod force;
 pub mod group;
 pub mod group_rep;
@@ -35,7 +36,7 @@ use names::{Kind, Names};
 /// Run every check; `Some` exactly when nothing was reported into `cx` (before or during).
 pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
     // Pass 1: the item. Parse errors are already in `cx`; both are independent of each other.
-    let shape = item::check_item(cx, item);
+    let shape = item::check_item_with_data(cx, item, !raw.external.is_empty());
     if cx.has_errors() {
         return None;
     }
@@ -96,6 +97,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
     for inv in &conserved {
         names.declare(cx, &inv.name, Kind::Invariant, None);
     }
+    let externals = external::build(cx, &mut names, external);
     let gauge = check_gauge(cx, &names, &velocity.names, gauge);
     let mut built_advected = Vec::new();
     let mut built_group = None;
@@ -138,7 +140,8 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         components,
         builtin_basis,
         built.algebra.kind.name().to_string(),
-    );
+    )
+    .with_externals(&externals);
     let lagrangian_ast = lowerer.lower(&lagrangian, Context::Lagrangian);
     let invariants: Vec<Option<Invariant>> = conserved
         .into_iter()
@@ -173,6 +176,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         force: force?,
         force_span,
         gauge: gauge?,
+        externals,
         self_tests: self_tests.is_none_or(|b| b.value),
         attr_span: proc_macro2::Span::call_site(),
     })

@@ -45,6 +45,9 @@ pub struct SystemDecl {
     pub force_span: Span,
     /// Velocity components fixed by `gauge(..)` (first-order Lagrangians).
     pub gauge: Vec<GaugeFix>,
+    /// The run-time functions of `external(..)`, in declaration order (their index is the
+    /// `function` argument of `ep_core::ExternalFunctions::external`).
+    pub externals: Vec<ExternalFn>,
     /// Whether to emit the `#[cfg(test)]` self-tests (`self_tests = false` turns them off).
     pub self_tests: bool,
     /// The span of the whole attribute (`Span::call_site()` of the macro).
@@ -163,6 +166,15 @@ impl Group {
     }
 }
 
+/// A function declared in `external(NAME(ARG, ..))`, whose values and partial derivatives the
+/// struct supplies at run time through `ep_core::ExternalFunctions`.
+pub struct ExternalFn {
+    /// Its name.
+    pub name: syn::Ident,
+    /// Its argument names (for messages and documentation; calls pass expressions).
+    pub args: Vec<syn::Ident>,
+}
+
 /// A declared invariant.
 pub struct Invariant {
     /// Its name, as given in `conserved(NAME = ..)`.
@@ -228,6 +240,9 @@ pub enum Ast {
     /// `a.sqrt()`, `a.sin()`, ..., with the span of the user's call (`(-1).sqrt()` is found
     /// after lowering).
     Call(Func, Box<Ast>, Span),
+    /// `f(a, b, ..)` of the `usize`-th function of `external(..)`, one argument per declared
+    /// one, with the span of the user's call.
+    External(usize, Vec<Ast>, Span),
 }
 
 impl SystemDecl {

@@ -51,6 +51,8 @@ pub struct Lowerer<'a> {
     /// The product of the exponents of the powers enclosing the node being lowered (bounded by
     /// [`MAX_EXPONENT`]: `x.powi(1000).powi(1000)` is `x^1000000`).
     exponent_scale: Cell<i64>,
+    /// The functions of `external(..)`: name and arity, in declaration order.
+    externals: Vec<(String, usize)>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -75,7 +77,17 @@ impl<'a> Lowerer<'a> {
             reported: RefCell::new(HashSet::new()),
             misused: RefCell::new(Vec::new()),
             exponent_scale: Cell::new(1),
+            externals: Vec::new(),
         }
+    }
+
+    /// The same lowerer, accepting calls of the functions of `external(..)`.
+    pub fn with_externals(mut self, externals: &[crate::model::ExternalFn]) -> Self {
+        self.externals = externals
+            .iter()
+            .map(|f| (f.name.to_string(), f.args.len()))
+            .collect();
+        self
     }
 
     /// Validate and lower `e`; `None` after reporting every problem in it.
@@ -151,10 +163,13 @@ impl<'a> Lowerer<'a> {
             }
             syn::Expr::Binary(b) => self.binary(b, ctx),
             syn::Expr::MethodCall(m) => self.method(m, ctx),
-            syn::Expr::Call(c) => {
-                self.call(c);
-                None
-            }
+            syn::Expr::Call(c) => match self.external_index(c) {
+                Some(k) => self.external(c, k, ctx),
+                None => {
+                    self.call(c);
+                    None
+                }
+            },
             syn::Expr::Field(f) => {
                 let msg = match (&*f.base, &f.member) {
                     (syn::Expr::Path(p), syn::Member::Named(m)) if p.path.is_ident("self") => {
@@ -506,6 +521,50 @@ impl<'a> Lowerer<'a> {
     }
 
     /// `sin(x)`, `f64::sqrt(x)`, `foo(x)`: never allowed, with the method form suggested.
+    /// The index of the external function `c` calls, if it calls one by its bare name.
+    fn external_index(&self, c: &syn::ExprCall) -> Option<usize> {
+        let syn::Expr::Path(p) = &*c.func else {
+            return None;
+        };
+        let name = p.path.get_ident()?.to_string();
+        self.externals.iter().position(|(n, _)| *n == name)
+    }
+
+    /// `f(a, ..)` of an external function: one argument per declared one; in the Lagrangian
+    /// the arguments may not contain velocities (the Legendre map is inverted at compile time,
+    /// so how l depends on xi must be known there).
+    fn external(&self, c: &syn::ExprCall, k: usize, ctx: Context) -> Option<Ast> {
+        let (name, arity) = &self.externals[k];
+        let args: Vec<Option<Ast>> = c.args.iter().map(|a| self.walk(a, ctx)).collect();
+        if c.args.len() != *arity {
+            self.cx.error_spanned_by(
+                c,
+                format!(
+                    "`{name}` is declared in `external(..)` with {arity} argument{}, but this call passes {}",
+                    if *arity == 1 { "" } else { "s" },
+                    c.args.len()
+                ),
+            );
+            return None;
+        }
+        let args: Vec<Ast> = args.into_iter().collect::<Option<_>>()?;
+        if ctx == Context::Lagrangian {
+            if let Some((arg, _)) = c.args.iter().zip(&args).find(|(_, a)| mentions_velocity(a)) {
+                self.cx.error_spanned_by(
+                    arg,
+                    format!(
+                        "an argument of the external function `{name}` in the Lagrangian may not contain \
+                         velocity components: the Legendre map mu = dl/dxi is inverted at compile time, \
+                         so l must depend on the velocities through written-out terms; external \
+                         functions may depend on the advected components, the group entries and the fields"
+                    ),
+                );
+                return None;
+            }
+        }
+        Some(Ast::External(k, args, syn::spanned::Spanned::span(c)))
+    }
+
     fn call(&self, c: &syn::ExprCall) {
         let fname = match &*c.func {
             syn::Expr::Path(p) => p.path.segments.last().map(|s| s.ident.to_string()),
@@ -537,13 +596,37 @@ impl<'a> Lowerer<'a> {
             };
             format!("function call syntax is not supported: write the method form {suggestion}")
         } else {
+            let externals: Vec<&str> = self.externals.iter().map(|(n, _)| n.as_str()).collect();
+            let declared = if externals.is_empty() {
+                "; a function known only at run time is declared in `external(NAME(ARG, ..))`"
+                    .to_string()
+            } else {
+                format!(
+                    "; the external functions are {}{}",
+                    list(&externals),
+                    did_you_mean(&fname, externals.iter().copied())
+                )
+            };
             format!(
                 "unknown function `{fname}`; the allowed functions are the methods {} (written `x.sin()`, \
-                 not `sin(x)`)",
+                 not `sin(x)`){declared}",
                 list(FUNCTIONS)
             )
         };
         self.cx.error_spanned_by(&c.func, msg);
+    }
+}
+
+/// Whether `a` uses a velocity component.
+fn mentions_velocity(a: &Ast) -> bool {
+    match a {
+        Ast::Num(_) => false,
+        Ast::Sym(s) => matches!(s, Symbol::Velocity(_)),
+        Ast::Neg(x) | Ast::Powi(x, ..) | Ast::Call(_, x, _) => mentions_velocity(x),
+        Ast::Add(x, y) | Ast::Sub(x, y) | Ast::Mul(x, y) | Ast::Div(x, y, _) => {
+            mentions_velocity(x) || mentions_velocity(y)
+        }
+        Ast::External(_, args, _) => args.iter().any(mentions_velocity),
     }
 }
 

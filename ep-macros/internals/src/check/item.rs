@@ -17,6 +17,13 @@ const SHAPE: &str = "#[euler_poincare] goes on a struct with named `f64` fields 
 
 /// Check the item's shape; `None` (with errors reported) if it cannot carry a system.
 pub fn check_item(cx: &Ctxt, item: &syn::Item) -> Option<StructShape> {
+    check_item_with_data(cx, item, false)
+}
+
+/// As [`check_item`]; with `allow_data` (a declaration with `external(..)`, whose struct
+/// supplies the functions at run time, e.g. from a field map) fields of other types are allowed
+/// and are not parameters.
+pub fn check_item_with_data(cx: &Ctxt, item: &syn::Item, allow_data: bool) -> Option<StructShape> {
     let s = match item {
         syn::Item::Struct(s) => s,
         syn::Item::Enum(e) => {
@@ -71,6 +78,9 @@ pub fn check_item(cx: &Ctxt, item: &syn::Item) -> Option<StructShape> {
     let mut ok = true;
     for f in &named.named {
         let Some(name) = &f.ident else { continue };
+        if !is_f64(&f.ty) && allow_data {
+            continue;
+        }
         if !is_f64(&f.ty) {
             cx.error_spanned_by(
                 &f.ty,

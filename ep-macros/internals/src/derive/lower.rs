@@ -15,6 +15,12 @@ enum Unary {
     Call(Func, Span),
 }
 
+/// An operation of several operands: an external call.
+struct Call {
+    function: usize,
+    arity: usize,
+}
+
 /// An operation of two operands.
 enum Binary {
     Add,
@@ -31,6 +37,8 @@ enum Step<'a> {
     Unary(Unary),
     /// Apply an operation to the two values its operands left on the value stack.
     Binary(Binary),
+    /// Call an external function with the values its arguments left on the value stack.
+    External(Call),
 }
 
 /// Lower `ast` into `pool`; the only failures left after `check` are those that show after
@@ -54,7 +62,20 @@ pub fn lower(pool: &mut Pool, syms: &Symbols, ast: &Ast) -> syn::Result<Expr> {
                 Ast::Sub(a, b) => visit_binary(&mut steps, Binary::Sub, a, b),
                 Ast::Mul(a, b) => visit_binary(&mut steps, Binary::Mul, a, b),
                 Ast::Div(a, b, span) => visit_binary(&mut steps, Binary::Div(*span), a, b),
+                Ast::External(function, args, _) => {
+                    steps.push(Step::External(Call {
+                        function: *function,
+                        arity: args.len(),
+                    }));
+                    steps.extend(args.iter().rev().map(Step::Visit));
+                }
             },
+            Step::External(call) => {
+                let args = values.split_off(values.len() - call.arity);
+                let name = syms.externals.get(call.function).map_or("external", String::as_str);
+                let orders = vec![0; call.arity];
+                values.push(pool.external(call.function as u32, name, orders, args));
+            }
             Step::Unary(op) => {
                 let a = pop(&mut values);
                 let value = match op {

@@ -176,7 +176,8 @@ fn free_symbols(
     pool: &crate::symbolic::Pool,
     exprs: &[crate::symbolic::Expr],
 ) -> std::collections::BTreeSet<crate::symbolic::Expr> {
-    exprs.iter().flat_map(|&e| pool.free_symbols(e)).collect()
+    // External calls are atoms too: the evaluators ask for their values as for symbols.
+    pool.atoms(exprs)
 }
 
 #[cfg(test)]

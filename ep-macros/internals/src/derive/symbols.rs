@@ -20,6 +20,8 @@ pub struct Symbols {
     pub fields: Vec<Expr>,
     /// `d xi^i / d x_l`, one symbol per entry (values bound in the generated Jacobian).
     pub dxi_dx: Vec<Vec<Expr>>,
+    /// The names of the `external(..)` functions, by index (what their call nodes print).
+    pub externals: Vec<String>,
 }
 
 impl Symbols {
@@ -59,6 +61,7 @@ impl Symbols {
             quantity_offsets,
             fields,
             dxi_dx,
+            externals: decl.externals.iter().map(|f| f.name.to_string()).collect(),
         }
     }
 

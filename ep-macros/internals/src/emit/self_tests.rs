@@ -9,6 +9,11 @@ use quote::quote;
 /// The module is named after the struct exactly as written (`MyTop` and `Mytop` in one module
 /// get different modules), and allows what a struct without fields leaves unused.
 pub fn module(decl: &SystemDecl, big_n: usize) -> TokenStream {
+    if decl.item.fields.len() != decl.fields.len() {
+        // Fields that are not parameters hold run-time data (for `external(..)`): an instance
+        // cannot be made up from random parameters, so the user's own tests check it.
+        return TokenStream::new();
+    }
     let name = &decl.name;
     let module = Ident::new(
         &format!("__ep_self_tests_{}", display_name(name)),

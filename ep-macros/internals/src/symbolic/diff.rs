@@ -16,7 +16,7 @@ impl Pool {
         }
     }
 
-    fn diff_rec(&mut self, e: Expr, x: Expr, idx: u32) -> Expr {
+    pub(super) fn diff_rec(&mut self, e: Expr, x: Expr, idx: u32) -> Expr {
         if !self.depends_on_idx(e, idx) {
             return self.zero_const();
         }
@@ -27,6 +27,7 @@ impl Pool {
             return d;
         }
         let d = match self.node(e).clone() {
+            Node::External { .. } => self.diff_external(e, x, idx),
             // A number or another symbol does not depend on x (handled above).
             Node::Num(_) | Node::Sym(_) => self.zero_const(),
             Node::Add(terms) => {

@@ -41,6 +41,8 @@ impl Pool {
                 p
             }
             Node::Func(f, a) => f.apply(self.eval_f64_rec(*a, env, memo)),
+            // No value at compile time: the caller's stand-in, as for a symbol.
+            Node::External { .. } => env(e),
         };
         memo.insert(e, v);
         v
@@ -86,6 +88,7 @@ impl Pool {
                 Some(acc)
             }
             Node::Func(..) => None,
+            Node::External { .. } => Some(env(e) % modp::PRIME),
         })();
         memo.insert(e, v);
         v
@@ -117,7 +120,7 @@ impl Pool {
                     let v = c.to_f64();
                     (v, v.abs())
                 }
-                Node::Sym(_) => {
+                Node::Sym(_) | Node::External { .. } => {
                     let v = env(e);
                     (v, v.abs())
                 }

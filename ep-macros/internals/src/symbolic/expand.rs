@@ -38,6 +38,15 @@ impl Pool {
                 let x = self.expand(a);
                 self.func(f, x)
             }
+            Node::External {
+                function,
+                name,
+                orders,
+                args,
+            } => {
+                let args: Vec<Expr> = args.into_iter().map(|a| self.expand(a)).collect();
+                self.external(function, &name, orders, args)
+            }
             Node::Add(terms) => {
                 let mut items = Vec::with_capacity(terms.len());
                 for (c, t) in terms {

@@ -28,6 +28,7 @@ mod canon;
 mod diff;
 mod eval;
 mod expand;
+mod external;
 mod fxhash;
 mod node;
 mod order;

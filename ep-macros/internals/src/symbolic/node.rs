@@ -78,6 +78,18 @@ pub enum Node {
     Mul(Vec<(Expr, i32)>),
     /// An elementary function of an argument.
     Func(Func, Expr),
+    /// A partial derivative of a run-time function declared in `external(..)` (see
+    /// `symbolic::external`): `function` is its index in declaration order, `orders[j]` how
+    /// many times it is differentiated in argument j (all zero: the value itself), `args` the
+    /// argument expressions, one per declared argument; `name` the declared name, for printing.
+    /// Opaque to the engine except for the chain rule; emitted as
+    /// `::ep_core::ExternalFunctions::external(self, function, &orders, &args)`.
+    External {
+        function: u32,
+        name: String,
+        orders: Vec<u8>,
+        args: Vec<Expr>,
+    },
 }
 
 /// An error of the symbolic engine (division by an exact zero, exponent overflow, ...).

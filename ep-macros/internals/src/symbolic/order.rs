@@ -74,7 +74,7 @@ impl PartialOrd for BaseKey {
 fn base_key(pool: &Pool, b: Expr) -> BaseKey {
     let class = match pool.node(b) {
         Node::Sym(_) => 0,
-        Node::Func(..) => 1,
+        Node::Func(..) | Node::External { .. } => 1,
         Node::Add(_) => 2,
         _ => 3,
     };
@@ -95,6 +95,22 @@ fn sort_text(pool: &Pool, e: Expr, out: &mut String) {
             out.push_str(f.name());
             out.push('(');
             sort_text(pool, *a, out);
+            out.push(')');
+        }
+        Node::External {
+            name, orders, args, ..
+        } => {
+            out.push_str(name);
+            for o in orders {
+                out.push_str(&format!("_{o}"));
+            }
+            out.push('(');
+            for (i, &a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                sort_text(pool, a, out);
+            }
             out.push(')');
         }
         Node::Mul(fs) => {

@@ -169,6 +169,21 @@ impl Pool {
                     flags: (i.flags & (INHERIT | F_EXPANDED)) | F_FUNC,
                 }
             }
+            Node::External { args, .. } => {
+                let mut flags = F_EXPANDED | F_FUNC;
+                for &a in args {
+                    let f = self.flags(a);
+                    flags |= f & INHERIT;
+                    if f & F_EXPANDED == 0 {
+                        flags &= !F_EXPANDED;
+                    }
+                }
+                let ids: Vec<u32> = args.iter().map(|&a| self.info(a).syms).collect();
+                Info {
+                    syms: self.union_sets(&ids),
+                    flags,
+                }
+            }
         }
     }
 
@@ -312,6 +327,7 @@ impl Pool {
                 }
                 Node::Mul(fs) => stack.extend(fs.iter().map(|f| f.0)),
                 Node::Func(_, a) => stack.push(*a),
+                Node::External { args, .. } => stack.extend(args.iter().copied()),
             }
         }
         None
@@ -426,7 +442,7 @@ impl Pool {
                 }
                 ok.then_some(s)
             }
-            Node::Func(..) => None,
+            Node::Func(..) | Node::External { .. } => None,
         };
         memo.insert(e, d);
         d

@@ -115,12 +115,43 @@ fn u_base(pool: &Pool, b: Expr, sym: &dyn Fn(&str) -> String, out: &mut String) 
             u_expr(pool, *a, sym, out);
             out.push(')');
         }
+        Node::External {
+            name, orders, args, ..
+        } => {
+            // `∂₁∂₃²bx(a, b, c)`: ∂ⱼ differentiates in argument j (from 1).
+            for (j, &o) in orders.iter().enumerate() {
+                if o > 0 {
+                    out.push('∂');
+                    out.push_str(&subscript(j + 1));
+                    if o > 1 {
+                        out.push_str(&superscript(i32::from(o)));
+                    }
+                }
+            }
+            out.push_str(name);
+            out.push('(');
+            for (i, &a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                u_expr(pool, a, sym, out);
+            }
+            out.push(')');
+        }
         _ => {
             out.push('(');
             u_expr(pool, b, sym, out);
             out.push(')');
         }
     }
+}
+
+/// `j` in subscript digits (argument numbers of a partial derivative).
+fn subscript(j: usize) -> String {
+    j.to_string()
+        .chars()
+        .map(|c| char::from_u32(0x2080 + c.to_digit(10).unwrap_or(0)).unwrap_or('₀'))
+        .collect()
 }
 
 fn superscript(k: i32) -> String {
@@ -290,6 +321,25 @@ fn l_power(pool: &Pool, b: Expr, k: u32, sym: &dyn Fn(&str) -> String) -> String
                 Func::Sqrt if k == 1 => format!("\\sqrt{{{arg}}}"),
                 Func::Exp => format!("\\left(e^{{{arg}}}\\right)^{{{k}}}"),
                 Func::Sqrt => format!("\\left(\\sqrt{{{arg}}}\\right)^{{{k}}}"),
+            }
+        }
+        Node::External {
+            name, orders, args, ..
+        } => {
+            let mut d = String::new();
+            for (j, &o) in orders.iter().enumerate() {
+                match o {
+                    0 => {}
+                    1 => d.push_str(&format!("\\partial_{{{}}}", j + 1)),
+                    _ => d.push_str(&format!("\\partial_{{{}}}^{{{o}}}", j + 1)),
+                }
+            }
+            let args: Vec<String> = args.iter().map(|&a| latex(pool, a, sym)).collect();
+            let call = format!("{d}\\mathrm{{{name}}}\\left({}\\right)", args.join(", "));
+            if k == 1 {
+                call
+            } else {
+                format!("\\left({call}\\right)^{{{k}}}")
             }
         }
         _ => pow(format!("\\left({}\\right)", latex(pool, b, sym))),

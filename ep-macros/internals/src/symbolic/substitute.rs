@@ -70,6 +70,18 @@ impl Pool {
                 let s = self.subst_rec(a, map, mask, memo);
                 self.func(f, s)
             }
+            Node::External {
+                function,
+                name,
+                orders,
+                args,
+            } => {
+                let args: Vec<Expr> = args
+                    .into_iter()
+                    .map(|a| self.subst_rec(a, map, mask, memo))
+                    .collect();
+                self.external(function, &name, orders, args)
+            }
         };
         memo.insert(e, r);
         r

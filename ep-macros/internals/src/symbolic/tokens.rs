@@ -22,7 +22,7 @@ use quote::quote;
 
 use super::cse::build;
 use super::cse::ir::{Ir, Program};
-use super::node::Expr;
+use super::node::{Expr, Node};
 use super::pool::Pool;
 use crate::rational::Rational;
 
@@ -186,6 +186,24 @@ impl Emitter<'_> {
                 let recv = self.atom(*a);
                 let m = Ident::new(f.name(), Span::call_site());
                 (quote!(#recv.#m()), Prec::Atom)
+            }
+            Ir::External(e, args) => {
+                let orders = match self.pool.node(*e) {
+                    Node::External {
+                        function, orders, ..
+                    } => Some((*function as usize, orders.clone())),
+                    _ => None,
+                };
+                let Some((function, orders)) = orders else {
+                    return (quote!(::core::f64::NAN), Prec::Atom);
+                };
+                let args = args.iter().map(|&a| self.operand(a).0);
+                (
+                    quote!(::ep_core::ExternalFunctions::external(
+                        self, #function, &[#(#orders),*], &[#(#args),*]
+                    )),
+                    Prec::Atom,
+                )
             }
         }
     }

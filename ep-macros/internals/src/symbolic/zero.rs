@@ -26,6 +26,15 @@
 //!    answer is `NonZero` (nothing could be proved). This test can in principle accept an
 //!    expression that is nonzero but below 10⁻¹⁰ of its own scale at all sampled points.
 //!
+//! **External functions** (`external(..)`): each distinct call node (function, derivative
+//! orders, arguments) is given an independent random value, as if it were a symbol of its own.
+//! That is sound for "zero": an expression that vanishes for independent values of its calls
+//! vanishes for every choice of the functions. It is not complete (an identity that needs a
+//! relation between calls, such as the symmetry of mixed partials written in two orders, which
+//! the node's multi-index already identifies, or `f(x) - f(y)` with `x = y` only after
+//! simplification, is not found), and a `NonZero` verdict then means "not provably zero for
+//! every function". Calls count as functions for method 1, so method 3 decides.
+//!
 //! All random points are derived deterministically from the symbols' *names* and the trial
 //! number (SplitMix64), so the verdict (and the macro's output) is reproducible and does not
 //! depend on the order in which the pool's nodes were created.
@@ -139,7 +148,7 @@ impl Pool {
             let mut passed = false;
             for attempt in 0..ATTEMPTS {
                 let env = |s: Expr| {
-                    draw(self.symbol_name(s).unwrap_or(""), 0x6d6f64, trial, attempt) % MOD_PRIME
+                    draw(&self.atom_key(s), 0x6d6f64, trial, attempt) % MOD_PRIME
                 };
                 match self.eval_mod(x, &env) {
                     None => continue,
@@ -163,7 +172,7 @@ impl Pool {
             for attempt in 0..ATTEMPTS {
                 let signed = attempt < ATTEMPTS / 2;
                 let env = |s: Expr| {
-                    let r = draw(self.symbol_name(s).unwrap_or(""), 0x666c74, trial, attempt);
+                    let r = draw(&self.atom_key(s), 0x666c74, trial, attempt);
                     let u = (r >> 11) as f64 / (1u64 << 53) as f64;
                     let mag = 0.5 + 1.5 * u;
                     if signed && r & 1 == 1 {
@@ -236,6 +245,8 @@ impl Pool {
                 }
                 Some((n, d))
             }
+            // An independent atom, like a symbol (the callers' environments treat it so).
+            Node::External { .. } => Some((1, 0)),
             Node::Func(..) => None,
         })();
         memo.insert(e, r);

@@ -68,6 +68,11 @@ impl Builder<'_> {
                 let x = self.import(a);
                 self.mk(Ir::Func(f, x))
             }
+            Node::External { args, .. } => {
+                let args = args.clone();
+                let ops: Vec<u32> = args.iter().map(|&a| self.import(a)).collect();
+                self.mk(Ir::External(e, ops))
+            }
         };
         self.memo.insert(e, i);
         i

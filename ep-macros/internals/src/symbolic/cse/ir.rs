@@ -19,6 +19,8 @@ pub(in crate::symbolic) enum Ir {
     /// `1/x`.
     Recip(u32),
     Func(Func, u32),
+    /// An external call: the call node (function, name, orders) and its argument operands.
+    External(Expr, Vec<u32>),
 }
 
 impl Ir {
@@ -28,6 +30,7 @@ impl Ir {
             Ir::Add(_, ts) => ts.iter().map(|t| t.1).collect(),
             Ir::Mul(ops) => ops.clone(),
             Ir::Pow(b, _) | Ir::Recip(b) | Ir::Func(_, b) => vec![*b],
+            Ir::External(_, args) => args.clone(),
         }
     }
 
@@ -74,6 +77,7 @@ impl Program {
                 },
                 Ir::Recip(b) => 1.0 / v[*b as usize],
                 Ir::Func(f, b) => f.apply(v[*b as usize]),
+                Ir::External(e, _) => env(*e),
             };
         }
         self.output_nodes.iter().map(|&o| v[o as usize]).collect()

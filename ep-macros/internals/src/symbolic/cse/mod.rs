@@ -64,6 +64,8 @@ pub fn cse(pool: &mut Pool, outputs: &[Expr]) -> Program {
             Ir::Pow(b, k) => pool.product_pow(Rational::ONE, &[(value[*b as usize], *k as i32)]),
             Ir::Recip(b) => pool.product_pow(Rational::ONE, &[(value[*b as usize], -1)]),
             Ir::Func(f, b) => pool.func(*f, value[*b as usize]),
+            // Its arguments are canonical nodes, rebuilt unchanged: the call itself.
+            Ir::External(e, _) => *e,
         };
         value.push(v);
     }

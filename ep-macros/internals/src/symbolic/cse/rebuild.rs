@@ -84,6 +84,10 @@ pub(super) fn rebuild(old: &[Ir], roots: &[u32]) -> (Vec<Ir>, Vec<u32>) {
                     let x = self.visit(b);
                     self.put(Ir::Func(f, x))
                 }
+                Ir::External(e, args) => {
+                    let ops: Vec<u32> = args.into_iter().map(|a| self.visit(a)).collect();
+                    self.put(Ir::External(e, ops))
+                }
             };
             self.memo[i as usize] = Some(n);
             n
