@@ -20,9 +20,23 @@ pub fn module(decl: &SystemDecl, big_n: usize) -> TokenStream {
         Span::call_site(),
     );
     let fields = &decl.fields;
+    // With `external(..)` the functions may depend on the fields in ways the derivation cannot
+    // see (their values come from the struct at run time), so the parameter Jacobian holds
+    // only the explicit dependence and is not compared with differences of the rhs.
     let bl = proc_macro2::Literal::usize_unsuffixed(big_n);
     let pl = proc_macro2::Literal::usize_unsuffixed(fields.len());
     let message = format!("self-test of the code #[euler_poincare] generated for `{name}` failed");
+    let param_check = if decl.externals.is_empty() {
+        quote! {
+            if let ::core::result::Result::Err(why) =
+                ::ep_core::self_test::check_param_jacobian::<#name, #bl, #pl>(&mut system, 0x00c0_ffee, 4)
+            {
+                ::core::panic!("{}: {}", #message, why);
+            }
+        }
+    } else {
+        TokenStream::new()
+    };
     quote! {
         #[cfg(test)]
         #[allow(non_snake_case, unused_mut, unused_variables)]
@@ -43,11 +57,7 @@ pub fn module(decl: &SystemDecl, big_n: usize) -> TokenStream {
                 {
                     ::core::panic!("{}: {}", #message, why);
                 }
-                if let ::core::result::Result::Err(why) =
-                    ::ep_core::self_test::check_param_jacobian::<#name, #bl, #pl>(&mut system, 0x00c0_ffee, 4)
-                {
-                    ::core::panic!("{}: {}", #message, why);
-                }
+                #param_check
             }
         }
     }
