@@ -9,6 +9,10 @@
 //! and the invariants the values; a force term needs the values in the right-hand side and first
 //! partials in the Jacobian. An implementation should therefore supply derivatives up to order 2
 //! (total), and be C² where the Jacobian of a Lagrangian term is used.
+//!
+//! The derivation cannot see how the functions depend on the struct's `f64` fields, so the
+//! generated `ParamJacobian` holds only the explicit dependence on them (the generated
+//! self-tests do not compare it with differences of the rhs when there are external functions).
 
 /// Values and partial derivatives of the functions declared in `external(..)`, implemented by
 /// the struct of a declaration that has some.

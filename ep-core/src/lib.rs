@@ -26,6 +26,11 @@
 //!     momentum = [..],                  // mu, basis order
 //!     advected(NAME = [..], rep = vector | adjoint),            // zero or more
 //!     advected(NAME = [..], rep(e1 = [[..], ..], e2 = [[..], ..])),
+//!     group = [..],                     // g's entries in a built-in's defining matrices,
+//!                                       // row by row (an affine g without its last row)
+//!     group(names = [..], rep(e1 = [[..], ..], ..)),  // a declared algebra: g in the matrices
+//!                                       // of a faithful representation, one per basis element
+//!     external(NAME(ARG, ..), ..),      // functions known at run time, called NAME(EXPR, ..)
 //!     lagrangian = EXPR,                // over velocities, advected components, f64 fields
 //!     force = [EXPR, ..],               // one per momentum, body frame; over velocities,
 //!                                       // momenta, advected components, fields
@@ -44,6 +49,18 @@
 //! polynomials, randomized evaluation modulo 2^61 - 1 for rational functions — an identity is
 //! never rejected, a non-identity accepted with probability at most `(d/p)^4` —, randomized
 //! floating point with `sin`, `cos`, `exp`, `ln`, `sqrt`).
+//!
+//! `group(names = [..], rep(..))` gives a declared algebra the matrices g is written in; they
+//! are checked to be a representation (brackets to commutators) and faithful (linearly
+//! independent), and the names must be g's entries row by row (the top rows only when every
+//! matrix's last row is zero: an affine group such as `[[s, t], [0, 1]]` for aff(1)).
+//! `external(bx(x, y, z), ..)` declares functions whose values and partial derivatives the
+//! struct supplies at run time through [`ExternalFunctions`] (a field map:
+//! `ep_systems::field_map`); they may be called in the Lagrangian (with arguments free of
+//! velocities), the forces and the invariants, the derivation differentiates them by the chain
+//! rule, and invariant proofs treat each distinct partial-derivative call as an independent
+//! symbol (a proof then holds for every choice of the functions). Such a struct may have fields
+//! of other types (the data); they are not parameters.
 //!
 //! ## What is generated
 //!

@@ -10,6 +10,7 @@ mod tree;
 mod calculus;
 mod canonical;
 mod cse_emit;
+mod external;
 mod printing;
 mod zero;
 
