@@ -208,9 +208,15 @@ mod tests {
 
     #[test]
     fn quadratics_per_axis_are_reproduced_with_their_derivatives() {
-        let map = FieldMap::<1>::sample([-1.0, -0.5, 0.0], [0.3, 0.2, 0.25], [7, 8, 6], field).unwrap();
+        let map =
+            FieldMap::<1>::sample([-1.0, -0.5, 0.0], [0.3, 0.2, 0.25], [7, 8, 6], field).unwrap();
         // Points inside, near and on the edges.
-        for p in [[0.1, 0.3, 0.7], [-1.0, -0.5, 0.0], [0.79, 0.9, 1.25], [-0.95, 0.55, 0.01]] {
+        for p in [
+            [0.1, 0.3, 0.7],
+            [-1.0, -0.5, 0.0],
+            [0.79, 0.9, 1.25],
+            [-0.95, 0.55, 0.01],
+        ] {
             let [x, y, z] = p;
             let exact = [
                 ([0, 0, 0], field(p)[0]),
@@ -225,7 +231,10 @@ mod tests {
             ];
             for (orders, value) in exact {
                 let got = map.partial(0, orders, p);
-                assert!((got - value).abs() < 1e-12, "{orders:?} at {p:?}: {got} vs {value}");
+                assert!(
+                    (got - value).abs() < 1e-12,
+                    "{orders:?} at {p:?}: {got} vs {value}"
+                );
             }
         }
     }

@@ -139,7 +139,11 @@ fn grid_field_trajectory_equals_the_analytic_one() {
     assert!(reach < 3.0, "the trajectory left the grid");
     assert!(worst < 1e-10, "trajectories differ by {worst:e}");
     let (e0, e1) = (grid.energy(&x0), grid.energy(b.last()));
-    assert!((e1 - e0).abs() < 1e-9 * e0.abs().max(1.0), "energy drift {}", e1 - e0);
+    assert!(
+        (e1 - e0).abs() < 1e-9 * e0.abs().max(1.0),
+        "energy drift {}",
+        e1 - e0
+    );
 }
 
 /// The exact Jacobian against central differences of the rhs, for a field that is not
@@ -147,7 +151,11 @@ fn grid_field_trajectory_equals_the_analytic_one() {
 #[test]
 fn exact_jacobian_matches_central_differences() {
     let field = FieldMap::<3>::sample([-1.5; 3], [0.25; 3], [13; 3], |[x, y, z]| {
-        [(x * y).sin() + z, (2.0 * z).cos() * x, (x + y * y).exp() * 0.1]
+        [
+            (x * y).sin() + z,
+            (2.0 * z).cos() * x,
+            (x + y * y).exp() * 0.1,
+        ]
     })
     .unwrap();
     let (_, mut grid) = pair();
@@ -164,7 +172,10 @@ fn exact_jacobian_matches_central_differences() {
             down[l] -= h;
             let fd = (grid.rhs(&up) - grid.rhs(&down)) / (2.0 * h);
             let err = (j.column(l) - fd).amax();
-            assert!(err < 1e-6, "sample {sample}, column {l}: Jacobian differs by {err:e}");
+            assert!(
+                err < 1e-6,
+                "sample {sample}, column {l}: Jacobian differs by {err:e}"
+            );
         }
     }
 }

@@ -4,7 +4,8 @@
 //! `Pi · Gamma`, `|Gamma|^2` and the energy written with `f` are conserved for every `f`; here
 //! they are checked along a Gauss6 run with a concrete `f` supplied with its exact derivatives,
 //! and the rhs against the equations written by hand: `dPi/dt = Pi × Omega + grad f × Gamma` (the heavy top's `m g Gamma × chi` for `f = -m g chi · Gamma`),
-//! `dGamma/dt = Gamma × Omega`.
+//! `dGamma/dt = Gamma × Omega`. Last, an external function in a force, against the torque
+//! written by hand.
 
 use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::prelude::*;
@@ -95,4 +96,59 @@ fn proved_invariants_hold_along_a_run() {
     }
     // `total` is the energy <mu, xi> - L.
     assert!((c0[2] - top.energy(&x0)).abs() < 1e-14);
+}
+
+/// An external function in a force: a torque `c(Gamma)` about body axis 1, with `c` supplied
+/// at run time; the rhs adds it to the free top's `Pi × Omega`, and the power is `c w1`.
+#[euler_poincare(
+    algebra = so3,
+    velocity = [w1, w2, w3],
+    momentum = [p1, p2, p3],
+    advected(gamma = [g1, g2, g3], rep = vector),
+    external(c(x, y, z)),
+    lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3),
+    force = [c(g1, g2, g3), 0, 0],
+)]
+struct TopWithRunTimeTorque {
+    i1: f64,
+    i2: f64,
+    i3: f64,
+}
+
+/// `c(x, y, z) = x + y z`.
+impl ExternalFunctions for TopWithRunTimeTorque {
+    fn external(&self, _function: usize, orders: &[u8], args: &[f64]) -> f64 {
+        match (orders[0], orders[1], orders[2]) {
+            (0, 0, 0) => args[0] + args[1] * args[2],
+            (1, 0, 0) | (0, 1, 1) => 1.0,
+            (0, 1, 0) => args[2],
+            (0, 0, 1) => args[1],
+            _ => 0.0,
+        }
+    }
+}
+
+#[test]
+fn external_torque_enters_the_momentum_equation() {
+    let top = TopWithRunTimeTorque {
+        i1: 1.0,
+        i2: 1.6,
+        i3: 2.4,
+    };
+    let mut rng = SplitMix::new(9);
+    for sample in 0..20 {
+        let x = SVector::<f64, 6>::from_fn(|_, _| rng.uniform(-1.5, 1.5));
+        let pi = Vector3::new(x[0], x[1], x[2]);
+        let omega = Vector3::new(pi.x / top.i1, pi.y / top.i2, pi.z / top.i3);
+        let torque = x[3] + x[4] * x[5];
+        let dpi = pi.cross(&omega) + Vector3::new(torque, 0.0, 0.0);
+        let f = top.rhs(&x);
+        let err = (Vector3::new(f[0], f[1], f[2]) - dpi).amax();
+        assert!(err < 1e-13, "sample {sample}: rhs differs by {err:e}");
+        let power = top.power(&x) - torque * omega.x;
+        assert!(
+            power.abs() < 1e-13,
+            "sample {sample}: power differs by {power:e}"
+        );
+    }
 }

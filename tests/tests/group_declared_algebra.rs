@@ -96,7 +96,10 @@ fn declared_so3_top_equals_the_built_in_one_pointwise() {
         assert!(dj < 1e-13, "sample {sample}: Jacobian differs by {dj:e}");
         assert!(de < 1e-13, "sample {sample}: energy differs by {de:e}");
         let dc = (declared.conserved(&x)[0] - builtin.conserved(&x)[0]).abs();
-        assert!(dc < 1e-13, "sample {sample}: vertical spin differs by {dc:e}");
+        assert!(
+            dc < 1e-13,
+            "sample {sample}: vertical spin differs by {dc:e}"
+        );
     }
 }
 
@@ -162,7 +165,10 @@ fn affine_line_rhs_equals_the_hand_derived_equations() {
     }
     let info = sys.system_info().unwrap();
     assert_eq!(info.group_dim, 2);
-    assert_eq!(info.matrices, &[&[1.0, 0.0, 0.0, 0.0][..], &[0.0, 1.0, 0.0, 0.0][..]]);
+    assert_eq!(
+        info.matrices,
+        &[&[1.0, 0.0, 0.0, 0.0][..], &[0.0, 1.0, 0.0, 0.0][..]]
+    );
 }
 
 #[test]

@@ -245,11 +245,10 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                 .map(|l| raw.momentum = Some(l)),
                 "advected" => parse_with(rest, |input| parse_advected(&key, input))
                     .map(|a| raw.advected.push(a)),
-                "group" => parse_with(rest, |input| parse_group(&key, input))
-                    .map(|(l, rep)| {
-                        raw.group = Some(l);
-                        raw.group_rep = rep;
-                    }),
+                "group" => parse_with(rest, |input| parse_group(&key, input)).map(|(l, rep)| {
+                    raw.group = Some(l);
+                    raw.group_rep = rep;
+                }),
                 "external" => parse_with(rest, |input| {
                     let content = paren_body(&key, input, "external(NAME(ARG, ..), ..)")?;
                     parse_externals(&content)
@@ -1091,6 +1090,22 @@ mod tests {
             (
                 quote! { algebra = so3,, velocity = [w], momentum = [p], lagrangian = w },
                 "unexpected `,`",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, group(names = [a]) },
+                "needs both the entry names and the representation",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, group(nmes = [a]) },
+                "did you mean `names`",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, external(f) },
+                "expected the argument names of `f`",
+            ),
+            (
+                quote! { algebra = so3, velocity = [w], momentum = [p], lagrangian = w, external(f()) },
+                "needs at least one argument",
             ),
             (
                 quote! { algebra = so3 so3, velocity = [w], momentum = [p], lagrangian = w },

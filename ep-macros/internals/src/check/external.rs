@@ -20,7 +20,10 @@ pub fn build(cx: &Ctxt, names: &mut Names, raw: Vec<RawExternal>) -> Vec<Externa
             if !seen.insert(a.to_string()) {
                 cx.error_at(
                     a.span(),
-                    format!("`{a}` is already an argument of `{}`; name each argument once", f.name),
+                    format!(
+                        "`{a}` is already an argument of `{}`; name each argument once",
+                        f.name
+                    ),
                 );
             }
         }

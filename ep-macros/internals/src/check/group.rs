@@ -18,12 +18,7 @@ fn is_affine(generators: &[Matrix]) -> bool {
 }
 
 /// Check `group = [..]` against the algebra; `None` after reporting at the user's tokens.
-pub fn build(
-    cx: &Ctxt,
-    raw: &NameList,
-    rep: Option<&RawGroupRep>,
-    built: &Built,
-) -> Option<Group> {
+pub fn build(cx: &Ctxt, raw: &NameList, rep: Option<&RawGroupRep>, built: &Built) -> Option<Group> {
     let alg = &built.algebra;
     let generators = match (&alg.matrices, rep) {
         (Some(defining), None) => defining.clone(),

@@ -72,7 +72,10 @@ pub fn lower(pool: &mut Pool, syms: &Symbols, ast: &Ast) -> syn::Result<Expr> {
             },
             Step::External(call) => {
                 let args = values.split_off(values.len() - call.arity);
-                let name = syms.externals.get(call.function).map_or("external", String::as_str);
+                let name = syms
+                    .externals
+                    .get(call.function)
+                    .map_or("external", String::as_str);
                 let orders = vec![0; call.arity];
                 values.push(pool.external(call.function as u32, name, orders, args));
             }

@@ -24,7 +24,13 @@ use crate::rational::Rational;
 
 impl Pool {
     /// The call `∂^orders f(args)` of external function number `function`, called `name`.
-    pub fn external(&mut self, function: u32, name: &str, orders: Vec<u8>, args: Vec<Expr>) -> Expr {
+    pub fn external(
+        &mut self,
+        function: u32,
+        name: &str,
+        orders: Vec<u8>,
+        args: Vec<Expr>,
+    ) -> Expr {
         self.intern(
             Node::External {
                 function,

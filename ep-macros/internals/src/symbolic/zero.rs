@@ -147,9 +147,7 @@ impl Pool {
         for trial in 0..MOD_TRIALS {
             let mut passed = false;
             for attempt in 0..ATTEMPTS {
-                let env = |s: Expr| {
-                    draw(&self.atom_key(s), 0x6d6f64, trial, attempt) % MOD_PRIME
-                };
+                let env = |s: Expr| draw(&self.atom_key(s), 0x6d6f64, trial, attempt) % MOD_PRIME;
                 match self.eval_mod(x, &env) {
                     None => continue,
                     Some(0) => {
