@@ -129,11 +129,17 @@ pub fn prove_all(
                 } else {
                     ""
                 };
+                let external_note = if decl.externals.is_empty() {
+                    ""
+                } else {
+                    " for every choice of the external functions (each partial-derivative call \
+                     counts as an independent quantity)"
+                };
                 return Err(syn::Error::new(
                     inv.name.span(),
                     format!(
                         "the declared invariant `{}` is not conserved by the derived equations: \
-                         along {along} d/dt {} = {}, which is not identically zero{group_note}",
+                         along {along} d/dt {} = {}, which is not identically zero{external_note}{group_note}",
                         inv.name, inv.name, shown
                     ),
                 ));
