@@ -179,3 +179,21 @@ fn exact_jacobian_matches_central_differences() {
         }
     }
 }
+
+/// The printed equations show the field's partial derivatives as calls of the declared names.
+#[test]
+fn printed_equations_show_the_partial_derivatives() {
+    let (_, grid) = pair();
+    let latex = grid.equations_latex();
+    // The force on the dipole, R^T grad((R d) · B), differentiates each component once.
+    for call in [
+        "\\partial_{1}\\mathrm{by}\\left(x_{1}, x_{2}, x_{3}\\right)",
+        "\\partial_{3}\\mathrm{bz}",
+    ] {
+        assert!(latex.contains(call), "{call} missing in {latex}");
+    }
+    assert!(
+        !latex.contains("\\partial_{1}^{2}"),
+        "no second partials in the equations"
+    );
+}
