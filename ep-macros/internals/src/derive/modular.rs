@@ -147,36 +147,37 @@ pub fn solve_f64(mut m: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     Some(x)
 }
 
-/// A random residue for every free symbol of `exprs`, assigned in the symbols' canonical order.
+/// A random residue for every atom of `exprs` (free symbol or external call), assigned in the
+/// atoms' canonical order.
 pub fn random_point_mod(
     pool: &crate::symbolic::Pool,
     exprs: &[crate::symbolic::Expr],
     rng: &mut Residues,
 ) -> std::collections::BTreeMap<crate::symbolic::Expr, u64> {
-    free_symbols(pool, exprs)
+    atoms(pool, exprs)
         .into_iter()
         .map(|s| (s, rng.residue()))
         .collect()
 }
 
-/// A random value in `[0.5, 1.5)` for every free symbol of `exprs` (positive, so `sqrt` and
-/// `ln` of simple arguments stay real).
+/// A random value in `[0.5, 1.5)` for every atom of `exprs` (free symbol or external call;
+/// positive, so `sqrt` and `ln` of simple arguments stay real).
 pub fn random_point_f64(
     pool: &crate::symbolic::Pool,
     exprs: &[crate::symbolic::Expr],
     rng: &mut Residues,
 ) -> std::collections::BTreeMap<crate::symbolic::Expr, f64> {
-    free_symbols(pool, exprs)
+    atoms(pool, exprs)
         .into_iter()
         .map(|s| (s, rng.uniform(0.5, 1.5)))
         .collect()
 }
 
-fn free_symbols(
+/// The free symbols and external calls: the evaluators ask their environment for both.
+fn atoms(
     pool: &crate::symbolic::Pool,
     exprs: &[crate::symbolic::Expr],
 ) -> std::collections::BTreeSet<crate::symbolic::Expr> {
-    // External calls are atoms too: the evaluators ask for their values as for symbols.
     pool.atoms(exprs)
 }
 
