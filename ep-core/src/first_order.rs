@@ -143,6 +143,14 @@ pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usi
 /// `da/dt = -xi(a).a`, `dg/dt = g hat(xi(a))` with `hat(xi) = sum_i xi^i E_i` from the built-in
 /// algebra's defining matrices.
 ///
+/// A system whose Lagrangian depends on g (`group = [..]`, [`SystemInfo::group`] not empty)
+/// already carries the named group entries in its configuration `a` (advected components, then
+/// the group entries in the listed order: the pinned state layout, whose momenta block is empty
+/// on the first-order path), with `g rho(xi)` in its advection and the torque in its
+/// constraint; its flow takes `G = 0`, `N = A`, so the state is exactly that configuration.
+/// Gauss–Legendre methods keep g on the group to round-off (`g^T eta g` is a quadratic first
+/// integral of `dg/dt = g rho(xi)`); explicit methods drift off it at their truncation error.
+///
 /// A state where the gauge degenerates makes the derivative NaN, which the integrators report as
 /// [`Error::NonFiniteState`]; check the initial state with [`FirstOrderFlow::velocity`].
 pub struct FirstOrderFlow<
@@ -163,18 +171,40 @@ where
     S: FirstOrder<A, D> + ?Sized,
 {
     /// The flow of `system`; `Err` if the sizes do not match its algebra (`G` must be its
-    /// defining matrices' size and `N = A + G*G`).
+    /// defining matrices' size and `N = A + G*G`; for a system whose Lagrangian depends on g,
+    /// which carries g in its configuration, `G = 0` and `N = A`).
     pub fn new(system: &'a S) -> Result<Self, Error> {
         let info = system.info();
-        if info.group_dim != G || info.matrices.len() != D {
+        if info.matrices.len() != D {
+            return Err(Error::invalid(
+                "algebra dimension",
+                D,
+                format!(
+                    "the algebra `{}` has {} defining matrices",
+                    info.algebra,
+                    info.matrices.len()
+                ),
+            ));
+        }
+        if !info.group.is_empty() && G != 0 {
             return Err(Error::invalid(
                 "group dimension",
                 G,
                 format!(
-                    "the algebra `{}` has {} defining matrices of size {}",
-                    info.algebra,
-                    info.matrices.len(),
-                    info.group_dim
+                    "`{}` depends on g and carries its {} group entries in the configuration \
+                     (`a`): use G = 0 and N = A",
+                    info.name,
+                    info.group.len()
+                ),
+            ));
+        }
+        if info.group.is_empty() && info.group_dim != G {
+            return Err(Error::invalid(
+                "group dimension",
+                G,
+                format!(
+                    "the algebra `{}` has defining matrices of size {}",
+                    info.algebra, info.group_dim
                 ),
             ));
         }
@@ -185,7 +215,14 @@ where
                 format!("must be A + G*G = {}", A + G * G),
             ));
         }
-        let basis = std::array::from_fn(|i| SMatrix::<f64, G, G>::from_row_slice(info.matrices[i]));
+        // With G = 0 (g in the configuration) the flow multiplies no matrices.
+        let basis = std::array::from_fn(|i| {
+            if G == 0 {
+                SMatrix::<f64, G, G>::zeros()
+            } else {
+                SMatrix::<f64, G, G>::from_row_slice(info.matrices[i])
+            }
+        });
         Ok(FirstOrderFlow { system, basis })
     }
 

@@ -19,6 +19,19 @@
 //! the advection in `a` and in xi: with those, `ep_core` gets `dxi/da` from
 //! `K dxi/da_l = -∂R/∂a_l` (implicit-function theorem, gauge components held fixed) without
 //! differencing anything.
+//!
+//! # Explicit group dependence
+//!
+//! With `group = [..]` the Lagrangian `l(xi, a, g)` also depends on the group element, and the
+//! residual gains the seed's torque `<T_e^*L_g(dl/dg), e_j>` (from [`super::group`], already in
+//! the Lie–Poisson right-hand side) while `d/dt mu(a, g)` gains `Dmu_g (g rho(xi))`. The group
+//! entries are treated exactly like advected coordinates whose "advection" is `g rho(xi)`, linear
+//! in xi: `a` above stands for the configuration `(advected components, then group entries)`,
+//! `K(a, g) xi = b(a, g)` stays affine in xi (`dl/dg` is affine in xi because `l` is), and the
+//! implicit-function Jacobian applies unchanged. The compile-time rank test then evaluates K at
+//! random g that need not lie on the group; K's rank can only drop on a subvariety, so an
+//! off-group point never makes a good gauge look bad, and the run-time solve checks the state
+//! actually reached.
 
 use super::modular::{self, Residues};
 use super::symbols::Symbols;
@@ -28,17 +41,18 @@ use std::collections::BTreeMap;
 
 /// The first-order system: everything the emitter needs.
 pub struct FirstOrderForms {
-    /// `mu_i(a)`.
+    /// `mu_i(a)`. Here and below `a` is the configuration: the advected components, then the
+    /// group entries (with `group = [..]`).
     pub momentum: Vec<Expr>,
     /// `K(a)`, row-major `n × n`.
     pub constraint: Vec<Vec<Expr>>,
     /// `b(a)`.
     pub offset: Vec<Expr>,
-    /// `-xi.a`, linear in the velocity symbols.
+    /// `-xi.a` and then `g rho(xi)`, linear in the velocity symbols.
     pub advection: Vec<Expr>,
     /// The kernel dimension of `K` at a generic point (mod-p rank).
     pub generic_kernel: usize,
-    /// `∂R/∂a` at fixed xi, row-major `n × m` (m advected components), with
+    /// `∂R/∂a` at fixed xi, row-major `n × m` (m configuration components), with
     /// `R(xi, a) = K(a) xi - b(a)`: by the implicit-function theorem the velocity's derivative
     /// solves `K dxi/da_l = -∂R/∂a_l` (gauge components held fixed), which is what the exact
     /// Jacobian of the flow needs.
@@ -74,6 +88,8 @@ pub fn first_order(
             ),
         ));
     }
+    // The configuration's rates: `-xi.a` for the advected components, `g rho(xi)` for the group.
+    let configuration = syms.configuration();
     let advection: Vec<Expr> = rhs[n..].to_vec();
     // mu -> mu(a) in ad*_xi mu + dl/da ◇ a
     let to_a: BTreeMap<Expr, Expr> = syms
@@ -86,12 +102,11 @@ pub fn first_order(
         .iter()
         .map(|&f| pool.substitute(f, &to_a))
         .collect();
-    // d/dt mu(a) = Dmu(a) (-xi.a)
+    // d/dt mu(a, g) = Dmu_a (-xi.a) + Dmu_g (g rho(xi))
     let dmu_dt: Vec<Expr> = momentum
         .iter()
         .map(|&mu| {
-            let terms: Vec<Expr> = syms
-                .advected
+            let terms: Vec<Expr> = configuration
                 .iter()
                 .zip(&advection)
                 .map(|(&a, &da)| {
@@ -159,8 +174,8 @@ pub fn first_order(
             ),
         ));
     }
-    let residual_da = jacobian(pool, &residual, &syms.advected);
-    let advection_da = jacobian(pool, &advection, &syms.advected);
+    let residual_da = jacobian(pool, &residual, &configuration);
+    let advection_da = jacobian(pool, &advection, &configuration);
     let advection_dxi = jacobian(pool, &advection, &syms.velocity);
     Ok(FirstOrderForms {
         momentum: momentum.to_vec(),

@@ -201,13 +201,6 @@ fn derive_first_order(
     decl: &SystemDecl,
     lagrangian: Expr,
 ) -> syn::Result<FirstOrderDerived> {
-    if let Some(entry) = decl.group_names().first() {
-        return Err(syn::Error::new(
-            entry.span(),
-            "`group = [..]` is supported for regular Lagrangians (second order in the velocity) only; \
-             this Lagrangian is linear in the velocity (first order)",
-        ));
-    }
     if !decl.force.is_empty() {
         return Err(syn::Error::new(
             decl.force_span,

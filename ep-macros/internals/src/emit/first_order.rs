@@ -1,7 +1,10 @@
 //! Emission for a first-order Lagrangian: `impl ::ep_core::FirstOrder<A, D>` with the
 //! constraint `K(a) xi = b(a)`, the momentum `mu(a)`, the advection, the gauge, and the partial
 //! derivatives `∂R/∂a`, `∂(-xi.a)/∂a`, `∂(-xi.a)/∂xi` that the flow's exact Jacobian is built
-//! from (one CSE over all three; only nonzero entries are assigned, in index order).
+//! from (one CSE over all three; only nonzero entries are assigned, in index order). With
+//! `group = [..]` the trait's `a` is the configuration (advected components, then the group
+//! entries), whose "advection" includes `g rho(xi)`: the flow then carries g inside `a`
+//! (`ep_core::FirstOrderFlow` with `G = 0`).
 
 use super::body::{f64_lit, ident, lit, straight_line};
 use super::info::{info_tokens, InfoParts};
@@ -17,13 +20,15 @@ pub fn emit(decl: &SystemDecl, mut d: FirstOrderDerived) -> TokenStream {
     let item = &decl.item;
     let name = &decl.name;
     let n = d.syms.velocity.len();
-    let m = d.syms.advected.len();
+    // The trait's `a` is the configuration: advected components, then group entries.
+    let configuration = d.syms.configuration();
+    let m = configuration.len();
     let (nl, ml) = (lit(n), lit(m));
-    let a_src = sources::fields_and(decl, &d.syms, &[("a", &d.syms.advected)]);
+    let a_src = sources::fields_and(decl, &d.syms, &[("a", &configuration)]);
     let axi_src = sources::fields_and(
         decl,
         &d.syms,
-        &[("a", &d.syms.advected), ("xi", &d.syms.velocity)],
+        &[("a", &configuration), ("xi", &d.syms.velocity)],
     );
 
     let mut outputs: Vec<Expr> = d.forms.constraint.iter().flatten().copied().collect();

@@ -171,10 +171,12 @@ fn gauge_text(decl: &SystemDecl, latex: bool) -> String {
         .join(", ")
 }
 
+/// The configuration's names: advected components, then group entries.
 fn advected_names(decl: &SystemDecl) -> Vec<String> {
     decl.advected
         .iter()
         .flat_map(|q| q.components.iter().map(ToString::to_string))
+        .chain(decl.group_names().iter().map(ToString::to_string))
         .collect()
 }
 
@@ -182,8 +184,13 @@ fn advected_names(decl: &SystemDecl) -> Vec<String> {
 /// rows `K(a) xi = b(a)`, the gauge and the advection.
 pub fn first_order_latex(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String {
     let rows = constraint_rows(d);
+    let head = if decl.group.is_some() {
+        r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a + T_e^{*}L_g\,\frac{\partial l}{\partial g} \;\Longleftrightarrow\; K(a, g)\,\xi = b(a, g), \qquad \dot g = g\,\xi"
+    } else {
+        r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a \;\Longleftrightarrow\; K(a)\,\xi = b(a)"
+    };
     let mut lines = vec![
-        r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a \;\Longleftrightarrow\; K(a)\,\xi = b(a)".to_string(),
+        head.to_string(),
         format!("l &= {}", latex(&d.pool, d.lagrangian)),
     ];
     for (i, v) in decl.velocity.iter().enumerate() {
@@ -225,9 +232,18 @@ pub fn first_order_unicode(decl: &SystemDecl, d: &mut FirstOrderDerived) -> Stri
             lines.push(format!("∂l/∂{} = {}", v, unicode(&d.pool, mu)));
         }
     }
+    let (args, torque) = if decl.group.is_some() {
+        ("a, g", " with the torque T_e*L_g(∂l/∂g)")
+    } else {
+        ("a", "")
+    };
+    // The rank test is skipped (usize::MAX) where K is not rational, e.g. with sin/cos.
+    let kernel = match d.forms.generic_kernel {
+        usize::MAX => "generic kernel dimension not computed: K is not rational".to_string(),
+        k => format!("generic kernel dimension {k}"),
+    };
     lines.push(format!(
-        "EP equation as the constraint K(a) ξ = b(a) (generic kernel dimension {}):",
-        d.forms.generic_kernel
+        "EP equation{torque} as the constraint K({args}) ξ = b({args}) ({kernel}):"
     ));
     for r in &rows {
         if !d.pool.is_zero_node(*r) {
