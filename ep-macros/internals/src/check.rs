@@ -45,6 +45,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         momentum: Some(momentum),
         advected,
         group,
+        defines,
         lagrangian: Some(lagrangian),
         force,
         conserved,
@@ -92,6 +93,9 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
     }
     for inv in &conserved {
         names.declare(cx, &inv.name, Kind::Invariant, None);
+    }
+    for define in &defines {
+        names.declare(cx, &define.name, Kind::Define, None);
     }
     let gauge = check_gauge(cx, &names, &velocity.names, gauge);
     let mut built_advected = Vec::new();

@@ -21,6 +21,7 @@
 pub mod builtins;
 pub mod check;
 pub mod ctxt;
+pub mod defines;
 pub mod derive;
 pub mod emit;
 pub mod limits;

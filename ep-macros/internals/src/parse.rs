@@ -22,6 +22,7 @@ pub const KEYS: &[&str] = &[
     "momentum",
     "advected",
     "group",
+    "define",
     "lagrangian",
     "force",
     "conserved",
@@ -45,6 +46,9 @@ pub struct RawAttr {
     pub advected: Vec<RawAdvected>,
     /// `group = [..]`: the group element's entries, row by row.
     pub group: Option<NameList>,
+    /// `define(NAME = EXPR, ..)`: named subexpressions, already substituted into the
+    /// expressions below by the end of [`parse_attr`] ([`crate::defines`]).
+    pub defines: Vec<RawInvariant>,
     /// `lagrangian = EXPR`.
     pub lagrangian: Option<syn::Expr>,
     /// `force = [EXPR, ..]`.
@@ -194,6 +198,7 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
         if name != "advected" && seen.iter().any(|(k, _)| *k == name) {
             let hint = match name.as_str() {
                 "conserved" => "; list all invariants in one `conserved(..)`",
+                "define" => "; list all definitions in one `define(..)`",
                 "gauge" => "; list all gauge conditions in one `gauge(..)`",
                 _ => "",
             };
@@ -242,6 +247,11 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                     parse_invariants(&content)
                 })
                 .map(|c| raw.conserved = c),
+                "define" => parse_with(rest, |input| {
+                    let content = paren_body(&key, input, "define(NAME = EXPR, ..)")?;
+                    parse_invariants(&content)
+                })
+                .map(|d| raw.defines = d),
                 "gauge" => parse_with(rest, |input| {
                     let content = paren_body(&key, input, "gauge(COMPONENT = VALUE, ..)")?;
                     parse_gauge(&content)
@@ -262,6 +272,7 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
             cx.syn_error(e);
         }
     }
+    crate::defines::expand(cx, &mut raw);
     let missing: Vec<&str> = REQUIRED
         .iter()
         .copied()

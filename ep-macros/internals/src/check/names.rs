@@ -27,6 +27,8 @@ pub enum Kind {
     Invariant,
     /// An entry of the group element (`group = [..]`).
     GroupEntry,
+    /// A name given by `define(..)`.
+    Define,
 }
 
 /// The declared names, with what each one is.
@@ -97,6 +99,7 @@ impl Names {
             Kind::Component(q) => format!("a component of the advected quantity `{q}`"),
             Kind::Invariant => "the name of a conserved quantity".to_string(),
             Kind::GroupEntry => "an entry of the group element".to_string(),
+            Kind::Define => "a name given by `define(..)`".to_string(),
         }
     }
 }
