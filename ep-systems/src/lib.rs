@@ -11,6 +11,7 @@ pub mod gravity_gradient;
 pub mod kirchhoff;
 pub mod relativistic;
 pub mod rigid_body;
+pub mod seed_particle;
 pub mod so4;
 pub mod spinning;
 pub mod tops;

@@ -1,0 +1,266 @@
+//! The seed's charged spinning particle in an external field, derived by `#[euler_poincare]`
+//! from the seed's Lagrangian (eq. `L_int` / `Ltilde`) with the explicit group dependence:
+//! first order on `poincare`, `group = [..]` the top four rows of `g = [Lambda z; 0 1]`.
+//!
+//! In body variables (`xi = g^-1 dg/dt = (w, v)`, `zdot = Lambda v`) the seed's Lagrangian is
+//!
+//! ```text
+//! l = M(Phi) <e0, v> + lambda wj3 + e <A', v>,   A' = Lambda^-1 A(z),   <e0, v> = -v0,
+//! M = m - alpha Phi,   alpha = e g / (4 m),   Phi = S'.F' = 2 lambda (Lambda^-1 F(z) Lambda)^1_2,
+//! ```
+//!
+//! with the rest-frame spin `S'^{12} = +lambda` and `e <A', v> = e A(z).zdot`. For a homogeneous
+//! field this is exactly [`ReducedChargedParticle`](crate::ReducedChargedParticle)'s Lagrangian
+//! (there the advected `(F', A')`; here `F(z)` and `A(z)` through g), and the conventions are
+//! those of [`relativistic`](crate::relativistic) (metric `diag(-1, 1, 1, 1)`, mixed tensor
+//! `F^0_i = F^i_0 = E_i`, `F^i_j = eps_ijk B_k`). The macro derives the EP constraint
+//! `K(g) xi = b(g)` with the torque `T_e^*L_g(dl/dg)`: its rotational rows are the seed's
+//! torque equation, its translational rows the force equation, in the body frame. Gauge
+//! `v0 = 1` (`u.zdot = -1`, the parameter of the hand-derived
+//! [`ChargedSpinningParticle`](crate::relativistic::ChargedSpinningParticle)) and `wj3 = 0`.
+//!
+//! State (the pinned layout with an empty momenta block, the first-order path has no momenta):
+//! the 20 group entries row by row, `(Lambda^0_0 .. Lambda^0_3, z^0, Lambda^1_0, .., z^3)`; the
+//! flow is `FirstOrderFlow<_, 20, 10, 0, 20>` ([`SeedFlow`]). Each field family is its own
+//! struct, its parameters the field's.
+
+use ep_core::nalgebra::{Matrix4, SVector, Vector4};
+use ep_core::prelude::*;
+use ep_core::FirstOrderFlow;
+
+/// The flow of a derived seed particle: state = the group entries.
+pub type SeedFlow<'a, S> = FirstOrderFlow<'a, S, 20, 10, 0, 20>;
+
+/// The state of body frame `lambda_frame` at the event `z`.
+pub fn group_state(lambda_frame: &Matrix4<f64>, z: &Vector4<f64>) -> SVector<f64, 20> {
+    SVector::<f64, 20>::from_fn(|i, _| {
+        let (row, col) = (i / 5, i % 5);
+        if col == 4 {
+            z[row]
+        } else {
+            lambda_frame[(row, col)]
+        }
+    })
+}
+
+/// The body frame `Lambda` and the event `z` of a state.
+pub fn frame_and_event(x: &SVector<f64, 20>) -> (Matrix4<f64>, Vector4<f64>) {
+    (
+        Matrix4::from_fn(|r, c| x[5 * r + c]),
+        Vector4::from_fn(|r, _| x[5 * r + 4]),
+    )
+}
+
+/// The seed particle in a uniform field `E = (ex, ey, ez)`, `B = (bx, by, bz)`.
+#[euler_poincare(
+    algebra = poincare,
+    group = [
+        l00, l01, l02, l03, z0,
+        l10, l11, l12, l13, z1,
+        l20, l21, l22, l23, z2,
+        l30, l31, l32, l33, z3,
+    ],
+    velocity = [wj1, wj2, wj3, wk1, wk2, wk3, v0, v1, v2, v3],
+    momentum = [sj1, sj2, sj3, sk1, sk2, sk3, q0, q1, q2, q3],
+    define(
+        // The lab velocity zdot = Lambda v.
+        zd0 = l00 * v0 + l01 * v1 + l02 * v2 + l03 * v3,
+        zd1 = l10 * v0 + l11 * v1 + l12 * v2 + l13 * v3,
+        zd2 = l20 * v0 + l21 * v1 + l22 * v2 + l23 * v3,
+        zd3 = l30 * v0 + l31 * v1 + l32 * v2 + l33 * v3,
+        // The field: F^0_i = F^i_0 = E_i, F^i_j = eps_ijk B_k, and A = -1/2 F z.
+        fe1 = ex, fe2 = ey, fe3 = ez, fb1 = bx, fb2 = by, fb3 = bz,
+        a0 = -(ex * z1 + ey * z2 + ez * z3) / 2,
+        a1 = -(ex * z0 + z2 * bz - z3 * by) / 2,
+        a2 = -(ey * z0 + z3 * bx - z1 * bz) / 2,
+        a3 = -(ez * z0 + z1 * by - z2 * bx) / 2,
+        // (Lambda^-1 F Lambda)^1_2 (Phi = 2 lambda f12): E.(Lambda^0_2 u1 - Lambda^0_1 u2) + B.(u1 x u2),
+        // u_k the spatial part of Lambda's column k (Lambda^-1 = eta Lambda^T eta on the group).
+        f12 = fe1 * (l02 * l11 - l01 * l12) + fe2 * (l02 * l21 - l01 * l22) + fe3 * (l02 * l31 - l01 * l32)
+            + fb1 * (l21 * l32 - l31 * l22) + fb2 * (l31 * l12 - l11 * l32) + fb3 * (l11 * l22 - l21 * l12),
+    ),
+    lagrangian = -(m - e * g_factor / (4 * m) * 2 * lambda * f12) * v0 + lambda * wj3
+        + e * (-a0 * zd0 + a1 * zd1 + a2 * zd2 + a3 * zd3),
+    gauge(v0 = 1, wj3 = 0),
+)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedParticleUniform {
+    /// Rest mass.
+    pub m: f64,
+    /// Spin magnitude: `S^{12} = +lambda` in the rest frame.
+    pub lambda: f64,
+    /// Charge.
+    pub e: f64,
+    /// Gyromagnetic factor g (`alpha = e g / (4 m)`).
+    pub g_factor: f64,
+    /// Electric field.
+    pub ex: f64,
+    /// Electric field.
+    pub ey: f64,
+    /// Electric field.
+    pub ez: f64,
+    /// Magnetic field.
+    pub bx: f64,
+    /// Magnetic field.
+    pub by: f64,
+    /// Magnetic field.
+    pub bz: f64,
+}
+
+/// The seed particle in a static magnetic quadrupole over a uniform background,
+/// `B = b0 + grad (y, x, 0)` (the field of [`MagneticQuadrupole`](crate::relativistic::MagneticQuadrupole)).
+#[euler_poincare(
+    algebra = poincare,
+    group = [
+        l00, l01, l02, l03, z0,
+        l10, l11, l12, l13, z1,
+        l20, l21, l22, l23, z2,
+        l30, l31, l32, l33, z3,
+    ],
+    velocity = [wj1, wj2, wj3, wk1, wk2, wk3, v0, v1, v2, v3],
+    momentum = [sj1, sj2, sj3, sk1, sk2, sk3, q0, q1, q2, q3],
+    define(
+        // The lab velocity zdot = Lambda v.
+        zd1 = l10 * v0 + l11 * v1 + l12 * v2 + l13 * v3,
+        zd2 = l20 * v0 + l21 * v1 + l22 * v2 + l23 * v3,
+        zd3 = l30 * v0 + l31 * v1 + l32 * v2 + l33 * v3,
+        // B = b0 + grad (y, x, 0); A = 1/2 b0 x x + grad (y^2 - x^2) / 2 e_z.
+        fb1 = b0x + grad * z2, fb2 = b0y + grad * z1, fb3 = b0z,
+        a1 = -(z2 * b0z - z3 * b0y) / 2,
+        a2 = -(z3 * b0x - z1 * b0z) / 2,
+        a3 = -(z1 * b0y - z2 * b0x) / 2 + grad * (z2 * z2 - z1 * z1) / 2,
+        // (Lambda^-1 F Lambda)^1_2 (Phi = 2 lambda f12): E.(Lambda^0_2 u1 - Lambda^0_1 u2) + B.(u1 x u2),
+        // u_k the spatial part of Lambda's column k (Lambda^-1 = eta Lambda^T eta on the group).
+        f12 = fb1 * (l21 * l32 - l31 * l22) + fb2 * (l31 * l12 - l11 * l32) + fb3 * (l11 * l22 - l21 * l12),
+    ),
+    lagrangian = -(m - e * g_factor / (4 * m) * 2 * lambda * f12) * v0 + lambda * wj3
+        + e * (a1 * zd1 + a2 * zd2 + a3 * zd3),
+    gauge(v0 = 1, wj3 = 0),
+)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedParticleQuadrupole {
+    /// Rest mass.
+    pub m: f64,
+    /// Spin magnitude: `S^{12} = +lambda` in the rest frame.
+    pub lambda: f64,
+    /// Charge.
+    pub e: f64,
+    /// Gyromagnetic factor g (`alpha = e g / (4 m)`).
+    pub g_factor: f64,
+    /// Background field.
+    pub b0x: f64,
+    /// Background field.
+    pub b0y: f64,
+    /// Background field.
+    pub b0z: f64,
+    /// `dB_x/dy = dB_y/dx`.
+    pub grad: f64,
+}
+
+/// The seed particle in an axial field gradient, `B = (-b1 x / 2, -b1 y / 2, b0 + b1 z)` (curl- and
+/// divergence-free): the Stern–Gerlach field, whose force on a slow particle is `grad(mu.B)`.
+#[euler_poincare(
+    algebra = poincare,
+    group = [
+        l00, l01, l02, l03, z0,
+        l10, l11, l12, l13, z1,
+        l20, l21, l22, l23, z2,
+        l30, l31, l32, l33, z3,
+    ],
+    velocity = [wj1, wj2, wj3, wk1, wk2, wk3, v0, v1, v2, v3],
+    momentum = [sj1, sj2, sj3, sk1, sk2, sk3, q0, q1, q2, q3],
+    define(
+        // The lab velocity zdot = Lambda v.
+        zd1 = l10 * v0 + l11 * v1 + l12 * v2 + l13 * v3,
+        zd2 = l20 * v0 + l21 * v1 + l22 * v2 + l23 * v3,
+        // B = (-b1 x / 2, -b1 y / 2, b0 + b1 z), curl- and divergence-free; A = B_z(z) (-y, x, 0) / 2.
+        fb1 = -b1 * z1 / 2, fb2 = -b1 * z2 / 2, fb3 = b0 + b1 * z3,
+        a1 = -fb3 * z2 / 2,
+        a2 = fb3 * z1 / 2,
+        // (Lambda^-1 F Lambda)^1_2 (Phi = 2 lambda f12): E.(Lambda^0_2 u1 - Lambda^0_1 u2) + B.(u1 x u2),
+        // u_k the spatial part of Lambda's column k (Lambda^-1 = eta Lambda^T eta on the group).
+        f12 = fb1 * (l21 * l32 - l31 * l22) + fb2 * (l31 * l12 - l11 * l32) + fb3 * (l11 * l22 - l21 * l12),
+    ),
+    lagrangian = -(m - e * g_factor / (4 * m) * 2 * lambda * f12) * v0 + lambda * wj3
+        + e * (a1 * zd1 + a2 * zd2),
+    gauge(v0 = 1, wj3 = 0),
+)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedParticleGradient {
+    /// Rest mass.
+    pub m: f64,
+    /// Spin magnitude: `S^{12} = +lambda` in the rest frame.
+    pub lambda: f64,
+    /// Charge.
+    pub e: f64,
+    /// Gyromagnetic factor g (`alpha = e g / (4 m)`).
+    pub g_factor: f64,
+    /// `B_z` at the origin.
+    pub b0: f64,
+    /// `dB_z/dz`.
+    pub b1: f64,
+}
+
+/// The seed particle in a linearly polarized plane wave, `E = amplitude cos(phase) pol`,
+/// `B = dir x E`, `phase = omega (t - dir.x) + phase0` (the field of
+/// [`PlaneWave`](crate::relativistic::PlaneWave)); `dir` and `pol` must be orthogonal unit vectors.
+#[euler_poincare(
+    algebra = poincare,
+    group = [
+        l00, l01, l02, l03, z0,
+        l10, l11, l12, l13, z1,
+        l20, l21, l22, l23, z2,
+        l30, l31, l32, l33, z3,
+    ],
+    velocity = [wj1, wj2, wj3, wk1, wk2, wk3, v0, v1, v2, v3],
+    momentum = [sj1, sj2, sj3, sk1, sk2, sk3, q0, q1, q2, q3],
+    define(
+        // The lab velocity zdot = Lambda v.
+        zd1 = l10 * v0 + l11 * v1 + l12 * v2 + l13 * v3,
+        zd2 = l20 * v0 + l21 * v1 + l22 * v2 + l23 * v3,
+        zd3 = l30 * v0 + l31 * v1 + l32 * v2 + l33 * v3,
+        // E = amplitude cos(phase) pol, B = dir x E, phase = omega (t - dir.x) + phase0;
+        // A = -(amplitude / omega) sin(phase) pol, A^0 = 0.
+        phase = omega * (z0 - dir1 * z1 - dir2 * z2 - dir3 * z3) + phase0,
+        wave = amplitude * phase.cos(),
+        fe1 = wave * pol1, fe2 = wave * pol2, fe3 = wave * pol3,
+        fb1 = dir2 * fe3 - dir3 * fe2, fb2 = dir3 * fe1 - dir1 * fe3, fb3 = dir1 * fe2 - dir2 * fe1,
+        potential = -amplitude / omega * phase.sin(),
+        // (Lambda^-1 F Lambda)^1_2 (Phi = 2 lambda f12): E.(Lambda^0_2 u1 - Lambda^0_1 u2) + B.(u1 x u2),
+        // u_k the spatial part of Lambda's column k (Lambda^-1 = eta Lambda^T eta on the group).
+        f12 = fe1 * (l02 * l11 - l01 * l12) + fe2 * (l02 * l21 - l01 * l22) + fe3 * (l02 * l31 - l01 * l32)
+            + fb1 * (l21 * l32 - l31 * l22) + fb2 * (l31 * l12 - l11 * l32) + fb3 * (l11 * l22 - l21 * l12),
+    ),
+    lagrangian = -(m - e * g_factor / (4 * m) * 2 * lambda * f12) * v0 + lambda * wj3
+        + e * (potential * (pol1 * zd1 + pol2 * zd2 + pol3 * zd3)),
+    gauge(v0 = 1, wj3 = 0),
+)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedParticlePlaneWave {
+    /// Rest mass.
+    pub m: f64,
+    /// Spin magnitude: `S^{12} = +lambda` in the rest frame.
+    pub lambda: f64,
+    /// Charge.
+    pub e: f64,
+    /// Gyromagnetic factor g (`alpha = e g / (4 m)`).
+    pub g_factor: f64,
+    /// Peak electric field.
+    pub amplitude: f64,
+    /// Angular frequency.
+    pub omega: f64,
+    /// Unit propagation direction.
+    pub dir1: f64,
+    /// Unit propagation direction.
+    pub dir2: f64,
+    /// Unit propagation direction.
+    pub dir3: f64,
+    /// Unit polarization, orthogonal to `dir`.
+    pub pol1: f64,
+    /// Unit polarization, orthogonal to `dir`.
+    pub pol2: f64,
+    /// Unit polarization, orthogonal to `dir`.
+    pub pol3: f64,
+    /// Phase at the origin.
+    pub phase0: f64,
+}
