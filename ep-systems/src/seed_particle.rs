@@ -264,3 +264,54 @@ pub struct SeedParticlePlaneWave {
     /// Phase at the origin.
     pub phase0: f64,
 }
+
+/// A derived seed particle's flow with the observables the g-2 measurement reads
+/// ([`SpinObservables`](crate::relativistic::SpinObservables)): the four-velocity `Lambda e0`,
+/// the spin direction `Lambda e3` (the body spin axis) and the lab time `z^0`.
+pub struct SeedObserved<'a, S: ?Sized> {
+    flow: SeedFlow<'a, S>,
+}
+
+impl<'a, S: ep_core::FirstOrder<20, 10> + ?Sized> SeedObserved<'a, S> {
+    /// The observed flow of `particle`.
+    pub fn new(particle: &'a S) -> Result<Self, ep_core::Error> {
+        Ok(SeedObserved {
+            flow: SeedFlow::new(particle)?,
+        })
+    }
+
+    /// The underlying first-order flow.
+    pub fn flow(&self) -> &SeedFlow<'a, S> {
+        &self.flow
+    }
+}
+
+impl<S: ep_core::FirstOrder<20, 10> + ?Sized> VectorField<20> for SeedObserved<'_, S> {
+    fn derivative(&self, t: f64, x: &SVector<f64, 20>) -> SVector<f64, 20> {
+        self.flow.derivative(t, x)
+    }
+
+    fn exact_jacobian(
+        &self,
+        t: f64,
+        x: &SVector<f64, 20>,
+    ) -> Option<ep_core::nalgebra::SMatrix<f64, 20, 20>> {
+        self.flow.exact_jacobian(t, x)
+    }
+}
+
+impl<S: ep_core::FirstOrder<20, 10> + ?Sized> crate::relativistic::SpinObservables<20>
+    for SeedObserved<'_, S>
+{
+    fn lab_time_index(&self) -> usize {
+        4
+    }
+
+    fn four_velocity<T: crate::relativistic::real::Real>(&self, x: &[T; 20]) -> [T; 4] {
+        std::array::from_fn(|r| x[5 * r])
+    }
+
+    fn spin_vector<T: crate::relativistic::real::Real>(&self, x: &[T; 20]) -> [T; 4] {
+        std::array::from_fn(|r| x[5 * r + 3])
+    }
+}

@@ -123,13 +123,18 @@ pub fn first_order(
         .map(|&r| syms.velocity.iter().map(|&v| pool.diff(r, v)).collect())
         .collect();
     let at_rest: BTreeMap<Expr, Expr> = syms.velocity.iter().map(|&v| (v, pool.zero())).collect();
-    let offset: Vec<Expr> = residual
+    let mut offset: Vec<Expr> = residual
         .iter()
         .map(|&r| {
             let r0 = pool.substitute(r, &at_rest);
             pool.neg(r0)
         })
         .collect();
+    let mut constraint = constraint;
+    if let Some(group) = &decl.group {
+        zero_on_group(pool, syms, group, constraint.iter_mut().flatten());
+        zero_on_group(pool, syms, group, offset.iter_mut());
+    }
 
     // Generic ranks of K and of K with the gauge rows, modulo a prime.
     let entries: Vec<Expr> = constraint.iter().flatten().copied().collect();
@@ -187,6 +192,24 @@ pub fn first_order(
         advection_da,
         advection_dxi,
     })
+}
+
+/// Replace the entries that vanish on the group (not identically in g's entries) by an exact
+/// zero. A row of K that vanishes only on the group (for the seed particle the spin-phase row,
+/// zero by the symmetry `g -> g exp(phi J3)`) would otherwise be evaluated as round-off, which
+/// the run-time row equilibration scales up to a unit row of noise and the solve then finds
+/// inconsistent; as an exact zero it is the gauge's kernel row it is on the group.
+fn zero_on_group<'e>(
+    pool: &mut Pool,
+    syms: &Symbols,
+    group: &crate::model::Group,
+    entries: impl Iterator<Item = &'e mut Expr>,
+) {
+    for e in entries {
+        if !pool.is_zero_node(*e) && super::on_group::vanishes_on_group(pool, syms, group, *e).is_some() {
+            *e = pool.zero();
+        }
+    }
 }
 
 /// `∂f_r/∂x_c`, row-major.
