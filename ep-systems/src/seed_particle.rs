@@ -315,3 +315,71 @@ impl<S: ep_core::FirstOrder<20, 10> + ?Sized> crate::relativistic::SpinObservabl
         std::array::from_fn(|r| x[5 * r + 3])
     }
 }
+
+/// The hand-derived model's spacetime state `(z, p, S / lambda)` (layout of
+/// [`ChargedSpinningParticle`](crate::relativistic::ChargedSpinningParticle)) of a derived
+/// state: `z`, `p = M Lambda e0` with `M = m - alpha S.F(z)` from `hand`'s field and spin, and
+/// `S / lambda = Lambda e1 ^ Lambda e2` in so(3,1) order `(23, 31, 12, 01, 02, 03)`.
+pub fn spacetime_state<F: crate::relativistic::ExternalField>(
+    hand: &crate::relativistic::ChargedSpinningParticle<F>,
+    x: &SVector<f64, 20>,
+) -> SVector<f64, 14> {
+    let (l, z) = frame_and_event(x);
+    let s = |mu: usize, nu: usize| l[(mu, 1)] * l[(nu, 2)] - l[(mu, 2)] * l[(nu, 1)];
+    let spin = [s(2, 3), s(3, 1), s(1, 2), s(0, 1), s(0, 2), s(0, 3)];
+    let mut h = SVector::<f64, 14>::zeros();
+    for i in 0..4 {
+        h[i] = z[i];
+    }
+    for (i, v) in spin.iter().enumerate() {
+        h[8 + i] = *v;
+    }
+    let mass = hand.dynamical_mass(&h);
+    for i in 0..4 {
+        h[4 + i] = mass * l[(i, 0)];
+    }
+    h
+}
+
+/// The derived state of a spacetime state `(z, p, S / lambda)` (inverse of [`spacetime_state`]
+/// up to the spin phase, which the derived model's gauge leaves free): `Lambda = (u, e1, e2, e3)`
+/// with `u = p / |p|`, `e1` a unit vector of the spin plane, `e2 = -s eta e1` (so that
+/// `s = e1 ^ e2`) and `e3 = W`, the spin 4-vector of `s` relative to `u`. Errors unless the
+/// result is a Lorentz transformation to `1e-9` (`p` future timelike, `s` a unit simple
+/// bivector orthogonal to `p`).
+pub fn group_state_of_spacetime(x: &SVector<f64, 14>) -> Result<SVector<f64, 20>, ep_core::Error> {
+    use crate::relativistic::tensor::{antisym, spin_vector};
+    let eta = Vector4::new(-1.0, 1.0, 1.0, 1.0);
+    let dot = |a: &Vector4<f64>, b: &Vector4<f64>| a.component_mul(&eta).dot(b);
+    let p = Vector4::new(x[4], x[5], x[6], x[7]);
+    let invalid = |why: &str| ep_core::Error::invalid("spacetime state", "(z, p, S/λ)", why.to_string());
+    let norm = -dot(&p, &p);
+    if !(p[0] > 0.0 && norm > 0.0) {
+        return Err(invalid("p must be future timelike"));
+    }
+    let u = p / norm.sqrt();
+    let s = antisym(&[x[8], x[9], x[10]], &[x[11], x[12], x[13]]);
+    let s_eta = Matrix4::from_fn(|r, c| s[r][c] * eta[c]);
+    // A vector of the spin plane: the image under s eta of the basis vector it moves most.
+    let w = (0..4)
+        .map(|k| s_eta.column(k).into_owned())
+        .max_by(|a, b| dot(a, a).total_cmp(&dot(b, b)))
+        .unwrap_or_else(Vector4::zeros);
+    if !(dot(&w, &w) > 0.0) {
+        return Err(invalid("the spin tensor must be nonzero"));
+    }
+    let e1 = w / dot(&w, &w).sqrt();
+    let e2 = -(s_eta * e1);
+    let uu: [f64; 4] = std::array::from_fn(|i| u[i]);
+    let e3 = Vector4::from(spin_vector(&uu, &s));
+    let l = Matrix4::from_columns(&[u, e1, e2, e3]);
+    let defect = (l.transpose() * Matrix4::from_diagonal(&eta) * l
+        - Matrix4::from_diagonal(&eta))
+    .amax();
+    if !(defect < 1e-9) {
+        return Err(invalid(&format!(
+            "(p, S) must give a Lorentz frame: S/λ a unit simple bivector orthogonal to p (defect {defect:.3e})"
+        )));
+    }
+    Ok(group_state(&l, &Vector4::new(x[0], x[1], x[2], x[3])))
+}

@@ -7,7 +7,8 @@
 //! the Poincaré group from the Lagrangian alone and integrates `g = (Lambda, z)`. Both use the
 //! gauge `u.zdot = -1`, so they share the parameter tau and are compared at equal tau, the
 //! derived state mapped to `z`, `p = M Lambda e0` (M from the hand model at that event and spin)
-//! and `S / lambda = Lambda e1 ^ Lambda e2`. Gauss6 at `dt = 0.01` over many cyclotron periods
+//! and `S / lambda = Lambda e1 ^ Lambda e2` (`seed_particle::spacetime_state`, whose inverse
+//! up to the spin phase is checked on the way). Gauss6 at `dt = 0.01` over many cyclotron periods
 //! integrates each to well below the 1e-10 compared.
 
 use ep_core::nalgebra::{Matrix4, SVector, Vector3, Vector4};
@@ -17,8 +18,8 @@ use ep_systems::relativistic::{
     ChargedSpinningParticle, ExternalField, MagneticQuadrupole, PlaneWave, UniformField,
 };
 use ep_systems::seed_particle::{
-    frame_and_event, group_state, SeedFlow, SeedParticlePlaneWave, SeedParticleQuadrupole,
-    SeedParticleUniform,
+    group_state, group_state_of_spacetime, spacetime_state, SeedFlow, SeedParticlePlaneWave,
+    SeedParticleQuadrupole, SeedParticleUniform,
 };
 
 const M: f64 = 1.0;
@@ -46,28 +47,6 @@ fn frame(r: f64, n: Vector3<f64>, theta: f64, u: Vector3<f64>) -> Matrix4<f64> {
     boost * rot
 }
 
-/// The hand model's state `(z, p, S / lambda)` of a derived state.
-fn hand_state<F: ExternalField>(
-    hand: &ChargedSpinningParticle<F>,
-    x: &SVector<f64, 20>,
-) -> SVector<f64, 14> {
-    let (l, z) = frame_and_event(x);
-    let s = |mu: usize, nu: usize| l[(mu, 1)] * l[(nu, 2)] - l[(mu, 2)] * l[(nu, 1)];
-    let spin = [s(2, 3), s(3, 1), s(1, 2), s(0, 1), s(0, 2), s(0, 3)];
-    let mut h = SVector::<f64, 14>::zeros();
-    for i in 0..4 {
-        h[i] = z[i];
-    }
-    for i in 0..6 {
-        h[8 + i] = spin[i];
-    }
-    let mass = hand.dynamical_mass(&h);
-    for i in 0..4 {
-        h[4 + i] = mass * l[(i, 0)];
-    }
-    h
-}
-
 /// The largest difference of the two trajectories' `(z, p, S / lambda)` over the run, relative
 /// to the largest entry of the hand state; and the number of recorded times.
 fn compare<S: FirstOrder<20, 10>, F: ExternalField>(
@@ -86,7 +65,7 @@ fn compare<S: FirstOrder<20, 10>, F: ExternalField>(
             .record_every(100)
             .run()
             .unwrap();
-        let h = Simulation::new(hand, hand_state(hand, &x0))
+        let h = Simulation::new(hand, spacetime_state(hand, &x0))
             .method(Method::Gauss6)
             .dt(0.01)
             .t_end(t_end)
@@ -100,8 +79,11 @@ fn compare<S: FirstOrder<20, 10>, F: ExternalField>(
     let mut worst: f64 = 0.0;
     for ((td, xd), (th, xh)) in d.iter().zip(h.iter()) {
         assert_eq!(td, th);
-        let mapped = hand_state(hand, xd);
+        let mapped = spacetime_state(hand, xd);
         worst = worst.max((mapped - xh).amax() / xh.amax());
+        // The way back (the command line's `--state`) gives the same spacetime state.
+        let back = spacetime_state(hand, &group_state_of_spacetime(&mapped).unwrap());
+        assert!((back - mapped).amax() < 1e-12 * mapped.amax(), "{back} vs {mapped}");
     }
     worst
 }

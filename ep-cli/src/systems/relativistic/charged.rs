@@ -1,9 +1,14 @@
-//! `charged-spinning-particle`: the seed's charged spinning particle in a uniform field, in
-//! spacetime variables, with the corrected sign of the torque ([`ChargedSpinningParticle`],
-//! [`Equations::Corrected`](ep_systems::relativistic::Equations::Corrected)).
+//! `charged-spinning-particle`: the seed's charged spinning particle in a uniform field,
+//! derived by the macro from the seed's Lagrangian
+//! ([`SeedParticleUniform`], group-dependent and first order on the Poincaré group) and shown
+//! in spacetime variables. The hand-derived [`ChargedSpinningParticle`] (with the corrected
+//! torque sign) stays beside it as the oracle of the tests and for the state's checks and
+//! the spacetime picture (`M`, the constraints).
 //!
-//! State (14): the event `z`, the momentum `p = M u`, and `s = S/λ` in so(3,1) order
-//! `(s23, s31, s12, s01, s02, s03)`. The default spin `λ = 1e-3` is small against `m²/(e|B|)`,
+//! State (14, as shown and as `--state` takes it): the event `z`, the momentum `p = M u`, and
+//! `s = S/λ` in so(3,1) order `(s23, s31, s12, s01, s02, s03)`; the run integrates the group
+//! element `g = (Lambda, z)` it maps to ([`seed_particle::group_state_of_spacetime`]) and maps
+//! every recorded state back ([`seed_particle::spacetime_state`]). The default spin `λ = 1e-3` is small against `m²/(e|B|)`,
 //! the regime of every real particle (about `4e-15` for the muon in 1.45 T), where the model
 //! agrees with BMT; a larger `λ` shows its `O(λ e F / m²)` departures (`--set spin=0.5`).
 
@@ -11,7 +16,7 @@ use super::frame::{half_square, mdot, spatial, spin_orthogonality, transverse};
 use super::model::{About, Model, Norm, Relativistic};
 use super::params::{charged_defaults, sized, Params, DEFAULT_PROPER_SPEED, FIELD_NAMES};
 use super::phase::charged_phase;
-use super::run::{assemble, integrate, recording};
+use super::run::{assemble, integrate, recording, Recorded};
 use crate::errors::CliError;
 use crate::system::{CliSystem, EquationFormat, RunDefaults, RunResult, RunSettings};
 use ep_core::nalgebra::{SVector, Vector4};
@@ -19,6 +24,7 @@ use ep_systems::relativistic::charged::{ChargedSpinningParticle, CHARGED_STATE};
 use ep_systems::relativistic::fields::UniformField;
 use ep_systems::relativistic::observe::SpinObservables;
 use ep_systems::relativistic::tensor::{antisym, to_matrix};
+use ep_systems::seed_particle::{self, SeedObserved, SeedParticleUniform};
 
 const NAMES: [&str; 10] = [
     "mass", "charge", "g", "spin", "e1", "e2", "e3", "b1", "b2", "b3",
@@ -33,12 +39,6 @@ const INVARIANTS: [(&str, Norm); 4] = [
     ("spin_norm", Norm::Initial),
     ("pauli_lubanski", Norm::Initial),
 ];
-
-const UNICODE: &str = "\
-dp^σ/dτ = e F^σ_ν ż^ν − α (u·ż) ∂^σ(S_μν F^μν)      (the gradient term vanishes in a uniform field)
-dS^μν/dτ = p^μ ż^ν − p^ν ż^μ − 2α (u·ż) (F^μ_ρ S^ρν + S^μρ F^ν_ρ)
-S^μν p_ν = 0 (closes ż),  p·ż = −M,  M = m − α S_μν F^μν,  α = e g / (4m)
-(the torque's sign corrected from the seed's typeset form; state s = S/λ; integrated in lab time t = z⁰)";
 
 /// [`ChargedSpinningParticle`] in a uniform field for the command line.
 #[derive(Debug, Clone, PartialEq)]
@@ -65,6 +65,24 @@ impl ChargedCli {
             p.get("spin"),
             p.field(),
         )?)
+    }
+
+    /// The derived model with the same parameters.
+    fn derived(&self) -> SeedParticleUniform {
+        let p = &self.params;
+        let field = p.field();
+        SeedParticleUniform {
+            m: p.get("mass"),
+            lambda: p.get("spin"),
+            e: p.get("charge"),
+            g_factor: p.get("g"),
+            ex: field.e[0],
+            ey: field.e[1],
+            ez: field.e[2],
+            bx: field.b[0],
+            by: field.b[1],
+            bz: field.b[2],
+        }
     }
 
     /// `p` future timelike, `M > 0`, the mass shell `p·p = −M²` and `S p = 0` to `1e-9`.
@@ -103,8 +121,8 @@ impl ChargedCli {
 impl Model for ChargedCli {
     const ABOUT: About = About {
         name: "charged-spinning-particle",
-        description: "the seed's charged spinning particle in a uniform field, torque sign corrected (hand-derived)",
-        algebra: "spacetime (z, p, S) with S ∈ so(3,1)*, no reduction (hand-derived from the seed's Lagrangian)",
+        description: "the seed's charged spinning particle in a uniform field, derived by the macro from the seed's Lagrangian",
+        algebra: "poincaré, group-dependent first order (derived by the macro); shown in spacetime (z, p, S) with S ∈ so(3,1)*",
         state_label: "z = event, p = momentum, s = S/λ; z0 = t not drawn",
         energy_definition: "lab energy p⁰ − e E·x",
         invariants: &INVARIANTS,
@@ -147,10 +165,14 @@ impl Model for ChargedCli {
         charged_defaults(p.get("mass"), p.get("charge"), &p.field())
     }
 
+    /// The macro's derivation: the Lagrangian, its momentum, and the EP equation with the
+    /// torque as the constraint `K(g) ξ = b(g)`, whose rows are the torque (rotations) and
+    /// the force (translations) in the body frame.
     fn equations(&self, format: EquationFormat) -> String {
-        match (format, self.model()) {
-            (EquationFormat::Latex, Ok(m)) => m.equations_latex().to_string(),
-            _ => UNICODE.to_string(),
+        let derived = self.derived();
+        match format {
+            EquationFormat::Latex => ep_core::FirstOrder::equations_latex(&derived).to_string(),
+            EquationFormat::Unicode => ep_core::FirstOrder::info(&derived).equations_unicode.to_string(),
         }
     }
 
@@ -166,7 +188,20 @@ impl Model for ChargedCli {
         self.check_state(&model, &x0)?;
         let d = self.run_defaults();
         let (record, notes) = recording(st, d.dt)?;
-        let rec = integrate(&model, x0, st, d.dt, record)?;
+        let derived = self.derived();
+        let observed = SeedObserved::new(&derived)?;
+        let g0 = seed_particle::group_state_of_spacetime(&x0)?;
+        observed.flow().velocity(&g0)?;
+        let on_group = integrate(&observed, g0, st, d.dt, record)?;
+        let rec = Recorded {
+            times: on_group.times,
+            states: on_group
+                .states
+                .iter()
+                .map(|g| seed_particle::spacetime_state(&model, g))
+                .collect(),
+            stats: on_group.stats,
+        };
         let p = &self.params;
         let (charge, field) = (p.get("charge"), p.field());
         let a0: [f64; CHARGED_STATE] = std::array::from_fn(|i| x0[i]);

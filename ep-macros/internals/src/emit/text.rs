@@ -145,14 +145,28 @@ pub fn equations_unicode(decl: &SystemDecl, d: &Derived) -> String {
 }
 
 /// The rows `sum_i K_ji(a) xi^i - b_j(a)` of the first-order constraint.
-fn constraint_rows(d: &mut FirstOrderDerived) -> Vec<Expr> {
+///
+/// With `group = [..]` each coefficient is printed expanded: the rate of the momentum
+/// `Dmu_g (g rho(xi))` and the torque share terms that cancel only after expansion.
+fn constraint_rows(d: &mut FirstOrderDerived, expanded: bool) -> Vec<Expr> {
     let n = d.syms.velocity.len();
+    let shown = |pool: &mut crate::symbolic::Pool, e: Expr| {
+        if expanded {
+            pool.expand(e)
+        } else {
+            e
+        }
+    };
     (0..n)
         .map(|j| {
             let mut terms: Vec<Expr> = (0..n)
-                .map(|i| d.pool.mul(d.forms.constraint[j][i], d.syms.velocity[i]))
+                .map(|i| {
+                    let k = shown(&mut d.pool, d.forms.constraint[j][i]);
+                    d.pool.mul(k, d.syms.velocity[i])
+                })
                 .collect();
-            let minus_b = d.pool.neg(d.forms.offset[j]);
+            let b = shown(&mut d.pool, d.forms.offset[j]);
+            let minus_b = d.pool.neg(b);
             terms.push(minus_b);
             d.pool.sum(&terms)
         })
@@ -183,7 +197,7 @@ fn advected_names(decl: &SystemDecl) -> Vec<String> {
 /// A first-order system's equations in LaTeX: the Lagrangian, the momentum, the EP constraint
 /// rows `K(a) xi = b(a)`, the gauge and the advection.
 pub fn first_order_latex(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String {
-    let rows = constraint_rows(d);
+    let rows = constraint_rows(d, decl.group.is_some());
     let head = if decl.group.is_some() {
         r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a + T_e^{*}L_g\,\frac{\partial l}{\partial g} \;\Longleftrightarrow\; K(a, g)\,\xi = b(a, g), \qquad \dot g = g\,\xi"
     } else {
@@ -224,7 +238,7 @@ pub fn first_order_latex(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String
 
 /// A first-order system's equations in Unicode.
 pub fn first_order_unicode(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String {
-    let rows = constraint_rows(d);
+    let rows = constraint_rows(d, decl.group.is_some());
     let mut lines = vec![format!("l = {}", unicode(&d.pool, d.lagrangian))];
     for (i, v) in decl.velocity.iter().enumerate() {
         let mu = d.forms.momentum[i];
