@@ -4,6 +4,12 @@
 //! equations written by hand, `dPi/dt = Pi × Omega + m g Gamma × chi` with `Gamma` = R's third
 //! row and `dR/dt = R hat(Omega)`, both straight-line f64 code.
 //!
+//! Second, the seed's charged spinning particle in a uniform field derived by the macro
+//! (`seed_particle::SeedParticleUniform` through `SeedFlow`: the constraint `K(g) xi = b(g)`
+//! evaluated and solved, then `dg/dt = g xi`, 20 numbers) against the hand-derived
+//! `relativistic::ChargedSpinningParticle` (the force and torque of the relativistic module
+//! docs with the 4x4 closure solve, 14 numbers), at the same physical state.
+//!
 //! Each iteration offsets the first component by `(i mod 1024) 1e-12` from an iteration counter,
 //! through `black_box`, so nothing is hoisted and no call depends on the previous one (as in
 //! `generated.rs`).
@@ -73,5 +79,59 @@ fn group_dependent_rhs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, group_dependent_rhs);
+fn seed_particle_rhs(c: &mut Criterion) {
+    use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
+    use ep_core::VectorField;
+    use ep_systems::relativistic::{ChargedSpinningParticle, UniformField};
+    use ep_systems::seed_particle::{
+        group_state, spacetime_state, SeedFlow, SeedParticleUniform,
+    };
+    let (e, b) = (Vector3::new(0.05, -0.03, 0.02), Vector3::new(0.1, 0.2, 1.0));
+    let derived = SeedParticleUniform {
+        m: 1.0,
+        lambda: 1e-3,
+        e: 1.0,
+        g_factor: 2.4,
+        ex: e[0],
+        ey: e[1],
+        ez: e[2],
+        bx: b[0],
+        by: b[1],
+        bz: b[2],
+    };
+    let hand = ChargedSpinningParticle::new(1.0, 1.0, 2.4, 1e-3, UniformField::new(e, b)).unwrap();
+    let flow = SeedFlow::new(&derived).unwrap();
+    // A boost of rapidity 0.6 along x.
+    let mut l = Matrix4::identity();
+    let (ch, sh) = (0.6f64.cosh(), 0.6f64.sinh());
+    l[(0, 0)] = ch;
+    l[(1, 1)] = ch;
+    l[(0, 1)] = sh;
+    l[(1, 0)] = sh;
+    let g0 = group_state(&l, &Vector4::new(0.0, 0.3, -0.2, 0.1));
+    let x0 = spacetime_state(&hand, &g0);
+    assert!(flow.derivative(0.0, &g0).iter().all(|v| v.is_finite()));
+    let mut group = c.benchmark_group("seed_particle_uniform");
+    group.bench_function("rhs/derived-by-the-macro", |bench| {
+        let mut i = 0u32;
+        bench.iter(|| {
+            i = i.wrapping_add(1);
+            let mut x = g0;
+            x[4] += f64::from(i & 1023) * 1e-12;
+            black_box(flow.derivative(0.0, black_box(&x)))
+        })
+    });
+    group.bench_function("rhs/hand-derived", |bench| {
+        let mut i = 0u32;
+        bench.iter(|| {
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
+            black_box(hand.derivative(0.0, black_box(&x)))
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, group_dependent_rhs, seed_particle_rhs);
 criterion_main!(benches);

@@ -87,8 +87,17 @@ fn equations_of_the_relativistic_systems() {
         reduced.contains("K(a) ξ = b(a)") && reduced.contains("dfj1/dt"),
         "{reduced}"
     );
+    // Derived by the macro: the EP equation with the torque, as the constraint on xi.
     let seed = cli_support::ok(&["equations", "charged-spinning-particle", "--latex"]);
-    assert!(seed.contains(r"\dot S^{\mu\nu}"), "{seed}");
+    assert!(
+        seed.contains(r"T_e^{*}L_g") && seed.contains(r"K(a, g)\,\xi = b(a, g)"),
+        "{seed}"
+    );
+    let seed = cli_support::ok(&["equations", "charged-spinning-particle"]);
+    assert!(
+        seed.contains("torque T_e*L_g(∂l/∂g)") && seed.contains("gauge: v0 = 1, wj3 = 0"),
+        "{seed}"
+    );
     let bmt = cli_support::ok(&["equations", "bmt", "--latex"]);
     assert!(bmt.contains(r"\dot W^\mu"), "{bmt}");
 }

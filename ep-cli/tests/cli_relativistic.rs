@@ -407,8 +407,8 @@ fn free_particle_moves_straight_and_keeps_everything() {
 }
 
 /// Every method on every charged system over two cyclotron radians: it runs, and the lab
-/// energy (linear in the state for BMT and the seed's particle, so kept by every Runge–Kutta
-/// method) stays put. Implicit methods keep the mass shell (BMT: `u·u`) to round-off.
+/// energy (linear in the state for BMT and the reduced particle, so kept by every Runge–Kutta
+/// method; nonlinear in the derived seed particle's group element) stays put. Implicit methods keep the mass shell (BMT: `u·u`) to round-off.
 #[test]
 fn every_method_runs_on_every_charged_system() {
     for name in &RELATIVISTIC[1..] {
@@ -429,8 +429,17 @@ fn every_method_runs_on_every_charged_system() {
             }
             let v = json(&args);
             assert_eq!(v["method"], m.name());
+            // The seed's particle integrates the macro-derived model, whose state is the group
+            // element: its lab energy `M Lambda^0_0 - e E.x` is not linear in that state, so an
+            // explicit method keeps it only to its truncation error (RK4 at the default step:
+            // about 1e-7); the Gauss methods and the midpoint rule keep it to round-off.
+            let bound = if *name == "charged-spinning-particle" && !m.is_implicit() {
+                1e-6
+            } else {
+                1e-9
+            };
             assert!(
-                f(&v["max_energy_deviation"]) < 1e-9,
+                f(&v["max_energy_deviation"]) < bound,
                 "{name} {}: {v}",
                 m.name()
             );

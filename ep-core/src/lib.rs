@@ -26,6 +26,8 @@
 //!     momentum = [..],                  // mu, basis order
 //!     advected(NAME = [..], rep = vector | adjoint),            // zero or more
 //!     advected(NAME = [..], rep(e1 = [[..], ..], e2 = [[..], ..])),
+//!     group = [..],                     // g's entries row by row (built-in algebras)
+//!     define(NAME = EXPR, ..),          // named subexpressions, substituted before checking
 //!     lagrangian = EXPR,                // over velocities, advected components, f64 fields
 //!     force = [EXPR, ..],               // one per momentum, body frame; over velocities,
 //!                                       // momenta, advected components, fields
@@ -60,7 +62,10 @@
 //! `l` is not quadratic; the Jacobian is exact in every case (implicit-function theorem). For a
 //! Lagrangian linear in the velocity (first order): `impl FirstOrder<A, D>` with the constraint
 //! `K(a) xi = b(a)`, solved with the declared gauge by [`first_order`], whose flow has an exact
-//! Jacobian too (implicit-function theorem on the constraint).
+//! Jacobian too (implicit-function theorem on the constraint). With `group = [..]` the
+//! constraint gains the torque `T_e^*L_g(dl/dg)`, `a` is the configuration (advected
+//! components, then g's entries, whose rate is `g rho(xi)`), and the flow is
+//! [`FirstOrderFlow`] with `G = 0` (no momenta on the first-order path).
 //!
 //! ## Self-tests
 //!
