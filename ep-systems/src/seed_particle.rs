@@ -352,7 +352,8 @@ pub fn group_state_of_spacetime(x: &SVector<f64, 14>) -> Result<SVector<f64, 20>
     let eta = Vector4::new(-1.0, 1.0, 1.0, 1.0);
     let dot = |a: &Vector4<f64>, b: &Vector4<f64>| a.component_mul(&eta).dot(b);
     let p = Vector4::new(x[4], x[5], x[6], x[7]);
-    let invalid = |why: &str| ep_core::Error::invalid("spacetime state", "(z, p, S/λ)", why.to_string());
+    let invalid =
+        |why: &str| ep_core::Error::invalid("spacetime state", "(z, p, S/λ)", why.to_string());
     let norm = -dot(&p, &p);
     if !(p[0] > 0.0 && norm > 0.0) {
         return Err(invalid("p must be future timelike"));
@@ -373,9 +374,8 @@ pub fn group_state_of_spacetime(x: &SVector<f64, 14>) -> Result<SVector<f64, 20>
     let uu: [f64; 4] = std::array::from_fn(|i| u[i]);
     let e3 = Vector4::from(spin_vector(&uu, &s));
     let l = Matrix4::from_columns(&[u, e1, e2, e3]);
-    let defect = (l.transpose() * Matrix4::from_diagonal(&eta) * l
-        - Matrix4::from_diagonal(&eta))
-    .amax();
+    let defect =
+        (l.transpose() * Matrix4::from_diagonal(&eta) * l - Matrix4::from_diagonal(&eta)).amax();
     if !(defect < 1e-9) {
         return Err(invalid(&format!(
             "(p, S) must give a Lorentz frame: S/λ a unit simple bivector orthogonal to p (defect {defect:.3e})"

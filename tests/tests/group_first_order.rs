@@ -78,9 +78,16 @@ fn the_constraint_has_the_spin_phase_as_its_kernel() {
     let xi = flow.velocity(&x0).unwrap();
     // Omega's part across e3 is -gamma R^T B's (closed form above).
     let body_field = initial_attitude().transpose() * field();
-    let expected = [-SPIN.gamma * body_field[0], -SPIN.gamma * body_field[1], 0.0];
+    let expected = [
+        -SPIN.gamma * body_field[0],
+        -SPIN.gamma * body_field[1],
+        0.0,
+    ];
     for i in 0..3 {
-        assert!((xi[i] - expected[i]).abs() < 1e-14, "{xi:?} vs {expected:?}");
+        assert!(
+            (xi[i] - expected[i]).abs() < 1e-14,
+            "{xi:?} vs {expected:?}"
+        );
     }
 }
 

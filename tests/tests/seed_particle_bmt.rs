@@ -53,7 +53,9 @@ fn spin_precession_agrees_with_bmt_in_a_uniform_field() {
         let derived = measure_precession(&observed, x0, &plan).unwrap();
         let bmt = Bmt::new(m, e, g, UniformField::magnetic(Vector3::z() * b)).unwrap();
         let v = Vector3::x() * (gamma * gamma - 1.0).sqrt();
-        let y0 = bmt.initial_state(&Vector4::zeros(), &v, &Vector3::x()).unwrap();
+        let y0 = bmt
+            .initial_state(&Vector4::zeros(), &v, &Vector3::x())
+            .unwrap();
         let reference = measure_precession(&bmt, y0, &plan).unwrap();
         let closed_form = -(e / m) * a * b;
         let rel = (derived.omega_a / closed_form - 1.0).abs();
@@ -67,6 +69,9 @@ fn spin_precession_agrees_with_bmt_in_a_uniform_field() {
         // The momentum turns clockwise at e B / (gamma m) (M = m: spin in the orbit plane); the
         // fit of 32 steps per turn resolves rates to about 1e-9.
         let rel_c = (derived.omega_c * gamma * m / (e * b) + 1.0).abs();
-        assert!(rel_c < 1e-8, "a {a}, gamma {gamma}: cyclotron error {rel_c:e}");
+        assert!(
+            rel_c < 1e-8,
+            "a {a}, gamma {gamma}: cyclotron error {rel_c:e}"
+        );
     }
 }

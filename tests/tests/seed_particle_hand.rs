@@ -41,7 +41,8 @@ fn frame(r: f64, n: Vector3<f64>, theta: f64, u: Vector3<f64>) -> Matrix4<f64> {
         }
     }
     let k = ep_core::nalgebra::Matrix3::new(0.0, -u[2], u[1], u[2], 0.0, -u[0], -u[1], u[0], 0.0);
-    let rot3 = ep_core::nalgebra::Matrix3::identity() + k * theta.sin() + k * k * (1.0 - theta.cos());
+    let rot3 =
+        ep_core::nalgebra::Matrix3::identity() + k * theta.sin() + k * k * (1.0 - theta.cos());
     let mut rot = Matrix4::identity();
     rot.fixed_view_mut::<3, 3>(1, 1).copy_from(&rot3);
     boost * rot
@@ -83,7 +84,10 @@ fn compare<S: FirstOrder<20, 10>, F: ExternalField>(
         worst = worst.max((mapped - xh).amax() / xh.amax());
         // The way back (the command line's `--state`) gives the same spacetime state.
         let back = spacetime_state(hand, &group_state_of_spacetime(&mapped).unwrap());
-        assert!((back - mapped).amax() < 1e-12 * mapped.amax(), "{back} vs {mapped}");
+        assert!(
+            (back - mapped).amax() < 1e-12 * mapped.amax(),
+            "{back} vs {mapped}"
+        );
     }
     worst
 }
@@ -119,7 +123,8 @@ fn uniform_field_agrees_with_the_hand_derived_model() {
     println!("uniform field: relative difference {err:e}");
     assert!(err < 1e-10, "relative difference {err:e}");
     // The comparison sees the spin coupling: g off by 1e-3 in the oracle is visible.
-    let off = ChargedSpinningParticle::new(M, E, G + 1e-3, LAMBDA, UniformField::new(e, b)).unwrap();
+    let off =
+        ChargedSpinningParticle::new(M, E, G + 1e-3, LAMBDA, UniformField::new(e, b)).unwrap();
     let err_off = compare(&derived, &off, initial_state(), 80.0);
     println!("uniform field, oracle with g + 1e-3: relative difference {err_off:e}");
     assert!(err_off > 1e-6, "relative difference {err_off:e}");
@@ -138,10 +143,7 @@ fn magnetic_quadrupole_agrees_with_the_hand_derived_model() {
         b0z: b0[2],
         grad,
     };
-    let field = MagneticQuadrupole {
-        b0,
-        gradient: grad,
-    };
+    let field = MagneticQuadrupole { b0, gradient: grad };
     let hand = ChargedSpinningParticle::new(M, E, G, LAMBDA, field).unwrap();
     let err = compare(&derived, &hand, initial_state(), 80.0);
     println!("quadrupole: relative difference {err:e}");

@@ -64,7 +64,10 @@ fn the_force_at_rest_is_the_gradient_of_mu_dot_b() {
     let flipped = Matrix4::from_diagonal(&Vector4::new(1.0, 1.0, -1.0, -1.0));
     for (l, sign) in [(Matrix4::identity(), 1.0), (flipped, -1.0)] {
         let f = force(&l);
-        println!("spin {sign:+}: dp/dtau = {f:?}, grad(mu.B) = {:e}", sign * expected);
+        println!(
+            "spin {sign:+}: dp/dtau = {f:?}, grad(mu.B) = {:e}",
+            sign * expected
+        );
         assert!(
             (f[3] / (sign * expected) - 1.0).abs() < 1e-8,
             "F_z = {:e}, expected {:e}",

@@ -61,7 +61,11 @@ pub fn expand(cx: &Ctxt, raw: &mut RawAttr) {
 }
 
 /// Replace each path `NAME` with a body in `bodies` by `(body)`, counting the uses.
-fn substitute(e: &mut syn::Expr, bodies: &HashMap<String, syn::Expr>, uses: &mut HashMap<String, usize>) {
+fn substitute(
+    e: &mut syn::Expr,
+    bodies: &HashMap<String, syn::Expr>,
+    uses: &mut HashMap<String, usize>,
+) {
     match e {
         syn::Expr::Path(p) if p.qself.is_none() => {
             if let Some(ident) = p.path.get_ident() {
@@ -112,10 +116,9 @@ mod tests {
             .as_ref()
             .map(|l| l.to_token_stream().to_string())
             .unwrap_or_default();
-        let errors = cx
-            .finish()
-            .err()
-            .map_or(Vec::new(), |e| e.into_iter().map(|e| e.to_string()).collect());
+        let errors = cx.finish().err().map_or(Vec::new(), |e| {
+            e.into_iter().map(|e| e.to_string()).collect()
+        });
         (l, errors)
     }
 
@@ -137,7 +140,15 @@ mod tests {
             define(s = w1, s = w2, u = w3),
             lagrangian = s * s,
         });
-        assert!(errors.iter().any(|e| e.contains("`s` is defined twice")), "{errors:?}");
-        assert!(errors.iter().any(|e| e.contains("`u` is defined but used nowhere")), "{errors:?}");
+        assert!(
+            errors.iter().any(|e| e.contains("`s` is defined twice")),
+            "{errors:?}"
+        );
+        assert!(
+            errors
+                .iter()
+                .any(|e| e.contains("`u` is defined but used nowhere")),
+            "{errors:?}"
+        );
     }
 }

@@ -172,7 +172,9 @@ impl Model for ChargedCli {
         let derived = self.derived();
         match format {
             EquationFormat::Latex => ep_core::FirstOrder::equations_latex(&derived).to_string(),
-            EquationFormat::Unicode => ep_core::FirstOrder::info(&derived).equations_unicode.to_string(),
+            EquationFormat::Unicode => ep_core::FirstOrder::info(&derived)
+                .equations_unicode
+                .to_string(),
         }
     }
 

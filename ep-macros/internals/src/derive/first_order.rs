@@ -206,7 +206,9 @@ fn zero_on_group<'e>(
     entries: impl Iterator<Item = &'e mut Expr>,
 ) {
     for e in entries {
-        if !pool.is_zero_node(*e) && super::on_group::vanishes_on_group(pool, syms, group, *e).is_some() {
+        if !pool.is_zero_node(*e)
+            && super::on_group::vanishes_on_group(pool, syms, group, *e).is_some()
+        {
             *e = pool.zero();
         }
     }
