@@ -366,17 +366,18 @@ pub fn group_state_of_spacetime(x: &SVector<f64, 14>) -> Result<SVector<f64, 20>
         .map(|k| s_eta.column(k).into_owned())
         .max_by(|a, b| dot(a, a).total_cmp(&dot(b, b)))
         .unwrap_or_else(Vector4::zeros);
-    if !(dot(&w, &w) > 0.0) {
+    let plane_norm = dot(&w, &w);
+    if plane_norm.is_nan() || plane_norm <= 0.0 {
         return Err(invalid("the spin tensor must be nonzero"));
     }
-    let e1 = w / dot(&w, &w).sqrt();
+    let e1 = w / plane_norm.sqrt();
     let e2 = -(s_eta * e1);
     let uu: [f64; 4] = std::array::from_fn(|i| u[i]);
     let e3 = Vector4::from(spin_vector(&uu, &s));
     let l = Matrix4::from_columns(&[u, e1, e2, e3]);
     let defect =
         (l.transpose() * Matrix4::from_diagonal(&eta) * l - Matrix4::from_diagonal(&eta)).amax();
-    if !(defect < 1e-9) {
+    if defect.is_nan() || defect >= 1e-9 {
         return Err(invalid(&format!(
             "(p, S) must give a Lorentz frame: S/λ a unit simple bivector orthogonal to p (defect {defect:.3e})"
         )));
