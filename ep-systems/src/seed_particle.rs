@@ -29,6 +29,25 @@ use ep_core::prelude::*;
 use ep_core::FirstOrderFlow;
 
 /// The flow of a derived seed particle: state = the group entries.
+///
+/// ```
+/// use ep_core::nalgebra::{Matrix4, Vector4};
+/// use ep_core::prelude::*;
+/// use ep_systems::seed_particle::{group_state, SeedFlow, SeedParticleUniform};
+///
+/// // At rest in B along z with the spin along B: no force, no torque, xi = P0 (v0 = 1).
+/// let particle = SeedParticleUniform {
+///     m: 1.0, lambda: 1e-3, e: 1.0, g_factor: 2.4,
+///     ex: 0.0, ey: 0.0, ez: 0.0, bx: 0.0, by: 0.0, bz: 1.0,
+/// };
+/// let flow = SeedFlow::new(&particle)?;
+/// let x0 = group_state(&Matrix4::identity(), &Vector4::zeros());
+/// let xi = flow.velocity(&x0)?;
+/// assert!((xi[6] - 1.0).abs() < 1e-15 && xi.iter().enumerate().all(|(i, v)| i == 6 || v.abs() < 1e-15));
+/// let traj = Simulation::new(&flow, x0).method(Method::Gauss6).dt(0.1).t_end(1.0).run()?;
+/// assert!((traj.last()[4] - 1.0).abs() < 1e-12); // z^0 = t
+/// # Ok::<(), ep_core::Error>(())
+/// ```
 pub type SeedFlow<'a, S> = FirstOrderFlow<'a, S, 20, 10, 0, 20>;
 
 /// The state of body frame `lambda_frame` at the event `z`.

@@ -175,3 +175,71 @@ fn plane_wave_agrees_with_the_hand_derived_model() {
     println!("plane wave: relative difference {err:e}");
     assert!(err < 1e-10, "relative difference {err:e}");
 }
+
+/// The flow's exact Jacobian (generated partial derivatives and the implicit-function theorem on
+/// `K(g) xi = b(g)`) against central differences of the flow's own derivative (step 1e-5,
+/// truncation and round-off about 1e-10), for each field family at the test's state.
+fn jacobian_error<S: FirstOrder<20, 10>>(derived: &S) -> f64 {
+    let flow = SeedFlow::new(derived).unwrap();
+    let x = initial_state();
+    let exact = flow.exact_jacobian(0.0, &x).expect("generated partials");
+    let mut reference = ep_core::nalgebra::SMatrix::<f64, 20, 20>::zeros();
+    for k in 0..20 {
+        let h = 1e-5 * x[k].abs().max(1.0);
+        let (mut xp, mut xm) = (x, x);
+        xp[k] += h;
+        xm[k] -= h;
+        let col = (flow.derivative(0.0, &xp) - flow.derivative(0.0, &xm)) / (xp[k] - xm[k]);
+        reference.set_column(k, &col);
+    }
+    (exact - reference).amax() / reference.amax()
+}
+
+#[test]
+fn exact_jacobians_match_central_differences() {
+    let uniform = SeedParticleUniform {
+        m: M,
+        lambda: LAMBDA,
+        e: E,
+        g_factor: G,
+        ex: 0.05,
+        ey: -0.03,
+        ez: 0.02,
+        bx: 0.1,
+        by: 0.2,
+        bz: 1.0,
+    };
+    let quadrupole = SeedParticleQuadrupole {
+        m: M,
+        lambda: LAMBDA,
+        e: E,
+        g_factor: G,
+        b0x: 0.0,
+        b0y: 0.1,
+        b0z: 1.0,
+        grad: 0.3,
+    };
+    let wave = SeedParticlePlaneWave {
+        m: M,
+        lambda: LAMBDA,
+        e: E,
+        g_factor: G,
+        amplitude: 0.4,
+        omega: 1.3,
+        dir1: 0.0,
+        dir2: 0.6,
+        dir3: 0.8,
+        pol1: 1.0,
+        pol2: 0.0,
+        pol3: 0.0,
+        phase0: 0.2,
+    };
+    for (name, err) in [
+        ("uniform", jacobian_error(&uniform)),
+        ("quadrupole", jacobian_error(&quadrupole)),
+        ("plane wave", jacobian_error(&wave)),
+    ] {
+        println!("{name}: exact Jacobian vs central differences {err:e}");
+        assert!(err < 1e-8, "{name}: relative error {err:e}");
+    }
+}
