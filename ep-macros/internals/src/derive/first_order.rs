@@ -23,7 +23,7 @@
 //! # Explicit group dependence
 //!
 //! With `group = [..]` the Lagrangian `l(xi, a, g)` also depends on the group element, and the
-//! residual gains the seed's torque `<T_e^*L_g(dl/dg), e_j>` (from [`super::group`], already in
+//! residual gains the seed's torque `<T_e^*L_g(dl/dg), e_j>` (from the `group` module, already in
 //! the Lie–Poisson right-hand side) while `d/dt mu(a, g)` gains `Dmu_g (g rho(xi))`. The group
 //! entries are treated exactly like advected coordinates whose "advection" is `g rho(xi)`, linear
 //! in xi: `a` above stands for the configuration `(advected components, then group entries)`,
