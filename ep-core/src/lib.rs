@@ -31,6 +31,7 @@
 //!     group(names = [..], rep(e1 = [[..], ..], ..)),  // a declared algebra: g in the matrices
 //!                                       // of a faithful representation, one per basis element
 //!     external(NAME(ARG, ..), ..),      // functions known at run time, called NAME(EXPR, ..)
+//!     define(NAME = EXPR, ..),          // named subexpressions, substituted before checking
 //!     lagrangian = EXPR,                // over velocities, advected components, f64 fields
 //!     force = [EXPR, ..],               // one per momentum, body frame; over velocities,
 //!                                       // momenta, advected components, fields
@@ -77,7 +78,10 @@
 //! `l` is not quadratic; the Jacobian is exact in every case (implicit-function theorem). For a
 //! Lagrangian linear in the velocity (first order): `impl FirstOrder<A, D>` with the constraint
 //! `K(a) xi = b(a)`, solved with the declared gauge by [`first_order`], whose flow has an exact
-//! Jacobian too (implicit-function theorem on the constraint).
+//! Jacobian too (implicit-function theorem on the constraint). With `group = [..]` the
+//! constraint gains the torque `T_e^*L_g(dl/dg)`, `a` is the configuration (advected
+//! components, then g's entries, whose rate is `g rho(xi)`), and the flow is
+//! [`FirstOrderFlow`] with `G = 0` (no momenta on the first-order path).
 //!
 //! ## Self-tests
 //!

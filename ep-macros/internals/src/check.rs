@@ -49,6 +49,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         group,
         group_rep,
         external,
+        defines,
         lagrangian: Some(lagrangian),
         force,
         conserved,
@@ -98,6 +99,9 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         names.declare(cx, &inv.name, Kind::Invariant, None);
     }
     let externals = external::build(cx, &mut names, external);
+    for define in &defines {
+        names.declare(cx, &define.name, Kind::Define, None);
+    }
     let gauge = check_gauge(cx, &names, &velocity.names, gauge);
     let mut built_advected = Vec::new();
     let mut built_group = None;

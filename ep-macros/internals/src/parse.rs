@@ -23,6 +23,7 @@ pub const KEYS: &[&str] = &[
     "advected",
     "group",
     "external",
+    "define",
     "lagrangian",
     "force",
     "conserved",
@@ -52,6 +53,9 @@ pub struct RawAttr {
     pub group_rep: Option<RawGroupRep>,
     /// `external(f(x, y), ..)`: functions whose values the struct supplies at run time.
     pub external: Vec<RawExternal>,
+    /// `define(NAME = EXPR, ..)`: named subexpressions, already substituted into the
+    /// expressions below by the end of [`parse_attr`] ([`crate::defines`]).
+    pub defines: Vec<RawInvariant>,
     /// `lagrangian = EXPR`.
     pub lagrangian: Option<syn::Expr>,
     /// `force = [EXPR, ..]`.
@@ -219,6 +223,7 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
         if name != "advected" && seen.iter().any(|(k, _)| *k == name) {
             let hint = match name.as_str() {
                 "conserved" => "; list all invariants in one `conserved(..)`",
+                "define" => "; list all definitions in one `define(..)`",
                 "gauge" => "; list all gauge conditions in one `gauge(..)`",
                 _ => "",
             };
@@ -271,6 +276,11 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                     parse_invariants(&content)
                 })
                 .map(|c| raw.conserved = c),
+                "define" => parse_with(rest, |input| {
+                    let content = paren_body(&key, input, "define(NAME = EXPR, ..)")?;
+                    parse_invariants(&content)
+                })
+                .map(|d| raw.defines = d),
                 "gauge" => parse_with(rest, |input| {
                     let content = paren_body(&key, input, "gauge(COMPONENT = VALUE, ..)")?;
                     parse_gauge(&content)
@@ -291,6 +301,7 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
             cx.syn_error(e);
         }
     }
+    crate::defines::expand(cx, &mut raw);
     let missing: Vec<&str> = REQUIRED
         .iter()
         .copied()

@@ -29,6 +29,8 @@ pub enum Kind {
     GroupEntry,
     /// A function of `external(..)`.
     External,
+    /// A name given by `define(..)`.
+    Define,
 }
 
 /// The declared names, with what each one is.
@@ -100,6 +102,7 @@ impl Names {
             Kind::Invariant => "the name of a conserved quantity".to_string(),
             Kind::GroupEntry => "an entry of the group element".to_string(),
             Kind::External => "a function declared in `external(..)`".to_string(),
+            Kind::Define => "a name given by `define(..)`".to_string(),
         }
     }
 }

@@ -145,14 +145,28 @@ pub fn equations_unicode(decl: &SystemDecl, d: &Derived) -> String {
 }
 
 /// The rows `sum_i K_ji(a) xi^i - b_j(a)` of the first-order constraint.
-fn constraint_rows(d: &mut FirstOrderDerived) -> Vec<Expr> {
+///
+/// With `group = [..]` each coefficient is printed expanded: the rate of the momentum
+/// `Dmu_g (g rho(xi))` and the torque share terms that cancel only after expansion.
+fn constraint_rows(d: &mut FirstOrderDerived, expanded: bool) -> Vec<Expr> {
     let n = d.syms.velocity.len();
+    let shown = |pool: &mut crate::symbolic::Pool, e: Expr| {
+        if expanded {
+            pool.expand(e)
+        } else {
+            e
+        }
+    };
     (0..n)
         .map(|j| {
             let mut terms: Vec<Expr> = (0..n)
-                .map(|i| d.pool.mul(d.forms.constraint[j][i], d.syms.velocity[i]))
+                .map(|i| {
+                    let k = shown(&mut d.pool, d.forms.constraint[j][i]);
+                    d.pool.mul(k, d.syms.velocity[i])
+                })
                 .collect();
-            let minus_b = d.pool.neg(d.forms.offset[j]);
+            let b = shown(&mut d.pool, d.forms.offset[j]);
+            let minus_b = d.pool.neg(b);
             terms.push(minus_b);
             d.pool.sum(&terms)
         })
@@ -171,19 +185,26 @@ fn gauge_text(decl: &SystemDecl, latex: bool) -> String {
         .join(", ")
 }
 
+/// The configuration's names: advected components, then group entries.
 fn advected_names(decl: &SystemDecl) -> Vec<String> {
     decl.advected
         .iter()
         .flat_map(|q| q.components.iter().map(ToString::to_string))
+        .chain(decl.group_names().iter().map(ToString::to_string))
         .collect()
 }
 
 /// A first-order system's equations in LaTeX: the Lagrangian, the momentum, the EP constraint
 /// rows `K(a) xi = b(a)`, the gauge and the advection.
 pub fn first_order_latex(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String {
-    let rows = constraint_rows(d);
+    let rows = constraint_rows(d, decl.group.is_some());
+    let head = if decl.group.is_some() {
+        r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a + T_e^{*}L_g\,\frac{\partial l}{\partial g} \;\Longleftrightarrow\; K(a, g)\,\xi = b(a, g), \qquad \dot g = g\,\xi"
+    } else {
+        r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a \;\Longleftrightarrow\; K(a)\,\xi = b(a)"
+    };
     let mut lines = vec![
-        r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a \;\Longleftrightarrow\; K(a)\,\xi = b(a)".to_string(),
+        head.to_string(),
         format!("l &= {}", latex(&d.pool, d.lagrangian)),
     ];
     for (i, v) in decl.velocity.iter().enumerate() {
@@ -217,7 +238,7 @@ pub fn first_order_latex(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String
 
 /// A first-order system's equations in Unicode.
 pub fn first_order_unicode(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String {
-    let rows = constraint_rows(d);
+    let rows = constraint_rows(d, decl.group.is_some());
     let mut lines = vec![format!("l = {}", unicode(&d.pool, d.lagrangian))];
     for (i, v) in decl.velocity.iter().enumerate() {
         let mu = d.forms.momentum[i];
@@ -225,9 +246,18 @@ pub fn first_order_unicode(decl: &SystemDecl, d: &mut FirstOrderDerived) -> Stri
             lines.push(format!("∂l/∂{} = {}", v, unicode(&d.pool, mu)));
         }
     }
+    let (args, torque) = if decl.group.is_some() {
+        ("a, g", " with the torque T_e*L_g(∂l/∂g)")
+    } else {
+        ("a", "")
+    };
+    // The rank test is skipped (usize::MAX) where K is not rational, e.g. with sin/cos.
+    let kernel = match d.forms.generic_kernel {
+        usize::MAX => "generic kernel dimension not computed: K is not rational".to_string(),
+        k => format!("generic kernel dimension {k}"),
+    };
     lines.push(format!(
-        "EP equation as the constraint K(a) ξ = b(a) (generic kernel dimension {}):",
-        d.forms.generic_kernel
+        "EP equation{torque} as the constraint K({args}) ξ = b({args}) ({kernel}):"
     ));
     for r in &rows {
         if !d.pool.is_zero_node(*r) {
