@@ -78,6 +78,7 @@ pub use nalgebra;
 pub use ep_macros::euler_poincare;
 
 pub(crate) mod dense;
+pub mod control;
 pub mod diagnostics;
 pub mod ensemble;
 pub mod error;
@@ -102,6 +103,7 @@ pub mod trajectory;
 
 pub use system_info::{AdvectedInfo, EulerPoincare, LegendreInversion, SystemInfo};
 
+pub use control::{ControlParamJacobian, ControlSystem};
 pub use error::Error;
 pub use events::{Direction, Event};
 pub use first_order::{FirstOrder, FirstOrderFlow};
@@ -120,7 +122,8 @@ pub use trajectory::{EventHit, Stats, Trajectory};
 pub mod prelude {
     pub use crate::euler_poincare;
     pub use crate::{
-        Error, LiePoisson, Method, ParamJacobian, Simulation, Trajectory, VectorField,
+        ControlParamJacobian, ControlSystem, Error, LiePoisson, Method, ParamJacobian,
+        Simulation, Trajectory, VectorField,
     };
     pub use nalgebra::{SMatrix, SVector};
 }

@@ -11,14 +11,19 @@
 //! - the energy (unforced systems only) and the declared invariants constant along a short
 //!   `Gauss6` run;
 //! - the generated parameter Jacobian against central differences in each field
-//!   ([`check_param_jacobian`]).
+//!   ([`check_param_jacobian`]);
+//! - for a system with inputs or time ([`crate::ControlSystem`]), [`check_control`]: `df/dx`,
+//!   `df/du` and `df/dp` against central differences and the energy balance, at random
+//!   `(t, x, u)`.
 //!
 //! Each check returns a message describing the first failure, so the generated test can panic
 //! with it. Hidden from the docs: only generated code calls this.
 
 use crate::groups::expm;
 use crate::system_info::{bracket, SystemInfo};
-use crate::{EulerPoincare, Method, ParamJacobian, Simulation};
+use crate::{
+    ControlParamJacobian, ControlSystem, EulerPoincare, Method, ParamJacobian, Simulation,
+};
 use nalgebra::{SMatrix, SVector};
 
 /// A small deterministic generator (SplitMix64), so self-tests are reproducible without a
@@ -238,6 +243,88 @@ where
                     ));
                 }
             }
+        }
+    }
+    Ok(())
+}
+
+/// Central differences of `f` (a map to `R^N`) at `z` in coordinate direction `k` of its `M`
+/// arguments, with a relative step.
+fn central_difference<const M: usize, const N: usize>(
+    f: impl Fn(&SVector<f64, M>) -> SVector<f64, N>,
+    z: &SVector<f64, M>,
+    k: usize,
+) -> SVector<f64, N> {
+    let h = 1e-6 * z[k].abs().max(1.0);
+    let (mut zp, mut zm) = (*z, *z);
+    zp[k] += h;
+    zm[k] -= h;
+    (f(&zp) - f(&zm)) / (2.0 * h)
+}
+
+/// Compare an exact Jacobian's column `k` with central differences.
+fn compare_column<const N: usize>(
+    what: &str,
+    sample: usize,
+    k: usize,
+    exact: impl Fn(usize) -> f64,
+    fd: &SVector<f64, N>,
+) -> Result<(), String> {
+    for i in 0..N {
+        if !close(exact(i), fd[i], 1e-6, 1e-6) {
+            return Err(format!(
+                "sample {sample}: {what} entry ({i}, {k}) = {} but central differences give {}",
+                exact(i),
+                fd[i]
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The generated code of a system with inputs or time, at `samples` random `(t, x, u)` (`t` in
+/// `[0, 2)`, `x` and `u` in `[-1, 1]`): `jacobian` (df/dx), `input_jacobian` (df/du) and
+/// `param_jacobian` (df/dp, through `set_param`, which sets parameter `k` of a copy) against
+/// central differences of `rhs`, and the energy balance `dh/dt = power` along the flow.
+pub fn check_control<S, const N: usize, const U: usize, const P: usize>(
+    system: &S,
+    set_param: impl Fn(&S, usize, f64) -> S,
+    params: [f64; P],
+    seed: u64,
+    samples: usize,
+) -> Result<(), String>
+where
+    S: ControlSystem<N, U> + ControlParamJacobian<N, U, P>,
+{
+    let mut rng = SplitMix::new(seed);
+    for sample in 0..samples {
+        let t = rng.uniform(0.0, 2.0);
+        let x: SVector<f64, N> = random_state(&mut rng);
+        let u: SVector<f64, U> = random_state(&mut rng);
+        let jac = system.jacobian(t, &x, &u);
+        for k in 0..N {
+            let fd = central_difference(|y| system.rhs(t, y, &u), &x, k);
+            compare_column("Jacobian df/dx", sample, k, |i| jac[(i, k)], &fd)?;
+        }
+        let b = system.input_jacobian(t, &x, &u);
+        for k in 0..U {
+            let fd = central_difference(|v| system.rhs(t, &x, v), &u, k);
+            compare_column("input Jacobian df/du", sample, k, |i| b[(i, k)], &fd)?;
+        }
+        let dp = system.param_jacobian(t, &x, &u);
+        let p = SVector::<f64, P>::from(params);
+        for k in 0..P {
+            let fd = central_difference(|q| set_param(system, k, q[k]).rhs(t, &x, &u), &p, k);
+            compare_column("parameter Jacobian df/dp", sample, k, |i| dp[(i, k)], &fd)?;
+        }
+        let power = system.power(t, &x, &u);
+        let f = system.rhs(t, &x, &u);
+        let eps = 1e-6 / f.amax().max(1.0);
+        let dh = (system.energy(&(x + f * eps)) - system.energy(&(x - f * eps))) / (2.0 * eps);
+        if !close(dh, power, 1e-6, 1e-6) {
+            return Err(format!(
+                "sample {sample}: dh/dt along the flow is {dh} but the power <f, xi> is {power}"
+            ));
         }
     }
     Ok(())

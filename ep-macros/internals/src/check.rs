@@ -19,6 +19,7 @@ pub mod algebra;
 pub mod expr;
 pub mod force;
 pub mod group;
+pub mod input;
 pub mod item;
 pub mod names;
 pub mod rep;
@@ -47,6 +48,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         group,
         lagrangian: Some(lagrangian),
         force,
+        input,
         conserved,
         gauge,
         self_tests,
@@ -90,6 +92,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
     for (k, entry) in group.iter().flat_map(|g| g.names.iter()).enumerate() {
         names.declare(cx, entry, Kind::GroupEntry, Some(Symbol::Group(k)));
     }
+    let inputs = input::declare(cx, &mut names, input);
     for inv in &conserved {
         names.declare(cx, &inv.name, Kind::Invariant, None);
     }
@@ -152,6 +155,9 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         .map_or_else(proc_macro2::Span::call_site, |f| f.span);
     let force = force::lower(cx, &lowerer, force.as_ref(), &momentum.names);
     drop(lowerer);
+    let uses_time = force
+        .as_ref()
+        .map(|f| input::check_uses(cx, f, &inputs));
     if cx.has_errors() {
         return None;
     }
@@ -169,6 +175,8 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         conserved: invariants.into_iter().collect::<Option<Vec<_>>>()?,
         force: force?,
         force_span,
+        inputs,
+        uses_time: uses_time?,
         gauge: gauge?,
         self_tests: self_tests.is_none_or(|b| b.value),
         attr_span: proc_macro2::Span::call_site(),

@@ -43,6 +43,10 @@ pub struct SystemDecl {
     pub force: Vec<Ast>,
     /// The span of the user's `[..]` after `force =` (the call site when there is none).
     pub force_span: Span,
+    /// `input = [..]`: the control inputs the force reads, in order (empty without).
+    pub inputs: Vec<syn::Ident>,
+    /// Whether the force reads the time `t`.
+    pub uses_time: bool,
     /// Velocity components fixed by `gauge(..)` (first-order Lagrangians).
     pub gauge: Vec<GaugeFix>,
     /// Whether to emit the `#[cfg(test)]` self-tests (`self_tests = false` turns them off).
@@ -199,6 +203,10 @@ pub enum Symbol {
     Field(usize),
     /// Entry `k` (row-major) of the group element ([`SystemDecl::group`]).
     Group(usize),
+    /// Control input `k` ([`SystemDecl::inputs`]); forces only.
+    Input(usize),
+    /// The time `t`; forces only.
+    Time,
 }
 
 /// The elementary functions allowed as methods (`x.sqrt()`, ...): the symbolic engine's one
@@ -241,6 +249,13 @@ impl SystemDecl {
             .chain(self.group_names())
             .map(display_name)
             .collect()
+    }
+
+    /// Whether the force reads inputs or the time, so that the system is a
+    /// `ControlSystem<N, U>` (docs/ARCHITECTURE.md, "Inputs and time") rather than a
+    /// `LiePoisson<N>`.
+    pub fn is_controlled(&self) -> bool {
+        !self.inputs.is_empty() || self.uses_time
     }
 
     /// The group entries' names (none without `group = [..]`).

@@ -24,6 +24,7 @@ pub const KEYS: &[&str] = &[
     "group",
     "lagrangian",
     "force",
+    "input",
     "conserved",
     "gauge",
     "self_tests",
@@ -49,6 +50,8 @@ pub struct RawAttr {
     pub lagrangian: Option<syn::Expr>,
     /// `force = [EXPR, ..]`.
     pub force: Option<RawForce>,
+    /// `input = [..]`: the names of the control inputs the force may read.
+    pub input: Option<NameList>,
     /// `conserved(..)`.
     pub conserved: Vec<RawInvariant>,
     /// `gauge(..)`.
@@ -237,6 +240,11 @@ pub fn parse_attr(cx: &Ctxt, tokens: TokenStream) -> RawAttr {
                     parse_force(input)
                 })
                 .map(|f| raw.force = Some(f)),
+                "input" => parse_with(rest, |input| {
+                    eq_then(&key, input)?;
+                    parse_name_list(input, "the control inputs")
+                })
+                .map(|l| raw.input = Some(l)),
                 "conserved" => parse_with(rest, |input| {
                     let content = paren_body(&key, input, "conserved(NAME = EXPR, ..)")?;
                     parse_invariants(&content)

@@ -23,7 +23,8 @@ pub enum Context {
     Lagrangian,
     /// A conserved quantity, a function on the state: momenta, advected components, fields.
     Invariant,
-    /// A force component: velocities, momenta, advected components, fields.
+    /// A force component: velocities, momenta, advected components, fields, inputs, the time
+    /// `t`.
     Force,
 }
 
@@ -231,11 +232,45 @@ impl<'a> Lowerer<'a> {
                 self.misused.borrow_mut().push(ident.clone());
                 None
             }
+            Some(Symbol::Input(_)) if ctx != Context::Force => {
+                self.cx.error_at(
+                    ident.span(),
+                    format!(
+                        "`{name}` is a control input, which only a force may read; {} does not \
+                         depend on the inputs",
+                        self.describe_context(ctx)
+                    ),
+                );
+                None
+            }
             Some(sym) => Some(Ast::Sym(sym)),
+            None if name == super::input::TIME => {
+                if ctx == Context::Force {
+                    return Some(Ast::Sym(Symbol::Time));
+                }
+                self.cx.error_at(
+                    ident.span(),
+                    format!(
+                        "`t` is the time, which only a force may read: {} depending on time is not \
+                         supported (it would make the energy and the invariants time-dependent)",
+                        self.describe_context(ctx)
+                    ),
+                );
+                None
+            }
             None => {
                 self.unknown(ident, ctx);
                 None
             }
+        }
+    }
+
+    /// "the Lagrangian", "a conserved quantity", "a force".
+    fn describe_context(&self, ctx: Context) -> &'static str {
+        match ctx {
+            Context::Lagrangian => "the Lagrangian",
+            Context::Invariant => "a conserved quantity",
+            Context::Force => "a force",
         }
     }
 
@@ -244,16 +279,12 @@ impl<'a> Lowerer<'a> {
         if !self.reported.borrow_mut().insert(name.clone()) {
             return;
         }
-        let what = match ctx {
-            Context::Lagrangian => "the Lagrangian",
-            Context::Invariant => "a conserved quantity",
-            Context::Force => "a force",
-        };
+        let what = self.describe_context(ctx);
         let uses = match ctx {
             Context::Lagrangian => format!("the velocity components ({})", list(&self.velocity)),
             Context::Invariant => format!("the momentum components ({})", list(&self.momentum)),
             Context::Force => format!(
-                "the velocity components ({}), the momentum components ({})",
+                "the velocity components ({}), the momentum components ({}), the inputs, the time `t`",
                 list(&self.velocity),
                 list(&self.momentum)
             ),
@@ -297,7 +328,7 @@ impl<'a> Lowerer<'a> {
                 let kinds = match ctx {
                     Context::Lagrangian => "a velocity component, an advected component",
                     Context::Invariant => "a momentum component, an advected component",
-                    Context::Force => "a velocity or momentum component, an advected component",
+                    Context::Force => "a velocity or momentum component, an advected component, an input",
                 };
                 format!(
                     "unknown symbol `{name}`: it is not {kinds} or a field of `{}`{}",

@@ -27,6 +27,8 @@ pub enum Kind {
     Invariant,
     /// An entry of the group element (`group = [..]`).
     GroupEntry,
+    /// A control input (`input = [..]`).
+    Input,
 }
 
 /// The declared names, with what each one is.
@@ -62,7 +64,7 @@ impl Names {
                 ident.span(),
                 format!(
                     "the name `{name}` is used twice: it is already {}; velocities, momenta, advected \
-                     quantities and their components, group entries, invariants and the struct's fields all need \
+                     quantities and their components, group entries, inputs, invariants and the struct's fields all need \
                      distinct names",
                     self.describe(prev)
                 ),
@@ -97,6 +99,7 @@ impl Names {
             Kind::Component(q) => format!("a component of the advected quantity `{q}`"),
             Kind::Invariant => "the name of a conserved quantity".to_string(),
             Kind::GroupEntry => "an entry of the group element".to_string(),
+            Kind::Input => "a control input".to_string(),
         }
     }
 }

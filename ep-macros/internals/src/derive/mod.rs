@@ -19,6 +19,7 @@ mod equations;
 pub mod first_order;
 mod forces;
 mod group;
+pub mod inputs;
 pub mod jacobian;
 mod legendre;
 pub mod lower;
@@ -59,6 +60,8 @@ pub struct Derived {
     pub power: Expr,
     /// `dF/dp` for the struct's fields.
     pub param_jacobian: ParamJacobian,
+    /// `dF/du` for the inputs (no entries without `input = [..]`).
+    pub input_jacobian: Jacobian,
     /// `ad*_xi mu` in the velocity and momentum symbols.
     pub ad_star: Vec<Expr>,
     /// `dl/da` at fixed xi, every advected component in state order.
@@ -114,6 +117,7 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
     let power = forces::add_force(&mut pool, &syms, decl, &mut eq.rhs)?;
     let jacobian = jacobian::jacobian(&mut pool, &syms, &legendre, &eq.rhs);
     let param_jacobian = params::param_jacobian(&mut pool, &syms, &legendre, &eq.rhs);
+    let input_jacobian = inputs::input_jacobian(&mut pool, &syms, &legendre, &eq.rhs);
     within_budget(&pool, decl)?;
     let invariants = decl
         .conserved
@@ -127,6 +131,7 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
     outputs.extend(legendre.hessian.iter().flatten());
     outputs.extend(jacobian.entries.iter().map(|e| e.2));
     outputs.extend(param_jacobian.entries.iter().map(|e| e.2));
+    outputs.extend(input_jacobian.entries.iter().map(|e| e.2));
     outputs.push(power);
     if let Inverse::Explicit(xi) = &legendre.inverse {
         outputs.extend(xi);
@@ -156,6 +161,7 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
         energy: eq.energy,
         power,
         param_jacobian,
+        input_jacobian,
         ad_star: eq.ad_star,
         advected_gradient: eq.advected_gradient,
         invariants,

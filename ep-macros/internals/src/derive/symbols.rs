@@ -18,6 +18,10 @@ pub struct Symbols {
     pub quantity_offsets: Vec<usize>,
     /// The struct's `f64` fields.
     pub fields: Vec<Expr>,
+    /// The control inputs (`input = [..]`, empty without).
+    pub input: Vec<Expr>,
+    /// The time `t` (read only by forces of a declaration that uses it).
+    pub time: Expr,
     /// `d xi^i / d x_l`, one symbol per entry (values bound in the generated Jacobian).
     pub dxi_dx: Vec<Vec<Expr>>,
 }
@@ -34,6 +38,8 @@ impl Symbols {
         let advected = intern(&mut decl.advected.iter().flat_map(|q| q.components.iter()));
         let group = intern(&mut decl.group_names().iter());
         let fields = intern(&mut decl.fields.iter());
+        let input = intern(&mut decl.inputs.iter());
+        let time = pool.symbol("t");
         let quantity_offsets = decl
             .advected
             .iter()
@@ -58,6 +64,8 @@ impl Symbols {
             group,
             quantity_offsets,
             fields,
+            input,
+            time,
             dxi_dx,
         }
     }
@@ -88,6 +96,8 @@ impl Symbols {
             } => self.advected[self.quantity_offsets[quantity] + component],
             Symbol::Field(f) => self.fields[f],
             Symbol::Group(k) => self.group[k],
+            Symbol::Input(k) => self.input[k],
+            Symbol::Time => self.time,
         }
     }
 }

@@ -6,6 +6,8 @@
 //! - `impl ::ep_core::EulerPoincare<N>`: the metadata and direct evaluations of the declared `l`;
 //! - for a velocity solved at run time, two hidden inherent methods (the Legendre residual with
 //!   its Hessian, and the Newton solve) (`velocity.rs`);
+//! - for a force that reads inputs or the time, `impl ::ep_core::ControlSystem<N, U>` and
+//!   `impl ::ep_core::ControlParamJacobian<N, U, P>` instead of the first three (`control.rs`);
 //! - for a first-order Lagrangian, `impl ::ep_core::FirstOrder<A, D>` instead
 //!   (`first_order.rs`);
 //! - unless `self_tests = false`, a `#[cfg(test)]` module checking the generated code.
@@ -15,6 +17,7 @@
 //! expressions into tokens: what is computed is decided in [`crate::derive`].
 
 mod body;
+mod control;
 mod first_order;
 mod info;
 mod params;
@@ -31,6 +34,7 @@ use proc_macro2::TokenStream;
 /// The generated items for a checked, derived declaration.
 pub fn emit(decl: &SystemDecl, derivation: Derivation) -> TokenStream {
     match derivation {
+        Derivation::Regular(d) if decl.is_controlled() => control::emit(decl, d),
         Derivation::Regular(d) => regular::emit(decl, d),
         Derivation::FirstOrder(d) => first_order::emit(decl, d),
     }

@@ -44,10 +44,9 @@ fn bind_dxi_dp(body: &mut Body, implicit: &ImplicitVelocity) {
     }
 }
 
-/// `impl ParamJacobian<N, P>`; only the nonzero entries are assigned.
-pub fn param_jacobian_impl(decl: &SystemDecl, d: &mut Derived, state: &Sources) -> TokenStream {
-    let name = &decl.name;
-    let (bl, pl) = (lit(decl.state_len()), lit(decl.fields.len()));
+/// The statements of the parameter Jacobian's body and the assignments of its nonzero entries
+/// to `__ep_dp` (`state` reads the state, and the inputs and time of a controlled system).
+pub fn param_jacobian_body(d: &mut Derived, state: &Sources) -> (TokenStream, TokenStream) {
     let exprs: Vec<Expr> = d.param_jacobian.entries.iter().map(|e| e.2).collect();
     let Derived {
         pool,
@@ -71,6 +70,14 @@ pub fn param_jacobian_impl(decl: &SystemDecl, d: &mut Derived, state: &Sources) 
         .iter()
         .zip(&outs)
         .map(|(&(r, c, _), out)| quote! { __ep_dp[(#r, #c)] = #out; });
+    (stmts, quote! { #(#sets)* })
+}
+
+/// `impl ParamJacobian<N, P>`; only the nonzero entries are assigned.
+pub fn param_jacobian_impl(decl: &SystemDecl, d: &mut Derived, state: &Sources) -> TokenStream {
+    let name = &decl.name;
+    let (bl, pl) = (lit(decl.state_len()), lit(decl.fields.len()));
+    let (stmts, sets) = param_jacobian_body(d, state);
     quote! {
         #[automatically_derived]
         // `unused_mut`: a struct without fields (or parameters that do not move the rhs)
@@ -84,7 +91,7 @@ pub fn param_jacobian_impl(decl: &SystemDecl, d: &mut Derived, state: &Sources) 
             ) -> ::ep_core::nalgebra::SMatrix<f64, #bl, #pl> {
                 #stmts
                 let mut __ep_dp = ::ep_core::nalgebra::SMatrix::<f64, #bl, #pl>::zeros();
-                #(#sets)*
+                #sets
                 __ep_dp
             }
         }

@@ -14,15 +14,26 @@ use crate::model::{display_name, SystemDecl};
 use crate::symbolic::{Expr, Pool};
 
 /// The `SVector<f64, N>` and `SMatrix<f64, N, N>` types of the state.
-struct StateTypes {
-    vector: TokenStream,
-    matrix: TokenStream,
+pub(super) struct StateTypes {
+    pub(super) vector: TokenStream,
+    pub(super) matrix: TokenStream,
+}
+
+impl StateTypes {
+    /// The types for a state of length `big_n`.
+    pub(super) fn new(big_n: usize) -> Self {
+        let bl = lit(big_n);
+        StateTypes {
+            vector: quote!(::ep_core::nalgebra::SVector<f64, #bl>),
+            matrix: quote!(::ep_core::nalgebra::SMatrix<f64, #bl, #bl>),
+        }
+    }
 }
 
 /// One `LiePoisson` method body over the state `x`: the velocity prologue (with `d xi / d x`
 /// when `with_dxi`) if `with_velocity`, then `outputs`; the statements and one expression per
 /// output.
-fn state_body(
+pub(super) fn state_body(
     d: &mut Derived,
     sources: &Sources,
     with_velocity: bool,
@@ -57,30 +68,37 @@ fn rhs_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream 
     }
 }
 
-/// Only the nonzero entries are assigned.
-fn jacobian_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream {
+/// The statements of the Jacobian's body and the assignments of its nonzero entries to
+/// `__ep_j` (`sources` reads the state, and the inputs and time of a controlled system).
+pub(super) fn jacobian_body(d: &mut Derived, sources: &Sources) -> (TokenStream, TokenStream) {
     let exprs: Vec<Expr> = d.jacobian.entries.iter().map(|&(_, _, e)| e).collect();
     let reads_velocity = d.jacobian.reads_velocity;
-    let (stmts, outs) = state_body(d, state, reads_velocity, true, &exprs);
+    let (stmts, outs) = state_body(d, sources, reads_velocity, true, &exprs);
     let sets = d
         .jacobian
         .entries
         .iter()
         .zip(&outs)
         .map(|(&(r, c, _), out)| quote! { __ep_j[(#r, #c)] = #out; });
+    (stmts, quote! { #(#sets)* })
+}
+
+/// Only the nonzero entries are assigned.
+fn jacobian_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream {
+    let (stmts, sets) = jacobian_body(d, state);
     let (vector, matrix) = (&ty.vector, &ty.matrix);
     quote! {
         #[inline]
         fn jacobian(&self, x: &#vector) -> #matrix {
             #stmts
             let mut __ep_j = <#matrix>::zeros();
-            #(#sets)*
+            #sets
             __ep_j
         }
     }
 }
 
-fn energy_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream {
+pub(super) fn energy_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream {
     let energy = d.energy;
     let (stmts, outs) = state_body(d, state, true, false, &[energy]);
     let (vector, out) = (&ty.vector, &outs[0]);
@@ -113,7 +131,7 @@ fn power_method(
     }
 }
 
-fn conserved_methods(
+pub(super) fn conserved_methods(
     decl: &SystemDecl,
     d: &mut Derived,
     state: &Sources,
@@ -139,7 +157,7 @@ fn conserved_methods(
     }
 }
 
-fn velocity_method(
+pub(super) fn velocity_method(
     decl: &SystemDecl,
     d: &mut Derived,
     state: &Sources,
@@ -249,7 +267,8 @@ fn parameter_methods(decl: &SystemDecl) -> TokenStream {
     }
 }
 
-fn info_method(decl: &SystemDecl, d: &Derived) -> TokenStream {
+/// The `static INFO: SystemInfo` of the declaration and a reference to it.
+pub(super) fn info_static(decl: &SystemDecl, d: &Derived) -> TokenStream {
     let legendre = match d.legendre.inverse {
         Inverse::Explicit(_) => quote!(::ep_core::LegendreInversion::Explicit),
         Inverse::Solve { quadratic: true } => quote!(::ep_core::LegendreInversion::LinearSolve),
@@ -257,14 +276,18 @@ fn info_method(decl: &SystemDecl, d: &Derived) -> TokenStream {
     };
     let unicode = text::equations_unicode(decl, d);
     let lagrangian_unicode = text::unicode(&d.pool, d.lagrangian);
-    let info = info_tokens(
+    info_tokens(
         decl,
         &InfoParts {
             legendre,
             unicode: &unicode,
             lagrangian_unicode: &lagrangian_unicode,
         },
-    );
+    )
+}
+
+fn info_method(decl: &SystemDecl, d: &Derived) -> TokenStream {
+    let info = info_static(decl, d);
     quote! {
         fn info(&self) -> &'static ::ep_core::SystemInfo {
             #info
@@ -277,10 +300,7 @@ pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     let (item, name) = (&decl.item, &decl.name);
     let big_n = decl.state_len();
     let bl = lit(big_n);
-    let ty = StateTypes {
-        vector: quote!(::ep_core::nalgebra::SVector<f64, #bl>),
-        matrix: quote!(::ep_core::nalgebra::SMatrix<f64, #bl, #bl>),
-    };
+    let ty = StateTypes::new(big_n);
     let state = sources::state(decl, &d.syms);
     let latex = text::equations_latex(decl, &d);
     let rhs = rhs_method(&mut d, &state, &ty);
