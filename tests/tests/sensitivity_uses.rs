@@ -5,15 +5,16 @@
 //!   a deterministic generator), starting 15-30% off. (A free body would not do: its momentum
 //!   depends on the inverse inertias only through their differences.)
 //! - **LQR about the intermediate axis.** A rigid body spinning about its intermediate axis is
-//!   unstable. With one torque `u` about body axis 1 (a field, so `B = d rhs / d u` is a column
-//!   of the generated parameter Jacobian) and `A` the generated Jacobian at the equilibrium
+//!   unstable. With one torque input `u` about body axis 1 (`input = [u]`, so `B` is the
+//!   generated `input_jacobian`) and `A` the generated Jacobian at the equilibrium
 //!   `Pi = (0, m, 0)`, the continuous algebraic Riccati equation of the controllable block
 //!   `(Pi1, Pi3)` is solved with the matrix sign function of the Hamiltonian matrix (Newton's
 //!   iteration `Z <- (Z + Z^-1) / 2`, Roberts 1971), written here in a few lines of nalgebra.
 //!   The residual of the Riccati equation, the closed-loop eigenvalues and a nonlinear run with
-//!   the feedback `u = -K (Pi1, Pi3)` (which returns to the spin, where the uncontrolled body
-//!   tumbles) are the checks.
+//!   the feedback `u = -K (x - x*)` closed by `ep_core::control::ClosedLoop` (which returns to
+//!   the spin, where the uncontrolled body, `u = 0`, tumbles) are the checks.
 
+use ep_core::control::{ClosedLoop, LinearFeedback};
 use ep_core::nalgebra::{self, DMatrix, Matrix2};
 use ep_core::prelude::*;
 use ep_systems::HeavyTop;
@@ -22,6 +23,7 @@ use ep_systems::HeavyTop;
     algebra = so3,
     velocity = [w1, w2, w3],
     momentum = [p1, p2, p3],
+    input = [u],
     lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3),
     force = [u, 0, 0],
 )]
@@ -30,7 +32,6 @@ struct TorquedBody {
     i1: f64,
     i2: f64,
     i3: f64,
-    u: f64,
 }
 
 /// A small deterministic normal generator (xorshift64* and Box–Muller).
@@ -162,15 +163,17 @@ fn lqr_from_the_generated_jacobians_stabilizes_the_intermediate_axis() {
         i1: 1.0,
         i2: 2.0,
         i3: 3.0,
-        u: 0.0,
     };
     let spin = 1.0;
     let eq = SVector::<f64, 3>::new(0.0, spin, 0.0);
-    assert!(body.rhs(&eq).amax() == 0.0, "an equilibrium");
+    let no_torque = SVector::<f64, 1>::zeros();
+    assert!(body.rhs(0.0, &eq, &no_torque).amax() == 0.0, "an equilibrium");
     let (full_a, full_b) = (
-        body.jacobian(&eq),
-        body.param_jacobian(&eq).column(3).into_owned(),
+        body.jacobian(0.0, &eq, &no_torque),
+        body.input_jacobian(0.0, &eq, &no_torque),
     );
+    // `force = [u, 0, 0]`: the torque drives Pi1 alone, with unit gain.
+    assert_eq!(full_b, SMatrix::<f64, 3, 1>::new(1.0, 0.0, 0.0));
     // The controllable block (Pi1, Pi3); Pi2 moves only at second order.
     let idx = [0, 2];
     let a = DMatrix::<f64>::from_fn(2, 2, |r, c| full_a[(idx[r], idx[c])]);
@@ -199,14 +202,10 @@ fn lqr_from_the_generated_jacobians_stabilizes_the_intermediate_axis() {
         "{closed}"
     );
 
-    let (k1, k3) = (k[(0, 0)], k[(0, 1)]);
-    let controlled = ep_core::FnField::new(move |_t, x: &SVector<f64, 3>| {
-        let pushed = TorquedBody {
-            u: -(k1 * x[0] + k3 * x[2]),
-            ..body
-        };
-        pushed.rhs(x)
-    });
+    // The gain on the full state, zero on Pi2: u = -K (x - x*).
+    let gain = SMatrix::<f64, 1, 3>::new(k[(0, 0)], 0.0, k[(0, 1)]);
+    let controlled = ClosedLoop::new(&body, LinearFeedback::new(gain).about(eq, no_torque));
+    let uncontrolled = ClosedLoop::new(&body, move |_t: f64, _x: &SVector<f64, 3>| no_torque);
     let x0 = SVector::<f64, 3>::new(0.05, spin, -0.04);
     let settle = |field: &dyn VectorField<3>| {
         *Simulation::new(field, x0)
@@ -223,7 +222,7 @@ fn lqr_from_the_generated_jacobians_stabilizes_the_intermediate_axis() {
         "controlled: {with}"
     );
     assert!(with[1] > 0.9 * spin, "still spinning about axis 2: {with}");
-    let without = settle(&body);
+    let without = settle(&uncontrolled);
     assert!(
         without[0].abs().max(without[2].abs()) > 0.1,
         "uncontrolled tumbles: {without}"
