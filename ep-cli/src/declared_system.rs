@@ -273,6 +273,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
                 deviation: series_deviation(&times, &energy),
                 values: energy,
             }),
+            energy_conserved: !self.sys.has_force(),
             times,
             invariants,
             stats: *traj.stats(),
@@ -340,7 +341,17 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
         })
     }
 
+    fn energy_conserved(&self) -> bool {
+        !self.sys.has_force()
+    }
+
     fn section(&self, q: &SectionQuery) -> Result<SectionResult, CliError> {
+        if self.sys.has_force() {
+            return Err(CliError::usage(format!(
+                "{} is forced (its declared force changes the energy), so its orbits share no energy surface and a Poincaré section would show no invariant picture",
+                self.spec.name
+            )));
+        }
         poincare_section::section(
             &self.sys,
             self.spec.name,

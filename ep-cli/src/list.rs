@@ -24,7 +24,10 @@ pub fn describe(sys: &dyn CliSystem) -> String {
     let mut out = String::new();
     let d = sys.run_defaults();
     let names = sys.state_names();
-    let mut invariants = vec!["energy"];
+    let mut invariants = Vec::new();
+    if sys.energy_conserved() {
+        invariants.push("energy");
+    }
     invariants.extend(sys.invariant_names());
     let families: Vec<String> = sys.families().iter().map(family_text).collect();
     let _ = writeln!(out, "{} - {}", sys.name(), sys.description());
@@ -32,7 +35,18 @@ pub fn describe(sys: &dyn CliSystem) -> String {
     let state = format!("state ({})", names.len());
     let _ = writeln!(out, "  {state:<12}{}", names.join(" "));
     let _ = writeln!(out, "  parameters  {}", assignments(&sys.parameters()));
-    let _ = writeln!(out, "  conserved   {}", invariants.join(", "));
+    let conserved = if invariants.is_empty() {
+        "none".to_string()
+    } else {
+        invariants.join(", ")
+    };
+    let _ = writeln!(out, "  conserved   {conserved}");
+    if !sys.energy_conserved() {
+        let _ = writeln!(
+            out,
+            "  energy      not conserved: changes at the power <f, xi> of the declared force"
+        );
+    }
     if let Some(energy) = sys.energy_definition() {
         let _ = writeln!(out, "  energy      {energy}");
     }
@@ -67,6 +81,7 @@ fn describe_json(sys: &dyn CliSystem) -> Value {
         "parameters": sys.parameters().into_iter().map(|(n, v)| (n.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
         "invariants": sys.invariant_names(),
         "energy_definition": sys.energy_definition(),
+        "energy_conserved": sys.energy_conserved(),
         "equilibria": sys.families().iter().map(|f| json!({
             "name": f.name,
             "help": f.help,

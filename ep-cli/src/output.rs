@@ -170,6 +170,7 @@ pub fn summary_json(sys: &dyn CliSystem, run: &RunResult, settings: Value) -> Va
         "initial_state": run.state(0),
         "final_state": run.final_state(),
         "max_energy_deviation": run.energy.as_ref().map(|s| s.deviation.relative),
+        "energy_conserved": run.energy_conserved,
         "max_invariant_deviation": max_inv,
         "energy": run.energy.as_ref().map(detail),
         "invariants": inv_detail,

@@ -69,7 +69,8 @@ pub fn time_series_panel_of(run: &RunResult, state_label: &str, shown: Option<&[
     }
 }
 
-/// `|q(t) - q(0)| / |q(0)|` for the energy and every invariant, on a log scale.
+/// `|q(t) - q(0)| / |q(0)|` for the energy and every invariant, on a log scale. The energy of a
+/// forced system is labelled as not conserved: its curve is the work of the force.
 pub fn deviation_panel(run: &RunResult) -> Panel {
     let curves: Vec<Curve> = run
         .energy
@@ -77,8 +78,13 @@ pub fn deviation_panel(run: &RunResult) -> Panel {
         .chain(run.invariants.iter())
         .map(|s| {
             let scale = deviation_scale(&s.deviation);
+            let forced = s.name == "energy" && !run.energy_conserved;
             Curve {
-                label: s.name.to_string(),
+                label: if forced {
+                    "energy (not conserved: forced)".to_string()
+                } else {
+                    s.name.to_string()
+                },
                 points: run
                     .times
                     .iter()

@@ -5,7 +5,7 @@
 
 use crate::errors::{unknown_name, CliError};
 use crate::system::CliSystem;
-use crate::systems::{gravity_gradient, kirchhoff, relativistic, rigid_body, so4, tops};
+use crate::systems::{forced, gravity_gradient, kirchhoff, relativistic, rigid_body, so4, tops};
 
 /// The systems declared with `#[euler_poincare]`, with their default parameters, in the
 /// order `ep list` shows them.
@@ -19,6 +19,8 @@ pub fn declared() -> Vec<Box<dyn CliSystem>> {
         so4::rigid_body_so4(),
         so4::manakov_top(),
         gravity_gradient::gravity_gradient(),
+        forced::damped_spacecraft(),
+        forced::friction_top(),
     ]
 }
 

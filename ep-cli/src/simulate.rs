@@ -223,10 +223,21 @@ pub fn summary_text(sys: &dyn CliSystem, run: &RunResult, st: &RunSettings) -> S
     );
     for s in run.energy.iter().chain(run.invariants.iter()) {
         let d = &s.deviation;
+        let forced = s.name == "energy" && !run.energy_conserved;
         let _ = writeln!(
             out,
-            "  {:<22} {:>24.16e} {:>11.3e} {:>11.3e}",
-            s.name, d.initial, d.absolute, d.relative
+            "  {:<22} {:>24.16e} {:>11.3e} {:>11.3e}{}",
+            s.name,
+            d.initial,
+            d.absolute,
+            d.relative,
+            if forced { "  (not conserved)" } else { "" }
+        );
+    }
+    if !run.energy_conserved {
+        let _ = writeln!(
+            out,
+            "the energy is not conserved: the declared force does work at the rate dh/dt = <f, xi>"
         );
     }
     out

@@ -168,6 +168,9 @@ pub struct RunResult {
     pub states: Vec<f64>,
     /// The energy, when the system has one.
     pub energy: Option<Series>,
+    /// Whether the energy is conserved (`false` for a forced system, whose energy changes at
+    /// the power of its force: its deviation is then the work done, not an error).
+    pub energy_conserved: bool,
     /// The declared invariants.
     pub invariants: Vec<Series>,
     /// Cost of the run.
@@ -404,6 +407,12 @@ pub trait CliSystem {
         _settings: &RunSettings,
     ) -> Result<SensitivityResult, CliError> {
         Err(no_sensitivity(self.name()))
+    }
+    /// Whether the energy is a conserved quantity: `false` for a system with a declared force,
+    /// whose energy changes at the power `<f, xi>` (the summary, `ep list` and the picture then
+    /// say so instead of reporting the change as a conservation error).
+    fn energy_conserved(&self) -> bool {
+        true
     }
     /// What `energy` means when it is not the Hamiltonian `<mu, xi> - l` of a declared
     /// system (the relativistic particles report their lab energy), for `ep list`.

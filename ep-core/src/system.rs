@@ -32,6 +32,12 @@ pub trait LiePoisson<const N: usize> {
     fn power(&self, _x: &SVector<f64, N>) -> f64 {
         0.0
     }
+    /// Whether the system has a declared force (`force = [..]`), so that its energy is not a
+    /// conserved quantity but changes at [`power`](Self::power). `false`, the default, for an
+    /// unforced system; `#[euler_poincare]` emits `true` for a forced one.
+    fn has_force(&self) -> bool {
+        false
+    }
     /// The declared invariants, in declaration order.
     fn conserved(&self, x: &SVector<f64, N>) -> Vec<f64>;
     /// Names of the declared invariants, in declaration order.

@@ -7,6 +7,7 @@
 //! - [`GravityGradientBody`]: a rigid body in a gravity gradient, `V(R)` through the attitude;
 //! - [`Kirchhoff`]: a rigid body in ideal fluid on se(3).
 
+pub mod forced;
 pub mod gravity_gradient;
 pub mod kirchhoff;
 pub mod relativistic;
@@ -15,6 +16,7 @@ pub mod so4;
 pub mod spinning;
 pub mod tops;
 
+pub use forced::{DampedSpacecraft, FrictionTop};
 pub use gravity_gradient::GravityGradientBody;
 pub use kirchhoff::Kirchhoff;
 pub use rigid_body::FreeRigidBody;

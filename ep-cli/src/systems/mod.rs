@@ -6,6 +6,7 @@
 //! To add a system: one new file here (say `pendulum.rs` with `pub fn pendulum() -> Box<dyn
 //! CliSystem>`), its `pub mod` line below, and its line in [`crate::registry`].
 
+pub mod forced;
 pub mod gravity_gradient;
 pub mod kirchhoff;
 pub mod relativistic;

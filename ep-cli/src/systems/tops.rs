@@ -8,7 +8,7 @@ use crate::integrate::sensitivity_of;
 use crate::nutation;
 use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::{SVector, Vector3};
-use ep_core::{Error, Method, Trajectory};
+use ep_core::{Error, LiePoisson, Method, Trajectory};
 use ep_systems::{HeavyTop, KovalevskayaTop, LagrangeTop};
 
 const INERTIA: &str = "a principal moment of inertia";
@@ -191,7 +191,16 @@ fn kovalevskaya_top_equilibrium(
 }
 
 fn heavy_top_panels(s: &HeavyTop, traj: &Trajectory<6>) -> Result<Vec<Panel>, Error> {
-    let chi = Vector3::new(s.chi1, s.chi2, s.chi3);
+    nutation_about_chi(s, [s.chi1, s.chi2, s.chi3], traj)
+}
+
+/// The nutation picture of the axis `d = chi / |chi|` of a top (none when `chi = 0`).
+pub fn nutation_about_chi<S: LiePoisson<6>>(
+    s: &S,
+    chi: [f64; 3],
+    traj: &Trajectory<6>,
+) -> Result<Vec<Panel>, Error> {
+    let chi = Vector3::from(chi);
     if chi.norm() == 0.0 {
         return Ok(Vec::new());
     }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 /// Every system the CLI must know, in `ep list` order.
-pub const SYSTEMS: [&str; 8] = [
+pub const SYSTEMS: [&str; 10] = [
     "free-rigid-body",
     "heavy-top",
     "lagrange-top",
@@ -15,6 +15,8 @@ pub const SYSTEMS: [&str; 8] = [
     "rigid-body-so4",
     "manakov-top",
     "gravity-gradient",
+    "damped-spacecraft",
+    "friction-top",
 ];
 
 /// The relativistic systems, listed after [`SYSTEMS`] (they implement the CLI's system trait

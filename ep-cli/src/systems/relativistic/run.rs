@@ -148,6 +148,7 @@ pub fn assemble<S: SpinObservables<N>, const N: usize>(
         state_names,
         states: kept.iter().flat_map(|x| x.iter().copied()).collect(),
         energy: Some(series("energy", &times, energy_values, Norm::Initial)),
+        energy_conserved: true,
         times,
         invariants,
         stats: rec.stats,

@@ -110,7 +110,8 @@ pub(super) fn energy_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -
     }
 }
 
-/// `power(x) = <f, xi>` for a forced system (the trait's default, 0, otherwise).
+/// `power(x) = <f, xi>` and `has_force() = true` for a forced system (the trait's defaults, 0
+/// and `false`, otherwise).
 fn power_method(
     decl: &SystemDecl,
     d: &mut Derived,
@@ -127,6 +128,10 @@ fn power_method(
         fn power(&self, x: &#vector) -> f64 {
             #stmts
             #out
+        }
+
+        fn has_force(&self) -> bool {
+            true
         }
     }
 }
