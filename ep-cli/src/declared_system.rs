@@ -347,10 +347,9 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
 
     fn section(&self, q: &SectionQuery) -> Result<SectionResult, CliError> {
         if self.sys.has_force() {
-            return Err(CliError::usage(format!(
-                "{} is forced (its declared force changes the energy), so its orbits share no energy surface and a Poincaré section would show no invariant picture",
-                self.spec.name
-            )));
+            return Err(CliError::usage(
+                "the system is forced: its declared force changes the energy, so its orbits share no energy surface and a Poincaré section would show no invariant picture",
+            ));
         }
         poincare_section::section(
             &self.sys,
