@@ -172,8 +172,13 @@ fn simulate_every_system_with_defaults_and_the_pinned_json_keys() {
                 .len(),
             declared.len()
         );
-        // Every default method is a Gauss method: energy and invariants to round-off.
-        assert!(f(&v["max_energy_deviation"]) < 1e-12, "{name}: {v}");
+        // Every default method is a Gauss method: energy and invariants to round-off; a
+        // forced system's energy changes by the work of its force instead.
+        if v["energy_conserved"] == true {
+            assert!(f(&v["max_energy_deviation"]) < 1e-12, "{name}: {v}");
+        } else {
+            assert!(f(&v["max_energy_deviation"]) > 1e-6, "{name}: {v}");
+        }
         for d in declared {
             assert!(f(&invariants[d]) < 1e-11, "{name}: {d} {}", invariants[d]);
         }

@@ -104,8 +104,18 @@ fn friction_top_loses_energy_and_keeps_gravity_norm() {
         assert!(pair[1] <= pair[0] + 1e-12, "energy rose: {pair:?}");
     }
     assert!(energy[0] - energy[energy.len() - 1] > 0.1, "{energy:?}");
-    let v = json(&["simulate", "friction-top", "--set", "k=0.2", "--t-end", "10", "--json"]);
-    let drift = v["max_invariant_deviation"]["gravity_norm"].as_f64().unwrap();
+    let v = json(&[
+        "simulate",
+        "friction-top",
+        "--set",
+        "k=0.2",
+        "--t-end",
+        "10",
+        "--json",
+    ]);
+    let drift = v["max_invariant_deviation"]["gravity_norm"]
+        .as_f64()
+        .unwrap();
     assert!(drift < 1e-12, "gravity_norm drifted by {drift:e}");
 }
 
@@ -128,16 +138,32 @@ fn sensitivity_to_the_torque_matches_the_closed_form() {
     let tau = names.iter().position(|n| n == "tau").unwrap();
     let row = numbers(&v["dx_dp"][2]);
     let expected = c / k * (1.0 - (-k * t / c).exp());
-    assert!((row[tau] - expected).abs() < 1e-10, "{} vs {expected}", row[tau]);
+    assert!(
+        (row[tau] - expected).abs() < 1e-10,
+        "{} vs {expected}",
+        row[tau]
+    );
 }
 
 #[test]
 fn bad_parameters_and_sections_are_one_line_and_exit_2() {
     let cases: [(&[&str], &str); 4] = [
-        (&["simulate", "damped-spacecraft", "--set", "k=-1"], "must be >= 0"),
-        (&["simulate", "damped-spacecraft", "--set", "tau=abc"], "not a number"),
-        (&["simulate", "friction-top", "--set", "damping=1"], "did you mean"),
-        (&["section", "friction-top", "--plane", "g3=0"], "the system is forced"),
+        (
+            &["simulate", "damped-spacecraft", "--set", "k=-1"],
+            "must be >= 0",
+        ),
+        (
+            &["simulate", "damped-spacecraft", "--set", "tau=abc"],
+            "not a number",
+        ),
+        (
+            &["simulate", "friction-top", "--set", "damping=1"],
+            "did you mean",
+        ),
+        (
+            &["section", "friction-top", "--plane", "g3=0"],
+            "the system is forced",
+        ),
     ];
     for (args, expect) in cases {
         let o = ep(args);

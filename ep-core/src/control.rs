@@ -38,6 +38,7 @@
 
 mod closed_loop;
 mod law;
+mod sensitivity;
 mod system;
 
 pub use closed_loop::ClosedLoop;

@@ -28,7 +28,8 @@
 //!     advected(NAME = [..], rep(e1 = [[..], ..], e2 = [[..], ..])),
 //!     lagrangian = EXPR,                // over velocities, advected components, f64 fields
 //!     force = [EXPR, ..],               // one per momentum, body frame; over velocities,
-//!                                       // momenta, advected components, fields
+//!                                       // momenta, advected components, fields, inputs, `t`
+//!     input = [u1, ..],                 // control inputs the force reads (each must be used)
 //!     conserved(NAME = EXPR, ..),       // over momenta, advected components, fields; proved
 //!     gauge(COMPONENT = VALUE, ..),     // first-order Lagrangians only
 //!     self_tests = false,               // default true
@@ -54,6 +55,11 @@
 //! field order). A `force = [..]` is added to the momentum equation (Lagrange–d'Alembert,
 //! `d/dt dl/dxi = ad*_xi dl/dxi + dl/da ◇ a + f`): the energy then changes at the derived power
 //! `LiePoisson::power` `= <f, xi>`, and declared invariants are proved along the forced flow.
+//! A force that reads inputs (`input = [..]`) or the time `t` makes the system a
+//! [`ControlSystem<N, U>`] instead (`rhs`, `jacobian`, `input_jacobian`, `power` at `(t, x, u)`)
+//! with [`ControlParamJacobian<N, U, P>`]; [`control::ClosedLoop`] closes it with a law
+//! `u = k(t, x)` into a [`VectorField`] ([`control`]). The invariants are proved with `t` and
+//! `u` free, so they hold for every input.
 //! [`Simulation::run_with_sensitivity`] and [`Simulation::run_with_param_sensitivity`] carry
 //! `dx/dx0` and `dx/dp` along a run ([`sensitivity`]). The velocity is a closed form when the Hessian `d²l/dxi²` is diagonal or a matrix
 //! of numbers, a generated linear solve when it is constant otherwise, and Newton's method when
@@ -77,8 +83,8 @@ pub use nalgebra;
 /// The attribute that derives and generates a system's equations; see the crate docs.
 pub use ep_macros::euler_poincare;
 
-pub(crate) mod dense;
 pub mod control;
+pub(crate) mod dense;
 pub mod diagnostics;
 pub mod ensemble;
 pub mod error;
@@ -122,8 +128,8 @@ pub use trajectory::{EventHit, Stats, Trajectory};
 pub mod prelude {
     pub use crate::euler_poincare;
     pub use crate::{
-        ControlParamJacobian, ControlSystem, Error, LiePoisson, Method, ParamJacobian,
-        Simulation, Trajectory, VectorField,
+        ControlParamJacobian, ControlSystem, Error, LiePoisson, Method, ParamJacobian, Simulation,
+        Trajectory, VectorField,
     };
     pub use nalgebra::{SMatrix, SVector};
 }

@@ -149,7 +149,8 @@ impl<F: VectorField<N> + ?Sized, const N: usize> Simulation<'_, F, N> {
         })
     }
 
-    fn run_tangent<const P: usize>(
+    /// The run with the tangent `[dx/dx0 | dx/dp]` carried along, `forcing(t, x)` being `df/dp`.
+    pub(crate) fn run_tangent<const P: usize>(
         &self,
         forcing: Forcing<'_, N, P>,
     ) -> Result<(Trajectory<N>, Tangent<N, P>), Error> {

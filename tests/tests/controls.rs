@@ -221,7 +221,10 @@ fn damping_through_an_input_equals_the_damping_force() {
     let x0 = SVector::<f64, 3>::new(0.6, -0.3, 0.5);
     let jx = forced.jacobian(&x0);
     let jc = exact.exact_jacobian(0.0, &x0).unwrap();
-    assert!((jx - jc).amax() < 1e-15, "closed-loop Jacobian {jc} vs {jx}");
+    assert!(
+        (jx - jc).amax() < 1e-15,
+        "closed-loop Jacobian {jc} vs {jx}"
+    );
     assert!(closure.exact_jacobian(0.0, &x0).is_none());
     for method in [Method::Gauss6, Method::Rk4, Method::Dop853] {
         let run = |field: &dyn VectorField<3>| {
@@ -243,7 +246,10 @@ fn damping_through_an_input_equals_the_damping_force() {
                 // The adaptive controller reads error estimates at round-off level, so the two
                 // paths may take slightly different steps: compare the end states.
                 let diff = (traj.last() - reference.last()).amax();
-                assert!(diff < 1e-10, "{method}, {what}: end states differ by {diff:e}");
+                assert!(
+                    diff < 1e-10,
+                    "{method}, {what}: end states differ by {diff:e}"
+                );
                 continue;
             }
             assert_eq!(traj.len(), reference.len());
@@ -259,4 +265,56 @@ fn damping_through_an_input_equals_the_damping_force() {
         let last = reference.last();
         assert!((exact.power(8.0, last) - forced.power(last)).abs() < 1e-14);
     }
+}
+
+/// `run_with_closed_loop_param_sensitivity` against the closed form (`p3(T) = c3 w3(0) +
+/// (c / w) sin(w T)`, so `dp3/dc = sin(w T) / w`) and against central differences of whole
+/// closed-loop runs in `tau` under damping feedback.
+#[test]
+fn closed_loop_parameter_sensitivities_match_closed_form_and_differences() {
+    let sys = OscillatingTorque {
+        a: 2.0,
+        c3: 1.2,
+        c: 0.7,
+        om: 1.9,
+    };
+    let x0 = SVector::<f64, 3>::new(0.6, -0.8, 1.08);
+    let t_end = 3.0;
+    let run = Simulation::new(&ClosedLoop::new(&sys, NoInput), x0)
+        .method(Method::Gauss6)
+        .dt(0.01)
+        .t_end(t_end)
+        .run_with_closed_loop_param_sensitivity::<4>()
+        .unwrap();
+    let expected = (sys.om * t_end).sin() / sys.om;
+    assert!(
+        (run.dx_dp[(2, 2)] - expected).abs() < 1e-11,
+        "{}",
+        run.dx_dp
+    );
+
+    let (a, c, k) = (2.0, 1.3, 0.15);
+    let gain = SMatrix::<f64, 3, 3>::from_diagonal(&SVector::<f64, 3>::new(k / a, k / a, k / c));
+    let end = |tau: f64| {
+        let craft = ThrustedSpacecraft { a, c, tau };
+        *Simulation::new(&ClosedLoop::new(&craft, LinearFeedback::new(gain)), x0)
+            .method(Method::Gauss6)
+            .dt(0.01)
+            .t_end(t_end)
+            .run()
+            .unwrap()
+            .last()
+    };
+    let craft = ThrustedSpacecraft { a, c, tau: 0.4 };
+    let sens = Simulation::new(&ClosedLoop::new(&craft, LinearFeedback::new(gain)), x0)
+        .method(Method::Gauss6)
+        .dt(0.01)
+        .t_end(t_end)
+        .run_with_closed_loop_param_sensitivity::<3>()
+        .unwrap();
+    let h = 1e-5;
+    let fd = (end(0.4 + h) - end(0.4 - h)) / (2.0 * h);
+    let column = sens.dx_dp.column(2);
+    assert!((column - fd).amax() < 1e-8, "{column} vs {fd}");
+    assert!(fd.amax() > 0.1);
 }

@@ -167,7 +167,10 @@ fn lqr_from_the_generated_jacobians_stabilizes_the_intermediate_axis() {
     let spin = 1.0;
     let eq = SVector::<f64, 3>::new(0.0, spin, 0.0);
     let no_torque = SVector::<f64, 1>::zeros();
-    assert!(body.rhs(0.0, &eq, &no_torque).amax() == 0.0, "an equilibrium");
+    assert!(
+        body.rhs(0.0, &eq, &no_torque).amax() == 0.0,
+        "an equilibrium"
+    );
     let (full_a, full_b) = (
         body.jacobian(0.0, &eq, &no_torque),
         body.input_jacobian(0.0, &eq, &no_torque),

@@ -15,4 +15,8 @@ pub struct Spacecraft {
     pub k: f64,
 }
 
-fn main() {}
+fn main() {
+    // The rejected declaration still gets `ControlSystem<3, 2>` stubs: only the error above.
+    let sc = Spacecraft { a: 1.0, c: 2.0, k: 0.1 };
+    let _ = sc.input_jacobian(0.0, &SVector::<f64, 3>::zeros(), &SVector::<f64, 2>::zeros());
+}

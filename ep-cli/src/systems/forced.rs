@@ -4,8 +4,8 @@
 //! ([`CliSystem::energy_conserved`](crate::system::CliSystem::energy_conserved)).
 
 use super::tops::{nutation_about_chi, top};
-use crate::figure::Panel;
 use crate::declared_system::{Declared, Spec};
+use crate::figure::Panel;
 use crate::integrate::sensitivity_of;
 use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::SVector;

@@ -155,9 +155,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         .map_or_else(proc_macro2::Span::call_site, |f| f.span);
     let force = force::lower(cx, &lowerer, force.as_ref(), &momentum.names);
     drop(lowerer);
-    let uses_time = force
-        .as_ref()
-        .map(|f| input::check_uses(cx, f, &inputs));
+    let uses_time = force.as_ref().map(|f| input::check_uses(cx, f, &inputs));
     if cx.has_errors() {
         return None;
     }

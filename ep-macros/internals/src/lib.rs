@@ -62,16 +62,24 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let cx = ctxt::Ctxt::new();
     let raw = parse::parse_attr(&cx, attr);
     let len = check::state_len_hint(&raw);
+    let inputs = raw.input.as_ref().map(|list| list.names.len());
     let decl = check::build(&cx, raw, &parsed);
-    let decl = match (cx.finish(), decl) {
-        (Ok(()), Some(decl)) => decl,
-        (Err(errors), _) => return stub::error_output_item(&parsed, errors, len),
+    let decl = match (cx.finish(), decl, inputs) {
+        (Ok(()), Some(decl), _) => decl,
+        (Err(errors), _, Some(u)) => return stub::error_output_controlled(&parsed, errors, len, u),
+        (Err(errors), _, None) => return stub::error_output_item(&parsed, errors, len),
         // As serde_derive's `ctxt.check().unwrap_err()`: the checks return nothing only after
         // reporting why (`check::build`'s contract, tested by its unit tests).
-        (Ok(()), None) => unreachable!("check::build returned no declaration and no error"),
+        (Ok(()), None, _) => unreachable!("check::build returned no declaration and no error"),
     };
     match derive::derive(&decl) {
         Ok(derived) => emit::emit(&decl, derived),
+        Err(err) if decl.is_controlled() => stub::error_output_controlled(
+            &syn::Item::Struct(decl.item.clone()),
+            err,
+            Some(decl.state_len()),
+            decl.inputs.len(),
+        ),
         Err(err) => stub::error_output_with_len(&decl.item, err, Some(decl.state_len())),
     }
 }

@@ -27,7 +27,7 @@ pub fn error_output_with_len(
     n: Option<usize>,
 ) -> TokenStream {
     let errors = errors.to_compile_error();
-    let stubs = stub_impls(&item.ident, &item.generics, n, item.fields.len());
+    let stubs = stub_impls(&item.ident, &item.generics, n, item.fields.len(), None);
     quote! {
         #item
         #errors
@@ -35,9 +35,32 @@ pub fn error_output_with_len(
     }
 }
 
+/// [`error_output_item`] for a declaration with `input = [..]` (`inputs` of them): the stubs
+/// are `ControlSystem<N, U>` and `ControlParamJacobian<N, U, P>`, what the real expansion
+/// implements, so code driving the system through `ClosedLoop` still type-checks.
+pub fn error_output_controlled(
+    item: &syn::Item,
+    errors: syn::Error,
+    n: Option<usize>,
+    inputs: usize,
+) -> TokenStream {
+    error_output_shaped(item, errors, n, Some(inputs))
+}
+
 /// [`error_output`] for any item: a stub is added for structs, enums and unions, which are the
 /// items a user could go on to use as a system.
 pub fn error_output_item(item: &syn::Item, errors: syn::Error, n: Option<usize>) -> TokenStream {
+    error_output_shaped(item, errors, n, None)
+}
+
+/// The rejected item, the errors and the stubs: `LiePoisson` ones, or `ControlSystem` ones for
+/// `inputs`.
+fn error_output_shaped(
+    item: &syn::Item,
+    errors: syn::Error,
+    n: Option<usize>,
+    inputs: Option<usize>,
+) -> TokenStream {
     let target = match item {
         syn::Item::Struct(s) => Some((&s.ident, &s.generics, s.fields.len())),
         syn::Item::Enum(e) => Some((&e.ident, &e.generics, 0)),
@@ -45,7 +68,7 @@ pub fn error_output_item(item: &syn::Item, errors: syn::Error, n: Option<usize>)
         _ => None,
     };
     let errors = errors.to_compile_error();
-    let stubs = target.map(|(ident, generics, p)| stub_impls(ident, generics, n, p));
+    let stubs = target.map(|(ident, generics, p)| stub_impls(ident, generics, n, p, inputs));
     quote! {
         #item
         #errors
@@ -61,6 +84,7 @@ fn stub_impls(
     generics: &syn::Generics,
     len: Option<usize>,
     params: usize,
+    inputs: Option<usize>,
 ) -> TokenStream {
     let mut impl_params = generics.clone();
     let n = match len {
@@ -79,6 +103,34 @@ fn stub_impls(
     let (_, ty_generics, where_clause) = generics.split_for_impl();
     let vector = quote!(::ep_core::nalgebra::SVector<f64, #n>);
     let matrix = quote!(::ep_core::nalgebra::SMatrix<f64, #n, #n>);
+    if let Some(u) = inputs {
+        let u = proc_macro2::Literal::usize_unsuffixed(u);
+        let input = quote!(::ep_core::nalgebra::SVector<f64, #u>);
+        return quote! {
+            #[allow(unused_variables, clippy::all)]
+            impl #impl_generics ::ep_core::ControlSystem<#n, #u> for #ident #ty_generics #where_clause {
+                fn rhs(&self, t: f64, x: &#vector, u: &#input) -> #vector { ::core::unreachable!() }
+                fn jacobian(&self, t: f64, x: &#vector, u: &#input) -> #matrix { ::core::unreachable!() }
+                fn input_jacobian(&self, t: f64, x: &#vector, u: &#input) -> ::ep_core::nalgebra::SMatrix<f64, #n, #u> {
+                    ::core::unreachable!()
+                }
+                fn energy(&self, x: &#vector) -> f64 { ::core::unreachable!() }
+                fn power(&self, t: f64, x: &#vector, u: &#input) -> f64 { ::core::unreachable!() }
+                fn conserved(&self, x: &#vector) -> ::std::vec::Vec<f64> { ::core::unreachable!() }
+                fn conserved_names(&self) -> &'static [&'static str] { ::core::unreachable!() }
+                fn input_names(&self) -> &'static [&'static str] { ::core::unreachable!() }
+                fn velocity(&self, x: &#vector) -> ::std::vec::Vec<f64> { ::core::unreachable!() }
+                fn equations_latex(&self) -> &'static str { ::core::unreachable!() }
+            }
+
+            #[allow(unused_variables, clippy::all)]
+            impl #impl_generics ::ep_core::ControlParamJacobian<#n, #u, #p> for #ident #ty_generics #where_clause {
+                fn param_jacobian(&self, t: f64, x: &#vector, u: &#input) -> ::ep_core::nalgebra::SMatrix<f64, #n, #p> {
+                    ::core::unreachable!()
+                }
+            }
+        };
+    }
     quote! {
         #[allow(unused_variables, clippy::all)]
         impl #impl_generics ::ep_core::LiePoisson<#n> for #ident #ty_generics #where_clause {
@@ -182,6 +234,27 @@ mod tests {
         )
         .to_string();
         assert!(!out.contains("impl"));
+    }
+
+    #[test]
+    fn declarations_with_inputs_get_control_stubs() {
+        let item: syn::Item = parse_quote!(
+            pub struct Craft {
+                pub a: f64,
+                pub k: f64,
+            }
+        );
+        let err = syn::Error::new(proc_macro2::Span::call_site(), "bad");
+        let out = error_output_controlled(&item, err, Some(3), 2).to_string();
+        assert!(
+            out.contains(":: ep_core :: ControlSystem < 3 , 2 > for Craft"),
+            "{out}"
+        );
+        assert!(
+            out.contains(":: ep_core :: ControlParamJacobian < 3 , 2 , 2 > for Craft"),
+            "{out}"
+        );
+        assert!(!out.contains("LiePoisson"), "{out}");
     }
 
     #[test]

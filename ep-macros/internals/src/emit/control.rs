@@ -88,11 +88,7 @@ fn forced_methods(
 pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
     let (item, name) = (&decl.item, &decl.name);
     let big_n = decl.state_len();
-    let (bl, ul, pl) = (
-        lit(big_n),
-        lit(decl.inputs.len()),
-        lit(decl.fields.len()),
-    );
+    let (bl, ul, pl) = (lit(big_n), lit(decl.inputs.len()), lit(decl.fields.len()));
     let ty = StateTypes::new(big_n);
     let input_vector = quote!(::ep_core::nalgebra::SVector<f64, #ul>);
     let input_matrix = quote!(::ep_core::nalgebra::SMatrix<f64, #bl, #ul>);
