@@ -21,8 +21,8 @@ use ep_core::prelude::*;
 ///
 /// let craft = DampedSpacecraft::default();
 /// let x0 = SVector::<f64, 3>::new(0.2, -0.1, 0.0);
-/// let traj = Simulation::new(&craft, x0).method(Method::Gauss6).dt(0.05).t_end(200.0).run()?;
-/// // Spun up to w3 = tau / k, transverse motion damped out.
+/// let traj = Simulation::new(&craft, x0).method(Method::Gauss6).dt(0.05).t_end(400.0).run()?;
+/// // Spun up to w3 = tau / k (error e^{-k t / c}), transverse motion damped out (e^{-k t / a}).
 /// let w = craft.velocity(traj.last());
 /// assert!((w[2] - craft.tau / craft.k).abs() < 1e-6 && w[0].abs() < 1e-6);
 /// assert!(craft.has_force());
