@@ -9,6 +9,7 @@
 
 pub mod dipole_in_field;
 pub mod field_map;
+pub mod forced;
 pub mod gravity_gradient;
 pub mod kirchhoff;
 pub mod relativistic;
@@ -18,6 +19,7 @@ pub mod so4;
 pub mod spinning;
 pub mod tops;
 
+pub use forced::{DampedSpacecraft, FrictionTop};
 pub use gravity_gradient::GravityGradientBody;
 pub use kirchhoff::Kirchhoff;
 pub use rigid_body::FreeRigidBody;

@@ -21,6 +21,7 @@ pub mod external;
 pub mod force;
 pub mod group;
 pub mod group_rep;
+pub mod input;
 pub mod item;
 pub mod names;
 pub mod rep;
@@ -52,6 +53,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         defines,
         lagrangian: Some(lagrangian),
         force,
+        input,
         conserved,
         gauge,
         self_tests,
@@ -95,6 +97,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
     for (k, entry) in group.iter().flat_map(|g| g.names.iter()).enumerate() {
         names.declare(cx, entry, Kind::GroupEntry, Some(Symbol::Group(k)));
     }
+    let inputs = input::declare(cx, &mut names, input);
     for inv in &conserved {
         names.declare(cx, &inv.name, Kind::Invariant, None);
     }
@@ -162,6 +165,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         .map_or_else(proc_macro2::Span::call_site, |f| f.span);
     let force = force::lower(cx, &lowerer, force.as_ref(), &momentum.names);
     drop(lowerer);
+    let uses_time = force.as_ref().map(|f| input::check_uses(cx, f, &inputs));
     if cx.has_errors() {
         return None;
     }
@@ -179,6 +183,8 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
         conserved: invariants.into_iter().collect::<Option<Vec<_>>>()?,
         force: force?,
         force_span,
+        inputs,
+        uses_time: uses_time?,
         gauge: gauge?,
         externals,
         self_tests: self_tests.is_none_or(|b| b.value),

@@ -31,6 +31,8 @@ pub enum Kind {
     External,
     /// A name given by `define(..)`.
     Define,
+    /// A control input (`input = [..]`).
+    Input,
 }
 
 /// The declared names, with what each one is.
@@ -66,7 +68,7 @@ impl Names {
                 ident.span(),
                 format!(
                     "the name `{name}` is used twice: it is already {}; velocities, momenta, advected \
-                     quantities and their components, group entries, invariants and the struct's fields all need \
+                     quantities and their components, group entries, inputs, invariants and the struct's fields all need \
                      distinct names",
                     self.describe(prev)
                 ),
@@ -103,6 +105,7 @@ impl Names {
             Kind::GroupEntry => "an entry of the group element".to_string(),
             Kind::External => "a function declared in `external(..)`".to_string(),
             Kind::Define => "a name given by `define(..)`".to_string(),
+            Kind::Input => "a control input".to_string(),
         }
     }
 }
