@@ -68,8 +68,8 @@ impl Names {
                 ident.span(),
                 format!(
                     "the name `{name}` is used twice: it is already {}; velocities, momenta, advected \
-                     quantities and their components, group entries, inputs, invariants and the struct's fields all need \
-                     distinct names",
+                     quantities and their components, group entries, inputs, external functions, defined names, \
+                     invariants and the struct's fields all need distinct names",
                     self.describe(prev)
                 ),
             );
