@@ -21,7 +21,7 @@ mod params;
 mod regular;
 mod self_tests;
 mod sources;
-mod text;
+pub mod text;
 mod velocity;
 
 use crate::derive::Derivation;

@@ -116,3 +116,45 @@ impl Program {
             .collect()
     }
 }
+
+/// One operation of a [`Program`] as seen from outside the symbolic engine (the run-time
+/// declaration path compiles these into its register tape); operands are indices of earlier
+/// steps, exactly as in the program's internal form.
+#[derive(Clone, Copy, Debug)]
+pub enum Step<'a> {
+    /// An exact constant.
+    Num(Rational),
+    /// An input symbol.
+    Sym(Expr),
+    /// `constant + Σ cᵢ·xᵢ`.
+    Add(Rational, &'a [(Rational, u32)]),
+    /// `Π xᵢ` (at least two operands).
+    Mul(&'a [u32]),
+    /// `x^k`, `k ≥ 2`.
+    Pow(u32, u32),
+    /// `1/x`.
+    Recip(u32),
+    /// `f(x)`.
+    Func(Func, u32),
+}
+
+impl Program {
+    /// The program's operations, children before parents (what [`Program::eval_f64`]
+    /// interprets), for evaluators outside the engine.
+    pub fn steps(&self) -> impl Iterator<Item = Step<'_>> {
+        self.ir.iter().map(|node| match node {
+            Ir::Num(r) => Step::Num(*r),
+            Ir::Sym(e) => Step::Sym(*e),
+            Ir::Add(k, ts) => Step::Add(*k, ts),
+            Ir::Mul(ops) => Step::Mul(ops),
+            Ir::Pow(b, k) => Step::Pow(*b, *k),
+            Ir::Recip(b) => Step::Recip(*b),
+            Ir::Func(f, b) => Step::Func(*f, *b),
+        })
+    }
+
+    /// The step computing each output, in the order of [`Program::outputs`].
+    pub fn output_steps(&self) -> &[u32] {
+        &self.output_nodes
+    }
+}

@@ -34,7 +34,7 @@ use builder::Builder;
 use ir::Ir;
 use rebuild::rebuild;
 
-pub use ir::Program;
+pub use ir::{Program, Step};
 
 /// Build the straight-line program for `outputs` (see the module docs).
 pub fn cse(pool: &mut Pool, outputs: &[Expr]) -> Program {

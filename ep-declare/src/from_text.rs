@@ -1,0 +1,156 @@
+//! [`declare`]: the attribute text through the macro's own pipeline (limits, parse, checks,
+//! derivation), then the tapes.
+
+use std::collections::BTreeMap;
+use std::str::FromStr;
+use std::sync::Arc;
+
+use ep_macros_internals::ctxt::{did_you_mean, list, Ctxt};
+use ep_macros_internals::derive::{self, Derivation};
+use ep_macros_internals::model::display_name;
+use ep_macros_internals::{check, limits, parse, raw};
+use proc_macro2::{Span, TokenStream};
+
+use crate::compile::compile;
+use crate::declaration::Declaration;
+use crate::error::DeclareError;
+use crate::info::Meta;
+use crate::parameters::{parameter_idents, synthetic_item};
+use crate::velocity::MAX_NEWTON_DIM;
+
+/// Parse, check and derive `text` (the inside of `#[euler_poincare(...)]`) with the parameter
+/// values `params`, and compile its equations into tapes.
+///
+/// Names the expressions use that the attribute does not declare are the parameters (the
+/// macro's struct fields); each needs a finite value in `params`, and `params` may name no
+/// others. Every error is the check's message at its position in `text`.
+///
+/// ```
+/// use std::collections::BTreeMap;
+/// let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],
+///             lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3),
+///             conserved(casimir = p1 * p1 + p2 * p2 + p3 * p3)";
+/// let params = BTreeMap::from([("i1".to_string(), 1.0), ("i2".to_string(), 2.0), ("i3".to_string(), 3.0)]);
+/// let body = ep_declare::declare(text, &params)?;
+/// assert_eq!(body.parameter_names(), ["i1", "i2", "i3"]);
+/// // dp/dt = p × w with w = (p1/i1, p2/i2, p3/i3): at p = (1, 1, 1), dp1/dt = 1/3 - 1/2.
+/// let rate = body.rhs(&[1.0, 1.0, 1.0])?;
+/// assert!((rate[0] - (1.0 / 3.0 - 0.5)).abs() < 1e-15);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration, DeclareError> {
+    let tokens = TokenStream::from_str(text).map_err(|e| {
+        DeclareError::at(
+            e.span(),
+            format!("the declaration is not valid Rust tokens: {e}"),
+        )
+    })?;
+    let bounded = limits::check_tokens(&tokens);
+    bounded.map_err(DeclareError::from_syn)?;
+    let tokens = raw::unraw_tokens(tokens);
+    let cx = Ctxt::new();
+    let raw = parse::parse_attr(&cx, tokens);
+    let idents = parameter_idents(&raw);
+    let item = match synthetic_item(&idents) {
+        Ok(item) => item,
+        Err(e) => {
+            // Report the parse errors first, if any: they explain the odd names.
+            cx.finish().map_err(DeclareError::from_syn)?;
+            return Err(DeclareError::from_syn(e));
+        }
+    };
+    let decl = check::build(&cx, raw, &item);
+    cx.finish().map_err(DeclareError::from_syn)?;
+    let Some(decl) = decl else {
+        return Err(DeclareError::at(
+            Span::call_site(),
+            "internal error: the checks returned no declaration and no error",
+        ));
+    };
+    let values = parameter_values(&idents, params)?;
+    let derivation = derive::derive(&decl).map_err(DeclareError::from_syn)?;
+    let mut d = match derivation {
+        Derivation::Regular(d) => d,
+        Derivation::FirstOrder(_) => {
+            return Err(DeclareError::at(
+                decl.lagrangian_span,
+                "this Lagrangian is first order (linear in the velocity): its equations are a \
+                 constraint K(a) xi = b(a) with a gauge, which the run-time path does not \
+                 evaluate yet; use #[euler_poincare] on a struct for first-order systems",
+            ))
+        }
+    };
+    if let (Some(ep_core::LegendreInversion::Newton), true) = (
+        newton_kind(&d),
+        decl.algebra.dim() > MAX_NEWTON_DIM,
+    ) {
+        return Err(DeclareError::at(
+            decl.lagrangian_span,
+            format!(
+                "this Lagrangian's velocity is solved by Newton's method at run time, which the \
+                 run-time path supports for algebras of dimension up to {MAX_NEWTON_DIM}; this \
+                 one has dimension {}",
+                decl.algebra.dim()
+            ),
+        ));
+    }
+    let meta = Meta::new(&decl, &d);
+    let compiled =
+        compile(&mut d).map_err(|m| DeclareError::at(decl.lagrangian_span, m))?;
+    Ok(Declaration {
+        compiled: Arc::new(compiled),
+        meta: Arc::new(meta),
+        params: values,
+    })
+}
+
+fn newton_kind(d: &derive::Derived) -> Option<ep_core::LegendreInversion> {
+    match d.legendre.inverse {
+        derive::Inverse::Solve { quadratic: false } => Some(ep_core::LegendreInversion::Newton),
+        _ => None,
+    }
+}
+
+/// The values of the parameters `idents` from `params`: each present and finite, and no
+/// value for a name that is not a parameter.
+fn parameter_values(
+    idents: &[syn::Ident],
+    params: &BTreeMap<String, f64>,
+) -> Result<Vec<f64>, DeclareError> {
+    let names: Vec<String> = idents.iter().map(display_name).collect();
+    for (name, &value) in params {
+        if !names.contains(name) {
+            return Err(DeclareError::at(
+                Span::call_site(),
+                format!(
+                    "`params` gives a value for `{name}`, which the declaration does not use; \
+                     its parameters are {}{}",
+                    list(&names),
+                    did_you_mean(name, names.iter().map(String::as_str))
+                ),
+            ));
+        }
+        if !value.is_finite() {
+            return Err(DeclareError::at(
+                Span::call_site(),
+                format!("the parameter `{name}` = {value} must be finite"),
+            ));
+        }
+    }
+    idents
+        .iter()
+        .zip(&names)
+        .map(|(id, name)| {
+            params.get(name).copied().ok_or_else(|| {
+                DeclareError::at(
+                    id.span(),
+                    format!(
+                        "`{name}` is not a declared velocity, momentum, advected or group name, so \
+                         it is a parameter, and `params` gives it no value (the parameters are {})",
+                        list(&names)
+                    ),
+                )
+            })
+        })
+        .collect()
+}

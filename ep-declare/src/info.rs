@@ -1,0 +1,173 @@
+//! The metadata of a declaration ([`Meta`]), and the `&'static ep_core::SystemInfo` the
+//! ep-core traits ask for, built from it once per declaration by leaking (see [`Meta::leak`]).
+
+use std::sync::OnceLock;
+
+use ep_core::{AdvectedInfo, LegendreInversion, SystemInfo};
+use ep_macros_internals::derive::{Derived, Inverse};
+use ep_macros_internals::model::{display_name, SystemDecl};
+
+/// One advected quantity: name, components, representation name and nonzero entries
+/// `(i, r, s, rho(e_i)_rs)`.
+#[derive(Debug, Clone)]
+pub struct AdvectedMeta {
+    pub name: String,
+    pub components: Vec<String>,
+    pub rep_name: &'static str,
+    pub rep: Vec<(usize, usize, usize, f64)>,
+}
+
+/// What a declaration knows besides its tapes (names, algebra, printed equations).
+#[derive(Debug)]
+pub struct Meta {
+    pub algebra: &'static str,
+    pub basis: Vec<String>,
+    pub structure: Vec<(usize, usize, usize, f64)>,
+    pub velocity: Vec<String>,
+    pub momentum: Vec<String>,
+    pub advected: Vec<AdvectedMeta>,
+    pub group: Vec<String>,
+    pub parameters: Vec<String>,
+    pub state: Vec<String>,
+    pub conserved: Vec<String>,
+    pub legendre: LegendreInversion,
+    pub equations_latex: String,
+    pub equations_unicode: String,
+    pub lagrangian_unicode: String,
+    pub matrices: Vec<Vec<f64>>,
+    pub group_dim: usize,
+    leaked: OnceLock<&'static SystemInfo>,
+    leaked_latex: OnceLock<&'static str>,
+}
+
+fn names(ids: &[syn::Ident]) -> Vec<String> {
+    ids.iter().map(display_name).collect()
+}
+
+impl Meta {
+    /// The metadata of `decl` as derived in `d` (the same values the macro's `info()` holds).
+    pub fn new(decl: &SystemDecl, d: &Derived) -> Meta {
+        let n = decl.algebra.dim();
+        let mut structure = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                for (k, c) in decl.algebra.structure[i][j].iter().enumerate() {
+                    if !c.is_zero() {
+                        structure.push((i, j, k, c.to_f64()));
+                    }
+                }
+            }
+        }
+        let advected = decl
+            .advected
+            .iter()
+            .map(|q| {
+                let mut rep = Vec::new();
+                for (i, m) in q.rep.iter().enumerate() {
+                    for (r, row) in m.iter().enumerate() {
+                        for (s, v) in row.iter().enumerate() {
+                            if !v.is_zero() {
+                                rep.push((i, r, s, v.to_f64()));
+                            }
+                        }
+                    }
+                }
+                AdvectedMeta {
+                    name: display_name(&q.name),
+                    components: names(&q.components),
+                    rep_name: q.representation.name(),
+                    rep,
+                }
+            })
+            .collect();
+        let (matrices, group_dim) = match &decl.algebra.matrices {
+            None => (Vec::new(), 0),
+            Some(ms) => (
+                ms.iter()
+                    .map(|m| m.iter().flatten().map(|v| v.to_f64()).collect())
+                    .collect(),
+                ms.first().map_or(0, Vec::len),
+            ),
+        };
+        let legendre = match d.legendre.inverse {
+            Inverse::Explicit(_) => LegendreInversion::Explicit,
+            Inverse::Solve { quadratic: true } => LegendreInversion::LinearSolve,
+            Inverse::Solve { quadratic: false } => LegendreInversion::Newton,
+        };
+        use ep_macros_internals::emit::text;
+        Meta {
+            algebra: decl.algebra.kind.name(),
+            basis: names(&decl.algebra.basis),
+            structure,
+            velocity: names(&decl.velocity),
+            momentum: names(&decl.momentum),
+            advected,
+            group: names(decl.group_names()),
+            parameters: names(&decl.fields),
+            state: decl.state_names(),
+            conserved: decl.conserved.iter().map(|c| display_name(&c.name)).collect(),
+            legendre,
+            equations_latex: text::equations_latex(decl, d),
+            equations_unicode: text::equations_unicode(decl, d),
+            lagrangian_unicode: text::unicode(&d.pool, d.lagrangian),
+            matrices,
+            group_dim,
+            leaked: OnceLock::new(),
+            leaked_latex: OnceLock::new(),
+        }
+    }
+
+    /// The `SystemInfo` of this declaration, built on first use and leaked: ep-core's traits
+    /// return `&'static` metadata, which a value made at run time can only give by living for
+    /// the rest of the program. It is built at most once per declaration (clones share it), a
+    /// few kilobytes.
+    pub fn leak(&self) -> &'static SystemInfo {
+        self.leaked.get_or_init(|| {
+            let info = SystemInfo {
+                name: "declared",
+                algebra: self.algebra,
+                basis: leak_strs(&self.basis),
+                structure_constants: Vec::leak(self.structure.clone()),
+                velocity: leak_strs(&self.velocity),
+                momentum: leak_strs(&self.momentum),
+                advected: Vec::leak(
+                    self.advected
+                        .iter()
+                        .map(|a| AdvectedInfo {
+                            name: String::leak(a.name.clone()),
+                            components: leak_strs(&a.components),
+                            rep_name: a.rep_name,
+                            rep: Vec::leak(a.rep.clone()),
+                        })
+                        .collect(),
+                ),
+                group: leak_strs(&self.group),
+                parameters: leak_strs(&self.parameters),
+                state: leak_strs(&self.state),
+                conserved: leak_strs(&self.conserved),
+                legendre: self.legendre,
+                equations_unicode: String::leak(self.equations_unicode.clone()),
+                lagrangian_unicode: String::leak(self.lagrangian_unicode.clone()),
+                matrices: Vec::leak(
+                    self.matrices
+                        .iter()
+                        .map(|m| &*Vec::leak(m.clone()))
+                        .collect(),
+                ),
+                group_dim: self.group_dim,
+            };
+            Box::leak(Box::new(info))
+        })
+    }
+
+    /// `equations_latex` with the `'static` lifetime `LiePoisson` asks for (leaked with
+    /// [`Meta::leak`]'s reasoning: once per declaration).
+    pub fn latex_static(&self) -> &'static str {
+        self.leaked_latex
+            .get_or_init(|| String::leak(self.equations_latex.clone()))
+    }
+}
+
+fn leak_strs(v: &[String]) -> &'static [&'static str] {
+    Vec::leak(v.iter().map(|s| &*String::leak(s.clone())).collect())
+}

@@ -1,0 +1,34 @@
+//! Run-time Euler–Poincaré declarations: the attribute language of `#[euler_poincare(...)]`
+//! given as a string, parsed, checked (Jacobi identity, representations, invariant proofs,
+//! Legendre map, group, forces: the same checks with the same messages, pointing into the
+//! string) and derived by the macro's engine (`ep-macros-internals`), then evaluated by a
+//! register tape instead of compiled code.
+//!
+//! - [`declare`] turns text and parameter values into a [`Declaration`] (or a
+//!   [`DeclareError`] with the check's message and its line and column);
+//! - [`Declaration`] evaluates the right-hand side, exact Jacobian, energy, invariants on
+//!   slices;
+//! - [`Sized<N>`] is a declaration as a `LiePoisson<N>` (so a `VectorField<N>`) for every
+//!   ep-core integrator, and [`dispatch_sized!`] picks `N` from a run-time dimension.
+//!
+//! The tapes are the engine's own straight-line programs after its common-subexpression
+//! elimination (the same ones the macro turns into Rust), one per method: see [`tape`].
+//! First-order (gauge) Lagrangians are refused with a clear error: the run-time path evaluates
+//! regular ones only.
+
+mod compile;
+mod declaration;
+mod error;
+mod from_text;
+mod info;
+mod parameters;
+mod sized;
+pub mod tape;
+mod tape_builder;
+mod velocity;
+
+pub use declaration::Declaration;
+pub use error::DeclareError;
+pub use from_text::declare;
+pub use sized::{sized, unsupported_dimension, Sized, MAX_DISPATCH_DIMENSION};
+pub use velocity::MAX_NEWTON_DIM;
