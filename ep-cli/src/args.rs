@@ -218,8 +218,14 @@ fn state_values(s: &str) -> Result<StateValues, String> {
 /// `ep simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// The system (see `ep list`).
-    pub system: String,
+    /// The system (see `ep list`); or give `--declaration FILE.ep` instead.
+    #[arg(required_unless_present = "declaration")]
+    pub system: Option<String>,
+
+    /// A system declared in a file instead of a built-in: the attribute text of
+    /// `#[euler_poincare(...)]`, with optional `param NAME = VALUE` and `state = [..]` lines.
+    #[arg(long, value_name = "FILE.ep", conflicts_with = "system")]
+    pub declaration: Option<PathBuf>,
 
     /// Set a parameter of the system (repeatable), e.g. --set i1=2.
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = values::assignment, allow_hyphen_values = true)]

@@ -41,6 +41,7 @@ pub mod plot;
 pub mod poincare_section;
 pub mod progress;
 pub mod registry;
+pub mod runtime_system;
 pub mod section;
 pub mod sensitivity;
 pub mod simulate;

@@ -7,6 +7,7 @@ use crate::numbers::short;
 use crate::output::{self, assignments, Format, OutputFile};
 use crate::plot;
 use crate::registry;
+use crate::runtime_system;
 use crate::system::{CliSystem, RunResult, RunSettings};
 use ep_core::simulation::{DEFAULT_ATOL, DEFAULT_RTOL};
 use ep_core::Method;
@@ -81,7 +82,15 @@ fn settings_json(st: &RunSettings) -> Value {
 
 /// Run `ep simulate`.
 pub fn run(args: &SimulateArgs, quiet: bool) -> Result<(), CliError> {
-    let sys = configured_system(&args.system, &args.set)?;
+    let sys = match (&args.declaration, &args.system) {
+        (Some(path), _) => runtime_system::load_declaration(path, &args.set)?,
+        (None, Some(name)) => configured_system(name, &args.set)?,
+        (None, None) => {
+            return Err(CliError::usage(
+                "ep simulate needs a system name or --declaration FILE.ep",
+            ))
+        }
+    };
     let x0 = initial_state(sys.as_ref(), args.state.as_ref().map(|s| s.0.as_slice()))?;
     let settings = RunSettings {
         record_every: args.record_every,
