@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use ep_macros_internals::ctxt::{did_you_mean, list, Ctxt};
 use ep_macros_internals::derive::{self, Derivation};
-use ep_macros_internals::model::display_name;
+use ep_macros_internals::model::{display_name, SystemDecl};
 use ep_macros_internals::{check, limits, parse, raw};
 use proc_macro2::{Span, TokenStream};
 
@@ -39,15 +39,7 @@ use crate::velocity::MAX_NEWTON_DIM;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration, DeclareError> {
-    let tokens = TokenStream::from_str(text).map_err(|e| {
-        DeclareError::at(
-            e.span(),
-            format!("the declaration is not valid Rust tokens: {e}"),
-        )
-    })?;
-    let bounded = limits::check_tokens(&tokens);
-    bounded.map_err(DeclareError::from_syn)?;
-    let tokens = raw::unraw_tokens(tokens);
+    let tokens = bounded_tokens(text)?;
     let cx = Ctxt::new();
     let raw = parse::parse_attr(&cx, tokens);
     let idents = parameter_idents(&raw);
@@ -67,7 +59,9 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
             "internal error: the checks returned no declaration and no error",
         ));
     };
-    let values = parameter_values(&idents, params)?;
+    // A missing value first: it is most often a misspelt symbol, which explains what the
+    // derivation would report next.
+    let values = parameter_values(&idents, params, &decl)?;
     let derivation = derive::derive(&decl).map_err(DeclareError::from_syn)?;
     let mut d = match derivation {
         Derivation::Regular(d) => d,
@@ -104,6 +98,36 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     })
 }
 
+/// The parameters `text` needs values for, in order of first use (the names its expressions
+/// use that it does not declare); an error only if the text does not parse.
+///
+/// ```
+/// let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],
+///             lagrangian = 0.5 * (a * w1 * w1 + b * w2 * w2 + a * w3 * w3)";
+/// assert_eq!(ep_declare::parameters(text)?, ["a", "b"]);
+/// # Ok::<(), ep_declare::DeclareError>(())
+/// ```
+pub fn parameters(text: &str) -> Result<Vec<String>, DeclareError> {
+    let tokens = bounded_tokens(text)?;
+    let cx = Ctxt::new();
+    let raw = parse::parse_attr(&cx, tokens);
+    cx.finish().map_err(DeclareError::from_syn)?;
+    Ok(parameter_idents(&raw).iter().map(display_name).collect())
+}
+
+/// The tokens of `text` within the macro's size limits, raw identifiers normalized (as the
+/// macro's `expand` does before parsing).
+fn bounded_tokens(text: &str) -> Result<TokenStream, DeclareError> {
+    let tokens = TokenStream::from_str(text).map_err(|e| {
+        DeclareError::at(
+            e.span(),
+            format!("the declaration is not valid Rust tokens: {e}"),
+        )
+    })?;
+    limits::check_tokens(&tokens).map_err(DeclareError::from_syn)?;
+    Ok(raw::unraw_tokens(tokens))
+}
+
 fn newton_kind(d: &derive::Derived) -> Option<ep_core::LegendreInversion> {
     match d.legendre.inverse {
         derive::Inverse::Solve { quadratic: false } => Some(ep_core::LegendreInversion::Newton),
@@ -116,8 +140,11 @@ fn newton_kind(d: &derive::Derived) -> Option<ep_core::LegendreInversion> {
 fn parameter_values(
     idents: &[syn::Ident],
     params: &BTreeMap<String, f64>,
+    decl: &SystemDecl,
 ) -> Result<Vec<f64>, DeclareError> {
     let names: Vec<String> = idents.iter().map(display_name).collect();
+    let mut symbols = decl.state_names();
+    symbols.extend(decl.velocity.iter().map(display_name));
     for (name, &value) in params {
         if !names.contains(name) {
             return Err(DeclareError::at(
@@ -146,8 +173,9 @@ fn parameter_values(
                     id.span(),
                     format!(
                         "`{name}` is not a declared velocity, momentum, advected or group name, so \
-                         it is a parameter, and `params` gives it no value (the parameters are {})",
-                        list(&names)
+                         it is a parameter, and `params` gives it no value (the parameters are {}){}",
+                        list(&names),
+                        did_you_mean(name, symbols.iter().map(String::as_str))
                     ),
                 )
             })

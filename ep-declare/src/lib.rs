@@ -29,6 +29,6 @@ mod velocity;
 
 pub use declaration::Declaration;
 pub use error::DeclareError;
-pub use from_text::declare;
+pub use from_text::{declare, parameters};
 pub use sized::{sized, unsupported_dimension, Sized, MAX_DISPATCH_DIMENSION};
 pub use velocity::MAX_NEWTON_DIM;

@@ -2,14 +2,13 @@
 //!
 //! In the macro the parameters are the struct's `f64` fields. A declaration given as text has
 //! no struct: every name its expressions use that the attribute does not declare (velocity,
-//! momentum, advected quantity or component, group entry, invariant, basis element) and that is
+//! momentum, advected quantity or component, group entry, invariant, declared basis element) and that is
 //! not a method (`x.sqrt()`) or part of a path (`a::b`) is a parameter. They are made the fields
 //! of a synthetic struct, each with the span of its first use, so the macro's checks run
 //! unchanged on exactly what the macro would see.
 
 use std::collections::HashSet;
 
-use ep_macros_internals::builtins;
 use ep_macros_internals::parse::{RawAlgebra, RawAttr};
 use proc_macro2::{TokenStream, TokenTree};
 use quote::ToTokens;
@@ -63,7 +62,7 @@ fn quote_expr(e: &syn::Expr) -> TokenStream {
     e.to_token_stream()
 }
 
-/// Every name the attribute declares (or a built-in algebra's basis names).
+/// Every name the attribute declares.
 fn declared_names(raw: &RawAttr) -> HashSet<String> {
     let mut names: HashSet<String> = RESERVED.iter().map(|s| s.to_string()).collect();
     let mut add = |ids: &mut dyn Iterator<Item = &syn::Ident>| {
@@ -77,14 +76,10 @@ fn declared_names(raw: &RawAttr) -> HashSet<String> {
         add(&mut a.components.names.iter());
     }
     add(&mut raw.conserved.iter().map(|c| &c.name));
-    match &raw.algebra {
-        Some(RawAlgebra::Declared { basis, .. }) => add(&mut basis.names.iter()),
-        Some(RawAlgebra::Builtin(name)) => {
-            if let Some(b) = builtins::lookup(&name.to_string()) {
-                names.extend(b.basis.iter().map(|s| s.to_string()));
-            }
-        }
-        None => {}
+    // A built-in algebra's basis names (`e1`, ...) may be fields, hence parameters, as in the
+    // macro (a field shadows them); a declared basis's may not (the macro reports the clash).
+    if let Some(RawAlgebra::Declared { basis, .. }) = &raw.algebra {
+        add(&mut basis.names.iter());
     }
     names
 }

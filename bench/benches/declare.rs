@@ -1,0 +1,75 @@
+//! The run-time declaration path against the compiled generated code, side by side in one run
+//! (issue 18: the heavy top's `rhs` through the tape within 3x of the macro's, `jacobian`
+//! within 4x).
+//!
+//! Both sides are the same declaration (ep-systems' `HeavyTop`, its attribute text read from
+//! the source) at the same state, called through `LiePoisson<6>` as an integrator calls them;
+//! each iteration offsets the first component by `(i mod 1024) 1e-12` through `black_box`, so
+//! nothing is hoisted out of the loop (as in `generated.rs`).
+
+use std::collections::BTreeMap;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ep_core::nalgebra::SVector;
+use ep_core::{EulerPoincare, LiePoisson};
+use ep_systems::HeavyTop;
+use std::hint::black_box;
+
+/// The text inside the `#[euler_poincare(...)]` of `HeavyTop`.
+fn heavy_top_text() -> String {
+    let source = include_str!("../../ep-systems/src/tops/heavy.rs");
+    let at = source.find("pub struct HeavyTop ").expect("HeavyTop");
+    let open = source[..at].rfind("#[euler_poincare(").expect("attribute") + 17;
+    let mut depth = 1;
+    for (k, c) in source[open..].char_indices() {
+        depth += match c {
+            '(' => 1,
+            ')' => -1,
+            _ => 0,
+        };
+        if depth == 0 {
+            return source[open..open + k].to_string();
+        }
+    }
+    panic!("unbalanced attribute");
+}
+
+fn bench<S: LiePoisson<6>>(c: &mut Criterion, id: &str, sys: &S, x0: SVector<f64, 6>) {
+    let mut group = c.benchmark_group("declare/heavy_top");
+    group.bench_function(format!("rhs/{id}"), |b| {
+        let mut i = 0u32;
+        b.iter(|| {
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
+            black_box(sys.rhs(black_box(&x)))
+        })
+    });
+    group.bench_function(format!("jacobian/{id}"), |b| {
+        let mut i = 0u32;
+        b.iter(|| {
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
+            black_box(sys.jacobian(black_box(&x)))
+        })
+    });
+    group.finish();
+}
+
+fn heavy_top(c: &mut Criterion) {
+    let top = HeavyTop::default();
+    let params: BTreeMap<String, f64> = top
+        .parameters()
+        .into_iter()
+        .map(|(n, v)| (n.to_string(), v))
+        .collect();
+    let d = ep_declare::declare(&heavy_top_text(), &params).expect("the heavy top declares");
+    let tape = ep_declare::sized::<6>(&d).expect("six components");
+    let x0 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]);
+    bench(c, "compiled", &top, x0);
+    bench(c, "tape", &tape, x0);
+}
+
+criterion_group!(benches, heavy_top);
+criterion_main!(benches);

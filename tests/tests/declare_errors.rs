@@ -1,0 +1,201 @@
+//! The run-time path reports the checker's errors with the macro's messages at the same
+//! places: every trybuild case in `tests/ui` whose mistake is in the attribute (not in the
+//! struct, which a text declaration does not have) is declared from its text, and the first
+//! error must be the first error of the case's `.stderr` (what rustc printed for the macro),
+//! message and position (line and column in the file, from the position in the text). The
+//! expected values are the compiler's recorded output, not this path's.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use ep_declare::declare;
+
+/// Cases whose first error is about the struct item (a text has none) or which the macro
+/// accepts: the string path cannot and need not reproduce them.
+const ITEM_CASES: &[&str] = &[
+    "group_name_clash",
+    "enum_item",
+    "generic_struct",
+    "non_f64_field",
+    "name_clash_with_field",
+    "tuple_struct",
+    "unit_struct",
+];
+
+/// Cases whose mistake is an undeclared name: in a text declaration it is a parameter, so
+/// the error is the missing parameter value, naming it (checked below, with its position).
+const PARAMETER_CASES: &[(&str, &str)] = &[("force_unknown_name", "damping"), ("unknown_symbol", "ww3")];
+
+/// The struct's `pub NAME: f64` fields of a case (its parameters, valued 1 here).
+fn fields(source: &str) -> Vec<String> {
+    source
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("pub ")?.strip_suffix(": f64,").map(str::to_string))
+        .collect()
+}
+
+/// The message as a text declaration words it: the struct of a case is `Declared`, and the
+/// fallback token printer spaces commas (`[e1 , e2]`) where rustc's does not.
+fn normalized(message: &str, struct_name: &str) -> String {
+    message
+        .replace(&format!("`{struct_name}`"), "`Declared`")
+        .replace(" ,", ",")
+}
+
+/// The attribute text of a case and the (line, column) in the file where it starts.
+fn attribute(source: &str) -> Option<(String, usize, usize)> {
+    let key = "#[euler_poincare(";
+    let open = source.find(key)? + key.len();
+    let mut depth = 1;
+    let mut end = None;
+    for (k, c) in source[open..].char_indices() {
+        match c {
+            '(' => depth += 1,
+            ')' => {
+                depth -= 1;
+                if depth == 0 {
+                    end = Some(open + k);
+                    break;
+                }
+            }
+            _ => {}
+        }
+    }
+    let before = &source[..open];
+    let line = before.matches('\n').count() + 1;
+    let column = before[before.rfind('\n').map_or(0, |p| p + 1)..].chars().count() + 1;
+    Some((source[open..end?].to_string(), line, column))
+}
+
+/// The first error of a `.stderr`: its message and `(line, column)`.
+fn first_error(stderr: &str) -> Option<(String, usize, usize)> {
+    let start = stderr.find("error: ")? + "error: ".len();
+    let rest = &stderr[start..];
+    let arrow = rest.find("--> ")?;
+    let message = rest[..arrow].trim_end().trim_end_matches(|c: char| c == ' ').to_string();
+    let location = rest[arrow + 4..].lines().next()?;
+    let mut parts = location.rsplitn(3, ':');
+    let column = parts.next()?.trim().parse().ok()?;
+    let line = parts.next()?.trim().parse().ok()?;
+    Some((message.trim_end().to_string(), line, column))
+}
+
+#[test]
+fn every_attribute_error_of_the_ui_cases_comes_out_of_the_string_path() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("ui");
+    let mut checked = 0;
+    let mut failures = Vec::new();
+    let mut entries: Vec<_> = std::fs::read_dir(&dir)
+        .expect("tests/ui")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "rs"))
+        .collect();
+    entries.sort();
+    for path in entries {
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        if ITEM_CASES.contains(&name.as_str()) {
+            continue;
+        }
+        let source = std::fs::read_to_string(&path).expect("case");
+        let Ok(stderr) = std::fs::read_to_string(path.with_extension("stderr")) else {
+            continue;
+        };
+        let (Some((text, line0, col0)), Some((message, line, column))) =
+            (attribute(&source), first_error(&stderr))
+        else {
+            continue;
+        };
+        checked += 1;
+        // A case that does not parse needs no values: its parse error comes first.
+        let needed = ep_declare::parameters(&text).unwrap_or_default();
+        let params: BTreeMap<String, f64> = fields(&source)
+            .into_iter()
+            .filter(|f| needed.contains(f))
+            .map(|f| (f, 1.0))
+            .collect();
+        let got = match declare(&text, &params) {
+            Ok(_) => {
+                failures.push(format!("{name}: declared without error"));
+                continue;
+            }
+            Err(e) => e,
+        };
+        let got_line = line0 + got.line - 1;
+        let got_column = if got.line == 1 {
+            col0 + got.column - 1
+        } else {
+            got.column
+        };
+        if let Some((_, symbol)) = PARAMETER_CASES.iter().find(|c| c.0 == name) {
+            let expected = format!("`{symbol}` is not a declared velocity");
+            if !got.message.starts_with(&expected) {
+                failures.push(format!("{name}: expected the missing parameter `{symbol}`, got {got}"));
+            }
+            continue;
+        }
+        let struct_name = source
+            .split("pub struct ")
+            .nth(1)
+            .and_then(|r| r.split([' ', '{', ';', '(', '<']).next())
+            .unwrap_or("");
+        // An error at the whole attribute (a missing key) is at the macro's `#[` there and at
+        // the start of the text here.
+        let whole_attribute = (line, column) == (line0, 1) && (got.line, got.column) == (1, 1);
+        let at_same_place = (got_line, got_column) == (line, column) || whole_attribute;
+        if normalized(&message, struct_name) != normalized(&got.message, struct_name) || !at_same_place {
+            failures.push(format!(
+                "{name}:\n  macro:  {line}:{column}: {message}\n  string: {got_line}:{got_column}: {}",
+                got.message
+            ));
+        }
+    }
+    assert!(checked >= 50, "only {checked} cases were compared");
+    assert!(
+        failures.is_empty(),
+        "{} of {checked} cases differ:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn a_missing_parameter_is_named_at_its_first_use() {
+    let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],\n\
+                lagrangian = 0.5 * (a * w1 * w1 + b * w2 * w2 + w3 * w3)";
+    let e = declare(text, &BTreeMap::from([("a".to_string(), 1.0)])).unwrap_err();
+    assert!(e.message.starts_with("`b` is not a declared velocity"), "{e}");
+    assert_eq!((e.line, e.column), (2, 35), "{e}");
+    let e = declare(
+        text,
+        &BTreeMap::from([
+            ("a".to_string(), 1.0),
+            ("b".to_string(), 2.0),
+            ("bb".to_string(), 2.0),
+        ]),
+    )
+    .unwrap_err();
+    assert!(e.message.contains("`bb`, which the declaration does not use"), "{e}");
+    assert!(e.message.contains("did you mean `b`?"), "{e}");
+    let e = declare(
+        text,
+        &BTreeMap::from([("a".to_string(), f64::NAN), ("b".to_string(), 2.0)]),
+    )
+    .unwrap_err();
+    assert!(e.message.contains("must be finite"), "{e}");
+}
+
+#[test]
+fn first_order_lagrangians_are_refused_with_a_reason() {
+    let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],\n\
+                lagrangian = lambda * w3, gauge(w3 = 1)";
+    let e = declare(text, &BTreeMap::from([("lambda".to_string(), 1.0)])).unwrap_err();
+    assert!(e.message.contains("first order"), "{e}");
+    assert_eq!((e.line, e.column), (2, 14), "{e}");
+}
+
+#[test]
+fn unlexable_text_is_an_error_with_a_position() {
+    let e = declare("algebra = so3, lagrangian = \"open", &BTreeMap::new()).unwrap_err();
+    assert_eq!(e.line, 1, "{e}");
+    assert!(e.to_string().starts_with("line 1, column "), "{e}");
+}
