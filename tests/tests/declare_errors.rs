@@ -199,3 +199,26 @@ fn unlexable_text_is_an_error_with_a_position() {
     assert_eq!(e.line, 1, "{e}");
     assert!(e.to_string().starts_with("line 1, column "), "{e}");
 }
+
+/// The macro's size limits (`ep_macros_internals::limits`) hold for text too: a huge text, a
+/// huge exponent and deep nesting are refused with the limits' own messages, quickly.
+#[test]
+fn huge_declarations_are_refused_with_the_limits_messages() {
+    let head = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3], lagrangian = ";
+    let many: Vec<String> = (0..8000).map(|k| format!("{k} * w1 * w1")).collect();
+    let e = declare(&format!("{head}{}", many.join(" + ")), &BTreeMap::new()).unwrap_err();
+    assert!(e.message.contains("MAX_ATTRIBUTE_TOKENS = 20000"), "{e}");
+
+    let e = declare(
+        &format!("{head}w1.powi(100000) + w2 * w2 + w3 * w3"),
+        &BTreeMap::new(),
+    )
+    .unwrap_err();
+    assert!(e.message.contains("MAX_EXPONENT"), "{e}");
+    assert_eq!(e.line, 1);
+
+    let deep = format!("{}w1{}", "(".repeat(100), ")".repeat(100));
+    let e = declare(&format!("{head}{deep} * w1 + w2 * w2 + w3 * w3"), &BTreeMap::new())
+        .unwrap_err();
+    assert!(e.message.contains("MAX_NESTING_DEPTH"), "{e}");
+}
