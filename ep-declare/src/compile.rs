@@ -22,6 +22,8 @@ pub struct Compiled {
     pub jacobian: Tape,
     /// `(row, column)` of each Jacobian output.
     pub jacobian_entries: Vec<(usize, usize)>,
+    /// Where each Jacobian output goes in a column-major `N × N` matrix (nalgebra's layout).
+    pub jacobian_column_major: Vec<usize>,
     /// Whether the Jacobian tape reads the velocity and `d xi / d x` (a run-time solve).
     pub jacobian_reads_velocity: bool,
     /// `h(x)`.
@@ -102,7 +104,13 @@ pub fn compile(d: &mut Derived) -> Result<Compiled, String> {
     let lagrangian = plain_tape(d, &xi_and_a, &[d.lagrangian])?;
     let momentum_map = d.legendre.momentum_map.clone();
     let momentum = plain_tape(d, &xi_and_a, &momentum_map)?;
-    let xi_and_mu: Vec<Expr> = d.syms.velocity.iter().chain(&d.syms.momentum).copied().collect();
+    let xi_and_mu: Vec<Expr> = d
+        .syms
+        .velocity
+        .iter()
+        .chain(&d.syms.momentum)
+        .copied()
+        .collect();
     let ad_star_exprs = d.ad_star.clone();
     let ad_star = plain_tape(d, &xi_and_mu, &ad_star_exprs)?;
 
@@ -132,6 +140,12 @@ pub fn compile(d: &mut Derived) -> Result<Compiled, String> {
         rhs,
         jacobian,
         jacobian_entries: d.jacobian.entries.iter().map(|e| (e.0, e.1)).collect(),
+        jacobian_column_major: d
+            .jacobian
+            .entries
+            .iter()
+            .map(|e| e.1 * state.len() + e.0)
+            .collect(),
         jacobian_reads_velocity: d.jacobian.reads_velocity,
         energy,
         power,

@@ -95,7 +95,10 @@ impl Declaration {
 
     /// How many tape operations one right-hand side and one Jacobian evaluation run.
     pub fn op_counts(&self) -> (usize, usize) {
-        (self.compiled.rhs.op_count(), self.compiled.jacobian.op_count())
+        (
+            self.compiled.rhs.op_count(),
+            self.compiled.jacobian.op_count(),
+        )
     }
 
     fn check_len(&self, x: &[f64]) -> Result<(), Error> {
@@ -165,6 +168,21 @@ impl Declaration {
                 let (inputs, _) = self.with_velocity(s, x, false);
                 tape.eval(&inputs, &self.params, out)
             }
+        }
+    }
+
+    /// The Jacobian into `out`, column-major `N × N`, which holds zeros where the Jacobian
+    /// is structurally zero.
+    pub(crate) fn jacobian_column_major(&self, x: &[f64], out: &mut [f64]) {
+        let c = &self.compiled;
+        let slots = &c.jacobian_column_major;
+        let put = |k: usize, v: f64| out[slots[k]] = v;
+        match (&c.solve, c.jacobian_reads_velocity) {
+            (Some(s), true) => {
+                let (inputs, _) = self.with_velocity(s, x, true);
+                c.jacobian.eval_each(&inputs, &self.params, put)
+            }
+            _ => c.jacobian.eval_each(x, &self.params, put),
         }
     }
 
@@ -243,7 +261,9 @@ impl Declaration {
         let inputs: Vec<f64> = xi.iter().chain(a).copied().collect();
         let mut out = [f64::NAN];
         if inputs.len() == self.compiled.lagrangian.inputs {
-            self.compiled.lagrangian.eval(&inputs, &self.params, &mut out);
+            self.compiled
+                .lagrangian
+                .eval(&inputs, &self.params, &mut out);
         }
         out[0]
     }

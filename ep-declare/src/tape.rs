@@ -7,28 +7,37 @@
 //! thread-local buffer, so an evaluation allocates nothing once the buffer has grown.
 
 use std::cell::RefCell;
+use std::ops::IndexMut;
 
 use ep_macros_internals::symbolic::Func;
 
-/// One operation; the first field is the register written.
+/// One operation; the first field is the register written. `R` is the register index: `u32`,
+/// or `u8` for a tape of at most 256 registers (whose interpreter then needs no bounds checks:
+/// every `u8` indexes a 256-register file).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Op {
+pub enum Op<R = u32> {
     /// `d = a + b`.
-    Add(u32, u32, u32),
+    Add(R, R, R),
     /// `d = a - b`.
-    Sub(u32, u32, u32),
+    Sub(R, R, R),
     /// `d = a * b`.
-    Mul(u32, u32, u32),
+    Mul(R, R, R),
     /// `d = a / b`.
-    Div(u32, u32, u32),
+    Div(R, R, R),
     /// `d = a + b * c` (two roundings, as the generated code's `a + b * c`).
-    MulAdd(u32, u32, u32, u32),
+    MulAdd(R, R, R, R),
+    /// `d = a - b * c`.
+    MulSub(R, R, R, R),
+    /// `d = a * b + c * e`.
+    Dot(R, R, R, R, R),
+    /// `d = a * b - c * e`.
+    DotSub(R, R, R, R, R),
     /// `d = -a`.
-    Neg(u32, u32),
+    Neg(R, R),
     /// `d = a.powi(k)`.
-    Powi(u32, u32, i32),
+    Powi(R, R, i32),
     /// `d = f(a)`.
-    Call(u32, Func, u32),
+    Call(R, Func, R),
 }
 
 /// A compiled straight-line program with its register layout.
@@ -42,14 +51,47 @@ pub struct Tape {
     pub(crate) constants: Vec<f64>,
     /// The operations, in order.
     pub(crate) ops: Vec<Op>,
+    /// The same with `u8` registers, when there are at most 256.
+    pub(crate) small: Option<Vec<Op<u8>>>,
     /// The total number of registers.
     pub(crate) registers: usize,
     /// The register of each output.
     pub(crate) outputs: Vec<u32>,
 }
 
+impl<R: Copy> Op<R> {
+    /// The same operation with every register renamed by `f`.
+    pub(crate) fn map<S>(self, f: impl Fn(R) -> S) -> Op<S> {
+        match self {
+            Op::Add(d, a, b) => Op::Add(f(d), f(a), f(b)),
+            Op::Sub(d, a, b) => Op::Sub(f(d), f(a), f(b)),
+            Op::Mul(d, a, b) => Op::Mul(f(d), f(a), f(b)),
+            Op::Div(d, a, b) => Op::Div(f(d), f(a), f(b)),
+            Op::MulAdd(d, a, b, c) => Op::MulAdd(f(d), f(a), f(b), f(c)),
+            Op::MulSub(d, a, b, c) => Op::MulSub(f(d), f(a), f(b), f(c)),
+            Op::Dot(d, a, b, c, e) => Op::Dot(f(d), f(a), f(b), f(c), f(e)),
+            Op::DotSub(d, a, b, c, e) => Op::DotSub(f(d), f(a), f(b), f(c), f(e)),
+            Op::Neg(d, a) => Op::Neg(f(d), f(a)),
+            Op::Powi(d, a, k) => Op::Powi(f(d), f(a), k),
+            Op::Call(d, func, a) => Op::Call(f(d), func, f(a)),
+        }
+    }
+}
+
+/// Registers of a small tape.
+const SMALL: usize = 256;
+
 thread_local! {
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+    static SMALL_SCRATCH: RefCell<[f64; SMALL]> = const { RefCell::new([0.0; SMALL]) };
+}
+
+/// `ops` with `u8` registers, if every register fits.
+pub(crate) fn narrow(ops: &[Op], registers: usize) -> Option<Vec<Op<u8>>> {
+    if registers > SMALL {
+        return None;
+    }
+    Some(ops.iter().map(|op| op.map(|r| r as u8)).collect())
 }
 
 impl Tape {
@@ -68,6 +110,22 @@ impl Tape {
     pub fn eval_each(&self, inputs: &[f64], params: &[f64], mut sink: impl FnMut(usize, f64)) {
         debug_assert_eq!(inputs.len(), self.inputs);
         debug_assert_eq!(params.len(), self.params);
+        if let Some(small) = &self.small {
+            let ran = SMALL_SCRATCH.with(|cell| {
+                let Ok(mut regs) = cell.try_borrow_mut() else {
+                    return false;
+                };
+                self.load(&mut regs[..], inputs, params);
+                run(small, &mut *regs);
+                for (k, &o) in self.outputs.iter().enumerate() {
+                    sink(k, regs[o as usize]);
+                }
+                true
+            });
+            if ran {
+                return;
+            }
+        }
         SCRATCH.with(|cell| {
             // A tape evaluated while another is running on this thread (never done in this
             // crate) would get its own buffer instead of failing.
@@ -80,16 +138,21 @@ impl Tape {
             if regs.len() < self.registers {
                 regs.resize(self.registers, 0.0);
             }
-            let (ni, np) = (self.inputs, self.params);
-            regs[..ni].copy_from_slice(inputs);
-            regs[ni..ni + np].copy_from_slice(params);
-            let nc = ni + np + self.constants.len();
-            regs[ni + np..nc].copy_from_slice(&self.constants);
-            run(&self.ops, regs);
+            self.load(regs, inputs, params);
+            run(&self.ops, &mut regs[..]);
             for (k, &o) in self.outputs.iter().enumerate() {
                 sink(k, regs[o as usize]);
             }
         });
+    }
+
+    /// Copy the inputs, parameters and constants into their registers.
+    fn load(&self, regs: &mut [f64], inputs: &[f64], params: &[f64]) {
+        let (ni, np) = (self.inputs, self.params);
+        regs[..ni].copy_from_slice(inputs);
+        regs[ni..ni + np].copy_from_slice(params);
+        let nc = ni + np + self.constants.len();
+        regs[ni + np..nc].copy_from_slice(&self.constants);
     }
 
     /// Evaluate into `out` (one value per output).
@@ -105,19 +168,41 @@ impl Tape {
     }
 }
 
+/// A register index.
+trait Register: Copy {
+    fn at(self) -> usize;
+}
+
+impl Register for u32 {
+    #[inline(always)]
+    fn at(self) -> usize {
+        self as usize
+    }
+}
+
+impl Register for u8 {
+    #[inline(always)]
+    fn at(self) -> usize {
+        usize::from(self)
+    }
+}
+
 /// The interpreter loop.
 #[inline]
-fn run(ops: &[Op], r: &mut [f64]) {
+fn run<R: Register, B: IndexMut<usize, Output = f64> + ?Sized>(ops: &[Op<R>], r: &mut B) {
     for op in ops {
         match *op {
-            Op::Add(d, a, b) => r[d as usize] = r[a as usize] + r[b as usize],
-            Op::Sub(d, a, b) => r[d as usize] = r[a as usize] - r[b as usize],
-            Op::Mul(d, a, b) => r[d as usize] = r[a as usize] * r[b as usize],
-            Op::Div(d, a, b) => r[d as usize] = r[a as usize] / r[b as usize],
-            Op::MulAdd(d, a, b, c) => r[d as usize] = r[a as usize] + r[b as usize] * r[c as usize],
-            Op::Neg(d, a) => r[d as usize] = -r[a as usize],
-            Op::Powi(d, a, k) => r[d as usize] = r[a as usize].powi(k),
-            Op::Call(d, f, a) => r[d as usize] = f.apply(r[a as usize]),
+            Op::Add(d, a, b) => r[d.at()] = r[a.at()] + r[b.at()],
+            Op::Sub(d, a, b) => r[d.at()] = r[a.at()] - r[b.at()],
+            Op::Mul(d, a, b) => r[d.at()] = r[a.at()] * r[b.at()],
+            Op::Div(d, a, b) => r[d.at()] = r[a.at()] / r[b.at()],
+            Op::MulAdd(d, a, b, c) => r[d.at()] = r[a.at()] + r[b.at()] * r[c.at()],
+            Op::MulSub(d, a, b, c) => r[d.at()] = r[a.at()] - r[b.at()] * r[c.at()],
+            Op::Dot(d, a, b, c, e) => r[d.at()] = r[a.at()] * r[b.at()] + r[c.at()] * r[e.at()],
+            Op::DotSub(d, a, b, c, e) => r[d.at()] = r[a.at()] * r[b.at()] - r[c.at()] * r[e.at()],
+            Op::Neg(d, a) => r[d.at()] = -r[a.at()],
+            Op::Powi(d, a, k) => r[d.at()] = r[a.at()].powi(k),
+            Op::Call(d, f, a) => r[d.at()] = f.apply(r[a.at()]),
         }
     }
 }

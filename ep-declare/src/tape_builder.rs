@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use ep_macros_internals::symbolic::cse::{self, Program, Step};
 use ep_macros_internals::symbolic::{Expr, Pool, Rational};
 
-use crate::tape::{Op, Tape};
+use crate::tape::{narrow, Op, Tape};
 
 /// Temporaries and constants are numbered in their own ranges while building and placed
 /// after the inputs and parameters by [`TapeBuilder::finish`].
@@ -79,24 +79,14 @@ impl<'p> TapeBuilder<'p> {
                 r
             }
         };
-        let ops = self
-            .ops
-            .iter()
-            .map(|op| match *op {
-                Op::Add(d, a, b) => Op::Add(place(d), place(a), place(b)),
-                Op::Sub(d, a, b) => Op::Sub(place(d), place(a), place(b)),
-                Op::Mul(d, a, b) => Op::Mul(place(d), place(a), place(b)),
-                Op::Div(d, a, b) => Op::Div(place(d), place(a), place(b)),
-                Op::MulAdd(d, a, b, c) => Op::MulAdd(place(d), place(a), place(b), place(c)),
-                Op::Neg(d, a) => Op::Neg(place(d), place(a)),
-                Op::Powi(d, a, k) => Op::Powi(place(d), place(a), k),
-                Op::Call(d, f, a) => Op::Call(place(d), f, place(a)),
-            })
-            .collect();
+        let ops = fuse(&self.ops, outputs);
+        let ops: Vec<Op> = ops.iter().map(|op| op.map(place)).collect();
+        let registers = (base_temp + self.temps) as usize;
         Tape {
+            small: narrow(&ops, registers),
             inputs: self.fixed,
             params: self.params,
-            registers: (base_temp + self.temps) as usize,
+            registers,
             constants: self.constants,
             ops,
             outputs: outputs.iter().map(|&r| place(r)).collect(),
@@ -267,6 +257,69 @@ impl<'p> TapeBuilder<'p> {
             None => self.constant(0.0),
         }
     }
+}
+
+/// The registers `op` reads.
+fn reads(op: &Op) -> Vec<u32> {
+    match *op {
+        Op::Add(_, a, b) | Op::Sub(_, a, b) | Op::Mul(_, a, b) | Op::Div(_, a, b) => vec![a, b],
+        Op::MulAdd(_, a, b, c) | Op::MulSub(_, a, b, c) => vec![a, b, c],
+        Op::Dot(_, a, b, c, e) | Op::DotSub(_, a, b, c, e) => vec![a, b, c, e],
+        Op::Neg(_, a) | Op::Powi(_, a, _) | Op::Call(_, _, a) => vec![a],
+    }
+}
+
+/// Fuse each product used once into the sum that uses it (`a + b·c`, `a·b ± c·e`): fewer
+/// operations to dispatch, the same roundings (each product is still rounded before the sum,
+/// as in the generated code without FMA).
+fn fuse(ops: &[Op], outputs: &[u32]) -> Vec<Op> {
+    let mut uses: HashMap<u32, u32> = HashMap::new();
+    for r in ops.iter().flat_map(reads).chain(outputs.iter().copied()) {
+        *uses.entry(r).or_default() += 1;
+    }
+    let products: HashMap<u32, (u32, u32)> = ops
+        .iter()
+        .filter_map(|op| match *op {
+            Op::Mul(d, a, b) if uses.get(&d) == Some(&1) => Some((d, (a, b))),
+            _ => None,
+        })
+        .collect();
+    let mut fused_away = std::collections::HashSet::new();
+    let mut out: Vec<Op> = Vec::with_capacity(ops.len());
+    for op in ops {
+        let op = match *op {
+            Op::Add(d, x, y) => match (products.get(&x), products.get(&y)) {
+                (Some(&(a, b)), Some(&(c, e))) => {
+                    fused_away.extend([x, y]);
+                    Op::Dot(d, a, b, c, e)
+                }
+                (_, Some(&(c, e))) => {
+                    fused_away.insert(y);
+                    Op::MulAdd(d, x, c, e)
+                }
+                (Some(&(a, b)), None) => {
+                    fused_away.insert(x);
+                    Op::MulAdd(d, y, a, b)
+                }
+                (None, None) => *op,
+            },
+            Op::Sub(d, x, y) => match (products.get(&x), products.get(&y)) {
+                (Some(&(a, b)), Some(&(c, e))) => {
+                    fused_away.extend([x, y]);
+                    Op::DotSub(d, a, b, c, e)
+                }
+                (_, Some(&(c, e))) => {
+                    fused_away.insert(y);
+                    Op::MulSub(d, x, c, e)
+                }
+                _ => *op,
+            },
+            other => other,
+        };
+        out.push(op);
+    }
+    out.retain(|op| !matches!(op, Op::Mul(d, _, _) if fused_away.contains(d)));
+    out
 }
 
 fn children(step: &Step<'_>) -> Vec<u32> {

@@ -122,7 +122,10 @@ fn agrees<S: EulerPoincare<N>, const N: usize>(sys: &S, d: &Declaration, x0: SVe
 
 #[test]
 fn heavy_top_from_text_agrees_with_the_macro() {
-    let text = attribute_of(include_str!("../../ep-systems/src/tops/heavy.rs"), "HeavyTop");
+    let text = attribute_of(
+        include_str!("../../ep-systems/src/tops/heavy.rs"),
+        "HeavyTop",
+    );
     let top = HeavyTop::default();
     let d = declared_like(&text, &top);
     assert_eq!(d.algebra_name(), "so3");
@@ -144,7 +147,10 @@ fn free_rigid_body_from_text_agrees_with_the_macro() {
 
 #[test]
 fn kirchhoff_from_text_agrees_with_the_macro() {
-    let text = attribute_of(include_str!("../../ep-systems/src/kirchhoff.rs"), "Kirchhoff");
+    let text = attribute_of(
+        include_str!("../../ep-systems/src/kirchhoff.rs"),
+        "Kirchhoff",
+    );
     let body = Kirchhoff::default();
     let d = declared_like(&text, &body);
     assert_eq!(d.algebra_name(), "se3");

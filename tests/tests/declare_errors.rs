@@ -24,13 +24,19 @@ const ITEM_CASES: &[&str] = &[
 
 /// Cases whose mistake is an undeclared name: in a text declaration it is a parameter, so
 /// the error is the missing parameter value, naming it (checked below, with its position).
-const PARAMETER_CASES: &[(&str, &str)] = &[("force_unknown_name", "damping"), ("unknown_symbol", "ww3")];
+const PARAMETER_CASES: &[(&str, &str)] =
+    &[("force_unknown_name", "damping"), ("unknown_symbol", "ww3")];
 
 /// The struct's `pub NAME: f64` fields of a case (its parameters, valued 1 here).
 fn fields(source: &str) -> Vec<String> {
     source
         .lines()
-        .filter_map(|l| l.trim().strip_prefix("pub ")?.strip_suffix(": f64,").map(str::to_string))
+        .filter_map(|l| {
+            l.trim()
+                .strip_prefix("pub ")?
+                .strip_suffix(": f64,")
+                .map(str::to_string)
+        })
         .collect()
 }
 
@@ -63,7 +69,10 @@ fn attribute(source: &str) -> Option<(String, usize, usize)> {
     }
     let before = &source[..open];
     let line = before.matches('\n').count() + 1;
-    let column = before[before.rfind('\n').map_or(0, |p| p + 1)..].chars().count() + 1;
+    let column = before[before.rfind('\n').map_or(0, |p| p + 1)..]
+        .chars()
+        .count()
+        + 1;
     Some((source[open..end?].to_string(), line, column))
 }
 
@@ -72,7 +81,10 @@ fn first_error(stderr: &str) -> Option<(String, usize, usize)> {
     let start = stderr.find("error: ")? + "error: ".len();
     let rest = &stderr[start..];
     let arrow = rest.find("--> ")?;
-    let message = rest[..arrow].trim_end().trim_end_matches(|c: char| c == ' ').to_string();
+    let message = rest[..arrow]
+        .trim_end()
+        .trim_end_matches(|c: char| c == ' ')
+        .to_string();
     let location = rest[arrow + 4..].lines().next()?;
     let mut parts = location.rsplitn(3, ':');
     let column = parts.next()?.trim().parse().ok()?;
@@ -129,7 +141,9 @@ fn every_attribute_error_of_the_ui_cases_comes_out_of_the_string_path() {
         if let Some((_, symbol)) = PARAMETER_CASES.iter().find(|c| c.0 == name) {
             let expected = format!("`{symbol}` is not a declared velocity");
             if !got.message.starts_with(&expected) {
-                failures.push(format!("{name}: expected the missing parameter `{symbol}`, got {got}"));
+                failures.push(format!(
+                    "{name}: expected the missing parameter `{symbol}`, got {got}"
+                ));
             }
             continue;
         }
@@ -142,7 +156,9 @@ fn every_attribute_error_of_the_ui_cases_comes_out_of_the_string_path() {
         // the start of the text here.
         let whole_attribute = (line, column) == (line0, 1) && (got.line, got.column) == (1, 1);
         let at_same_place = (got_line, got_column) == (line, column) || whole_attribute;
-        if normalized(&message, struct_name) != normalized(&got.message, struct_name) || !at_same_place {
+        if normalized(&message, struct_name) != normalized(&got.message, struct_name)
+            || !at_same_place
+        {
             failures.push(format!(
                 "{name}:\n  macro:  {line}:{column}: {message}\n  string: {got_line}:{got_column}: {}",
                 got.message
@@ -163,7 +179,10 @@ fn a_missing_parameter_is_named_at_its_first_use() {
     let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],\n\
                 lagrangian = 0.5 * (a * w1 * w1 + b * w2 * w2 + w3 * w3)";
     let e = declare(text, &BTreeMap::from([("a".to_string(), 1.0)])).unwrap_err();
-    assert!(e.message.starts_with("`b` is not a declared velocity"), "{e}");
+    assert!(
+        e.message.starts_with("`b` is not a declared velocity"),
+        "{e}"
+    );
     assert_eq!((e.line, e.column), (2, 35), "{e}");
     let e = declare(
         text,
@@ -174,7 +193,11 @@ fn a_missing_parameter_is_named_at_its_first_use() {
         ]),
     )
     .unwrap_err();
-    assert!(e.message.contains("`bb`, which the declaration does not use"), "{e}");
+    assert!(
+        e.message
+            .contains("`bb`, which the declaration does not use"),
+        "{e}"
+    );
     assert!(e.message.contains("did you mean `b`?"), "{e}");
     let e = declare(
         text,
@@ -218,7 +241,10 @@ fn huge_declarations_are_refused_with_the_limits_messages() {
     assert_eq!(e.line, 1);
 
     let deep = format!("{}w1{}", "(".repeat(100), ")".repeat(100));
-    let e = declare(&format!("{head}{deep} * w1 + w2 * w2 + w3 * w3"), &BTreeMap::new())
-        .unwrap_err();
+    let e = declare(
+        &format!("{head}{deep} * w1 + w2 * w2 + w3 * w3"),
+        &BTreeMap::new(),
+    )
+    .unwrap_err();
     assert!(e.message.contains("MAX_NESTING_DEPTH"), "{e}");
 }

@@ -1,0 +1,134 @@
+//! `ep simulate --declaration FILE.ep`: a system declared in a file runs like the built-in
+//! with the same declaration (the reference: the compiled `heavy-top`, an independent path
+//! through the macro's generated code), and a bad declaration is one line with the checker's
+//! message and position, exit status 2.
+
+mod cli_support;
+
+use cli_support::{ep, json, scratch, stderr};
+
+/// ep-systems' heavy top as a declaration file, with the CLI's default parameters.
+const TOP: &str = "\
+// The heavy top, as ep_systems::HeavyTop declares it.
+algebra = so3,
+velocity = [w1, w2, w3],
+momentum = [p1, p2, p3],
+advected(gamma = [g1, g2, g3], rep = vector),
+lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3)
+    - m * g * (chi1 * g1 + chi2 * g2 + chi3 * g3),
+conserved(
+    gravity_norm = g1 * g1 + g2 * g2 + g3 * g3,
+    spin_along_gravity = p1 * g1 + p2 * g2 + p3 * g3,
+),
+param i1 = 1
+param i2 = 1.5
+param i3 = 2.5
+param m = 1
+param g = 1
+param chi1 = 0.1
+param chi2 = 0.2
+param chi3 = 0.9
+state = [0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]
+";
+
+fn write(name: &str, text: &str) -> String {
+    let dir = scratch(name);
+    let path = dir.join("system.ep");
+    std::fs::write(&path, text).expect("write the declaration");
+    path.display().to_string()
+}
+
+fn final_state(v: &serde_json::Value) -> Vec<f64> {
+    v["final_state"]
+        .as_array()
+        .expect("final_state")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect()
+}
+
+#[test]
+fn a_declared_heavy_top_runs_like_the_built_in() {
+    let path = write("declared-top", TOP);
+    let run = [
+        "--method", "gauss6", "--dt", "0.01", "--t-end", "5", "--json",
+    ];
+    let mut declared = vec!["simulate", "--declaration", path.as_str()];
+    declared.extend(run);
+    let a = json(&declared);
+    let mut built_in = vec![
+        "simulate",
+        "heavy-top",
+        "--state",
+        "0.4,-0.3,2.0,0.1,0.2,0.9746794344808964",
+    ];
+    built_in.extend(run);
+    let b = json(&built_in);
+    let (xa, xb) = (final_state(&a), final_state(&b));
+    assert_eq!(xa.len(), 6);
+    for (p, q) in xa.iter().zip(&xb) {
+        assert!((p - q).abs() < 1e-12, "declared {xa:?} vs built-in {xb:?}");
+    }
+    assert_eq!(a["system"], "declared");
+    let dev = a["max_energy_deviation"]
+        .as_f64()
+        .expect("energy deviation");
+    assert!(dev < 1e-12, "energy kept: {dev}");
+
+    // `--set` overrides a `param` line: a heavier top runs differently.
+    declared.extend(["--set", "m=2"]);
+    let c = json(&declared);
+    assert!((final_state(&c)[0] - xa[0]).abs() > 1e-6);
+}
+
+/// Expect exit status 2, nothing on stdout, one stderr line containing every hint.
+fn refused(args: &[&str], hints: &[&str]) {
+    let o = ep(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "ep {args:?}: {err}");
+    assert!(o.stdout.is_empty());
+    assert_eq!(err.lines().count(), 1, "not one line:\n{err}");
+    for hint in hints {
+        assert!(err.contains(hint), "`{hint}` not in: {err}");
+    }
+}
+
+#[test]
+fn bad_declarations_are_one_line_with_the_position() {
+    let false_invariant = TOP.replace("conserved(\n", "conserved(\n    bad = p1 * p1,\n");
+    let path = write("false-invariant", &false_invariant);
+    refused(
+        &["simulate", "--declaration", &path],
+        &[
+            "line 9, column 5:",
+            "the declared invariant `bad` is not conserved by the derived equations",
+        ],
+    );
+    let missing = TOP.replace("param chi3 = 0.9\n", "");
+    let path = write("missing-param", &missing);
+    refused(
+        &["simulate", "--declaration", &path],
+        &["line 7, column 32:", "`chi3`", "gives it no value"],
+    );
+    let bad_value = TOP.replace("param g = 1", "param g = heavy");
+    let path = write("bad-value", &bad_value);
+    refused(
+        &["simulate", "--declaration", &path],
+        &["line 16:", "`heavy` is not a number"],
+    );
+    let short_state = TOP.replace("state = [0.4, ", "state = [");
+    let path = write("short-state", &short_state);
+    refused(
+        &["simulate", "--declaration", &path],
+        &["`state` has 5 values", "6 components"],
+    );
+    refused(
+        &["simulate", "--declaration", "/nonexistent/top.ep"],
+        &["cannot read it"],
+    );
+    let path = write("unknown-set", TOP);
+    refused(
+        &["simulate", "--declaration", &path, "--set", "chi4=1"],
+        &["`chi4`, which the declaration does not use", "did you mean"],
+    );
+}
