@@ -27,7 +27,14 @@ use ep_declare::{Declaration, Sized};
 /// The name a declared system is shown under.
 pub const DECLARED_NAME: &str = "declared";
 
-/// A declaration as a boxed [`CliSystem`] (state sizes `1..=32`, [`ep_declare::dispatch_sized!`]).
+/// The state sizes the command line runs declarations with ([`ep_declare::dispatch_sized!`]
+/// instantiates the whole [`Declared`] adapter, every integrator included, once per size, so
+/// the list is short): every size up to 10 (a declared algebra, so3, se3 or so(3,1) with an
+/// advected vector, poincare), then 12 (so3 with its group element, or three vectors), 15, 18
+/// (se3 with its group element) and 20.
+pub const DECLARED_STATE_SIZES: [usize; 14] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 15, 18, 20];
+
+/// A declaration as a boxed [`CliSystem`] (state sizes [`DECLARED_STATE_SIZES`]).
 ///
 /// Its command-line metadata (a [`Spec`], which the adapter wants `'static`) is leaked, once
 /// per call: a few hundred bytes.
@@ -50,7 +57,8 @@ pub fn from_declaration_with_state(
             )));
         }
     }
-    let boxed = ep_declare::dispatch_sized!(&declaration, sys => boxed(sys, state))?;
+    let boxed = ep_declare::dispatch_sized!(&declaration, sys => boxed(sys, state);
+        1 2 3 4 5 6 7 8 9 10 12 15 18 20)?;
     Ok(boxed)
 }
 

@@ -57,6 +57,35 @@ pub struct Solve {
     pub quadratic: bool,
 }
 
+impl Compiled {
+    /// Every tape with the parameters fixed at `params` ([`Tape::specialize`]).
+    pub fn specialize(&self, params: &[f64]) -> Compiled {
+        let sp = |t: &Tape| t.specialize(params);
+        Compiled {
+            dim: self.dim,
+            state_len: self.state_len,
+            rhs: sp(&self.rhs),
+            jacobian: sp(&self.jacobian),
+            jacobian_entries: self.jacobian_entries.clone(),
+            jacobian_column_major: self.jacobian_column_major.clone(),
+            jacobian_reads_velocity: self.jacobian_reads_velocity,
+            energy: sp(&self.energy),
+            power: self.power.as_ref().map(sp),
+            conserved: sp(&self.conserved),
+            velocity: sp(&self.velocity),
+            advected_gradient: sp(&self.advected_gradient),
+            lagrangian: sp(&self.lagrangian),
+            momentum: sp(&self.momentum),
+            ad_star: sp(&self.ad_star),
+            solve: self.solve.as_ref().map(|s| Solve {
+                legendre: sp(&s.legendre),
+                dmu_da: sp(&s.dmu_da),
+                quadratic: s.quadratic,
+            }),
+        }
+    }
+}
+
 /// Which prologue a state method needs.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Prologue {

@@ -10,12 +10,18 @@ use crate::info::Meta;
 use crate::tape::Tape;
 use crate::velocity;
 
+/// The parameter registers of a specialized tape: none, the values are constants.
+const FIXED: &[f64] = &[];
+
 /// A system declared at run time: what `#[euler_poincare(...)]` derives for the same text,
 /// with every method evaluated by a register tape instead of compiled code.
 ///
 /// Cloning is cheap (the tapes and metadata are shared); parameter values are per clone.
 #[derive(Clone, Debug)]
 pub struct Declaration {
+    /// The tapes with parameter registers.
+    pub(crate) generic: Arc<Compiled>,
+    /// The same specialized to [`Declaration::params`] (what is evaluated).
     pub(crate) compiled: Arc<Compiled>,
     pub(crate) meta: Arc<Meta>,
     pub(crate) params: Vec<f64>,
@@ -58,6 +64,7 @@ impl Declaration {
             ));
         }
         self.params[k] = value;
+        self.compiled = Arc::new(self.generic.specialize(&self.params));
         Ok(())
     }
 
@@ -148,7 +155,7 @@ impl Declaration {
     /// The declared invariants at `x`, in declaration order.
     pub fn conserved(&self, x: &[f64]) -> Result<Vec<f64>, Error> {
         self.check_len(x)?;
-        Ok(self.compiled.conserved.eval_vec(x, &self.params))
+        Ok(self.compiled.conserved.eval_vec(x, FIXED))
     }
 
     /// The velocity `xi(x)` (closed form, or solved from `mu = dl/dxi`; NaN where there is
@@ -163,10 +170,10 @@ impl Declaration {
     pub(crate) fn rhs_into(&self, x: &[f64], out: &mut [f64]) {
         let tape = &self.compiled.rhs;
         match &self.compiled.solve {
-            None => tape.eval(x, &self.params, out),
+            None => tape.eval(x, FIXED, out),
             Some(s) => {
                 let (inputs, _) = self.with_velocity(s, x, false);
-                tape.eval(&inputs, &self.params, out)
+                tape.eval(&inputs, FIXED, out)
             }
         }
     }
@@ -180,9 +187,9 @@ impl Declaration {
         match (&c.solve, c.jacobian_reads_velocity) {
             (Some(s), true) => {
                 let (inputs, _) = self.with_velocity(s, x, true);
-                c.jacobian.eval_each(&inputs, &self.params, put)
+                c.jacobian.eval_each(&inputs, FIXED, put)
             }
-            _ => c.jacobian.eval_each(x, &self.params, put),
+            _ => c.jacobian.eval_each(x, FIXED, put),
         }
     }
 
@@ -196,19 +203,19 @@ impl Declaration {
         match (&c.solve, c.jacobian_reads_velocity) {
             (Some(s), true) => {
                 let (inputs, _) = self.with_velocity(s, x, true);
-                c.jacobian.eval_each(&inputs, &self.params, &mut put)
+                c.jacobian.eval_each(&inputs, FIXED, &mut put)
             }
-            _ => c.jacobian.eval_each(x, &self.params, &mut put),
+            _ => c.jacobian.eval_each(x, FIXED, &mut put),
         }
     }
 
     pub(crate) fn scalar(&self, tape: &Tape, x: &[f64]) -> f64 {
         let mut out = [0.0];
         match &self.compiled.solve {
-            None => tape.eval(x, &self.params, &mut out),
+            None => tape.eval(x, FIXED, &mut out),
             Some(s) => {
                 let (inputs, _) = self.with_velocity(s, x, false);
-                tape.eval(&inputs, &self.params, &mut out)
+                tape.eval(&inputs, FIXED, &mut out)
             }
         }
         out[0]
@@ -222,7 +229,7 @@ impl Declaration {
     }
 
     pub(crate) fn conserved_of(&self, x: &[f64]) -> Vec<f64> {
-        self.compiled.conserved.eval_vec(x, &self.params)
+        self.compiled.conserved.eval_vec(x, FIXED)
     }
 
     pub(crate) fn velocity_of(&self, x: &[f64]) -> Vec<f64> {
@@ -235,10 +242,10 @@ impl Declaration {
 
     fn state_vec(&self, tape: &Tape, x: &[f64]) -> Vec<f64> {
         match &self.compiled.solve {
-            None => tape.eval_vec(x, &self.params),
+            None => tape.eval_vec(x, FIXED),
             Some(s) => {
                 let (inputs, _) = self.with_velocity(s, x, false);
-                tape.eval_vec(&inputs, &self.params)
+                tape.eval_vec(&inputs, FIXED)
             }
         }
     }
@@ -246,12 +253,12 @@ impl Declaration {
     /// `x ++ xi` (and `++ d xi / d x` with `derivative`) for a run-time solve, and `xi`.
     fn with_velocity(&self, s: &Solve, x: &[f64], derivative: bool) -> (Vec<f64>, Vec<f64>) {
         let n = self.compiled.dim;
-        let (xi, h) = velocity::solve(s, n, &self.params, x);
+        let (xi, h) = velocity::solve(s, n, FIXED, x);
         let mut inputs = Vec::with_capacity(x.len() * (n + 1) + n);
         inputs.extend_from_slice(x);
         inputs.extend_from_slice(&xi);
         if derivative {
-            inputs.extend(velocity::derivative(s, n, &self.params, x, &xi, h));
+            inputs.extend(velocity::derivative(s, n, FIXED, x, &xi, h));
         }
         (inputs, xi)
     }
@@ -261,9 +268,7 @@ impl Declaration {
         let inputs: Vec<f64> = xi.iter().chain(a).copied().collect();
         let mut out = [f64::NAN];
         if inputs.len() == self.compiled.lagrangian.inputs {
-            self.compiled
-                .lagrangian
-                .eval(&inputs, &self.params, &mut out);
+            self.compiled.lagrangian.eval(&inputs, FIXED, &mut out);
         }
         out[0]
     }
@@ -286,6 +291,6 @@ impl Declaration {
         if inputs.len() != tape.inputs {
             return vec![f64::NAN; tape.output_len()];
         }
-        tape.eval_vec(inputs, &self.params)
+        tape.eval_vec(inputs, FIXED)
     }
 }

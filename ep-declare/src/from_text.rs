@@ -90,7 +90,8 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     let meta = Meta::new(&decl, &d);
     let compiled = compile(&mut d).map_err(|m| DeclareError::at(decl.lagrangian_span, m))?;
     Ok(Declaration {
-        compiled: Arc::new(compiled),
+        compiled: Arc::new(compiled.specialize(&values)),
+        generic: Arc::new(compiled),
         meta: Arc::new(meta),
         params: values,
     })

@@ -135,7 +135,8 @@ impl<const N: usize> EulerPoincare<N> for Sized<N> {
 /// `Result<T, ep_core::Error>`, an error for a dimension outside the range.
 ///
 /// Each `N` instantiates `$body` once: keep it small (box the system behind a trait object)
-/// to keep the compile time down.
+/// to keep the compile time down, or list the sizes to cover after a `;`
+/// (`dispatch_sized!(&d, sys => f(sys); 3 6 12)`); a dimension not listed is the same error.
 ///
 /// ```
 /// use std::collections::BTreeMap;
@@ -149,6 +150,9 @@ impl<const N: usize> EulerPoincare<N> for Sized<N> {
 /// ```
 #[macro_export]
 macro_rules! dispatch_sized {
+    ($decl:expr, $sys:ident => $body:expr; $($n:literal)+) => {
+        $crate::__dispatch_sized!($decl, $sys => $body; $($n)+)
+    };
     ($decl:expr, $sys:ident => $body:expr) => {
         $crate::__dispatch_sized!($decl, $sys => $body;
             1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32)
@@ -165,17 +169,21 @@ macro_rules! __dispatch_sized {
                 ::core::result::Result::Ok($sys) => ::core::result::Result::Ok($body),
                 ::core::result::Result::Err(e) => ::core::result::Result::Err(e),
             },)*
-            other => ::core::result::Result::Err($crate::unsupported_dimension(other)),
+            other => ::core::result::Result::Err($crate::unsupported_dimension(other, &[$($n),*])),
         }
     }};
 }
 
-/// The error of [`dispatch_sized!`] for a dimension outside `1..=32`.
+/// The error of [`dispatch_sized!`] for a dimension it does not cover (`covered`).
 #[doc(hidden)]
-pub fn unsupported_dimension(n: usize) -> Error {
+pub fn unsupported_dimension(n: usize, covered: &[usize]) -> Error {
+    let sizes: Vec<String> = covered.iter().map(ToString::to_string).collect();
     Error::invalid(
         "state dimension",
         n,
-        format!("run-time declarations run with state sizes 1..={MAX_DISPATCH_DIMENSION}"),
+        format!(
+            "run-time declarations run here with state sizes {}",
+            sizes.join(", ")
+        ),
     )
 }

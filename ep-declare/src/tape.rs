@@ -78,6 +78,41 @@ impl<R: Copy> Op<R> {
     }
 }
 
+impl Op {
+    /// The register written.
+    pub(crate) fn dest(&self) -> u32 {
+        match *self {
+            Op::Add(d, ..)
+            | Op::Sub(d, ..)
+            | Op::Mul(d, ..)
+            | Op::Div(d, ..)
+            | Op::MulAdd(d, ..)
+            | Op::MulSub(d, ..)
+            | Op::Dot(d, ..)
+            | Op::DotSub(d, ..)
+            | Op::Neg(d, ..)
+            | Op::Powi(d, ..)
+            | Op::Call(d, ..) => d,
+        }
+    }
+
+    /// The registers read.
+    pub(crate) fn sources(&self) -> Vec<u32> {
+        match *self {
+            Op::Add(_, a, b) | Op::Sub(_, a, b) | Op::Mul(_, a, b) | Op::Div(_, a, b) => {
+                vec![a, b]
+            }
+            Op::MulAdd(_, a, b, c) | Op::MulSub(_, a, b, c) => vec![a, b, c],
+            Op::Dot(_, a, b, c, e) | Op::DotSub(_, a, b, c, e) => vec![a, b, c, e],
+            Op::Neg(_, a) | Op::Powi(_, a, _) | Op::Call(_, _, a) => vec![a],
+        }
+    }
+
+    fn reads_only(&self, fixed: impl Fn(u32) -> bool) -> bool {
+        self.sources().into_iter().all(fixed)
+    }
+}
+
 /// Registers of a small tape.
 const SMALL: usize = 256;
 
@@ -153,6 +188,70 @@ impl Tape {
         regs[ni..ni + np].copy_from_slice(params);
         let nc = ni + np + self.constants.len();
         regs[ni + np..nc].copy_from_slice(&self.constants);
+    }
+
+    /// The tape with the parameters fixed at `params`: every operation that reads only
+    /// parameters and constants (`m·g`, `1/i3`, a Jacobian entry `m·g·chi1`) is evaluated now
+    /// and becomes a constant, so an evaluation runs only what depends on the inputs. The
+    /// result has no parameter registers (evaluate it with `&[]`).
+    pub fn specialize(&self, params: &[f64]) -> Tape {
+        let (ni, np) = (self.inputs, self.params);
+        let mut regs = vec![0.0; self.registers];
+        self.load(&mut regs, &vec![0.0; ni], params);
+        let mut fixed = vec![false; self.registers];
+        fixed[ni..ni + np + self.constants.len()].fill(true);
+        let mut kept = Vec::new();
+        for op in &self.ops {
+            let d = op.dest() as usize;
+            if op.reads_only(|r| fixed[r as usize]) {
+                run(std::slice::from_ref(op), &mut regs[..]);
+                fixed[d] = true;
+            } else {
+                kept.push(*op);
+            }
+        }
+        // New layout: inputs, then the fixed registers still read, then the computed ones.
+        let mut rename = vec![u32::MAX; self.registers];
+        for (r, slot) in rename.iter_mut().enumerate().take(ni) {
+            *slot = r as u32;
+        }
+        let mut constants = Vec::new();
+        let mut next = ni as u32;
+        let mut fix = |r: u32, rename: &mut Vec<u32>, constants: &mut Vec<f64>| {
+            let r = r as usize;
+            if rename[r] == u32::MAX && fixed[r] {
+                rename[r] = next;
+                constants.push(regs[r]);
+                next += 1;
+            }
+        };
+        for op in &kept {
+            for r in op.sources() {
+                fix(r, &mut rename, &mut constants);
+            }
+        }
+        for &o in &self.outputs {
+            fix(o, &mut rename, &mut constants);
+        }
+        for op in &kept {
+            let d = op.dest() as usize;
+            rename[d] = next;
+            next += 1;
+        }
+        let ops: Vec<Op> = kept
+            .iter()
+            .map(|op| op.map(|r| rename[r as usize]))
+            .collect();
+        let registers = next as usize;
+        Tape {
+            inputs: ni,
+            params: 0,
+            constants,
+            small: narrow(&ops, registers),
+            ops,
+            registers,
+            outputs: self.outputs.iter().map(|&o| rename[o as usize]).collect(),
+        }
     }
 
     /// Evaluate into `out` (one value per output).

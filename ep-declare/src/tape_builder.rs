@@ -259,22 +259,16 @@ impl<'p> TapeBuilder<'p> {
     }
 }
 
-/// The registers `op` reads.
-fn reads(op: &Op) -> Vec<u32> {
-    match *op {
-        Op::Add(_, a, b) | Op::Sub(_, a, b) | Op::Mul(_, a, b) | Op::Div(_, a, b) => vec![a, b],
-        Op::MulAdd(_, a, b, c) | Op::MulSub(_, a, b, c) => vec![a, b, c],
-        Op::Dot(_, a, b, c, e) | Op::DotSub(_, a, b, c, e) => vec![a, b, c, e],
-        Op::Neg(_, a) | Op::Powi(_, a, _) | Op::Call(_, _, a) => vec![a],
-    }
-}
-
 /// Fuse each product used once into the sum that uses it (`a + b·c`, `a·b ± c·e`): fewer
 /// operations to dispatch, the same roundings (each product is still rounded before the sum,
 /// as in the generated code without FMA).
 fn fuse(ops: &[Op], outputs: &[u32]) -> Vec<Op> {
     let mut uses: HashMap<u32, u32> = HashMap::new();
-    for r in ops.iter().flat_map(reads).chain(outputs.iter().copied()) {
+    for r in ops
+        .iter()
+        .flat_map(Op::sources)
+        .chain(outputs.iter().copied())
+    {
         *uses.entry(r).or_default() += 1;
     }
     let products: HashMap<u32, (u32, u32)> = ops

@@ -268,3 +268,37 @@ fn velocity_by_newton_agrees_with_the_macro() {
     assert_eq!(d.system_info().legendre, ep_core::LegendreInversion::Newton);
     agrees(&body, &d, SVector::<f64, 3>::from([0.4, -0.3, 1.0]));
 }
+
+#[test]
+fn set_parameter_changes_the_tapes_like_the_macro_systems_fields() {
+    let text = attribute_of(
+        include_str!("../../ep-systems/src/tops/heavy.rs"),
+        "HeavyTop",
+    );
+    let mut top = HeavyTop::default();
+    let d = declared_like(&text, &top);
+    let mut tape = sized::<6>(&d).expect("six components");
+    tape.set_parameter("m", 2.5).expect("m is a parameter");
+    tape.set_parameter("i3", 0.7).expect("i3 is a parameter");
+    top.m = 2.5;
+    top.i3 = 0.7;
+    assert!(tape.set_parameter("mass", 1.0).is_err());
+    assert!(tape.set_parameter("m", f64::INFINITY).is_err());
+    for x in samples::<6>(10) {
+        let (f, g) = (tape.rhs(&x), top.rhs(&x));
+        let (jf, jg) = (tape.jacobian(&x), top.jacobian(&x));
+        for k in 0..6 {
+            close(f[k], g[k], "rhs after set_parameter");
+            for c in 0..6 {
+                close(jf[(k, c)], jg[(k, c)], "jacobian after set_parameter");
+            }
+        }
+        close(
+            tape.energy(&x),
+            top.energy(&x),
+            "energy after set_parameter",
+        );
+    }
+    // The declaration it came from keeps its own values.
+    assert_eq!(d.parameter_values()[3], HeavyTop::default().m);
+}

@@ -238,7 +238,7 @@ fn the_manifest_reader_sees_holds_and_majors() {
 /// The workspace's manifest, and the manifests of the library crates a user of the systems
 /// compiles, by package name.
 const WORKSPACE_MANIFEST: &str = include_str!("../../Cargo.toml");
-const MANIFESTS: [(&str, &str); 4] = [
+const MANIFESTS: [(&str, &str); 5] = [
     ("ep-systems", include_str!("../../ep-systems/Cargo.toml")),
     ("ep-core", include_str!("../../ep-core/Cargo.toml")),
     ("ep-macros", include_str!("../../ep-macros/Cargo.toml")),
@@ -246,13 +246,14 @@ const MANIFESTS: [(&str, &str); 4] = [
         "ep-macros-internals",
         include_str!("../../ep-macros/internals/Cargo.toml"),
     ),
+    ("ep-declare", include_str!("../../ep-declare/Cargo.toml")),
 ];
 
 /// The dependencies from outside the workspace each of [`MANIFESTS`] may have (normal and build
 /// dependencies; dev-dependencies do not reach users). Adding one is a decision: make it here,
 /// with the reason, not by accident. `ep-systems` has none: the command line (clap, plotters,
 /// indicatif, serde_json) lives in `ep-cli`.
-const ALLOWED_EXTERNAL: [(&str, &[&str]); 4] = [
+const ALLOWED_EXTERNAL: [(&str, &[&str]); 5] = [
     ("ep-systems", &[]),
     // Linear algebra for the states and Jacobians; the error enum's derive; the thread pool of
     // the beam ensembles (ensemble.rs).
@@ -272,6 +273,10 @@ const ALLOWED_EXTERNAL: [(&str, &[&str]); 4] = [
             "syn",
         ],
     ),
+    // The run-time declaration path: the engine's syn types and token streams (proc-macro2
+    // with `span-locations` for line and column outside a proc macro), nalgebra for the
+    // fixed-size systems and the velocity solve.
+    ("ep-declare", &["nalgebra", "proc-macro2", "quote", "syn"]),
 ];
 
 /// The names under `[workspace.dependencies]` that are the workspace's own crates (`path = ...`).
