@@ -18,20 +18,7 @@ use std::hint::black_box;
 /// The text inside the `#[euler_poincare(...)]` of `HeavyTop`.
 fn heavy_top_text() -> String {
     let source = include_str!("../../ep-systems/src/tops/heavy.rs");
-    let at = source.find("pub struct HeavyTop ").expect("HeavyTop");
-    let open = source[..at].rfind("#[euler_poincare(").expect("attribute") + 17;
-    let mut depth = 1;
-    for (k, c) in source[open..].char_indices() {
-        depth += match c {
-            '(' => 1,
-            ')' => -1,
-            _ => 0,
-        };
-        if depth == 0 {
-            return source[open..open + k].to_string();
-        }
-    }
-    panic!("unbalanced attribute");
+    ep_tests::declarations::attribute_of(source, "HeavyTop").expect("HeavyTop's declaration")
 }
 
 fn bench<S: LiePoisson<6>>(c: &mut Criterion, id: &str, sys: &S, x0: SVector<f64, 6>) {

@@ -11,7 +11,8 @@
 //!   files), [`plot`] (SVG);
 //! - [`declared_system`] (the one `CliSystem` implementation for `#[euler_poincare]` systems),
 //!   [`nutation`] (the tops' space-frame picture), [`systems`] (one file per family of
-//!   systems), [`registry`] (the list of systems);
+//!   systems), [`registry`] (the list of systems), [`runtime_system`] (a declaration file's
+//!   system through the same adapter, `ep simulate --declaration`);
 //! - [`energy_surface`] (a state onto a level set of the energy and invariants) and
 //!   [`poincare_section`] (the section of a declared system), below [`declared_system`];
 //! - the subcommands [`list`], [`equations`], [`simulate`], [`stability`], [`section`], [`g2`] and the

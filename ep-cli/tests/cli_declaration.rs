@@ -108,7 +108,7 @@ fn bad_declarations_are_one_line_with_the_position() {
     let path = write("missing-param", &missing);
     refused(
         &["simulate", "--declaration", &path],
-        &["line 7, column 32:", "`chi3`", "gives it no value"],
+        &["line 7, column 40:", "`chi3`", "gives it no value"],
     );
     let bad_value = TOP.replace("param g = 1", "param g = heavy");
     let path = write("bad-value", &bad_value);

@@ -5,6 +5,7 @@
 //! can be checked against them; they also drive the integrator tests.
 
 pub mod alloc_count;
+pub mod declarations;
 pub mod elliptic;
 pub mod lie_algebras;
 pub mod oracles;

@@ -14,30 +14,11 @@ use ep_core::prelude::*;
 use ep_core::EulerPoincare;
 use ep_declare::{declare, sized, Declaration};
 use ep_systems::{FreeRigidBody, GravityGradientBody, HeavyTop, Kirchhoff, RigidBodySo4};
+use ep_tests::declarations;
 
-/// The text inside the `#[euler_poincare(...)]` in front of `pub struct NAME` in `source`.
+/// The attribute of `pub struct NAME` in `source`.
 fn attribute_of(source: &str, name: &str) -> String {
-    let at = source
-        .find(&format!("pub struct {name} "))
-        .unwrap_or_else(|| panic!("no `pub struct {name}` in the source"));
-    let open = source[..at]
-        .rfind("#[euler_poincare(")
-        .expect("an #[euler_poincare(...)] before the struct")
-        + "#[euler_poincare(".len();
-    let mut depth = 1;
-    for (k, c) in source[open..].char_indices() {
-        match c {
-            '(' => depth += 1,
-            ')' => {
-                depth -= 1;
-                if depth == 0 {
-                    return source[open..open + k].to_string();
-                }
-            }
-            _ => {}
-        }
-    }
-    panic!("unbalanced attribute of {name}");
+    declarations::attribute_of(source, name).unwrap_or_else(|| panic!("no declaration of {name}"))
 }
 
 /// The declaration of `text` with the parameter values of `sys`.

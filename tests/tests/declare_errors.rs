@@ -50,30 +50,7 @@ fn normalized(message: &str, struct_name: &str) -> String {
 
 /// The attribute text of a case and the (line, column) in the file where it starts.
 fn attribute(source: &str) -> Option<(String, usize, usize)> {
-    let key = "#[euler_poincare(";
-    let open = source.find(key)? + key.len();
-    let mut depth = 1;
-    let mut end = None;
-    for (k, c) in source[open..].char_indices() {
-        match c {
-            '(' => depth += 1,
-            ')' => {
-                depth -= 1;
-                if depth == 0 {
-                    end = Some(open + k);
-                    break;
-                }
-            }
-            _ => {}
-        }
-    }
-    let before = &source[..open];
-    let line = before.matches('\n').count() + 1;
-    let column = before[before.rfind('\n').map_or(0, |p| p + 1)..]
-        .chars()
-        .count()
-        + 1;
-    Some((source[open..end?].to_string(), line, column))
+    ep_tests::declarations::attribute_after(source, 0)
 }
 
 /// The first error of a `.stderr`: its message and `(line, column)`.
