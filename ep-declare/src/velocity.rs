@@ -12,6 +12,9 @@ use crate::compile::Solve;
 /// const generic of `ep_core::legendre::invert`; the built-in algebras go up to 10).
 pub const MAX_NEWTON_DIM: usize = 10;
 
+/// The Legendre residual `dl/dxi - mu` and the Hessian at a velocity.
+type Residual<'a> = dyn Fn(&[f64]) -> (DVector<f64>, DMatrix<f64>) + 'a;
+
 /// `(xi, H)` at the state `x` (`H = d²l/dxi²` at the solution).
 pub fn solve(s: &Solve, n: usize, params: &[f64], x: &[f64]) -> (Vec<f64>, DMatrix<f64>) {
     let residual = |xi: &[f64]| -> (DVector<f64>, DMatrix<f64>) {
@@ -49,18 +52,11 @@ macro_rules! newton_dims {
     };
 }
 
-fn newton(
-    n: usize,
-    x: &[f64],
-    residual: &dyn Fn(&[f64]) -> (DVector<f64>, DMatrix<f64>),
-) -> (Vec<f64>, DMatrix<f64>) {
+fn newton(n: usize, x: &[f64], residual: &Residual<'_>) -> (Vec<f64>, DMatrix<f64>) {
     newton_dims!(n, x, residual; 1 2 3 4 5 6 7 8 9 10)
 }
 
-fn invert_fixed<const M: usize>(
-    x: &[f64],
-    residual: &dyn Fn(&[f64]) -> (DVector<f64>, DMatrix<f64>),
-) -> (Vec<f64>, DMatrix<f64>) {
+fn invert_fixed<const M: usize>(x: &[f64], residual: &Residual<'_>) -> (Vec<f64>, DMatrix<f64>) {
     let mu = SVector::<f64, M>::from_column_slice(&x[..M]);
     let fixed = |xi: &SVector<f64, M>| {
         let (r, h) = residual(xi.as_slice());

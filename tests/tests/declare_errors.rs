@@ -58,15 +58,12 @@ fn first_error(stderr: &str) -> Option<(String, usize, usize)> {
     let start = stderr.find("error: ")? + "error: ".len();
     let rest = &stderr[start..];
     let arrow = rest.find("--> ")?;
-    let message = rest[..arrow]
-        .trim_end()
-        .trim_end_matches(|c: char| c == ' ')
-        .to_string();
+    let message = rest[..arrow].trim_end().to_string();
     let location = rest[arrow + 4..].lines().next()?;
     let mut parts = location.rsplitn(3, ':');
     let column = parts.next()?.trim().parse().ok()?;
     let line = parts.next()?.trim().parse().ok()?;
-    Some((message.trim_end().to_string(), line, column))
+    Some((message, line, column))
 }
 
 #[test]
