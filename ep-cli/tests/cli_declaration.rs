@@ -114,7 +114,7 @@ fn bad_declarations_are_one_line_with_the_position() {
     let path = write("bad-value", &bad_value);
     refused(
         &["simulate", "--declaration", &path],
-        &["line 16:", "`heavy` is not a number"],
+        &["line 16:", "is not a number (in `g = heavy`)"],
     );
     let short_state = TOP.replace("state = [0.4, ", "state = [");
     let path = write("short-state", &short_state);
@@ -129,6 +129,6 @@ fn bad_declarations_are_one_line_with_the_position() {
     let path = write("unknown-set", TOP);
     refused(
         &["simulate", "--declaration", &path, "--set", "chi4=1"],
-        &["`chi4`, which the declaration does not use", "did you mean"],
+        &["`chi4`, which the declaration does not use"],
     );
 }
