@@ -24,7 +24,7 @@ mod params;
 mod regular;
 mod self_tests;
 mod sources;
-mod text;
+pub mod text;
 mod velocity;
 
 use crate::derive::Derivation;
