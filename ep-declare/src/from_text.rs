@@ -42,6 +42,15 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     let tokens = bounded_tokens(text)?;
     let cx = Ctxt::new();
     let raw = parse::parse_attr(&cx, tokens);
+    if let Some(f) = raw.external.first() {
+        cx.finish().map_err(DeclareError::from_syn)?;
+        return Err(DeclareError::at(
+            f.span,
+            "`external(..)` functions are supplied at run time by the struct of a \
+             #[euler_poincare] declaration (ep_core::ExternalFunctions), which a run-time \
+             declaration does not have; give the function as an expression instead",
+        ));
+    }
     let idents = parameter_idents(&raw);
     let item = match synthetic_item(&idents) {
         Ok(item) => item,
@@ -59,6 +68,14 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
             "internal error: the checks returned no declaration and no error",
         ));
     };
+    if decl.is_controlled() {
+        return Err(DeclareError::at(
+            decl.force_span,
+            "this force reads control inputs or the time `t`, which makes the system an \
+             ep_core::ControlSystem closed by a control law; the run-time path evaluates \
+             autonomous systems only, so declare it with #[euler_poincare] on a struct",
+        ));
+    }
     // A missing value first: it is most often a misspelt symbol, which explains what the
     // derivation would report next.
     let values = parameter_values(&idents, params, &decl)?;

@@ -81,10 +81,19 @@ fn declared_names(raw: &RawAttr) -> HashSet<String> {
         add(&mut a.components.names.iter());
     }
     add(&mut raw.conserved.iter().map(|c| &c.name));
+    if let Some(inputs) = &raw.input {
+        add(&mut inputs.names.iter());
+    }
+    add(&mut raw.external.iter().map(|f| &f.name));
     // A built-in algebra's basis names (`e1`, ...) may be fields, hence parameters, as in the
     // macro (a field shadows them); a declared basis's may not (the macro reports the clash).
     if let Some(RawAlgebra::Declared { basis, .. }) = &raw.algebra {
         add(&mut basis.names.iter());
+    }
+    // In a force, `t` is the time (as in the macro, where only a field named `t` shadows it),
+    // not a parameter.
+    if raw.force.is_some() {
+        names.insert("t".to_string());
     }
     names
 }

@@ -214,6 +214,11 @@ impl<'p> TapeBuilder<'p> {
                     let b = reg[b as usize];
                     self.push(|d| Op::Call(d, f, b))
                 }
+                Step::External(..) => {
+                    return Err("external functions are supplied by a struct at run time, which a \
+                                run-time declaration does not have"
+                        .to_string())
+                }
             };
         }
         Ok(outputs.iter().map(|&o| reg[o as usize]).collect())
@@ -322,5 +327,6 @@ fn children(step: &Step<'_>) -> Vec<u32> {
         Step::Add(_, ts) => ts.iter().map(|t| t.1).collect(),
         Step::Mul(ops) => ops.to_vec(),
         Step::Pow(b, _) | Step::Recip(b) | Step::Func(_, b) => vec![*b],
+        Step::External(_, args) => args.to_vec(),
     }
 }

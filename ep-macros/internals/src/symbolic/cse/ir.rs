@@ -140,6 +140,9 @@ pub enum Step<'a> {
     Recip(u32),
     /// `f(x)`.
     Func(Func, u32),
+    /// A call of an `external(..)` function (the call node, naming the function and the
+    /// partial derivative) on the argument steps.
+    External(Expr, &'a [u32]),
 }
 
 impl Program {
@@ -154,6 +157,7 @@ impl Program {
             Ir::Pow(b, k) => Step::Pow(*b, *k),
             Ir::Recip(b) => Step::Recip(*b),
             Ir::Func(f, b) => Step::Func(*f, *b),
+            Ir::External(call, args) => Step::External(*call, args),
         })
     }
 
