@@ -42,15 +42,6 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     let tokens = bounded_tokens(text)?;
     let cx = Ctxt::new();
     let raw = parse::parse_attr(&cx, tokens);
-    if let Some(f) = raw.external.first() {
-        cx.finish().map_err(DeclareError::from_syn)?;
-        return Err(DeclareError::at(
-            f.span,
-            "`external(..)` functions are supplied at run time by the struct of a \
-             #[euler_poincare] declaration (ep_core::ExternalFunctions), which a run-time \
-             declaration does not have; give the function as an expression instead",
-        ));
-    }
     let idents = parameter_idents(&raw);
     let item = match synthetic_item(&idents) {
         Ok(item) => item,
@@ -68,6 +59,21 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
             "internal error: the checks returned no declaration and no error",
         ));
     };
+    // A missing value first: it is most often a misspelt symbol, which explains what the
+    // derivation would report next.
+    let values = parameter_values(&idents, params, &decl)?;
+    let derivation = derive::derive(&decl).map_err(DeclareError::from_syn)?;
+    // What the macro accepts but the run-time path cannot evaluate, refused once the
+    // declaration has passed every check and proof (so its own errors come first, as in the
+    // macro).
+    if let Some(f) = decl.externals.first() {
+        return Err(DeclareError::at(
+            f.name.span(),
+            "`external(..)` functions are supplied at run time by the struct of a \
+             #[euler_poincare] declaration (ep_core::ExternalFunctions), which a run-time \
+             declaration does not have; give the function as an expression instead",
+        ));
+    }
     if decl.is_controlled() {
         return Err(DeclareError::at(
             decl.force_span,
@@ -76,10 +82,6 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
              autonomous systems only, so declare it with #[euler_poincare] on a struct",
         ));
     }
-    // A missing value first: it is most often a misspelt symbol, which explains what the
-    // derivation would report next.
-    let values = parameter_values(&idents, params, &decl)?;
-    let derivation = derive::derive(&decl).map_err(DeclareError::from_syn)?;
     let mut d = match derivation {
         Derivation::Regular(d) => d,
         Derivation::FirstOrder(_) => {

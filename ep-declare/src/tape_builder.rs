@@ -215,9 +215,11 @@ impl<'p> TapeBuilder<'p> {
                     self.push(|d| Op::Call(d, f, b))
                 }
                 Step::External(..) => {
-                    return Err("external functions are supplied by a struct at run time, which a \
+                    return Err(
+                        "external functions are supplied by a struct at run time, which a \
                                 run-time declaration does not have"
-                        .to_string())
+                            .to_string(),
+                    )
                 }
             };
         }

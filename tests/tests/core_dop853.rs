@@ -216,7 +216,7 @@ fn dense_output_costs_three_evaluations_per_step() {
         .tolerance(RTOL, ATOL)
         .t_end(10.0);
     let plain = sim.run().unwrap();
-    let dense = sim.clone().dense_output(true).run().unwrap();
+    let dense = sim.dense_output(true).run().unwrap();
     let (p, d) = (*plain.stats(), *dense.stats());
     assert_eq!(p.steps, d.steps);
     assert_eq!(plain.last(), dense.last(), "dense output changed the steps");

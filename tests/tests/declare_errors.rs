@@ -20,12 +20,20 @@ const ITEM_CASES: &[&str] = &[
     "name_clash_with_field",
     "tuple_struct",
     "unit_struct",
+    // A clash with a struct field: a text's parameters are its undeclared names, so a name
+    // declared as a define, an external function or an input is never also a field.
+    "define_name_clash",
+    "external_name_clash",
+    "input_name_clash",
 ];
 
 /// Cases whose mistake is an undeclared name: in a text declaration it is a parameter, so
 /// the error is the missing parameter value, naming it (checked below, with its position).
-const PARAMETER_CASES: &[(&str, &str)] =
-    &[("force_unknown_name", "damping"), ("unknown_symbol", "ww3")];
+const PARAMETER_CASES: &[(&str, &str)] = &[
+    ("force_unknown_name", "damping"),
+    ("unknown_symbol", "ww3"),
+    ("define_body_error", "w4"),
+];
 
 /// The struct's `pub NAME: f64` fields of a case (its parameters, valued 1 here).
 fn fields(source: &str) -> Vec<String> {
@@ -221,4 +229,39 @@ fn huge_declarations_are_refused_with_the_limits_messages() {
     )
     .unwrap_err();
     assert!(e.message.contains("MAX_NESTING_DEPTH"), "{e}");
+}
+
+/// What the macro accepts but a text cannot run: external functions (their values come from a
+/// struct) and forces that read inputs or the time (a control system, closed by a law). Both
+/// are refused with a message that says so, at the function's name and at the force.
+#[test]
+fn external_functions_and_controlled_forces_are_refused_at_their_tokens() {
+    let none = BTreeMap::new();
+    let external = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3], \
+                    advected(g = [g1, g2, g3], rep = vector), external(f(x, y, z)), \
+                    lagrangian = 0.5 * (w1 * w1 + w2 * w2 + w3 * w3) - f(g1, g2, g3)";
+    let e = declare(external, &none).unwrap_err();
+    assert!(
+        e.message
+            .contains("`external(..)` functions are supplied at run time"),
+        "{e}"
+    );
+    assert_eq!(
+        (e.line, e.column),
+        (1, external.find("f(x").unwrap() + 1),
+        "{e}"
+    );
+    let controlled = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3], \
+                      input = [u], lagrangian = 0.5 * (w1 * w1 + w2 * w2 + w3 * w3), \
+                      force = [u, 0, t]";
+    let e = declare(controlled, &none).unwrap_err();
+    assert!(
+        e.message.contains("reads control inputs or the time"),
+        "{e}"
+    );
+    assert_eq!(
+        (e.line, e.column),
+        (1, controlled.find("[u, 0, t]").unwrap() + 1),
+        "{e}"
+    );
 }
