@@ -14,6 +14,7 @@ pub mod kirchhoff;
 pub mod relativistic;
 pub mod rigid_body;
 pub mod seed_particle;
+pub mod seed_particle_ring;
 pub mod so4;
 pub mod spinning;
 pub mod tops;
