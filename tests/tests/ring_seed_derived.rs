@@ -17,8 +17,10 @@ use ep_core::prelude::*;
 use ep_core::Trajectory;
 use ep_systems::relativistic::g2::Particle;
 use ep_systems::relativistic::observe::{relative_angle, unwrap};
+use ep_systems::relativistic::ring::derived::SeedColumns;
 use ep_systems::relativistic::ring::measure::RingUnits;
-use ep_systems::relativistic::ring::{BeamParticle, RingConfig, RingField};
+use ep_systems::relativistic::ring::track::SAMPLES_PER_TURN;
+use ep_systems::relativistic::ring::{track, BeamParticle, RingConfig, RingField, TrackPlan};
 use ep_systems::relativistic::ChargedSpinningParticle;
 use ep_systems::seed_particle::{group_state_of_spacetime, spacetime_state, SeedObserved};
 use ep_systems::seed_particle_ring::SeedParticleRing;
@@ -180,4 +182,45 @@ fn exact_jacobian_matches_central_differences_in_the_ring() {
     let err = (exact - reference).amax() / reference.amax();
     println!("ring: exact Jacobian vs central differences {err:e}");
     assert!(err < 1e-8, "relative error {err:e}");
+}
+
+/// What `ep g2 --ring --model seed` runs: the ring tracker (turning frame, DOP853, windowed mean
+/// of the precession rate) with the derived model in its column layout measures the same
+/// `omega_a`, revolution and vertical betatron frequencies as with the hand model, started from
+/// the same `(z, p, S / lambda)`.
+#[test]
+fn tracker_measures_the_same_rates_with_the_derived_and_the_hand_model() {
+    let s = setup(0.0);
+    let h0 = spacetime_state(&s.hand, &s.x0);
+    let columns = SeedColumns::new(&s.derived).unwrap();
+    let plan = TrackPlan {
+        turns: 40,
+        steps_per_turn: 64,
+        samples_per_turn: SAMPLES_PER_TURN,
+        turn_duration: std::f64::consts::TAU * s.gamma,
+        method: Method::Dop853,
+        rtol: 1e-12,
+        atol: 1e-12 * s.gamma,
+    };
+    let radius = s.derived.r0;
+    let hand = track(&s.hand, h0, radius, 0.0, &plan).unwrap();
+    let x0 = columns.state_of_spacetime(&h0).unwrap();
+    let derived = track(&columns, x0, radius, 0.0, &plan).unwrap();
+    let rel = |a: f64, b: f64| ((a - b) / b).abs();
+    let (vd, vh) = (derived.vertical.unwrap(), hand.vertical.unwrap());
+    println!(
+        "tracker, {} turns: omega_a {:e} vs {:e} (relative {:e}), revolution relative {:e}, \
+         vertical relative {:e}; evaluations per turn derived {}, hand {}",
+        plan.turns,
+        derived.omega_a,
+        hand.omega_a,
+        rel(derived.omega_a, hand.omega_a),
+        rel(derived.revolution, hand.revolution),
+        rel(vd, vh),
+        derived.stats.evaluations / plan.turns,
+        hand.stats.evaluations / plan.turns,
+    );
+    assert!(rel(derived.omega_a, hand.omega_a) < 1e-10);
+    assert!(rel(derived.revolution, hand.revolution) < 1e-10);
+    assert!(rel(vd, vh) < 1e-8);
 }

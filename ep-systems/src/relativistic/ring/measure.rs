@@ -12,7 +12,9 @@ use crate::relativistic::bmt::Bmt;
 use crate::relativistic::charged::ChargedSpinningParticle;
 use crate::relativistic::constants::{ELEMENTARY_CHARGE, HBAR, SPEED_OF_LIGHT};
 use crate::relativistic::g2::{fastest_rate, G2Model, Particle};
+use crate::seed_particle_ring::SeedParticleRing;
 
+use super::derived::SeedColumns;
 use super::estimates::{electric_correction, pitch_correction};
 use super::lattice::Ring;
 use super::particle::BeamParticle;
@@ -238,9 +240,14 @@ pub fn track_particle(
             )
         }
         G2Model::Seed => {
+            // The seed's model derived by the macro; the hand model gives the initial state
+            // (the same `(z, p, S / lambda)` for both, test `ring_seed_derived`).
             let lambda = units.spin_natural(p.mass_mev);
-            let sys = ChargedSpinningParticle::new(1.0, ring.charge, p.g(), lambda, ring.field)?;
-            let x0 = sys.initial_state(&launch.position, &launch.proper_velocity, &spin)?;
+            let hand = ChargedSpinningParticle::new(1.0, ring.charge, p.g(), lambda, ring.field)?;
+            let h0 = hand.initial_state(&launch.position, &launch.proper_velocity, &spin)?;
+            let derived = SeedParticleRing::in_field(1.0, ring.charge, p.g(), lambda, &ring.field);
+            let sys = SeedColumns::new(&derived)?;
+            let x0 = sys.state_of_spacetime(&h0)?;
             let fastest = (32.0 * fastest_rate(p.anomaly, gamma) * gamma).ceil() as usize;
             track(&sys, x0, radius, launch.closed_orbit, &plan(fastest))
         }

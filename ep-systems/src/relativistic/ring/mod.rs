@@ -12,6 +12,7 @@
 //! translations); the ring's quadrupole is not homogeneous, so [`run`] refuses it with an error.
 
 pub mod beam;
+pub mod derived;
 pub mod estimates;
 pub mod field;
 pub mod lattice;
