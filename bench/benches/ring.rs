@@ -1,7 +1,8 @@
 //! Spin tracking in the storage ring (issue 17): particle-turns per second for BMT and the
 //! seed's model on 1 and 2 threads (a beam through `ep_core::ensemble`, side by side in one run
 //! so the parallel efficiency is a ratio of neighbours), and the time of one right-hand side of
-//! each model in the ring field, in the lab and in the turning frame the tracker integrates.
+//! each model in the ring field, in the lab and in the turning frame the tracker integrates
+//! (the seed's model both hand-derived and derived by the macro; the tracker runs the derived one).
 //! Evaluations per turn are printed once (they do not depend on the machine): with those and
 //! the time per right-hand side the reader sees how close a turn is to its floor.
 //!
@@ -15,9 +16,11 @@ use ep_core::nalgebra::SVector;
 use ep_core::VectorField;
 use ep_systems::relativistic::g2::{G2Model, Particle};
 use ep_systems::relativistic::observe::LabTimeField;
+use ep_systems::relativistic::ring::derived::SeedColumns;
 use ep_systems::relativistic::ring::rotating::{RotatingFrame, SpatialVectors};
 use ep_systems::relativistic::ring::{run_beam_shard, BeamConfig, BeamParticle, Ring, RingConfig};
 use ep_systems::relativistic::{Bmt, ChargedSpinningParticle};
+use ep_systems::seed_particle_ring::SeedParticleRing;
 
 const TURNS: usize = 100;
 const PARTICLES: u64 = 16;
@@ -83,11 +86,16 @@ fn rhs(c: &mut Criterion) {
             &launch.proper_velocity,
         )
         .unwrap();
+    let derived = SeedParticleRing::in_field(1.0, 1.0, g, 4e-15, &ring.field);
+    let derived = SeedColumns::new(&derived).unwrap();
+    let xd = derived.state_of_spacetime(&xs).unwrap();
     let omega = -1.0 / ring.gamma_magic;
     let bmt_lab = LabTimeField::new(&bmt, 0);
     let bmt_frame = RotatingFrame::new(&bmt_lab, omega, Bmt::<()>::STARTS);
     let seed_lab = LabTimeField::new(&seed, 0);
     let seed_frame = RotatingFrame::new(&seed_lab, omega, ChargedSpinningParticle::<()>::STARTS);
+    let derived_lab = LabTimeField::new(&derived, 16);
+    let derived_frame = RotatingFrame::new(&derived_lab, omega, SeedColumns::STARTS);
     let mut group = c.benchmark_group("ring rhs");
     group.bench_function("bmt", |b| b.iter(|| bmt.derivative(0.0, black_box(&xb))));
     group.bench_function("bmt turning frame", |b| {
@@ -96,6 +104,12 @@ fn rhs(c: &mut Criterion) {
     group.bench_function("seed", |b| b.iter(|| seed.derivative(0.0, black_box(&xs))));
     group.bench_function("seed turning frame", |b| {
         b.iter(|| seed_frame.derivative(black_box(3.0), black_box(&xs)))
+    });
+    group.bench_function("seed derived", |b| {
+        b.iter(|| derived.derivative(0.0, black_box(&xd)))
+    });
+    group.bench_function("seed derived turning frame", |b| {
+        b.iter(|| derived_frame.derivative(black_box(3.0), black_box(&xd)))
     });
     group.finish();
     let _: (SVector<f64, 12>, SVector<f64, 14>) = (xb, xs);

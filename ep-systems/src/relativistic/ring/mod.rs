@@ -4,12 +4,24 @@
 //! streaming reduction ([`track`](mod@track)), the analytic
 //! beam-dynamics corrections ([`estimates`]) and the measurement in SI units ([`run`]).
 //!
-//! Models: [`crate::relativistic::Bmt`] and the seed's particle
-//! [`crate::relativistic::ChargedSpinningParticle`] take the ring as an [`ExternalField`](crate::relativistic::ExternalField)
-//! (`crate::relativistic::ExternalField`) with exact gradients. The fully reduced model
-//! (`crate::spinning::ReducedChargedParticle`) is a system on the Poincaré algebra that only
+//! Models: [`crate::relativistic::Bmt`] takes the ring as an
+//! [`ExternalField`](crate::relativistic::ExternalField) with exact gradients. The seed's
+//! particle (`--model seed`) is tracked with the model derived by `#[euler_poincare]` from the
+//! seed's Lagrangian, [`SeedParticleRing`](crate::seed_particle_ring::SeedParticleRing) (the
+//! ring field written as expressions of the event through `B0`, `kappa`, `R0`), in the column
+//! layout the turning frame needs ([`derived`]). The hand-derived
+//! [`crate::relativistic::ChargedSpinningParticle`] in the same [`RingField`] gives its initial
+//! state and is the independent check: for the magic muon at a 1 cm vertical amplitude the two
+//! agree to 1.4e-12 in `(z, p, S / lambda)` and 1.4e-13 in the spin phase advance over three
+//! turns, and the tracker measures `omega_a` with them to 1.3e-11 over 40 turns (test
+//! `ring_seed_derived`). A right-hand side of the derived model costs about 2.9 times the hand
+//! one's (its 10 x 10 constraint solve), but DOP853 takes fewer steps with it.
+//!
+//! The fully reduced model (`crate::spinning::ReducedChargedParticle`, the field advected as a
+//! homogeneous one) does not apply here: it is a system on the Poincaré algebra that only
 //! exists for a homogeneous field (the reduction uses the field's invariance under
-//! translations); the ring's quadrupole is not homogeneous, so [`run`] refuses it with an error.
+//! translations), and the ring's quadrupole is not homogeneous, so [`run`] refuses it with an
+//! error.
 
 pub mod beam;
 pub mod derived;
