@@ -40,7 +40,8 @@ pub const DEFAULT_RTOL: f64 = 1e-9;
 
 /// The default integrator: for both models Dop853 at [`DEFAULT_RTOL`] measures `omega_a` to
 /// `1e-10` relative with a fraction of the evaluations of Gauss6 (which needs an exact Jacobian
-/// per step; the seed model's fast modes make it 200 times slower there).
+/// per step; the seed model's fast modes made it 200 times slower there, measured with the
+/// hand-derived model).
 pub const DEFAULT_METHOD: Method = Method::Dop853;
 
 /// A ring run. Lengths in metres.

@@ -14,8 +14,10 @@
 //! state and is the independent check: for the magic muon at a 1 cm vertical amplitude the two
 //! agree to 1.4e-12 in `(z, p, S / lambda)` and 1.4e-13 in the spin phase advance over three
 //! turns, and the tracker measures `omega_a` with them to 1.3e-11 over 40 turns (test
-//! `ring_seed_derived`). A right-hand side of the derived model costs about 2.9 times the hand
-//! one's (its 10 x 10 constraint solve), but DOP853 takes fewer steps with it.
+//! `ring_seed_derived`). A right-hand side of the derived model in the turning frame costs 1.7
+//! times the hand one's (620 ns against 370 ns, `bench/benches/ring.rs`; it solves its 10 x 10
+//! constraint at each evaluation), but DOP853 needs 613 of them a turn against the hand model's
+//! 1582 (a beam with `sigma_delta = 1e-3`, `sigma_y = 1 cm`), so a turn is cheaper.
 //!
 //! The fully reduced model (`crate::spinning::ReducedChargedParticle`, the field advected as a
 //! homogeneous one) does not apply here: it is a system on the Poincaré algebra that only
