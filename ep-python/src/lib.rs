@@ -1,0 +1,39 @@
+//! The Python package `ep` (`pip install ./ep-python`; built by maturin, module `ep`): the
+//! systems of the `ep` program from Python, every integration method, NumPy arrays out, LaTeX
+//! equations for notebooks.
+//!
+//! This crate is a thin layer over ep-cli used as a library: the registry, the
+//! `CliSystem` runs, the settings' defaults and the error kinds are ep-cli's, so Python and the
+//! command line cannot disagree. The modules, each depending only on those before it:
+//!
+//! - [`errors`] (ep-cli's two error kinds as `ValueError` and [`errors::NumericalError`]),
+//!   [`arguments`] (Python arguments into plain values), [`json_value`] (JSON into Python);
+//! - [`equations`] (`ep.equations` and the LaTeX object), [`catalogue`] (`ep.systems`),
+//!   [`result`] (`SimulationResult`);
+//! - [`simulate`] (`ep.simulate`), [`g2`] (`ep.g2`).
+
+pub mod arguments;
+pub mod catalogue;
+pub mod equations;
+pub mod errors;
+pub mod g2;
+pub mod json_value;
+pub mod result;
+pub mod simulate;
+
+use pyo3::prelude::*;
+
+/// The module `ep`.
+#[pymodule]
+#[pyo3(name = "ep")]
+fn ep_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(catalogue::systems, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(equations::equations, m)?)?;
+    m.add_function(wrap_pyfunction!(g2::g2, m)?)?;
+    m.add_class::<result::SimulationResult>()?;
+    m.add_class::<equations::Equations>()?;
+    m.add("NumericalError", m.py().get_type::<errors::NumericalError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
