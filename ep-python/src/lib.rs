@@ -10,10 +10,12 @@
 //!   [`arguments`] (Python arguments into plain values), [`json_value`] (JSON into Python);
 //! - [`equations`] (`ep.equations` and the LaTeX object), [`catalogue`] (`ep.systems`),
 //!   [`result`] (`SimulationResult`);
-//! - [`simulate`] (`ep.simulate`), [`g2`] (`ep.g2`).
+//! - [`declared`] (`ep.declare`: a system declared at run time, through ep-declare);
+//! - [`simulate`] (`ep.simulate`, of a built-in or declared system), [`g2`] (`ep.g2`).
 
 pub mod arguments;
 pub mod catalogue;
+pub mod declared;
 pub mod equations;
 pub mod errors;
 pub mod g2;
@@ -31,6 +33,9 @@ fn ep_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(equations::equations, m)?)?;
     m.add_function(wrap_pyfunction!(g2::g2, m)?)?;
+    m.add_function(wrap_pyfunction!(declared::declare, m)?)?;
+    m.add_class::<declared::DeclaredSystem>()?;
+    m.add("DeclarationError", m.py().get_type::<declared::DeclarationError>())?;
     m.add_class::<result::SimulationResult>()?;
     m.add_class::<equations::Equations>()?;
     m.add("NumericalError", m.py().get_type::<errors::NumericalError>())?;

@@ -3,13 +3,16 @@
 
 use ep_cli::errors::CliError;
 use ep_cli::registry;
+use ep_cli::runtime_system::from_declaration_with_state;
 use ep_cli::simulate::{initial_state, run_settings};
 use ep_cli::system::{CliSystem, RunResult, RunSettings};
 use ep_cli::values;
 use ep_core::Method;
+use ep_declare::Declaration;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
+use crate::declared::DeclaredSystem;
 use crate::arguments::{count, non_negative, numbers, parameters, positive};
 use crate::errors::{bad_input, to_py_err};
 use crate::result::SimulationResult;
@@ -19,6 +22,8 @@ use crate::result::SimulationResult;
 enum Target {
     /// A registry name, as `ep list` shows it.
     Builtin(String),
+    /// A declaration with its default initial state.
+    Declared(Declaration, Option<Vec<f64>>),
 }
 
 impl Target {
@@ -26,6 +31,9 @@ impl Target {
     fn build(&self) -> Result<Box<dyn CliSystem>, CliError> {
         match self {
             Target::Builtin(name) => registry::find(name),
+            Target::Declared(declaration, state) => {
+                from_declaration_with_state(declaration.clone(), state.as_deref())
+            }
         }
     }
 }
@@ -74,6 +82,10 @@ impl Request {
 fn target(system: &Bound<'_, PyAny>) -> PyResult<Target> {
     if system.is_instance_of::<PyString>() {
         return Ok(Target::Builtin(system.extract()?));
+    }
+    if let Ok(declared) = system.cast::<DeclaredSystem>() {
+        let (declaration, state) = declared.get().parts();
+        return Ok(Target::Declared(declaration, state));
     }
     Err(pyo3::exceptions::PyTypeError::new_err(format!(
         "system must be a name from ep.systems() or a system from ep.declare(), got {}",

@@ -1,0 +1,170 @@
+"""Systems declared from Python at run time (`ep.declare`): the heavy top's text from
+ep-systems, evaluated against the heavy top's equations written out by hand here
+(dPi/dt = Pi x Omega + m g Gamma x chi, dGamma/dt = Gamma x Omega, Holm, Geometric Mechanics
+I, section 7.5), its invariants proved and kept along a run, its run against the compiled
+built-in; and declarations the checker refuses."""
+
+import math
+
+import numpy as np
+import pytest
+
+import ep
+
+HEAVY_TOP = """
+    algebra = so3,
+    velocity = [w1, w2, w3],
+    momentum = [p1, p2, p3],
+    advected(gamma = [g1, g2, g3], rep = vector),
+    lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3)
+        - m * g * (chi1 * g1 + chi2 * g2 + chi3 * g3),
+    conserved(
+        gravity_norm = g1 * g1 + g2 * g2 + g3 * g3,
+        spin_along_gravity = p1 * g1 + p2 * g2 + p3 * g3,
+    ),
+"""
+PARAMS = {"i1": 2.0, "i2": 1.6, "i3": 1.0, "m": 1.0, "g": 1.5, "chi1": 0.1, "chi2": 0.2, "chi3": 0.4}
+STATE = [0.3, -0.2, 1.1, 0.2, 0.5, math.sqrt(1 - 0.29)]
+
+
+def cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def heavy_top_rhs(x, p=PARAMS):
+    pi, gamma = x[:3], x[3:]
+    omega = [pi[0] / p["i1"], pi[1] / p["i2"], pi[2] / p["i3"]]
+    chi = [p["chi1"], p["chi2"], p["chi3"]]
+    torque = [p["m"] * p["g"] * c for c in cross(gamma, chi)]
+    return [a + b for a, b in zip(cross(pi, omega), torque)] + cross(gamma, omega)
+
+
+def heavy_top_energy(x, p=PARAMS):
+    kinetic = 0.5 * (x[0] ** 2 / p["i1"] + x[1] ** 2 / p["i2"] + x[2] ** 2 / p["i3"])
+    return kinetic + p["m"] * p["g"] * (p["chi1"] * x[3] + p["chi2"] * x[4] + p["chi3"] * x[5])
+
+
+@pytest.fixture(scope="module")
+def top():
+    return ep.declare(HEAVY_TOP, PARAMS, state=STATE)
+
+
+def test_the_declaration_describes_itself(top):
+    assert top.state_names == ["p1", "p2", "p3", "g1", "g2", "g3"]
+    assert top.conserved_names == ["gravity_norm", "spin_along_gravity"]
+    assert top.parameters == PARAMS
+    assert top.dimension == 6
+    assert top.algebra == "so3"
+    latex = top.equations
+    assert str(latex).startswith("\\begin{aligned}")
+    assert latex._repr_latex_().startswith("$$")
+    # The same derivation as the macro's for the same text.
+    assert latex.latex.strip() == ep.equations("heavy-top").latex.strip()
+
+
+def test_rhs_energy_and_invariants_match_the_hand_written_equations(top):
+    for x in (STATE, [1.0, 2.0, -0.5, -0.3, 0.1, 0.9]):
+        assert top.rhs(x) == pytest.approx(heavy_top_rhs(x), abs=1e-14)
+        assert top.energy(x) == pytest.approx(heavy_top_energy(x), abs=1e-14)
+        conserved = top.conserved(np.array(x))
+        assert conserved["gravity_norm"] == pytest.approx(x[3] ** 2 + x[4] ** 2 + x[5] ** 2, abs=1e-15)
+        assert conserved["spin_along_gravity"] == pytest.approx(sum(a * b for a, b in zip(x[:3], x[3:])), abs=1e-15)
+
+
+def test_jacobian_matches_central_differences_of_the_hand_written_rhs(top):
+    x = np.array(STATE)
+    jac = top.jacobian(x)
+    assert jac.shape == (6, 6)
+    h = 1e-6
+    for c in range(6):
+        e = np.zeros(6)
+        e[c] = h
+        column = (np.array(heavy_top_rhs(list(x + e))) - np.array(heavy_top_rhs(list(x - e)))) / (2 * h)
+        assert jac[:, c] == pytest.approx(column, abs=1e-8)
+
+
+def test_proved_invariants_are_kept_along_a_run(top):
+    run = ep.simulate(top, method="gauss6", dt=0.01, t_end=10.0)
+    assert run.x[0] == pytest.approx(STATE, abs=0)
+    assert set(run.conserved) == {"gravity_norm", "spin_along_gravity"}
+    for name, values in run.conserved.items():
+        assert np.max(np.abs(values - values[0])) < 1e-12, name
+    # The energy is not quadratic-invariant for Gauss6 but is kept to the method's accuracy.
+    assert np.max(np.abs(run.energy - heavy_top_energy(STATE))) < 1e-9
+
+
+def test_declared_run_agrees_with_the_compiled_builtin(top):
+    """Two independent paths: the register tapes against the macro's compiled code."""
+    declared = ep.simulate(top, method="gauss6", dt=0.01, t_end=3.0)
+    compiled = ep.simulate("heavy-top", params=PARAMS, state=STATE, method="gauss6", dt=0.01, t_end=3.0)
+    assert np.max(np.abs(declared.x - compiled.x)) < 1e-11
+    assert np.max(np.abs(declared.energy - compiled.energy)) < 1e-12
+
+
+def test_simulate_params_override_the_declared_values(top):
+    heavier = ep.simulate(top, params={"m": 2.0}, method="rk4", dt=0.01, t_end=0.01)
+    # One classical Runge-Kutta step of the hand-written equations with m = 2.
+    p = {**PARAMS, "m": 2.0}
+    f = lambda x: np.array(heavy_top_rhs(list(x), p))
+    x0, h = np.array(STATE), 0.01
+    k1 = f(x0)
+    k2 = f(x0 + h / 2 * k1)
+    k3 = f(x0 + h / 2 * k2)
+    k4 = f(x0 + h * k3)
+    assert heavier.x[1] == pytest.approx(x0 + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), abs=1e-15)
+    # The declared system itself is unchanged.
+    assert top.parameters["m"] == 1.0
+
+
+RIGID_BODY_WITH_A_FALSE_INVARIANT = """algebra = so3,
+velocity = [w1, w2, w3],
+momentum = [p1, p2, p3],
+lagrangian = 0.5 * (i1 * w1 * w1 + i2 * w2 * w2 + i3 * w3 * w3),
+conserved(casimir = p1 * p1 + p2 * p2 + p3 * p3, bogus = p1 * p1)"""
+
+
+def position(text, needle):
+    """1-based line and column (in characters) of `needle`'s first occurrence."""
+    at = text.index(needle)
+    line = text.count("\n", 0, at) + 1
+    column = at - (text.rfind("\n", 0, at) + 1) + 1
+    return line, column
+
+
+def test_a_false_invariant_is_rejected_with_the_checkers_message():
+    with pytest.raises(ValueError) as caught:
+        ep.declare(RIGID_BODY_WITH_A_FALSE_INVARIANT, {"i1": 1.0, "i2": 2.0, "i3": 3.0})
+    e = caught.value
+    assert isinstance(e, ep.DeclarationError)
+    assert "the declared invariant `bogus` is not conserved by the derived equations" in str(e)
+    line, column = position(RIGID_BODY_WITH_A_FALSE_INVARIANT, "bogus")
+    assert (e.line, e.column) == (line, column)
+    assert str(e).startswith(f"line {line}, column {column}: ")
+    assert e.message in str(e)
+
+
+def test_the_true_invariant_alone_is_accepted():
+    text = RIGID_BODY_WITH_A_FALSE_INVARIANT.replace(", bogus = p1 * p1", "")
+    body = ep.declare(text, {"i1": 1.0, "i2": 2.0, "i3": 3.0})
+    assert body.conserved_names == ["casimir"]
+
+
+def test_a_missing_parameter_is_named():
+    with pytest.raises(ValueError, match="i3"):
+        ep.declare(RIGID_BODY_WITH_A_FALSE_INVARIANT.replace(", bogus = p1 * p1", ""), {"i1": 1.0, "i2": 2.0})
+
+
+def test_a_syntax_error_points_into_the_text():
+    text = "algebra = so3,\nvelocity = [w1, w2, w3],\nmomentum = [p1, p2 p3],\nlagrangian = 0.5 * w1 * w1"
+    with pytest.raises(ValueError) as caught:
+        ep.declare(text)
+    assert caught.value.line == 3
+
+
+def test_evaluations_refuse_a_state_of_the_wrong_length(top):
+    with pytest.raises(ValueError, match="6 components"):
+        top.rhs([1.0, 2.0])
+    with pytest.raises(ValueError, match="1-D sequence of numbers"):
+        top.energy("abc")
+    with pytest.raises(ValueError, match="state has 2 components"):
+        ep.declare(HEAVY_TOP, PARAMS, state=[1.0, 2.0])
