@@ -102,7 +102,13 @@ pub fn compile(d: &mut Derived) -> Result<Compiled, String> {
     let lagrangian = plain_tape(d, &xi_and_a, &[d.lagrangian])?;
     let momentum_map = d.legendre.momentum_map.clone();
     let momentum = plain_tape(d, &xi_and_a, &momentum_map)?;
-    let xi_and_mu: Vec<Expr> = d.syms.velocity.iter().chain(&d.syms.momentum).copied().collect();
+    let xi_and_mu: Vec<Expr> = d
+        .syms
+        .velocity
+        .iter()
+        .chain(&d.syms.momentum)
+        .copied()
+        .collect();
     let ad_star_exprs = d.ad_star.clone();
     let ad_star = plain_tape(d, &xi_and_mu, &ad_star_exprs)?;
 

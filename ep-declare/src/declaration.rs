@@ -95,7 +95,10 @@ impl Declaration {
 
     /// How many tape operations one right-hand side and one Jacobian evaluation run.
     pub fn op_counts(&self) -> (usize, usize) {
-        (self.compiled.rhs.op_count(), self.compiled.jacobian.op_count())
+        (
+            self.compiled.rhs.op_count(),
+            self.compiled.jacobian.op_count(),
+        )
     }
 
     fn check_len(&self, x: &[f64]) -> Result<(), Error> {
@@ -243,7 +246,9 @@ impl Declaration {
         let inputs: Vec<f64> = xi.iter().chain(a).copied().collect();
         let mut out = [f64::NAN];
         if inputs.len() == self.compiled.lagrangian.inputs {
-            self.compiled.lagrangian.eval(&inputs, &self.params, &mut out);
+            self.compiled
+                .lagrangian
+                .eval(&inputs, &self.params, &mut out);
         }
         out[0]
     }

@@ -80,10 +80,9 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
             ))
         }
     };
-    if let (Some(ep_core::LegendreInversion::Newton), true) = (
-        newton_kind(&d),
-        decl.algebra.dim() > MAX_NEWTON_DIM,
-    ) {
+    if let (Some(ep_core::LegendreInversion::Newton), true) =
+        (newton_kind(&d), decl.algebra.dim() > MAX_NEWTON_DIM)
+    {
         return Err(DeclareError::at(
             decl.lagrangian_span,
             format!(
@@ -95,8 +94,7 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
         ));
     }
     let meta = Meta::new(&decl, &d);
-    let compiled =
-        compile(&mut d).map_err(|m| DeclareError::at(decl.lagrangian_span, m))?;
+    let compiled = compile(&mut d).map_err(|m| DeclareError::at(decl.lagrangian_span, m))?;
     Ok(Declaration {
         compiled: Arc::new(compiled),
         meta: Arc::new(meta),

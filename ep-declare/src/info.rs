@@ -105,7 +105,11 @@ impl Meta {
             group: names(decl.group_names()),
             parameters: names(&decl.fields),
             state: decl.state_names(),
-            conserved: decl.conserved.iter().map(|c| display_name(&c.name)).collect(),
+            conserved: decl
+                .conserved
+                .iter()
+                .map(|c| display_name(&c.name))
+                .collect(),
             legendre,
             equations_latex: text::equations_latex(decl, d),
             equations_unicode: text::equations_unicode(decl, d),

@@ -18,7 +18,9 @@ use quote::ToTokens;
 pub const STRUCT_NAME: &str = "Declared";
 
 /// Names that are never parameters even when not declared (the checker reports them).
-const RESERVED: &[&str] = &["self", "Self", "super", "crate", "true", "false", "f64", "f32"];
+const RESERVED: &[&str] = &[
+    "self", "Self", "super", "crate", "true", "false", "f64", "f32",
+];
 
 /// The parameters of `raw`, in order of first use in the text, each with the identifier of
 /// that first use.
@@ -69,7 +71,10 @@ fn declared_names(raw: &RawAttr) -> HashSet<String> {
     let mut add = |ids: &mut dyn Iterator<Item = &syn::Ident>| {
         names.extend(ids.map(ToString::to_string));
     };
-    for list in [&raw.velocity, &raw.momentum, &raw.group].into_iter().flatten() {
+    for list in [&raw.velocity, &raw.momentum, &raw.group]
+        .into_iter()
+        .flatten()
+    {
         add(&mut list.names.iter());
     }
     for a in &raw.advected {
@@ -93,9 +98,8 @@ fn declared_names(raw: &RawAttr) -> HashSet<String> {
 /// path segment (beside `::`), recursively into groups.
 fn collect_free(tokens: TokenStream, declared: &HashSet<String>, out: &mut Vec<syn::Ident>) {
     let trees: Vec<TokenTree> = tokens.into_iter().collect();
-    let is_punct = |t: Option<&TokenTree>, c: char| {
-        matches!(t, Some(TokenTree::Punct(p)) if p.as_char() == c)
-    };
+    let is_punct =
+        |t: Option<&TokenTree>, c: char| matches!(t, Some(TokenTree::Punct(p)) if p.as_char() == c);
     for (k, tree) in trees.iter().enumerate() {
         match tree {
             TokenTree::Group(g) => collect_free(g.stream(), declared, out),

@@ -54,7 +54,8 @@ impl<const N: usize> LiePoisson<N> for Sized<N> {
     #[inline]
     fn jacobian(&self, x: &SVector<f64, N>) -> SMatrix<f64, N, N> {
         let mut j = SMatrix::<f64, N, N>::zeros();
-        self.decl.jacobian_each(x.as_slice(), |r, c, v| j[(r, c)] = v);
+        self.decl
+            .jacobian_each(x.as_slice(), |r, c, v| j[(r, c)] = v);
         j
     }
 

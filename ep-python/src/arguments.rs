@@ -36,11 +36,9 @@ pub fn parameters(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f
         let name: String = key
             .extract()
             .map_err(|_| bad_input(format!("parameter names must be strings, got {key}")))?;
-        let v: f64 = value.extract().map_err(|_| {
-            bad_input(format!(
-                "parameter {name} = {value} is not a number"
-            ))
-        })?;
+        let v: f64 = value
+            .extract()
+            .map_err(|_| bad_input(format!("parameter {name} = {value} is not a number")))?;
         if !v.is_finite() {
             return Err(bad_input(format!("parameter {name} = {v} is not finite")));
         }
@@ -54,7 +52,9 @@ pub fn positive(name: &str, value: f64) -> PyResult<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(bad_input(format!("{name} = {value} must be finite and > 0")))
+        Err(bad_input(format!(
+            "{name} = {value} must be finite and > 0"
+        )))
     }
 }
 
@@ -63,7 +63,9 @@ pub fn non_negative(name: &str, value: f64) -> PyResult<f64> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(bad_input(format!("{name} = {value} must be finite and >= 0")))
+        Err(bad_input(format!(
+            "{name} = {value} must be finite and >= 0"
+        )))
     }
 }
 

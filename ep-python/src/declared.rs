@@ -72,9 +72,17 @@ fn core_error(e: ep_core::Error) -> PyErr {
 #[pymethods]
 impl DeclaredSystem {
     /// `dx/dt` at `x`.
-    fn rhs<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn rhs<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x = self.state(x)?;
-        Ok(self.declaration.rhs(&x).map_err(core_error)?.into_pyarray(py))
+        Ok(self
+            .declaration
+            .rhs(&x)
+            .map_err(core_error)?
+            .into_pyarray(py))
     }
 
     /// The exact Jacobian `d(dx/dt)/dx` at `x`, `J[r, c] = d f_r / d x_c`.
@@ -98,7 +106,11 @@ impl DeclaredSystem {
     }
 
     /// The declared invariants at `x`, name -> value.
-    fn conserved<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    fn conserved<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let x = self.state(x)?;
         let values = self.declaration.conserved(&x).map_err(core_error)?;
         let d = PyDict::new(py);

@@ -1,6 +1,9 @@
 //! `ep.g2(...)`: the g-2 measurement, with keyword arguments named as `ep g2`'s flags
 //! (`mass_mev` for `--mass-mev`, `n` for `--n`) and a dict with the keys of `ep g2 --json`.
 //!
+//! The result is the command line's JSON text read by Python's `json` module, so the numbers
+//! are exactly those a script reading `ep g2 --json` gets.
+//!
 //! The keywords are turned into an `ep g2` command line and parsed by ep-cli's own clap
 //! definition, so every default, domain and exclusion (`gamma` against `magic`, the ring-only
 //! options without `ring`) is the command line's. The parsed arguments are then mapped onto
@@ -18,10 +21,8 @@ use ep_systems::relativistic::ring::{
     beam_result, run as run_ring, run_beam_shard, BeamConfig, RingConfig,
 };
 use pyo3::prelude::*;
-use serde_json::Value;
 
 use crate::errors::to_py_err;
-use crate::json_value::to_python;
 
 /// A number as the command line reads it back exactly (Rust's shortest round-trip form).
 fn flag_value(v: f64) -> String {
@@ -42,7 +43,12 @@ fn parse(flags: Vec<String>) -> Result<G2Args, CliError> {
             .map(str::trim)
             .take_while(|l| !l.is_empty())
             .collect();
-        CliError::usage(paragraph.join(" ").trim_start_matches("error: ").to_string())
+        CliError::usage(
+            paragraph
+                .join(" ")
+                .trim_start_matches("error: ")
+                .to_string(),
+        )
     };
     let matches = ep_cli::command()
         .try_get_matches_from(argv)
@@ -74,7 +80,7 @@ fn particle(args: &G2Args) -> Result<Particle, CliError> {
 }
 
 /// The uniform-field measurement (`ep g2` without `--ring`).
-fn uniform(args: &G2Args, particle: Particle) -> Result<Value, CliError> {
+fn uniform(args: &G2Args, particle: Particle) -> Result<String, CliError> {
     let field = args
         .field
         .ok_or_else(|| CliError::usage("give field (in tesla) or ring=True"))?;
@@ -89,12 +95,11 @@ fn uniform(args: &G2Args, particle: Particle) -> Result<Value, CliError> {
             .model(model)
             .periods(args.periods),
     )?;
-    serde_json::from_str(&result.to_json())
-        .map_err(|e| CliError::numerical(format!("the g2 result is not JSON: {e}")))
+    Ok(result.to_json())
 }
 
 /// The storage ring, one particle or (with `beam`) a sampled beam on `threads` threads.
-fn ring(args: &G2Args, particle: Particle) -> Result<Value, CliError> {
+fn ring(args: &G2Args, particle: Particle) -> Result<String, CliError> {
     if !args.magic || args.gamma.is_some() {
         return Err(CliError::usage(
             "ring=True needs magic=True (the ring is built for the magic momentum)",
@@ -118,7 +123,7 @@ fn ring(args: &G2Args, particle: Particle) -> Result<Value, CliError> {
     config.turns = r.turns;
     config.model = args.model.parse()?;
     let Some(particles) = r.beam else {
-        return Ok(ring_result_json(&run_ring(&config)?));
+        return Ok(ring_result_json(&run_ring(&config)?).to_string());
     };
     let beam = BeamConfig {
         ring: config,
@@ -129,11 +134,11 @@ fn ring(args: &G2Args, particle: Particle) -> Result<Value, CliError> {
         seed: r.seed,
     };
     let sums = run_beam_shard(&beam, Shard::WHOLE, r.threads, &|_| {})?;
-    Ok(beam_result_json(&beam, &beam_result(&beam, &sums)?))
+    Ok(beam_result_json(&beam, &beam_result(&beam, &sums)?).to_string())
 }
 
-/// The measurement the parsed arguments ask for.
-fn measure(args: &G2Args) -> Result<Value, CliError> {
+/// The measurement the parsed arguments ask for, as the JSON text `ep g2 --json` prints.
+fn measure(args: &G2Args) -> Result<String, CliError> {
     let particle = particle(args)?;
     if args.ring.ring {
         ring(args, particle)
@@ -247,8 +252,10 @@ pub fn g2<'py>(
             flags.push(flag.to_string());
         }
     }
-    let value = py
+    let text = py
         .detach(move || parse(flags).and_then(|args| measure(&args)))
         .map_err(to_py_err)?;
-    to_python(py, &value)
+    // Python's own JSON reader: its numbers are the correctly rounded doubles of the text, as
+    // a script reading `ep g2 --json` gets them.
+    py.import("json")?.call_method1("loads", (text,))
 }

@@ -7,7 +7,7 @@
 //! command line cannot disagree. The modules, each depending only on those before it:
 //!
 //! - [`errors`] (ep-cli's two error kinds as `ValueError` and [`errors::NumericalError`]),
-//!   [`arguments`] (Python arguments into plain values), [`json_value`] (JSON into Python);
+//!   [`arguments`] (Python arguments into plain values);
 //! - [`equations`] (`ep.equations` and the LaTeX object), [`catalogue`] (`ep.systems`),
 //!   [`result`] (`SimulationResult`);
 //! - [`declared`] (`ep.declare`: a system declared at run time, through ep-declare);
@@ -19,7 +19,6 @@ pub mod declared;
 pub mod equations;
 pub mod errors;
 pub mod g2;
-pub mod json_value;
 pub mod result;
 pub mod simulate;
 
@@ -35,10 +34,16 @@ fn ep_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(g2::g2, m)?)?;
     m.add_function(wrap_pyfunction!(declared::declare, m)?)?;
     m.add_class::<declared::DeclaredSystem>()?;
-    m.add("DeclarationError", m.py().get_type::<declared::DeclarationError>())?;
+    m.add(
+        "DeclarationError",
+        m.py().get_type::<declared::DeclarationError>(),
+    )?;
     m.add_class::<result::SimulationResult>()?;
     m.add_class::<equations::Equations>()?;
-    m.add("NumericalError", m.py().get_type::<errors::NumericalError>())?;
+    m.add(
+        "NumericalError",
+        m.py().get_type::<errors::NumericalError>(),
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

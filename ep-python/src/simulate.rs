@@ -12,8 +12,8 @@ use ep_declare::Declaration;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
-use crate::declared::DeclaredSystem;
 use crate::arguments::{count, non_negative, numbers, parameters, positive};
+use crate::declared::DeclaredSystem;
 use crate::errors::{bad_input, to_py_err};
 use crate::result::SimulationResult;
 

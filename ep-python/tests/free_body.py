@@ -73,8 +73,12 @@ class FreeBody:
 
     def __init__(self, inertia, pi0):
         self.order = sorted(range(3), key=lambda k: inertia[k])
+        # A reordering of the axes that is an odd permutation reverses orientation (and with it
+        # the sign of Pi x Omega): flipping the middle sorted axis makes it a rotation again.
+        odd = sum(1 for a in range(3) for b in range(a + 1, 3) if self.order[a] > self.order[b]) % 2
+        self.flip = (1.0, -1.0 if odd else 1.0, 1.0)
         i1, i2, i3 = (inertia[k] for k in self.order)
-        p = [pi0[k] for k in self.order]
+        p = [self.flip[k] * pi0[axis] for k, axis in enumerate(self.order)]
         if not (0 < i1 < i2 < i3):
             raise ValueError("need three distinct positive moments of inertia")
         m2 = sum(v * v for v in p)
@@ -122,5 +126,5 @@ class FreeBody:
             w = (s * a1 * dn, s * a2 * sn, a3 * cn)
         out = [0.0, 0.0, 0.0]
         for k, axis in enumerate(self.order):
-            out[axis] = self.inertia[k] * w[k]
+            out[axis] = self.flip[k] * self.inertia[k] * w[k]
         return out

@@ -17,7 +17,7 @@ import ep
         ({"system": "free-rigid-body", "params": {"i1": -1.0}}, "i1 = -1 must be > 0"),
         ({"system": "free-rigid-body", "params": {"i1": "big"}}, "not a number"),
         ({"system": "free-rigid-body", "state": [1.0, 2.0]}, "state has 2 components but free-rigid-body has 3"),
-        ({"system": "free-rigid-body", "state": [1.0, math.nan, 0.0]}, r"state\[1\] = nan is not finite"),
+        ({"system": "free-rigid-body", "state": [1.0, math.nan, 0.0]}, r"state\[1\] = NaN is not finite"),
         ({"system": "free-rigid-body", "state": [[1.0, 2.0, 3.0]]}, "1-D sequence"),
         ({"system": "free-rigid-body", "state": "1,2,3"}, "1-D sequence"),
         ({"system": "free-rigid-body", "dt": 0.0}, "dt = 0 must be finite and > 0"),
