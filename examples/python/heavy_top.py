@@ -19,7 +19,8 @@ import ep
 for system in ep.systems():
     print(f"{system['name']:<26} {system['algebra']:<16} conserved: energy, {', '.join(system['conserved'])}")
 
-# %% A heavy top: Gauss6 keeps both Casimirs to round-off and the energy to 1e-12 or so.
+# %% A heavy top: Gauss6 keeps both Casimirs (quadratic invariants) to round-off, and here
+# the energy too.
 params = {"i1": 1.0, "i2": 1.5, "i3": 2.5, "m": 1.0, "g": 1.0, "chi1": 0.1, "chi2": 0.2, "chi3": 0.9}
 x0 = [0.4, -0.3, 2.0, 0.1, 0.2, math.sqrt(1.0 - 0.05)]
 run = ep.simulate("heavy-top", params=params, state=x0, method="gauss6", dt=0.01, t_end=50.0)
@@ -72,11 +73,12 @@ else:
         top_axes.plot(run.t, run.x[:, k], label=name)
     top_axes.set_ylabel("body angular momentum")
     top_axes.legend()
-    drift_axes.semilogy(run.t[1:], np.abs(run.energy - run.energy[0])[1:] + 1e-18, label="energy")
-    for name, values in run.conserved.items():
-        drift_axes.semilogy(run.t[1:], np.abs(values - values[0])[1:] + 1e-18, label=name)
+    # The largest deviation so far (the raw one flickers at round-off).
+    series = {"energy": run.energy, **run.conserved}
+    for name, values in series.items():
+        drift_axes.semilogy(run.t[1:], np.maximum.accumulate(np.abs(values - values[0]))[1:] + 1e-18, label=name)
     drift_axes.set_xlabel("t")
-    drift_axes.set_ylabel("|q(t) - q(0)|")
+    drift_axes.set_ylabel("max |q(s) - q(0)|, s <= t")
     drift_axes.legend()
     fig.suptitle("heavy top, Gauss6, h = 0.01")
     fig.savefig("heavy_top.png", dpi=100)
