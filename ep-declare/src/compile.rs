@@ -22,6 +22,8 @@ pub struct Compiled {
     pub jacobian: Tape,
     /// `(row, column)` of each Jacobian output.
     pub jacobian_entries: Vec<(usize, usize)>,
+    /// Where each Jacobian output goes in a column-major `N × N` matrix (nalgebra's layout).
+    pub jacobian_column_major: Vec<usize>,
     /// Whether the Jacobian tape reads the velocity and `d xi / d x` (a run-time solve).
     pub jacobian_reads_velocity: bool,
     /// `h(x)`.
@@ -53,6 +55,35 @@ pub struct Solve {
     pub dmu_da: Tape,
     /// Whether the Hessian is independent of xi (two Newton steps from 0 are exact).
     pub quadratic: bool,
+}
+
+impl Compiled {
+    /// Every tape with the parameters fixed at `params` ([`Tape::specialize`]).
+    pub fn specialize(&self, params: &[f64]) -> Compiled {
+        let sp = |t: &Tape| t.specialize(params);
+        Compiled {
+            dim: self.dim,
+            state_len: self.state_len,
+            rhs: sp(&self.rhs),
+            jacobian: sp(&self.jacobian),
+            jacobian_entries: self.jacobian_entries.clone(),
+            jacobian_column_major: self.jacobian_column_major.clone(),
+            jacobian_reads_velocity: self.jacobian_reads_velocity,
+            energy: sp(&self.energy),
+            power: self.power.as_ref().map(sp),
+            conserved: sp(&self.conserved),
+            velocity: sp(&self.velocity),
+            advected_gradient: sp(&self.advected_gradient),
+            lagrangian: sp(&self.lagrangian),
+            momentum: sp(&self.momentum),
+            ad_star: sp(&self.ad_star),
+            solve: self.solve.as_ref().map(|s| Solve {
+                legendre: sp(&s.legendre),
+                dmu_da: sp(&s.dmu_da),
+                quadratic: s.quadratic,
+            }),
+        }
+    }
 }
 
 /// Which prologue a state method needs.
@@ -138,6 +169,12 @@ pub fn compile(d: &mut Derived) -> Result<Compiled, String> {
         rhs,
         jacobian,
         jacobian_entries: d.jacobian.entries.iter().map(|e| (e.0, e.1)).collect(),
+        jacobian_column_major: d
+            .jacobian
+            .entries
+            .iter()
+            .map(|e| e.1 * state.len() + e.0)
+            .collect(),
         jacobian_reads_velocity: d.jacobian.reads_velocity,
         energy,
         power,
