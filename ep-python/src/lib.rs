@@ -24,7 +24,11 @@ pub mod simulate;
 
 use pyo3::prelude::*;
 
-/// The module `ep`.
+/// Euler-Poincare mechanics from Python: `systems()` lists the built-in systems,
+/// `simulate(system, ...)` integrates one (NumPy arrays out), `declare(text, params)` derives a
+/// new system from the attribute language at run time, `equations(name)` gives LaTeX, `g2(...)`
+/// measures the anomalous spin precession. Bad input raises ValueError, a failed run
+/// NumericalError (a RuntimeError).
 #[pymodule]
 #[pyo3(name = "ep")]
 fn ep_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
