@@ -58,7 +58,9 @@ pub struct SystemInfo {
     pub group: &'static [&'static str],
     /// The struct's `f64` fields (the parameters), declaration order.
     pub parameters: &'static [&'static str],
-    /// State component names: momenta, then advected components, then group entries.
+    /// State component names: momenta, then advected components, then group entries (on the
+    /// first-order path no momenta: its state is the configuration, advected components then
+    /// group entries).
     pub state: &'static [&'static str],
     /// Declared invariant names.
     pub conserved: &'static [&'static str],

@@ -91,6 +91,18 @@ fn the_constraint_has_the_spin_phase_as_its_kernel() {
     }
 }
 
+/// The first-order state is the configuration alone, so the system's metadata names the group
+/// entries and no momenta (the regular path's state starts with them).
+#[test]
+fn the_state_names_are_the_group_entries() {
+    let info = ep_core::FirstOrder::info(&SPIN);
+    let names = [
+        "r11", "r12", "r13", "r21", "r22", "r23", "r31", "r32", "r33",
+    ];
+    assert_eq!(info.state, names);
+    assert_eq!(info.group, names);
+}
+
 #[test]
 fn a_flow_with_a_group_matrix_beside_the_configuration_is_refused() {
     let err = FirstOrderFlow::<'_, SpinInField, 9, 3, 3, 18>::new(&SPIN)

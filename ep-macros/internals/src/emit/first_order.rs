@@ -59,6 +59,7 @@ pub fn emit(decl: &SystemDecl, mut d: FirstOrderDerived) -> TokenStream {
             legendre: quote!(::ep_core::LegendreInversion::FirstOrder),
             unicode: &unicode,
             lagrangian_unicode: &lagrangian_unicode,
+            momenta_in_state: false,
         },
     );
     let av = quote!(::ep_core::nalgebra::SVector<f64, #ml>);

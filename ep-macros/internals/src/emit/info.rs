@@ -15,6 +15,10 @@ pub struct InfoParts<'a> {
     pub unicode: &'a str,
     /// The Lagrangian in Unicode.
     pub lagrangian_unicode: &'a str,
+    /// Whether the state starts with the momenta: true on the regular path; the first-order
+    /// path's state is the configuration alone (advected components, then group entries),
+    /// since its momentum is a function of the configuration.
+    pub momenta_in_state: bool,
 }
 
 /// The defining matrices of a built-in algebra, or the group representation a declared one
@@ -97,7 +101,11 @@ pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
     let momentum = names(&decl.momentum);
     let advected = advected_tokens(decl);
     let params = names(&decl.fields);
-    let state = decl.state_names();
+    let state: Vec<String> = if parts.momenta_in_state {
+        decl.state_names()
+    } else {
+        decl.state_names().split_off(decl.momentum.len())
+    };
     let group = names(decl.group_names());
     let conserved: Vec<String> = decl
         .conserved

@@ -287,6 +287,7 @@ pub(super) fn info_static(decl: &SystemDecl, d: &Derived) -> TokenStream {
             legendre,
             unicode: &unicode,
             lagrangian_unicode: &lagrangian_unicode,
+            momenta_in_state: true,
         },
     )
 }
