@@ -7,7 +7,7 @@ use ep_core::{Error, EulerPoincare, LiePoisson, SystemInfo};
 
 use crate::declaration::Declaration;
 
-/// The state sizes [`dispatch_sized!`] covers: `1..=MAX_DISPATCH_DIMENSION`.
+/// The state sizes [`dispatch_sized!`](crate::dispatch_sized) covers: `1..=MAX_DISPATCH_DIMENSION`.
 pub const MAX_DISPATCH_DIMENSION: usize = 32;
 
 /// A declaration whose state size is the type-level `N`.

@@ -140,7 +140,7 @@ impl Tape {
         self.ops.len()
     }
 
-    /// Evaluate at `inputs` (exactly [`Tape::inputs`] values) with parameter values `params`,
+    /// Evaluate at `inputs` (exactly as many values as the tape has inputs) with parameter values `params`,
     /// handing each output to `sink(index, value)` in order.
     pub fn eval_each(&self, inputs: &[f64], params: &[f64], mut sink: impl FnMut(usize, f64)) {
         debug_assert_eq!(inputs.len(), self.inputs);

@@ -1,7 +1,7 @@
 //! Forced systems in the `ep` program: the damped spacecraft with an axial torque and the heavy
 //! top with pivot friction. Their forces are set through the parameters (`--set k=0.1 --set
 //! tau=0.5`); the energy is then not conserved, and `ep simulate` says so
-//! ([`CliSystem::energy_conserved`](crate::system::CliSystem::energy_conserved)).
+//! ([`CliSystem::energy_conserved`]).
 
 use super::tops::{nutation_about_chi, top};
 use crate::declared_system::{Declared, Spec};
