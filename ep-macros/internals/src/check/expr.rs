@@ -752,8 +752,12 @@ mod tests {
                 Span::call_site(),
             )),
         );
-        // Spans are not compared (outside a macro they all print alike).
-        assert_eq!(format!("{:?}", ast.unwrap()), format!("{expected:?}"));
+        // Spans are not compared: outside a macro they print alike, unless proc-macro2's
+        // `span-locations` is on (the run-time path enables it), when they print their bytes.
+        assert_eq!(
+            without_spans(&format!("{:?}", ast.unwrap())),
+            without_spans(&format!("{expected:?}"))
+        );
         let (ast, errors) = lag(parse_quote!(
             w1.cos().exp().ln() * 1e-3 * 2f64 * w3.powi((3))
         ));
@@ -762,6 +766,20 @@ mod tests {
         let (ast, errors) = inv(parse_quote!(p1 * g1 + m));
         assert!(errors.is_empty(), "{errors:?}");
         assert!(matches!(ast, Some(Ast::Add(..))));
+    }
+
+    /// `text` with every `bytes(A..B)` of a span's debug form written `bytes(..)`.
+    fn without_spans(text: &str) -> String {
+        let mut out = String::new();
+        let mut rest = text;
+        while let Some(k) = rest.find("bytes(") {
+            out.push_str(&rest[..k]);
+            out.push_str("bytes(..)");
+            rest = &rest[k..];
+            rest = &rest[rest.find(')').map_or(rest.len(), |e| e + 1)..];
+        }
+        out.push_str(rest);
+        out
     }
 
     #[test]
