@@ -16,6 +16,9 @@
 
 use ep_core::control::{ClosedLoop, LinearFeedback, NoInput};
 use ep_core::prelude::*;
+// The spacecraft of issue 14 (damping and an axial torque as a declared force), as the
+// library ships it.
+use ep_systems::DampedSpacecraft;
 
 #[euler_poincare(
     algebra = so3,
@@ -51,21 +54,6 @@ struct OscillatingTorque {
     c3: f64,
     c: f64,
     om: f64,
-}
-
-/// The spacecraft of issue 14 with its damping and axial torque as a declared force.
-#[euler_poincare(
-    algebra = so3,
-    velocity = [w1, w2, w3],
-    momentum = [p1, p2, p3],
-    lagrangian = 0.5 * (a * (w1 * w1 + w2 * w2) + c * w3 * w3),
-    force = [-k * w1, -k * w2, tau - k * w3],
-)]
-struct Spacecraft {
-    a: f64,
-    c: f64,
-    k: f64,
-    tau: f64,
 }
 
 /// The same body with three torque inputs and the axial torque `tau` kept as a field.
@@ -212,7 +200,7 @@ fn oscillating_axial_torque_matches_its_closed_form() {
 #[test]
 fn damping_through_an_input_equals_the_damping_force() {
     let (a, c, k, tau) = (2.0, 1.3, 0.15, 0.4);
-    let forced = Spacecraft { a, c, k, tau };
+    let forced = DampedSpacecraft { a, c, k, tau };
     let thrusted = ThrustedSpacecraft { a, c, tau };
     // u = -k w = -k (p1/a, p2/a, p3/c): linear in the state.
     let gain = SMatrix::<f64, 3, 3>::from_diagonal(&SVector::<f64, 3>::new(k / a, k / a, k / c));

@@ -12,6 +12,9 @@
 //!   with `Omega` from the generated velocity and the power written out here.
 
 use ep_core::prelude::*;
+// The spacecraft of issue 14 (damping and an axial torque as a declared force), as the
+// library ships it.
+use ep_systems::DampedSpacecraft;
 
 #[euler_poincare(
     algebra = so3,
@@ -23,20 +26,6 @@ use ep_core::prelude::*;
 struct DampedSphere {
     i: f64,
     k: f64,
-}
-
-#[euler_poincare(
-    algebra = so3,
-    velocity = [w1, w2, w3],
-    momentum = [p1, p2, p3],
-    lagrangian = 0.5 * (a * (w1 * w1 + w2 * w2) + c * w3 * w3),
-    force = [-k * w1, -k * w2, tau - k * w3],
-)]
-struct Spacecraft {
-    a: f64,
-    c: f64,
-    k: f64,
-    tau: f64,
 }
 
 #[euler_poincare(
@@ -84,7 +73,7 @@ fn damped_sphere_decays_exponentially() {
 
 #[test]
 fn spacecraft_spins_up_and_its_transverse_rate_turns_and_decays() {
-    let sc = Spacecraft {
+    let sc = DampedSpacecraft {
         a: 2.0,
         c: 1.2,
         k: 0.25,
