@@ -183,13 +183,12 @@ impl Declaration {
     pub(crate) fn jacobian_column_major(&self, x: &[f64], out: &mut [f64]) {
         let c = &self.compiled;
         let slots = &c.jacobian_column_major;
-        let put = |k: usize, v: f64| out[slots[k]] = v;
         match (&c.solve, c.jacobian_reads_velocity) {
             (Some(s), true) => {
                 let (inputs, _) = self.with_velocity(s, x, true);
-                c.jacobian.eval_each(&inputs, FIXED, put)
+                c.jacobian.eval_scatter(&inputs, FIXED, out, slots)
             }
-            _ => c.jacobian.eval_each(x, FIXED, put),
+            _ => c.jacobian.eval_scatter(x, FIXED, out, slots),
         }
     }
 

@@ -22,6 +22,7 @@ mod error;
 mod from_text;
 mod info;
 mod parameters;
+mod schedule;
 mod sized;
 pub mod tape;
 mod tape_builder;

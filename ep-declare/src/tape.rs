@@ -3,17 +3,23 @@
 //! Registers are laid out as `[inputs | parameters | constants | temporaries]`; an evaluation
 //! copies the caller's inputs and the parameter values in, the constants from the tape, then
 //! runs each operation once, in order (every register is written at most once: the tape is in
-//! SSA form, so an operation may read any earlier register). The scratch registers live in a
-//! thread-local buffer, so an evaluation allocates nothing once the buffer has grown.
+//! SSA form, so an operation may read any earlier register). The interpreter runs them in the
+//! order of a [`Schedule`](crate::schedule): runs of one kind, one dispatch per run. The scratch
+//! registers live in a thread-local buffer, so an evaluation allocates nothing once the buffer
+//! has grown.
 
 use std::cell::RefCell;
-use std::ops::IndexMut;
 
 use ep_macros_internals::symbolic::Func;
+
+use crate::schedule::Schedule;
 
 /// One operation; the first field is the register written. `R` is the register index: `u32`,
 /// or `u8` for a tape of at most 256 registers (whose interpreter then needs no bounds checks:
 /// every `u8` indexes a 256-register file).
+///
+/// There is no operation for an output's sign: an output that is the negation of a register
+/// is read negated ([`Output`]), which saves the operation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Op<R = u32> {
     /// `d = a + b`.
@@ -51,12 +57,33 @@ pub struct Tape {
     pub(crate) constants: Vec<f64>,
     /// The operations, in order.
     pub(crate) ops: Vec<Op>,
-    /// The same with `u8` registers, when there are at most 256.
-    pub(crate) small: Option<Vec<Op<u8>>>,
+    /// The same in runs, with `u8` registers when there are at most 256.
+    program: Program,
     /// The total number of registers.
     pub(crate) registers: usize,
-    /// The register of each output.
-    pub(crate) outputs: Vec<u32>,
+    /// Where each output is read.
+    pub(crate) outputs: Vec<Output>,
+}
+
+/// An output: register `reg` times `sign` (±1, exact).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Output {
+    pub(crate) reg: u32,
+    pub(crate) sign: f64,
+}
+
+impl Output {
+    /// Register `reg` as it is.
+    pub(crate) fn of(reg: u32) -> Output {
+        Output { reg, sign: 1.0 }
+    }
+}
+
+/// The scheduled operations, in the register width that fits.
+#[derive(Clone, Debug)]
+enum Program {
+    Small(Schedule<u8>),
+    Large(Schedule<u32>),
 }
 
 impl<R: Copy> Op<R> {
@@ -111,6 +138,24 @@ impl Op {
     fn reads_only(&self, fixed: impl Fn(u32) -> bool) -> bool {
         self.sources().into_iter().all(fixed)
     }
+
+    /// The value this operation writes, reading the register file `r`.
+    pub(crate) fn value(&self, r: &[f64]) -> f64 {
+        let at = |k: u32| r[k as usize];
+        match *self {
+            Op::Add(_, a, b) => at(a) + at(b),
+            Op::Sub(_, a, b) => at(a) - at(b),
+            Op::Mul(_, a, b) => at(a) * at(b),
+            Op::Div(_, a, b) => at(a) / at(b),
+            Op::MulAdd(_, a, b, c) => at(a) + at(b) * at(c),
+            Op::MulSub(_, a, b, c) => at(a) - at(b) * at(c),
+            Op::Dot(_, a, b, c, e) => at(a) * at(b) + at(c) * at(e),
+            Op::DotSub(_, a, b, c, e) => at(a) * at(b) - at(c) * at(e),
+            Op::Neg(_, a) => -at(a),
+            Op::Powi(_, a, k) => at(a).powi(k),
+            Op::Call(_, f, a) => f.apply(at(a)),
+        }
+    }
 }
 
 /// Registers of a small tape.
@@ -121,15 +166,36 @@ thread_local! {
     static SMALL_SCRATCH: RefCell<[f64; SMALL]> = const { RefCell::new([0.0; SMALL]) };
 }
 
-/// `ops` with `u8` registers, if every register fits.
-pub(crate) fn narrow(ops: &[Op], registers: usize) -> Option<Vec<Op<u8>>> {
-    if registers > SMALL {
-        return None;
-    }
-    Some(ops.iter().map(|op| op.map(|r| r as u8)).collect())
-}
-
 impl Tape {
+    /// The tape of `ops` (SSA, over `registers` registers laid out as the module says) with
+    /// `outputs`. Each negation read only by outputs is folded into their signs; the rest is
+    /// scheduled.
+    pub(crate) fn assemble(
+        inputs: usize,
+        params: usize,
+        constants: Vec<f64>,
+        ops: Vec<Op>,
+        outputs: Vec<Output>,
+        registers: usize,
+    ) -> Tape {
+        let (ops, outputs) = fold_output_negations(ops, outputs, registers);
+        let program = if registers <= SMALL {
+            let narrow: Vec<Op<u8>> = ops.iter().map(|op| op.map(|r| r as u8)).collect();
+            Program::Small(Schedule::new(&narrow, registers))
+        } else {
+            Program::Large(Schedule::new(&ops, registers))
+        };
+        Tape {
+            inputs,
+            params,
+            constants,
+            ops,
+            program,
+            registers,
+            outputs,
+        }
+    }
+
     /// How many outputs the tape computes.
     pub fn output_len(&self) -> usize {
         self.outputs.len()
@@ -140,25 +206,50 @@ impl Tape {
         self.ops.len()
     }
 
-    /// Evaluate at `inputs` (exactly as many values as the tape has inputs) with parameter values `params`,
-    /// handing each output to `sink(index, value)` in order.
+    /// How many runs of one kind (interpreter dispatches) those operations make.
+    pub fn run_count(&self) -> usize {
+        match &self.program {
+            Program::Small(s) => s.run_count(),
+            Program::Large(s) => s.run_count(),
+        }
+    }
+
+    /// Evaluate at `inputs` (exactly as many values as the tape has inputs) with parameter
+    /// values `params`, handing each output to `sink(index, value)` in order.
     pub fn eval_each(&self, inputs: &[f64], params: &[f64], mut sink: impl FnMut(usize, f64)) {
+        self.with_registers(inputs, params, |r| {
+            for (k, o) in self.outputs.iter().enumerate() {
+                sink(k, r[o.reg as usize] * o.sign);
+            }
+        })
+    }
+
+    /// Evaluate, writing output `k` to `out[slots[k]]` (a Jacobian's nonzero entries into
+    /// its matrix). `slots` has one entry per output, each less than `out.len()`.
+    pub fn eval_scatter(&self, inputs: &[f64], params: &[f64], out: &mut [f64], slots: &[usize]) {
+        debug_assert_eq!(slots.len(), self.outputs.len());
+        self.with_registers(inputs, params, |r| {
+            for (o, &slot) in self.outputs.iter().zip(slots) {
+                out[slot] = r[o.reg as usize] * o.sign;
+            }
+        })
+    }
+
+    /// Load the registers, run the program, and hand the register file to `read`.
+    #[inline]
+    fn with_registers<T>(&self, inputs: &[f64], params: &[f64], read: impl FnOnce(&[f64]) -> T) -> T {
         debug_assert_eq!(inputs.len(), self.inputs);
         debug_assert_eq!(params.len(), self.params);
-        if let Some(small) = &self.small {
+        let mut read = Some(read);
+        if let Program::Small(small) = &self.program {
             let ran = SMALL_SCRATCH.with(|cell| {
-                let Ok(mut regs) = cell.try_borrow_mut() else {
-                    return false;
-                };
+                let mut regs = cell.try_borrow_mut().ok()?;
                 self.load(&mut regs[..], inputs, params);
-                run(small, &mut *regs);
-                for (k, &o) in self.outputs.iter().enumerate() {
-                    sink(k, regs[o as usize]);
-                }
-                true
+                small.execute(&mut *regs);
+                read.take().map(|read| read(&regs[..]))
             });
-            if ran {
-                return;
+            if let Some(value) = ran {
+                return value;
             }
         }
         SCRATCH.with(|cell| {
@@ -174,11 +265,15 @@ impl Tape {
                 regs.resize(self.registers, 0.0);
             }
             self.load(regs, inputs, params);
-            run(&self.ops, &mut regs[..]);
-            for (k, &o) in self.outputs.iter().enumerate() {
-                sink(k, regs[o as usize]);
+            match &self.program {
+                Program::Large(large) => large.execute(&mut regs[..]),
+                Program::Small(small) => small.execute(&mut regs[..]),
             }
-        });
+            match read.take() {
+                Some(read) => read(&regs[..]),
+                None => unreachable!("the small path returns only after reading"),
+            }
+        })
     }
 
     /// Copy the inputs, parameters and constants into their registers.
@@ -204,7 +299,7 @@ impl Tape {
         for op in &self.ops {
             let d = op.dest() as usize;
             if op.reads_only(|r| fixed[r as usize]) {
-                run(std::slice::from_ref(op), &mut regs[..]);
+                regs[d] = op.value(&regs);
                 fixed[d] = true;
             } else {
                 kept.push(*op);
@@ -230,8 +325,8 @@ impl Tape {
                 fix(r, &mut rename, &mut constants);
             }
         }
-        for &o in &self.outputs {
-            fix(o, &mut rename, &mut constants);
+        for o in &self.outputs {
+            fix(o.reg, &mut rename, &mut constants);
         }
         for op in &kept {
             let d = op.dest() as usize;
@@ -242,21 +337,33 @@ impl Tape {
             .iter()
             .map(|op| op.map(|r| rename[r as usize]))
             .collect();
-        let registers = next as usize;
-        Tape {
-            inputs: ni,
-            params: 0,
-            constants,
-            small: narrow(&ops, registers),
-            ops,
-            registers,
-            outputs: self.outputs.iter().map(|&o| rename[o as usize]).collect(),
-        }
+        let outputs = self
+            .outputs
+            .iter()
+            .map(|o| Output {
+                reg: rename[o.reg as usize],
+                sign: o.sign,
+            })
+            .collect();
+        Tape::assemble(ni, 0, constants, ops, outputs, next as usize)
     }
 
     /// Evaluate into `out` (one value per output).
     pub fn eval(&self, inputs: &[f64], params: &[f64], out: &mut [f64]) {
-        self.eval_each(inputs, params, |k, v| out[k] = v);
+        debug_assert_eq!(out.len(), self.outputs.len());
+        self.with_registers(inputs, params, |r| {
+            let value = |o: &Output| r[o.reg as usize] * o.sign;
+            // In pairs: a caller reading the result with 16-byte loads (nalgebra's vector
+            // arithmetic) then reads whole stores, which the CPU forwards without a stall.
+            let mut pairs = out.chunks_exact_mut(2);
+            let mut outputs = self.outputs.chunks_exact(2);
+            for (pair, o) in (&mut pairs).zip(&mut outputs) {
+                pair.copy_from_slice(&[value(&o[0]), value(&o[1])]);
+            }
+            for (last, o) in pairs.into_remainder().iter_mut().zip(outputs.remainder()) {
+                *last = value(o);
+            }
+        })
     }
 
     /// Evaluate into a new vector.
@@ -267,41 +374,65 @@ impl Tape {
     }
 }
 
-/// A register index.
-trait Register: Copy {
-    fn at(self) -> usize;
-}
-
-impl Register for u32 {
-    #[inline(always)]
-    fn at(self) -> usize {
-        self as usize
-    }
-}
-
-impl Register for u8 {
-    #[inline(always)]
-    fn at(self) -> usize {
-        usize::from(self)
-    }
-}
-
-/// The interpreter loop.
-#[inline]
-fn run<R: Register, B: IndexMut<usize, Output = f64> + ?Sized>(ops: &[Op<R>], r: &mut B) {
-    for op in ops {
-        match *op {
-            Op::Add(d, a, b) => r[d.at()] = r[a.at()] + r[b.at()],
-            Op::Sub(d, a, b) => r[d.at()] = r[a.at()] - r[b.at()],
-            Op::Mul(d, a, b) => r[d.at()] = r[a.at()] * r[b.at()],
-            Op::Div(d, a, b) => r[d.at()] = r[a.at()] / r[b.at()],
-            Op::MulAdd(d, a, b, c) => r[d.at()] = r[a.at()] + r[b.at()] * r[c.at()],
-            Op::MulSub(d, a, b, c) => r[d.at()] = r[a.at()] - r[b.at()] * r[c.at()],
-            Op::Dot(d, a, b, c, e) => r[d.at()] = r[a.at()] * r[b.at()] + r[c.at()] * r[e.at()],
-            Op::DotSub(d, a, b, c, e) => r[d.at()] = r[a.at()] * r[b.at()] - r[c.at()] * r[e.at()],
-            Op::Neg(d, a) => r[d.at()] = -r[a.at()],
-            Op::Powi(d, a, k) => r[d.at()] = r[a.at()].powi(k),
-            Op::Call(d, f, a) => r[d.at()] = f.apply(r[a.at()]),
+/// Drop each negation `d = -a` whose result only outputs read, reading `a` with the opposite
+/// sign there instead (the operations after the last, in reverse, so a chain of negations
+/// folds whole).
+fn fold_output_negations(
+    mut ops: Vec<Op>,
+    mut outputs: Vec<Output>,
+    registers: usize,
+) -> (Vec<Op>, Vec<Output>) {
+    let mut read_by_ops = vec![0u32; registers];
+    for op in &ops {
+        for r in op.sources() {
+            read_by_ops[r as usize] += 1;
         }
+    }
+    let mut folded = vec![false; ops.len()];
+    for k in (0..ops.len()).rev() {
+        let Op::Neg(d, a) = ops[k] else { continue };
+        if read_by_ops[d as usize] != 0 {
+            continue;
+        }
+        for o in outputs.iter_mut().filter(|o| o.reg == d) {
+            *o = Output {
+                reg: a,
+                sign: -o.sign,
+            };
+        }
+        read_by_ops[a as usize] -= 1;
+        folded[k] = true;
+    }
+    let mut k = 0;
+    ops.retain(|_| {
+        k += 1;
+        !folded[k - 1]
+    });
+    (ops, outputs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `out0 = -(x0·x1)`, `out1 = -(-(x0))`, `out2 = x0·x1 - (-x1)`: the negations read only by
+    /// outputs fold into signs, the one an operation reads stays, and the values are the
+    /// direct arithmetic's.
+    #[test]
+    fn negations_read_only_by_outputs_become_signs() {
+        let ops = vec![
+            Op::Mul(2, 0, 1),
+            Op::Neg(3, 2),
+            Op::Neg(4, 0),
+            Op::Neg(5, 4),
+            Op::Neg(6, 1),
+            Op::Sub(7, 2, 6),
+        ];
+        let outputs = [3, 5, 7].map(Output::of).to_vec();
+        let tape = Tape::assemble(2, 0, Vec::new(), ops, outputs, 8);
+        assert_eq!(tape.op_count(), 3, "{:?}", tape.ops);
+        let (x0, x1) = (0.7, -1.3);
+        let got = tape.eval_vec(&[x0, x1], &[]);
+        assert_eq!(got, vec![-(x0 * x1), x0, x0 * x1 - (-x1)]);
     }
 }

@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use ep_macros_internals::symbolic::cse::{self, Program, Step};
 use ep_macros_internals::symbolic::{Expr, Pool, Rational};
 
-use crate::tape::{narrow, Op, Tape};
+use crate::tape::{Op, Output, Tape};
 
 /// Temporaries and constants are numbered in their own ranges while building and placed
 /// after the inputs and parameters by [`TapeBuilder::finish`].
@@ -82,15 +82,15 @@ impl<'p> TapeBuilder<'p> {
         let ops = fuse(&self.ops, outputs);
         let ops: Vec<Op> = ops.iter().map(|op| op.map(place)).collect();
         let registers = (base_temp + self.temps) as usize;
-        Tape {
-            small: narrow(&ops, registers),
-            inputs: self.fixed,
-            params: self.params,
-            registers,
-            constants: self.constants,
+        let outputs = outputs.iter().map(|&r| Output::of(place(r))).collect();
+        Tape::assemble(
+            self.fixed,
+            self.params,
+            self.constants,
             ops,
-            outputs: outputs.iter().map(|&r| place(r)).collect(),
-        }
+            outputs,
+            registers,
+        )
     }
 
     fn constant(&mut self, v: f64) -> u32 {
