@@ -5,10 +5,34 @@
 use crate::args::G2Args;
 use crate::errors::CliError;
 use crate::numbers::short;
-use ep_systems::relativistic::g2::{self, Energy, G2Config, G2Model, Particle};
+use ep_systems::relativistic::g2::{self, Energy, G2Config, G2Model, G2Result, Particle};
 
 /// Run `ep g2`.
 pub fn run(args: &G2Args) -> Result<(), CliError> {
+    let particle = particle(args)?;
+    if args.ring.ring {
+        return crate::g2_ring::run(args, particle);
+    }
+    let result = measure_uniform(args, particle)?;
+    if args.json {
+        say!("{}", result.to_json());
+    } else {
+        say!(
+            "{} in {} T, gamma = {:.6}, model {}: f_a = {:.6} Hz (theory a e B / 2 pi m = {:.6} Hz, relative difference {:.2e})",
+            result.particle,
+            result.field_tesla,
+            result.gamma,
+            result.model,
+            result.f_a_hz,
+            result.f_a_theory_hz,
+            result.relative_error.unwrap_or(f64::NAN)
+        );
+    }
+    Ok(())
+}
+
+/// The particle `--particle` names, with `--mass-mev`, `--charge` and `--anomaly` applied.
+pub fn particle(args: &G2Args) -> Result<Particle, CliError> {
     let mut particle = Particle::by_name(&args.particle).map_err(|_| {
         CliError::usage(format!(
             "unknown particle `{}`; known: muon, electron",
@@ -24,9 +48,13 @@ pub fn run(args: &G2Args) -> Result<(), CliError> {
     if let Some(a) = args.anomaly {
         particle.anomaly = a;
     }
-    if args.ring.ring {
-        return crate::g2_ring::run(args, particle);
-    }
+    Ok(particle)
+}
+
+/// The uniform-field measurement (`ep g2` without `--ring`) for `particle`: the flags' checks,
+/// the run, and a refusal of results past double precision. Shared with the Python package's
+/// `ep.g2`, so both take the same arguments to the same numbers and errors.
+pub fn measure_uniform(args: &G2Args, particle: Particle) -> Result<G2Result, CliError> {
     let field = args
         .field
         .ok_or_else(|| CliError::usage("give --field B_TESLA (or --ring)".to_string()))?;
@@ -64,19 +92,5 @@ pub fn run(args: &G2Args) -> Result<(), CliError> {
             short(result.gamma)
         )));
     }
-    if args.json {
-        say!("{}", result.to_json());
-    } else {
-        say!(
-            "{} in {} T, gamma = {:.6}, model {}: f_a = {:.6} Hz (theory a e B / 2 pi m = {:.6} Hz, relative difference {:.2e})",
-            result.particle,
-            result.field_tesla,
-            result.gamma,
-            result.model,
-            result.f_a_hz,
-            result.f_a_theory_hz,
-            result.relative_error.unwrap_or(f64::NAN)
-        );
-    }
-    Ok(())
+    Ok(result)
 }

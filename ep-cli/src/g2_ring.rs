@@ -17,13 +17,26 @@ use crate::errors::CliError;
 
 /// Run `ep g2 --ring` for `particle`.
 pub fn run(args: &G2Args, particle: Particle) -> Result<(), CliError> {
+    let r = &args.ring;
+    let config = ring_config(args, particle)?;
+    if let Some(scan) = &r.scan {
+        return crate::g2_scan::run(args, &config, scan, r.plot.as_deref());
+    }
+    match r.beam {
+        None => single(args, &config),
+        Some(particles) => beam(args, beam_config(args, config, particles)),
+    }
+}
+
+/// The ring the flags describe for `particle` (it needs `--magic`). Shared with the Python
+/// package's `ep.g2`.
+pub fn ring_config(args: &G2Args, particle: Particle) -> Result<RingConfig, CliError> {
     if !args.magic || args.gamma.is_some() {
         return Err(CliError::usage(
             "--ring needs --magic (the ring is built for the magic momentum)".to_string(),
         ));
     }
     let r = &args.ring;
-    let model: G2Model = args.model.parse()?;
     let mut config = RingConfig::new(particle);
     if let Some(b) = args.field {
         config.field_tesla = b;
@@ -34,13 +47,20 @@ pub fn run(args: &G2Args, particle: Particle) -> Result<(), CliError> {
     config.vertical_amplitude_m = r.vertical_amplitude;
     config.radial_amplitude_m = r.radial_amplitude;
     config.turns = r.turns;
-    config.model = model;
-    if let Some(scan) = &r.scan {
-        return crate::g2_scan::run(args, &config, scan, r.plot.as_deref());
-    }
-    match r.beam {
-        None => single(args, &config),
-        Some(particles) => beam(args, config, particles),
+    config.model = args.model.parse::<G2Model>()?;
+    Ok(config)
+}
+
+/// The beam of `particles` the flags sample around `ring`.
+pub fn beam_config(args: &G2Args, ring: RingConfig, particles: u64) -> BeamConfig {
+    let r = &args.ring;
+    BeamConfig {
+        ring,
+        particles,
+        sigma_delta: r.sigma_delta,
+        sigma_y: r.sigma_y,
+        sigma_x: r.sigma_x,
+        seed: r.seed,
     }
 }
 
@@ -66,16 +86,9 @@ fn single(args: &G2Args, config: &RingConfig) -> Result<(), CliError> {
     Ok(())
 }
 
-fn beam(args: &G2Args, ring: RingConfig, particles: u64) -> Result<(), CliError> {
+fn beam(args: &G2Args, config: BeamConfig) -> Result<(), CliError> {
     let r = &args.ring;
-    let config = BeamConfig {
-        ring,
-        particles,
-        sigma_delta: r.sigma_delta,
-        sigma_y: r.sigma_y,
-        sigma_x: r.sigma_x,
-        seed: r.seed,
-    };
+    let particles = config.particles;
     let shard: Shard = match &r.shard {
         Some(s) => s.parse()?,
         None => Shard::WHOLE,

@@ -6,9 +6,9 @@
 //!
 //! The keywords are turned into an `ep g2` command line and parsed by ep-cli's own clap
 //! definition, so every default, domain and exclusion (`gamma` against `magic`, the ring-only
-//! options without `ring`) is the command line's. The parsed arguments are then mapped onto
-//! ep-systems' configurations here, because ep-cli's `g2::run` prints its JSON rather than
-//! returning it. Not offered: `scan` (a loop over `ep.g2` calls is the Python way), `shard`
+//! options without `ring`) is the command line's, and so are the configurations built from
+//! them and the checks of the results (`ep_cli::g2::measure_uniform`,
+//! `ep_cli::g2_ring::ring_config`). Not offered: `scan` (a loop over `ep.g2` calls is the Python way), `shard`
 //! (for splitting a beam over processes) and the ring's `plot`.
 
 use clap::FromArgMatches;
@@ -16,10 +16,7 @@ use ep_cli::args::{Cli, Command, G2Args};
 use ep_cli::beam_json::{beam_result_json, ring_result_json};
 use ep_cli::errors::CliError;
 use ep_core::ensemble::Shard;
-use ep_systems::relativistic::g2::{self as uniform_field, Energy, G2Config, G2Model, Particle};
-use ep_systems::relativistic::ring::{
-    beam_result, run as run_ring, run_beam_shard, BeamConfig, RingConfig,
-};
+use ep_systems::relativistic::ring::{beam_result, run as run_ring, run_beam_shard};
 use pyo3::prelude::*;
 
 use crate::errors::to_py_err;
@@ -59,51 +56,12 @@ fn parse(flags: Vec<String>) -> Result<G2Args, CliError> {
     }
 }
 
-/// The particle with the overrides applied (as `ep g2` does).
-fn particle(args: &G2Args) -> Result<Particle, CliError> {
-    let mut p = Particle::by_name(&args.particle).map_err(|_| {
-        CliError::usage(format!(
-            "unknown particle `{}`; known: muon, electron",
-            args.particle
-        ))
-    })?;
-    if let Some(m) = args.mass_mev {
-        p.mass_mev = m;
-    }
-    if let Some(q) = args.charge {
-        p.charge_e = q;
-    }
-    if let Some(a) = args.anomaly {
-        p.anomaly = a;
-    }
-    Ok(p)
-}
-
-/// The uniform-field measurement (`ep g2` without `--ring`).
-fn uniform(args: &G2Args, particle: Particle) -> Result<String, CliError> {
-    let field = args
-        .field
-        .ok_or_else(|| CliError::usage("give field (in tesla) or ring=True"))?;
-    let energy = match (args.gamma, args.magic) {
-        (Some(g), false) => Energy::Gamma(g),
-        (None, true) => Energy::Magic,
-        _ => return Err(CliError::usage("give exactly one of gamma and magic=True")),
-    };
-    let model: G2Model = args.model.parse()?;
-    let result = uniform_field::run(
-        &G2Config::new(particle, field, energy)
-            .model(model)
-            .periods(args.periods),
-    )?;
-    Ok(result.to_json())
-}
-
-/// The storage ring, one particle or (with `beam`) a sampled beam on `threads` threads.
-fn ring(args: &G2Args, particle: Particle) -> Result<String, CliError> {
-    if !args.magic || args.gamma.is_some() {
-        return Err(CliError::usage(
-            "ring=True needs magic=True (the ring is built for the magic momentum)",
-        ));
+/// The measurement the parsed arguments ask for, as the JSON text `ep g2 --json` prints: the
+/// configurations, checks and runs are ep-cli's own (`ep_cli::g2`, `ep_cli::g2_ring`).
+fn measure(args: &G2Args) -> Result<String, CliError> {
+    let particle = ep_cli::g2::particle(args)?;
+    if !args.ring.ring {
+        return Ok(ep_cli::g2::measure_uniform(args, particle)?.to_json());
     }
     let r = &args.ring;
     if r.scan.is_some() || r.shard.is_some() {
@@ -111,40 +69,13 @@ fn ring(args: &G2Args, particle: Particle) -> Result<String, CliError> {
             "ep.g2 takes neither scan nor shard: call it once per value instead",
         ));
     }
-    let mut config = RingConfig::new(particle);
-    if let Some(b) = args.field {
-        config.field_tesla = b;
-    }
-    config.radius_m = r.radius;
-    config.field_index = r.field_index;
-    config.momentum_offset = r.momentum_offset;
-    config.vertical_amplitude_m = r.vertical_amplitude;
-    config.radial_amplitude_m = r.radial_amplitude;
-    config.turns = r.turns;
-    config.model = args.model.parse()?;
+    let config = ep_cli::g2_ring::ring_config(args, particle)?;
     let Some(particles) = r.beam else {
         return Ok(ring_result_json(&run_ring(&config)?).to_string());
     };
-    let beam = BeamConfig {
-        ring: config,
-        particles,
-        sigma_delta: r.sigma_delta,
-        sigma_y: r.sigma_y,
-        sigma_x: r.sigma_x,
-        seed: r.seed,
-    };
+    let beam = ep_cli::g2_ring::beam_config(args, config, particles);
     let sums = run_beam_shard(&beam, Shard::WHOLE, r.threads, &|_| {})?;
     Ok(beam_result_json(&beam, &beam_result(&beam, &sums)?).to_string())
-}
-
-/// The measurement the parsed arguments ask for, as the JSON text `ep g2 --json` prints.
-fn measure(args: &G2Args) -> Result<String, CliError> {
-    let particle = particle(args)?;
-    if args.ring.ring {
-        ring(args, particle)
-    } else {
-        uniform(args, particle)
-    }
 }
 
 /// The anomalous precession frequency `f_a` of a particle's spin, measured by integration,
