@@ -70,16 +70,52 @@ pub struct Spec<S, const N: usize> {
 /// A declared system with its command-line [`Spec`].
 pub struct Declared<S: 'static, const N: usize> {
     sys: S,
-    spec: &'static Spec<S, N>,
+    spec: SpecRef<S, N>,
+}
+
+/// A [`Spec`]: a static table (the built-ins), or shared and freed with its last system (a
+/// declaration made at run time, whose spec is built then).
+enum SpecRef<S: 'static, const N: usize> {
+    Static(&'static Spec<S, N>),
+    Shared(std::sync::Arc<Spec<S, N>>),
+}
+
+impl<S, const N: usize> Clone for SpecRef<S, N> {
+    fn clone(&self) -> Self {
+        match self {
+            SpecRef::Static(spec) => SpecRef::Static(spec),
+            SpecRef::Shared(spec) => SpecRef::Shared(spec.clone()),
+        }
+    }
+}
+
+impl<S, const N: usize> std::ops::Deref for SpecRef<S, N> {
+    type Target = Spec<S, N>;
+    fn deref(&self) -> &Spec<S, N> {
+        match self {
+            SpecRef::Static(spec) => spec,
+            SpecRef::Shared(spec) => spec,
+        }
+    }
 }
 
 impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> Declared<S, N> {
     /// Pair `sys` with its spec.
     pub fn new(sys: S, spec: &'static Spec<S, N>) -> Self {
-        Declared { sys, spec }
+        Declared {
+            sys,
+            spec: SpecRef::Static(spec),
+        }
     }
 
-    /// Set a parameter of `sys`, with the closest names on a typo.
+    /// Pair `sys` with a spec built at run time, owned by the system (and its clones).
+    pub fn with_owned_spec(sys: S, spec: Spec<S, N>) -> Self {
+        Declared {
+            sys,
+            spec: SpecRef::Shared(std::sync::Arc::new(spec)),
+        }
+    }
+
     /// Set a parameter of `sys`, with the closest names on a typo, and refuse a value outside
     /// the parameter's domain or one that breaks the joint domain, naming the parameter (the
     /// caller adds the system's name).
@@ -363,7 +399,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Declar
     fn boxed_clone(&self) -> Box<dyn CliSystem> {
         Box::new(Declared {
             sys: self.sys.clone(),
-            spec: self.spec,
+            spec: self.spec.clone(),
         })
     }
 }

@@ -35,9 +35,6 @@ pub const DECLARED_NAME: &str = "declared";
 pub const DECLARED_STATE_SIZES: [usize; 14] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 15, 18, 20];
 
 /// A declaration as a boxed [`CliSystem`] (state sizes [`DECLARED_STATE_SIZES`]).
-///
-/// Its command-line metadata (a [`Spec`], which the adapter wants `'static`) is leaked, once
-/// per call: a few hundred bytes.
 pub fn from_declaration(declaration: Declaration) -> Result<Box<dyn CliSystem>, CliError> {
     from_declaration_with_state(declaration, None)
 }
@@ -67,7 +64,7 @@ fn boxed<const N: usize>(sys: Sized<N>, state: Option<&[f64]>) -> Box<dyn CliSys
     if let Some(x) = state {
         default_state.copy_from_slice(x);
     }
-    let spec: &'static Spec<Sized<N>, N> = Box::leak(Box::new(Spec {
+    let spec = Spec {
         name: DECLARED_NAME,
         description: "a system declared at run time (ep simulate --declaration)",
         algebra: None,
@@ -80,8 +77,8 @@ fn boxed<const N: usize>(sys: Sized<N>, state: Option<&[f64]>) -> Box<dyn CliSys
         domains: &[],
         joint_domain: None,
         sensitivity: None,
-    }));
-    Box::new(Declared::new(sys, spec))
+    };
+    Box::new(Declared::with_owned_spec(sys, spec))
 }
 
 fn no_equilibrium<const N: usize>(
