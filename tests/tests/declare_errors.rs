@@ -1,9 +1,10 @@
 //! The run-time path reports the checker's errors with the macro's messages at the same
 //! places: every trybuild case in `tests/ui` whose mistake is in the attribute (not in the
 //! struct, which a text declaration does not have) is declared from its text, and the first
-//! error must be the first error of the case's `.stderr` (what rustc printed for the macro),
-//! message and position (line and column in the file, from the position in the text). The
-//! expected values are the compiler's recorded output, not this path's.
+//! errors must be the errors of the case's `.stderr` (what rustc printed for the macro), the
+//! same number in the same order, each message and position (line and column in the file,
+//! from the position in the text). The expected values are the compiler's recorded output,
+//! not this path's.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -61,23 +62,40 @@ fn attribute(source: &str) -> Option<(String, usize, usize)> {
     ep_tests::declarations::attribute_after(source, 0)
 }
 
-/// The first error of a `.stderr`: its message and `(line, column)`.
-fn first_error(stderr: &str) -> Option<(String, usize, usize)> {
-    let start = stderr.find("error: ")? + "error: ".len();
-    let rest = &stderr[start..];
-    let arrow = rest.find("--> ")?;
-    let message = rest[..arrow].trim_end().to_string();
-    let location = rest[arrow + 4..].lines().next()?;
-    let mut parts = location.rsplitn(3, ':');
-    let column = parts.next()?.trim().parse().ok()?;
-    let line = parts.next()?.trim().parse().ok()?;
-    Some((message, line, column))
+/// Every error of a `.stderr`, in order: its message and `(line, column)`.
+fn errors(stderr: &str) -> Vec<(String, usize, usize)> {
+    let mut found = Vec::new();
+    let starts: Vec<usize> = stderr
+        .match_indices("error: ")
+        .map(|(k, _)| k)
+        .filter(|&k| k == 0 || stderr[..k].ends_with('\n'))
+        .collect();
+    for (n, &start) in starts.iter().enumerate() {
+        let end = starts.get(n + 1).copied().unwrap_or(stderr.len());
+        let block = &stderr[start + "error: ".len()..end];
+        let Some(arrow) = block.find("--> ") else {
+            continue;
+        };
+        let message = block[..arrow].trim_end().to_string();
+        let Some(location) = block[arrow + 4..].lines().next() else {
+            continue;
+        };
+        let mut parts = location.rsplitn(3, ':');
+        let (Some(column), Some(line)) = (parts.next(), parts.next()) else {
+            continue;
+        };
+        if let (Ok(column), Ok(line)) = (column.trim().parse(), line.trim().parse()) {
+            found.push((message, line, column));
+        }
+    }
+    found
 }
 
 #[test]
 fn every_attribute_error_of_the_ui_cases_comes_out_of_the_string_path() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("ui");
     let mut checked = 0;
+    let mut several = 0;
     let mut failures = Vec::new();
     let mut entries: Vec<_> = std::fs::read_dir(&dir)
         .expect("tests/ui")
@@ -94,8 +112,9 @@ fn every_attribute_error_of_the_ui_cases_comes_out_of_the_string_path() {
         let Ok(stderr) = std::fs::read_to_string(path.with_extension("stderr")) else {
             continue;
         };
+        let expected = errors(&stderr);
         let (Some((text, line0, col0)), Some((message, line, column))) =
-            (attribute(&source), first_error(&stderr))
+            (attribute(&source), expected.first().cloned())
         else {
             continue;
         };
@@ -114,12 +133,16 @@ fn every_attribute_error_of_the_ui_cases_comes_out_of_the_string_path() {
             }
             Err(e) => e,
         };
-        let got_line = line0 + got.line - 1;
-        let got_column = if got.line == 1 {
-            col0 + got.column - 1
-        } else {
-            got.column
+        // A position in the text as a position in the file.
+        let in_file = |e: &ep_declare::DeclareError| {
+            let column = if e.line == 1 {
+                col0 + e.column - 1
+            } else {
+                e.column
+            };
+            (line0 + e.line - 1, column)
         };
+        let (got_line, got_column) = in_file(&got);
         if let Some((_, symbol)) = PARAMETER_CASES.iter().find(|c| c.0 == name) {
             let expected = format!("`{symbol}` is not a declared velocity");
             if !got.message.starts_with(&expected) {
@@ -145,8 +168,33 @@ fn every_attribute_error_of_the_ui_cases_comes_out_of_the_string_path() {
                 "{name}:\n  macro:  {line}:{column}: {message}\n  string: {got_line}:{got_column}: {}",
                 got.message
             ));
+            continue;
+        }
+        // The further mistakes: as many as the macro reported, each the same.
+        if got.more.len() + 1 != expected.len() {
+            failures.push(format!(
+                "{name}: the macro reported {} errors, the string path {}: {got}",
+                expected.len(),
+                got.more.len() + 1
+            ));
+            continue;
+        }
+        if expected.len() > 1 {
+            several += 1;
+        }
+        for ((message, line, column), e) in expected[1..].iter().zip(&got.more) {
+            if normalized(message, struct_name) != normalized(&e.message, struct_name)
+                || in_file(e) != (*line, *column)
+            {
+                let (l, c) = in_file(e);
+                failures.push(format!(
+                    "{name}, a further error:\n  macro:  {line}:{column}: {message}\n  string: {l}:{c}: {}",
+                    e.message
+                ));
+            }
         }
     }
+    assert!(several >= 1, "no case with several errors was compared");
     assert!(checked >= 50, "only {checked} cases were compared");
     assert!(
         failures.is_empty(),
