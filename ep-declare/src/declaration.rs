@@ -108,6 +108,14 @@ impl Declaration {
         )
     }
 
+    /// How many runs of one kind (interpreter dispatches) those operations make.
+    pub fn run_counts(&self) -> (usize, usize) {
+        (
+            self.compiled.rhs.run_count(),
+            self.compiled.jacobian.run_count(),
+        )
+    }
+
     fn check_len(&self, x: &[f64]) -> Result<(), Error> {
         let n = self.dimension();
         if x.len() == n {

@@ -1,10 +1,11 @@
 //! Compiling the engine's straight-line programs (after its common-subexpression elimination,
 //! [`ep_macros_internals::symbolic::cse`]) into a [`Tape`].
 //!
-//! The translation follows the token emitter's choices, so the tape does the arithmetic the
-//! generated code does: a sum's coefficients ±1 are additions and subtractions, others a
-//! multiply-add; `x²` and `x³` are products, higher powers `powi`; a reciprocal used by a single
-//! product is a division there. Each operation the program shares is computed once.
+//! The translation is the token emitter's, step for step ([`Lowering`]): the same nodes become
+//! temporaries, the others are inlined with the same factor and term order, so a tape computes
+//! what the generated code computes, bit for bit (`tests/tests/declare_tape_schedule.rs` checks
+//! it for ten of ep-systems' declarations). Products used once are then fused into the sums
+//! that read them, which changes the dispatch count and not the roundings.
 
 use std::collections::HashMap;
 
@@ -115,154 +116,202 @@ impl<'p> TapeBuilder<'p> {
         d
     }
 
-    fn product(&mut self, regs: &[u32]) -> Option<u32> {
-        let (&first, rest) = regs.split_first()?;
-        Some(
-            rest.iter()
-                .fold(first, |acc, &r| self.push(|d| Op::Mul(d, acc, r))),
-        )
-    }
-
     fn program(&mut self, program: &Program) -> Result<Vec<u32>, String> {
         let steps: Vec<Step<'_>> = program.steps().collect();
         let outputs = program.output_steps();
-        let n = steps.len();
-        let mut live = vec![false; n];
-        let mut uses = vec![0u32; n];
-        for &o in outputs {
-            live[o as usize] = true;
-            uses[o as usize] += 1;
-        }
-        for i in (0..n).rev() {
-            if live[i] {
-                for c in children(&steps[i]) {
-                    live[c as usize] = true;
-                    uses[c as usize] += 1;
-                }
+        let all: Vec<usize> = (0..outputs.len()).collect();
+        let mut lowering = Lowering {
+            b: self,
+            steps: &steps,
+            names: vec![None; steps.len()],
+        };
+        for (i, is_temp) in program.temp_mask(&all).into_iter().enumerate() {
+            if is_temp {
+                let r = lowering.inline(i as u32)?;
+                lowering.names[i] = Some(r);
             }
         }
-        // A reciprocal whose only use is one product is a division in that product.
-        let mut divides = vec![false; n];
-        for i in 0..n {
-            if let (true, Step::Mul(ops)) = (live[i], steps[i]) {
-                for &c in ops {
-                    let c = c as usize;
-                    if matches!(steps[c], Step::Recip(_)) && uses[c] == 1 {
-                        divides[c] = true;
-                    }
-                }
-            }
+        outputs.iter().map(|&o| lowering.operand(o)).collect()
+    }
+}
+
+/// The emitter's translation of a program (`ep_macros_internals::symbolic::tokens`), step for
+/// step, into operations: the nodes it names (`temp_mask`) get a register, the others are
+/// inlined where used, with the same factor order, the same sum order (positive terms, a
+/// positive constant, then subtractions) and `x²`, `x³` as repeated factors. Rust evaluates
+/// `a * b * c` as `(a * b) * c` and `a - b + c` left to right, which the operations follow, so
+/// a tape computes what the generated code computes, bit for bit.
+struct Lowering<'b, 'p, 's> {
+    b: &'b mut TapeBuilder<'p>,
+    steps: &'s [Step<'s>],
+    names: Vec<Option<u32>>,
+}
+
+impl Lowering<'_, '_, '_> {
+    fn operand(&mut self, i: u32) -> Result<u32, String> {
+        match self.names[i as usize] {
+            Some(r) => Ok(r),
+            None => self.inline(i),
         }
-        let mut reg = vec![u32::MAX; n];
-        for i in 0..n {
-            if !live[i] || divides[i] {
-                continue;
-            }
-            reg[i] = match steps[i] {
-                Step::Num(r) => self.constant(r.to_f64()),
-                Step::Sym(e) => match self.bound.get(&e) {
-                    Some(&r) => r,
-                    None => {
-                        return Err(format!(
-                            "internal error: the symbol `{}` has no value on the tape",
-                            self.pool.symbol_name(e).unwrap_or("?")
-                        ))
-                    }
-                },
-                Step::Add(k, terms) => self.sum(k, terms, &reg),
-                Step::Mul(ops) => {
-                    let mut numerator = Vec::new();
-                    let mut denominator = Vec::new();
-                    for &c in ops {
-                        match steps[c as usize] {
-                            Step::Recip(b) if divides[c as usize] => {
-                                denominator.push(reg[b as usize])
-                            }
-                            _ => numerator.push(reg[c as usize]),
-                        }
-                    }
-                    let top = match self.product(&numerator) {
-                        Some(t) => t,
-                        None => self.constant(1.0),
-                    };
-                    match self.product(&denominator) {
-                        Some(bottom) => self.push(|d| Op::Div(d, top, bottom)),
-                        None => top,
-                    }
-                }
-                Step::Pow(b, k) => {
-                    let b = reg[b as usize];
-                    match k {
-                        2 => self.push(|d| Op::Mul(d, b, b)),
-                        3 => {
-                            let sq = self.push(|d| Op::Mul(d, b, b));
-                            self.push(|d| Op::Mul(d, sq, b))
-                        }
-                        _ => {
-                            let k = i32::try_from(k).map_err(|_| {
-                                format!("internal error: the power {k} exceeds i32")
-                            })?;
-                            self.push(|d| Op::Powi(d, b, k))
-                        }
-                    }
-                }
-                Step::Recip(b) => {
-                    let (one, b) = (self.constant(1.0), reg[b as usize]);
-                    self.push(|d| Op::Div(d, one, b))
-                }
-                Step::Func(f, b) => {
-                    let b = reg[b as usize];
-                    self.push(|d| Op::Call(d, f, b))
-                }
-                Step::External(..) => {
-                    return Err(
-                        "external functions are supplied by a struct at run time, which a \
-                                run-time declaration does not have"
-                            .to_string(),
-                    )
-                }
-            };
-        }
-        Ok(outputs.iter().map(|&o| reg[o as usize]).collect())
     }
 
-    /// `k + Σ cᵢ·xᵢ`, positive terms first (as the generated code writes it).
-    fn sum(&mut self, k: Rational, terms: &[(Rational, u32)], reg: &[u32]) -> u32 {
-        let mut ordered: Vec<(f64, u32)> = terms
-            .iter()
-            .map(|&(c, x)| (c.to_f64(), reg[x as usize]))
-            .collect();
-        ordered.sort_by_key(|&(c, _)| c < 0.0);
-        let mut acc = if k.is_zero() {
-            None
-        } else {
-            Some(self.constant(k.to_f64()))
-        };
-        for (c, x) in ordered {
-            acc = Some(match acc {
-                None if c == 1.0 => x,
-                None if c == -1.0 => self.push(|d| Op::Neg(d, x)),
+    fn inline(&mut self, i: u32) -> Result<u32, String> {
+        Ok(match self.steps[i as usize] {
+            Step::Num(r) => self.b.constant(r.to_f64()),
+            Step::Sym(e) => match self.b.bound.get(&e) {
+                Some(&r) => r,
                 None => {
-                    let c = self.constant(c);
-                    self.push(|d| Op::Mul(d, c, x))
+                    return Err(format!(
+                        "internal error: the symbol `{}` has no value on the tape",
+                        self.b.pool.symbol_name(e).unwrap_or("?")
+                    ))
                 }
-                Some(a) if c == 1.0 => self.push(|d| Op::Add(d, a, x)),
-                Some(a) if c == -1.0 => self.push(|d| Op::Sub(d, a, x)),
-                Some(a) if c < 0.0 => {
-                    let c = self.constant(-c);
-                    let t = self.push(|d| Op::Mul(d, c, x));
-                    self.push(|d| Op::Sub(d, a, t))
-                }
-                Some(a) => {
-                    let c = self.constant(c);
-                    self.push(|d| Op::MulAdd(d, a, c, x))
-                }
-            });
+            },
+            Step::Add(k, terms) => self.sum(k, terms)?,
+            Step::Mul(_) | Step::Recip(_) | Step::Pow(..) => self.product(Rational::ONE, i)?,
+            Step::Func(f, a) => {
+                let a = self.operand(a)?;
+                self.b.push(|d| Op::Call(d, f, a))
+            }
+            Step::External(..) => {
+                return Err(
+                    "external functions are supplied by a struct at run time, which a run-time \
+                     declaration does not have"
+                        .to_string(),
+                )
+            }
+        })
+    }
+
+    /// `|coef| · step i` as one product `n₁ · n₂ / (d₁ · d₂)`, factors left to right.
+    fn product(&mut self, coef: Rational, i: u32) -> Result<u32, String> {
+        let mut num = Vec::new();
+        let mut den = Vec::new();
+        if !coef.abs().is_one() {
+            num.push(self.b.constant(coef.to_f64().abs()));
         }
-        match acc {
-            Some(a) => a,
-            None => self.constant(0.0),
+        self.collect_node(i, &mut num, &mut den)?;
+        let n = match self.multiply(&num) {
+            Some(n) => n,
+            None => self.b.constant(1.0),
+        };
+        Ok(match self.multiply(&den) {
+            Some(d) => self.b.push(|r| Op::Div(r, n, d)),
+            None => n,
+        })
+    }
+
+    fn multiply(&mut self, factors: &[u32]) -> Option<u32> {
+        let (&first, rest) = factors.split_first()?;
+        Some(
+            rest.iter()
+                .fold(first, |acc, &f| self.b.push(|d| Op::Mul(d, acc, f))),
+        )
+    }
+
+    fn collect_operand(
+        &mut self,
+        o: u32,
+        num: &mut Vec<u32>,
+        den: &mut Vec<u32>,
+    ) -> Result<(), String> {
+        match self.names[o as usize] {
+            Some(r) => num.push(r),
+            None => self.collect_node(o, num, den)?,
         }
+        Ok(())
+    }
+
+    fn collect_node(
+        &mut self,
+        i: u32,
+        num: &mut Vec<u32>,
+        den: &mut Vec<u32>,
+    ) -> Result<(), String> {
+        match self.steps[i as usize] {
+            Step::Mul(ops) => {
+                for &o in ops {
+                    self.collect_operand(o, num, den)?;
+                }
+            }
+            Step::Recip(b) => self.push_power(b, 1, den)?,
+            Step::Pow(b, k) => match self.steps[b as usize] {
+                Step::Recip(x) if self.names[b as usize].is_none() => self.push_power(x, k, den)?,
+                _ => self.push_power(b, k, num)?,
+            },
+            _ => {
+                let f = self.operand(i)?;
+                num.push(f);
+            }
+        }
+        Ok(())
+    }
+
+    /// `b^k` into a factor list: `b` repeated for k ≤ 3, else `b.powi(k)`.
+    fn push_power(&mut self, b: u32, k: u32, list: &mut Vec<u32>) -> Result<(), String> {
+        let base = self.operand(b)?;
+        if k <= 3 {
+            list.extend(std::iter::repeat_n(base, k as usize));
+        } else {
+            let k = i32::try_from(k)
+                .map_err(|_| format!("internal error: the power {k} exceeds i32"))?;
+            list.push(self.b.push(|d| Op::Powi(d, base, k)));
+        }
+        Ok(())
+    }
+
+    /// `|c| · operand o` as a term.
+    fn term(&mut self, c: Rational, o: u32) -> Result<u32, String> {
+        if c.abs().is_one() {
+            return self.operand(o);
+        }
+        let inline_product = self.names[o as usize].is_none()
+            && matches!(
+                self.steps[o as usize],
+                Step::Mul(_) | Step::Recip(_) | Step::Pow(..)
+            );
+        if inline_product {
+            return self.product(c, o);
+        }
+        let l = self.b.constant(c.to_f64().abs());
+        let f = self.operand(o)?;
+        Ok(self.b.push(|d| Op::Mul(d, l, f)))
+    }
+
+    /// `k + Σ cᵢ·xᵢ`: the positive terms, a positive constant, then the negative terms and a
+    /// negative constant subtracted, left to right.
+    fn sum(&mut self, k: Rational, terms: &[(Rational, u32)]) -> Result<u32, String> {
+        let mut pieces: Vec<(bool, u32)> = Vec::with_capacity(terms.len() + 1);
+        for &(c, o) in terms.iter().filter(|t| !t.0.is_negative()) {
+            pieces.push((false, self.term(c, o)?));
+        }
+        let kv = k.to_f64();
+        if !k.is_zero() && !k.is_negative() {
+            pieces.push((false, self.b.constant(kv)));
+        }
+        for &(c, o) in terms.iter().filter(|t| t.0.is_negative()) {
+            pieces.push((true, self.term(c, o)?));
+        }
+        if k.is_negative() {
+            pieces.push((true, self.b.constant(-kv)));
+        }
+        let mut it = pieces.into_iter();
+        let Some((negative, first)) = it.next() else {
+            return Ok(self.b.constant(0.0));
+        };
+        let mut acc = if negative {
+            self.b.push(|d| Op::Neg(d, first))
+        } else {
+            first
+        };
+        for (negative, t) in it {
+            acc = if negative {
+                self.b.push(|d| Op::Sub(d, acc, t))
+            } else {
+                self.b.push(|d| Op::Add(d, acc, t))
+            };
+        }
+        Ok(acc)
     }
 }
 
@@ -321,14 +370,4 @@ fn fuse(ops: &[Op], outputs: &[u32]) -> Vec<Op> {
     }
     out.retain(|op| !matches!(op, Op::Mul(d, _, _) if fused_away.contains(d)));
     out
-}
-
-fn children(step: &Step<'_>) -> Vec<u32> {
-    match step {
-        Step::Num(_) | Step::Sym(_) => Vec::new(),
-        Step::Add(_, ts) => ts.iter().map(|t| t.1).collect(),
-        Step::Mul(ops) => ops.to_vec(),
-        Step::Pow(b, _) | Step::Recip(b) | Step::Func(_, b) => vec![*b],
-        Step::External(_, args) => args.to_vec(),
-    }
 }

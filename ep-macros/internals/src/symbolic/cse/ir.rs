@@ -85,8 +85,9 @@ impl Program {
 
     /// Which nodes are temporaries when emitting the outputs `which` (indices into `outputs`):
     /// the operations used more than once by those outputs, and the bases of powers (which the
-    /// emitted `x*x` reads twice). Indexed by node; children come before parents.
-    pub(in crate::symbolic) fn temp_mask(&self, which: &[usize]) -> Vec<bool> {
+    /// emitted `x*x` reads twice). Indexed by node (as [`Program::steps`]); children come before
+    /// parents. The run-time tapes name the same nodes, so they round as the emitted code does.
+    pub fn temp_mask(&self, which: &[usize]) -> Vec<bool> {
         let n = self.ir.len();
         let mut uses = vec![0u32; n];
         let mut live = vec![false; n];
