@@ -5,13 +5,16 @@
 //! Both sides are the same declaration (ep-systems' `HeavyTop`, its attribute text read from
 //! the source) at the same state, called through `LiePoisson<6>` as an integrator calls them;
 //! each iteration offsets the first component by `(i mod 1024) 1e-12` through `black_box`, so
-//! nothing is hoisted out of the loop (as in `generated.rs`).
+//! nothing is hoisted out of the loop (as in `generated.rs`). The `run/` group times whole
+//! integrations, where the integrator's own work dilutes the evaluations' cost: Dop853 at
+//! rtol 1e-10 over t in [0, 100] and Gauss6 at h = 0.01 over [0, 10] (the Newton iteration
+//! calls the Jacobian), recording only the ends.
 
 use std::collections::BTreeMap;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ep_core::nalgebra::SVector;
-use ep_core::{EulerPoincare, LiePoisson};
+use ep_core::{EulerPoincare, LiePoisson, Method, Simulation};
 use ep_systems::HeavyTop;
 use std::hint::black_box;
 
@@ -44,6 +47,45 @@ fn bench<S: LiePoisson<6>>(c: &mut Criterion, id: &str, sys: &S, x0: SVector<f64
     group.finish();
 }
 
+/// A whole run of `method` from `x0` (adaptive with `dt = None`), recording only the ends.
+fn whole_run<S: LiePoisson<6>>(
+    sys: &S,
+    x0: SVector<f64, 6>,
+    method: Method,
+    dt: Option<f64>,
+    t_end: f64,
+) -> SVector<f64, 6> {
+    let mut sim = Simulation::new(sys, x0)
+        .method(method)
+        .t_end(t_end)
+        .tolerance(1e-10, 1e-12)
+        .record_every(usize::MAX);
+    if let Some(h) = dt {
+        sim = sim.dt(h);
+    }
+    *sim.run().expect("benchmark run").last()
+}
+
+fn runs<S: LiePoisson<6>>(c: &mut Criterion, id: &str, sys: &S, x0: SVector<f64, 6>) {
+    let mut group = c.benchmark_group("declare/heavy_top/run");
+    group.sample_size(20);
+    group.bench_function(format!("dop853/{id}"), |b| {
+        b.iter(|| black_box(whole_run(sys, black_box(x0), Method::Dop853, None, 100.0)))
+    });
+    group.bench_function(format!("gauss6/{id}"), |b| {
+        b.iter(|| {
+            black_box(whole_run(
+                sys,
+                black_box(x0),
+                Method::Gauss6,
+                Some(0.01),
+                10.0,
+            ))
+        })
+    });
+    group.finish();
+}
+
 fn heavy_top(c: &mut Criterion) {
     let top = HeavyTop::default();
     let params: BTreeMap<String, f64> = top
@@ -56,6 +98,8 @@ fn heavy_top(c: &mut Criterion) {
     let x0 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]);
     bench(c, "compiled", &top, x0);
     bench(c, "tape", &tape, x0);
+    runs(c, "compiled", &top, x0);
+    runs(c, "tape", &tape, x0);
 }
 
 criterion_group!(benches, heavy_top);
