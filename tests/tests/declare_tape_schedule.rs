@@ -69,26 +69,30 @@ fn bitwise<S: LiePoisson<N>, const N: usize>(name: &str, d: &ep_declare::Declara
             s ^= s << 17;
             (s >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
         });
-        let (a, b) = (tape.rhs(&x), sys.rhs(&x));
-        for k in 0..N {
-            assert_eq!(
-                a[k].to_bits(),
-                b[k].to_bits(),
-                "{name} rhs[{k}] at {x:?}: {} vs {}",
-                a[k],
-                b[k]
-            );
-        }
-        let (a, b) = (tape.jacobian(&x), sys.jacobian(&x));
-        for k in 0..N * N {
-            assert_eq!(
-                a[k].to_bits(),
-                b[k].to_bits(),
-                "{name} Jacobian entry {k} at {x:?}: {} vs {}",
-                a[k],
-                b[k]
-            );
-        }
+        let what = format!("{name} at {x:?}");
+        same_bits(
+            &what,
+            "rhs",
+            tape.rhs(&x).as_slice(),
+            sys.rhs(&x).as_slice(),
+        );
+        same_bits(
+            &what,
+            "Jacobian",
+            tape.jacobian(&x).as_slice(),
+            sys.jacobian(&x).as_slice(),
+        );
+    }
+}
+
+/// `tape` and `compiled` equal bit for bit, entry by entry.
+fn same_bits(what: &str, method: &str, tape: &[f64], compiled: &[f64]) {
+    for (k, (a, b)) in tape.iter().zip(compiled).enumerate() {
+        assert_eq!(
+            a.to_bits(),
+            b.to_bits(),
+            "{what}: {method} entry {k}: {a} vs {b}"
+        );
     }
 }
 
