@@ -6,6 +6,9 @@ use std::sync::Arc;
 use ep_core::Error;
 
 use crate::compile::{Compiled, Solve};
+use crate::first_order::FirstOrderCompiled;
+use crate::first_order_shapes::{shaped_flow, SliceFlow};
+use crate::first_order_sized::{FirstOrderParts, FirstOrderSized};
 use crate::info::Meta;
 use crate::tape::Tape;
 use crate::velocity;
@@ -16,27 +19,125 @@ const FIXED: &[f64] = &[];
 /// A system declared at run time: what `#[euler_poincare(...)]` derives for the same text,
 /// with every method evaluated by a register tape instead of compiled code.
 ///
+/// A first-order (gauge) Lagrangian, linear in the velocity, is a declaration too: its state
+/// is the flow's (the configuration, then the group entries `ep_core::FirstOrderFlow`
+/// carries), [`Declaration::rhs`] and [`Declaration::jacobian`] are that flow's derivative
+/// and exact Jacobian, [`Declaration::energy`] is `<mu(a), xi> - l` at the solved velocity,
+/// and it declares no invariants (the checks refuse `conserved(..)` on it). It runs here for
+/// the shapes [`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES); any shape through
+/// [`Declaration::first_order_system`].
+///
 /// Cloning is cheap (the tapes and metadata are shared); parameter values are per clone.
 #[derive(Clone, Debug)]
 pub struct Declaration {
-    /// The tapes with parameter registers.
-    pub(crate) generic: Arc<Compiled>,
-    /// The same specialized to [`Declaration::params`] (what is evaluated).
-    pub(crate) compiled: Arc<Compiled>,
+    pub(crate) body: Body,
     pub(crate) meta: Arc<Meta>,
     pub(crate) params: Vec<f64>,
 }
 
+/// What a declaration evaluates with.
+#[derive(Clone, Debug)]
+pub(crate) enum Body {
+    /// A regular Lagrangian: Lie–Poisson tapes.
+    Regular {
+        /// The tapes with parameter registers.
+        generic: Arc<Compiled>,
+        /// The same specialized to [`Declaration::params`] (what is evaluated).
+        compiled: Arc<Compiled>,
+    },
+    /// A first-order Lagrangian: constraint, advection and partial-derivative tapes.
+    FirstOrder(FirstOrderBody),
+}
+
+/// The first-order part of a declaration.
+#[derive(Clone, Debug)]
+pub(crate) struct FirstOrderBody {
+    /// The tapes with parameter registers.
+    pub generic: Arc<FirstOrderCompiled>,
+    /// The same specialized, with the metadata and gauge.
+    pub parts: FirstOrderParts,
+    /// `(A, D, G)`.
+    pub shape: (usize, usize, usize),
+    /// `ep_core::FirstOrderFlow` of `parts` for `shape`.
+    pub flow: Arc<dyn SliceFlow>,
+}
+
+impl FirstOrderBody {
+    /// The body of `generic` at the parameter values `params`; an error for a shape the
+    /// run-time path does not cover.
+    pub fn new(
+        generic: Arc<FirstOrderCompiled>,
+        meta: Arc<Meta>,
+        gauge: &'static [(usize, f64)],
+        flow_group: usize,
+        params: &[f64],
+    ) -> Result<FirstOrderBody, Error> {
+        let parts = FirstOrderParts {
+            compiled: Arc::new(generic.specialize(params)),
+            meta,
+            gauge,
+        };
+        let shape = (generic.config_len, generic.dim, flow_group);
+        let flow = Arc::from(shaped_flow(parts.clone(), shape)?);
+        Ok(FirstOrderBody {
+            generic,
+            parts,
+            shape,
+            flow,
+        })
+    }
+
+    fn state_len(&self) -> usize {
+        let (a, _, g) = self.shape;
+        a + g * g
+    }
+}
+
 impl Declaration {
-    /// N, the length of the state `x = (mu, a, g)`.
+    /// N, the length of the state `x = (mu, a, g)` (first order: `(a, g)`, the flow's).
     pub fn dimension(&self) -> usize {
-        self.compiled.state_len
+        match &self.body {
+            Body::Regular { compiled, .. } => compiled.state_len,
+            Body::FirstOrder(f) => f.state_len(),
+        }
     }
 
     /// The state's component names: momenta, advected components, group entries (the macro's
-    /// state layout).
+    /// state layout). First order: advected components and group entries, then the entries
+    /// `g<row><column>` of the group matrix the flow carries, if it does.
     pub fn state_names(&self) -> &[String] {
         &self.meta.state
+    }
+
+    /// Whether the Lagrangian is first order (linear in the velocity, with a gauge).
+    pub fn is_first_order(&self) -> bool {
+        matches!(self.body, Body::FirstOrder(_))
+    }
+
+    /// A first-order declaration's shape `(A, D, G)`: configuration length, algebra
+    /// dimension, and the size of the group matrix its flow carries (`None` for a regular one).
+    pub fn first_order_shape(&self) -> Option<(usize, usize, usize)> {
+        match &self.body {
+            Body::Regular { .. } => None,
+            Body::FirstOrder(f) => Some(f.shape),
+        }
+    }
+
+    /// A first-order declaration as an `ep_core::FirstOrder<A, D>` (for
+    /// `ep_core::FirstOrderFlow`, any shape), at the current parameter values; an error if the
+    /// declaration is regular or its sizes are not `(A, D)`.
+    pub fn first_order_system<const A: usize, const D: usize>(
+        &self,
+    ) -> Result<FirstOrderSized<A, D>, Error> {
+        match &self.body {
+            Body::FirstOrder(f) => FirstOrderSized::new(f.parts.clone()),
+            Body::Regular { .. } => Err(Error::invalid(
+                "declaration",
+                "regular",
+                "the Lagrangian is regular (its velocity follows from the momentum): it is a \
+                 LiePoisson system (ep_declare::sized), not a FirstOrder one",
+            )),
+        }
     }
 
     /// The parameters, in order of first use in the text.
@@ -63,8 +164,22 @@ impl Declaration {
                 format!("`{name}` must be finite"),
             ));
         }
-        self.params[k] = value;
-        self.compiled = Arc::new(self.generic.specialize(&self.params));
+        let mut params = self.params.clone();
+        params[k] = value;
+        self.body = match &self.body {
+            Body::Regular { generic, .. } => Body::Regular {
+                compiled: Arc::new(generic.specialize(&params)),
+                generic: generic.clone(),
+            },
+            Body::FirstOrder(f) => Body::FirstOrder(FirstOrderBody::new(
+                f.generic.clone(),
+                f.parts.meta.clone(),
+                f.parts.gauge,
+                f.shape.2,
+                &params,
+            )?),
+        };
+        self.params = params;
         Ok(())
     }
 
@@ -80,7 +195,7 @@ impl Declaration {
 
     /// The algebra's dimension n (the number of momenta).
     pub fn algebra_dimension(&self) -> usize {
-        self.compiled.dim
+        self.meta.velocity.len()
     }
 
     /// The derived EP equations in LaTeX: the same text as the macro's `equations_latex()`.
@@ -100,12 +215,20 @@ impl Declaration {
         self.meta.leak()
     }
 
-    /// How many tape operations one right-hand side and one Jacobian evaluation run.
+    /// How many tape operations one right-hand side and one Jacobian evaluation run (first
+    /// order: constraint and advection, and constraint and partial derivatives; the gauge
+    /// solve's elimination is not a tape).
     pub fn op_counts(&self) -> (usize, usize) {
-        (
-            self.compiled.rhs.op_count(),
-            self.compiled.jacobian.op_count(),
-        )
+        match &self.body {
+            Body::Regular { compiled, .. } => {
+                (compiled.rhs.op_count(), compiled.jacobian.op_count())
+            }
+            Body::FirstOrder(f) => {
+                let c = &f.parts.compiled;
+                let k = c.constraint.op_count();
+                (k + c.advection.op_count(), k + c.partials.op_count())
+            }
+        }
     }
 
     fn check_len(&self, x: &[f64]) -> Result<(), Error> {
@@ -140,10 +263,11 @@ impl Declaration {
         Ok(out)
     }
 
-    /// The energy `h = <mu, xi> - l` at `x`.
+    /// The energy `h = <mu, xi> - l` at `x` (first order: at the solved velocity, where it is
+    /// `-l(0, a)`, conserved by the flow).
     pub fn energy(&self, x: &[f64]) -> Result<f64, Error> {
         self.check_len(x)?;
-        Ok(self.scalar(&self.compiled.energy, x))
+        Ok(self.energy_of(x))
     }
 
     /// `dh/dt = <f, xi>`, the power of the declared force (0 without `force`).
@@ -155,11 +279,11 @@ impl Declaration {
     /// The declared invariants at `x`, in declaration order.
     pub fn conserved(&self, x: &[f64]) -> Result<Vec<f64>, Error> {
         self.check_len(x)?;
-        Ok(self.compiled.conserved.eval_vec(x, FIXED))
+        Ok(self.conserved_of(x))
     }
 
-    /// The velocity `xi(x)` (closed form, or solved from `mu = dl/dxi`; NaN where there is
-    /// none).
+    /// The velocity `xi(x)` (closed form, solved from `mu = dl/dxi`, or first order the gauge
+    /// solve of `K(a) xi = b(a)`; NaN where there is none).
     pub fn velocity(&self, x: &[f64]) -> Result<Vec<f64>, Error> {
         self.check_len(x)?;
         Ok(self.velocity_of(x))
@@ -168,12 +292,15 @@ impl Declaration {
     // The unchecked evaluations, for `Sized` (whose state has the right length by type).
 
     pub(crate) fn rhs_into(&self, x: &[f64], out: &mut [f64]) {
-        let tape = &self.compiled.rhs;
-        match &self.compiled.solve {
-            None => tape.eval(x, FIXED, out),
+        let c = match &self.body {
+            Body::Regular { compiled, .. } => compiled,
+            Body::FirstOrder(f) => return f.flow.rhs(x, out),
+        };
+        match &c.solve {
+            None => c.rhs.eval(x, FIXED, out),
             Some(s) => {
-                let (inputs, _) = self.with_velocity(s, x, false);
-                tape.eval(&inputs, FIXED, out)
+                let (inputs, _) = with_velocity(c, s, x, false);
+                c.rhs.eval(&inputs, FIXED, out)
             }
         }
     }
@@ -181,11 +308,14 @@ impl Declaration {
     /// The Jacobian into `out`, column-major `N × N`, which holds zeros where the Jacobian
     /// is structurally zero.
     pub(crate) fn jacobian_column_major(&self, x: &[f64], out: &mut [f64]) {
-        let c = &self.compiled;
+        let c = match &self.body {
+            Body::Regular { compiled, .. } => compiled,
+            Body::FirstOrder(f) => return f.flow.jacobian_column_major(x, out),
+        };
         let slots = &c.jacobian_column_major;
         match (&c.solve, c.jacobian_reads_velocity) {
             (Some(s), true) => {
-                let (inputs, _) = self.with_velocity(s, x, true);
+                let (inputs, _) = with_velocity(c, s, x, true);
                 c.jacobian.eval_scatter(&inputs, FIXED, out, slots)
             }
             _ => c.jacobian.eval_scatter(x, FIXED, out, slots),
@@ -193,7 +323,18 @@ impl Declaration {
     }
 
     pub(crate) fn jacobian_each(&self, x: &[f64], mut sink: impl FnMut(usize, usize, f64)) {
-        let c = &self.compiled;
+        let c = match &self.body {
+            Body::Regular { compiled, .. } => compiled,
+            Body::FirstOrder(f) => {
+                let n = x.len();
+                let mut column_major = vec![0.0; n * n];
+                f.flow.jacobian_column_major(x, &mut column_major);
+                for (k, v) in column_major.into_iter().enumerate() {
+                    sink(k % n, k / n, v);
+                }
+                return;
+            }
+        };
         let entries = &c.jacobian_entries;
         let mut put = |k: usize, v: f64| {
             let (r, col) = entries[k];
@@ -201,95 +342,135 @@ impl Declaration {
         };
         match (&c.solve, c.jacobian_reads_velocity) {
             (Some(s), true) => {
-                let (inputs, _) = self.with_velocity(s, x, true);
+                let (inputs, _) = with_velocity(c, s, x, true);
                 c.jacobian.eval_each(&inputs, FIXED, &mut put)
             }
             _ => c.jacobian.eval_each(x, FIXED, &mut put),
         }
     }
 
-    pub(crate) fn scalar(&self, tape: &Tape, x: &[f64]) -> f64 {
-        let mut out = [0.0];
-        match &self.compiled.solve {
-            None => tape.eval(x, FIXED, &mut out),
-            Some(s) => {
-                let (inputs, _) = self.with_velocity(s, x, false);
-                tape.eval(&inputs, FIXED, &mut out)
-            }
+    pub(crate) fn energy_of(&self, x: &[f64]) -> f64 {
+        match &self.body {
+            Body::Regular { compiled, .. } => scalar(compiled, &compiled.energy, x),
+            Body::FirstOrder(f) => f.flow.energy(x),
         }
-        out[0]
     }
 
     pub(crate) fn power_of(&self, x: &[f64]) -> f64 {
-        match &self.compiled.power {
-            Some(p) => self.scalar(p, x),
-            None => 0.0,
+        match &self.body {
+            Body::Regular { compiled, .. } => match &compiled.power {
+                Some(p) => scalar(compiled, p, x),
+                None => 0.0,
+            },
+            Body::FirstOrder(_) => 0.0,
         }
     }
 
     pub(crate) fn conserved_of(&self, x: &[f64]) -> Vec<f64> {
-        self.compiled.conserved.eval_vec(x, FIXED)
+        match &self.body {
+            Body::Regular { compiled, .. } => compiled.conserved.eval_vec(x, FIXED),
+            Body::FirstOrder(_) => Vec::new(),
+        }
     }
 
     pub(crate) fn velocity_of(&self, x: &[f64]) -> Vec<f64> {
-        self.state_vec(&self.compiled.velocity, x)
+        match &self.body {
+            Body::Regular { compiled, .. } => state_vec(compiled, &compiled.velocity, x),
+            Body::FirstOrder(f) => f.flow.velocity(x),
+        }
     }
 
-    pub(crate) fn advected_gradient_of(&self, x: &[f64]) -> Vec<f64> {
-        self.state_vec(&self.compiled.advected_gradient, x)
+    /// `dl/da` at the state (regular only: a first-order flow is not on a coadjoint orbit of
+    /// the Lie–Poisson kind).
+    pub(crate) fn advected_gradient_of(&self, x: &[f64]) -> Option<Vec<f64>> {
+        match &self.body {
+            Body::Regular { compiled, .. } => {
+                Some(state_vec(compiled, &compiled.advected_gradient, x))
+            }
+            Body::FirstOrder(_) => None,
+        }
     }
 
-    fn state_vec(&self, tape: &Tape, x: &[f64]) -> Vec<f64> {
-        match &self.compiled.solve {
-            None => tape.eval_vec(x, FIXED),
-            Some(s) => {
-                let (inputs, _) = self.with_velocity(s, x, false);
-                tape.eval_vec(&inputs, FIXED)
+    /// `l(xi, a)` (`a`: the state after the momenta; first order: the configuration, the
+    /// state without the entries of the group matrix the flow carries). NaN for lengths
+    /// that do not fit.
+    pub fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64 {
+        let tape = match &self.body {
+            Body::Regular { compiled, .. } => &compiled.lagrangian,
+            Body::FirstOrder(f) => &f.parts.compiled.lagrangian,
+        };
+        let inputs: Vec<f64> = xi.iter().chain(a).copied().collect();
+        slice_tape(tape, &inputs)[0]
+    }
+
+    /// `dl/dxi(xi, a)` (first order: `mu(a)`, whatever `xi`; `a` the configuration).
+    pub fn momentum(&self, xi: &[f64], a: &[f64]) -> Vec<f64> {
+        match &self.body {
+            Body::Regular { compiled, .. } => {
+                let inputs: Vec<f64> = xi.iter().chain(a).copied().collect();
+                slice_tape(&compiled.momentum, &inputs)
+            }
+            Body::FirstOrder(f) => {
+                let mu = &f.parts.compiled.momentum;
+                if xi.len() != self.algebra_dimension() {
+                    return vec![f64::NAN; mu.output_len()];
+                }
+                slice_tape(mu, a)
             }
         }
     }
 
-    /// `x ++ xi` (and `++ d xi / d x` with `derivative`) for a run-time solve, and `xi`.
-    fn with_velocity(&self, s: &Solve, x: &[f64], derivative: bool) -> (Vec<f64>, Vec<f64>) {
-        let n = self.compiled.dim;
-        let (xi, h) = velocity::solve(s, n, FIXED, x);
-        let mut inputs = Vec::with_capacity(x.len() * (n + 1) + n);
-        inputs.extend_from_slice(x);
-        inputs.extend_from_slice(&xi);
-        if derivative {
-            inputs.extend(velocity::derivative(s, n, FIXED, x, &xi, h));
-        }
-        (inputs, xi)
-    }
-
-    /// `l(xi, a)` (`a`: the state after the momenta).
-    pub fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64 {
-        let inputs: Vec<f64> = xi.iter().chain(a).copied().collect();
-        let mut out = [f64::NAN];
-        if inputs.len() == self.compiled.lagrangian.inputs {
-            self.compiled.lagrangian.eval(&inputs, FIXED, &mut out);
-        }
-        out[0]
-    }
-
-    /// `dl/dxi(xi, a)`.
-    pub fn momentum(&self, xi: &[f64], a: &[f64]) -> Vec<f64> {
-        let inputs: Vec<f64> = xi.iter().chain(a).copied().collect();
-        self.slice_tape(&self.compiled.momentum, &inputs)
-    }
-
     /// `ad*_xi mu`.
     pub fn ad_star(&self, xi: &[f64], mu: &[f64]) -> Vec<f64> {
+        let tape = match &self.body {
+            Body::Regular { compiled, .. } => &compiled.ad_star,
+            Body::FirstOrder(f) => &f.parts.compiled.ad_star,
+        };
         let inputs: Vec<f64> = xi.iter().chain(mu).copied().collect();
-        self.slice_tape(&self.compiled.ad_star, &inputs)
+        slice_tape(tape, &inputs)
     }
+}
 
-    /// NaN outputs for inputs of the wrong length (the `EulerPoincare` methods return no
-    /// `Result`).
-    fn slice_tape(&self, tape: &Tape, inputs: &[f64]) -> Vec<f64> {
-        if inputs.len() != tape.inputs {
-            return vec![f64::NAN; tape.output_len()];
+fn scalar(c: &Compiled, tape: &Tape, x: &[f64]) -> f64 {
+    let mut out = [0.0];
+    match &c.solve {
+        None => tape.eval(x, FIXED, &mut out),
+        Some(s) => {
+            let (inputs, _) = with_velocity(c, s, x, false);
+            tape.eval(&inputs, FIXED, &mut out)
         }
-        tape.eval_vec(inputs, FIXED)
     }
+    out[0]
+}
+
+fn state_vec(c: &Compiled, tape: &Tape, x: &[f64]) -> Vec<f64> {
+    match &c.solve {
+        None => tape.eval_vec(x, FIXED),
+        Some(s) => {
+            let (inputs, _) = with_velocity(c, s, x, false);
+            tape.eval_vec(&inputs, FIXED)
+        }
+    }
+}
+
+/// `x ++ xi` (and `++ d xi / d x` with `derivative`) for a run-time solve, and `xi`.
+fn with_velocity(c: &Compiled, s: &Solve, x: &[f64], derivative: bool) -> (Vec<f64>, Vec<f64>) {
+    let n = c.dim;
+    let (xi, h) = velocity::solve(s, n, FIXED, x);
+    let mut inputs = Vec::with_capacity(x.len() * (n + 1) + n);
+    inputs.extend_from_slice(x);
+    inputs.extend_from_slice(&xi);
+    if derivative {
+        inputs.extend(velocity::derivative(s, n, FIXED, x, &xi, h));
+    }
+    (inputs, xi)
+}
+
+/// NaN outputs for inputs of the wrong length (the `EulerPoincare` methods return no
+/// `Result`).
+fn slice_tape(tape: &Tape, inputs: &[f64]) -> Vec<f64> {
+    if inputs.len() != tape.inputs {
+        return vec![f64::NAN; tape.output_len()];
+    }
+    tape.eval_vec(inputs, FIXED)
 }

@@ -6,13 +6,14 @@ use std::str::FromStr;
 use std::sync::Arc;
 
 use ep_macros_internals::ctxt::{did_you_mean, list, Ctxt};
-use ep_macros_internals::derive::{self, Derivation};
+use ep_macros_internals::derive::{self, Derivation, FirstOrderDerived};
 use ep_macros_internals::model::{display_name, SystemDecl};
 use ep_macros_internals::{check, limits, parse, raw};
 use proc_macro2::{Span, TokenStream};
 
 use crate::compile::compile;
-use crate::declaration::Declaration;
+use crate::declaration::{Body, Declaration, FirstOrderBody};
+use crate::first_order::compile_first_order;
 use crate::error::DeclareError;
 use crate::info::Meta;
 use crate::parameters::{parameter_idents, synthetic_item};
@@ -84,14 +85,7 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     }
     let mut d = match derivation {
         Derivation::Regular(d) => d,
-        Derivation::FirstOrder(_) => {
-            return Err(DeclareError::at(
-                decl.lagrangian_span,
-                "this Lagrangian is first order (linear in the velocity): its equations are a \
-                 constraint K(a) xi = b(a) with a gauge, which the run-time path does not \
-                 evaluate yet; use #[euler_poincare] on a struct for first-order systems",
-            ))
-        }
+        Derivation::FirstOrder(d) => return first_order(&decl, d, values),
     };
     if let (Some(ep_core::LegendreInversion::Newton), true) =
         (newton_kind(&d), decl.algebra.dim() > MAX_NEWTON_DIM)
@@ -109,9 +103,52 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     let meta = Meta::new(&decl, &d);
     let compiled = compile(&mut d).map_err(|m| DeclareError::at(decl.lagrangian_span, m))?;
     Ok(Declaration {
-        compiled: Arc::new(compiled.specialize(&values)),
-        generic: Arc::new(compiled),
+        body: Body::Regular {
+            compiled: Arc::new(compiled.specialize(&values)),
+            generic: Arc::new(compiled),
+        },
         meta: Arc::new(meta),
+        params: values,
+    })
+}
+
+/// The declaration of a first-order Lagrangian: its tapes, and its flow for its shape (an
+/// error at the Lagrangian for a shape the run-time path does not cover).
+fn first_order(
+    decl: &SystemDecl,
+    mut d: FirstOrderDerived,
+    values: Vec<f64>,
+) -> Result<Declaration, DeclareError> {
+    // The flow carries the group matrix unless the Lagrangian depends on g, which is then in
+    // the configuration (ep_core::FirstOrderFlow's G = 0).
+    let flow_group = if decl.group_names().is_empty() {
+        decl.algebra
+            .matrices
+            .as_ref()
+            .and_then(|ms| ms.first())
+            .map_or(0, Vec::len)
+    } else {
+        0
+    };
+    let meta = Arc::new(Meta::first_order(decl, &mut d, flow_group));
+    let compiled =
+        compile_first_order(&mut d).map_err(|m| DeclareError::at(decl.lagrangian_span, m))?;
+    let gauge: Vec<(usize, f64)> = decl
+        .gauge
+        .iter()
+        .map(|g| (g.index, g.value.to_f64()))
+        .collect();
+    let body = FirstOrderBody::new(
+        Arc::new(compiled),
+        meta.clone(),
+        Vec::leak(gauge),
+        flow_group,
+        &values,
+    )
+    .map_err(|e| DeclareError::at(decl.lagrangian_span, e.to_string()))?;
+    Ok(Declaration {
+        body: Body::FirstOrder(body),
+        meta,
         params: values,
     })
 }

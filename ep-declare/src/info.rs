@@ -4,7 +4,8 @@
 use std::sync::OnceLock;
 
 use ep_core::{AdvectedInfo, LegendreInversion, SystemInfo};
-use ep_macros_internals::derive::{Derived, Inverse};
+use ep_macros_internals::derive::{Derived, FirstOrderDerived, Inverse};
+use ep_macros_internals::emit::text;
 use ep_macros_internals::model::{display_name, SystemDecl};
 
 /// One advected quantity: name, components, representation name and nonzero entries
@@ -44,9 +45,60 @@ fn names(ids: &[syn::Ident]) -> Vec<String> {
     ids.iter().map(display_name).collect()
 }
 
+/// What differs between a regular and a first-order declaration's metadata.
+struct Derivation {
+    legendre: LegendreInversion,
+    state: Vec<String>,
+    equations_latex: String,
+    equations_unicode: String,
+    lagrangian_unicode: String,
+}
+
 impl Meta {
     /// The metadata of `decl` as derived in `d` (the same values the macro's `info()` holds).
     pub fn new(decl: &SystemDecl, d: &Derived) -> Meta {
+        let legendre = match d.legendre.inverse {
+            Inverse::Explicit(_) => LegendreInversion::Explicit,
+            Inverse::Solve { quadratic: true } => LegendreInversion::LinearSolve,
+            Inverse::Solve { quadratic: false } => LegendreInversion::Newton,
+        };
+        Meta::with(
+            decl,
+            Derivation {
+                legendre,
+                state: decl.state_names(),
+                equations_latex: text::equations_latex(decl, d),
+                equations_unicode: text::equations_unicode(decl, d),
+                lagrangian_unicode: text::unicode(&d.pool, d.lagrangian),
+            },
+        )
+    }
+
+    /// The metadata of the first-order `decl` as derived in `d`: the macro's `info()` for it
+    /// (`LegendreInversion::FirstOrder`, the equations of `K(a) xi = b(a)`), except that the
+    /// state is the flow's: the configuration (advected components, then group entries), then,
+    /// when the flow carries the group element (`flow_group` = G > 0), its `G × G` entries
+    /// row by row, named `g<row><column>` (`ep_core::FirstOrderFlow`'s layout).
+    pub fn first_order(decl: &SystemDecl, d: &mut FirstOrderDerived, flow_group: usize) -> Meta {
+        let mut state = decl.state_names().split_off(decl.momentum.len());
+        for r in 0..flow_group {
+            for c in 0..flow_group {
+                state.push(format!("g{r}{c}"));
+            }
+        }
+        Meta::with(
+            decl,
+            Derivation {
+                legendre: LegendreInversion::FirstOrder,
+                state,
+                equations_latex: text::first_order_latex(decl, d),
+                equations_unicode: text::first_order_unicode(decl, d),
+                lagrangian_unicode: text::unicode(&d.pool, d.lagrangian),
+            },
+        )
+    }
+
+    fn with(decl: &SystemDecl, derived: Derivation) -> Meta {
         let n = decl.algebra.dim();
         let mut structure = Vec::new();
         for i in 0..n {
@@ -89,12 +141,6 @@ impl Meta {
                 ms.first().map_or(0, Vec::len),
             ),
         };
-        let legendre = match d.legendre.inverse {
-            Inverse::Explicit(_) => LegendreInversion::Explicit,
-            Inverse::Solve { quadratic: true } => LegendreInversion::LinearSolve,
-            Inverse::Solve { quadratic: false } => LegendreInversion::Newton,
-        };
-        use ep_macros_internals::emit::text;
         Meta {
             algebra: decl.algebra.kind.name(),
             basis: names(&decl.algebra.basis),
@@ -104,21 +150,30 @@ impl Meta {
             advected,
             group: names(decl.group_names()),
             parameters: names(&decl.fields),
-            state: decl.state_names(),
+            state: derived.state,
             conserved: decl
                 .conserved
                 .iter()
                 .map(|c| display_name(&c.name))
                 .collect(),
-            legendre,
-            equations_latex: text::equations_latex(decl, d),
-            equations_unicode: text::equations_unicode(decl, d),
-            lagrangian_unicode: text::unicode(&d.pool, d.lagrangian),
+            legendre: derived.legendre,
+            equations_latex: derived.equations_latex,
+            equations_unicode: derived.equations_unicode,
+            lagrangian_unicode: derived.lagrangian_unicode,
             matrices,
             group_dim,
             leaked: OnceLock::new(),
             leaked_latex: OnceLock::new(),
         }
+    }
+
+    /// The configuration's names: the advected components, then the group entries.
+    pub fn configuration(&self) -> Vec<String> {
+        self.advected
+            .iter()
+            .flat_map(|a| a.components.iter().cloned())
+            .chain(self.group.iter().cloned())
+            .collect()
     }
 
     /// The `SystemInfo` of this declaration, built on first use and leaked: ep-core's traits

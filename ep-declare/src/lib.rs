@@ -13,12 +13,19 @@
 //!
 //! The tapes are the engine's own straight-line programs after its common-subexpression
 //! elimination (the same ones the macro turns into Rust), one per method: see [`tape`].
-//! First-order (gauge) Lagrangians are refused with a clear error: the run-time path evaluates
-//! regular ones only.
+//!
+//! A first-order (gauge) Lagrangian, linear in the velocity, compiles into the tapes of the
+//! constraint `K(a) xi = b(a)`, momentum, advection and partial derivatives that the macro's
+//! `impl ep_core::FirstOrder` evaluates; [`Declaration::first_order_system`] is it as an
+//! `ep_core::FirstOrder<A, D>` ([`FirstOrderSized`]), and the declaration itself evaluates
+//! its `ep_core::FirstOrderFlow` for the shapes [`FIRST_ORDER_SHAPES`].
 
 mod compile;
 mod declaration;
 mod error;
+mod first_order;
+mod first_order_shapes;
+mod first_order_sized;
 mod from_text;
 mod info;
 mod parameters;
@@ -30,6 +37,8 @@ mod velocity;
 
 pub use declaration::Declaration;
 pub use error::DeclareError;
+pub use first_order_shapes::FIRST_ORDER_SHAPES;
+pub use first_order_sized::FirstOrderSized;
 pub use from_text::{declare, parameters};
 pub use sized::{sized, unsupported_dimension, Sized, MAX_DISPATCH_DIMENSION};
 pub use velocity::MAX_NEWTON_DIM;

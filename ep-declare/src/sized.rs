@@ -12,6 +12,11 @@ pub const MAX_DISPATCH_DIMENSION: usize = 32;
 
 /// A declaration whose state size is the type-level `N`.
 ///
+/// A first-order declaration is one too: its `LiePoisson<N>` methods are those of its
+/// `ep_core::FirstOrderFlow` (`rhs` the derivative, `jacobian` the exact Jacobian, no
+/// invariants, no force, the energy `<mu, xi> - l`), so the integrators and the command line
+/// take it unchanged; `coadjoint_generator` is `None` for it.
+///
 /// `conserved_names`, `equations_latex` and `system_info` return `'static` data: it is built
 /// once per declaration and leaked (ep-core's traits ask for `'static`; see
 /// [`Declaration::system_info`]).
@@ -60,7 +65,7 @@ impl<const N: usize> LiePoisson<N> for Sized<N> {
     }
 
     fn energy(&self, x: &SVector<f64, N>) -> f64 {
-        self.decl.scalar(&self.decl.compiled.energy, x.as_slice())
+        self.decl.energy_of(x.as_slice())
     }
 
     fn power(&self, x: &SVector<f64, N>) -> f64 {
@@ -83,10 +88,10 @@ impl<const N: usize> LiePoisson<N> for Sized<N> {
         self.decl.meta.latex_static()
     }
 
-    /// `(xi, dl/da, 0..)`, as the macro's.
+    /// `(xi, dl/da, 0..)`, as the macro's (`None` for a first-order declaration).
     fn coadjoint_generator(&self, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        let gradient = self.decl.advected_gradient_of(x.as_slice())?;
         let xi = self.decl.velocity_of(x.as_slice());
-        let gradient = self.decl.advected_gradient_of(x.as_slice());
         let mut g = SVector::<f64, N>::zeros();
         for (k, v) in xi.into_iter().chain(gradient).enumerate().take(N) {
             g[k] = v;
