@@ -190,11 +190,14 @@ fn a_missing_parameter_is_named_at_its_first_use() {
 }
 
 #[test]
-fn first_order_lagrangians_are_refused_with_a_reason() {
+fn first_order_lagrangians_declare_and_without_a_gauge_give_the_checks_message() {
     let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],\n\
                 lagrangian = lambda * w3, gauge(w3 = 1)";
-    let e = declare(text, &BTreeMap::from([("lambda".to_string(), 1.0)])).unwrap_err();
-    assert!(e.message.contains("first order"), "{e}");
+    let params = BTreeMap::from([("lambda".to_string(), 1.0)]);
+    let d = declare(text, &params).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(d.first_order_shape(), Some((0, 3, 3)));
+    let e = declare(&text.replace(", gauge(w3 = 1)", ""), &params).unwrap_err();
+    assert!(e.message.contains("linear in the velocity"), "{e}");
     assert_eq!((e.line, e.column), (2, 14), "{e}");
 }
 
