@@ -1,6 +1,8 @@
 //! Systems declared at run time (`ep simulate --declaration FILE.ep`): an
 //! [`ep_declare::Declaration`] as a [`CliSystem`], through the same [`Declared`] adapter as the
-//! built-ins, so it runs through the same [`CliSystem::simulate`].
+//! built-ins, so it runs through the same [`CliSystem::simulate`]. A first-order declaration
+//! runs the same way: its [`Sized`] is its `ep_core::FirstOrderFlow` (state: configuration,
+//! then the group matrix the flow carries).
 //!
 //! The file format is the attribute text itself (the inside of `#[euler_poincare(...)]`,
 //! `//` comments allowed), with optional lines
@@ -31,8 +33,12 @@ pub const DECLARED_NAME: &str = "declared";
 /// instantiates the whole [`Declared`] adapter, every integrator included, once per size, so
 /// the list is short): every size up to 10 (a declared algebra, so3, se3 or so(3,1) with an
 /// advected vector, poincare), then 12 (so3 with its group element, or three vectors), 15, 18
-/// (se3 with its group element) and 20.
-pub const DECLARED_STATE_SIZES: [usize; 14] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 15, 18, 20];
+/// (se3 with its group element) and 20; and the flows of the first-order shapes
+/// [`ep_declare::FIRST_ORDER_SHAPES`]: 9, 12, 16 (se3's group element), 20 (the seed particle
+/// with `group = [..]`), 25 (the free spinning particle with its Poincaré group element) and
+/// 35 (the reduced charged particle).
+pub const DECLARED_STATE_SIZES: [usize; 17] =
+    [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 15, 16, 18, 20, 25, 35];
 
 /// A declaration as a boxed [`CliSystem`] (state sizes [`DECLARED_STATE_SIZES`]).
 ///
@@ -58,7 +64,7 @@ pub fn from_declaration_with_state(
         }
     }
     let boxed = ep_declare::dispatch_sized!(&declaration, sys => boxed(sys, state);
-        1 2 3 4 5 6 7 8 9 10 12 15 18 20)?;
+        1 2 3 4 5 6 7 8 9 10 12 15 16 18 20 25 35)?;
     Ok(boxed)
 }
 

@@ -132,3 +132,61 @@ fn bad_declarations_are_one_line_with_the_position() {
         &["`chi4`, which the declaration does not use"],
     );
 }
+
+#[test]
+fn the_declared_reduced_charged_particle_runs_its_first_order_flow() {
+    // The example file (ep-systems' ReducedChargedParticle text) against the compiled system's
+    // own flow integrated here: an independent path through the macro's generated code.
+    use ep_core::nalgebra::SVector;
+    use ep_core::{Method, Simulation};
+    use ep_systems::spinning::{ReducedChargedParticle, ReducedFlow};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/declarations/reduced-charged-particle.ep"
+    );
+    let a = json(&[
+        "simulate",
+        "--declaration",
+        path,
+        "--method",
+        "gauss6",
+        "--dt",
+        "0.01",
+        "--t-end",
+        "1",
+        "--json",
+    ]);
+    let xa = final_state(&a);
+    assert_eq!(xa.len(), 35);
+    let names = a["state_names"].as_array().expect("state_names");
+    assert_eq!((names[0].as_str(), names[34].as_str()), (Some("fj1"), Some("g44")));
+    let text = std::fs::read_to_string(path).expect("the example");
+    let line = text
+        .lines()
+        .find_map(|l| l.strip_prefix("state = ["))
+        .expect("a state line");
+    let x0: Vec<f64> = line
+        .trim_end_matches(']')
+        .split(',')
+        .map(|v| v.trim().parse().expect("a number"))
+        .collect();
+    let particle = ReducedChargedParticle {
+        m: 1.0,
+        lambda: 1e-3,
+        e: 1.0,
+        g_factor: 2.4,
+    };
+    let flow = ReducedFlow::new(&particle).expect("flow");
+    let run = Simulation::new(&flow, SVector::<f64, 35>::from_column_slice(&x0))
+        .method(Method::Gauss6)
+        .dt(0.01)
+        .t_end(1.0)
+        .run()
+        .expect("compiled run");
+    for (k, (p, q)) in xa.iter().zip(run.last().iter()).enumerate() {
+        assert!(
+            (p - q).abs() < 1e-11 * (1.0 + q.abs()),
+            "[{k}]: declared {p} vs compiled {q}"
+        );
+    }
+}
