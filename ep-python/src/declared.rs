@@ -46,6 +46,13 @@ fn declaration_error(py: Python<'_>, e: DeclareError) -> PyErr {
 /// and `conserved(x)` evaluate the derived functions at a state `x` (momenta, advected
 /// components, group entries, in `state_names` order); `equations` renders in a notebook;
 /// `ep.simulate(system, ...)` integrates it.
+///
+/// A first-order Lagrangian (linear in the velocity, with a `gauge(..)`) is its flow with the
+/// group motion: the state is the configuration (advected components, group entries) then the
+/// group matrix the flow carries (`g00`, `g01`, ..), `rhs` and `jacobian` the flow's
+/// derivative and exact Jacobian, `energy` `<dl/dxi, xi> - l` at the solved velocity (minus
+/// the Lagrangian's velocity-free part, conserved), `conserved` empty (a first-order
+/// declaration has no declared invariants).
 #[pyclass(module = "ep", frozen)]
 pub struct DeclaredSystem {
     declaration: Declaration,
@@ -99,7 +106,7 @@ impl DeclaredSystem {
         Ok(matrix.into_pyarray(py))
     }
 
-    /// The energy `h = <mu, xi> - l` at `x`.
+    /// The energy `h = <mu, xi> - l` at `x` (first order: at the solved velocity).
     fn energy(&self, x: &Bound<'_, PyAny>) -> PyResult<f64> {
         let x = self.state(x)?;
         self.declaration.energy(&x).map_err(core_error)

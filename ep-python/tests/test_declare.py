@@ -71,16 +71,20 @@ def test_rhs_energy_and_invariants_match_the_hand_written_equations(top):
         assert conserved["spin_along_gravity"] == pytest.approx(sum(a * b for a, b in zip(x[:3], x[3:])), abs=1e-15)
 
 
+def assert_jacobian_matches_central_differences(jac, rhs, x, h=1e-6):
+    """`jac` (at `x`) against central differences of the hand-written `rhs`."""
+    n = len(x)
+    assert jac.shape == (n, n)
+    for c in range(n):
+        e = np.zeros(n)
+        e[c] = h
+        column = (np.array(rhs(list(x + e))) - np.array(rhs(list(x - e)))) / (2 * h)
+        assert jac[:, c] == pytest.approx(column, abs=1e-8)
+
+
 def test_jacobian_matches_central_differences_of_the_hand_written_rhs(top):
     x = np.array(STATE)
-    jac = top.jacobian(x)
-    assert jac.shape == (6, 6)
-    h = 1e-6
-    for c in range(6):
-        e = np.zeros(6)
-        e[c] = h
-        column = (np.array(heavy_top_rhs(list(x + e))) - np.array(heavy_top_rhs(list(x - e)))) / (2 * h)
-        assert jac[:, c] == pytest.approx(column, abs=1e-8)
+    assert_jacobian_matches_central_differences(top.jacobian(x), heavy_top_rhs, x)
 
 
 def test_proved_invariants_are_kept_along_a_run(top):
@@ -168,3 +172,59 @@ def test_evaluations_refuse_a_state_of_the_wrong_length(top):
         top.energy("abc")
     with pytest.raises(ValueError, match="state has 2 components"):
         ep.declare(HEAVY_TOP, PARAMS, state=[1.0, 2.0])
+
+
+# A first-order (gauge) Lagrangian on so3 with an advected vector: l = lambda w3 - k g3, the
+# gauge w3 = 1. By hand (the heavy top's conventions above with Pi = dl/dw = (0, 0, lambda)
+# constant and the potential k e3 . Gamma): 0 = Pi x Omega + Gamma x (k e3) gives
+# Omega = (k g1 / lambda, k g2 / lambda, 1); dGamma/dt = Gamma x Omega, and the rotation the
+# flow carries moves by dR/dt = R hat(Omega). The energy <Pi, Omega> - l = k g3 is conserved.
+FIRST_ORDER = """algebra = so3,
+velocity = [w1, w2, w3],
+momentum = [p1, p2, p3],
+advected(gamma = [g1, g2, g3], rep = vector),
+lagrangian = lambda * w3 - k * g3,
+gauge(w3 = 1)"""
+FIRST_ORDER_PARAMS = {"lambda": 0.5, "k": 2.0}
+FIRST_ORDER_STATE = [0.6, 0.0, 0.8] + [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+
+
+def hat(w):
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+def first_order_rhs(x, p=FIRST_ORDER_PARAMS):
+    gamma = list(x[:3])
+    omega = [p["k"] * gamma[0] / p["lambda"], p["k"] * gamma[1] / p["lambda"], 1.0]
+    rotation = np.array(x[3:]).reshape(3, 3)
+    return cross(gamma, omega) + list((rotation @ hat(omega)).reshape(9))
+
+
+@pytest.fixture(scope="module")
+def gauge_top():
+    return ep.declare(FIRST_ORDER, FIRST_ORDER_PARAMS, state=FIRST_ORDER_STATE)
+
+
+def test_a_first_order_declaration_describes_its_flow(gauge_top):
+    assert gauge_top.dimension == 12
+    assert gauge_top.state_names == ["g1", "g2", "g3"] + [f"g{r}{c}" for r in range(3) for c in range(3)]
+    assert gauge_top.conserved_names == []
+    assert "K" in gauge_top.equations.latex
+
+
+def test_first_order_rhs_jacobian_and_energy_match_the_hand_derivation(gauge_top):
+    x = np.array([0.3, -0.4, 0.5, 0.8, 0.0, 0.6, 0.0, 1.0, 0.0, -0.6, 0.0, 0.8])
+    for state in (FIRST_ORDER_STATE, list(x)):
+        assert gauge_top.rhs(state) == pytest.approx(first_order_rhs(state), abs=1e-14)
+        assert gauge_top.energy(state) == pytest.approx(FIRST_ORDER_PARAMS["k"] * state[2], abs=1e-15)
+        assert gauge_top.conserved(state) == {}
+    assert_jacobian_matches_central_differences(gauge_top.jacobian(x), first_order_rhs, x)
+
+
+def test_a_first_order_declaration_simulates_and_keeps_its_energy(gauge_top):
+    run = ep.simulate(gauge_top, method="gauss6", dt=0.01, t_end=5.0)
+    assert run.x[0] == pytest.approx(FIRST_ORDER_STATE, abs=0)
+    assert np.max(np.abs(run.energy - FIRST_ORDER_PARAMS["k"] * 0.8)) < 1e-12
+    # Gauss-Legendre keeps the rotation on SO(3) to round-off (R^T R is a quadratic invariant).
+    rotation = run.x[-1][3:].reshape(3, 3)
+    assert np.max(np.abs(rotation.T @ rotation - np.eye(3))) < 1e-12
