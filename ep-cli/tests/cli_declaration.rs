@@ -159,7 +159,10 @@ fn the_declared_reduced_charged_particle_runs_its_first_order_flow() {
     let xa = final_state(&a);
     assert_eq!(xa.len(), 35);
     let names = a["state_names"].as_array().expect("state_names");
-    assert_eq!((names[0].as_str(), names[34].as_str()), (Some("fj1"), Some("g44")));
+    assert_eq!(
+        (names[0].as_str(), names[34].as_str()),
+        (Some("fj1"), Some("g44"))
+    );
     let text = std::fs::read_to_string(path).expect("the example");
     let line = text
         .lines()

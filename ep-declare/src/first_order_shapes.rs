@@ -102,7 +102,10 @@ fn shaped<const A: usize, const D: usize, const G: usize, const N: usize>(
 }
 
 /// The flow of `parts` for its shape `(A, D, G)`, or an error naming the covered shapes.
-pub fn shaped_flow(parts: FirstOrderParts, shape: (usize, usize, usize)) -> Result<Box<dyn SliceFlow>, Error> {
+pub fn shaped_flow(
+    parts: FirstOrderParts,
+    shape: (usize, usize, usize),
+) -> Result<Box<dyn SliceFlow>, Error> {
     match shape {
         (0, 3, 3) => shaped::<0, 3, 3, 9>(parts),
         (3, 3, 3) => shaped::<3, 3, 3, 12>(parts),

@@ -81,7 +81,10 @@ impl<const A: usize, const D: usize> FirstOrderSized<A, D> {
     pub fn lagrangian(&self, xi: &SVector<f64, D>, a: &SVector<f64, A>) -> f64 {
         let inputs: Vec<f64> = xi.iter().chain(a.iter()).copied().collect();
         let mut out = [0.0];
-        self.parts.compiled.lagrangian.eval(&inputs, FIXED, &mut out);
+        self.parts
+            .compiled
+            .lagrangian
+            .eval(&inputs, FIXED, &mut out);
         out[0]
     }
 

@@ -13,8 +13,8 @@ use proc_macro2::{Span, TokenStream};
 
 use crate::compile::compile;
 use crate::declaration::{Body, Declaration, FirstOrderBody};
-use crate::first_order::compile_first_order;
 use crate::error::DeclareError;
+use crate::first_order::compile_first_order;
 use crate::info::Meta;
 use crate::parameters::{parameter_idents, synthetic_item};
 use crate::velocity::MAX_NEWTON_DIM;

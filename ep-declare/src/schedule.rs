@@ -107,11 +107,7 @@ impl<R: Register> Schedule<R> {
         let mut keyed: Vec<(u32, Kind, usize)> = Vec::with_capacity(ops.len());
         for (k, op) in ops.iter().enumerate() {
             let (d, sources) = parts(op);
-            let depth = sources
-                .iter()
-                .map(|s| depth_of[s.at()])
-                .max()
-                .unwrap_or(0);
+            let depth = sources.iter().map(|s| depth_of[s.at()]).max().unwrap_or(0);
             depth_of[d.at()] = depth + 1;
             keyed.push((depth, Kind::of(op), k));
         }
@@ -250,7 +246,9 @@ impl<R: Register> Schedule<R> {
 /// The register written and the registers read.
 fn parts<R: Copy>(op: &Op<R>) -> (R, Vec<R>) {
     match *op {
-        Op::Add(d, a, b) | Op::Sub(d, a, b) | Op::Mul(d, a, b) | Op::Div(d, a, b) => (d, vec![a, b]),
+        Op::Add(d, a, b) | Op::Sub(d, a, b) | Op::Mul(d, a, b) | Op::Div(d, a, b) => {
+            (d, vec![a, b])
+        }
         Op::MulAdd(d, a, b, c) | Op::MulSub(d, a, b, c) => (d, vec![a, b, c]),
         Op::Dot(d, a, b, c, e) | Op::DotSub(d, a, b, c, e) => (d, vec![a, b, c, e]),
         Op::Neg(d, a) | Op::Powi(d, a, _) | Op::Call(d, _, a) => (d, vec![a]),

@@ -237,7 +237,12 @@ impl Tape {
 
     /// Load the registers, run the program, and hand the register file to `read`.
     #[inline]
-    fn with_registers<T>(&self, inputs: &[f64], params: &[f64], read: impl FnOnce(&[f64]) -> T) -> T {
+    fn with_registers<T>(
+        &self,
+        inputs: &[f64],
+        params: &[f64],
+        read: impl FnOnce(&[f64]) -> T,
+    ) -> T {
         debug_assert_eq!(inputs.len(), self.inputs);
         debug_assert_eq!(params.len(), self.params);
         let mut read = Some(read);

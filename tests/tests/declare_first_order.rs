@@ -128,7 +128,13 @@ fn first_order_agrees<S: FirstOrder<A, D>, const A: usize, const D: usize>(
 /// The declaration's flow (through `Sized<N>`, what the command line and Python run) against
 /// the compiled system's `FirstOrderFlow`: rhs and exact Jacobian to 1e-12 near `x0`, and a
 /// Gauss6 trajectory from `x0` to 1e-11.
-fn flow_agrees<S: FirstOrder<A, D>, const A: usize, const D: usize, const G: usize, const N: usize>(
+fn flow_agrees<
+    S: FirstOrder<A, D>,
+    const A: usize,
+    const D: usize,
+    const G: usize,
+    const N: usize,
+>(
     d: &Declaration,
     sys: &S,
     x0: SVector<f64, N>,
@@ -157,7 +163,12 @@ fn flow_agrees<S: FirstOrder<A, D>, const A: usize, const D: usize, const G: usi
     };
     let (a, b) = (run(&declared), run(&compiled));
     for k in 0..N {
-        close(a.last()[k], b.last()[k], 1e-11, &format!("final state [{k}]"));
+        close(
+            a.last()[k],
+            b.last()[k],
+            1e-11,
+            &format!("final state [{k}]"),
+        );
     }
 }
 
@@ -280,7 +291,10 @@ fn declared_flows_run_through_first_order_flow_too() {
     let tape = d.first_order_system::<10, 10>().expect("shape");
     let flow = FirstOrderFlow::<_, 10, 10, 5, 35>::new(&tape).expect("flow");
     let via_declaration = d.rhs(x0.as_slice()).expect("length");
-    assert_eq!(flow.derivative(0.0, &x0).as_slice(), via_declaration.as_slice());
+    assert_eq!(
+        flow.derivative(0.0, &x0).as_slice(),
+        via_declaration.as_slice()
+    );
 }
 
 #[test]
@@ -346,7 +360,10 @@ fn a_wrong_shape_is_an_error() {
         &[],
     );
     assert!(!regular.is_first_order());
-    let e = regular.first_order_system::<0, 3>().unwrap_err().to_string();
+    let e = regular
+        .first_order_system::<0, 3>()
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("regular"), "{e}");
 }
 
