@@ -6,12 +6,19 @@
 //! the source) at the same state, called through `LiePoisson<6>` as an integrator calls them;
 //! each iteration offsets the first component by `(i mod 1024) 1e-12` through `black_box`, so
 //! nothing is hoisted out of the loop (as in `generated.rs`).
+//!
+//! The first-order path likewise: ep-systems' `ReducedChargedParticle` (state 35) through its
+//! compiled `FirstOrderFlow` against the declaration of the same text as `Sized<35>` (the tapes
+//! in the same `FirstOrderFlow`, reached through the declaration's shape dispatch), as
+//! `VectorField<35>`: derivative and exact Jacobian.
 
 use std::collections::BTreeMap;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ep_core::nalgebra::SVector;
-use ep_core::{EulerPoincare, LiePoisson};
+use ep_core::nalgebra::{Matrix4, Vector4};
+use ep_core::{EulerPoincare, FirstOrderFlow, LiePoisson, VectorField};
+use ep_systems::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
 use ep_systems::HeavyTop;
 use std::hint::black_box;
 
@@ -58,5 +65,51 @@ fn heavy_top(c: &mut Criterion) {
     bench(c, "tape", &tape, x0);
 }
 
-criterion_group!(benches, heavy_top);
+fn bench_flow<F: VectorField<35>>(c: &mut Criterion, id: &str, flow: &F, x0: SVector<f64, 35>) {
+    let mut group = c.benchmark_group("declare/reduced_charged_particle");
+    group.bench_function(format!("rhs/{id}"), |b| {
+        let mut i = 0u32;
+        b.iter(|| {
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
+            black_box(flow.derivative(0.0, black_box(&x)))
+        })
+    });
+    group.bench_function(format!("jacobian/{id}"), |b| {
+        let mut i = 0u32;
+        b.iter(|| {
+            i = i.wrapping_add(1);
+            let mut x = x0;
+            x[0] += f64::from(i & 1023) * 1e-12;
+            black_box(flow.exact_jacobian(0.0, black_box(&x)))
+        })
+    });
+    group.finish();
+}
+
+fn reduced_charged_particle(c: &mut Criterion) {
+    let particle = ReducedChargedParticle::default();
+    let source = include_str!("../../ep-systems/src/spinning.rs");
+    let text = ep_tests::declarations::attribute_of(source, "ReducedChargedParticle")
+        .expect("ReducedChargedParticle's declaration");
+    let params = BTreeMap::from([
+        ("m".to_string(), particle.m),
+        ("lambda".to_string(), particle.lambda),
+        ("e".to_string(), particle.e),
+        ("g_factor".to_string(), particle.g_factor),
+    ]);
+    let d = ep_declare::declare(&text, &params).expect("the reduced particle declares");
+    let tape = ep_declare::sized::<35>(&d).expect("35 components");
+    let compiled = FirstOrderFlow::<_, 10, 10, 5, 35>::new(&particle).expect("flow");
+    let field = field_tensor([0.1, 0.0, 0.2], [0.0, 0.3, 1.0]);
+    let x0 = ReducedFlow::new(&particle)
+        .expect("flow")
+        .initial_state(&field, &Matrix4::identity(), &Vector4::zeros())
+        .expect("the gauge solves");
+    bench_flow(c, "compiled", &compiled, x0);
+    bench_flow(c, "tape", &tape, x0);
+}
+
+criterion_group!(benches, heavy_top, reduced_charged_particle);
 criterion_main!(benches);
