@@ -58,33 +58,35 @@ pub(crate) struct FirstOrderBody {
     pub parts: FirstOrderParts,
     /// `(A, D, G)`.
     pub shape: (usize, usize, usize),
-    /// `ep_core::FirstOrderFlow` of `parts` for `shape`.
-    pub flow: Arc<dyn SliceFlow>,
+    /// `ep_core::FirstOrderFlow` of `parts` for `shape`, or why there is none on the run-time
+    /// path (a shape outside [`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES), or sizes the
+    /// flow refuses): the evaluations on slices return it, while
+    /// [`Declaration::first_order_system`] still gives the system for Rust's own flow.
+    pub flow: Result<Arc<dyn SliceFlow>, Error>,
 }
 
 impl FirstOrderBody {
-    /// The body of `generic` at the parameter values `params`; an error for a shape the
-    /// run-time path does not cover.
+    /// The body of `generic` at the parameter values `params`.
     pub fn new(
         generic: Arc<FirstOrderCompiled>,
         meta: Arc<Meta>,
         gauge: &'static [(usize, f64)],
         flow_group: usize,
         params: &[f64],
-    ) -> Result<FirstOrderBody, Error> {
+    ) -> FirstOrderBody {
         let parts = FirstOrderParts {
             compiled: Arc::new(generic.specialize(params)),
             meta,
             gauge,
         };
         let shape = (generic.config_len, generic.dim, flow_group);
-        let flow = Arc::from(shaped_flow(parts.clone(), shape)?);
-        Ok(FirstOrderBody {
+        let flow = shaped_flow(parts.clone(), shape).map(Arc::from);
+        FirstOrderBody {
             generic,
             parts,
             shape,
             flow,
-        })
+        }
     }
 
     fn state_len(&self) -> usize {
@@ -177,7 +179,7 @@ impl Declaration {
                 f.parts.gauge,
                 f.shape.2,
                 &params,
-            )?),
+            )),
         };
         self.params = params;
         Ok(())
@@ -231,7 +233,11 @@ impl Declaration {
         }
     }
 
+    /// The state's length, and for a first-order declaration that its flow runs here.
     fn check_len(&self, x: &[f64]) -> Result<(), Error> {
+        if let Body::FirstOrder(f) = &self.body {
+            f.flow.as_ref().map_err(Clone::clone)?;
+        }
         let n = self.dimension();
         if x.len() == n {
             return Ok(());
@@ -294,7 +300,7 @@ impl Declaration {
     pub(crate) fn rhs_into(&self, x: &[f64], out: &mut [f64]) {
         let c = match &self.body {
             Body::Regular { compiled, .. } => compiled,
-            Body::FirstOrder(f) => return f.flow.rhs(x, out),
+            Body::FirstOrder(f) => return flow_or_nan(f, out, |flow, out| flow.rhs(x, out)),
         };
         match &c.solve {
             None => c.rhs.eval(x, FIXED, out),
@@ -310,7 +316,9 @@ impl Declaration {
     pub(crate) fn jacobian_column_major(&self, x: &[f64], out: &mut [f64]) {
         let c = match &self.body {
             Body::Regular { compiled, .. } => compiled,
-            Body::FirstOrder(f) => return f.flow.jacobian_column_major(x, out),
+            Body::FirstOrder(f) => {
+                return flow_or_nan(f, out, |flow, out| flow.jacobian_column_major(x, out))
+            }
         };
         let slots = &c.jacobian_column_major;
         match (&c.solve, c.jacobian_reads_velocity) {
@@ -328,7 +336,9 @@ impl Declaration {
             Body::FirstOrder(f) => {
                 let n = x.len();
                 let mut column_major = vec![0.0; n * n];
-                f.flow.jacobian_column_major(x, &mut column_major);
+                flow_or_nan(f, &mut column_major, |flow, out| {
+                    flow.jacobian_column_major(x, out)
+                });
                 for (k, v) in column_major.into_iter().enumerate() {
                     sink(k % n, k / n, v);
                 }
@@ -352,7 +362,7 @@ impl Declaration {
     pub(crate) fn energy_of(&self, x: &[f64]) -> f64 {
         match &self.body {
             Body::Regular { compiled, .. } => scalar(compiled, &compiled.energy, x),
-            Body::FirstOrder(f) => f.flow.energy(x),
+            Body::FirstOrder(f) => f.flow.as_ref().map_or(f64::NAN, |flow| flow.energy(x)),
         }
     }
 
@@ -376,7 +386,10 @@ impl Declaration {
     pub(crate) fn velocity_of(&self, x: &[f64]) -> Vec<f64> {
         match &self.body {
             Body::Regular { compiled, .. } => state_vec(compiled, &compiled.velocity, x),
-            Body::FirstOrder(f) => f.flow.velocity(x),
+            Body::FirstOrder(f) => match &f.flow {
+                Ok(flow) => flow.velocity(x),
+                Err(_) => vec![f64::NAN; self.algebra_dimension()],
+            },
         }
     }
 
@@ -428,6 +441,23 @@ impl Declaration {
         };
         let inputs: Vec<f64> = xi.iter().chain(mu).copied().collect();
         slice_tape(tape, &inputs)
+    }
+}
+
+/// `eval(flow, out)`, or NaN in `out` without a flow (unreachable through the checked methods
+/// and [`crate::sized`], which refuse such a declaration).
+fn flow_or_nan(f: &FirstOrderBody, out: &mut [f64], eval: impl FnOnce(&dyn SliceFlow, &mut [f64])) {
+    match &f.flow {
+        Ok(flow) => eval(flow.as_ref(), out),
+        Err(_) => out.fill(f64::NAN),
+    }
+}
+
+/// The first-order flow's refusal, if `d` is first order without one.
+pub(crate) fn flow_refusal(d: &Declaration) -> Option<Error> {
+    match &d.body {
+        Body::FirstOrder(f) => f.flow.as_ref().err().cloned(),
+        Body::Regular { .. } => None,
     }
 }
 

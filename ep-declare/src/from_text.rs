@@ -112,8 +112,8 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     })
 }
 
-/// The declaration of a first-order Lagrangian: its tapes, and its flow for its shape (an
-/// error at the Lagrangian for a shape the run-time path does not cover).
+/// The declaration of a first-order Lagrangian: its tapes, and its flow for its shape (when
+/// the run-time path covers the shape; see `FirstOrderBody::flow`).
 fn first_order(
     decl: &SystemDecl,
     mut d: FirstOrderDerived,
@@ -144,8 +144,7 @@ fn first_order(
         Vec::leak(gauge),
         flow_group,
         &values,
-    )
-    .map_err(|e| DeclareError::at(decl.lagrangian_span, e.to_string()))?;
+    );
     Ok(Declaration {
         body: Body::FirstOrder(body),
         meta,

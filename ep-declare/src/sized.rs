@@ -5,7 +5,7 @@
 use ep_core::nalgebra::{SMatrix, SVector};
 use ep_core::{Error, EulerPoincare, LiePoisson, SystemInfo};
 
-use crate::declaration::Declaration;
+use crate::declaration::{flow_refusal, Declaration};
 
 /// The state sizes [`dispatch_sized!`](crate::dispatch_sized) covers: `1..=MAX_DISPATCH_DIMENSION`.
 pub const MAX_DISPATCH_DIMENSION: usize = 32;
@@ -25,8 +25,13 @@ pub struct Sized<const N: usize> {
     decl: Declaration,
 }
 
-/// `d` as a system of state size `N`; an error if `d`'s dimension is not `N`.
+/// `d` as a system of state size `N`; an error if `d`'s dimension is not `N`, or if `d` is
+/// first order of a shape the run-time path does not run
+/// ([`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES)).
 pub fn sized<const N: usize>(d: &Declaration) -> Result<Sized<N>, Error> {
+    if let Some(e) = flow_refusal(d) {
+        return Err(e);
+    }
     if d.dimension() != N {
         return Err(Error::invalid(
             "state dimension",

@@ -369,16 +369,35 @@ fn a_wrong_shape_is_an_error() {
 
 #[test]
 fn a_shape_outside_the_dispatch_list_names_the_covered_shapes() {
-    // so3 with two advected vectors: configuration 6, group matrix 3, not in the list.
+    // so3 with two advected vectors: configuration 6, group matrix 3, not in the list. The
+    // declaration is made; its evaluations on slices say why they do not run, and Rust's own
+    // FirstOrderFlow over first_order_system runs it.
     let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],
                 advected(u = [u1, u2, u3], rep = vector),
                 advected(v = [v1, v2, v3], rep = vector),
                 lagrangian = lambda * w3 - k * (u3 + v3), gauge(w3 = 1)";
-    let params = BTreeMap::from([("lambda".to_string(), 1.0), ("k".to_string(), 1.0)]);
-    let e = declare(text, &params).unwrap_err();
-    assert!(e.message.contains("(6, 3, 3)"), "{e}");
-    assert!(e.message.contains("(10, 10, 5)"), "{e}");
-    assert_eq!((e.line, e.column), (4, 30), "{e}");
+    let d = declared(text, &[("lambda", 1.0), ("k", 1.0)]);
+    assert_eq!(d.first_order_shape(), Some((6, 3, 3)));
+    let x0 = [
+        0.6, 0.0, 0.8, 0.0, 0.6, 0.8, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0,
+    ];
+    for e in [
+        d.rhs(&x0).unwrap_err().to_string(),
+        sized::<15>(&d).unwrap_err().to_string(),
+    ] {
+        assert!(e.contains("(6, 3, 3)"), "{e}");
+        assert!(e.contains("(10, 10, 5)"), "{e}");
+    }
+    let system = d.first_order_system::<6, 3>().expect("shape (6, 3)");
+    let flow = FirstOrderFlow::<_, 6, 3, 3, 15>::new(&system).expect("flow");
+    // By hand: 0 = lambda e3 x xi + k (u + v) x e3 gives
+    // xi = (k (u1 + v1) / lambda, k (u2 + v2) / lambda, 1), here (0.6, 0.6, 1).
+    let xi = flow
+        .velocity(&SVector::<f64, 15>::from_column_slice(&x0))
+        .expect("the gauge solves");
+    for (got, want) in xi.iter().zip([0.6, 0.6, 1.0]) {
+        close(*got, want, 1e-15, "xi");
+    }
 }
 
 #[test]
