@@ -5,12 +5,17 @@
 use ep_core::nalgebra::{SMatrix, SVector};
 use ep_core::{Error, EulerPoincare, LiePoisson, SystemInfo};
 
-use crate::declaration::Declaration;
+use crate::declaration::{flow_refusal, Declaration};
 
 /// The state sizes [`dispatch_sized!`](crate::dispatch_sized) covers: `1..=MAX_DISPATCH_DIMENSION`.
 pub const MAX_DISPATCH_DIMENSION: usize = 32;
 
 /// A declaration whose state size is the type-level `N`.
+///
+/// A first-order declaration is one too: its `LiePoisson<N>` methods are those of its
+/// `ep_core::FirstOrderFlow` (`rhs` the derivative, `jacobian` the exact Jacobian, no
+/// invariants, no force, the energy `<mu, xi> - l`), so the integrators and the command line
+/// take it unchanged; `coadjoint_generator` is `None` for it.
 ///
 /// `conserved_names`, `equations_latex` and `system_info` return `'static` data: it is built
 /// once per declaration and leaked (ep-core's traits ask for `'static`; see
@@ -20,8 +25,13 @@ pub struct Sized<const N: usize> {
     decl: Declaration,
 }
 
-/// `d` as a system of state size `N`; an error if `d`'s dimension is not `N`.
+/// `d` as a system of state size `N`; an error if `d`'s dimension is not `N`, or if `d` is
+/// first order of a shape the run-time path does not run
+/// ([`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES)).
 pub fn sized<const N: usize>(d: &Declaration) -> Result<Sized<N>, Error> {
+    if let Some(e) = flow_refusal(d) {
+        return Err(e);
+    }
     if d.dimension() != N {
         return Err(Error::invalid(
             "state dimension",
@@ -60,7 +70,7 @@ impl<const N: usize> LiePoisson<N> for Sized<N> {
     }
 
     fn energy(&self, x: &SVector<f64, N>) -> f64 {
-        self.decl.scalar(&self.decl.compiled.energy, x.as_slice())
+        self.decl.energy_of(x.as_slice())
     }
 
     fn power(&self, x: &SVector<f64, N>) -> f64 {
@@ -83,10 +93,10 @@ impl<const N: usize> LiePoisson<N> for Sized<N> {
         self.decl.meta.latex_static()
     }
 
-    /// `(xi, dl/da, 0..)`, as the macro's.
+    /// `(xi, dl/da, 0..)`, as the macro's (`None` for a first-order declaration).
     fn coadjoint_generator(&self, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+        let gradient = self.decl.advected_gradient_of(x.as_slice())?;
         let xi = self.decl.velocity_of(x.as_slice());
-        let gradient = self.decl.advected_gradient_of(x.as_slice());
         let mut g = SVector::<f64, N>::zeros();
         for (k, v) in xi.into_iter().chain(gradient).enumerate().take(N) {
             g[k] = v;
