@@ -211,7 +211,7 @@ impl Declaration {
         self.meta.equations_unicode.clone()
     }
 
-    /// The metadata ep-core's traits ask for, leaked once per declaration (see
+    /// The metadata ep-core's traits ask for, leaked once per distinct declaration (see
     /// `Meta::leak`).
     pub fn system_info(&self) -> &'static ep_core::SystemInfo {
         self.meta.leak()

@@ -20,7 +20,7 @@ const FIXED: &[f64] = &[];
 pub struct FirstOrderParts {
     pub compiled: Arc<FirstOrderCompiled>,
     pub meta: Arc<Meta>,
-    /// `(velocity index, value)`, leaked once per declaration (`FirstOrder::gauge` is
+    /// `(velocity index, value)`, leaked once per distinct gauge (`FirstOrder::gauge` is
     /// `'static`): a few bytes.
     pub gauge: &'static [(usize, f64)],
 }

@@ -16,6 +16,7 @@ use crate::declaration::{Body, Declaration, FirstOrderBody};
 use crate::error::DeclareError;
 use crate::first_order::compile_first_order;
 use crate::info::Meta;
+use crate::interned::interned;
 use crate::parameters::{parameter_idents, synthetic_item};
 use crate::velocity::MAX_NEWTON_DIM;
 
@@ -141,7 +142,7 @@ fn first_order(
     let body = FirstOrderBody::new(
         Arc::new(compiled),
         meta.clone(),
-        Vec::leak(gauge),
+        interned(format!("{gauge:?}"), || gauge.clone()).as_slice(),
         flow_group,
         &values,
     );

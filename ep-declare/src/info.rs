@@ -1,7 +1,10 @@
 //! The metadata of a declaration ([`Meta`]), and the `&'static ep_core::SystemInfo` the
-//! ep-core traits ask for, built from it once per declaration by leaking (see [`Meta::leak`]).
+//! ep-core traits ask for, built from it and leaked once per distinct declaration (see
+//! [`Meta::leak`]).
 
 use std::sync::OnceLock;
+
+use crate::interned::interned;
 
 use ep_core::{AdvectedInfo, LegendreInversion, SystemInfo};
 use ep_macros_internals::derive::{Derived, FirstOrderDerived, Inverse};
@@ -176,54 +179,85 @@ impl Meta {
             .collect()
     }
 
-    /// The `SystemInfo` of this declaration, built on first use and leaked: ep-core's traits
-    /// return `&'static` metadata, which a value made at run time can only give by living for
-    /// the rest of the program. It is built at most once per declaration (clones share it), a
-    /// few kilobytes.
-    pub fn leak(&self) -> &'static SystemInfo {
-        self.leaked.get_or_init(|| {
-            let info = SystemInfo {
-                name: "declared",
-                algebra: self.algebra,
-                basis: leak_strs(&self.basis),
-                structure_constants: Vec::leak(self.structure.clone()),
-                velocity: leak_strs(&self.velocity),
-                momentum: leak_strs(&self.momentum),
-                advected: Vec::leak(
-                    self.advected
-                        .iter()
-                        .map(|a| AdvectedInfo {
-                            name: String::leak(a.name.clone()),
-                            components: leak_strs(&a.components),
-                            rep_name: a.rep_name,
-                            rep: Vec::leak(a.rep.clone()),
-                        })
-                        .collect(),
-                ),
-                group: leak_strs(&self.group),
-                parameters: leak_strs(&self.parameters),
-                state: leak_strs(&self.state),
-                conserved: leak_strs(&self.conserved),
-                legendre: self.legendre,
-                equations_unicode: String::leak(self.equations_unicode.clone()),
-                lagrangian_unicode: String::leak(self.lagrangian_unicode.clone()),
-                matrices: Vec::leak(
-                    self.matrices
-                        .iter()
-                        .map(|m| &*Vec::leak(m.clone()))
-                        .collect(),
-                ),
-                group_dim: self.group_dim,
-            };
-            Box::leak(Box::new(info))
-        })
+    /// Every field but the cached `'static` copies: equal keys, equal metadata.
+    fn key(&self) -> String {
+        let names = (
+            &self.basis,
+            &self.velocity,
+            &self.momentum,
+            &self.group,
+            &self.parameters,
+            &self.state,
+            &self.conserved,
+        );
+        let rest = (
+            self.algebra,
+            &self.structure,
+            &self.advected,
+            self.legendre,
+            &self.equations_latex,
+            &self.equations_unicode,
+            &self.lagrangian_unicode,
+            &self.matrices,
+            self.group_dim,
+        );
+        format!("{names:?}{rest:?}")
     }
 
-    /// `equations_latex` with the `'static` lifetime `LiePoisson` asks for (leaked with
-    /// [`Meta::leak`]'s reasoning: once per declaration).
+    /// The `SystemInfo` of this declaration, built on first use: ep-core's traits return
+    /// `&'static` metadata, which a value made at run time can only give by living for the rest
+    /// of the program. It is interned (`interned.rs`), so it is leaked once per distinct
+    /// declaration, a few kilobytes, however often that declaration is made.
+    pub fn leak(&self) -> &'static SystemInfo {
+        self.leaked
+            .get_or_init(|| interned(self.key(), || self.system_info()))
+    }
+
+    fn system_info(&self) -> SystemInfo {
+        SystemInfo {
+            name: "declared",
+            algebra: self.algebra,
+            basis: leak_strs(&self.basis),
+            structure_constants: Vec::leak(self.structure.clone()),
+            velocity: leak_strs(&self.velocity),
+            momentum: leak_strs(&self.momentum),
+            advected: Vec::leak(
+                self.advected
+                    .iter()
+                    .map(|a| AdvectedInfo {
+                        name: String::leak(a.name.clone()),
+                        components: leak_strs(&a.components),
+                        rep_name: a.rep_name,
+                        rep: Vec::leak(a.rep.clone()),
+                    })
+                    .collect(),
+            ),
+            group: leak_strs(&self.group),
+            parameters: leak_strs(&self.parameters),
+            state: leak_strs(&self.state),
+            conserved: leak_strs(&self.conserved),
+            legendre: self.legendre,
+            equations_unicode: String::leak(self.equations_unicode.clone()),
+            lagrangian_unicode: String::leak(self.lagrangian_unicode.clone()),
+            matrices: Vec::leak(
+                self.matrices
+                    .iter()
+                    .map(|m| &*Vec::leak(m.clone()))
+                    .collect(),
+            ),
+            group_dim: self.group_dim,
+        }
+    }
+
+    /// `equations_latex` with the `'static` lifetime `LiePoisson` asks for (interned with
+    /// [`Meta::leak`]'s reasoning: once per distinct text).
     pub fn latex_static(&self) -> &'static str {
-        self.leaked_latex
-            .get_or_init(|| String::leak(self.equations_latex.clone()))
+        self.leaked_latex.get_or_init(|| {
+            interned(self.equations_latex.clone(), || {
+                self.equations_latex.clone()
+            })
+            .as_str()
+        })
     }
 }
 

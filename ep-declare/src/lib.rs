@@ -28,6 +28,7 @@ mod first_order_shapes;
 mod first_order_sized;
 mod from_text;
 mod info;
+mod interned;
 mod parameters;
 mod schedule;
 mod sized;

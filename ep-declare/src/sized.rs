@@ -18,7 +18,7 @@ pub const MAX_DISPATCH_DIMENSION: usize = 32;
 /// take it unchanged; `coadjoint_generator` is `None` for it.
 ///
 /// `conserved_names`, `equations_latex` and `system_info` return `'static` data: it is built
-/// once per declaration and leaked (ep-core's traits ask for `'static`; see
+/// and leaked once per distinct declaration (ep-core's traits ask for `'static`; see
 /// [`Declaration::system_info`]).
 #[derive(Clone, Debug)]
 pub struct Sized<const N: usize> {

@@ -173,3 +173,34 @@ fn the_scheduled_tapes_are_the_compiled_code_bit_for_bit() {
         &gg,
     );
 }
+
+/// The `'static` metadata is interned: declaring the same text again, with other parameter
+/// values, gives the very same `SystemInfo` and LaTeX (nothing more is leaked), while a
+/// different declaration gets its own.
+#[test]
+fn declaring_the_same_text_again_shares_its_static_metadata() {
+    let first = heavy_top();
+    let source = include_str!("../../ep-systems/src/tops/heavy.rs");
+    let text = ep_tests::declarations::attribute_of(source, "HeavyTop").expect("HeavyTop");
+    let mut params: BTreeMap<String, f64> = HeavyTop::default()
+        .parameters()
+        .into_iter()
+        .map(|(n, v)| (n.to_string(), v))
+        .collect();
+    params.insert("m".to_string(), 7.0);
+    let again = declare(&text, &params).expect("declares");
+    assert!(std::ptr::eq(first.system_info(), again.system_info()));
+    let (a, b) = (sized::<6>(&first).unwrap(), sized::<6>(&again).unwrap());
+    assert!(std::ptr::eq(a.equations_latex(), b.equations_latex()));
+    assert_ne!(
+        a.rhs(&SVector::from([0.1, 0.2, 0.3, 0.0, 0.6, 0.8])),
+        b.rhs(&SVector::from([0.1, 0.2, 0.3, 0.0, 0.6, 0.8]))
+    );
+    let free = FreeRigidBody::default();
+    let other = declared_like(
+        include_str!("../../ep-systems/src/rigid_body.rs"),
+        "FreeRigidBody",
+        &free,
+    );
+    assert!(!std::ptr::eq(first.system_info(), other.system_info()));
+}
