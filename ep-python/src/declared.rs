@@ -24,17 +24,23 @@ create_exception!(
     PyValueError,
     "A declaration the checker refused: a ValueError whose message is the check's, prefixed \
      with `line L, column C` in the declaration's text; the attributes `message`, `line` and \
-     `column` carry the parts."
+     `column` carry the parts, and `errors` lists every independent mistake the checks found \
+     as `(message, line, column)` tuples, this one first."
 );
 
 /// The refusal as a [`DeclarationError`] with its parts as attributes.
 fn declaration_error(py: Python<'_>, e: DeclareError) -> PyErr {
     let err = DeclarationError::new_err(e.to_string());
     let value = err.value(py);
+    let all: Vec<(String, usize, usize)> = std::iter::once(&e)
+        .chain(&e.more)
+        .map(|m| (m.message.clone(), m.line, m.column))
+        .collect();
     let parts = [
         value.setattr("message", e.message.as_str()),
         value.setattr("line", e.line),
         value.setattr("column", e.column),
+        value.setattr("errors", all),
     ];
     match parts.into_iter().find_map(Result::err) {
         Some(failed) => failed,

@@ -147,6 +147,26 @@ def test_a_false_invariant_is_rejected_with_the_checkers_message():
     assert e.message in str(e)
 
 
+def test_every_independent_mistake_is_reported():
+    # Two names used twice: the checks report both (the macro prints two compile errors).
+    text = """algebra = so3,
+velocity = [w1, w2, w2],
+momentum = [p1, p1, p3],
+lagrangian = 0.5 * (w1 * w1 + w2 * w2)"""
+    with pytest.raises(ep.DeclarationError) as caught:
+        ep.declare(text)
+    e = caught.value
+    assert len(e.errors) == 2
+    assert e.errors[0] == (e.message, e.line, e.column)
+    # Each at the second use of its name.
+    assert e.errors[0][1:] == position(text, "w2]")
+    assert "`w2` is used twice" in e.errors[0][0]
+    assert e.errors[1][1:] == position(text, "p1, p3")
+    assert "`p1` is used twice" in e.errors[1][0]
+    line, column = position(text, "p1, p3")
+    assert f"(and 1 more: line {line}, column {column}: " in str(e)
+
+
 def test_the_true_invariant_alone_is_accepted():
     text = RIGID_BODY_WITH_A_FALSE_INVARIANT.replace(", bogus = p1 * p1", "")
     body = ep.declare(text, {"i1": 1.0, "i2": 2.0, "i3": 3.0})
