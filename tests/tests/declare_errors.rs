@@ -195,6 +195,7 @@ fn every_attribute_error_of_the_ui_cases_comes_out_of_the_string_path() {
         }
     }
     assert!(several >= 1, "no case with several errors was compared");
+    println!("{checked} cases compared, {several} with several errors");
     assert!(checked >= 50, "only {checked} cases were compared");
     assert!(
         failures.is_empty(),
