@@ -221,28 +221,22 @@ impl Declaration {
     /// order: constraint and advection, and constraint and partial derivatives; the gauge
     /// solve's elimination is not a tape).
     pub fn op_counts(&self) -> (usize, usize) {
-        match &self.body {
-            Body::Regular { compiled, .. } => {
-                (compiled.rhs.op_count(), compiled.jacobian.op_count())
-            }
-            Body::FirstOrder(f) => {
-                let c = &f.parts.compiled;
-                let k = c.constraint.op_count();
-                (k + c.advection.op_count(), k + c.partials.op_count())
-            }
-        }
+        self.per_evaluation(Tape::op_count)
     }
 
     /// How many runs of one kind (interpreter dispatches) those operations make.
     pub fn run_counts(&self) -> (usize, usize) {
+        self.per_evaluation(Tape::run_count)
+    }
+
+    /// `count` summed over the tapes one right-hand side and one Jacobian evaluation run.
+    fn per_evaluation(&self, count: impl Fn(&Tape) -> usize) -> (usize, usize) {
         match &self.body {
-            Body::Regular { compiled, .. } => {
-                (compiled.rhs.run_count(), compiled.jacobian.run_count())
-            }
+            Body::Regular { compiled, .. } => (count(&compiled.rhs), count(&compiled.jacobian)),
             Body::FirstOrder(f) => {
                 let c = &f.parts.compiled;
-                let k = c.constraint.run_count();
-                (k + c.advection.run_count(), k + c.partials.run_count())
+                let k = count(&c.constraint);
+                (k + count(&c.advection), k + count(&c.partials))
             }
         }
     }
