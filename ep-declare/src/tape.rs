@@ -4,7 +4,7 @@
 //! copies the caller's inputs and the parameter values in, the constants from the tape, then
 //! runs each operation once, in order (every register is written at most once: the tape is in
 //! SSA form, so an operation may read any earlier register). The interpreter runs them in the
-//! order of a [`Schedule`](crate::schedule): runs of one kind, one dispatch per run. The scratch
+//! order of a schedule (`schedule.rs`): runs of one kind, one dispatch per run. The scratch
 //! registers live in a thread-local buffer, so an evaluation allocates nothing once the buffer
 //! has grown.
 
@@ -19,7 +19,7 @@ use crate::schedule::Schedule;
 /// every `u8` indexes a 256-register file).
 ///
 /// There is no operation for an output's sign: an output that is the negation of a register
-/// is read negated ([`Output`]), which saves the operation.
+/// is read negated (the tape's outputs carry a sign), which saves the operation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Op<R = u32> {
     /// `d = a + b`.
