@@ -4,7 +4,7 @@
 //! The translation is the token emitter's, step for step ([`Lowering`]): the same nodes become
 //! temporaries, the others are inlined with the same factor and term order, so a tape computes
 //! what the generated code computes, bit for bit (`tests/tests/declare_tape_schedule.rs` checks
-//! it for ten of ep-systems' declarations). Products used once are then fused into the sums
+//! it for nine of ep-systems' declarations). Products used once are then fused into the sums
 //! that read them, which changes the dispatch count and not the roundings.
 
 use std::collections::HashMap;
