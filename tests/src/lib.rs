@@ -6,6 +6,7 @@
 
 pub mod alloc_count;
 pub mod declarations;
+pub mod differences;
 pub mod elliptic;
 pub mod lie_algebras;
 pub mod oracles;

@@ -16,6 +16,7 @@
 
 use ep_core::control::{ClosedLoop, LinearFeedback, NoInput};
 use ep_core::prelude::*;
+use ep_tests::differences::central_column;
 // The spacecraft of issue 14 (damping and an axial torque as a declared force), as the
 // library ships it.
 use ep_systems::DampedSpacecraft;
@@ -83,19 +84,6 @@ fn top() -> DrivenTop {
     }
 }
 
-/// `(f(z + h e_k) - f(z - h e_k)) / 2h` with a relative step.
-fn central<const M: usize, const N: usize>(
-    f: impl Fn(&SVector<f64, M>) -> SVector<f64, N>,
-    z: &SVector<f64, M>,
-    k: usize,
-) -> SVector<f64, N> {
-    let h = 1e-6 * z[k].abs().max(1.0);
-    let (mut zp, mut zm) = (*z, *z);
-    zp[k] += h;
-    zm[k] -= h;
-    (f(&zp) - f(&zm)) / (2.0 * h)
-}
-
 #[test]
 fn jacobians_in_state_input_and_parameters_match_central_differences() {
     let sys = top();
@@ -103,12 +91,12 @@ fn jacobians_in_state_input_and_parameters_match_central_differences() {
     let x = SVector::<f64, 6>::new(0.3, -0.5, 0.8, 0.2, -0.6, 0.7);
     let jac = sys.jacobian(t, &x, &u);
     for k in 0..6 {
-        let fd = central(|y| sys.rhs(t, y, &u), &x, k);
+        let fd = central_column(|y| sys.rhs(t, y, &u), &x, k, 1e-6);
         assert!((jac.column(k) - fd).amax() < 1e-8, "df/dx column {k}");
     }
     let b = sys.input_jacobian(t, &x, &u);
     for k in 0..2 {
-        let fd = central(|v| sys.rhs(t, &x, v), &u, k);
+        let fd = central_column(|v| sys.rhs(t, &x, v), &u, k, 1e-6);
         assert!((b.column(k) - fd).amax() < 1e-8, "df/du column {k}");
         assert!(b.column(k).amax() > 0.1, "the input moves the state");
     }
@@ -124,7 +112,7 @@ fn jacobians_in_state_input_and_parameters_match_central_differences() {
         om: q[6],
     };
     for k in 0..7 {
-        let fd = central(|q| build(q).rhs(t, &x, &u), &p, k);
+        let fd = central_column(|q| build(q).rhs(t, &x, &u), &p, k, 1e-6);
         assert!((dp.column(k) - fd).amax() < 1e-8, "df/dp column {k}");
     }
     // The force's time dependence: d rhs/dt against differences in t.

@@ -184,12 +184,9 @@ fn jacobian_matches_differences<const N: usize>(d: &Declaration, x0: SVector<f64
     let x = x0 + SVector::<f64, N>::from_fn(|_, _| 0.05 * next());
     let j = sys.jacobian(&x);
     let scale = 1.0 + j.amax();
+    let differences = ep_tests::differences::central_jacobian(&sys, &x, 1e-6);
     for c in 0..N {
-        let h = 1e-6 * (1.0 + x[c].abs());
-        let (mut up, mut down) = (x, x);
-        up[c] += h;
-        down[c] -= h;
-        let column = (sys.rhs(&up) - sys.rhs(&down)) / (2.0 * h);
+        let column = differences.column(c);
         for r in 0..N {
             assert!(
                 (column[r] - j[(r, c)]).abs() <= 1e-7 * scale,

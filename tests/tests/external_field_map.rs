@@ -161,17 +161,12 @@ fn exact_jacobian_matches_central_differences() {
     let (_, mut grid) = pair();
     grid.field = field;
     let mut rng = SplitMix::new(17);
-    let h = 1e-6;
     for sample in 0..10 {
         let x = state(&mut rng);
         let j = grid.jacobian(&x);
+        let fd = ep_tests::differences::central_jacobian(&grid, &x, 1e-6);
         for l in 0..18 {
-            let mut up = x;
-            let mut down = x;
-            up[l] += h;
-            down[l] -= h;
-            let fd = (grid.rhs(&up) - grid.rhs(&down)) / (2.0 * h);
-            let err = (j.column(l) - fd).amax();
+            let err = (j.column(l) - fd.column(l)).amax();
             assert!(
                 err < 1e-6,
                 "sample {sample}, column {l}: Jacobian differs by {err:e}"

@@ -10,7 +10,7 @@
 //! derivative (independent of the symbolic derivatives), and Gauss6 keeps `R R^T = 1` to
 //! round-off (quadratic first integral of `dR/dt = R hat(Omega)`).
 
-use ep_core::nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use ep_core::nalgebra::{Matrix3, SVector, Vector3};
 use ep_core::prelude::*;
 use ep_core::{first_order, FirstOrderFlow};
 
@@ -165,15 +165,7 @@ fn exact_jacobian_matches_central_differences() {
     let flow = Flow::new(&SPIN).unwrap();
     let x = state(&initial_attitude());
     let exact = flow.exact_jacobian(0.0, &x).expect("generated partials");
-    let mut reference = SMatrix::<f64, 9, 9>::zeros();
-    let h = 1e-5;
-    for k in 0..9 {
-        let (mut xp, mut xm) = (x, x);
-        xp[k] += h;
-        xm[k] -= h;
-        let col = (flow.derivative(0.0, &xp) - flow.derivative(0.0, &xm)) / (2.0 * h);
-        reference.set_column(k, &col);
-    }
+    let reference = ep_tests::differences::central_jacobian(&flow, &x, 1e-5);
     let err = (exact - reference).amax() / reference.amax();
     assert!(err < 1e-9, "relative error {err:e}");
 }

@@ -12,7 +12,7 @@
 //! itself. Gauss6 at 1024 steps per turn integrates both far below the 1e-10 compared (the
 //! derived model at half the step moves by less than the printed difference).
 
-use ep_core::nalgebra::{SMatrix, SVector, Vector3};
+use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::prelude::*;
 use ep_core::Trajectory;
 use ep_systems::relativistic::g2::Particle;
@@ -170,15 +170,7 @@ fn exact_jacobian_matches_central_differences_in_the_ring() {
     x[14] += 0.2;
     x[19] += 1.5;
     let exact = flow.exact_jacobian(0.0, &x).expect("generated partials");
-    let mut reference = SMatrix::<f64, 20, 20>::zeros();
-    for k in 0..20 {
-        let h = 1e-5 * x[k].abs().max(1.0);
-        let (mut xp, mut xm) = (x, x);
-        xp[k] += h;
-        xm[k] -= h;
-        let col = (flow.derivative(0.0, &xp) - flow.derivative(0.0, &xm)) / (xp[k] - xm[k]);
-        reference.set_column(k, &col);
-    }
+    let reference = ep_tests::differences::central_jacobian(&flow, &x, 1e-5);
     let err = (exact - reference).amax() / reference.amax();
     println!("ring: exact Jacobian vs central differences {err:e}");
     assert!(err < 1e-8, "relative error {err:e}");

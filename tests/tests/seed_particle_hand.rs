@@ -183,15 +183,7 @@ fn jacobian_error<S: FirstOrder<20, 10>>(derived: &S) -> f64 {
     let flow = SeedFlow::new(derived).unwrap();
     let x = initial_state();
     let exact = flow.exact_jacobian(0.0, &x).expect("generated partials");
-    let mut reference = ep_core::nalgebra::SMatrix::<f64, 20, 20>::zeros();
-    for k in 0..20 {
-        let h = 1e-5 * x[k].abs().max(1.0);
-        let (mut xp, mut xm) = (x, x);
-        xp[k] += h;
-        xm[k] -= h;
-        let col = (flow.derivative(0.0, &xp) - flow.derivative(0.0, &xm)) / (xp[k] - xm[k]);
-        reference.set_column(k, &col);
-    }
+    let reference = ep_tests::differences::central_jacobian(&flow, &x, 1e-5);
     (exact - reference).amax() / reference.amax()
 }
 
