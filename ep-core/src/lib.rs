@@ -142,9 +142,6 @@ pub use sensitivity::ParamSensitivity;
 pub use simulation::Simulation;
 pub use simulation_with_events::SimulationWithEvents;
 pub use system::{FnField, FnFieldWithJacobian, LiePoisson, VectorField};
-/// The former name of [`system_info`], kept so existing paths resolve.
-#[doc(hidden)]
-pub use system_info as declared;
 pub use trajectory::{EventHit, Stats, Trajectory};
 
 /// `use ep_core::prelude::*;` brings what a user needs to declare and run a system.

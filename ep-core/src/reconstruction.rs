@@ -67,7 +67,3 @@ pub use lifting::{
     body_vertical, orthogonality_error, spatial_angular_momentum, vertical_angular_momentum,
     Reconstruction, Scheme,
 };
-
-/// The former name of [`declared_systems`], kept so existing paths resolve.
-#[doc(hidden)]
-pub use declared_systems as declared;

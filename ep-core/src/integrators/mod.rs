@@ -46,10 +46,6 @@ pub(crate) mod rk4;
 pub(crate) mod rkmk;
 pub(crate) mod stages;
 
-/// The former name of [`gauss_tableau`], kept so existing paths resolve.
-#[doc(hidden)]
-pub use gauss_tableau as tableau;
-
 use nalgebra::SVector;
 
 use crate::dense::StepPolynomial;
