@@ -1,0 +1,16 @@
+//! The built `ep` binary, run as a user runs it: every subcommand on every system, the
+//! relativistic models, the storage ring, sections, sensitivities, forced systems, run-time
+//! declarations, the error messages, and a table of extreme and malformed values. One module
+//! per topic, in one test binary, so the test harness is linked once for all of them.
+
+mod commands;
+mod declaration;
+mod errors;
+mod extremes;
+mod forced;
+mod g2;
+mod relativistic;
+mod ring;
+mod section;
+mod sensitivity;
+mod support;

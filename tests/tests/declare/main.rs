@@ -1,0 +1,9 @@
+//! The integration tests of run-time declarations (ep-declare), one module per topic: the
+//! declared systems agree with the compiled macro systems, the tapes compute the compiled code's
+//! values bit for bit, first-order declarations, and every error the macro reports comes out of
+//! the string path the same. They share one binary so that the engine is linked once.
+
+mod agreement;
+mod errors;
+mod first_order;
+mod tape_schedule;
