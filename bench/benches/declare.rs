@@ -21,7 +21,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use ep_core::nalgebra::SVector;
 use ep_core::nalgebra::{Matrix4, Vector4};
 use ep_core::{EulerPoincare, FirstOrderFlow, LiePoisson, Method, Simulation, VectorField};
-use ep_systems::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
+use ep_systems::relativistic::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
 use ep_systems::HeavyTop;
 use std::hint::black_box;
 
@@ -134,7 +134,7 @@ fn bench_flow<F: VectorField<35>>(c: &mut Criterion, id: &str, flow: &F, x0: SVe
 
 fn reduced_charged_particle(c: &mut Criterion) {
     let particle = ReducedChargedParticle::default();
-    let source = include_str!("../../ep-systems/src/spinning.rs");
+    let source = include_str!("../../ep-systems/src/relativistic/spinning.rs");
     let text = ep_tests::declarations::attribute_of(source, "ReducedChargedParticle")
         .expect("ReducedChargedParticle's declaration");
     let params = BTreeMap::from([

@@ -82,8 +82,11 @@ fn group_dependent_rhs(c: &mut Criterion) {
 fn seed_particle_rhs(c: &mut Criterion) {
     use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
     use ep_core::VectorField;
-    use ep_systems::relativistic::{ChargedSpinningParticle, UniformField};
-    use ep_systems::seed_particle::{group_state, spacetime_state, SeedFlow, SeedParticleUniform};
+    use ep_systems::relativistic::charged::ChargedSpinningParticle;
+    use ep_systems::relativistic::fields::UniformField;
+    use ep_systems::relativistic::seed_particle::{
+        group_state, spacetime_state, SeedFlow, SeedParticleUniform,
+    };
     let (e, b) = (Vector3::new(0.05, -0.03, 0.02), Vector3::new(0.1, 0.2, 1.0));
     let derived = SeedParticleUniform {
         m: 1.0,

@@ -14,13 +14,14 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use ep_core::ensemble::Shard;
 use ep_core::nalgebra::SVector;
 use ep_core::VectorField;
+use ep_systems::relativistic::bmt::Bmt;
+use ep_systems::relativistic::charged::ChargedSpinningParticle;
 use ep_systems::relativistic::g2::{G2Model, Particle};
 use ep_systems::relativistic::observe::LabTimeField;
-use ep_systems::relativistic::ring::derived::SeedColumns;
-use ep_systems::relativistic::ring::rotating::{RotatingFrame, SpatialVectors};
-use ep_systems::relativistic::ring::{run_beam_shard, BeamConfig, BeamParticle, Ring, RingConfig};
-use ep_systems::relativistic::{Bmt, ChargedSpinningParticle};
-use ep_systems::seed_particle_ring::SeedParticleRing;
+use ep_systems::relativistic::ring::{
+    run_beam_shard, BeamConfig, BeamParticle, Ring, RingConfig, RotatingFrame, SeedColumns,
+    SeedParticleRing, SpatialVectors,
+};
 
 const TURNS: usize = 100;
 const PARTICLES: u64 = 16;

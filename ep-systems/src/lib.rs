@@ -14,16 +14,13 @@ pub mod gravity_gradient;
 pub mod kirchhoff;
 pub mod relativistic;
 pub mod rigid_body;
-pub mod seed_particle;
-pub mod seed_particle_ring;
 pub mod so4;
-pub mod spinning;
 pub mod tops;
 
 pub use forced::{DampedSpacecraft, FrictionTop};
 pub use gravity_gradient::GravityGradientBody;
 pub use kirchhoff::Kirchhoff;
+pub use relativistic::spinning::{FreeSpinningParticle, ReducedChargedParticle};
 pub use rigid_body::FreeRigidBody;
 pub use so4::{ManakovTop, RigidBodySo4};
-pub use spinning::{FreeSpinningParticle, ReducedChargedParticle};
 pub use tops::{HeavyTop, HeavyTopInSpace, KovalevskayaTop, LagrangeTop};

@@ -13,7 +13,7 @@
 //! [`run`] is what `ep g2` calls; `model = reduced` is not available from this module yet and
 //! is an error.
 
-use crate::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
+use crate::relativistic::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
 use ep_core::nalgebra::Matrix4;
 use std::fmt;
 use std::str::FromStr;
@@ -134,7 +134,7 @@ pub enum G2Model {
     /// [`ChargedSpinningParticle`] with the corrected seed equations.
     Seed,
     /// The fully reduced particle in a homogeneous field (issue 5, item 6):
-    /// [`crate::spinning::ReducedChargedParticle`], a first-order system on poincare.
+    /// [`crate::relativistic::spinning::ReducedChargedParticle`], a first-order system on poincare.
     Reduced,
 }
 
@@ -414,7 +414,7 @@ pub fn run(config: &G2Config) -> Result<G2Result, Error> {
             (measure_precession(&sys, x0, &plan)?, lambda)
         }
         G2Model::Reduced => {
-            // The fully reduced particle (crate::spinning): spin along the body e3, so the
+            // The fully reduced particle (crate::relativistic::spinning): spin along the body e3, so the
             // frame is a boost along x after a rotation taking e3 to x (spin along x, like the
             // other models' initial state).
             let lambda = HBAR * omega0 / (2.0 * p.mass_mev * 1e6 * ELEMENTARY_CHARGE);

@@ -137,10 +137,6 @@ pub mod g2;
 pub mod observe;
 pub mod real;
 pub mod ring;
+pub mod seed_particle;
+pub mod spinning;
 pub mod tensor;
-
-pub use alternative::AlternativeSpinningParticle;
-pub use bmt::Bmt;
-pub use charged::{ChargedSpinningParticle, Equations};
-pub use fields::{ExternalField, MagneticQuadrupole, PlaneWave, UniformField};
-pub use observe::SpinObservables;

@@ -2,7 +2,7 @@
 //! tracker needs.
 //!
 //! The derived state is the group element `g = [Lambda z; 0 1]` row by row
-//! ([`seed_particle`](crate::seed_particle)), so a spatial vector (a column of `Lambda`, or `z`)
+//! ([`seed_particle`](crate::relativistic::seed_particle)), so a spatial vector (a column of `Lambda`, or `z`)
 //! sits at stride 5. The turning frame ([`super::rotating`]) rotates contiguous 3-vectors;
 //! rotating the lab frame acts on `g` from the left, turning the spatial part of each column.
 //! [`SeedColumns`] stores `g` column by column instead, `(Lambda e0, Lambda e1, Lambda e2,
@@ -12,11 +12,11 @@
 use ep_core::nalgebra::{SMatrix, SVector};
 use ep_core::{Error, VectorField};
 
+use super::seed_particle::SeedParticleRing;
+use crate::relativistic::observe::SpinObservables;
 use crate::relativistic::real::Real;
+use crate::relativistic::seed_particle::{group_state_of_spacetime, SeedFlow};
 use crate::relativistic::tensor::V4;
-use crate::relativistic::SpinObservables;
-use crate::seed_particle::{group_state_of_spacetime, SeedFlow};
-use crate::seed_particle_ring::SeedParticleRing;
 
 use super::rotating::SpatialVectors;
 

@@ -8,11 +8,11 @@
 
 use ep_core::{Error, Method};
 
+use super::seed_particle::SeedParticleRing;
 use crate::relativistic::bmt::Bmt;
 use crate::relativistic::charged::ChargedSpinningParticle;
 use crate::relativistic::constants::{ELEMENTARY_CHARGE, HBAR, SPEED_OF_LIGHT};
 use crate::relativistic::g2::{fastest_rate, G2Model, Particle};
-use crate::seed_particle_ring::SeedParticleRing;
 
 use super::derived::SeedColumns;
 use super::estimates::{electric_correction, pitch_correction};
@@ -34,7 +34,7 @@ pub const DEFAULT_BMT_STEPS_PER_TURN: usize = 64;
 /// The default relative tolerance of the adaptive integrator (the absolute one is `rtol
 /// gamma_m`, the scale of the state's components: positions near `R0 = beta_m gamma_m`, the
 /// 4-velocity and the spin 4-vector near `gamma_m`). In the turning frame
-/// ([`super::rotating`]) DOP853 at `1e-9` measures `f_a` to `1.5e-11` relative or better
+/// ([`RotatingFrame`](super::RotatingFrame)) DOP853 at `1e-9` measures `f_a` to `1.5e-11` relative or better
 /// against `rtol = 1e-13` (test `ring_convergence`), in 2 to 5 steps a turn.
 pub const DEFAULT_RTOL: f64 = 1e-9;
 

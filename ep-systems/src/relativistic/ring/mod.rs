@@ -1,46 +1,59 @@
-//! Spin tracking in a storage ring (issue 17): the pinned ring field ([`RingField`]), the ring's
-//! closed orbits and linear tunes ([`Ring`]), the initial conditions a beam physicist gives
-//! ([`BeamParticle`]), the tracking in the frame turning with the beam ([`rotating`]) and its
-//! streaming reduction ([`track`](mod@track)), the analytic
-//! beam-dynamics corrections ([`estimates`]) and the measurement in SI units ([`run`]).
+//! Spin tracking in a storage ring: the pinned ring field ([`RingField`]), the ring's closed
+//! orbits and linear tunes ([`Ring`]), the initial conditions a beam physicist gives
+//! ([`BeamParticle`]), the tracking in the frame turning with the beam ([`RotatingFrame`]) with
+//! its streaming reduction ([`track()`]), the analytic beam-dynamics corrections
+//! ([`pitch_correction`], [`electric_correction`]), the measurement in SI units ([`run()`]) and
+//! beams of many particles ([`run_beam_shard`], [`merge_partials`], [`beam_result`]).
 //!
-//! Models: [`crate::relativistic::Bmt`] takes the ring as an
-//! [`ExternalField`](crate::relativistic::ExternalField) with exact gradients. The seed's
-//! particle (`--model seed`) is tracked with the model derived by `#[euler_poincare]` from the
-//! seed's Lagrangian, [`SeedParticleRing`](crate::seed_particle_ring::SeedParticleRing) (the
-//! ring field written as expressions of the event through `B0`, `kappa`, `R0`), in the column
-//! layout the turning frame needs ([`derived`]). The hand-derived
-//! [`crate::relativistic::ChargedSpinningParticle`] in the same [`RingField`] gives its initial
-//! state and is the independent check: for the magic muon at a 1 cm vertical amplitude the two
-//! agree to 1.4e-12 in `(z, p, S / lambda)` and 1.4e-13 in the spin phase advance over three
-//! turns, and the tracker measures `omega_a` with them to 1.3e-11 over 40 turns (test
-//! `ring_seed_derived`). A right-hand side of the derived model in the turning frame costs 1.7
-//! times the hand one's (620 ns against 370 ns, `bench/benches/ring.rs`; it solves its 10 x 10
-//! constraint at each evaluation), but DOP853 needs 613 of them a turn against the hand model's
-//! 1582 (a beam with `sigma_delta = 1e-3`, `sigma_y = 1 cm`), so a turn is cheaper.
+//! Models: [`Bmt`](crate::relativistic::bmt::Bmt) takes the ring as an
+//! [`ExternalField`](crate::relativistic::fields::ExternalField) with exact gradients. The seed's
+//! particle (`--model seed`) is tracked with the model `#[euler_poincare]` generates from the
+//! seed's Lagrangian, [`SeedParticleRing`] (the ring field written as expressions of the event
+//! through `B0`, `kappa`, `R0`), in the column layout the turning frame needs
+//! ([`SeedColumns`]). The hand-derived
+//! [`ChargedSpinningParticle`](crate::relativistic::charged::ChargedSpinningParticle) in the same
+//! [`RingField`] gives its initial state and is the independent check (how closely the two
+//! agree, and what each costs a turn: docs/measurements.md, "The storage ring").
 //!
-//! The fully reduced model (`crate::spinning::ReducedChargedParticle`, the field advected as a
-//! homogeneous one) does not apply here: it is a system on the Poincaré algebra that only
-//! exists for a homogeneous field (the reduction uses the field's invariance under
-//! translations), and the ring's quadrupole is not homogeneous, so [`run`] refuses it with an
-//! error.
+//! The fully reduced model
+//! ([`ReducedChargedParticle`](crate::relativistic::spinning::ReducedChargedParticle)) does not
+//! apply here: its reduction uses the field's invariance under translations, which only a
+//! homogeneous field has, and the ring's quadrupole is not homogeneous, so [`run()`] refuses it
+//! with an error.
+//!
+//! The files behind this module are private and every public item is re-exported here, so each
+//! has the one path `ring::Item`:
+//! `field.rs` (the field and its exact gradients), `lattice.rs` (closed orbits, tunes),
+//! `particle.rs` (launch conditions), `rotating.rs` (the turning frame), `window.rs` (streaming
+//! estimators), `track.rs` (one particle, turn by turn), `estimates.rs`, `measure.rs` (one
+//! particle in SI units), `beam.rs` (sampled beams, exact sums), `seed_particle.rs` and
+//! `derived.rs` (the generated seed model and its column layout).
 
-pub mod beam;
-pub mod derived;
-pub mod estimates;
-pub mod field;
-pub mod lattice;
-pub mod measure;
-pub mod particle;
-pub mod rotating;
-pub mod track;
-pub mod window;
+mod beam;
+mod derived;
+mod estimates;
+mod field;
+mod lattice;
+mod measure;
+mod particle;
+mod rotating;
+mod seed_particle;
+mod track;
+mod window;
 
 pub use beam::{
     beam_result, merge_partials, run_beam_shard, BeamConfig, BeamPartial, BeamResult, BeamSums,
 };
+pub use derived::{to_columns, to_rows, SeedColumns};
+pub use estimates::{electric_correction, pitch_correction};
 pub use field::RingField;
 pub use lattice::Ring;
-pub use measure::{run, RingConfig, RingResult};
+pub use measure::{
+    run, track_particle, RingConfig, RingResult, RingUnits, DEFAULT_BMT_STEPS_PER_TURN,
+    DEFAULT_FIELD_INDEX, DEFAULT_FIELD_TESLA, DEFAULT_METHOD, DEFAULT_RTOL, DEFAULT_TURNS,
+};
 pub use particle::{BeamParticle, Launch};
-pub use track::{track, TrackPlan, Tracked};
+pub use rotating::{RotatingFrame, SpatialVectors};
+pub use seed_particle::SeedParticleRing;
+pub use track::{track, TrackPlan, Tracked, MAX_TRACK_STEPS, SAMPLES_PER_TURN, TURNS_PER_SEGMENT};
+pub use window::{CrossingCounter, WindowedMean};

@@ -26,12 +26,12 @@ pub trait SpatialVectors {
     const STARTS: &'static [usize];
 }
 
-impl<F> SpatialVectors for crate::relativistic::Bmt<F> {
+impl<F> SpatialVectors for crate::relativistic::bmt::Bmt<F> {
     /// `z^1..z^3`, `u^1..u^3`, `W^1..W^3`.
     const STARTS: &'static [usize] = &[1, 5, 9];
 }
 
-impl<F> SpatialVectors for crate::relativistic::ChargedSpinningParticle<F> {
+impl<F> SpatialVectors for crate::relativistic::charged::ChargedSpinningParticle<F> {
     /// `z^1..z^3`, `p^1..p^3`, `(s^23, s^31, s^12)` (axial) and `(s^01, s^02, s^03)`.
     const STARTS: &'static [usize] = &[1, 5, 8, 11];
 }
@@ -128,14 +128,15 @@ impl<F: VectorField<N> + ?Sized, const N: usize> VectorField<N> for RotatingFram
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::relativistic::bmt::Bmt;
     use crate::relativistic::g2::Particle;
     use crate::relativistic::observe::LabTimeField;
-    use crate::relativistic::ring::{BeamParticle, Ring};
-    use crate::relativistic::Bmt;
+    use crate::relativistic::ring::lattice::Ring;
+    use crate::relativistic::ring::particle::BeamParticle;
     use ep_core::{Method, Simulation};
 
     fn muon_in_ring() -> (
-        Bmt<crate::relativistic::ring::RingField>,
+        Bmt<crate::relativistic::ring::field::RingField>,
         SVector<f64, 12>,
         f64,
     ) {

@@ -17,7 +17,7 @@
 //! `K(g) xi = b(g)` with the torque `T_e^*L_g(dl/dg)`: its rotational rows are the seed's
 //! torque equation, its translational rows the force equation, in the body frame. Gauge
 //! `v0 = 1` (`u.zdot = -1`, the parameter of the hand-derived
-//! [`ChargedSpinningParticle`](crate::relativistic::ChargedSpinningParticle)) and `wj3 = 0`.
+//! [`ChargedSpinningParticle`](crate::relativistic::charged::ChargedSpinningParticle)) and `wj3 = 0`.
 //!
 //! State (the pinned layout with an empty momenta block, the first-order path has no momenta):
 //! the 20 group entries row by row, `(Lambda^0_0 .. Lambda^0_3, z^0, Lambda^1_0, .., z^3)`; the
@@ -33,7 +33,7 @@ use ep_core::FirstOrderFlow;
 /// ```
 /// use ep_core::nalgebra::{Matrix4, Vector4};
 /// use ep_core::prelude::*;
-/// use ep_systems::seed_particle::{group_state, SeedFlow, SeedParticleUniform};
+/// use ep_systems::relativistic::seed_particle::{group_state, SeedFlow, SeedParticleUniform};
 ///
 /// // At rest in B along z with the spin along B: no force, no torque, xi = P0 (v0 = 1).
 /// let particle = SeedParticleUniform {
@@ -127,7 +127,7 @@ pub struct SeedParticleUniform {
 }
 
 /// The seed particle in a static magnetic quadrupole over a uniform background,
-/// `B = b0 + grad (y, x, 0)` (the field of [`MagneticQuadrupole`](crate::relativistic::MagneticQuadrupole)).
+/// `B = b0 + grad (y, x, 0)` (the field of [`MagneticQuadrupole`](crate::relativistic::fields::MagneticQuadrupole)).
 #[euler_poincare(
     algebra = poincare,
     group = [
@@ -222,7 +222,7 @@ pub struct SeedParticleGradient {
 
 /// The seed particle in a linearly polarized plane wave, `E = amplitude cos(phase) pol`,
 /// `B = dir x E`, `phase = omega (t - dir.x) + phase0` (the field of
-/// [`PlaneWave`](crate::relativistic::PlaneWave)); `dir` and `pol` must be orthogonal unit vectors.
+/// [`PlaneWave`](crate::relativistic::fields::PlaneWave)); `dir` and `pol` must be orthogonal unit vectors.
 #[euler_poincare(
     algebra = poincare,
     group = [
@@ -285,7 +285,7 @@ pub struct SeedParticlePlaneWave {
 }
 
 /// A derived seed particle's flow with the observables the g-2 measurement reads
-/// ([`SpinObservables`](crate::relativistic::SpinObservables)): the four-velocity `Lambda e0`,
+/// ([`SpinObservables`](crate::relativistic::observe::SpinObservables)): the four-velocity `Lambda e0`,
 /// the spin direction `Lambda e3` (the body spin axis) and the lab time `z^0`.
 pub struct SeedObserved<'a, S: ?Sized> {
     flow: SeedFlow<'a, S>,
@@ -319,7 +319,7 @@ impl<S: ep_core::FirstOrder<20, 10> + ?Sized> VectorField<20> for SeedObserved<'
     }
 }
 
-impl<S: ep_core::FirstOrder<20, 10> + ?Sized> crate::relativistic::SpinObservables<20>
+impl<S: ep_core::FirstOrder<20, 10> + ?Sized> crate::relativistic::observe::SpinObservables<20>
     for SeedObserved<'_, S>
 {
     fn lab_time_index(&self) -> usize {
@@ -336,11 +336,11 @@ impl<S: ep_core::FirstOrder<20, 10> + ?Sized> crate::relativistic::SpinObservabl
 }
 
 /// The hand-derived model's spacetime state `(z, p, S / lambda)` (layout of
-/// [`ChargedSpinningParticle`](crate::relativistic::ChargedSpinningParticle)) of a derived
+/// [`ChargedSpinningParticle`](crate::relativistic::charged::ChargedSpinningParticle)) of a derived
 /// state: `z`, `p = M Lambda e0` with `M = m - alpha S.F(z)` from `hand`'s field and spin, and
 /// `S / lambda = Lambda e1 ^ Lambda e2` in so(3,1) order `(23, 31, 12, 01, 02, 03)`.
-pub fn spacetime_state<F: crate::relativistic::ExternalField>(
-    hand: &crate::relativistic::ChargedSpinningParticle<F>,
+pub fn spacetime_state<F: crate::relativistic::fields::ExternalField>(
+    hand: &crate::relativistic::charged::ChargedSpinningParticle<F>,
     x: &SVector<f64, 20>,
 ) -> SVector<f64, 14> {
     let (l, z) = frame_and_event(x);

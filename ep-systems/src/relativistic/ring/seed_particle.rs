@@ -1,5 +1,5 @@
 //! The seed's charged spinning particle in the storage-ring field, derived by `#[euler_poincare]`
-//! like the field families of [`seed_particle`](crate::seed_particle) (same Lagrangian, same
+//! like the field families of [`seed_particle`](crate::relativistic::seed_particle) (same Lagrangian, same
 //! group state, gauge and maps to the hand model's `(z, p, S / lambda)`), with the field of
 //! [`RingField`] written as expressions in the event `z` through the struct's parameters: with
 //! `r = sqrt(x^2 + z^2)` and `rho = r - R0`,
@@ -16,7 +16,7 @@
 
 use ep_core::prelude::*;
 
-use crate::relativistic::ring::RingField;
+use super::field::RingField;
 
 /// The seed particle in the storage-ring field: uniform `B0` along `+y` and the continuous
 /// electrostatic quadrupole `phi = (kappa / 2) (y^2 - rho^2)` about the circle `r = R0` in the
@@ -25,8 +25,8 @@ use crate::relativistic::ring::RingField;
 /// ```
 /// use ep_core::nalgebra::{Matrix4, Vector4};
 /// use ep_systems::relativistic::ring::RingField;
-/// use ep_systems::seed_particle::{group_state, SeedFlow};
-/// use ep_systems::seed_particle_ring::SeedParticleRing;
+/// use ep_systems::relativistic::seed_particle::{group_state, SeedFlow};
+/// use ep_systems::relativistic::ring::SeedParticleRing;
 ///
 /// let field = RingField::new(1.0, 29.3, 0.108, 0.9994, 1.0)?;
 /// let particle = SeedParticleRing::in_field(1.0, 1.0, 2.0023, 1e-3, &field);
@@ -90,7 +90,7 @@ pub struct SeedParticleRing {
 impl SeedParticleRing {
     /// The particle of mass `m`, charge `e`, gyromagnetic factor `g_factor` and spin `lambda`
     /// in `field` (the parameters the hand model
-    /// [`ChargedSpinningParticle::new`](crate::relativistic::ChargedSpinningParticle::new)
+    /// [`ChargedSpinningParticle::new`](crate::relativistic::charged::ChargedSpinningParticle::new)
     /// takes, in its order).
     pub fn in_field(m: f64, e: f64, g_factor: f64, lambda: f64, field: &RingField) -> Self {
         SeedParticleRing {
