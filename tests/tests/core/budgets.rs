@@ -4,6 +4,8 @@
 //! byte-counting allocator (`ep_tests::alloc_count`, per thread, as the harness runs tests in
 //! parallel).
 
+use std::cell::Cell;
+
 use ep_core::nalgebra::SVector;
 use ep_core::prelude::*;
 use ep_core::simulation::{default_max_recorded, DEFAULT_MAX_STEPS, MIN_RTOL};
