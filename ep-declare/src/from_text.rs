@@ -5,10 +5,10 @@ use std::collections::BTreeMap;
 use std::str::FromStr;
 use std::sync::Arc;
 
+use ep_macros_internals::checked::{display_name, CheckedSystem};
 use ep_macros_internals::ctxt::{did_you_mean, list, Ctxt};
 use ep_macros_internals::derive::{self, Derivation, FirstOrderDerived};
-use ep_macros_internals::model::{display_name, SystemDecl};
-use ep_macros_internals::{check, limits, parse, raw};
+use ep_macros_internals::{check, idents, limits, parse};
 use proc_macro2::{Span, TokenStream};
 
 use crate::compile::compile;
@@ -116,7 +116,7 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
 /// The declaration of a first-order Lagrangian: its tapes, and its flow for its shape (when
 /// the run-time path covers the shape; see `FirstOrderBody::flow`).
 fn first_order(
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
     mut d: FirstOrderDerived,
     values: Vec<f64>,
 ) -> Result<Declaration, DeclareError> {
@@ -180,7 +180,7 @@ fn bounded_tokens(text: &str) -> Result<TokenStream, DeclareError> {
         )
     })?;
     limits::check_tokens(&tokens).map_err(DeclareError::from_syn)?;
-    Ok(raw::unraw_tokens(tokens))
+    Ok(idents::unraw_tokens(tokens))
 }
 
 fn newton_kind(d: &derive::Derived) -> Option<ep_core::LegendreInversion> {
@@ -195,7 +195,7 @@ fn newton_kind(d: &derive::Derived) -> Option<ep_core::LegendreInversion> {
 fn parameter_values(
     idents: &[syn::Ident],
     params: &BTreeMap<String, f64>,
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
 ) -> Result<Vec<f64>, DeclareError> {
     let names: Vec<String> = idents.iter().map(display_name).collect();
     let mut symbols = decl.state_names();

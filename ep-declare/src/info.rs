@@ -7,9 +7,9 @@ use std::sync::OnceLock;
 use crate::interned::interned;
 
 use ep_core::{AdvectedInfo, LegendreInversion, SystemInfo};
+use ep_macros_internals::checked::{display_name, CheckedSystem};
 use ep_macros_internals::derive::{Derived, FirstOrderDerived, Inverse};
 use ep_macros_internals::emit::text;
-use ep_macros_internals::model::{display_name, SystemDecl};
 
 /// One advected quantity: name, components, representation name and nonzero entries
 /// `(i, r, s, rho(e_i)_rs)`.
@@ -59,7 +59,7 @@ struct Derivation {
 
 impl Meta {
     /// The metadata of `decl` as derived in `d` (the same values the macro's `info()` holds).
-    pub fn new(decl: &SystemDecl, d: &Derived) -> Meta {
+    pub fn new(decl: &CheckedSystem, d: &Derived) -> Meta {
         let legendre = match d.legendre.inverse {
             Inverse::Explicit(_) => LegendreInversion::Explicit,
             Inverse::Solve { quadratic: true } => LegendreInversion::LinearSolve,
@@ -82,7 +82,7 @@ impl Meta {
     /// state is the flow's: the configuration (advected components, then group entries), then,
     /// when the flow carries the group element (`flow_group` = G > 0), its `G × G` entries
     /// row by row, named `g<row><column>` (`ep_core::FirstOrderFlow`'s layout).
-    pub fn first_order(decl: &SystemDecl, d: &mut FirstOrderDerived, flow_group: usize) -> Meta {
+    pub fn first_order(decl: &CheckedSystem, d: &mut FirstOrderDerived, flow_group: usize) -> Meta {
         let mut state = decl.state_names().split_off(decl.momentum.len());
         for r in 0..flow_group {
             for c in 0..flow_group {
@@ -101,7 +101,7 @@ impl Meta {
         )
     }
 
-    fn with(decl: &SystemDecl, derived: Derivation) -> Meta {
+    fn with(decl: &CheckedSystem, derived: Derivation) -> Meta {
         let n = decl.algebra.dim();
         let mut structure = Vec::new();
         for i in 0..n {

@@ -29,6 +29,7 @@ mod first_order_sized;
 mod from_text;
 mod info;
 mod interned;
+mod op;
 mod parameters;
 mod schedule;
 mod sized;

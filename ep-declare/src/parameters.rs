@@ -9,7 +9,7 @@
 
 use std::collections::HashSet;
 
-use ep_macros_internals::parse::{RawAlgebra, RawAttr};
+use ep_macros_internals::syntax::{RawAlgebra, RawAttr};
 use proc_macro2::{TokenStream, TokenTree};
 use quote::ToTokens;
 
@@ -111,7 +111,7 @@ fn collect_free(tokens: TokenStream, declared: &HashSet<String>, out: &mut Vec<s
                 let prev = k.checked_sub(1).and_then(|p| trees.get(p));
                 let after_dot = is_punct(prev, '.');
                 let in_path = is_punct(prev, ':') || is_punct(trees.get(k + 1), ':');
-                let name = ep_macros_internals::model::display_name(id);
+                let name = ep_macros_internals::checked::display_name(id);
                 if !after_dot && !in_path && !declared.contains(&name) {
                     out.push(id.clone());
                 }

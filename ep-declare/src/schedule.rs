@@ -18,7 +18,7 @@ use std::ops::IndexMut;
 
 use ep_macros_internals::symbolic::Func;
 
-use crate::tape::Op;
+use crate::op::Op;
 
 /// A register index: `u32`, or `u8` for a tape of at most 256 registers (indexing a
 /// 256-register file with it needs no bounds check).

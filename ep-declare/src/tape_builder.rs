@@ -1,18 +1,19 @@
-//! Compiling the engine's straight-line programs (after its common-subexpression elimination,
-//! [`ep_macros_internals::symbolic::cse`]) into a [`Tape`].
-//!
-//! The translation is the token emitter's, step for step ([`Lowering`]): the same nodes become
-//! temporaries, the others are inlined with the same factor and term order, so a tape computes
-//! what the generated code computes, bit for bit (`tests/tests/declare_tape_schedule.rs` checks
-//! it for nine of ep-systems' declarations). Products used once are then fused into the sums
-//! that read them, which changes the dispatch count and not the roundings.
+//! Building a [`Tape`] from the engine's straight-line programs (after its
+//! common-subexpression elimination, [`ep_macros_internals::symbolic::cse`]): [`TapeBuilder`]
+//! binds symbols to registers and appends each program through the engine's one lowering
+//! ([`ep_macros_internals::symbolic::lowering`]), whose register back end is here. The lowering
+//! decides every operation and its order, as it does for the generated Rust, so a tape
+//! computes what the generated code computes, bit for bit. Products used once are then fused
+//! into the sums that read them, which changes the dispatch count and not the roundings.
 
 use std::collections::HashMap;
 
-use ep_macros_internals::symbolic::cse::{self, Program, Step};
-use ep_macros_internals::symbolic::{Expr, Pool, Rational};
+use ep_macros_internals::symbolic::cse;
+use ep_macros_internals::symbolic::lowering::{lower_all, Backend};
+use ep_macros_internals::symbolic::{Expr, Func, Pool};
 
-use crate::tape::{Op, Output, Tape};
+use crate::op::Op;
+use crate::tape::{Output, Tape};
 
 /// Temporaries and constants are numbered in their own ranges while building and placed
 /// after the inputs and parameters by [`TapeBuilder::finish`].
@@ -23,13 +24,9 @@ const CONST: u32 = 1 << 31;
 /// [`TapeBuilder::compute`].
 pub struct TapeBuilder<'p> {
     pool: &'p mut Pool,
-    bound: HashMap<Expr, u32>,
     fixed: usize,
     params: usize,
-    constants: Vec<f64>,
-    constant_slots: HashMap<u64, u32>,
-    ops: Vec<Op>,
-    temps: u32,
+    registers: Registers,
 }
 
 impl<'p> TapeBuilder<'p> {
@@ -44,19 +41,21 @@ impl<'p> TapeBuilder<'p> {
             .collect();
         TapeBuilder {
             pool,
-            bound,
             fixed: inputs.len(),
             params: params.len(),
-            constants: Vec::new(),
-            constant_slots: HashMap::new(),
-            ops: Vec::new(),
-            temps: 0,
+            registers: Registers {
+                bound,
+                constants: Vec::new(),
+                constant_slots: HashMap::new(),
+                ops: Vec::new(),
+                temps: 0,
+            },
         }
     }
 
     /// Bind symbol `sym` to register `reg` (a value computed earlier on this tape).
     pub fn define(&mut self, sym: Expr, reg: u32) {
-        self.bound.insert(sym, reg);
+        self.registers.bound.insert(sym, reg);
     }
 
     /// Append the computation of `outputs` (after CSE); one register per output. A symbol
@@ -64,13 +63,19 @@ impl<'p> TapeBuilder<'p> {
     /// declaration: every name was resolved by the checks).
     pub fn compute(&mut self, outputs: &[Expr]) -> Result<Vec<u32>, String> {
         let program = cse::cse(self.pool, outputs);
-        self.program(&program)
+        lower_all(self.pool, &program, &mut self.registers)
     }
 
     /// The finished tape with `outputs`.
     pub fn finish(self, outputs: &[u32]) -> Tape {
+        let Registers {
+            constants,
+            ops,
+            temps,
+            ..
+        } = self.registers;
         let base_const = (self.fixed + self.params) as u32;
-        let base_temp = base_const + self.constants.len() as u32;
+        let base_temp = base_const + constants.len() as u32;
         let place = |r: u32| {
             if r >= CONST {
                 base_const + (r - CONST)
@@ -80,19 +85,48 @@ impl<'p> TapeBuilder<'p> {
                 r
             }
         };
-        let ops = fuse(&self.ops, outputs);
+        let ops = fuse(&ops, outputs);
         let ops: Vec<Op> = ops.iter().map(|op| op.map(place)).collect();
-        let registers = (base_temp + self.temps) as usize;
+        let registers = (base_temp + temps) as usize;
         let outputs = outputs.iter().map(|&r| Output::of(place(r))).collect();
-        Tape::assemble(
-            self.fixed,
-            self.params,
-            self.constants,
-            ops,
-            outputs,
-            registers,
+        Tape::assemble(self.fixed, self.params, constants, ops, outputs, registers)
+    }
+}
+
+/// The tape back end of the engine's lowering: each operation one or more register
+/// operations, in the order the trait's contract gives (`a * b * c` as `(a * b) * c`, sums
+/// left to right), so a tape computes what the generated Rust computes, bit for bit.
+struct Registers {
+    /// The register of each input, parameter and defined symbol.
+    bound: HashMap<Expr, u32>,
+    constants: Vec<f64>,
+    /// The register of each constant, by its bits (each value is stored once).
+    constant_slots: HashMap<u64, u32>,
+    ops: Vec<Op>,
+    temps: u32,
+}
+
+impl Registers {
+    fn push(&mut self, make: impl FnOnce(u32) -> Op) -> u32 {
+        let d = TEMP + self.temps;
+        self.temps += 1;
+        self.ops.push(make(d));
+        d
+    }
+
+    /// `factors` multiplied left to right.
+    fn multiply(&mut self, factors: &[u32]) -> Option<u32> {
+        let (&first, rest) = factors.split_first()?;
+        Some(
+            rest.iter()
+                .fold(first, |acc, &f| self.push(|d| Op::Mul(d, acc, f))),
         )
     }
+}
+
+impl Backend for Registers {
+    type Value = u32;
+    type Error = String;
 
     fn constant(&mut self, v: f64) -> u32 {
         if let Some(&r) = self.constant_slots.get(&v.to_bits()) {
@@ -104,214 +138,65 @@ impl<'p> TapeBuilder<'p> {
         r
     }
 
-    fn temp(&mut self) -> u32 {
-        let r = TEMP + self.temps;
-        self.temps += 1;
-        r
+    fn symbol(&mut self, e: Expr, name: &str) -> Result<u32, String> {
+        self.bound
+            .get(&e)
+            .copied()
+            .ok_or_else(|| format!("internal error: the symbol `{name}` has no value on the tape"))
     }
 
-    fn push(&mut self, make: impl FnOnce(u32) -> Op) -> u32 {
-        let d = self.temp();
-        self.ops.push(make(d));
-        d
-    }
-
-    fn program(&mut self, program: &Program) -> Result<Vec<u32>, String> {
-        let steps: Vec<Step<'_>> = program.steps().collect();
-        let outputs = program.output_steps();
-        let all: Vec<usize> = (0..outputs.len()).collect();
-        let mut lowering = Lowering {
-            b: self,
-            steps: &steps,
-            names: vec![None; steps.len()],
-        };
-        for (i, is_temp) in program.temp_mask(&all).into_iter().enumerate() {
-            if is_temp {
-                let r = lowering.inline(i as u32)?;
-                lowering.names[i] = Some(r);
-            }
-        }
-        outputs.iter().map(|&o| lowering.operand(o)).collect()
-    }
-}
-
-/// The emitter's translation of a program (`ep_macros_internals::symbolic::tokens`), step for
-/// step, into operations: the nodes it names (`temp_mask`) get a register, the others are
-/// inlined where used, with the same factor order, the same sum order (positive terms, a
-/// positive constant, then subtractions) and `x²`, `x³` as repeated factors. Rust evaluates
-/// `a * b * c` as `(a * b) * c` and `a - b + c` left to right, which the operations follow, so
-/// a tape computes what the generated code computes, bit for bit.
-struct Lowering<'b, 'p, 's> {
-    b: &'b mut TapeBuilder<'p>,
-    steps: &'s [Step<'s>],
-    names: Vec<Option<u32>>,
-}
-
-impl Lowering<'_, '_, '_> {
-    fn operand(&mut self, i: u32) -> Result<u32, String> {
-        match self.names[i as usize] {
-            Some(r) => Ok(r),
-            None => self.inline(i),
-        }
-    }
-
-    fn inline(&mut self, i: u32) -> Result<u32, String> {
-        Ok(match self.steps[i as usize] {
-            Step::Num(r) => self.b.constant(r.to_f64()),
-            Step::Sym(e) => match self.b.bound.get(&e) {
-                Some(&r) => r,
-                None => {
-                    return Err(format!(
-                        "internal error: the symbol `{}` has no value on the tape",
-                        self.b.pool.symbol_name(e).unwrap_or("?")
-                    ))
-                }
-            },
-            Step::Add(k, terms) => self.sum(k, terms)?,
-            Step::Mul(_) | Step::Recip(_) | Step::Pow(..) => self.product(Rational::ONE, i)?,
-            Step::Func(f, a) => {
-                let a = self.operand(a)?;
-                self.b.push(|d| Op::Call(d, f, a))
-            }
-            Step::External(..) => {
-                return Err(
-                    "external functions are supplied by a struct at run time, which a run-time \
-                     declaration does not have"
-                        .to_string(),
-                )
-            }
-        })
-    }
-
-    /// `|coef| · step i` as one product `n₁ · n₂ / (d₁ · d₂)`, factors left to right.
-    fn product(&mut self, coef: Rational, i: u32) -> Result<u32, String> {
-        let mut num = Vec::new();
-        let mut den = Vec::new();
-        if !coef.abs().is_one() {
-            num.push(self.b.constant(coef.to_f64().abs()));
-        }
-        self.collect_node(i, &mut num, &mut den)?;
+    fn product(&mut self, num: Vec<u32>, den: Vec<u32>) -> u32 {
         let n = match self.multiply(&num) {
             Some(n) => n,
-            None => self.b.constant(1.0),
+            None => self.constant(1.0),
         };
-        Ok(match self.multiply(&den) {
-            Some(d) => self.b.push(|r| Op::Div(r, n, d)),
+        match self.multiply(&den) {
+            Some(d) => self.push(|r| Op::Div(r, n, d)),
             None => n,
-        })
+        }
     }
 
-    fn multiply(&mut self, factors: &[u32]) -> Option<u32> {
-        let (&first, rest) = factors.split_first()?;
-        Some(
-            rest.iter()
-                .fold(first, |acc, &f| self.b.push(|d| Op::Mul(d, acc, f))),
-        )
-    }
-
-    fn collect_operand(
-        &mut self,
-        o: u32,
-        num: &mut Vec<u32>,
-        den: &mut Vec<u32>,
-    ) -> Result<(), String> {
-        match self.names[o as usize] {
-            Some(r) => num.push(r),
-            None => self.collect_node(o, num, den)?,
-        }
-        Ok(())
-    }
-
-    fn collect_node(
-        &mut self,
-        i: u32,
-        num: &mut Vec<u32>,
-        den: &mut Vec<u32>,
-    ) -> Result<(), String> {
-        match self.steps[i as usize] {
-            Step::Mul(ops) => {
-                for &o in ops {
-                    self.collect_operand(o, num, den)?;
-                }
-            }
-            Step::Recip(b) => self.push_power(b, 1, den)?,
-            Step::Pow(b, k) => match self.steps[b as usize] {
-                Step::Recip(x) if self.names[b as usize].is_none() => self.push_power(x, k, den)?,
-                _ => self.push_power(b, k, num)?,
-            },
-            _ => {
-                let f = self.operand(i)?;
-                num.push(f);
-            }
-        }
-        Ok(())
-    }
-
-    /// `b^k` into a factor list: `b` repeated for k ≤ 3, else `b.powi(k)`.
-    fn push_power(&mut self, b: u32, k: u32, list: &mut Vec<u32>) -> Result<(), String> {
-        let base = self.operand(b)?;
-        if k <= 3 {
-            list.extend(std::iter::repeat_n(base, k as usize));
-        } else {
-            let k = i32::try_from(k)
-                .map_err(|_| format!("internal error: the power {k} exceeds i32"))?;
-            list.push(self.b.push(|d| Op::Powi(d, base, k)));
-        }
-        Ok(())
-    }
-
-    /// `|c| · operand o` as a term.
-    fn term(&mut self, c: Rational, o: u32) -> Result<u32, String> {
-        if c.abs().is_one() {
-            return self.operand(o);
-        }
-        let inline_product = self.names[o as usize].is_none()
-            && matches!(
-                self.steps[o as usize],
-                Step::Mul(_) | Step::Recip(_) | Step::Pow(..)
-            );
-        if inline_product {
-            return self.product(c, o);
-        }
-        let l = self.b.constant(c.to_f64().abs());
-        let f = self.operand(o)?;
-        Ok(self.b.push(|d| Op::Mul(d, l, f)))
-    }
-
-    /// `k + Σ cᵢ·xᵢ`: the positive terms, a positive constant, then the negative terms and a
-    /// negative constant subtracted, left to right.
-    fn sum(&mut self, k: Rational, terms: &[(Rational, u32)]) -> Result<u32, String> {
-        let mut pieces: Vec<(bool, u32)> = Vec::with_capacity(terms.len() + 1);
-        for &(c, o) in terms.iter().filter(|t| !t.0.is_negative()) {
-            pieces.push((false, self.term(c, o)?));
-        }
-        let kv = k.to_f64();
-        if !k.is_zero() && !k.is_negative() {
-            pieces.push((false, self.b.constant(kv)));
-        }
-        for &(c, o) in terms.iter().filter(|t| t.0.is_negative()) {
-            pieces.push((true, self.term(c, o)?));
-        }
-        if k.is_negative() {
-            pieces.push((true, self.b.constant(-kv)));
-        }
-        let mut it = pieces.into_iter();
+    fn sum(&mut self, terms: Vec<(bool, u32)>) -> u32 {
+        let mut it = terms.into_iter();
         let Some((negative, first)) = it.next() else {
-            return Ok(self.b.constant(0.0));
+            return self.constant(0.0);
         };
         let mut acc = if negative {
-            self.b.push(|d| Op::Neg(d, first))
+            self.push(|d| Op::Neg(d, first))
         } else {
             first
         };
         for (negative, t) in it {
             acc = if negative {
-                self.b.push(|d| Op::Sub(d, acc, t))
+                self.push(|d| Op::Sub(d, acc, t))
             } else {
-                self.b.push(|d| Op::Add(d, acc, t))
+                self.push(|d| Op::Add(d, acc, t))
             };
         }
-        Ok(acc)
+        acc
+    }
+
+    fn powi(&mut self, base: u32, k: u32) -> Result<u32, String> {
+        let k =
+            i32::try_from(k).map_err(|_| format!("internal error: the power {k} exceeds i32"))?;
+        Ok(self.push(|d| Op::Powi(d, base, k)))
+    }
+
+    fn call(&mut self, f: Func, a: u32) -> u32 {
+        self.push(|d| Op::Call(d, f, a))
+    }
+
+    fn external(&mut self, _: usize, _: &[u8], _: Vec<u32>) -> Result<u32, String> {
+        Err(
+            "external functions are supplied by a struct at run time, which a run-time \
+             declaration does not have"
+                .to_string(),
+        )
+    }
+
+    /// A register is computed once and read by every use already.
+    fn temporary(&mut self, value: u32) -> u32 {
+        value
     }
 }
 

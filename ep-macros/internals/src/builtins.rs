@@ -18,8 +18,8 @@
 
 use proc_macro2::Span;
 
+use crate::checked::{Algebra, AlgebraKind, Matrix};
 use crate::linalg::{self, Solve};
-use crate::model::{Algebra, AlgebraKind, Matrix};
 use crate::rational::Rational;
 
 /// A built-in algebra.

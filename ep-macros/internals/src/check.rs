@@ -28,14 +28,14 @@ pub mod rep;
 
 use std::collections::HashSet;
 
+use crate::checked::{CheckedSystem, GaugeFix, Invariant, Symbol};
 use crate::ctxt::{did_you_mean, list, Ctxt};
-use crate::model::{GaugeFix, Invariant, Symbol, SystemDecl};
-use crate::parse::{RawAlgebra, RawAttr};
+use crate::syntax::{RawAlgebra, RawAttr};
 use expr::{Context, Lowerer};
 use names::{Kind, Names};
 
 /// Run every check; `Some` exactly when nothing was reported into `cx` (before or during).
-pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
+pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<CheckedSystem> {
     // Pass 1: the item. Parse errors are already in `cx`; both are independent of each other.
     let shape = item::check_item_with_data(cx, item, !raw.external.is_empty());
     if cx.has_errors() {
@@ -169,7 +169,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<SystemDecl> {
     if cx.has_errors() {
         return None;
     }
-    Some(SystemDecl {
+    Some(CheckedSystem {
         name: shape.item.ident.clone(),
         item: shape.item,
         fields: shape.fields,
@@ -218,7 +218,7 @@ fn check_gauge(
     cx: &Ctxt,
     names: &Names,
     velocity: &[syn::Ident],
-    gauge: Vec<crate::parse::RawGauge>,
+    gauge: Vec<crate::syntax::RawGauge>,
 ) -> Option<Vec<GaugeFix>> {
     let vel: Vec<String> = velocity.iter().map(|v| v.to_string()).collect();
     let mut out = Vec::new();
@@ -268,12 +268,12 @@ fn check_gauge(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{AlgebraKind, Ast, Func, Representation};
+    use crate::checked::{AlgebraKind, Ast, Func, Representation};
     use crate::rational::Rational;
     use proc_macro2::TokenStream;
     use quote::quote;
 
-    fn run(attr: TokenStream, item: TokenStream) -> (Option<SystemDecl>, Vec<String>) {
+    fn run(attr: TokenStream, item: TokenStream) -> (Option<CheckedSystem>, Vec<String>) {
         let cx = Ctxt::new();
         let item: syn::Item = syn::parse2(item).unwrap();
         let raw = crate::parse::parse_attr(&cx, attr.clone());

@@ -14,7 +14,7 @@
 use std::collections::HashMap;
 
 use crate::ctxt::Ctxt;
-use crate::parse::RawAttr;
+use crate::syntax::RawAttr;
 
 /// Replace every define by its (already expanded) body in the other defines, the Lagrangian,
 /// the force and the invariants of `raw`, reporting unused defines into `cx`.

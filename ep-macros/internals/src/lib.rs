@@ -20,19 +20,20 @@
 
 pub mod builtins;
 pub mod check;
+pub mod checked;
 pub mod ctxt;
 pub mod defines;
 pub mod derive;
 pub mod emit;
+pub mod idents;
 pub mod limits;
 pub mod linalg;
-pub mod model;
 pub mod modp;
 pub mod parse;
 pub mod rational;
-pub mod raw;
 pub mod stub;
 pub mod symbolic;
+pub mod syntax;
 
 pub use stub::{error_output, error_output_with_len};
 
@@ -45,11 +46,11 @@ use proc_macro2::TokenStream;
 pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let bounded = limits::check_tokens(&attr);
     let attr = if bounded.is_ok() {
-        raw::unraw_tokens(attr)
+        idents::unraw_tokens(attr)
     } else {
         attr
     };
-    let item = raw::unraw_tokens(item);
+    let item = idents::unraw_tokens(item);
     let parsed: syn::Item = match syn::parse2(item.clone()) {
         Ok(parsed) => parsed,
         Err(err) => {

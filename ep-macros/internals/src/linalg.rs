@@ -6,7 +6,7 @@
 //! happen for absurdly large user coefficients and is reported as a compile error by the caller,
 //! never as a panic.
 
-use crate::model::Matrix;
+use crate::checked::Matrix;
 use crate::rational::Rational;
 
 /// The `rows × cols` zero matrix.

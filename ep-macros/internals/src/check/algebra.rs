@@ -7,11 +7,12 @@ use std::collections::HashMap;
 use syn::spanned::Spanned;
 
 use crate::builtins;
+use crate::checked::{Algebra, AlgebraKind, Matrix};
 use crate::ctxt::{did_you_mean, list, Ctxt};
 use crate::linalg;
-use crate::model::{Algebra, AlgebraKind, Matrix};
-use crate::parse::{literal_value, RawAlgebra, RawBracket};
+use crate::parse::literal_value;
 use crate::rational::Rational;
+use crate::syntax::{RawAlgebra, RawBracket};
 
 /// Structure constants `c[i][j][k]`.
 pub type Structure = Vec<Vec<Vec<Rational>>>;

@@ -10,9 +10,9 @@ use std::collections::HashSet;
 use quote::ToTokens;
 
 use super::names::{Kind, Names};
+use crate::checked::{Ast, Func, Symbol};
 use crate::ctxt::{did_you_mean, list, Ctxt};
 use crate::limits::MAX_EXPONENT;
-use crate::model::{Ast, Func, Symbol};
 use crate::parse::literal_value;
 use crate::rational::Rational;
 
@@ -83,7 +83,7 @@ impl<'a> Lowerer<'a> {
     }
 
     /// The same lowerer, accepting calls of the functions of `external(..)`.
-    pub fn with_externals(mut self, externals: &[crate::model::ExternalFn]) -> Self {
+    pub fn with_externals(mut self, externals: &[crate::checked::ExternalFn]) -> Self {
         self.externals = externals
             .iter()
             .map(|f| (f.name.to_string(), f.args.len()))

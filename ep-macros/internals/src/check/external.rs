@@ -6,9 +6,9 @@
 use std::collections::HashSet;
 
 use super::names::{Kind, Names};
+use crate::checked::ExternalFn;
 use crate::ctxt::Ctxt;
-use crate::model::ExternalFn;
-use crate::parse::RawExternal;
+use crate::syntax::RawExternal;
 
 /// The declared functions, in order; clashes are reported into `cx`.
 pub fn build(cx: &Ctxt, names: &mut Names, raw: Vec<RawExternal>) -> Vec<ExternalFn> {

@@ -2,9 +2,9 @@
 //! every other expression; a list of the wrong length is one error at the list.
 
 use super::expr::{Context, Lowerer};
+use crate::checked::Ast;
 use crate::ctxt::{list, Ctxt};
-use crate::model::Ast;
-use crate::parse::RawForce;
+use crate::syntax::RawForce;
 
 /// The lowered force (empty without `force = ..`), or `None` after reporting its errors.
 pub fn lower(

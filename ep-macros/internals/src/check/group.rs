@@ -5,9 +5,9 @@
 //! an affine one, recognized by every generator's last row being zero).
 
 use super::algebra::Built;
+use crate::checked::{Group, Matrix};
 use crate::ctxt::Ctxt;
-use crate::model::{Group, Matrix};
-use crate::parse::{NameList, RawGroupRep};
+use crate::syntax::{NameList, RawGroupRep};
 
 /// Whether every generator's last row is zero: then g's last row is the constant `(0, .., 0, 1)`
 /// of an affine matrix and is not part of the state.

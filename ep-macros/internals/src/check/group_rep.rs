@@ -7,10 +7,10 @@
 use std::collections::HashMap;
 
 use super::algebra::{format_combination, rep_failure, Built, Overflow};
+use crate::checked::Matrix;
 use crate::ctxt::{did_you_mean, list, Ctxt};
 use crate::linalg::{self, format_matrix, Solve};
-use crate::model::Matrix;
-use crate::parse::{RawGroupRep, RawMatrix};
+use crate::syntax::{RawGroupRep, RawMatrix};
 
 /// rho(e_i) for every basis element, checked; `None` after reporting at the user's tokens.
 pub fn build(cx: &Ctxt, raw: &RawGroupRep, built: &Built) -> Option<Vec<Matrix>> {

@@ -5,9 +5,9 @@
 //! (it would be a column of zeros in `input_jacobian`), reported at the input.
 
 use super::names::{Kind, Names};
+use crate::checked::{Ast, Symbol};
 use crate::ctxt::Ctxt;
-use crate::model::{Ast, Symbol};
-use crate::parse::NameList;
+use crate::syntax::NameList;
 
 /// The name of the time in forces.
 pub const TIME: &str = "t";

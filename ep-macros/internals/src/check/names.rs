@@ -4,9 +4,9 @@
 
 use std::collections::HashMap;
 
+use crate::checked::{Algebra, Symbol};
 use crate::ctxt::{list, Ctxt};
-use crate::model::{Algebra, Symbol};
-use crate::parse::NameList;
+use crate::syntax::NameList;
 
 /// What a name was declared as.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -6,10 +6,10 @@ use std::collections::HashMap;
 
 use super::algebra::{format_combination, rep_failure, Built, Overflow};
 use crate::builtins;
+use crate::checked::{Advected, Matrix, Representation};
 use crate::ctxt::{did_you_mean, list, Ctxt};
 use crate::linalg::{self, format_matrix};
-use crate::model::{Advected, Matrix, Representation};
-use crate::parse::{RawAdvected, RawMatrix, RawRep};
+use crate::syntax::{RawAdvected, RawMatrix, RawRep};
 
 const REPS: &[&str] = &["vector", "adjoint"];
 

@@ -5,7 +5,7 @@
 
 use super::group::group_terms;
 use super::symbols::Symbols;
-use crate::model::SystemDecl;
+use crate::checked::CheckedSystem;
 use crate::symbolic::{Expr, Pool};
 
 /// The derived equations, velocity kept as symbols.
@@ -24,7 +24,7 @@ pub struct Equations {
 
 /// The Lie–Poisson equations of `l`. They do not depend on how (or whether) the Legendre map
 /// is inverted, so the first-order path uses them too.
-pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &SystemDecl, l: Expr) -> Equations {
+pub fn lie_poisson(pool: &mut Pool, syms: &Symbols, decl: &CheckedSystem, l: Expr) -> Equations {
     let n = syms.velocity.len();
     let c = &decl.algebra.structure;
 

@@ -35,7 +35,7 @@
 
 use super::modular::{self, Residues};
 use super::symbols::Symbols;
-use crate::model::SystemDecl;
+use crate::checked::CheckedSystem;
 use crate::symbolic::{Expr, Pool};
 use std::collections::BTreeMap;
 
@@ -71,7 +71,7 @@ const SEED: u64 = 0x6669_7273_745f_6f72;
 pub fn first_order(
     pool: &mut Pool,
     syms: &Symbols,
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
     momentum: &[Expr],
     rhs: &[Expr],
 ) -> syn::Result<FirstOrderForms> {
@@ -202,7 +202,7 @@ pub fn first_order(
 fn zero_on_group<'e>(
     pool: &mut Pool,
     syms: &Symbols,
-    group: &crate::model::Group,
+    group: &crate::checked::Group,
     entries: impl Iterator<Item = &'e mut Expr>,
 ) {
     for e in entries {

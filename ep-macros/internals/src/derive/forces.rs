@@ -5,14 +5,14 @@
 
 use super::lower::lower;
 use super::symbols::Symbols;
-use crate::model::SystemDecl;
+use crate::checked::CheckedSystem;
 use crate::symbolic::{Expr, Pool};
 
 /// `rhs` with the force added to its momentum rows, and the power `<f, xi>` (zero unforced).
 pub fn add_force(
     pool: &mut Pool,
     syms: &Symbols,
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
     rhs: &mut [Expr],
 ) -> syn::Result<Expr> {
     let mut power_terms = Vec::with_capacity(decl.force.len());

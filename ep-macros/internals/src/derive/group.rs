@@ -8,7 +8,7 @@
 //! zero, so both sums run over the named rows only.
 
 use super::symbols::Symbols;
-use crate::model::Group;
+use crate::checked::Group;
 use crate::symbolic::{Expr, Pool};
 
 /// `(g rho(e_i))_ab` for every basis element `i` and named entry `(a, b)`, row-major in `(a, b)`.

@@ -15,7 +15,7 @@
 
 use super::modular::{self, Residues};
 use super::symbols::Symbols;
-use crate::model::SystemDecl;
+use crate::checked::CheckedSystem;
 use crate::rational::Rational;
 use crate::symbolic::{Expr, Pool, ZeroTest};
 use std::collections::BTreeMap;
@@ -62,7 +62,7 @@ pub fn legendre(
     pool: &mut Pool,
     syms: &Symbols,
     l: Expr,
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
 ) -> syn::Result<Legendre> {
     let n = syms.velocity.len();
     let span = decl.lagrangian_span;

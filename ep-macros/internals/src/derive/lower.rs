@@ -5,7 +5,7 @@
 use proc_macro2::Span;
 
 use super::symbols::Symbols;
-use crate::model::{Ast, Func};
+use crate::checked::{Ast, Func};
 use crate::symbolic::{Expr, Pool};
 
 /// An operation of one operand.

@@ -12,7 +12,7 @@
 //! or from the implicit-function theorem (`dxi/dmu = H^-1`, `dxi/da = -H^-1 ∂mu/∂a`,
 //! `H = ∂²l/∂xi²`), so it is exact either way.
 //!
-//! The derivation reads only the checked declaration ([`crate::model`]): the expressions are
+//! The derivation reads only the checked declaration ([`crate::checked`]): the expressions are
 //! lowered from its IR ([`lower`](mod@lower)), never from the user's syntax.
 
 mod equations;
@@ -35,8 +35,8 @@ pub use legendre::{Inverse, Legendre};
 pub use params::ParamJacobian;
 pub use symbols::Symbols;
 
+use crate::checked::CheckedSystem;
 use crate::limits::MAX_DERIVATION_NODES;
-use crate::model::SystemDecl;
 use crate::symbolic::{Expr, Pool, ZeroMethod};
 use lower::lower;
 
@@ -97,7 +97,7 @@ pub enum Derivation {
 }
 
 /// Derive the equations of `decl`; every failure is a `syn::Error` at the user's tokens.
-pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
+pub fn derive(decl: &CheckedSystem) -> syn::Result<Derivation> {
     let mut pool = Pool::new();
     let syms = Symbols::new(&mut pool, decl);
     let lagrangian = lower(&mut pool, &syms, &decl.lagrangian)?;
@@ -171,7 +171,7 @@ pub fn derive(decl: &SystemDecl) -> syn::Result<Derivation> {
 
 /// The derivation may build at most [`MAX_DERIVATION_NODES`] distinct expressions (checked
 /// between its stages, each of which is bounded by the declaration's size).
-fn within_budget(pool: &Pool, decl: &SystemDecl) -> syn::Result<()> {
+fn within_budget(pool: &Pool, decl: &CheckedSystem) -> syn::Result<()> {
     if pool.len() <= MAX_DERIVATION_NODES {
         return Ok(());
     }
@@ -187,7 +187,7 @@ fn within_budget(pool: &Pool, decl: &SystemDecl) -> syn::Result<()> {
 
 /// Every constant of the generated code must be a finite f64 (`1e300 * w1 * w1` has the
 /// momentum `2e300 w1`, but `1e308 * w1 * w1` would have `2e308 w1`).
-fn finite_constants(pool: &Pool, outputs: &[Expr], decl: &SystemDecl) -> syn::Result<()> {
+fn finite_constants(pool: &Pool, outputs: &[Expr], decl: &CheckedSystem) -> syn::Result<()> {
     match pool.non_finite_constant(outputs) {
         None => Ok(()),
         Some(c) => Err(syn::Error::new(
@@ -204,7 +204,7 @@ fn finite_constants(pool: &Pool, outputs: &[Expr], decl: &SystemDecl) -> syn::Re
 fn derive_first_order(
     mut pool: Pool,
     syms: Symbols,
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
     lagrangian: Expr,
 ) -> syn::Result<FirstOrderDerived> {
     if !decl.force.is_empty() {

@@ -21,7 +21,7 @@ use std::collections::BTreeMap;
 
 use super::modular::Residues;
 use super::symbols::Symbols;
-use crate::model::{Group, Matrix};
+use crate::checked::{Group, Matrix};
 use crate::rational::Rational;
 use crate::symbolic::{Expr, Pool, ZeroMethod, ZeroTest};
 

@@ -15,8 +15,8 @@
 use super::legendre::{Inverse, Legendre};
 use super::on_group;
 use super::symbols::Symbols;
+use crate::checked::CheckedSystem;
 use crate::limits::MAX_PROOF_TERMS;
-use crate::model::SystemDecl;
 use crate::symbolic::{print, Expr, Node, Pool, ZeroMethod, ZeroTest};
 use std::collections::BTreeMap;
 
@@ -45,7 +45,7 @@ pub struct EnergyBalance {
 pub fn prove_all(
     pool: &mut Pool,
     syms: &Symbols,
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
     legendre: &Legendre,
     rhs: &[Expr],
     balance: EnergyBalance,

@@ -1,7 +1,7 @@
 //! The declaration's symbols as expressions of the derivation's pool, and the map from the
 //! checked IR's [`Symbol`]s to them.
 
-use crate::model::{Symbol, SystemDecl};
+use crate::checked::{CheckedSystem, Symbol};
 use crate::symbolic::{Expr, Pool};
 
 /// The symbols of a declaration, in state order.
@@ -31,7 +31,7 @@ pub struct Symbols {
 impl Symbols {
     /// One pool symbol per declared name (named as the user wrote it, which is what the
     /// generated code binds and the printers show), and the `d xi / d x` symbols.
-    pub fn new(pool: &mut Pool, decl: &SystemDecl) -> Self {
+    pub fn new(pool: &mut Pool, decl: &CheckedSystem) -> Self {
         let mut intern = |ids: &mut dyn Iterator<Item = &syn::Ident>| -> Vec<Expr> {
             ids.map(|id| pool.symbol(&id.to_string())).collect()
         };

@@ -9,7 +9,7 @@ use std::collections::BTreeSet;
 
 /// The identifier a symbol is read through in generated code (raw for a keyword).
 pub fn ident(name: &str) -> Ident {
-    crate::raw::ident(name)
+    crate::idents::ident(name)
 }
 
 /// Tokens reading symbol `name` (a local bound earlier in the body).

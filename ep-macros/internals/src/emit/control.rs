@@ -13,12 +13,12 @@ use super::body::lit;
 use super::regular::{self, StateTypes};
 use super::sources::{self, Sources};
 use super::{params, self_tests, text, velocity};
+use crate::checked::{display_name, CheckedSystem};
 use crate::derive::Derived;
-use crate::model::{display_name, SystemDecl};
 use crate::symbolic::Expr;
 
 /// The state sources plus the inputs (`__ep_u[k]`) and, if the force reads it, the time.
-fn forced_sources(decl: &SystemDecl, d: &Derived, state: &Sources) -> Sources {
+fn forced_sources(decl: &CheckedSystem, d: &Derived, state: &Sources) -> Sources {
     let mut forced = state.clone();
     for (k, &u) in d.syms.input.iter().enumerate() {
         forced.insert(u, quote!(__ep_u[#k]));
@@ -85,7 +85,7 @@ fn forced_methods(
 }
 
 /// The generated items for a declaration whose force reads inputs or time.
-pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
+pub fn emit(decl: &CheckedSystem, mut d: Derived) -> TokenStream {
     let (item, name) = (&decl.item, &decl.name);
     let big_n = decl.state_len();
     let (bl, ul, pl) = (lit(big_n), lit(decl.inputs.len()), lit(decl.fields.len()));

@@ -10,13 +10,13 @@ use super::body::{f64_lit, ident, lit, straight_line};
 use super::info::{info_tokens, InfoParts};
 use super::sources::{self, Sources};
 use super::text;
+use crate::checked::CheckedSystem;
 use crate::derive::FirstOrderDerived;
-use crate::model::SystemDecl;
 use crate::symbolic::Expr;
 use proc_macro2::TokenStream;
 use quote::quote;
 
-pub fn emit(decl: &SystemDecl, mut d: FirstOrderDerived) -> TokenStream {
+pub fn emit(decl: &CheckedSystem, mut d: FirstOrderDerived) -> TokenStream {
     let item = &decl.item;
     let name = &decl.name;
     let n = d.syms.velocity.len();
@@ -153,8 +153,10 @@ mod tests {
     /// Each `#[euler_poincare]` declaration of ep-systems' spinning module (the first-order
     /// systems), as the attribute's tokens and the item without it, named by the struct.
     fn spinning_declarations() -> Vec<(String, TokenStream, TokenStream)> {
-        let file = syn::parse_file(include_str!("../../../../ep-systems/src/spinning.rs"))
-            .expect("spinning.rs parses");
+        let file = syn::parse_file(include_str!(
+            "../../../../ep-systems/src/relativistic/spinning.rs"
+        ))
+        .expect("spinning.rs parses");
         file.items
             .into_iter()
             .filter_map(|item| {

@@ -5,7 +5,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::body::f64_lit;
-use crate::model::{display_name, SystemDecl};
+use crate::checked::{display_name, CheckedSystem};
 
 /// The parts of `SystemInfo` that depend on the derivation.
 pub struct InfoParts<'a> {
@@ -23,7 +23,7 @@ pub struct InfoParts<'a> {
 
 /// The defining matrices of a built-in algebra, or the group representation a declared one
 /// gave in `group(names = [..], rep(..))`, as `(&[&[f64]], group_dim)` tokens.
-fn matrices_tokens(decl: &SystemDecl) -> (TokenStream, usize) {
+fn matrices_tokens(decl: &CheckedSystem) -> (TokenStream, usize) {
     let from_group = decl.group.as_ref().map(|g| &g.generators);
     let Some(ms) = decl.algebra.matrices.as_ref().or(from_group) else {
         return (quote!(&[]), 0);
@@ -40,7 +40,7 @@ fn matrices_tokens(decl: &SystemDecl) -> (TokenStream, usize) {
 }
 
 /// The nonzero structure constants as `(i, j, k, c_ij^k)` tokens.
-fn structure_tokens(decl: &SystemDecl) -> Vec<TokenStream> {
+fn structure_tokens(decl: &CheckedSystem) -> Vec<TokenStream> {
     let n = decl.algebra.dim();
     let mut sc = Vec::new();
     for i in 0..n {
@@ -57,7 +57,7 @@ fn structure_tokens(decl: &SystemDecl) -> Vec<TokenStream> {
 }
 
 /// One `AdvectedInfo` per advected quantity, with the nonzero entries of its representation.
-fn advected_tokens(decl: &SystemDecl) -> Vec<TokenStream> {
+fn advected_tokens(decl: &CheckedSystem) -> Vec<TokenStream> {
     decl.advected
         .iter()
         .map(|q| {
@@ -88,7 +88,7 @@ fn advected_tokens(decl: &SystemDecl) -> Vec<TokenStream> {
 }
 
 /// `static INFO: SystemInfo = ..; &INFO`
-pub fn info_tokens(decl: &SystemDecl, parts: &InfoParts) -> TokenStream {
+pub fn info_tokens(decl: &CheckedSystem, parts: &InfoParts) -> TokenStream {
     let (unicode, lagrangian_unicode) = (parts.unicode, parts.lagrangian_unicode);
     let legendre = &parts.legendre;
     let (matrices, group_dim) = matrices_tokens(decl);

@@ -27,12 +27,12 @@ mod sources;
 pub mod text;
 mod velocity;
 
+use crate::checked::CheckedSystem;
 use crate::derive::Derivation;
-use crate::model::SystemDecl;
 use proc_macro2::TokenStream;
 
 /// The generated items for a checked, derived declaration.
-pub fn emit(decl: &SystemDecl, derivation: Derivation) -> TokenStream {
+pub fn emit(decl: &CheckedSystem, derivation: Derivation) -> TokenStream {
     match derivation {
         Derivation::Regular(d) if decl.is_controlled() => control::emit(decl, d),
         Derivation::Regular(d) => regular::emit(decl, d),

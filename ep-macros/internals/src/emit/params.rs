@@ -9,9 +9,9 @@ use quote::quote;
 use super::body::{lit, Body};
 use super::sources::Sources;
 use super::velocity;
+use crate::checked::CheckedSystem;
 use crate::derive::params::ImplicitVelocity;
 use crate::derive::Derived;
-use crate::model::SystemDecl;
 use crate::symbolic::{Expr, Pool};
 
 /// Bind `d xi^i / d p_k = (-H^-1 ∂(dl/dxi)/∂p)_ik` after the velocity prologue.
@@ -74,7 +74,7 @@ pub fn param_jacobian_body(d: &mut Derived, state: &Sources) -> (TokenStream, To
 }
 
 /// `impl ParamJacobian<N, P>`; only the nonzero entries are assigned.
-pub fn param_jacobian_impl(decl: &SystemDecl, d: &mut Derived, state: &Sources) -> TokenStream {
+pub fn param_jacobian_impl(decl: &CheckedSystem, d: &mut Derived, state: &Sources) -> TokenStream {
     let name = &decl.name;
     let (bl, pl) = (lit(decl.state_len()), lit(decl.fields.len()));
     let (stmts, sets) = param_jacobian_body(d, state);

@@ -9,8 +9,8 @@ use super::body::{ident, lit, straight_line, Body};
 use super::info::{info_tokens, InfoParts};
 use super::sources::{self, Sources};
 use super::{params, self_tests, text, velocity};
+use crate::checked::{display_name, CheckedSystem};
 use crate::derive::{Derived, Inverse};
-use crate::model::{display_name, SystemDecl};
 use crate::symbolic::{Expr, Pool};
 
 /// The `SVector<f64, N>` and `SMatrix<f64, N, N>` types of the state.
@@ -113,7 +113,7 @@ pub(super) fn energy_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -
 /// `power(x) = <f, xi>` and `has_force() = true` for a forced system (the trait's defaults, 0
 /// and `false`, otherwise).
 fn power_method(
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
     d: &mut Derived,
     state: &Sources,
     ty: &StateTypes,
@@ -137,7 +137,7 @@ fn power_method(
 }
 
 pub(super) fn conserved_methods(
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
     d: &mut Derived,
     state: &Sources,
     ty: &StateTypes,
@@ -163,7 +163,7 @@ pub(super) fn conserved_methods(
 }
 
 pub(super) fn velocity_method(
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
     d: &mut Derived,
     state: &Sources,
     ty: &StateTypes,
@@ -182,7 +182,7 @@ pub(super) fn velocity_method(
 /// `coadjoint_generator(x)`: `(xi, dl/da)` at the state, the algebra element a coadjoint-orbit
 /// method steps by (zeros pad any further state entries), and `system_info()`.
 fn orbit_methods(
-    decl: &SystemDecl,
+    decl: &CheckedSystem,
     d: &mut Derived,
     state: &Sources,
     ty: &StateTypes,
@@ -208,7 +208,7 @@ fn orbit_methods(
 
 /// `lagrangian(xi, a)` and `momentum(xi, a)`: the declared `l` and its Legendre map (`a` the
 /// state after the momenta: advected components, then group entries).
-fn lagrangian_methods(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
+fn lagrangian_methods(decl: &CheckedSystem, d: &mut Derived) -> TokenStream {
     let configuration = d.syms.configuration();
     let slices = sources::fields_and(
         decl,
@@ -234,7 +234,7 @@ fn lagrangian_methods(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
     }
 }
 
-fn ad_star_method(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
+fn ad_star_method(decl: &CheckedSystem, d: &mut Derived) -> TokenStream {
     let slices = sources::fields_and(
         decl,
         &d.syms,
@@ -252,7 +252,7 @@ fn ad_star_method(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
 
 /// `parameters()` and `set_parameter(name, value)` over the struct's fields (each arm returns,
 /// so a struct without fields has no unreachable code).
-fn parameter_methods(decl: &SystemDecl) -> TokenStream {
+fn parameter_methods(decl: &CheckedSystem) -> TokenStream {
     let params: Vec<String> = decl.fields.iter().map(display_name).collect();
     let fields = &decl.fields;
     quote! {
@@ -273,7 +273,7 @@ fn parameter_methods(decl: &SystemDecl) -> TokenStream {
 }
 
 /// The `static INFO: SystemInfo` of the declaration and a reference to it.
-pub(super) fn info_static(decl: &SystemDecl, d: &Derived) -> TokenStream {
+pub(super) fn info_static(decl: &CheckedSystem, d: &Derived) -> TokenStream {
     let legendre = match d.legendre.inverse {
         Inverse::Explicit(_) => quote!(::ep_core::LegendreInversion::Explicit),
         Inverse::Solve { quadratic: true } => quote!(::ep_core::LegendreInversion::LinearSolve),
@@ -292,7 +292,7 @@ pub(super) fn info_static(decl: &SystemDecl, d: &Derived) -> TokenStream {
     )
 }
 
-fn info_method(decl: &SystemDecl, d: &Derived) -> TokenStream {
+fn info_method(decl: &CheckedSystem, d: &Derived) -> TokenStream {
     let info = info_static(decl, d);
     quote! {
         fn info(&self) -> &'static ::ep_core::SystemInfo {
@@ -302,7 +302,7 @@ fn info_method(decl: &SystemDecl, d: &Derived) -> TokenStream {
 }
 
 /// The generated items for a regular declaration.
-pub fn emit(decl: &SystemDecl, mut d: Derived) -> TokenStream {
+pub fn emit(decl: &CheckedSystem, mut d: Derived) -> TokenStream {
     let (item, name) = (&decl.item, &decl.name);
     let big_n = decl.state_len();
     let bl = lit(big_n);

@@ -2,13 +2,13 @@
 //! `ep_core::self_test::check_all` on an instance with seeded pseudo-random parameters in
 //! `[0.5, 2)`, so `cargo test` in the user's crate tests the generated code.
 
-use crate::model::{display_name, SystemDecl};
+use crate::checked::{display_name, CheckedSystem};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
 /// The module is named after the struct exactly as written (`MyTop` and `Mytop` in one module
 /// get different modules), and allows what a struct without fields leaves unused.
-pub fn module(decl: &SystemDecl, big_n: usize) -> TokenStream {
+pub fn module(decl: &CheckedSystem, big_n: usize) -> TokenStream {
     if decl.item.fields.len() != decl.fields.len() {
         // Fields that are not parameters hold run-time data (for `external(..)`): an instance
         // cannot be made up from random parameters, so the user's own tests check it.
@@ -66,7 +66,7 @@ pub fn module(decl: &SystemDecl, big_n: usize) -> TokenStream {
 /// The self-test of a system with inputs or time: `ep_core::self_test::check_control` (df/dx,
 /// df/du, df/dp against central differences, the energy balance) at seeded random
 /// `(t, x, u)` and parameters in `[0.5, 2)`.
-pub fn control_module(decl: &SystemDecl, big_n: usize) -> TokenStream {
+pub fn control_module(decl: &CheckedSystem, big_n: usize) -> TokenStream {
     let name = &decl.name;
     let module = Ident::new(
         &format!("__ep_self_tests_{}", display_name(name)),

@@ -8,15 +8,15 @@ use std::collections::BTreeMap;
 use proc_macro2::TokenStream;
 use quote::quote;
 
+use crate::checked::CheckedSystem;
 use crate::derive::Symbols;
-use crate::model::SystemDecl;
 use crate::symbolic::Expr;
 
 /// Where each symbol of a function's inputs is read from.
 pub type Sources = BTreeMap<Expr, TokenStream>;
 
 /// The fields, read as `self.NAME`.
-pub fn fields(decl: &SystemDecl, syms: &Symbols) -> Sources {
+pub fn fields(decl: &CheckedSystem, syms: &Symbols) -> Sources {
     decl.fields
         .iter()
         .zip(&syms.fields)
@@ -25,7 +25,7 @@ pub fn fields(decl: &SystemDecl, syms: &Symbols) -> Sources {
 }
 
 /// The fields and `symbols[i]` read as `SLICE[i]` (`xi`, `a`, `mu`, `x`, ...).
-pub fn fields_and(decl: &SystemDecl, syms: &Symbols, slices: &[(&str, &[Expr])]) -> Sources {
+pub fn fields_and(decl: &CheckedSystem, syms: &Symbols, slices: &[(&str, &[Expr])]) -> Sources {
     let mut sources = fields(decl, syms);
     for (slice, symbols) in slices {
         let slice = proc_macro2::Ident::new(slice, proc_macro2::Span::call_site());
@@ -37,6 +37,6 @@ pub fn fields_and(decl: &SystemDecl, syms: &Symbols, slices: &[(&str, &[Expr])])
 }
 
 /// Inputs of the `LiePoisson` methods: the state vector `x` and the fields.
-pub fn state(decl: &SystemDecl, syms: &Symbols) -> Sources {
+pub fn state(decl: &CheckedSystem, syms: &Symbols) -> Sources {
     fields_and(decl, syms, &[("x", &syms.state())])
 }

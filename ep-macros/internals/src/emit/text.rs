@@ -3,8 +3,8 @@
 //! (`ṗ1 = p2·w3 − p3·w2 + …`, i.e. the seed's `Π̇ = Π × Ω + …` in components), followed by the
 //! Legendre map and its inverse.
 
+use crate::checked::CheckedSystem;
 use crate::derive::{Derived, FirstOrderDerived, Inverse};
-use crate::model::SystemDecl;
 use crate::symbolic::{print, Expr, Pool};
 
 const GREEK: &[&str] = &[
@@ -60,7 +60,7 @@ pub fn unicode(pool: &Pool, e: Expr) -> String {
 }
 
 /// The EP equations in LaTeX (an `aligned` block).
-pub fn equations_latex(decl: &SystemDecl, d: &Derived) -> String {
+pub fn equations_latex(decl: &CheckedSystem, d: &Derived) -> String {
     let mut lines = Vec::new();
     let mut head = r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi}".to_string();
     if !decl.advected.is_empty() {
@@ -114,7 +114,7 @@ pub fn equations_latex(decl: &SystemDecl, d: &Derived) -> String {
 }
 
 /// The EP equations in readable Unicode, one per line.
-pub fn equations_unicode(decl: &SystemDecl, d: &Derived) -> String {
+pub fn equations_unicode(decl: &CheckedSystem, d: &Derived) -> String {
     let mut lines = Vec::new();
     lines.push(format!("l = {}", unicode(&d.pool, d.lagrangian)));
     for (i, v) in decl.velocity.iter().enumerate() {
@@ -173,7 +173,7 @@ fn constraint_rows(d: &mut FirstOrderDerived, expanded: bool) -> Vec<Expr> {
         .collect()
 }
 
-fn gauge_text(decl: &SystemDecl, latex: bool) -> String {
+fn gauge_text(decl: &CheckedSystem, latex: bool) -> String {
     decl.gauge
         .iter()
         .map(|g| {
@@ -186,7 +186,7 @@ fn gauge_text(decl: &SystemDecl, latex: bool) -> String {
 }
 
 /// The configuration's names: advected components, then group entries.
-fn advected_names(decl: &SystemDecl) -> Vec<String> {
+fn advected_names(decl: &CheckedSystem) -> Vec<String> {
     decl.advected
         .iter()
         .flat_map(|q| q.components.iter().map(ToString::to_string))
@@ -196,7 +196,7 @@ fn advected_names(decl: &SystemDecl) -> Vec<String> {
 
 /// A first-order system's equations in LaTeX: the Lagrangian, the momentum, the EP constraint
 /// rows `K(a) xi = b(a)`, the gauge and the advection.
-pub fn first_order_latex(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String {
+pub fn first_order_latex(decl: &CheckedSystem, d: &mut FirstOrderDerived) -> String {
     let rows = constraint_rows(d, decl.group.is_some());
     let head = if decl.group.is_some() {
         r"\frac{d}{dt}\frac{\partial l}{\partial \xi} &= \operatorname{ad}^{*}_{\xi}\frac{\partial l}{\partial \xi} + \frac{\partial l}{\partial a} \diamond a + T_e^{*}L_g\,\frac{\partial l}{\partial g} \;\Longleftrightarrow\; K(a, g)\,\xi = b(a, g), \qquad \dot g = g\,\xi"
@@ -237,7 +237,7 @@ pub fn first_order_latex(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String
 }
 
 /// A first-order system's equations in Unicode.
-pub fn first_order_unicode(decl: &SystemDecl, d: &mut FirstOrderDerived) -> String {
+pub fn first_order_unicode(decl: &CheckedSystem, d: &mut FirstOrderDerived) -> String {
     let rows = constraint_rows(d, decl.group.is_some());
     let mut lines = vec![format!("l = {}", unicode(&d.pool, d.lagrangian))];
     for (i, v) in decl.velocity.iter().enumerate() {

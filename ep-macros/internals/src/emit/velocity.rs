@@ -7,8 +7,8 @@ use quote::quote;
 
 use super::body::{lit, straight_line, Body};
 use super::sources;
+use crate::checked::CheckedSystem;
 use crate::derive::{Derived, Inverse, Legendre, Symbols};
-use crate::model::SystemDecl;
 use crate::symbolic::Expr;
 
 /// Bind the velocity `xi` in `body` (closed form, or the run-time solve); with `with_dxi`, also
@@ -64,7 +64,7 @@ pub fn prologue(body: &mut Body, syms: &Symbols, legendre: &Legendre, with_dxi: 
 }
 
 /// The hidden inherent methods of a run-time velocity solve (none for a closed form).
-pub fn solve_items(decl: &SystemDecl, d: &mut Derived) -> TokenStream {
+pub fn solve_items(decl: &CheckedSystem, d: &mut Derived) -> TokenStream {
     let Inverse::Solve { quadratic } = d.legendre.inverse else {
         return TokenStream::new();
     };

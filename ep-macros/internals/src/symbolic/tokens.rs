@@ -17,14 +17,16 @@
 //! used as operands and method receivers without parentheses. Each output is a complete
 //! expression; parenthesize it when embedding it in a larger operator expression.
 
+use std::convert::Infallible;
+
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
 use super::cse::build;
-use super::cse::ir::{Ir, Program};
-use super::node::{Expr, Node};
+use super::cse::ir::Program;
+use super::lowering::{lower, Backend};
+use super::node::{Expr, Func};
 use super::pool::Pool;
-use crate::rational::Rational;
 
 /// `let` statements for the program's temporaries, plus one expression per output.
 pub fn emit(
@@ -45,33 +47,17 @@ pub fn emit_outputs(
     which: &[usize],
     symbol: &dyn Fn(&str) -> TokenStream,
 ) -> (TokenStream, Vec<TokenStream>) {
-    let mask = program.temp_mask(which);
-    let mut em = Emitter {
-        pool,
-        ir: &program.ir,
-        names: vec![None; program.ir.len()],
+    let mut rust = Rust {
         symbol,
+        program: program.id,
+        lets: TokenStream::new(),
+        temps: 0,
     };
-    let mut lets = TokenStream::new();
-    let mut k = 0usize;
-    for (i, &is_temp) in mask.iter().enumerate() {
-        if !is_temp {
-            continue;
-        }
-        let (value, _) = em.inline(i as u32);
-        let name = Ident::new(&format!("__t{}_{k}", program.id), Span::mixed_site());
-        lets.extend(quote!(let #name: f64 = #value;));
-        em.names[i] = Some(name);
-        k += 1;
-    }
-    let outs = which
-        .iter()
-        .map(|&w| match program.output_nodes.get(w) {
-            Some(&o) => em.operand(o).0,
-            None => quote!(::core::f64::NAN),
-        })
-        .collect();
-    (lets, outs)
+    let outs = match lower(pool, program, which, &mut rust) {
+        Ok(outs) => outs,
+        Err(never) => match never {},
+    };
+    (rust.lets, outs.into_iter().map(|t| t.0).collect())
 }
 
 /// A single expression without sharing across outputs (for small things). Subexpressions used
@@ -107,13 +93,18 @@ enum Prec {
     Atom,
 }
 
+/// An emitted expression and how strongly it binds.
 type Tok = (TokenStream, Prec);
 
-struct Emitter<'a> {
-    pool: &'a Pool,
-    ir: &'a [Ir],
-    names: Vec<Option<Ident>>,
+/// The Rust back end of the lowering: each operation as an operator expression, each
+/// temporary a `let`. Rust evaluates `a * b * c` as `(a * b) * c` and `a - b + c` left to
+/// right, which is the [`Backend`]'s contract.
+struct Rust<'a> {
     symbol: &'a dyn Fn(&str) -> TokenStream,
+    /// The program's id, in its temporaries' names.
+    program: u32,
+    lets: TokenStream,
+    temps: usize,
 }
 
 fn paren_below(t: Tok, p: Prec) -> TokenStream {
@@ -123,6 +114,12 @@ fn paren_below(t: Tok, p: Prec) -> TokenStream {
     } else {
         t.0
     }
+}
+
+/// As an operand of `*` or `/`.
+fn factor(t: Tok) -> Tok {
+    let p = t.1.max(Prec::Unary);
+    (paren_below(t, Prec::Unary), p)
 }
 
 /// The literal `|v|` (finite) as `f64`.
@@ -139,83 +136,26 @@ fn literal(v: f64) -> TokenStream {
     }
 }
 
-fn number(r: Rational) -> Tok {
-    let v = r.to_f64();
-    if v < 0.0 {
-        let l = literal(-v);
-        (quote!(-#l), Prec::Unary)
-    } else {
-        (literal(v), Prec::Atom)
-    }
-}
+impl Backend for Rust<'_> {
+    type Value = Tok;
+    type Error = Infallible;
 
-fn is_unit(c: Rational) -> bool {
-    c.abs().is_one()
-}
-
-impl Emitter<'_> {
-    fn operand(&self, i: u32) -> Tok {
-        match &self.names[i as usize] {
-            Some(n) => (quote!(#n), Prec::Atom),
-            None => self.inline(i),
+    fn constant(&mut self, v: f64) -> Tok {
+        if v < 0.0 {
+            let l = literal(-v);
+            (quote!(-#l), Prec::Unary)
+        } else {
+            (literal(v), Prec::Atom)
         }
     }
 
-    /// As a method receiver.
-    fn atom(&self, i: u32) -> TokenStream {
-        paren_below(self.operand(i), Prec::Atom)
+    fn symbol(&mut self, _: Expr, name: &str) -> Result<Tok, Infallible> {
+        Ok(((self.symbol)(name), Prec::Atom))
     }
 
-    /// As an operand of `*` or `/`.
-    fn factor(&self, i: u32) -> Tok {
-        let t = self.operand(i);
-        let p = t.1.max(Prec::Unary);
-        (paren_below(t, Prec::Unary), p)
-    }
-
-    fn inline(&self, i: u32) -> Tok {
-        match &self.ir[i as usize] {
-            Ir::Num(r) => number(*r),
-            Ir::Sym(e) => {
-                let name = self.pool.symbol_name(*e).unwrap_or("");
-                ((self.symbol)(name), Prec::Atom)
-            }
-            Ir::Add(k, ts) => self.sum(*k, ts),
-            Ir::Mul(_) | Ir::Recip(_) | Ir::Pow(..) => self.product(Rational::ONE, i),
-            Ir::Func(f, a) => {
-                let recv = self.atom(*a);
-                let m = Ident::new(f.name(), Span::call_site());
-                (quote!(#recv.#m()), Prec::Atom)
-            }
-            Ir::External(e, args) => {
-                let orders = match self.pool.node(*e) {
-                    Node::External {
-                        function, orders, ..
-                    } => Some((*function as usize, orders.clone())),
-                    _ => None,
-                };
-                let Some((function, orders)) = orders else {
-                    return (quote!(::core::f64::NAN), Prec::Atom);
-                };
-                let args = args.iter().map(|&a| self.operand(a).0);
-                (
-                    quote!(::ep_core::ExternalFunctions::external(
-                        self, #function, &[#(#orders),*], &[#(#args),*]
-                    )),
-                    Prec::Atom,
-                )
-            }
-        }
-    }
-
-    /// `|coef| · node i` as one product `n₁ * n₂ / (d₁ * d₂)`.
-    fn product(&self, coef: Rational, i: u32) -> Tok {
-        let mut num: Vec<Tok> = Vec::new();
-        let mut den: Vec<Tok> = Vec::new();
-        if !is_unit(coef) {
-            num.push((literal(coef.to_f64().abs()), Prec::Atom));
-        }
-        self.collect_node(i, &mut num, &mut den);
+    fn product(&mut self, num: Vec<Tok>, den: Vec<Tok>) -> Tok {
+        let mut num: Vec<Tok> = num.into_iter().map(factor).collect();
+        let mut den: Vec<Tok> = den.into_iter().map(factor).collect();
         let n = match num.len() {
             0 => (literal(1.0), Prec::Atom),
             1 => num.pop().unwrap_or((literal(1.0), Prec::Atom)),
@@ -234,82 +174,7 @@ impl Emitter<'_> {
         (quote!(#nt / #d), Prec::Product)
     }
 
-    fn collect_operand(&self, o: u32, num: &mut Vec<Tok>, den: &mut Vec<Tok>) {
-        match &self.names[o as usize] {
-            Some(n) => num.push((quote!(#n), Prec::Atom)),
-            None => self.collect_node(o, num, den),
-        }
-    }
-
-    fn collect_node(&self, i: u32, num: &mut Vec<Tok>, den: &mut Vec<Tok>) {
-        match &self.ir[i as usize] {
-            Ir::Mul(ops) => {
-                for &o in ops {
-                    self.collect_operand(o, num, den);
-                }
-            }
-            Ir::Recip(b) => self.push_power(*b, 1, den),
-            Ir::Pow(b, k) => {
-                if self.names[*b as usize].is_none() {
-                    if let Ir::Recip(x) = &self.ir[*b as usize] {
-                        self.push_power(*x, *k, den);
-                        return;
-                    }
-                }
-                self.push_power(*b, *k, num);
-            }
-            _ => num.push(self.factor(i)),
-        }
-    }
-
-    /// `b^k` into a factor list: `b` repeated for k ≤ 3, else `b.powi(k)`.
-    fn push_power(&self, b: u32, k: u32, list: &mut Vec<Tok>) {
-        if k <= 3 {
-            let f = self.factor(b);
-            for _ in 0..k {
-                list.push(f.clone());
-            }
-        } else {
-            let recv = self.atom(b);
-            // An exponent beyond i32 makes the generated `powi` fail to compile rather than
-            // silently compute something else.
-            let k = Literal::u32_unsuffixed(k);
-            list.push((quote!(#recv.powi(#k)), Prec::Atom));
-        }
-    }
-
-    /// `|c| · operand o` as a term.
-    fn term(&self, c: Rational, o: u32) -> Tok {
-        if is_unit(c) {
-            return self.operand(o);
-        }
-        let inline_product = self.names[o as usize].is_none()
-            && matches!(self.ir[o as usize], Ir::Mul(_) | Ir::Recip(_) | Ir::Pow(..));
-        if inline_product {
-            self.product(c, o)
-        } else {
-            let l = literal(c.to_f64().abs());
-            let f = self.factor(o).0;
-            (quote!(#l * #f), Prec::Product)
-        }
-    }
-
-    fn sum(&self, k: Rational, ts: &[(Rational, u32)]) -> Tok {
-        // Positive terms first, so that negative ones become subtractions.
-        let mut pieces: Vec<(bool, Tok)> = Vec::with_capacity(ts.len() + 1);
-        for &(c, o) in ts.iter().filter(|t| !t.0.is_negative()) {
-            pieces.push((false, self.term(c, o)));
-        }
-        let kv = k.to_f64();
-        if !k.is_zero() && !k.is_negative() {
-            pieces.push((false, (literal(kv), Prec::Atom)));
-        }
-        for &(c, o) in ts.iter().filter(|t| t.0.is_negative()) {
-            pieces.push((true, self.term(c, o)));
-        }
-        if k.is_negative() {
-            pieces.push((true, (literal(-kv), Prec::Atom)));
-        }
+    fn sum(&mut self, pieces: Vec<(bool, Tok)>) -> Tok {
         let mut it = pieces.into_iter();
         let Some((neg, first)) = it.next() else {
             return (literal(0.0), Prec::Atom);
@@ -335,6 +200,46 @@ impl Emitter<'_> {
             };
         }
         acc
+    }
+
+    fn powi(&mut self, base: Tok, k: u32) -> Result<Tok, Infallible> {
+        let recv = paren_below(base, Prec::Atom);
+        // An exponent beyond i32 makes the generated `powi` fail to compile rather than
+        // silently compute something else.
+        let k = Literal::u32_unsuffixed(k);
+        Ok((quote!(#recv.powi(#k)), Prec::Atom))
+    }
+
+    fn call(&mut self, f: Func, a: Tok) -> Tok {
+        let recv = paren_below(a, Prec::Atom);
+        let m = Ident::new(f.name(), Span::call_site());
+        (quote!(#recv.#m()), Prec::Atom)
+    }
+
+    fn external(
+        &mut self,
+        function: usize,
+        orders: &[u8],
+        args: Vec<Tok>,
+    ) -> Result<Tok, Infallible> {
+        let args = args.into_iter().map(|a| a.0);
+        Ok((
+            quote!(::ep_core::ExternalFunctions::external(
+                self, #function, &[#(#orders),*], &[#(#args),*]
+            )),
+            Prec::Atom,
+        ))
+    }
+
+    fn temporary(&mut self, value: Tok) -> Tok {
+        let name = Ident::new(
+            &format!("__t{}_{}", self.program, self.temps),
+            Span::mixed_site(),
+        );
+        let value = value.0;
+        self.lets.extend(quote!(let #name: f64 = #value;));
+        self.temps += 1;
+        (quote!(#name), Prec::Atom)
     }
 }
 

@@ -1,6 +1,6 @@
 //! The program form of common-subexpression elimination: the operations [`Ir`] (every
 //! operation explicit) and the straight-line [`Program`] built from them. A leaf of `cse`: the
-//! builder, the passes and the token emitter read it.
+//! builder and the passes write it, the lowering (`symbolic/lowering.rs`) reads it.
 
 use crate::rational::Rational;
 use crate::symbolic::node::{Expr, Func};
@@ -85,8 +85,8 @@ impl Program {
 
     /// Which nodes are temporaries when emitting the outputs `which` (indices into `outputs`):
     /// the operations used more than once by those outputs, and the bases of powers (which the
-    /// emitted `x*x` reads twice). Indexed by node (as [`Program::steps`]); children come before
-    /// parents. The run-time tapes name the same nodes, so they round as the emitted code does.
+    /// emitted `x*x` reads twice). Indexed by node; children come before parents. Every back end
+    /// of the lowering names these nodes and inlines the others.
     pub fn temp_mask(&self, which: &[usize]) -> Vec<bool> {
         let n = self.ir.len();
         let mut uses = vec![0u32; n];
@@ -119,51 +119,5 @@ impl Program {
         (0..n)
             .map(|i| live[i] && !self.ir[i].is_leaf() && (uses[i] >= 2 || forced[i]))
             .collect()
-    }
-}
-
-/// One operation of a [`Program`] as seen from outside the symbolic engine (the run-time
-/// declaration path compiles these into its register tape); operands are indices of earlier
-/// steps, exactly as in the program's internal form.
-#[derive(Clone, Copy, Debug)]
-pub enum Step<'a> {
-    /// An exact constant.
-    Num(Rational),
-    /// An input symbol.
-    Sym(Expr),
-    /// `constant + Σ cᵢ·xᵢ`.
-    Add(Rational, &'a [(Rational, u32)]),
-    /// `Π xᵢ` (at least two operands).
-    Mul(&'a [u32]),
-    /// `x^k`, `k ≥ 2`.
-    Pow(u32, u32),
-    /// `1/x`.
-    Recip(u32),
-    /// `f(x)`.
-    Func(Func, u32),
-    /// A call of an `external(..)` function (the call node, naming the function and the
-    /// partial derivative) on the argument steps.
-    External(Expr, &'a [u32]),
-}
-
-impl Program {
-    /// The program's operations, children before parents (what [`Program::eval_f64`]
-    /// interprets), for evaluators outside the engine.
-    pub fn steps(&self) -> impl Iterator<Item = Step<'_>> {
-        self.ir.iter().map(|node| match node {
-            Ir::Num(r) => Step::Num(*r),
-            Ir::Sym(e) => Step::Sym(*e),
-            Ir::Add(k, ts) => Step::Add(*k, ts),
-            Ir::Mul(ops) => Step::Mul(ops),
-            Ir::Pow(b, k) => Step::Pow(*b, *k),
-            Ir::Recip(b) => Step::Recip(*b),
-            Ir::Func(f, b) => Step::Func(*f, *b),
-            Ir::External(call, args) => Step::External(*call, args),
-        })
-    }
-
-    /// The step computing each output, in the order of [`Program::outputs`].
-    pub fn output_steps(&self) -> &[u32] {
-        &self.output_nodes
     }
 }

@@ -1,5 +1,6 @@
 //! Common-subexpression elimination across all outputs of one impl (right-hand side, Jacobian
-//! entries, energy, ...), producing a straight-line program for [`super::tokens`].
+//! entries, energy, ...), producing a straight-line program that [`super::lowering`] turns into
+//! code (Rust tokens, a run-time tape).
 //!
 //! The outputs are imported into a small intermediate form in which every operation is
 //! explicit: n-ary sums with rational coefficients, n-ary products of operands, `x^k` for
@@ -34,7 +35,7 @@ use builder::Builder;
 use ir::Ir;
 use rebuild::rebuild;
 
-pub use ir::{Program, Step};
+pub use ir::Program;
 
 /// Build the straight-line program for `outputs` (see the module docs).
 pub fn cse(pool: &mut Pool, outputs: &[Expr]) -> Program {

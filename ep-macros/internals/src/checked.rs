@@ -14,7 +14,7 @@ use crate::rational::Rational;
 pub type Matrix = Vec<Vec<Rational>>;
 
 /// A declaration that passed every check in [`crate::check`].
-pub struct SystemDecl {
+pub struct CheckedSystem {
     /// The user's struct, re-emitted unchanged.
     pub item: syn::ItemStruct,
     /// The struct's name.
@@ -206,16 +206,16 @@ pub enum Symbol {
     Momentum(usize),
     /// Component `component` of advected quantity `quantity`.
     Advected {
-        /// Index into [`SystemDecl::advected`].
+        /// Index into [`CheckedSystem::advected`].
         quantity: usize,
         /// Index into that quantity's components.
         component: usize,
     },
     /// Field `f` of the struct (a parameter).
     Field(usize),
-    /// Entry `k` (row-major) of the group element ([`SystemDecl::group`]).
+    /// Entry `k` (row-major) of the group element ([`CheckedSystem::group`]).
     Group(usize),
-    /// Control input `k` ([`SystemDecl::inputs`]); forces only.
+    /// Control input `k` ([`CheckedSystem::inputs`]); forces only.
     Input(usize),
     /// The time `t`; forces only.
     Time,
@@ -253,7 +253,7 @@ pub enum Ast {
     External(usize, Vec<Ast>, Span),
 }
 
-impl SystemDecl {
+impl CheckedSystem {
     /// Names of the state components: the momenta in basis order, then each advected
     /// quantity's components in declaration order, then the group entries as listed
     /// (docs/ARCHITECTURE.md, "Conventions").
@@ -292,7 +292,7 @@ impl SystemDecl {
 
 /// The name an identifier spells: `r#type` is `type` (what `parameters()`, `SystemInfo` and the
 /// printed equations show). Raw identifiers that are not keywords never get here: the
-/// attribute's `r#w1` is rewritten to `w1` before parsing ([`crate::raw`]).
+/// attribute's `r#w1` is rewritten to `w1` before parsing ([`crate::idents`]).
 pub fn display_name(ident: &syn::Ident) -> String {
     let text = ident.to_string();
     match text.strip_prefix("r#") {

@@ -3,7 +3,7 @@
 //! its plain form: names then compare equal however they are spelled. A keyword (`r#type`) must
 //! stay raw to be an identifier at all; it is written `r#type` everywhere in the user's code,
 //! is bound as `r#type` in the generated code ([`ident`]) and shown as `type`
-//! ([`crate::model::display_name`]).
+//! ([`crate::checked::display_name`]).
 
 use proc_macro2::{Group, Ident, Span, TokenStream, TokenTree};
 
