@@ -1,6 +1,7 @@
-//! Writing to the terminal without panicking: [`emit`] and the `say!`, `say_raw!` and `note!`
-//! macros every command prints through (a closed pipe, as in `ep list | head -1`, must not
-//! panic the way `println!` does).
+//! Writing to the terminal without panicking (feature `cli`): [`emit`] and the `say!`,
+//! `say_raw!` and `note!` macros every command's front end prints through (a closed pipe, as in
+//! `ep list | head -1`, must not panic the way `println!` does). The library itself prints
+//! nothing.
 
 use std::io::Write as _;
 

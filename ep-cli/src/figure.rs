@@ -1,7 +1,7 @@
 //! What a picture shows, without how it is drawn: a [`Panel`] is a plain description (curves,
 //! axis labels, scale, thinning), so systems can add their own panels (a top's nutation curve,
-//! a spin-precession phase) and the [`RunResult`](crate::system::RunResult) can carry them
-//! without depending on the SVG renderer in [`plot`](crate::plot).
+//! a spin-precession phase) and the [`RunResult`](crate::interface::RunResult) can carry them
+//! without depending on the SVG renderer (`output::plot`, feature `cli`).
 
 /// The y axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

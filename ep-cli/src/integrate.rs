@@ -1,13 +1,13 @@
-//! Integrating a system as the command line's [`RunSettings`] say, in one place for every
-//! system: the method, step, tolerances and recording stride handed to [`Simulation`], the
-//! budgets a run must fit before it starts, and the progress bar.
+//! Integrating a system as its [`RunSettings`] say, in one place for every system: the method,
+//! step, tolerances and recording stride handed to [`Simulation`], the budgets a run must fit
+//! before it starts, and the progress display.
 //!
 //! # Budgets
 //!
 //! Every run has bounded time and memory, decided before it starts where that is possible:
 //!
 //! - **steps**: at most `--max-steps` (by default the system's
-//!   [`default_max_steps`](crate::system::CliSystem::default_max_steps), about ten seconds of
+//!   [`default_max_steps`](crate::interface::CliSystem::default_max_steps), about ten seconds of
 //!   work). A fixed-step run needs
 //!   `t_end / dt` steps, known in advance: more is refused before the run. An adaptive run's
 //!   count is not known; ep-core stops it with [`Error::TooManySteps`] at the budget.
@@ -18,9 +18,9 @@
 //!   [`MIN_RTOL`] in double precision; asking for it would only exhaust the step budget.
 
 use crate::errors::CliError;
+use crate::interface::{RunSettings, SensitivityResult};
 use crate::numbers::short;
 use crate::progress::{Progress, Tracked};
-use crate::system::{RunSettings, SensitivityResult};
 use ep_core::nalgebra::{SMatrix, SVector};
 use ep_core::{Error, ParamJacobian, Simulation, Trajectory, VectorField};
 
@@ -143,7 +143,8 @@ impl Setup<'_> {
 
 /// Integrate `field` from `x0` over `[0, st.t_end]`, keeping every `record_every`-th step,
 /// with `default_dt` for a fixed-step method without `--dt` and `newton_tolerance` for the
-/// implicit methods when the system needs its own; through the progress bar when asked.
+/// implicit methods when the system needs its own; through the progress display when there is
+/// one.
 pub fn integrate<F: VectorField<N>, const N: usize>(
     field: &F,
     x0: SVector<f64, N>,
@@ -158,8 +159,8 @@ pub fn integrate<F: VectorField<N>, const N: usize>(
         record_every,
         newton_tolerance,
     };
-    if st.progress {
-        let progress = Progress::new(0.0, st.t_end);
+    if let Some(display) = st.progress {
+        let progress = Progress::new(0.0, st.t_end, Some(display));
         let tracked = Tracked::new(field, &progress);
         let result = setup.apply(Simulation::new(&tracked, x0)).run();
         progress.finish();

@@ -3,5 +3,5 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    ExitCode::from(ep_cli::main_with_args(std::env::args_os()))
+    ExitCode::from(ep_cli::cli::main_with_args(std::env::args_os()))
 }

@@ -18,3 +18,30 @@ pub fn short(v: f64) -> String {
         s
     }
 }
+
+/// `name=value` pairs for people, the values [`short`].
+pub fn assignments(pairs: &[(&str, f64)]) -> String {
+    pairs
+        .iter()
+        .map(|(n, v)| format!("{n}={}", short(*v)))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_numbers() {
+        assert_eq!(short(1.0), "1");
+        assert_eq!(short(2.0 / 3.0), "0.666667");
+        assert_eq!(short(1.5), "1.5");
+        assert_eq!(short(-0.1), "-0.1");
+        assert_eq!(short(123456.0), "123456");
+        assert_eq!(short(1234567.0), "1.23457e6");
+        assert_eq!(short(1e-12), "1e-12");
+        assert_eq!(short(0.0), "0");
+        assert_eq!(assignments(&[("i1", 2.0), ("m", 0.5)]), "i1=2 m=0.5");
+    }
+}

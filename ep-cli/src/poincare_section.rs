@@ -1,4 +1,4 @@
-//! A Poincaré section of a declared system, generically: initial conditions scattered about a
+//! A Poincaré section of a generated system, generically: initial conditions scattered about a
 //! base state and moved onto one level set of the generated energy and invariants (and onto the
 //! plane), then each orbit followed with a section event until it has crossed the plane often
 //! enough (see [`SectionQuery`]).
@@ -10,8 +10,8 @@
 
 use crate::energy_surface::{project, ProjectionFailure};
 use crate::errors::CliError;
+use crate::interface::{Crossing, SectionPoint, SectionQuery, SectionResult};
 use crate::numbers::short;
-use crate::system::{Crossing, SectionPoint, SectionQuery, SectionResult};
 use ep_core::ensemble::SplitMix64;
 use ep_core::nalgebra::SVector;
 use ep_core::{Error, EulerPoincare, Event, Simulation, Stats};

@@ -1,48 +1,98 @@
-//! A progress bar for long runs, on stderr only.
+//! Watching a long run from the inside, for a progress display.
 //!
 //! The integrators take a [`VectorField`] and report nothing while they run, so progress is
 //! observed from the inside: [`Tracked`] forwards every evaluation to the system and notes the
-//! largest time it was asked about. The bar appears only after [`SHOW_AFTER`] of wall time, so
-//! short runs print nothing; the command line uses `Tracked` only when stderr is a terminal
-//! and `--quiet` is off, so scripts and pipes never see it and untracked runs pay nothing.
+//! largest time it was asked about in a [`Progress`]. Nothing is shown for the first
+//! [`SHOW_AFTER`] of wall time, so short runs print nothing; after that the [`ProgressView`]
+//! made by the run's [`ProgressDisplay`] is updated every few hundred evaluations.
+//!
+//! Work that is counted rather than timed (the particles of a beam, tracked on many threads)
+//! reports to a [`CountProgress`] instead.
+//!
+//! This module draws nothing itself: the `ep` program's views are the terminal bars of
+//! `output::bar` (feature `cli`), and a library caller passes its own (or none, as the Python
+//! package does). A run without a display is not wrapped at all and pays nothing.
 
 use std::cell::{Cell, RefCell};
+use std::fmt;
 use std::time::{Duration, Instant};
 
 use ep_core::nalgebra::{SMatrix, SVector};
 use ep_core::VectorField;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-/// Runs shorter than this show no bar.
+/// Runs shorter than this show nothing.
 pub const SHOW_AFTER: Duration = Duration::from_secs(1);
 
 /// Evaluations between looks at the clock (a clock read costs about as much as a small
 /// right-hand side).
 const CHECK_EVERY: u32 = 512;
 
-/// Bar resolution.
-const TICKS: u64 = 1000;
+/// Something that shows how far a run has got (a terminal bar, a notebook widget).
+pub trait ProgressView {
+    /// The run has reached time `t` of `[t0, t_end]`, `fraction` of the interval.
+    fn show(&mut self, t: f64, t_end: f64, fraction: f64);
+    /// The run is over: remove the display.
+    fn finish(&mut self);
+}
 
-/// The state of one run's bar.
+/// How a run shows its progress: the constructor of its [`ProgressView`], called once the run
+/// has taken [`SHOW_AFTER`] (a plain function, so that run settings stay `Copy`-cheap, `Send`
+/// and comparable).
+#[derive(Clone, Copy)]
+pub struct ProgressDisplay(pub fn() -> Box<dyn ProgressView>);
+
+impl fmt::Debug for ProgressDisplay {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("ProgressDisplay")
+    }
+}
+
+impl PartialEq for ProgressDisplay {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::fn_addr_eq(self.0, other.0)
+    }
+}
+
+/// Something that counts finished pieces of work done on many threads (the particles of a
+/// beam). `()` counts nothing.
+pub trait CountProgress: Sync {
+    /// The work has `total` pieces.
+    fn start(&self, total: u64);
+    /// One more piece is done.
+    fn advance(&self);
+    /// The work is over: remove the display.
+    fn finish(&self);
+}
+
+impl CountProgress for () {
+    fn start(&self, _total: u64) {}
+    fn advance(&self) {}
+    fn finish(&self) {}
+}
+
+/// The state of one run's progress.
 pub struct Progress {
     t0: f64,
     t_end: f64,
     start: Instant,
     calls: Cell<u32>,
     t_max: Cell<f64>,
-    bar: RefCell<Option<ProgressBar>>,
+    display: Option<ProgressDisplay>,
+    view: RefCell<Option<Box<dyn ProgressView>>>,
 }
 
 impl Progress {
-    /// A bar for a run over `[t0, t_end]`, hidden until the run has taken [`SHOW_AFTER`].
-    pub fn new(t0: f64, t_end: f64) -> Self {
+    /// The progress of a run over `[t0, t_end]`, shown through `display` (if any) once the run
+    /// has taken [`SHOW_AFTER`].
+    pub fn new(t0: f64, t_end: f64, display: Option<ProgressDisplay>) -> Self {
         Progress {
             t0,
             t_end,
             start: Instant::now(),
             calls: Cell::new(0),
             t_max: Cell::new(t0),
-            bar: RefCell::new(None),
+            display,
+            view: RefCell::new(None),
         }
     }
 
@@ -71,27 +121,21 @@ impl Progress {
 
     #[cold]
     fn refresh(&self) {
+        let Some(display) = self.display else {
+            return;
+        };
         if self.start.elapsed() < SHOW_AFTER {
             return;
         }
-        let mut bar = self.bar.borrow_mut();
-        let bar = bar.get_or_insert_with(|| {
-            let b = ProgressBar::with_draw_target(Some(TICKS), ProgressDrawTarget::stderr());
-            if let Ok(style) = ProgressStyle::with_template(
-                "{spinner} t = {msg} [{bar:30}] {percent:>3}% eta {eta}",
-            ) {
-                b.set_style(style.progress_chars("=> "));
-            }
-            b
-        });
-        bar.set_message(format!("{:.1} / {}", self.t_max.get(), self.t_end));
-        bar.set_position((self.fraction() * TICKS as f64) as u64);
+        let mut view = self.view.borrow_mut();
+        let view = view.get_or_insert_with(display.0);
+        view.show(self.t_max.get(), self.t_end, self.fraction());
     }
 
-    /// Remove the bar (if it was shown).
+    /// Remove the display (if it was shown).
     pub fn finish(&self) {
-        if let Some(bar) = self.bar.borrow_mut().take() {
-            bar.finish_and_clear();
+        if let Some(mut view) = self.view.borrow_mut().take() {
+            view.finish();
         }
     }
 }
@@ -145,7 +189,7 @@ mod tests {
     fn tracked_runs_are_identical_and_cover_the_interval() {
         let top = HeavyTop::default();
         let x0 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]);
-        let progress = Progress::new(0.0, 5.0);
+        let progress = Progress::new(0.0, 5.0, None);
         let tracked = Tracked::new(&top, &progress);
         for method in [Method::Gauss4, Method::Dopri5, Method::Rkmk4] {
             let plain = Simulation::new(&top, x0)
@@ -166,5 +210,35 @@ mod tests {
         // The last evaluations are inside the final step, within one step of t_end.
         assert!(progress.fraction() > 0.99, "{}", progress.fraction());
         progress.finish();
+    }
+
+    /// A display is made only once the run has taken `SHOW_AFTER`, and then shown and finished.
+    #[test]
+    fn the_view_appears_after_the_delay_and_is_finished() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static SHOWN: AtomicUsize = AtomicUsize::new(0);
+        static FINISHED: AtomicUsize = AtomicUsize::new(0);
+        struct Counting;
+        impl ProgressView for Counting {
+            fn show(&mut self, _t: f64, _t_end: f64, fraction: f64) {
+                assert!((0.0..=1.0).contains(&fraction));
+                SHOWN.fetch_add(1, Ordering::SeqCst);
+            }
+            fn finish(&mut self) {
+                FINISHED.fetch_add(1, Ordering::SeqCst);
+            }
+        }
+        let progress = Progress::new(0.0, 1.0, Some(ProgressDisplay(|| Box::new(Counting))));
+        for _ in 0..CHECK_EVERY {
+            progress.tick(0.5);
+        }
+        assert_eq!(SHOWN.load(Ordering::SeqCst), 0, "shown before the delay");
+        std::thread::sleep(SHOW_AFTER);
+        for _ in 0..CHECK_EVERY {
+            progress.tick(0.75);
+        }
+        assert_eq!(SHOWN.load(Ordering::SeqCst), 1);
+        progress.finish();
+        assert_eq!(FINISHED.load(Ordering::SeqCst), 1);
     }
 }

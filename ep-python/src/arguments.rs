@@ -1,6 +1,6 @@
-//! Python arguments read into the plain values ep-cli takes, each refusal a `ValueError` that
-//! names the keyword: states and points as 1-D sequences of finite numbers (lists, tuples,
-//! NumPy arrays), parameters as a dict of numbers, settings in their domains.
+//! Python arguments read into the plain values of ep-cli's typed requests, each refusal a
+//! `ValueError` that names the keyword: states and points as 1-D sequences of finite numbers
+//! (lists, tuples, NumPy arrays), parameters as a dict of numbers, settings in their domains.
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -45,6 +45,15 @@ pub fn parameters(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f
         out.push((name, v));
     }
     Ok(out)
+}
+
+/// `value` unless it is not finite.
+pub fn finite(name: &str, value: f64) -> PyResult<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(bad_input(format!("{name} = {value} is not finite")))
+    }
 }
 
 /// `value` unless it is not finite and `> 0` (steps, tolerances).

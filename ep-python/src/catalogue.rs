@@ -1,7 +1,7 @@
-//! `ep.systems()`: the built-in systems as Python dicts, from the registry `ep list` shows.
+//! `ep.systems()`: the built-in systems as Python dicts, from the summaries `ep list` shows
+//! (ep-cli's [`list::run`]).
 
-use ep_cli::registry;
-use ep_cli::system::CliSystem;
+use ep_cli::commands::list::{self, ListRequest, SystemSummary};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -9,20 +9,20 @@ use pyo3::types::{PyDict, PyList};
 /// value, in declaration order), `conserved` (the invariants besides the energy, as
 /// `SimulationResult.conserved` keys them), `default_state` and `defaults` (`method`, `dt`,
 /// `t_end` that `ep simulate` uses).
-pub fn describe<'py>(py: Python<'py>, system: &dyn CliSystem) -> PyResult<Bound<'py, PyDict>> {
+pub fn describe<'py>(py: Python<'py>, system: &SystemSummary) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("name", system.name())?;
-    d.set_item("description", system.description())?;
-    d.set_item("algebra", system.algebra())?;
-    d.set_item("state_names", system.state_names())?;
+    d.set_item("name", system.name)?;
+    d.set_item("description", system.description)?;
+    d.set_item("algebra", &system.algebra)?;
+    d.set_item("state_names", &system.state_names)?;
     let parameters = PyDict::new(py);
-    for (name, value) in system.parameters() {
+    for (name, value) in &system.parameters {
         parameters.set_item(name, value)?;
     }
     d.set_item("parameters", parameters)?;
-    d.set_item("conserved", system.invariant_names())?;
-    d.set_item("default_state", system.default_state())?;
-    let run = system.run_defaults();
+    d.set_item("conserved", &system.invariants)?;
+    d.set_item("default_state", &system.default_state)?;
+    let run = system.defaults;
     let defaults = PyDict::new(py);
     defaults.set_item("method", run.method.name())?;
     defaults.set_item("dt", run.dt)?;
@@ -35,8 +35,8 @@ pub fn describe<'py>(py: Python<'py>, system: &dyn CliSystem) -> PyResult<Bound<
 #[pyfunction]
 pub fn systems(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     let list = PyList::empty(py);
-    for system in registry::all() {
-        list.append(describe(py, system.as_ref())?)?;
+    for system in list::run(&ListRequest) {
+        list.append(describe(py, &system)?)?;
     }
     Ok(list)
 }

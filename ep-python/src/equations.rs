@@ -1,8 +1,7 @@
 //! `ep.equations(name)` and the [`Equations`] object a notebook renders: the derived equations
-//! as LaTeX, the same text as `ep equations NAME --latex`.
+//! as LaTeX, the same text as `ep equations NAME --latex` (ep-cli's [`command::run`]).
 
-use ep_cli::registry;
-use ep_cli::system::EquationFormat;
+use ep_cli::commands::equations::{self as command, EquationsRequest};
 use pyo3::prelude::*;
 
 use crate::errors::to_py_err;
@@ -46,9 +45,9 @@ impl Equations {
 /// with the closest names for an unknown one.
 #[pyfunction]
 pub fn equations(name: &str) -> PyResult<Equations> {
-    let system = registry::find(name).map_err(to_py_err)?;
-    Ok(Equations::new(
-        system.equations(EquationFormat::Latex),
-        system.equations(EquationFormat::Unicode),
-    ))
+    let request = EquationsRequest {
+        system: name.to_string(),
+    };
+    let found = command::run(&request).map_err(to_py_err)?;
+    Ok(Equations::new(found.latex, found.unicode))
 }

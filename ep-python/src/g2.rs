@@ -1,81 +1,30 @@
 //! `ep.g2(...)`: the g-2 measurement, with keyword arguments named as `ep g2`'s flags
 //! (`mass_mev` for `--mass-mev`, `n` for `--n`) and a dict with the keys of `ep g2 --json`.
 //!
-//! The result is the command line's JSON text read by Python's `json` module, so the numbers
-//! are exactly those a script reading `ep g2 --json` gets.
-//!
-//! The keywords are turned into an `ep g2` command line and parsed by ep-cli's own clap
-//! definition, so every default, domain and exclusion (`gamma` against `magic`, the ring-only
-//! options without `ring`) is the command line's, and so are the configurations built from
-//! them and the checks of the results (`ep_cli::g2::measure_uniform`,
-//! `ep_cli::g2_ring::ring_config`). Not offered: `scan` (a loop over `ep.g2` calls is the Python way), `shard`
-//! (for splitting a beam over processes) and the ring's `plot`.
+//! The keywords fill ep-cli's typed [`G2Request`] (the same request the command line fills
+//! from its flags) and [`ep_cli::commands::g2::run`] measures, so every default, check and
+//! number is the command line's. What clap checks for the command line before a request
+//! exists (a ring option without `ring`, a beam option without `beam`, `radius` with `field`, a
+//! number that is not finite) is checked here, each refusal naming the keyword. The result is
+//! the command line's JSON text read by Python's `json` module, so the numbers are exactly
+//! those a script reading `ep g2 --json` gets (for a beam without the timing keys, which
+//! describe the process rather than the measurement). Not offered: `scan` (a loop over
+//! `ep.g2` calls is the Python way), `shard` (for splitting a beam over processes) and the
+//! ring's `plot`.
 
-use clap::FromArgMatches;
-use ep_cli::args::{Cli, Command, G2Args};
-use ep_cli::beam_json::{beam_result_json, ring_result_json};
-use ep_cli::errors::CliError;
-use ep_core::ensemble::Shard;
-use ep_systems::relativistic::ring::{beam_result, run as run_ring, run_beam_shard};
+use ep_cli::commands::g2::{BeamRequest, G2Request, RingRequest, DEFAULT_PERIODS};
 use pyo3::prelude::*;
 
-use crate::errors::to_py_err;
+use crate::arguments::finite;
+use crate::errors::{bad_input, to_py_err};
 
-/// A number as the command line reads it back exactly (Rust's shortest round-trip form).
-fn flag_value(v: f64) -> String {
-    format!("{v}")
-}
-
-/// The `ep g2` arguments for the given keywords, parsed by ep-cli's clap definition; a usage
-/// error (with the flags named as keywords) when clap refuses them.
-fn parse(flags: Vec<String>) -> Result<G2Args, CliError> {
-    let mut argv = vec!["ep".to_string(), "g2".to_string(), "--json".to_string()];
-    argv.extend(flags);
-    let refuse = |e: clap::Error| {
-        // clap's first paragraph is the error (a list of missing arguments continues it on
-        // indented lines); the usage line after it names flags a Python caller does not type.
-        let text = e.render().to_string();
-        let paragraph: Vec<&str> = text
-            .lines()
-            .map(str::trim)
-            .take_while(|l| !l.is_empty())
-            .collect();
-        CliError::usage(
-            paragraph
-                .join(" ")
-                .trim_start_matches("error: ")
-                .to_string(),
-        )
-    };
-    let matches = ep_cli::command()
-        .try_get_matches_from(argv)
-        .map_err(refuse)?;
-    match Cli::from_arg_matches(&matches).map_err(refuse)?.command {
-        Some(Command::G2(args)) => Ok(args),
-        _ => Err(CliError::usage("not an ep g2 command line")),
+/// A keyword that only means something with another one: a refusal unless it is unset or
+/// `with` is on.
+fn requires(given: &[(&str, bool)], with: &str, on: bool) -> PyResult<()> {
+    match given.iter().find(|(_, set)| *set) {
+        Some((name, _)) if !on => Err(bad_input(format!("{name} needs {with}"))),
+        _ => Ok(()),
     }
-}
-
-/// The measurement the parsed arguments ask for, as the JSON text `ep g2 --json` prints: the
-/// configurations, checks and runs are ep-cli's own (`ep_cli::g2`, `ep_cli::g2_ring`).
-fn measure(args: &G2Args) -> Result<String, CliError> {
-    let particle = ep_cli::g2::particle(args)?;
-    if !args.ring.ring {
-        return Ok(ep_cli::g2::measure_uniform(args, particle)?.to_json());
-    }
-    let r = &args.ring;
-    if r.scan.is_some() || r.shard.is_some() {
-        return Err(CliError::usage(
-            "ep.g2 takes neither scan nor shard: call it once per value instead",
-        ));
-    }
-    let config = ep_cli::g2_ring::ring_config(args, particle)?;
-    let Some(particles) = r.beam else {
-        return Ok(ring_result_json(&run_ring(&config)?).to_string());
-    };
-    let beam = ep_cli::g2_ring::beam_config(args, config, particles);
-    let sums = run_beam_shard(&beam, Shard::WHOLE, r.threads, &|_| {})?;
-    Ok(beam_result_json(&beam, &beam_result(&beam, &sums)?).to_string())
 }
 
 /// The anomalous precession frequency `f_a` of a particle's spin, measured by integration,
@@ -138,53 +87,80 @@ pub fn g2<'py>(
     seed: Option<u64>,
     threads: Option<u64>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let mut flags = vec![
-        "--particle".to_string(),
-        particle.to_string(),
-        "--model".to_string(),
-        model.to_string(),
-    ];
     let numbers = [
-        ("--mass-mev", mass_mev),
-        ("--charge", charge),
-        ("--anomaly", anomaly),
-        ("--field", field),
-        ("--gamma", gamma),
-        ("--periods", periods),
-        ("--n", n),
-        ("--radius", radius),
-        ("--vertical-amplitude", vertical_amplitude),
-        ("--radial-amplitude", radial_amplitude),
-        ("--momentum-offset", momentum_offset),
-        ("--sigma-delta", sigma_delta),
-        ("--sigma-y", sigma_y),
-        ("--sigma-x", sigma_x),
+        ("mass_mev", mass_mev),
+        ("charge", charge),
+        ("anomaly", anomaly),
+        ("field", field),
+        ("gamma", gamma),
+        ("periods", periods),
     ];
-    for (flag, value) in numbers {
+    for (name, value) in numbers {
         if let Some(v) = value {
-            flags.push(flag.to_string());
-            flags.push(flag_value(v));
+            finite(name, v)?;
         }
     }
-    let counts = [
-        ("--turns", turns),
-        ("--beam", beam),
-        ("--seed", seed),
-        ("--threads", threads),
+    if gamma.is_some() && magic {
+        return Err(bad_input("gamma and magic exclude each other"));
+    }
+    let ring_only = [
+        ("n", n.is_some()),
+        ("radius", radius.is_some()),
+        ("vertical_amplitude", vertical_amplitude.is_some()),
+        ("radial_amplitude", radial_amplitude.is_some()),
+        ("momentum_offset", momentum_offset.is_some()),
+        ("turns", turns.is_some()),
+        ("beam", beam.is_some()),
     ];
-    for (flag, value) in counts {
-        if let Some(v) = value {
-            flags.push(flag.to_string());
-            flags.push(v.to_string());
-        }
+    requires(&ring_only, "ring=True", ring)?;
+    let beam_only = [
+        ("sigma_delta", sigma_delta.is_some()),
+        ("sigma_y", sigma_y.is_some()),
+        ("sigma_x", sigma_x.is_some()),
+        ("seed", seed.is_some()),
+        ("threads", threads.is_some()),
+    ];
+    requires(&beam_only, "beam=N", beam.is_some())?;
+    if radius.is_some() && field.is_some() {
+        return Err(bad_input(
+            "radius and field exclude each other (the ring's field follows from its radius)",
+        ));
     }
-    for (flag, on) in [("--magic", magic), ("--ring", ring)] {
-        if on {
-            flags.push(flag.to_string());
-        }
-    }
+    let defaults = RingRequest::default();
+    let ring = ring.then(|| RingRequest {
+        field_index: n.unwrap_or(defaults.field_index),
+        radius,
+        vertical_amplitude: vertical_amplitude.unwrap_or(defaults.vertical_amplitude),
+        radial_amplitude: radial_amplitude.unwrap_or(defaults.radial_amplitude),
+        momentum_offset: momentum_offset.unwrap_or(defaults.momentum_offset),
+        turns: turns.map_or(defaults.turns, |t| t as usize),
+        beam: beam.map(|particles| {
+            let whole = BeamRequest::new(particles);
+            BeamRequest {
+                sigma_delta: sigma_delta.unwrap_or(whole.sigma_delta),
+                sigma_y: sigma_y.unwrap_or(whole.sigma_y),
+                sigma_x: sigma_x.unwrap_or(whole.sigma_x),
+                seed: seed.unwrap_or(whole.seed),
+                threads: threads.map(|t| t as usize),
+                ..whole
+            }
+        }),
+        scan: None,
+    });
+    let request = G2Request {
+        particle: particle.to_string(),
+        mass_mev,
+        charge,
+        anomaly,
+        field,
+        gamma,
+        magic,
+        model: model.to_string(),
+        periods: periods.unwrap_or(DEFAULT_PERIODS),
+        ring,
+    };
     let text = py
-        .detach(move || parse(flags).and_then(|args| measure(&args)))
+        .detach(move || ep_cli::commands::g2::run(&request, &()).map(|o| o.json_text()))
         .map_err(to_py_err)?;
     // Python's own JSON reader: its numbers are the correctly rounded doubles of the text, as
     // a script reading `ep g2 --json` gets them.

@@ -1,6 +1,6 @@
 //! [`SimulationResult`]: what `ep.simulate` returns, ep-cli's [`RunResult`] as NumPy arrays.
 
-use ep_cli::system::RunResult;
+use ep_cli::interface::RunResult;
 use ep_core::Stats;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};

@@ -1,14 +1,10 @@
-//! `ep.simulate`: one run of a built-in or declared system through ep-cli's
-//! [`CliSystem::simulate`], the same path as `ep simulate`, with the GIL released.
+//! `ep.simulate`: one run of a built-in or declared system: the keywords fill ep-cli's typed
+//! [`SimulateRequest`] (the request `ep simulate` fills from its flags) and
+//! [`ep_cli::commands::simulate::run`] builds the system, fills in its defaults and
+//! integrates, with the GIL released.
 
-use ep_cli::errors::CliError;
-use ep_cli::registry;
-use ep_cli::runtime_system::from_declaration_with_state;
-use ep_cli::simulate::{initial_state, run_settings};
-use ep_cli::system::{CliSystem, RunResult, RunSettings};
+use ep_cli::commands::simulate::{SimulateRequest, SystemChoice};
 use ep_cli::values;
-use ep_core::Method;
-use ep_declare::Declaration;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
@@ -17,75 +13,15 @@ use crate::declared::DeclaredSystem;
 use crate::errors::{bad_input, to_py_err};
 use crate::result::SimulationResult;
 
-/// Which system a run is of. Plain data (`Send`), so that the system itself is built and run
-/// on the far side of [`Python::detach`]: ep-cli's `Box<dyn CliSystem>` is not `Send`.
-enum Target {
-    /// A registry name, as `ep list` shows it.
-    Builtin(String),
-    /// A declaration with its default initial state.
-    Declared(Declaration, Option<Vec<f64>>),
-}
-
-impl Target {
-    /// The system, with its own default parameters.
-    fn build(&self) -> Result<Box<dyn CliSystem>, CliError> {
-        match self {
-            Target::Builtin(name) => registry::find(name),
-            Target::Declared(declaration, state) => {
-                from_declaration_with_state(declaration.clone(), state.as_deref())
-            }
-        }
-    }
-}
-
-/// Everything a run needs, validated as far as it can be without the system.
-struct Request {
-    target: Target,
-    params: Vec<(String, f64)>,
-    state: Option<Vec<f64>>,
-    method: Method,
-    dt: Option<f64>,
-    t_end: f64,
-    rtol: f64,
-    atol: f64,
-    record_every: usize,
-    max_steps: Option<usize>,
-}
-
-impl Request {
-    /// Build the system, set its parameters, check the state against it, fill in the
-    /// system's defaults (ep-cli's [`run_settings`]) and integrate.
-    fn run(self) -> Result<RunResult, CliError> {
-        let mut system = self.target.build()?;
-        for (name, value) in &self.params {
-            system.set_parameter(name, *value)?;
-        }
-        let x0 = initial_state(system.as_ref(), self.state.as_deref())?;
-        let settings = RunSettings {
-            record_every: self.record_every,
-            ..run_settings(
-                system.as_ref(),
-                Some(self.method),
-                self.dt,
-                Some(self.t_end),
-                (Some(self.rtol), Some(self.atol)),
-                self.max_steps,
-            )
-        };
-        system
-            .simulate(&x0, &settings)
-            .map_err(|e| e.context(system.name()))
-    }
-}
-
-/// The system argument: a name (`str`) or a declared system.
-fn target(system: &Bound<'_, PyAny>) -> PyResult<Target> {
+/// The system argument: a name (`str`) or a declared system. Plain data (`Send`), so that the
+/// system itself is built and run on the far side of [`Python::detach`].
+fn target(system: &Bound<'_, PyAny>) -> PyResult<SystemChoice> {
     if system.is_instance_of::<PyString>() {
-        return Ok(Target::Builtin(system.extract()?));
+        return Ok(SystemChoice::Builtin(system.extract()?));
     }
     if let Ok(declared) = system.cast::<DeclaredSystem>() {
         let (declaration, state) = declared.get().parts();
-        return Ok(Target::Declared(declaration, state));
+        return Ok(SystemChoice::Declared(declaration, state));
     }
     Err(pyo3::exceptions::PyTypeError::new_err(format!(
         "system must be a name from ep.systems() or a system from ep.declare(), got {}",
@@ -131,18 +67,22 @@ pub fn simulate(
     record_every: i64,
     max_steps: Option<i64>,
 ) -> PyResult<SimulationResult> {
-    let request = Request {
-        target: target(system)?,
-        params: parameters(params)?,
+    let system = target(system)?;
+    let request = SimulateRequest {
+        set: parameters(params)?,
         state: state.map(|s| numbers(s, "state")).transpose()?,
-        method: values::method(method).map_err(bad_input)?,
+        method: Some(values::method(method).map_err(bad_input)?),
         dt: dt.map(|h| positive("dt", h)).transpose()?,
-        t_end: non_negative("t_end", t_end)?,
-        rtol: positive("rtol", rtol)?,
-        atol: positive("atol", atol)?,
+        t_end: Some(non_negative("t_end", t_end)?),
+        rtol: Some(positive("rtol", rtol)?),
+        atol: Some(positive("atol", atol)?),
         record_every: count("record_every", record_every)?,
         max_steps: max_steps.map(|n| count("max_steps", n)).transpose()?,
+        ..SimulateRequest::new(system)
     };
-    let run = py.detach(move || request.run()).map_err(to_py_err)?;
+    // The system (a `Box<dyn CliSystem>`, not `Send`) stays on the far side; the run comes back.
+    let run = py
+        .detach(move || ep_cli::commands::simulate::run(&request).map(|sim| sim.run))
+        .map_err(to_py_err)?;
     SimulationResult::new(py, run)
 }

@@ -4,10 +4,10 @@
 //! ([`CliSystem::energy_conserved`]).
 
 use super::tops::{nutation_about_chi, top};
-use crate::declared_system::{Declared, Spec};
 use crate::figure::Panel;
+use crate::generated_system::{Generated, Spec};
 use crate::integrate::sensitivity_of;
-use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
+use crate::interface::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::SVector;
 use ep_core::{Error, Method, Trajectory};
 use ep_systems::{DampedSpacecraft, FrictionTop};
@@ -107,10 +107,10 @@ fn friction_top_panels(s: &FrictionTop, traj: &Trajectory<6>) -> Result<Vec<Pane
 
 /// The damped spacecraft with its default parameters.
 pub fn damped_spacecraft() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(DampedSpacecraft::default(), &SPACECRAFT))
+    Box::new(Generated::new(DampedSpacecraft::default(), &SPACECRAFT))
 }
 
 /// The friction top with its default parameters.
 pub fn friction_top() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(FrictionTop::default(), &FRICTION_TOP))
+    Box::new(Generated::new(FrictionTop::default(), &FRICTION_TOP))
 }

@@ -3,9 +3,9 @@
 //! at rest, a principal axis along the vertical.
 
 use super::rotation::{axis_index, AXIS};
-use crate::declared_system::{Declared, Spec};
+use crate::generated_system::{Generated, Spec};
 use crate::integrate::sensitivity_of;
-use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
+use crate::interface::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::{Matrix3, SVector, Vector3};
 use ep_core::Method;
 use ep_systems::GravityGradientBody;
@@ -76,5 +76,5 @@ fn vertical_axis(
 
 /// The body of `GravityGradientBody::default()`: I = (1, 2, 3), 3 mu / r^3 = 3, e = e3.
 pub fn gravity_gradient() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(GravityGradientBody::default(), &SPEC))
+    Box::new(Generated::new(GravityGradientBody::default(), &SPEC))
 }

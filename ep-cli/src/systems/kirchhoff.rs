@@ -2,9 +2,9 @@
 //! the steady screw motions along a principal axis.
 
 use super::rotation::{axis_index, spin, AXIS};
-use crate::declared_system::{Declared, Spec};
+use crate::generated_system::{Generated, Spec};
 use crate::integrate::sensitivity_of;
-use crate::system::{
+use crate::interface::{
     CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, ParamDomain, RunDefaults,
 };
 use ep_core::nalgebra::SVector;
@@ -58,5 +58,5 @@ fn screw(s: &Kirchhoff, at: &EquilibriumChoice) -> Result<SVector<f64, 6>, Strin
 
 /// Kirchhoff's body with its default added masses and inertia.
 pub fn kirchhoff() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(Kirchhoff::default(), &SPEC))
+    Box::new(Generated::new(Kirchhoff::default(), &SPEC))
 }

@@ -2,9 +2,9 @@
 //! rotations about the principal axes.
 
 use super::rotation::{axis_index, spin, AXIS};
-use crate::declared_system::{Declared, Spec};
+use crate::generated_system::{Generated, Spec};
 use crate::integrate::sensitivity_of;
-use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
+use crate::interface::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::SVector;
 use ep_core::Method;
 use ep_systems::FreeRigidBody;
@@ -48,5 +48,5 @@ fn steady(s: &FreeRigidBody, at: &EquilibriumChoice) -> Result<SVector<f64, 3>, 
 
 /// The free rigid body with its default inertia.
 pub fn free_rigid_body() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(FreeRigidBody::default(), &SPEC))
+    Box::new(Generated::new(FreeRigidBody::default(), &SPEC))
 }

@@ -1,7 +1,7 @@
 //! The parameters the families of steady rotation share: the `spin` (every family) and which
 //! principal `axis` (the free rigid body, Kirchhoff's body).
 
-use crate::system::{EquilibriumChoice, FamilyParam};
+use crate::interface::{EquilibriumChoice, FamilyParam};
 
 const AXES: &[f64] = &[1.0, 2.0, 3.0];
 

@@ -2,9 +2,9 @@
 //! in the `ep` program, with their steady rotations in a coordinate plane.
 
 use super::rotation::spin;
-use crate::declared_system::{Declared, Spec};
+use crate::generated_system::{Generated, Spec};
 use crate::integrate::sensitivity_of;
-use crate::system::{
+use crate::interface::{
     CliSystem, EquilibriumChoice, FamilyInfo, FamilyParam, ParamDomain, RunDefaults,
 };
 use ep_core::nalgebra::SVector;
@@ -124,10 +124,10 @@ fn manakov_pair_sums(s: &ManakovTop) -> Result<(), String> {
 
 /// The so(4) body with its default inertia.
 pub fn rigid_body_so4() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(RigidBodySo4::default(), &RIGID_BODY_SO4))
+    Box::new(Generated::new(RigidBodySo4::default(), &RIGID_BODY_SO4))
 }
 
 /// Manakov's top with its default inertia.
 pub fn manakov_top() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(ManakovTop::default(), &MANAKOV_TOP))
+    Box::new(Generated::new(ManakovTop::default(), &MANAKOV_TOP))
 }

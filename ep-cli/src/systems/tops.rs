@@ -2,11 +2,11 @@
 //! with their upright and hanging equilibria and the nutation picture of the symmetry axis.
 
 use super::rotation::spin;
-use crate::declared_system::{Declared, Spec};
 use crate::figure::Panel;
+use crate::generated_system::{Generated, Spec};
 use crate::integrate::sensitivity_of;
+use crate::interface::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use crate::nutation;
-use crate::system::{CliSystem, EquilibriumChoice, FamilyInfo, ParamDomain, RunDefaults};
 use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::{Error, LiePoisson, Method, Trajectory};
 use ep_systems::{HeavyTop, KovalevskayaTop, LagrangeTop};
@@ -227,17 +227,20 @@ fn kovalevskaya_top_panels(s: &KovalevskayaTop, traj: &Trajectory<6>) -> Result<
 
 /// The heavy top of `reference.json`.
 pub fn heavy_top() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(HeavyTop::default(), &HEAVY_TOP))
+    Box::new(Generated::new(HeavyTop::default(), &HEAVY_TOP))
 }
 
 /// The Lagrange top, fast and tilted: cusped nutation.
 pub fn lagrange_top() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(LagrangeTop::default(), &LAGRANGE_TOP))
+    Box::new(Generated::new(LagrangeTop::default(), &LAGRANGE_TOP))
 }
 
 /// Kovalevskaya's top.
 pub fn kovalevskaya_top() -> Box<dyn CliSystem> {
-    Box::new(Declared::new(KovalevskayaTop::default(), &KOVALEVSKAYA_TOP))
+    Box::new(Generated::new(
+        KovalevskayaTop::default(),
+        &KOVALEVSKAYA_TOP,
+    ))
 }
 
 #[cfg(test)]

@@ -10,7 +10,7 @@ use ep_systems::relativistic::tensor::four_velocity;
 /// Check that `lambda` (4×4) is a proper orthochronous Lorentz transformation, `Λᵀ η Λ = η`
 /// to `1e-9`, `Λ⁰₀ > 0`, `det Λ = +1`.
 pub fn check_lorentz(lambda: &Matrix4<f64>) -> Result<(), CliError> {
-    let eta = ep_systems::spinning::metric();
+    let eta = ep_systems::relativistic::spinning::metric();
     let defect = (lambda.transpose() * eta * lambda - eta).amax();
     let scale = lambda.amax().powi(2).max(1.0);
     if defect.is_nan() || defect > 1e-9 * scale {

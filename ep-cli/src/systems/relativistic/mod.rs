@@ -1,13 +1,13 @@
 //! The relativistic systems in the `ep` program: the free spinning particle and the fully
 //! reduced charged particle (both first order on the Poincaré group, derived by the macro), the
 //! seed's charged particle in spacetime variables (hand-derived, with the sign correction), and
-//! the Thomas–BMT reference. None of them is a `LiePoisson` system: each is a [`Model`](model::Model) ([`free`],
-//! [`reduced`], [`charged`], [`bmt`]) that [`Relativistic`](model::Relativistic) makes a
-//! [`CliSystem`](crate::system::CliSystem). What they share sits below them, each in its own
-//! module: [`params`] (the parameter table and the field's default run), [`model`] (the
-//! description and the one `CliSystem` implementation), [`frame`] (Lorentz checks and frames),
-//! [`phase`] (the spin-precession phase), [`run`] (the lab-time integration and the result).
-//! This file only lists the modules.
+//! the Thomas–BMT reference ([`all`]). None of them is a `LiePoisson` system: each model file
+//! ([`free`], [`reduced`], [`charged`], [`bmt`]) is one table, a [`Spec`](spec::Spec), that the
+//! one generic adapter [`Relativistic`](spec::Relativistic) makes a
+//! [`CliSystem`](crate::interface::CliSystem). What they share sits below them, each in its own
+//! module: [`params`] (the parameter table and the field's default run), [`spec`] (the table
+//! and the adapter), [`frame`] (Lorentz checks and frames), [`phase`] (the spin-precession
+//! phase), [`run`] (the lab-time integration and the result).
 //!
 //! # Time
 //!
@@ -46,8 +46,83 @@ pub mod bmt;
 pub mod charged;
 pub mod frame;
 pub mod free;
-pub mod model;
 pub mod params;
 pub mod phase;
 pub mod reduced;
 pub mod run;
+pub mod spec;
+
+use crate::interface::CliSystem;
+use spec::Relativistic;
+
+/// The relativistic particles with their default parameters, in the order `ep list` shows
+/// them.
+pub fn all() -> Vec<Box<dyn CliSystem>> {
+    vec![
+        Relativistic::boxed(&free::SPEC),
+        Relativistic::boxed(&reduced::SPEC),
+        Relativistic::boxed(&charged::SPEC),
+        Relativistic::boxed(&bmt::SPEC),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::params::FIELD_NAMES;
+    use super::*;
+
+    /// Every table names each parameter once with one default; the charged particles' tables
+    /// end with the uniform field's components, which `Params::field` reads.
+    #[test]
+    fn tables_are_consistent() {
+        let tables: [(&str, &[&str], usize); 4] = [
+            (
+                free::SPEC.name,
+                free::SPEC.parameters,
+                free::SPEC.defaults.len(),
+            ),
+            (
+                reduced::SPEC.name,
+                reduced::SPEC.parameters,
+                reduced::SPEC.defaults.len(),
+            ),
+            (
+                charged::SPEC.name,
+                charged::SPEC.parameters,
+                charged::SPEC.defaults.len(),
+            ),
+            (
+                bmt::SPEC.name,
+                bmt::SPEC.parameters,
+                bmt::SPEC.defaults.len(),
+            ),
+        ];
+        for (name, parameters, defaults) in tables {
+            assert_eq!(parameters.len(), defaults, "{name}");
+            for (k, p) in parameters.iter().enumerate() {
+                assert!(!parameters[..k].contains(p), "{name}: {p} twice");
+            }
+            if name != free::SPEC.name {
+                assert_eq!(&parameters[parameters.len() - 6..], &FIELD_NAMES, "{name}");
+            }
+        }
+        let names: Vec<&str> = all().iter().map(|s| s.name()).collect();
+        assert_eq!(
+            names,
+            [
+                "free-spinning-particle",
+                "reduced-charged-particle",
+                "charged-spinning-particle",
+                "bmt"
+            ]
+        );
+        for sys in all() {
+            assert_eq!(
+                sys.default_state().len(),
+                sys.state_names().len(),
+                "{}",
+                sys.name()
+            );
+        }
+    }
+}

@@ -1,10 +1,10 @@
 //! What the relativistic systems' parameters share: the parameter table [`Params`] (the
 //! models' field names and values), the uniform field's component names, the default run of a
-//! charged particle, and the checks of values and states.
+//! charged particle, and the checks of values and states' sizes.
 
 use crate::errors::{unknown_name, CliError};
+use crate::interface::RunDefaults;
 use crate::numbers::short;
-use crate::system::RunDefaults;
 use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::Method;
 use ep_systems::relativistic::fields::UniformField;
@@ -72,16 +72,26 @@ impl Params {
     }
 }
 
-/// A usage error unless `value > 0`.
-pub fn require_positive(system: &str, name: &str, value: f64, why: &str) -> Result<(), CliError> {
+/// A usage error unless `value > 0` (the caller adds the system's name).
+pub fn require_positive(name: &str, value: f64, why: &str) -> Result<(), CliError> {
     if value > 0.0 && value.is_finite() {
         Ok(())
     } else {
         Err(CliError::usage(format!(
-            "{system}: {name} = {} must be > 0 ({why})",
+            "{name} = {} must be > 0 ({why})",
             short(value)
         )))
     }
+}
+
+/// The free and reduced particles' condition on `m` and `lambda`.
+pub fn require_mass_and_spin(params: &Params) -> Result<(), CliError> {
+    require_positive("m", params.get("m"), "the rest mass")?;
+    require_positive(
+        "lambda",
+        params.get("lambda"),
+        "at lambda = 0 the gauge v0 = 1, wj3 = 0 leaves the spin frame undetermined",
+    )
 }
 
 /// The default run of a charged particle: Gauss6, `dt = 0.05 / ω₀`, three cyclotron turns of

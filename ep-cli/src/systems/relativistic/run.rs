@@ -1,11 +1,14 @@
-//! Running a relativistic model in lab time and turning the run into a [`RunResult`]: energy,
-//! invariants judged as their [`Norm`] says, and the spin-phase panel.
+//! Running a relativistic model in lab time ([`integrate`], within the budgets of
+//! [`recording`]) and turning the run into a [`RunResult`] ([`assemble`]): the recorded states
+//! thinned to the stride asked for, energy and invariants judged as their [`Norm`] says, and
+//! the spin-phase panel and note. A model's run hands over an [`Observed`]: its recorded states
+//! and how to observe them.
 
-use super::model::Norm;
 use super::phase::{phase, PhaseSetup};
 use crate::errors::CliError;
+use crate::figure::Panel;
 use crate::integrate::{self, MAX_STEPS_FOR_PANELS};
-use crate::system::{RunResult, RunSettings, Series};
+use crate::interface::{RunResult, RunSettings, Series};
 use ep_core::diagnostics::series_deviation;
 use ep_core::diagnostics::Deviation;
 use ep_core::nalgebra::SVector;
@@ -13,6 +16,15 @@ use ep_core::{Stats, VectorField};
 use ep_systems::relativistic::observe::{
     LabTimeField, SpinObservables, PRECESSION_NEWTON_TOLERANCE,
 };
+
+/// How a conserved quantity's deviation is judged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Norm {
+    /// Relative to `|q(0)|` (absolute when `q(0) = 0`).
+    Initial,
+    /// Absolutely: the quantity is a normalized constraint that vanishes identically.
+    Absolute,
+}
 
 /// A finished integration in lab time: states with `z⁰` restored.
 pub struct Recorded<const N: usize> {
@@ -102,27 +114,64 @@ pub fn series(name: &'static str, times: &[f64], values: Vec<f64>, norm: Norm) -
     }
 }
 
+/// The energy of a state.
+pub type EnergyFn<const N: usize> = Box<dyn Fn(&SVector<f64, N>) -> f64>;
+
+/// The invariants of a state, in the order of the model's invariant names.
+pub type InvariantsFn<const N: usize> = Box<dyn Fn(&SVector<f64, N>) -> Vec<f64>>;
+
+/// What a model's run hands to [`assemble`]: the recorded states, the spin phase read off all
+/// of them, and how to evaluate the energy and invariants of the states that are kept.
+pub struct Observed<const N: usize> {
+    /// The run.
+    pub recorded: Recorded<N>,
+    /// The spin-phase panel (when there is one) and its note.
+    pub phase: (Option<Panel>, String),
+    /// The energy.
+    pub energy: EnergyFn<N>,
+    /// The invariants.
+    pub invariants: InvariantsFn<N>,
+}
+
+impl<const N: usize> Observed<N> {
+    /// The run `recorded` of `sys`, with its spin phase as `setup` says (read through the
+    /// model's own [`SpinObservables`], at every recorded state).
+    pub fn new<S: SpinObservables<N>>(
+        sys: &S,
+        recorded: Recorded<N>,
+        setup: &PhaseSetup,
+        energy: EnergyFn<N>,
+        invariants: InvariantsFn<N>,
+    ) -> Self {
+        let phase = phase(sys, &recorded.times, &recorded.states, setup);
+        Observed {
+            recorded,
+            phase,
+            energy,
+            invariants,
+        }
+    }
+}
+
 /// Assemble the result: keep every `st.record_every / record`-th recorded state (and the last),
-/// evaluate energy and invariants on them, and add the phase panel and note.
-#[allow(clippy::too_many_arguments)]
-pub fn assemble<S: SpinObservables<N>, const N: usize>(
-    sys: &S,
-    rec: Recorded<N>,
+/// evaluate energy and invariants on them (named and judged as `quantities` say), and add the
+/// phase panel (when pictures are asked for) and its note to `notes`.
+pub fn assemble<const N: usize>(
+    observed: Observed<N>,
     st: &RunSettings,
     record: usize,
     state_names: Vec<&'static str>,
-    energy: impl Fn(&SVector<f64, N>) -> f64,
     quantities: &[(&'static str, Norm)],
-    invariants: impl Fn(&SVector<f64, N>) -> Vec<f64>,
-    setup: Option<PhaseSetup>,
     mut notes: Vec<String>,
 ) -> RunResult {
-    let mut panels = Vec::new();
-    if let Some(setup) = setup {
-        let (panel, note) = phase(sys, &rec.times, &rec.states, &setup);
-        panels.extend(panel.filter(|_| st.panels));
-        notes.push(note);
-    }
+    let Observed {
+        recorded: rec,
+        phase: (panel, note),
+        energy,
+        invariants,
+    } = observed;
+    let panels: Vec<Panel> = panel.filter(|_| st.panels).into_iter().collect();
+    notes.push(note);
     let last = rec.times.len() - 1;
     let stride = (st.record_every / record).max(1);
     let keep: Vec<usize> = (0..rec.times.len())

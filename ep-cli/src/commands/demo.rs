@@ -7,17 +7,18 @@
 //! coadjoint action, keeps both Casimirs to round-off while its energy error is of order 4
 //! (`lie-poisson-variational` is left out: it takes no advected quantities). It goes through the same
 //! registry and adapter as `ep simulate heavy-top`, so what it shows is what the program does.
+//!
+//! [`run`] integrates ([`DemoRequest`] says how far), [`Demo::text`] is the table and
+//! [`figure`] the picture.
 
-use crate::args::DemoArgs;
 use crate::errors::CliError;
 use crate::figure::{Curve, LineStyle, Panel, Scale, Thinning};
+use crate::interface::{RunResult, RunSettings, DEFAULT_MAX_STEPS};
 use crate::numbers::short;
-use crate::plot;
-use crate::registry;
-use crate::system::{RunResult, RunSettings, DEFAULT_MAX_STEPS};
+use crate::output::panels;
+use crate::systems;
 use ep_core::Method;
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 /// End time of the demonstration.
 pub const T_END: f64 = 100.0;
@@ -41,9 +42,63 @@ pub struct DemoRow {
     pub steps_per_second: f64,
 }
 
+/// How far the demonstration integrates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DemoRequest {
+    /// The end time ([`T_END`] for `ep demo`).
+    pub t_end: f64,
+}
+
+impl Default for DemoRequest {
+    fn default() -> Self {
+        DemoRequest { t_end: T_END }
+    }
+}
+
+/// The demonstration's runs, one per method, and the heavy top's parameters.
+pub struct Demo {
+    /// The end time.
+    pub t_end: f64,
+    /// The heavy top's parameters.
+    pub parameters: Vec<(&'static str, f64)>,
+    /// One run per method.
+    pub runs: Vec<RunResult>,
+}
+
+impl Demo {
+    /// The heading and the summary table, as `ep demo` prints them.
+    pub fn text(&self) -> String {
+        let params: Vec<String> = self
+            .parameters
+            .iter()
+            .map(|(n, v)| format!("{n}={}", short(*v)))
+            .collect();
+        let rows: Vec<DemoRow> = self.runs.iter().map(row).collect();
+        let mut text = format!(
+            "ep demo: the heavy top ({}) from Pi = (0.4, -0.3, 2), Gamma = (0.1, 0.2, 0.975) to t = {}, h = {}\n",
+            params.join(" "),
+            short(self.t_end),
+            short(DT)
+        );
+        text.push_str(&format_table(&rows));
+        text
+    }
+}
+
+/// The demonstration: the heavy top with every method that takes its advected vector.
+pub fn run(request: &DemoRequest) -> Result<Demo, CliError> {
+    let runs = run_all(request.t_end)?;
+    let parameters = systems::find("heavy-top")?.parameters();
+    Ok(Demo {
+        t_end: request.t_end,
+        parameters,
+        runs,
+    })
+}
+
 /// The runs of the demonstration, one per method, to `t_end`.
 pub fn run_all(t_end: f64) -> Result<Vec<RunResult>, CliError> {
-    let sys = registry::find("heavy-top")?;
+    let sys = systems::find("heavy-top")?;
     let x0 = sys.default_state();
     Method::ALL
         .iter()
@@ -58,7 +113,7 @@ pub fn run_all(t_end: f64) -> Result<Vec<RunResult>, CliError> {
                 record_every: 1,
                 max_steps: DEFAULT_MAX_STEPS,
                 panels: method == Method::Gauss4,
-                progress: false,
+                progress: None,
             };
             sys.simulate(&x0, &settings)
         })
@@ -125,7 +180,7 @@ fn deviation_curve(run: &RunResult, casimirs: bool) -> Curve {
                 .iter()
                 .map(|s| {
                     (s.values[k] - s.deviation.initial).abs()
-                        / plot::relative_scale(s.deviation.initial)
+                        / panels::relative_scale(s.deviation.initial)
                 })
                 .fold(0.0, f64::max);
             (t, worst)
@@ -145,7 +200,7 @@ pub fn figure(runs: &[RunResult]) -> Vec<Vec<Panel>> {
         .iter()
         .find(|r| r.method == Method::Gauss4)
         .unwrap_or(&runs[0]);
-    let mut top = vec![plot::time_series_panel(
+    let mut top = vec![panels::time_series_panel(
         reference,
         "Π = body angular momentum, Γ = vertical in the body",
     )];
@@ -176,34 +231,24 @@ pub fn figure(runs: &[RunResult]) -> Vec<Vec<Panel>> {
     ]
 }
 
-/// Run the demonstration: print the table, write the picture into `args.out_dir`. It prints
-/// only results, so `--quiet` changes nothing.
-pub fn run(args: &DemoArgs, _quiet: bool) -> Result<(), CliError> {
-    let runs = run_all(T_END)?;
-    let rows: Vec<DemoRow> = runs.iter().map(row).collect();
-    let sys = registry::find("heavy-top")?;
-    let params: Vec<String> = sys
-        .parameters()
-        .iter()
-        .map(|(n, v)| format!("{n}={}", short(*v)))
-        .collect();
-    let mut text = format!(
-        "ep demo: the heavy top ({}) from Pi = (0.4, -0.3, 2), Gamma = (0.1, 0.2, 0.975) to t = {}, h = {}\n",
-        params.join(" "),
-        short(T_END),
-        short(DT)
-    );
-    text.push_str(&format_table(&rows));
-    std::fs::create_dir_all(&args.out_dir).map_err(|e| {
+/// `ep demo` (and `ep` alone): print the table, write the picture `heavy-top.svg` into
+/// `out_dir` (created if missing). It prints only results, so `--quiet` changes nothing.
+#[cfg(feature = "cli")]
+pub fn main(request: &DemoRequest, out_dir: &std::path::Path) -> Result<(), CliError> {
+    use crate::output::plot;
+
+    let demo = run(request)?;
+    let mut text = demo.text();
+    std::fs::create_dir_all(out_dir).map_err(|e| {
         CliError::usage(format!(
             "cannot create the output directory `{}`: {e}",
-            args.out_dir.display()
+            out_dir.display()
         ))
     })?;
-    let path: PathBuf = args.out_dir.join("heavy-top.svg");
+    let path = out_dir.join("heavy-top.svg");
     let svg = plot::render_svg(
         "ep demo: heavy top, I = (1, 1.5, 2.5), χ = (0.1, 0.2, 0.9), m g = 1",
-        &figure(&runs),
+        &figure(&demo.runs),
     )?;
     std::fs::write(&path, svg)
         .map_err(|e| CliError::usage(format!("cannot write `{}`: {e}", path.display())))?;

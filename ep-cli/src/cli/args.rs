@@ -1,11 +1,25 @@
-//! The command line, declared with clap's derive. Values are parsed and range-checked here
-//! (see [`crate::values`]), so every malformed number or name is a one-line usage error
-//! before anything runs; names of systems and parameters are checked against the registry by
-//! the subcommands.
+//! The command line, declared with clap's derive, and each subcommand's flags turned into its
+//! typed request ([`crate::commands`]): `SimulateArgs::request` gives a `SimulateRequest`, and
+//! so on. Values are parsed and range-checked here (see [`crate::values`]), so every malformed
+//! number or name is a one-line usage error before anything runs; names of systems and
+//! parameters are checked against the registry by the commands.
 
+use crate::commands::demo::DemoRequest;
+use crate::commands::equations::EquationsRequest;
+use crate::commands::g2::{BeamRequest, G2Outputs, G2Request, RingRequest};
+use crate::commands::list::ListRequest;
+use crate::commands::merge::MergeRequest;
+use crate::commands::section::{SectionOutputs, SectionRequest};
+use crate::commands::sensitivity::SensitivityRequest;
+use crate::commands::simulate::{SimulateOutputs, SimulateRequest, SystemChoice};
+use crate::commands::stability::StabilityRequest;
+use crate::errors::CliError;
+use crate::interface::{Crossing, EquationFormat};
+use crate::output::bar;
 use crate::values::{self, EquilibriumSpec, SweepSpec};
 use clap::{Args, Parser, Subcommand};
 use ep_core::Method;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 const ABOUT: &str = "Euler-Poincaré mechanics from declared Lagrangians: simulate, show the derived equations, analyse stability, plot.";
@@ -451,4 +465,200 @@ pub struct StabilityArgs {
     /// Print one JSON object on stdout (keys: eigenvalues as [re, im], and critical for a sweep).
     #[arg(long)]
     pub json: bool,
+}
+
+impl MergeArgs {
+    /// The request.
+    pub fn request(&self) -> MergeRequest {
+        MergeRequest {
+            parts: self.parts.clone(),
+        }
+    }
+}
+
+impl G2Args {
+    /// The request: the ring's options only with `--ring`, the beam's only with `--beam`
+    /// (clap refuses them otherwise).
+    pub fn request(&self) -> G2Request {
+        let r = &self.ring;
+        let ring = r.ring.then(|| RingRequest {
+            field_index: r.field_index,
+            radius: r.radius,
+            vertical_amplitude: r.vertical_amplitude,
+            radial_amplitude: r.radial_amplitude,
+            momentum_offset: r.momentum_offset,
+            turns: r.turns,
+            beam: r.beam.map(|particles| BeamRequest {
+                particles,
+                sigma_delta: r.sigma_delta,
+                sigma_y: r.sigma_y,
+                sigma_x: r.sigma_x,
+                seed: r.seed,
+                threads: r.threads,
+                shard: r.shard.clone(),
+            }),
+            scan: r.scan.clone(),
+        });
+        G2Request {
+            particle: self.particle.clone(),
+            mass_mev: self.mass_mev,
+            charge: self.charge,
+            anomaly: self.anomaly,
+            field: self.field,
+            gamma: self.gamma,
+            magic: self.magic,
+            model: self.model.clone(),
+            periods: self.periods,
+            ring,
+        }
+    }
+
+    /// Where the results go.
+    pub fn outputs(&self) -> G2Outputs {
+        G2Outputs {
+            json: self.json,
+            plot: self.ring.plot.clone(),
+        }
+    }
+}
+
+impl DemoArgs {
+    /// The request (the demonstration's own end time).
+    pub fn request(&self) -> DemoRequest {
+        DemoRequest::default()
+    }
+}
+
+impl ListArgs {
+    /// The request (`ep list` takes nothing).
+    pub fn request(&self) -> ListRequest {
+        ListRequest
+    }
+}
+
+impl EquationsArgs {
+    /// The request.
+    pub fn request(&self) -> EquationsRequest {
+        EquationsRequest {
+            system: self.system.clone(),
+        }
+    }
+
+    /// Unicode or LaTeX.
+    pub fn format(&self) -> EquationFormat {
+        if self.latex {
+            EquationFormat::Latex
+        } else {
+            EquationFormat::Unicode
+        }
+    }
+}
+
+impl SimulateArgs {
+    /// The request: the built-in system or the declaration file, the settings, the panels
+    /// when a picture is asked for, and the terminal's progress bar unless `quiet` or stderr
+    /// is not a terminal.
+    pub fn request(&self, quiet: bool) -> Result<SimulateRequest, CliError> {
+        let system = match (&self.declaration, &self.system) {
+            (Some(path), _) => SystemChoice::DeclarationFile(path.clone()),
+            (None, Some(name)) => SystemChoice::Builtin(name.clone()),
+            (None, None) => {
+                return Err(CliError::usage(
+                    "ep simulate needs a system name or --declaration FILE.ep",
+                ))
+            }
+        };
+        Ok(SimulateRequest {
+            system,
+            set: self.set.clone(),
+            state: self.state.as_ref().map(|s| s.0.clone()),
+            method: self.method,
+            dt: self.dt,
+            t_end: self.t_end,
+            rtol: self.rtol,
+            atol: self.atol,
+            record_every: self.record_every,
+            max_steps: self.max_steps,
+            panels: self.plot.is_some(),
+            progress: (!quiet && std::io::stderr().is_terminal()).then(bar::time_bar),
+        })
+    }
+
+    /// Where the results go.
+    pub fn outputs(&self) -> SimulateOutputs {
+        SimulateOutputs {
+            out: self.out.clone(),
+            plot: self.plot.clone(),
+            json: self.json,
+        }
+    }
+}
+
+impl SectionArgs {
+    /// The request.
+    pub fn request(&self) -> SectionRequest {
+        SectionRequest {
+            system: self.system.clone(),
+            set: self.set.clone(),
+            plane: self.plane.clone(),
+            crossing: match self.direction {
+                DirectionArg::Rising => Crossing::Rising,
+                DirectionArg::Falling => Crossing::Falling,
+                DirectionArg::Both => Crossing::Both,
+            },
+            count: self.count,
+            orbits: self.orbits,
+            energy: self.energy,
+            state: self.state.as_ref().map(|s| s.0.clone()),
+            spread: self.spread,
+            seed: self.seed,
+            t_max: self.t_max,
+            axes: self.axes.clone(),
+            method: self.method,
+            dt: self.dt,
+            rtol: self.rtol,
+            atol: self.atol,
+            max_steps: self.max_steps,
+        }
+    }
+
+    /// Where the results go.
+    pub fn outputs(&self) -> SectionOutputs {
+        SectionOutputs {
+            out: self.out.clone(),
+            plot: self.plot.clone(),
+            json: self.json,
+        }
+    }
+}
+
+impl SensitivityArgs {
+    /// The request.
+    pub fn request(&self) -> SensitivityRequest {
+        SensitivityRequest {
+            system: self.system.clone(),
+            set: self.set.clone(),
+            state: self.state.as_ref().map(|s| s.0.clone()),
+            method: self.method,
+            dt: self.dt,
+            t_end: self.t_end,
+            rtol: self.rtol,
+            atol: self.atol,
+            max_steps: self.max_steps,
+        }
+    }
+}
+
+impl StabilityArgs {
+    /// The request.
+    pub fn request(&self) -> StabilityRequest {
+        StabilityRequest {
+            system: self.system.clone(),
+            set: self.set.clone(),
+            equilibrium: self.equilibrium.clone(),
+            sweep: self.sweep.clone(),
+            state: self.state.as_ref().map(|s| s.0.clone()),
+            rtol: self.rtol,
+        }
+    }
 }

@@ -1,14 +1,14 @@
-//! Pictures of a run as SVG (plotters' SVG backend: no system libraries, no fonts; the text
-//! is left to the viewer).
+//! Pictures as SVG (plotters' SVG backend: no system libraries, no fonts; the text is left to
+//! the viewer; feature `cli`): [`render_svg`] draws a figure, rows of [`Panel`]s (from
+//! [`figure`](crate::figure), which knows nothing of drawing; the standard panels of a run are
+//! [`panels`](super::panels)).
 //!
-//! A figure is rows of [`Panel`]s (from [`figure`](crate::figure), which knows nothing of
-//! drawing). Long runs are thinned before drawing so that the SVG
-//! stays small: time series keep each bucket's minimum and maximum (no spike disappears),
-//! deviations keep each bucket's maximum, parametric curves keep every k-th point.
+//! Long runs are thinned before drawing so that the SVG stays small: time series keep each
+//! bucket's minimum and maximum (no spike disappears), deviations keep each bucket's maximum,
+//! parametric curves keep every k-th point.
 
 use crate::errors::CliError;
 use crate::figure::{Curve, LineStyle, Panel, Scale, Thinning, MARKERS};
-use crate::system::RunResult;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -35,133 +35,9 @@ const COLOURS: [RGBColor; 12] = [
     RGBColor(102, 102, 0),
 ];
 
-/// The state components against time.
-pub fn time_series_panel(run: &RunResult, state_label: &str) -> Panel {
-    time_series_panel_of(run, state_label, None)
-}
-
-/// The state components `shown` (all when `None`) against time.
-pub fn time_series_panel_of(run: &RunResult, state_label: &str, shown: Option<&[usize]>) -> Panel {
-    let curves = run
-        .state_names
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| shown.is_none_or(|s| s.contains(i)))
-        .map(|(i, name)| Curve {
-            label: name.to_string(),
-            points: run
-                .times
-                .iter()
-                .enumerate()
-                .map(|(k, &t)| (t, run.state(k)[i]))
-                .collect(),
-            style: LineStyle::Solid,
-        })
-        .collect();
-    Panel {
-        title: format!("State ({}), {}", run.method, state_label),
-        x_label: "time t".to_string(),
-        y_label: "state components x_i(t)".to_string(),
-        curves,
-        y_scale: Scale::Linear,
-        equal_aspect: false,
-        thinning: Thinning::Envelope,
-    }
-}
-
-/// `|q(t) - q(0)| / |q(0)|` for the energy and every invariant, on a log scale. The energy of a
-/// forced system is labelled as not conserved: its curve is the work of the force.
-pub fn deviation_panel(run: &RunResult) -> Panel {
-    let curves: Vec<Curve> = run
-        .energy
-        .iter()
-        .chain(run.invariants.iter())
-        .map(|s| {
-            let scale = deviation_scale(&s.deviation);
-            let forced = s.name == "energy" && !run.energy_conserved;
-            Curve {
-                label: if forced {
-                    "energy (not conserved: forced)".to_string()
-                } else {
-                    s.name.to_string()
-                },
-                points: run
-                    .times
-                    .iter()
-                    .zip(&s.values)
-                    .map(|(&t, &v)| (t, (v - s.deviation.initial).abs() / scale))
-                    .collect(),
-                style: LineStyle::Solid,
-            }
-        })
-        .collect();
-    let zeros = curves_have_zeros(&curves);
-    Panel {
-        title: if zeros {
-            format!(
-                "Conservation ({}); zero deviation on the bottom edge",
-                run.method
-            )
-        } else {
-            format!("Conservation ({})", run.method)
-        },
-        x_label: "time t".to_string(),
-        y_label: "|q(t) - q(0)| / |q(0)|".to_string(),
-        curves,
-        y_scale: Scale::Log,
-        equal_aspect: false,
-        thinning: Thinning::Max,
-    }
-}
-
 /// A tick label: no `-0.0`, no round-off digits.
 fn tick(v: f64) -> String {
     crate::numbers::short(if v.abs() < 1e-12 { 0.0 } else { v })
-}
-
-/// Whether any curve has an exact zero after its first point (drawn at the log axis' floor).
-fn curves_have_zeros(curves: &[Curve]) -> bool {
-    curves
-        .iter()
-        .any(|c| c.points.iter().skip(1).any(|&(_, y)| y == 0.0))
-}
-
-/// The divisor that makes a deviation relative: `|q(0)|`, or 1 when `q(0)` is zero (as in
-/// [`ep_core::diagnostics::max_deviation`]).
-pub fn relative_scale(initial: f64) -> f64 {
-    if initial.abs() >= f64::MIN_POSITIVE {
-        initial.abs()
-    } else {
-        1.0
-    }
-}
-
-/// The divisor the summary used for a deviation, `absolute / relative`: `|q(0)|` for most
-/// quantities, 1 for a normalized constraint whose deviation is absolute (its round-off
-/// initial value must not become the scale).
-pub fn deviation_scale(d: &ep_core::diagnostics::Deviation) -> f64 {
-    if d.relative > 0.0 && d.relative.is_finite() && d.absolute.is_finite() {
-        d.absolute / d.relative
-    } else {
-        relative_scale(d.initial)
-    }
-}
-
-/// The standard figure of a run: the state on top; conservation and the system's own panels
-/// below.
-pub fn run_figure(run: &RunResult, state_label: &str) -> Vec<Vec<Panel>> {
-    run_figure_with(run, state_label, None)
-}
-
-/// [`run_figure`] drawing only the state components `shown` (all when `None`).
-pub fn run_figure_with(
-    run: &RunResult,
-    state_label: &str,
-    shown: Option<&[usize]>,
-) -> Vec<Vec<Panel>> {
-    let mut bottom = vec![deviation_panel(run)];
-    bottom.extend(run.panels.iter().cloned());
-    vec![vec![time_series_panel_of(run, state_label, shown)], bottom]
 }
 
 /// Width of a figure in pixels.
@@ -695,7 +571,7 @@ mod tests {
     }
 
     #[test]
-    fn markers_are_circles_with_a_legend_and_absolute_deviations_keep_scale_one() {
+    fn markers_are_circles_with_a_legend() {
         let points: Vec<(f64, f64)> = (0..1000).map(|k| (k as f64, -0.2 * k as f64)).collect();
         let line = Curve {
             label: "theta".into(),
@@ -714,16 +590,6 @@ mod tests {
         // About MARKERS along the curve, one more in the legend.
         assert!((MARKERS / 2..=MARKERS + 2).contains(&circles), "{circles}");
         assert!(svg.contains(">\nclosed form\n</text>"));
-        // A normalized constraint judged absolutely: its round-off initial value is no scale.
-        let d = |initial: f64, absolute: f64, relative: f64| ep_core::diagnostics::Deviation {
-            initial,
-            absolute,
-            relative,
-            time: 0.0,
-        };
-        assert_eq!(deviation_scale(&d(1e-17, 1e-15, 1e-15)), 1.0);
-        assert_eq!(deviation_scale(&d(2.0, 1e-15, 5e-16)), 2.0);
-        assert_eq!(deviation_scale(&d(-4.0, 0.0, 0.0)), 4.0);
     }
 
     #[test]

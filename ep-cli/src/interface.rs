@@ -1,15 +1,20 @@
-//! The object-safe interface between the `ep` program and one system.
+//! The object-safe interface between the `ep` program and one system, [`CliSystem`], with the
+//! plain data it takes and gives: run settings, run results, equilibria, sweeps, sections.
 //!
-//! The program only ever sees `dyn CliSystem`: a name, parameters, a state layout, equations,
-//! and the ability to integrate from a state or linearize at a built-in equilibrium. It knows
-//! nothing of `LiePoisson` or the state size, so systems that are not Euler–Poincaré systems
-//! of the macro (the relativistic particles, whose state sizes and diagnostics differ) plug in
-//! by implementing this trait directly; [`Declared`](crate::declared_system::Declared) implements it
-//! once for every declared system.
+//! The commands only ever see `Box<dyn CliSystem>` (from [`crate::systems::find`]): a name,
+//! parameters, a state layout, equations, and the ability to integrate from a state or
+//! linearize at a built-in equilibrium. They know nothing of `LiePoisson` or the state size, so
+//! every kind of system plugs in behind the same trait:
+//! [`Generated`](crate::generated_system::Generated) implements it once for every system the
+//! macro generated, [`declared_system`](crate::declared_system) reuses that for a system
+//! declared from text at run time, and the relativistic particles (whose state sizes and
+//! diagnostics differ) implement it through their own adapter
+//! ([`systems::relativistic`](crate::systems::relativistic)).
 
 use crate::errors::CliError;
 use crate::figure::Panel;
 use crate::numbers::short;
+use crate::progress::ProgressDisplay;
 use ep_core::diagnostics::Deviation;
 use ep_core::{Method, Stats};
 
@@ -24,7 +29,7 @@ pub struct RunDefaults {
     pub t_end: f64,
 }
 
-/// The default of `--max-steps` for a system that states no other: a step of a declared system
+/// The default of `--max-steps` for a system that states no other: a step of a generated system
 /// costs 0.3 to 2 microseconds (heavy top, Dormand–Prince to Gauss6), so the budget is ten or
 /// twenty seconds of work; a fixed-step run that needs more is refused at once.
 pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
@@ -120,7 +125,8 @@ pub struct FamilyInfo {
     pub params: &'static [FamilyParam],
 }
 
-/// The settings of one run, already validated by the command line.
+/// The settings of one run, already validated (by the command line's parsers or the Python
+/// package's argument checks).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSettings {
     /// The method.
@@ -140,8 +146,8 @@ pub struct RunSettings {
     pub max_steps: usize,
     /// Compute the system's extra plot panels (they may need every step internally).
     pub panels: bool,
-    /// Show a progress bar on stderr when the run takes long.
-    pub progress: bool,
+    /// How to show progress when the run takes long (`None`: not at all).
+    pub progress: Option<ProgressDisplay>,
 }
 
 /// A recorded quantity along a run and its largest deviation from the initial value.
@@ -414,7 +420,7 @@ pub trait CliSystem {
     fn energy_conserved(&self) -> bool {
         true
     }
-    /// What `energy` means when it is not the Hamiltonian `<mu, xi> - l` of a declared
+    /// What `energy` means when it is not the Hamiltonian `<mu, xi> - l` of a generated
     /// system (the relativistic particles report their lab energy), for `ep list`.
     fn energy_definition(&self) -> Option<&'static str> {
         None
