@@ -412,7 +412,7 @@ fn sleeping_top_loses_stability_at_the_critical_spin() {
 
 #[test]
 fn stability_at_every_systems_default_equilibrium() {
-    // The relativistic particles have no equilibria (cli_relativistic.rs checks the error).
+    // The relativistic particles have no equilibria (relativistic.rs checks the error).
     for sys in declared() {
         let name = sys["name"].as_str().unwrap();
         let v = json(&["stability", name, "--json"]);

@@ -10,7 +10,7 @@
 //!   `z = w1 + i w2` obeys `a dz/dt = -i (a - c3) w3 z`, so
 //!   `z(t) = z(0) exp(-i (a - c3)/a ∫_0^t w3)`, `∫_0^t w3 = w3(0) t + c/(c3 w²) (1 - cos(w t))`;
 //! - the damping law `u = -k w` through three torque inputs against the `force = [-k w1, ..]`
-//!   spacecraft of tests/tests/forces_closed_forms.rs (an independent path: there the damping is
+//!   spacecraft of `forces_closed_forms.rs` (an independent path: there the damping is
 //!   part of the declared force, here the law is applied by `ClosedLoop`), with the exact
 //!   closed-loop Jacobian (`LinearFeedback`) and without one (a closure).
 

@@ -27,7 +27,7 @@ fn reduced_model_gives_the_muon_anomalous_precession_and_agrees_with_the_seed_mo
 
 /// The reduced model in a uniform B for the Lorentz factors: `omega_a = a e B / m` to
 /// 1e-8 for a = 0.2 and 1e-6 for the muon's anomaly (closed form; the BMT and seed models are
-/// checked the same way in `relativistic_uniform_b.rs`).
+/// checked the same way in `uniform_b.rs`).
 #[test]
 fn reduced_model_anomalous_precession_for_several_lorentz_factors() {
     let field = 1.0;
