@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ep against what users would pick instead, on one heavy top, in one run (issue 7):
+# ep against what users would pick instead, on one heavy top, in one run:
 #   - SymPy-derived equations through lambdify, integrated with SciPy solve_ivp (DOP853);
 #   - CasADi's generated C for the right-hand side and Jacobian, timed per call in a C harness;
 #   - ep's generated rhs/jacobian per call, Dopri5 at the same tolerance, implicit midpoint.

@@ -1,8 +1,8 @@
 """The table of bench/anchors.sh: reads the JSON the three anchors wrote (ep.json and
 ep_per_call.N.json, casadi.N.json and casadi_native.N.json for the interleaved rounds,
 casadi_meta.json, scipy.json in --out), checks that they computed the same thing, and prints
-one markdown table of the ratios against the targets of issue 7, followed by the details and
-the machine; the same text goes to --results.
+one markdown table of the ratios against their targets (the README's "Speed" table), followed
+by the details and the machine; the same text goes to --results.
 
 Accuracy: every run's error is the max-norm distance of its state at t = 100 from the
 reference, ep's Gauss6 at h = 1e-3. The reference's own error is bounded by its distance from

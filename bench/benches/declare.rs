@@ -1,5 +1,5 @@
 //! The run-time declaration path against the compiled generated code, side by side in one run
-//! (issue 18: the heavy top's `rhs` through the tape within 3x of the macro's, `jacobian`
+//! (targets: the heavy top's `rhs` through the tape within 3x of the macro's, `jacobian`
 //! within 4x).
 //!
 //! Both sides are the same declaration (ep-systems' `HeavyTop`, its attribute text read from

@@ -1,7 +1,7 @@
-//! Generated versus hand-written right-hand sides and Jacobians, side by side in one run
-//! (issue 3: generated heavy-top `rhs` within 1.10x and `jacobian` within 1.25x of the
-//! hand-written ones; issue 7: the same for the free rigid body and Kirchhoff's equations, and
-//! the relativistic charged spinning particle).
+//! Generated versus hand-written right-hand sides and Jacobians, side by side in one run, for
+//! the heavy top, the free rigid body, Kirchhoff's equations and the relativistic charged
+//! spinning particle. The targets: generated `rhs` within 1.10x and `jacobian` within 1.25x of
+//! the hand-written ones (the README's "Speed" table reports the ratios).
 //!
 //! The relativistic pair is not like-for-like in its variables, and says so in its ids: the
 //! macro's reduced particle integrates `(a, g)` on the Poincaré group (35 numbers: the

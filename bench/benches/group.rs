@@ -1,5 +1,5 @@
 //! The generated right-hand side of a group-dependent system against a hand-written one
-//! (issue 13: ratio <= 1.10): the heavy top through its attitude R
+//! (target ratio <= 1.10): the heavy top through its attitude R
 //! (`ep_systems::HeavyTopInSpace`, state `(Pi, R row by row)`, 12 numbers) against the same
 //! equations written by hand, `dPi/dt = Pi × Omega + m g Gamma × chi` with `Gamma` = R's third
 //! row and `dR/dt = R hat(Omega)`, both straight-line f64 code.

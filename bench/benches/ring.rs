@@ -1,4 +1,4 @@
-//! Spin tracking in the storage ring (issue 17): particle-turns per second for BMT and the
+//! Spin tracking in the storage ring: particle-turns per second for BMT and the
 //! seed's model on 1 and 2 threads (a beam through `ep_core::ensemble`, side by side in one run
 //! so the parallel efficiency is a ratio of neighbours), and the time of one right-hand side of
 //! each model in the ring field, in the lab and in the turning frame the tracker integrates

@@ -1,4 +1,4 @@
-//! The cost of sensitivities (issue 14), side by side in one run:
+//! The cost of sensitivities, side by side in one run:
 //!
 //! - a heavy-top Gauss6 run (`dt = 0.01`, `t = 10`, 1000 steps) plain, with
 //!   `run_with_sensitivity` (`dx/dx0`, 6 columns) and with `run_with_param_sensitivity`

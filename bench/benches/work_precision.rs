@@ -1,4 +1,4 @@
-//! Work–precision study on the Hairer–Lubich–Wanner rigid body (issue 7): every method of
+//! Work–precision study on the Hairer–Lubich–Wanner rigid body: every method of
 //! [`Method::ALL`] over a range of steps or tolerances, the error at `t = 100` against the
 //! closed-form solution, against the time criterion measures for one run and against the
 //! number of right-hand-side evaluations.

@@ -18,10 +18,10 @@ pub enum Error {
         reason: String,
     },
 
-    /// The state became NaN or infinite (overflow) during the run. A declared system whose
-    /// velocity is solved at run time returns NaN where `mu = dl/dxi` has no solution (its
+    /// The state became NaN or infinite (overflow) during the run. A system whose
+    /// velocity is solved numerically returns NaN where `mu = dl/dxi` has no solution (its
     /// `rhs` cannot return an error), so the message names that cause too.
-    #[error("the state became non-finite at t = {t} (step {step}): the step overflowed, or the right-hand side is not finite there (for a declared system whose velocity has no closed form: no velocity solves mu = dl/dxi at that state; ep_core::legendre::invert says why)")]
+    #[error("the state became non-finite at t = {t} (step {step}): the step overflowed, or the right-hand side is not finite there (for a system whose velocity has no closed form: no velocity solves mu = dl/dxi at that state; ep_core::legendre::invert says why)")]
     NonFiniteState {
         /// Time at the start of the failing step.
         t: f64,

@@ -1,22 +1,30 @@
 //! # ep-core
 //!
 //! The runtime of ep: the traits that `#[euler_poincare]` implements ([`LiePoisson`],
-//! [`EulerPoincare`], [`FirstOrder`]) and that the integrators take ([`VectorField`]), the
-//! [`Simulation`] builder with structure-preserving integrators (implicit midpoint and
-//! Gauss–Legendre collocation with Newton on the exact Jacobian, explicit RK4, adaptive
-//! Dormand–Prince 5(4) and 8(5,3)), Lie-group reconstruction ([`reconstruction`]), linear
-//! stability of relative equilibria ([`stability`]) and diagnostics for conserved quantities
-//! ([`diagnostics`]).
+//! [`EulerPoincare`], [`FirstOrder`], [`ControlSystem`]) and that the integrators take
+//! ([`VectorField`]), the [`Simulation`] builder with structure-preserving integrators
+//! ([`Method`]: implicit midpoint and Gauss–Legendre collocation with Newton on the exact
+//! Jacobian, explicit RK4, adaptive Dormand–Prince 5(4) and 8(5,3), methods on the coadjoint
+//! orbit), Lie-group reconstruction ([`reconstruction`]), linear stability of relative
+//! equilibria ([`stability`]), sensitivities ([`sensitivity`]), ensembles ([`ensemble`]) and
+//! diagnostics for conserved quantities ([`diagnostics`]). A user's crate depends on ep-core
+//! alone: it re-exports the macro and [`nalgebra`], and `use ep_core::prelude::*;` brings what
+//! a declaration and a run need.
 //!
-//! ## Conventions (pinned, docs/ARCHITECTURE.md)
+//! ## Conventions
 //!
-//! Basis `e_1..e_n`, `[e_i, e_j] = sum_k c_ij^k e_k` (exact rationals); `<mu, xi> = sum mu_i xi^i`;
-//! `(ad*_xi mu)_j = sum_{i,k} xi^i c_ij^k mu_k` (on so(3): `ad*_Omega Pi = Pi × Omega`);
-//! `xi.a = sum_i xi^i rho(e_i) a`, advection `da/dt = -xi.a`; diamond `(b ◇ a)_i = -b^T rho(e_i) a`;
-//! EP equation `d/dt dl/dxi = ad*_xi dl/dxi + dl/da ◇ a`; state `x = (mu, then each advected
-//! quantity in declaration order)`; energy `h = <mu, xi> - l`.
+//! Fixed for every crate (written out with the built-in algebras' bases in docs/ARCHITECTURE.md,
+//! "Conventions"): basis `e_1..e_n`, `[e_i, e_j] = sum_k c_ij^k e_k` (exact rationals);
+//! `<mu, xi> = sum mu_i xi^i`; `(ad*_xi mu)_j = sum_{i,k} xi^i c_ij^k mu_k` (on so(3):
+//! `ad*_Omega Pi = Pi × Omega`); `xi.a = sum_i xi^i rho(e_i) a`, advection `da/dt = -xi.a`;
+//! diamond `(b ◇ a)_i = -b^T rho(e_i) a`; EP equation `d/dt dl/dxi = ad*_xi dl/dxi + dl/da ◇ a`;
+//! state `x = (mu, then each advected quantity in declaration order, then group entries)`;
+//! energy `h = <mu, xi> - l`.
 //!
 //! ## The attribute language
+//!
+//! This is the one full description of `#[euler_poincare(...)]`; the README and
+//! docs/ARCHITECTURE.md link here. The attribute takes comma-separated entries in any order:
 //!
 //! ```text
 //! #[euler_poincare(
@@ -32,37 +40,43 @@
 //!                                       // of a faithful representation, one per basis element
 //!     external(NAME(ARG, ..), ..),      // functions known at run time, called NAME(EXPR, ..)
 //!     define(NAME = EXPR, ..),          // named subexpressions, substituted before checking
-//!     lagrangian = EXPR,                // over velocities, advected components, f64 fields
+//!     lagrangian = EXPR,                // over velocities, advected and group entries, fields
 //!     force = [EXPR, ..],               // one per momentum, body frame; over velocities,
 //!                                       // momenta, advected components, fields, inputs, `t`
 //!     input = [u1, ..],                 // control inputs the force reads (each must be used)
-//!     conserved(NAME = EXPR, ..),       // over momenta, advected components, fields; proved
+//!     conserved(NAME = EXPR, ..),       // over momenta, advected and group entries, fields;
+//!                                       // each one proved at compile time
 //!     gauge(COMPONENT = VALUE, ..),     // first-order Lagrangians only
 //!     self_tests = false,               // default true
 //! )]
 //! ```
 //!
-//! Expressions use Rust syntax: `+ - * /`, unary minus, `.powi(n)`, `.sqrt()`, `.sin()`,
-//! `.cos()`, `.exp()`, `.ln()`, numeric literals read as exact rationals (`0.5` is 1/2).
-//! Everything is checked at compile time with an error at the offending tokens: names and list
-//! lengths, antisymmetry and the Jacobi identity of declared brackets, the representation
-//! property, the regularity of the Legendre map, and every declared invariant (its time
-//! derivative along the derived flow must vanish identically: exact normal form for
-//! polynomials, randomized evaluation modulo 2^61 - 1 for rational functions — an identity is
-//! never rejected, a non-identity accepted with probability at most `(d/p)^4` —, randomized
-//! floating point with `sin`, `cos`, `exp`, `ln`, `sqrt`).
+//! - **Algebras.** A built-in name, or a declared algebra: a basis and the brackets between
+//!   its elements. A bracket's right side is a linear combination with rational coefficients
+//!   (`2 * e3 - e1 / 2`); brackets not listed are zero; antisymmetry is implied. The built-ins'
+//!   bases are fixed (docs/ARCHITECTURE.md, "Conventions"), and `rep(..)` refers to their names.
+//! - **Expressions** use Rust syntax over the declared names, the struct's `f64` fields and
+//!   numeric literals: `+ - * /`, unary minus, `.powi(n)`, `.sqrt()`, `.sin()`, `.cos()`,
+//!   `.exp()`, `.ln()`. Literals are exact rationals (`0.5` is 1/2), so identities are decided
+//!   exactly.
+//! - **`group(names = [..], rep(..))`** gives a declared algebra the matrices g is written in;
+//!   they must be a representation (brackets to commutators) and faithful (linearly
+//!   independent), and the names are g's entries row by row (the top rows only when every
+//!   matrix's last row is zero: an affine group such as `[[s, t], [0, 1]]` for aff(1)).
+//! - **`external(bx(x, y, z), ..)`** declares functions whose values and partial derivatives
+//!   the struct supplies at run time through [`ExternalFunctions`] (a field map:
+//!   `ep_systems::field_map`). They may be called in the Lagrangian (with arguments free of
+//!   velocities), the forces and the invariants; an invariant is accepted only if it holds for
+//!   every choice of the functions. Such a struct may have fields of other types (the data);
+//!   they are not parameters.
+//! - **`define(NAME = EXPR, ..)`** is notation: each later use is replaced by `(EXPR)`, and an
+//!   error inside a define points into it.
 //!
-//! `group(names = [..], rep(..))` gives a declared algebra the matrices g is written in; they
-//! are checked to be a representation (brackets to commutators) and faithful (linearly
-//! independent), and the names must be g's entries row by row (the top rows only when every
-//! matrix's last row is zero: an affine group such as `[[s, t], [0, 1]]` for aff(1)).
-//! `external(bx(x, y, z), ..)` declares functions whose values and partial derivatives the
-//! struct supplies at run time through [`ExternalFunctions`] (a field map:
-//! `ep_systems::field_map`); they may be called in the Lagrangian (with arguments free of
-//! velocities), the forces and the invariants, the derivation differentiates them by the chain
-//! rule, and invariant proofs treat each distinct partial-derivative call as an independent
-//! symbol (a proof then holds for every choice of the functions). Such a struct may have fields
-//! of other types (the data); they are not parameters.
+//! Everything is checked at compile time, each mistake an error at the offending tokens: names
+//! and list lengths, antisymmetry and the Jacobi identity of declared brackets, the
+//! representation property, the regularity of the Legendre map, and every declared invariant
+//! (its time derivative along the derived flow must vanish identically; how the zero test
+//! decides that, and its error bounds: docs/ARCHITECTURE.md, "The macro's pipeline").
 //!
 //! ## What is generated
 //!
@@ -78,16 +92,18 @@
 //! with [`ControlParamJacobian<N, U, P>`]; [`control::ClosedLoop`] closes it with a law
 //! `u = k(t, x)` into a [`VectorField`] ([`control`]). The invariants are proved with `t` and
 //! `u` free, so they hold for every input.
+//!
+//! The velocity `xi(mu, a)` is a closed form when the Hessian `d²l/dxi²` is diagonal or a
+//! matrix of numbers, a generated linear solve when it is constant otherwise, and
+//! [`legendre::invert`] (Newton's method) when `l` is not quadratic; the Jacobian is exact in
+//! every case. For a Lagrangian linear in the velocity (first order): `impl FirstOrder<A, D>`
+//! with the constraint `K(a) xi = b(a)`, solved with the declared gauge by [`first_order`],
+//! whose [`FirstOrderFlow`] has an exact Jacobian too. With `group = [..]` the torque
+//! `T_e^*L_g(dl/dg)` joins the momentum equation (or the constraint), and the group entries,
+//! whose rate is `g rho(xi)`, join the state.
+//!
 //! [`Simulation::run_with_sensitivity`] and [`Simulation::run_with_param_sensitivity`] carry
-//! `dx/dx0` and `dx/dp` along a run ([`sensitivity`]). The velocity is a closed form when the Hessian `d²l/dxi²` is diagonal or a matrix
-//! of numbers, a generated linear solve when it is constant otherwise, and Newton's method when
-//! `l` is not quadratic; the Jacobian is exact in every case (implicit-function theorem). For a
-//! Lagrangian linear in the velocity (first order): `impl FirstOrder<A, D>` with the constraint
-//! `K(a) xi = b(a)`, solved with the declared gauge by [`first_order`], whose flow has an exact
-//! Jacobian too (implicit-function theorem on the constraint). With `group = [..]` the
-//! constraint gains the torque `T_e^*L_g(dl/dg)`, `a` is the configuration (advected
-//! components, then g's entries, whose rate is `g rho(xi)`), and the flow is
-//! [`FirstOrderFlow`] with `G = 0` (no momenta on the first-order path).
+//! `dx/dx0` and `dx/dp` along a run ([`sensitivity`]).
 //!
 //! ## Self-tests
 //!
@@ -98,10 +114,20 @@
 //! and conservation of the energy and the declared invariants along a short `Gauss6` run. Turn
 //! them off for a Lagrangian whose domain excludes those parameters or states (e.g. a `ln` or
 //! `sqrt` that needs a sign).
+//!
+//! ## One path per item
+//!
+//! Each public item has one home: the module that defines it, or, for a module that is a
+//! facade over private files ([`control`], [`reconstruction`], [`groups`]' matrix functions),
+//! that module. The crate root re-exports the vocabulary (the traits, [`Simulation`],
+//! [`Method`], [`Error`], ...) and [`prelude`] a subset of it; nothing else is re-exported.
+
+#![warn(missing_docs)]
 
 pub use nalgebra;
 
-/// The attribute that derives and generates a system's equations; see the crate docs.
+/// The attribute that derives, checks and generates a system's equations; its language is
+/// described in [the crate docs](crate#the-attribute-language).
 pub use ep_macros::euler_poincare;
 
 pub mod control;
@@ -113,10 +139,10 @@ pub mod events;
 pub mod external;
 pub mod first_order;
 pub mod groups;
-pub mod integrators;
+mod integrators;
 pub mod legendre;
 pub mod method;
-pub mod orbit_algebra;
+pub(crate) mod orbit_algebra;
 pub mod param_jacobian;
 pub mod reconstruction;
 #[doc(hidden)]
@@ -148,8 +174,8 @@ pub use trajectory::{EventHit, Stats, Trajectory};
 pub mod prelude {
     pub use crate::euler_poincare;
     pub use crate::{
-        ControlParamJacobian, ControlSystem, Error, ExternalFunctions, LiePoisson, Method,
-        ParamJacobian, Simulation, Trajectory, VectorField,
+        ControlParamJacobian, ControlSystem, Error, EulerPoincare, ExternalFunctions, LiePoisson,
+        Method, ParamJacobian, Simulation, Trajectory, VectorField,
     };
     pub use nalgebra::{SMatrix, SVector};
 }

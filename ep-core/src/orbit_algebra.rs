@@ -1,42 +1,29 @@
-//! The coadjoint action of a declared algebra, extended by its advected representations (and, as
-//! a hook, by group entries of the state), as matrices acting on the state vector: what the
-//! methods that step on the coadjoint orbit ([`Method::Rkmk4`](crate::Method::Rkmk4)) need.
+//! The coadjoint action of a system's algebra, extended by its advected representations (and
+//! by group entries of the state, for the tests of the action), as matrices `A(z)` acting on the
+//! whole state vector: what the methods that step on the coadjoint orbit
+//! ([`Method::Rkmk4`](crate::Method::Rkmk4), [`Method::LiePoissonVariational`](crate::Method::LiePoissonVariational))
+//! need.
 //!
-//! # Why a matrix action on the whole state
-//!
-//! With the conventions of docs/ARCHITECTURE.md ("Conventions"), the Lie–Poisson equations are
-//! linear in the state once the algebra element `z = (xi, b)`, `b = dl/da`, is frozen:
-//!
-//! ```text
-//! d/dt (mu, a, g) = A(z) (mu, a, g),
-//! A(z) = [[ad*_xi, D(b), 0], [0, -rho(xi), 0], [0, 0, right multiplication by rho_def(xi)]],
-//! D(b) a = b ◇ a,   (b ◇ a)_i = -b^T rho(e_i) a.
-//! ```
-//!
-//! The matrices `A(z)` form a Lie algebra: a direct computation from the representation property
-//! `rho([e_i, e_j]) = [rho(e_i), rho(e_j)]` gives `[A(z1), A(z2)] = A(z3)` with
-//!
-//! ```text
-//! xi3 = [xi2, xi1],   b3 = rho(xi1)^T b2 - rho(xi2)^T b1
-//! ```
-//!
-//! ([`OrbitAlgebra::bracket`]; the test `bracket_is_the_commutator_of_the_action` checks it
-//! against the matrix commutator). It is the semidirect product `g ⋉ V*` acting on `g* × V` by
-//! its coadjoint representation, so `exp(A(theta))` maps a state to a state on the same
-//! coadjoint orbit: every Casimir (for the heavy top `|Gamma|^2` and `Pi·Gamma`) is unchanged, and
-//! the advected part moves by the group action `a -> exp(-rho(theta)) a` exactly. The group
-//! entries, if any, move by `g -> g exp(rho_def(theta))` and stay on the group.
+//! With `z = (xi, b)`, `b = dl/da`, frozen, the Lie–Poisson equations are linear in the state,
+//! `d/dt (mu, a) = A(z) (mu, a)` with `A(z) = [[ad*_xi, D(b)], [0, -rho(xi)]]` and
+//! `D(b) a = b ◇ a`. The matrices `A(z)` close under the commutator ([`OrbitAlgebra::bracket`]),
+//! so `exp(A(theta))` maps a state to one on the same coadjoint orbit of `g ⋉ V*`: every
+//! Casimir is unchanged and `a` moves by `exp(-rho(theta))` exactly. The computation of the
+//! bracket from the representation property is in docs/derivations.md, "The coadjoint action
+//! on the whole state".
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
-use crate::groups::expm::{self, expm};
 use crate::groups::so3;
+use crate::groups::{expm, norm1};
 use crate::{Error, SystemInfo};
 
 /// Where the group entries `g` (row by row of the defining representation) sit in the state, and
-/// the defining matrices they are multiplied by. The lead wires this from the declaration once
-/// `SystemInfo` describes group entries; until then [`OrbitAlgebra::from_info`] is called with
-/// `None` and a state with extra entries is refused.
+/// the defining matrices they are multiplied by, so that the action moves `g` by
+/// `g exp(rho_def(theta))`. The orbit methods pass `None`: a system with group entries has a
+/// Lagrangian that may depend on g, whose torque moves the momentum off its orbit, and is
+/// stepped on `R^m × G` by `integrators/group_product.rs` instead; a state with entries the
+/// action does not account for is refused.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GroupBlock {
     /// Index of `g_11` in the state.
@@ -214,7 +201,7 @@ impl<const N: usize> OrbitAlgebra<N> {
             return self.exp_action(theta).map(|m| m * v);
         }
         let a = self.action_matrix(theta);
-        let norm = expm::norm1(&a);
+        let norm = norm1(&a);
         if norm.is_nan() || norm > MAX_SERIES_NORM {
             // Large (or non-finite) arguments: squaring matrices is cheaper than 2^s passes.
             return self.exp_action(theta).map(|m| m * v);

@@ -9,60 +9,47 @@
 //!
 //! - [`Scheme::CayleyMidpoint`]: `Q = cay(h xi((x_n + x_{n+1}) / 2))`, second order.
 //!   **Use it with [`Method::ImplicitMidpoint`](crate::Method), recording every step.** The
-//!   midpoint rule's only stage value *is* `(x_n + x_{n+1}) / 2`, and for the rigid body
-//!   `Pi_{n+1} - Pi_n = h Pi_mid x Omega_mid = -h A (Pi_n + Pi_{n+1}) / 2` with
-//!   `A = hat(Omega_mid)`, i.e. `(I + hA/2) Pi_{n+1} = (I - hA/2) Pi_n`, so
-//!   `Q Pi_{n+1} = Pi_n` *exactly* for `Q = cay(hA) = (I - hA/2)^{-1} (I + hA/2)`. The same
-//!   holds for every quantity advected as `dGamma/dt = Gamma x Omega` (the heavy top's
-//!   `Gamma`, Kirchhoff's `P`). Hence `R_{n+1} Pi_{n+1} = R_n Pi_n` and
-//!   `R_{n+1} Gamma_{n+1} = R_n Gamma_n`: the spatial angular momentum `R Pi` of the free body
-//!   and `R Gamma = e3` (so `R^T e3 = Gamma`) of the heavy top are kept to round-off at *any*
-//!   step size, as the continuous flow keeps them (`d(R Pi)/dt = R (Omega x Pi + Pi x Omega) = 0`).
-//!   This holds up to the implicit solver's residual, not just to `O(h^2)`, and needs no
-//!   linearity of `xi(x)`: the rule evaluates the field at `x_mid`, hence at `xi(x_mid)`, which
-//!   is what the scheme uses. The reconstruction is second order, the same as the method, so
-//!   nothing is lost. Measured (tests `reconstruction_rigid_body`): HLW body, h = 0.1,
-//!   t in [0, 100]: `|R Pi - R0 Pi0| <= 4e-15` (exponential midpoint: `1.1e-3`); heavy top:
-//!   `|R^T e3 - Gamma| <= 1.5e-14` (exponential midpoint: `6.6e-2`). On SE(3) the same identity
-//!   keeps Kirchhoff's spatial impulse `R P` exactly, but not the spatial angular momentum
-//!   `R Pi + x x R P` (an `O(h^3)` defect per step remains in the translation).
+//!   midpoint rule's update and the Cayley factor are then the same map, so the space-frame
+//!   quantities the flow keeps (the free body's `R Pi`, the heavy top's `R Gamma = e3`,
+//!   Kirchhoff's `R P`, and in the adjoint representation the spatial momentum of every free
+//!   Lie–Poisson system) are kept to round-off at any step size.
 //! - [`Scheme::ExponentialMidpoint`]: `Q = exp(h xi_mid)`, second order; it has no such exact
 //!   property, and is here for comparison and for groups where `I - h xi / 2` can be singular.
 //! - [`Scheme::Magnus4`]: the fourth-order Magnus method (Hairer, Lubich, Wanner, *Geometric
-//!   Numerical Integration*, IV.7, eq. (7.4), transposed for right multiplication):
-//!   `Q = exp(h/2 (xi_1 + xi_2) + sqrt(3)/12 h^2 [xi_1, xi_2])`, with `xi_i` at the Gauss points
-//!   `t_n + (1/2 ∓ sqrt(3)/6) h`. The states there come from the cubic Hermite interpolant of
-//!   `(x_n, f(x_n))` and `(x_{n+1}, f(x_{n+1}))`, accurate to `O(h^4)`, so the scheme is fourth
-//!   order in `h` on top of the reduced method's error. **Use it with `Gauss4`, `Gauss6`, `Rk4`
-//!   or `Dopri5`**, whose trajectories are accurate beyond second order. With `Gauss6` the
-//!   reconstruction (order 4) dominates the error, so either take a smaller step or prefer the
-//!   midpoint pair when exact space-frame invariants matter more than the phase. Measured:
-//!   observed order 4.00 on the HLW body; heavy top with Gauss6 at h = 0.005:
-//!   `|R^T e3 - Gamma| <= 2.6e-11` over t in [0, 100].
+//!   Numerical Integration*, IV.7, eq. (7.4), transposed for right multiplication), with the
+//!   states at the Gauss points from the cubic Hermite interpolant of the interval's ends.
+//!   **Use it with `Gauss4`, `Gauss6`, `Rk4` or `Dopri5`**, whose trajectories are accurate
+//!   beyond second order. With `Gauss6` the reconstruction (order 4) dominates the error, so
+//!   either take a smaller step or prefer the midpoint pair when exact space-frame invariants
+//!   matter more than the phase.
 //!
 //! [`Scheme::for_method`] picks this pairing. Reconstruct from every step (`record_every(1)`,
-//! the default): with coarser records each interval spans several steps, the midpoint trick
+//! the default): with coarser records each interval spans several steps, the midpoint identity
 //! no longer applies and the interpolation error grows with the interval.
 //!
-//! For systems declared with `#[euler_poincare]` nothing needs restating:
-//! [`Reconstruction::attitude`], [`Reconstruction::rigid_motion`],
-//! [`Reconstruction::defining`] (any built-in algebra) and [`Reconstruction::adjoint`] (any
-//! algebra, including one declared by brackets) take the velocity from the generated code and
-//! the algebra from the declaration. In the adjoint representation, Cayley midpoint keeps the
-//! spatial momentum `Ad*_{g^-1} mu` of *every* free Lie–Poisson system exactly (see
-//! [`declared_systems`] and [`spatial_momentum`]).
+//! For a system with [`EulerPoincare`](crate::EulerPoincare) metadata (every system the macro
+//! generates) nothing needs restating: the velocity comes from the system and the algebra from
+//! its metadata, so a hand-written `omega` closure cannot silently disagree with the inertia.
 //!
-//! The group exponential is Rodrigues' formula on SO(3), its closed-form extension on SE(3),
-//! and the general matrix exponential ([`groups::expm`](mod@crate::groups::expm)) otherwise; the
-//! Cayley transform is closed-form on SO(3) and SE(3) and a small LU solve otherwise. Group
-//! elements stay in their group to round-off for every scheme, since `exp` and `cay` map the
-//! algebra into it; the error `|R^T R - I|` random-walks with the number of steps (measured:
-//! `7e-14` after 10^5 steps, see [`orthogonality_error`]).
+//! - [`Reconstruction::attitude`]: `R(t)` in SO(3) for a system on `so3` or `se3` (the rotations
+//!   come first in both bases): the free rigid body, every heavy top, Kirchhoff's body.
+//! - [`Reconstruction::rigid_motion`]: `g(t) = [[R, x], [0, 1]]` in SE(3) for a system on `se3`.
+//! - [`Reconstruction::defining`]: any built-in algebra, in the defining matrices its metadata
+//!   carries (`SystemInfo::matrices`).
+//! - [`Reconstruction::adjoint`]: any algebra, declared by brackets or built in, in its adjoint
+//!   representation `(ad e_i)_{kj} = c_ij^k` ([`adjoint_matrices`]). The result is `Ad_{g(t)}`,
+//!   the only matrix group brackets alone determine; it forgets the centre of the group and
+//!   nothing a space-frame momentum needs ([`spatial_momentum`]).
+//!
+//! Group elements stay in their group to round-off for every scheme, since `exp` and `cay` map
+//! the algebra into it ([`orthogonality_error`] measures the drift). Why the Cayley midpoint
+//! pair is exact, and in which group `cay(ad X)` lies: docs/derivations.md, "Reconstruction";
+//! the errors measured for each pairing: docs/measurements.md, "Reconstruction".
 
-pub mod declared_systems;
+mod from_metadata;
 mod lifting;
 
-pub use declared_systems::{adjoint_matrices, momentum_part, spatial_momentum};
+pub use from_metadata::{adjoint_matrices, momentum_part, spatial_momentum};
 pub use lifting::{
     body_vertical, orthogonality_error, spatial_angular_momentum, vertical_angular_momentum,
     Reconstruction, Scheme,

@@ -7,44 +7,28 @@
 //! the best linear analysis can say, since eigenvalues come in pairs `±λ` (and `±λ̄`) and
 //! Casimir directions add zeros: a stable spectrum lies *on* the imaginary axis.
 //!
-//! # The threshold between "zero" and "positive" real parts
+//! - [`linearization_eigenvalues`] and [`spectrum`]: the eigenvalues at a state, with the
+//!   Jacobian's norm the real parts are judged against;
+//! - [`loss_of_stability`] (a coordinate of the state swept, e.g. a spin rate) and
+//!   [`loss_of_stability_in_parameter`] (a field of the system swept by name, through
+//!   [`EulerPoincare::set_parameter`]): the critical value where stability is lost, by
+//!   bisection over a bracket.
 //!
-//! Schur is backward stable: the computed eigenvalues are exact for `J + E` with
-//! `|E| ≈ c n eps |J|`. A simple eigenvalue then moves by about `eps |J|` times its condition
-//! number, but a double, defective one (a 2x2 Jordan block, which is what a Krein collision at
-//! the threshold of instability and a Casimir/symmetry zero eigenvalue generically are) splits
-//! by `sqrt(eps |J|^2) ≈ 1.5e-8 |J|`, with a real part of that size and either sign. So real
-//! parts are compared with [`NEUTRAL_TOLERANCE`]` * |J|_F`: `1e-6` is 60 times above the
-//! defective-pair noise and far below any physical growth rate worth the name. Near a Krein
-//! collision the real part grows like `c sqrt(p - p_c)`, so this threshold shifts a critical
-//! parameter found by [`loss_of_stability`] by about `(1e-6 |J| / c)^2`, i.e. `1e-12` times
-//! the square of `|J| / c` (1e-11..1e-10 relative in the tests), well below typical requested
-//! tolerances. (Triple Jordan blocks, split
-//! by `eps^(1/3) ≈ 6e-6`, are non-generic; pass a larger tolerance to
-//! [`loss_of_stability_jacobian`] if a family has them.)
-//!
+//! Real parts below [`NEUTRAL_TOLERANCE`]` * |J|_F` count as zero. That threshold sits 60 times
+//! above the round-off splitting of a defective double eigenvalue (what a Krein collision and a
+//! Casimir zero generically are) and shifts a critical parameter by about `1e-12 (|J| / c)^2`
+//! relative; why, and when to pass a larger one to [`loss_of_stability_jacobian`], is in
+//! docs/derivations.md, "Stability: the threshold between zero and positive real parts".
 //! nalgebra's QR iteration has no exceptional shifts and cycles on some exactly structured
-//! Jacobians (about 1% of a sweep over sleeping-top and rigid-body Jacobians); the eigenvalues
-//! are then recomputed after an orthogonal similarity, which removes the structure, and
-//! [`Error::NoConvergence`] is returned only if that fails too.
-//!
-//! Measured (tests `stability_equilibria`): the intermediate-axis growth rate of the free body
-//! to `3e-15` relative; real parts at the neutral axes exactly 0; at the sleeping top's Krein
-//! collision real parts up to `3.3e-9 |J|` (the defective-pair noise predicted above); critical
-//! spins `2 sqrt(I1 m g l) / I3` recovered to `2e-11`..`9e-11` relative, the threshold's bias,
-//! from a bracket `[0.01, 100]`. The same on the macro-declared `FreeRigidBody` and
-//! `LagrangeTop` (tests `systems_stability`): growth rate to `2.8e-15`, critical spins of five
-//! tops to `5.6e-12`..`8.7e-11`.
-//!
-//! For a declared system the swept quantity is often one of its fields (a length, an inertia)
-//! rather than a state coordinate: [`loss_of_stability_in_parameter`] varies a field by name
-//! through [`EulerPoincare::set_parameter`] (measured: the sleeping top's critical `l` and `I3`
-//! at fixed spin to `1.2e-11`..`2.5e-10`).
+//! Jacobians; the eigenvalues are then recomputed after an orthogonal similarity, and
+//! [`Error::NoConvergence`] is returned only if that fails too. How accurately growth rates and
+//! critical spins come out: docs/measurements.md, "Stability".
 
 use crate::{Error, EulerPoincare, LiePoisson};
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
-/// Real parts at most `NEUTRAL_TOLERANCE * |J|_F` count as zero; see the [module docs](self).
+/// Real parts at most `NEUTRAL_TOLERANCE * |J|_F` count as zero: 60 times above the splitting
+/// `sqrt(eps) |J|` of a defective double eigenvalue, far below any physical growth rate.
 pub const NEUTRAL_TOLERANCE: f64 = 1e-6;
 
 /// A state is accepted as an equilibrium when `|f(x)|_inf <= EQUILIBRIUM_TOLERANCE * |J|_F
@@ -268,7 +252,7 @@ where
     )
 }
 
-/// [`loss_of_stability`] for a declared system with one of its parameters (a field of the
+/// [`loss_of_stability`] for a system with metadata, with one of its parameters (a field of the
 /// struct, as named in [`EulerPoincare::parameters`]) varied over `[from, to]`: at each value
 /// `p`, a copy of `base` with `name = p` (through [`EulerPoincare::set_parameter`]) and its
 /// equilibrium `equilibrium(&system)` are analysed. The other fields keep `base`'s values.

@@ -1,11 +1,12 @@
 //! What `#[euler_poincare]` emits besides [`LiePoisson`]: the declaration's metadata (algebra,
 //! structure constants, representations, names) and direct evaluations of the declared
 //! Lagrangian, so that tools (the CLI, reconstruction, stability analysis, the generated
-//! self-tests) can work with any declared system without knowing its type.
+//! self-tests) can work with any system, generated or declared at run time, without knowing its
+//! type.
 
 use crate::{Error, LiePoisson};
 
-/// One advected quantity of a declared system.
+/// One advected quantity of a system.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdvectedInfo {
     /// Its name in the declaration, e.g. `"gamma"`.
@@ -34,7 +35,8 @@ pub enum LegendreInversion {
     FirstOrder,
 }
 
-/// Static description of a declared system.
+/// Static description of a system: what the attribute (or the run-time declaration) said and
+/// what the derivation found, so tools need not know the system's type.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SystemInfo {
     /// The struct's name.

@@ -2,8 +2,8 @@
 //! parameters, so each is still a `LiePoisson` system, whose energy changes at the derived power
 //! `<f, xi>` (`LiePoisson::power`).
 //!
-//! - [`DampedSpacecraft`]: issue 14's symmetric spacecraft with linear damping `k` and a
-//!   constant axial torque `tau`. Its steady state is the spin `w3 = tau / k` about the symmetry
+//! - [`DampedSpacecraft`]: a symmetric spacecraft (inertia `(a, a, c)`) with linear damping `k`
+//!   and a constant axial torque `tau`. Its steady state is the spin `w3 = tau / k` about the symmetry
 //!   axis; the transverse rate turns at `(a - c) w3 / a` and decays at `k / a`
 //!   (tests/tests/forces_closed_forms.rs checks the closed form).
 //! - [`FrictionTop`]: the heavy top with viscous friction `-k Omega` at its pivot: the energy

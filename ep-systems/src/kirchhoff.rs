@@ -12,12 +12,8 @@
 //!
 //! with the Casimirs `|P|^2` and `Pi · P` of se(3)*.
 //!
-//! Measured (tests `systems_integrals`, `systems_reconstruction`): over t in [0, 100] at
-//! h = 0.1, Gauss6 keeps both Casimirs and the energy to 1.3e-15 (RK4: 8.5e-8..9.5e-4). The
-//! reconstructed motion (`Reconstruction::rigid_motion`) keeps the spatial impulse `R P` to
-//! 5.2e-15 with implicit midpoint + Cayley midpoint, and the adjoint reconstruction
-//! (`Reconstruction::adjoint`) keeps the full spatial momentum `Ad*_{g^-1} (Pi, P) =
-//! (R Pi + x × R P, R P)` to 3.5e-13 (exponential midpoint: 1.6e-1).
+//! How well Gauss6 keeps the Casimirs and the energy, and what the reconstructed motion keeps:
+//! docs/measurements.md, "Kirchhoff's body".
 
 use ep_core::prelude::*;
 

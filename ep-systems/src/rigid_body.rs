@@ -15,44 +15,9 @@
 //! `I1 < I2 < I3` and `Pi = (0, I2 Omega2, 0)` the linearization has eigenvalues `0` and
 //! `±Omega2 sqrt((I2 - I1)(I3 - I2) / (I1 I3))`, while the other two axes give `0, ±i mu`.
 //!
-//! # Measured
-//!
-//! - Against the closed form in Jacobi elliptic functions (Landau & Lifshitz §37, test
-//!   `systems_free_body`): `Gauss6` at h = 0.1 over t in [0, 20] for five bodies in both regimes
-//!   `M^2 ≷ 2 E I2`, worst state error 2.2e-15..8.4e-11 (observed order 6.00 from h = 0.2, so
-//!   this is the method's error, not round-off); against the 30-digit mpmath samples of
-//!   `reference.json`, 6.4e-14 (t = 1) .. 2.6e-12 (t = 20). The period `4 K(k) / lambda`,
-//!   measured on the h = 0.1 trajectory as the return time of `Pi_2`, to 3.9e-14..8.9e-11
-//!   (reference.json's 10.754208224565629 to 4.5e-12).
-//! - Stability (`systems_stability`): the middle axis's growth rate to 2.8e-15 relative; real
-//!   parts at the other axes exactly 0.
-//! - Reconstruction (`systems_reconstruction`, `ep_core::reconstruction`): on the HLW benchmark
-//!   over t in [0, 100], the spatial angular momentum `R Pi` is constant to 4.4e-15 with
-//!   implicit midpoint + Cayley midpoint at h = 0.1 (1.1e-3 with the exponential midpoint; 1.9e-12
-//!   with Gauss6 + Magnus4 at h = 0.005); over 10^5 steps `|R^T R - I| <= 1.1e-13`.
-//!
-//! # Long-time behaviour: implicit midpoint against RK4
-//!
-//! The Hairer–Lubich–Wanner benchmark (*Geometric Numerical Integration*, IV.1 and VII.5):
-//! `I = (2, 1, 2/3)` ([`FreeRigidBody::default`]), `Pi0 = (cos 1.1, 0, sin 1.1)`, 10^6 steps of
-//! h = 0.1 (t in [0, 10^5]), from `cargo run --release -p ep-systems --example long_time`. The
-//! drift is the least-squares slope of the deviation against time, over the whole run and over
-//! each half:
-//!
-//! ```text
-//! method             quantity    max |dev|   drift / time       1st half       2nd half
-//! implicit-midpoint  energy      6.994e-15     -6.464e-20     -6.271e-20     -5.571e-20
-//! implicit-midpoint  casimir     1.155e-14     -1.223e-19     -8.656e-20     -1.158e-19
-//! rk4                energy       8.958e-5     -8.954e-10     -8.956e-10     -8.952e-10
-//! rk4                casimir      2.041e-4      -2.041e-9      -2.041e-9      -2.040e-9
-//! ```
-//!
-//! Both quantities are quadratic, so the implicit midpoint rule (like every Gauss–Legendre
-//! method) keeps them up to round-off: after 10^6 steps the deviation is 1e-14, and the fitted
-//! drift (6e-15 over the whole run) is round-off too. RK4 loses energy and `|Pi|^2` at a constant
-//! rate, `-9.0e-10` and `-2.0e-9` per unit time, the same in both halves: a linear drift, which
-//! after 10^6 steps is ten orders of magnitude above the midpoint rule's deviation. The test
-//! `systems_long_time` runs 10^5 steps of the same and asserts both behaviours.
+//! Its accuracy against the closed form in Jacobi elliptic functions, and its long-time
+//! behaviour under implicit midpoint and RK4 (`cargo run --release -p ep-systems --example
+//! long_time`): docs/measurements.md, "The free rigid body".
 
 use ep_core::prelude::*;
 

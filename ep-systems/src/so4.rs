@@ -21,20 +21,10 @@
 //! j_b^2) m_ab^2` and `manakov_quartic = -(2 tr(M^2 J^4) + tr(M J^2 M J^2)) / 2 = sum_{a<b}
 //! (j_a^4 + j_b^4 + j_a^2 j_b^2) m_ab^2`, declared below and proved at compile time.
 //!
-//! # Measured
-//!
-//! Every integral here is quadratic in `M`, so Gauss–Legendre collocation keeps them exactly up
-//! to round-off, at any step. Over t in [0, 100] at h = 0.1 (test `systems_integrals`): Gauss6
-//! keeps the Casimirs of two diagonal bodies to 1.8e-15 and Manakov's integrals of two Manakov
-//! bodies to 5.7e-14, where RK4 at the same step loses 3.3e-9..5.2e-3 and 2.8e-10..6.6e-5.
-//! Along a body whose inertia is off Manakov's form by 0.1 in one entry, Manakov's expressions
-//! change by 3.0e-2 and 1.1e-1 (they are integrals of the Manakov body only).
-//!
-//! The group motion is reconstructed in the adjoint representation built from the declared
-//! brackets (`ep_core::reconstruction::Reconstruction::adjoint`, test `systems_reconstruction`):
-//! it agrees with an independent reconstruction in SO(4)'s defining 4×4 representation to
-//! 6.7e-15, and with implicit midpoint + Cayley midpoint at h = 0.1 the spatial momentum
-//! `Ad*_{g^-1} M` stays constant to 4.3e-15 over t in [0, 100] (exponential midpoint: 2.3e-4).
+//! How well Gauss6 keeps these integrals against RK4, and the reconstruction in the adjoint
+//! representation built from the declared brackets
+//! ([`Reconstruction::adjoint`](ep_core::reconstruction::Reconstruction::adjoint)):
+//! docs/measurements.md, "The rigid body on so(4)".
 
 use ep_core::prelude::*;
 

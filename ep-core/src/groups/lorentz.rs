@@ -5,10 +5,10 @@
 //! `[K_i, K_j] = -eps_ijk J_k`.
 //!
 //! Algebra elements satisfy `w^T eta + eta w = 0`, so both the exponential and the Cayley
-//! transform ([`super::expm::cayley`]) land exactly in the group; [`defect`] measures how far a
+//! transform ([`cayley`](super::cayley)) land exactly in the group; [`defect`] measures how far a
 //! computed `Lambda` is from it.
 
-use super::expm;
+use super::matrix::expm;
 use nalgebra::{Matrix3, Matrix4, SVector, Vector3};
 
 /// The Minkowski metric `diag(-1, 1, 1, 1)`.
@@ -38,7 +38,7 @@ pub fn basis() -> [Matrix4<f64>; 6] {
 /// `exp(hat(xi))` by the general matrix exponential; `None` only for non-finite input or
 /// overflow.
 pub fn exp(xi: &SVector<f64, 6>) -> Option<Matrix4<f64>> {
-    expm::expm(&hat(xi))
+    expm(&hat(xi))
 }
 
 /// The pure boost with rapidity vector `r` (direction times rapidity): in closed form,

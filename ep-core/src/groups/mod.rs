@@ -4,20 +4,22 @@
 //! - [`se3`]: rigid motions as 4x4 affine matrices; closed-form exponential.
 //! - [`lorentz`] and [`poincare`]: so(3,1) and the Poincaré group (5x5 affine matrices) in
 //!   docs/ARCHITECTURE.md's basis.
-//! - [`expm`](mod@expm): the general matrix exponential (scaling and squaring with Padé approximants),
-//!   the general Cayley transform and a small stack-only linear solve, for any `SMatrix`.
+//! - [`expm()`], [`cayley`], [`solve`], [`norm1`]: the general matrix exponential (scaling and
+//!   squaring with Padé approximants), the general Cayley transform, a small stack-only linear
+//!   solve and the 1-norm, for any square `SMatrix` (file `groups/matrix.rs`).
 //!
 //! Elements of an algebra are handled as matrices `sum_i xi^i E_i` in the group's defining
 //! representation, so brackets are commutators ([`commutator`]) and no structure constants are
 //! needed here.
 
-pub mod expm;
 pub mod lorentz;
 pub mod poincare;
 pub mod se3;
 pub mod so3;
 
-pub use expm::{cayley, expm};
+mod matrix;
+
+pub use matrix::{cayley, expm, norm1, solve};
 
 use nalgebra::SMatrix;
 

@@ -5,11 +5,9 @@
 //!
 //! `err = h |e5|^2 / sqrt(N (|e5|^2 + 0.01 |e3|^2))`,
 //!
-//! which is at most the plain 5th-order norm `h |e5| / sqrt(N)` (the denominator is at least
-//! `|e5|^2`) and, for small steps, where `|e3|` dominates the denominator, is
-//! `~10 h |e5|^2 / (sqrt(N) |e3|) = O(h^8)`: it scales like the propagated 8th-order solution's
-//! error, which is what the controller's exponent 1/8 assumes. The step size comes from
-//! [`Dop853Controller`].
+//! which for small steps scales like the propagated 8th-order solution's error, as the
+//! controller's exponent 1/8 assumes (docs/derivations.md, "DOP853's error norm"). The step
+//! size comes from [`Dop853Controller`].
 //!
 //! Cost: 11 evaluations per attempted step, plus one per accepted step for
 //! `f(t_{n+1}, x_{n+1})`, which is the next step's first stage (FSAL). A rejected step never
@@ -24,8 +22,7 @@
 //!
 //! The stage sums are written out with the tableau's nonzero entries only, each as one pass over
 //! the components (no temporaries), and the state update is compensated (Kahan) like every other
-//! method's: on the heavy top (rtol 1e-10, t = 100, ~600 attempted steps in ~0.13 ms) the
-//! compensation costs nothing measurable against a plain update.
+//! method's (its cost: docs/measurements.md, "Integrators").
 
 use nalgebra::SVector;
 

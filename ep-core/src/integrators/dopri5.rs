@@ -8,9 +8,8 @@
 //!
 //! The stage sums are written out over the tableau's nonzero entries, one pass over the
 //! components each, and rounded exactly like the vector expressions of the tableau; the error
-//! norm doubles as the finiteness check of the stages. On the heavy top (rtol 1e-10, t = 100,
-//! 3868 attempted steps in ~0.51 ms) this and the logarithmic form of the controller take a step
-//! from ~146 ns to ~133 ns, of which the six evaluations are ~26 ns.
+//! norm doubles as the finiteness check of the stages (what that saves a step:
+//! docs/measurements.md, "Integrators").
 
 use nalgebra::SVector;
 

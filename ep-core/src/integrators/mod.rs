@@ -36,7 +36,7 @@ pub(crate) mod dop853_tableau;
 pub(crate) mod dopri5;
 pub(crate) mod finite;
 pub(crate) mod fixed;
-pub mod gauss_tableau;
+pub(crate) mod gauss_tableau;
 pub(crate) mod group_product;
 pub(crate) mod lie_poisson_variational;
 pub(crate) mod lu;

@@ -3,7 +3,7 @@
 //! space-frame quantities of a rigid body. See the [parent module](super) for which scheme to
 //! use with which integrator.
 
-use crate::groups::{self, expm, se3, so3};
+use crate::groups::{self, se3, so3};
 use crate::{Error, Method, Trajectory, VectorField};
 use nalgebra::{Matrix3, Matrix4, Matrix5, SMatrix, SVector, Vector3};
 
@@ -51,7 +51,7 @@ impl Scheme {
 /// assert!(orthogonality_error(&r[100]) < 1e-14);
 /// ```
 pub struct Reconstruction<'a, F: ?Sized, const N: usize> {
-    /// Read by the declared-system lifts beside this module, too.
+    /// Read by the metadata lifts (`from_metadata.rs`) too.
     pub(super) field: &'a F,
     times: &'a [f64],
     states: &'a [SVector<f64, N>],
@@ -129,8 +129,8 @@ where
     {
         self.run(
             |x| groups::poincare::hat(&xi(x)),
-            expm::expm,
-            expm::cayley,
+            groups::expm,
+            groups::cayley,
             g0,
         )
     }
@@ -148,8 +148,8 @@ where
     {
         self.run(
             |x| groups::combine(basis, &xi(x)),
-            expm::expm,
-            expm::cayley,
+            groups::expm,
+            groups::cayley,
             g0,
         )
     }

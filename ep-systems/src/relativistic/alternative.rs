@@ -38,7 +38,7 @@ use super::tensor::{
 };
 
 /// Size of the state `(z, P, s = S / lambda)`, laid out as for
-/// [`ChargedSpinningParticle`](super::ChargedSpinningParticle).
+/// [`ChargedSpinningParticle`](super::charged::ChargedSpinningParticle).
 pub const ALTERNATIVE_STATE: usize = CHARGED_STATE;
 
 /// The spinning particle with the alternative coupling `alpha sqrt(-zdot^2) S.F`, closed at
@@ -72,7 +72,7 @@ impl<F: ExternalField> AlternativeSpinningParticle<F> {
 
     /// The state with kinetic momentum `P = (m - alpha Phi) u` (the value of
     /// `m u - alpha Phi zdot` for `zdot = u`), otherwise as
-    /// [`ChargedSpinningParticle::initial_state`](super::ChargedSpinningParticle::initial_state).
+    /// [`ChargedSpinningParticle::initial_state`](super::charged::ChargedSpinningParticle::initial_state).
     pub fn initial_state(
         &self,
         position: &Vector4<f64>,

@@ -133,8 +133,9 @@ pub enum G2Model {
     Bmt,
     /// [`ChargedSpinningParticle`] with the corrected seed equations.
     Seed,
-    /// The fully reduced particle in a homogeneous field (issue 5, item 6):
-    /// [`crate::relativistic::spinning::ReducedChargedParticle`], a first-order system on poincare.
+    /// The fully reduced particle in a homogeneous field:
+    /// [`ReducedChargedParticle`], a
+    /// first-order system on poincare.
     Reduced,
 }
 

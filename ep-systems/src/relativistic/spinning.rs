@@ -103,8 +103,8 @@ impl FreeSpinningParticle {
     }
 }
 
-/// The charged spinning particle in a homogeneous external field, fully reduced (issue 5,
-/// item 6; beyond the seed, which finds only a partial reduction).
+/// The charged spinning particle in a homogeneous external field, fully reduced (beyond the
+/// seed, which finds only a partial reduction).
 ///
 /// Write the potential of a homogeneous field as `A(z) = -1/2 F z + c`. The Poincaré group acts
 /// linearly on `(F, c)` by `(Q, b).(F, c) = (Q F Q^-1, Q c + 1/2 Q F Q^-1 b)`, which makes the

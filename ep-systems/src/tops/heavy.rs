@@ -18,14 +18,10 @@
 //! # Reconstruction
 //!
 //! The attitude follows from `dR/dt = R hat(Omega)` along the reduced run
-//! (`ep_core::reconstruction::Reconstruction::attitude`, which takes `Omega` from the generated
-//! velocity), and must reproduce the advected quantity: `R(t)^T e3 = Gamma(t)`. Measured on the
-//! top of `reference.json` over t in [0, 100] (test `systems_reconstruction`): implicit midpoint
-//! with the Cayley-midpoint reconstruction at h = 0.1 gives `|R^T e3 - Gamma| <= 1.3e-14` and
-//! keeps `e3 · R Pi` to 1.4e-14 (the Cayley factor of each step is exactly the midpoint rule's
-//! update of `Gamma`); the exponential midpoint at the same step misses by 6.6e-2; Gauss6 with
-//! Magnus4 at h = 0.005 reaches 2.6e-11. Over 10^5 Gauss6 steps the attitude stays orthogonal to
-//! 9.3e-14.
+//! ([`Reconstruction::attitude`](ep_core::reconstruction::Reconstruction::attitude), which takes
+//! `Omega` from the generated velocity), and must reproduce the advected quantity:
+//! `R(t)^T e3 = Gamma(t)`. Implicit midpoint with the Cayley-midpoint reconstruction keeps that
+//! to round-off at any step (docs/measurements.md, "The heavy top").
 
 use ep_core::prelude::*;
 

@@ -13,11 +13,8 @@
 //! `d xi/dt = -i Omega3 xi`, so `|xi|^2` is constant; the macro proves it at compile time.
 //! Units: `I3 = 1`, so `I = (2, 2, 1)`.
 //!
-//! `K` is quartic, so no Runge–Kutta method keeps it exactly; `Gauss6` keeps it to its
-//! accuracy. Measured over t in [0, 100] for three tops (test `systems_integrals`): at h = 0.02,
-//! `|K - K0| <= 2.8e-12` (RK4 at the same step: 1.0e-8..6.6e-7); at h = 0.05 it grows to 1.2e-10.
-//! Along a top with `I = (2, 2.2, 1)`, i.e. off Kovalevskaya's case, the same expression changes
-//! by 1.0 over the same time.
+//! `K` is quartic, so no Runge–Kutta method keeps it exactly; `Gauss6` keeps it to its accuracy
+//! (docs/measurements.md, "The Kovalevskaya top").
 
 use ep_core::prelude::*;
 

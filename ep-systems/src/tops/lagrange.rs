@@ -7,11 +7,9 @@
 //! is stable exactly when `I3^2 omega^2 > 4 I1 m g l` (Kibble & Berkshire, *Classical Mechanics*,
 //! eq. 12.26), i.e. above the critical spin `omega_c = 2 sqrt(I1 m g l) / I3`.
 //!
-//! Measured (test `systems_stability`, from the generated Jacobian by
-//! `ep_core::stability::loss_of_stability` over the bracket `[0.01, 100]`): five tops, including
-//! `reference.json`'s (`omega_c = 4`), give `omega_c` to 5.6e-12..8.7e-11 relative; sweeping
-//! the field `l` (or `i3`) at fixed spin with `loss_of_stability_in_parameter` finds
-//! `l_c = I3^2 omega^2 / (4 I1 m g)` (`I3_c = 2 sqrt(I1 m g l) / omega`) to 1.2e-11..2.5e-10.
+//! `ep_core::stability::loss_of_stability` finds `omega_c` from the generated Jacobian, and
+//! `loss_of_stability_in_parameter` the critical `l` or `I3` at fixed spin (accuracy:
+//! docs/measurements.md, "The Lagrange top").
 
 use ep_core::prelude::*;
 

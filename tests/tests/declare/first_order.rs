@@ -16,12 +16,12 @@ use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 use ep_core::prelude::*;
 use ep_core::{FirstOrder, FirstOrderFlow, LegendreInversion};
 use ep_declare::{declare, sized, Declaration, FirstOrderSized};
-use ep_systems::seed_particle::{group_state, SeedParticleUniform};
-use ep_systems::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
+use ep_systems::relativistic::seed_particle::{group_state, SeedParticleUniform};
+use ep_systems::relativistic::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
 use ep_tests::declarations;
 
-const SPINNING: &str = include_str!("../../../ep-systems/src/spinning.rs");
-const SEED: &str = include_str!("../../../ep-systems/src/seed_particle.rs");
+const SPINNING: &str = include_str!("../../../ep-systems/src/relativistic/spinning.rs");
+const SEED: &str = include_str!("../../../ep-systems/src/relativistic/seed_particle.rs");
 
 fn attribute_of(source: &str, name: &str) -> String {
     declarations::attribute_of(source, name).unwrap_or_else(|| panic!("no declaration of {name}"))

@@ -11,7 +11,7 @@ use ep_core::prelude::*;
 use ep_systems::relativistic::charged::ChargedSpinningParticle;
 use ep_systems::relativistic::fields::UniformField;
 use ep_systems::relativistic::observe::{LabTimeField, SpinObservables};
-use ep_systems::spinning::{field_tensor, ReducedFlow};
+use ep_systems::relativistic::spinning::{field_tensor, ReducedFlow};
 use ep_systems::ReducedChargedParticle;
 
 /// Lab-time samples `(t, u, s)`: four-velocity and unit spin vector.

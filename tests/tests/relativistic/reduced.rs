@@ -55,7 +55,7 @@ fn reduced_model_anomalous_precession_for_several_lorentz_factors() {
 fn reduced_model_has_no_relative_precession_at_g_equal_two() {
     use ep_core::nalgebra::{Matrix4, Vector4};
     use ep_systems::relativistic::observe::measure_precession;
-    use ep_systems::spinning::{field_tensor, ReducedFlow};
+    use ep_systems::relativistic::spinning::{field_tensor, ReducedFlow};
     use ep_systems::ReducedChargedParticle;
     let gamma: f64 = 1.5;
     let particle = ReducedChargedParticle {

@@ -1,5 +1,5 @@
 //! The seed's particle derived by the macro in the storage ring
-//! (`ep_systems::seed_particle_ring::SeedParticleRing`, the field as expressions of the event)
+//! (`ep_systems::relativistic::ring::SeedParticleRing`, the field as expressions of the event)
 //! against the hand-derived `ChargedSpinningParticle` in the same `RingField` (force and torque
 //! from the paper, the field's gradients written out by hand): the magic-momentum muon on its
 //! closed orbit with a vertical betatron amplitude, over three turns.
@@ -15,15 +15,16 @@
 use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::prelude::*;
 use ep_core::Trajectory;
+use ep_systems::relativistic::charged::ChargedSpinningParticle;
 use ep_systems::relativistic::g2::Particle;
 use ep_systems::relativistic::observe::{relative_angle, unwrap};
-use ep_systems::relativistic::ring::derived::SeedColumns;
-use ep_systems::relativistic::ring::measure::RingUnits;
-use ep_systems::relativistic::ring::track::SAMPLES_PER_TURN;
-use ep_systems::relativistic::ring::{track, BeamParticle, RingConfig, RingField, TrackPlan};
-use ep_systems::relativistic::ChargedSpinningParticle;
-use ep_systems::seed_particle::{group_state_of_spacetime, spacetime_state, SeedObserved};
-use ep_systems::seed_particle_ring::SeedParticleRing;
+use ep_systems::relativistic::ring::{
+    track, BeamParticle, RingConfig, RingField, RingUnits, SeedColumns, SeedParticleRing,
+    TrackPlan, SAMPLES_PER_TURN,
+};
+use ep_systems::relativistic::seed_particle::{
+    group_state_of_spacetime, spacetime_state, SeedObserved,
+};
 
 const TURNS: f64 = 3.0;
 const STEPS_PER_TURN: f64 = 1024.0;

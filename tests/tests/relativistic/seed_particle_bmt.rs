@@ -1,15 +1,16 @@
-//! The derived seed particle (`ep_systems::seed_particle::SeedParticleUniform`) against
+//! The derived seed particle (`ep_systems::relativistic::seed_particle::SeedParticleUniform`) against
 //! Thomas–BMT in a uniform magnetic field: the rest-frame spin precesses relative to the
 //! momentum at `omega_a = -(e/m) a B` about +B, independently of gamma (Bargmann, Michel,
 //! Telegdi 1959; Jackson, Classical Electrodynamics, eq. 11.171 with E = 0), and the integrated
-//! BMT model (`relativistic::Bmt`) measured the same way agrees. BMT holds to O(lambda): with
+//! BMT model (`relativistic::bmt::Bmt`) measured the same way agrees. BMT holds to O(lambda): with
 //! `lambda = 1e-6` the corrections are far below the 1e-8 compared.
 
 use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
+use ep_systems::relativistic::bmt::Bmt;
+use ep_systems::relativistic::fields::UniformField;
 use ep_systems::relativistic::g2::uniform_b_plan;
 use ep_systems::relativistic::observe::measure_precession;
-use ep_systems::relativistic::{Bmt, UniformField};
-use ep_systems::seed_particle::{group_state, SeedObserved, SeedParticleUniform};
+use ep_systems::relativistic::seed_particle::{group_state, SeedObserved, SeedParticleUniform};
 
 /// Body frame of a particle moving along +x with Lorentz factor gamma, rest-frame spin (the
 /// body 3-axis) along the momentum: a boost along x after the rotation taking e3 to e1.

@@ -1,4 +1,4 @@
-//! The seed's charged spinning particle derived by the macro (`ep_systems::seed_particle`)
+//! The seed's charged spinning particle derived by the macro (`ep_systems::relativistic::seed_particle`)
 //! against the hand-derived `ChargedSpinningParticle` (`Equations::Corrected`) along
 //! trajectories: uniform E and B, a magnetic quadrupole and a plane wave.
 //!
@@ -14,10 +14,11 @@
 use ep_core::nalgebra::{Matrix4, SVector, Vector3, Vector4};
 use ep_core::prelude::*;
 use ep_core::FirstOrder;
-use ep_systems::relativistic::{
-    ChargedSpinningParticle, ExternalField, MagneticQuadrupole, PlaneWave, UniformField,
+use ep_systems::relativistic::charged::ChargedSpinningParticle;
+use ep_systems::relativistic::fields::{
+    ExternalField, MagneticQuadrupole, PlaneWave, UniformField,
 };
-use ep_systems::seed_particle::{
+use ep_systems::relativistic::seed_particle::{
     group_state, group_state_of_spacetime, spacetime_state, SeedFlow, SeedParticlePlaneWave,
     SeedParticleQuadrupole, SeedParticleUniform,
 };

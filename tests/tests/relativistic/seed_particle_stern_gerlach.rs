@@ -10,7 +10,9 @@
 
 use ep_core::nalgebra::{Matrix4, SVector, Vector3, Vector4};
 use ep_core::prelude::*;
-use ep_systems::seed_particle::{frame_and_event, group_state, SeedFlow, SeedParticleGradient};
+use ep_systems::relativistic::seed_particle::{
+    frame_and_event, group_state, SeedFlow, SeedParticleGradient,
+};
 
 const PARTICLE: SeedParticleGradient = SeedParticleGradient {
     m: 1.3,

@@ -7,7 +7,7 @@
 use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 use ep_core::prelude::*;
 use ep_core::{first_order, FirstOrder, FirstOrderFlow};
-use ep_systems::spinning::{metric, split_group};
+use ep_systems::relativistic::spinning::{metric, split_group};
 use ep_systems::FreeSpinningParticle;
 
 /// A Lorentz transformation: a boost of rapidity `r` along `n`, then a rotation by `theta`

@@ -12,7 +12,7 @@ use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 use ep_core::prelude::*;
 use ep_core::self_test::SplitMix;
 use ep_core::{first_order, FirstOrder, FirstOrderFlow};
-use ep_systems::spinning::{field_components, field_tensor, metric, split_group};
+use ep_systems::relativistic::spinning::{field_components, field_tensor, metric, split_group};
 use ep_systems::ReducedChargedParticle;
 
 /// Boost of rapidity `r` along x (closed form).

@@ -15,7 +15,7 @@ use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 use ep_core::prelude::*;
 use ep_core::self_test::SplitMix;
 use ep_core::{first_order, FirstOrder, FirstOrderFlow, SystemInfo};
-use ep_systems::spinning::{field_tensor, ReducedFlow};
+use ep_systems::relativistic::spinning::{field_tensor, ReducedFlow};
 use ep_systems::{FreeSpinningParticle, ReducedChargedParticle};
 use ep_tests::alloc_count::allocations_during;
 

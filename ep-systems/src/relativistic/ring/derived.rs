@@ -25,8 +25,9 @@ fn row_major(column_major: usize) -> usize {
     5 * (column_major % 4) + column_major / 4
 }
 
-/// The derived seed particle in the ring with its state stored column by column (see the
-/// [module docs](self)).
+/// The generated seed particle in the ring with its state stored column by column,
+/// `(Lambda e0, Lambda e1, Lambda e2, Lambda e3, z)`, so that each spatial vector is contiguous
+/// for the turning frame; the flow and its exact Jacobian are the generated ones, permuted.
 pub struct SeedColumns<'a> {
     flow: SeedFlow<'a, SeedParticleRing>,
 }

@@ -194,7 +194,9 @@ pub struct RingResult {
     pub tracked: Tracked,
 }
 
-/// Track one particle of `config` through the ring (see the [module docs](self)).
+/// Track one particle of `config` through the ring and report `f_a` (the windowed mean rate of
+/// the angle between the horizontal projections of the momentum direction and the rest-frame
+/// spin) beside `a e B0 / (2 pi m)` and the analytic corrections it should fall short of it by.
 pub fn run(config: &RingConfig) -> Result<RingResult, Error> {
     let units = RingUnits::new(config)?;
     let start = BeamParticle::with_amplitudes(

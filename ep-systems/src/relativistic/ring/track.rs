@@ -14,11 +14,8 @@
 //! turns, each started with the last full step of the one before, so memory is that of one
 //! segment's interpolants however many turns are tracked.
 //!
-//! What that bought (BMT, DOP853, `delta = 1e-3`, `A = 4 cm`, 100 turns, `f_a` against a run at
-//! `rtol = 1e-13`): the first version restarted the integrator at each of 16 samples a turn in
-//! the lab frame, 592 evaluations a turn for a relative error of `1e-11` at `rtol = 1e-12`;
-//! continuous in the lab it needs 34 steps a turn for the same; in the turning frame 2.3 steps
-//! (62 evaluations, the dense output's 14 a step included) give `1e-11` at `rtol = 1e-9`.
+//! What the turning frame saves against restarting or running in the lab:
+//! docs/measurements.md, "The storage ring".
 
 use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::{Error, Method, Simulation, Stats, VectorField};
@@ -35,7 +32,8 @@ use super::window::{CrossingCounter, WindowedMean};
 /// to `1e-14` relative (test `ring_convergence`).
 pub const SAMPLES_PER_TURN: usize = 8;
 
-/// Turns integrated per segment (see the [module docs](self)).
+/// Turns integrated per segment: the trajectory is handed over segment by segment, each started
+/// with the last full step of the one before, so memory is one segment's interpolants.
 pub const TURNS_PER_SEGMENT: usize = 20;
 
 /// Runs longer than this many integration steps (or samples) are refused.

@@ -65,7 +65,8 @@ pub fn norm1<const D: usize>(a: &SMatrix<f64, D, D>) -> f64 {
 }
 
 /// `exp(a)`, accurate to a small multiple of the unit round-off relative to `|exp(a)|` for
-/// normal and moderately non-normal `a`. `None` if `a` has a non-finite entry or the result
+/// normal and moderately non-normal `a` (scaling and squaring with diagonal Padé approximants,
+/// Higham 2005, Algorithm 2.3). `None` if `a` has a non-finite entry or the result
 /// overflows.
 pub fn expm<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
     if !a.iter().all(|x| x.is_finite()) {

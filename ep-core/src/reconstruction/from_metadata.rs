@@ -1,43 +1,8 @@
-//! Reconstruction for systems declared with `#[euler_poincare]`: the body velocity comes from
-//! the generated [`LiePoisson::velocity`](crate::LiePoisson::velocity) (the inverse Legendre
-//! map `xi(mu, a)`) and the algebra from [`EulerPoincare::info`], so nothing about the system
-//! has to be restated by hand (a hand-written `omega` closure can silently disagree with the
-//! declared inertia).
-//!
-//! - [`Reconstruction::attitude`]: `R(t)` in SO(3) for a system on `so3` or `se3` (in docs/ARCHITECTURE.md's
-//!   basis order the rotations `e1..e3` / `R1..R3` come first), e.g. the free rigid body, every
-//!   heavy top, Kirchhoff's body.
-//! - [`Reconstruction::rigid_motion`]: `g(t) = [[R, x], [0, 1]]` in SE(3) for a system on `se3`.
-//! - [`Reconstruction::defining`]: any built-in algebra (`so3`, `se3`, `so31`, `poincare`), in
-//!   the defining matrices the declaration carries (`SystemInfo::matrices`).
-//! - [`Reconstruction::adjoint`]: any algebra, declared by brackets or built in, in its adjoint
-//!   representation `(ad e_i)_{kj} = c_ij^k` built from the declaration's structure constants
-//!   ([`adjoint_matrices`]). The result is `Ad_{g(t)}`, the only matrix group a declaration by
-//!   brackets determines. It forgets the centre of the group (which `Ad` maps to the identity),
-//!   and nothing else: `Ad_g` acts on momenta, which is all a space-frame quantity needs. For
-//!   `so3`, `ad(e_i) = hat(e_i)`, so `Ad_R = R` and `adjoint` agrees with `attitude`.
-//!
-//! # Space-frame momentum, and why Cayley midpoint keeps it exactly
-//!
-//! The spatial momentum is `mu_s = Ad*_{g^-1} mu`, i.e. `<mu_s, eta> = <mu, Ad_{g^-1} eta>`, so
-//! in coordinates `mu_s = Ad_g^{-T} mu` ([`spatial_momentum`]; for SO(3) `R^{-T} = R`, so it is
-//! `R Pi`). For a system without advected quantities it is conserved (Noether), and implicit
-//! midpoint with [`Scheme::CayleyMidpoint`](super::lifting::Scheme::CayleyMidpoint) keeps it **exactly**
-//! for every Lie–Poisson system, not only the rigid body. With `A = ad_{xi_mid}` (the matrix
-//! of `eta -> [xi_mid, eta]`) one has `ad*_xi mu = A^T mu`, so the midpoint step reads
-//! `(I - h A^T / 2) mu_{n+1} = (I + h A^T / 2) mu_n`. With `Q = cay(h A)`, and since the factors
-//! are rational functions of the same matrix and commute,
-//! `Q^{-T} mu_{n+1} = (I + h A^T/2)^{-1} (I - h A^T/2) mu_{n+1} = mu_n`; as
-//! `Ad_{g_{n+1}} = Ad_{g_n} Q`, this is `Ad_{g_{n+1}}^{-T} mu_{n+1} = Ad_{g_n}^{-T} mu_n`.
-//!
-//! Which group the result lies in: `exp(ad X) = Ad(exp X)`, so the exponential schemes stay in
-//! `Ad(G)` for every algebra. `cay(ad X)` need not be an automorphism of a general algebra; it
-//! is one for so(3) (`ad = hat`), so(4) (`ad X` is block-diagonal with two so(3) blocks in the
-//! self-dual/anti-self-dual basis) and se(3) (for `ad X = [[W, 0], [V, W]]` it is
-//! `[[cay W, 0], [C, cay W]]` with `C cay(W)^{-1} = S V S^T` antisymmetric, `S = (I - W/2)^{-1}`,
-//! which is `Ad` of the rigid motion `(cay W, vee(S V S^T))`). Measured in
-//! the test `systems_reconstruction`: spatial momentum kept to 4.3e-15 (so(4) body) and 3.5e-13
-//! (Kirchhoff) at h = 0.1 over t in [0, 100], automorphism defect of the path below 5e-13.
+//! The lifts that read a system's [`EulerPoincare`] metadata: the velocity from the system
+//! (the inverse Legendre map `xi(mu, a)`), the algebra (names, structure constants, defining
+//! matrices) from [`EulerPoincare::info`]. What each lift is for is in the
+//! [parent module](super); why the adjoint lift with the Cayley midpoint keeps the spatial
+//! momentum exactly is in docs/derivations.md, "Reconstruction".
 
 use nalgebra::{Matrix3, Matrix4, SMatrix, SVector, Vector3};
 
@@ -78,13 +43,14 @@ pub fn adjoint_matrices<const K: usize>(
 }
 
 /// The spatial momentum `Ad*_{g^-1} mu = Ad_g^{-T} mu` from the adjoint matrix `Ad_g` (as
-/// returned by [`Reconstruction::adjoint`]) and the body momentum `mu`; see the
-/// [module docs](self). `None` if `Ad_g` is numerically singular.
+/// returned by [`Reconstruction::adjoint`]) and the body momentum `mu`. For a system without
+/// advected quantities it is conserved (Noether), and implicit midpoint with the
+/// Cayley-midpoint adjoint lift keeps it exactly. `None` if `Ad_g` is numerically singular.
 pub fn spatial_momentum<const K: usize>(
     ad_g: &SMatrix<f64, K, K>,
     mu: &SVector<f64, K>,
 ) -> Option<SVector<f64, K>> {
-    groups::expm::solve(&ad_g.transpose(), mu)
+    groups::solve(&ad_g.transpose(), mu)
 }
 
 /// The momentum part `mu = (x_0..x_{K-1})` of a state `x = (mu, a)`.
@@ -125,7 +91,7 @@ impl<F, const N: usize> Reconstruction<'_, F, N>
 where
     F: EulerPoincare<N> + ?Sized,
 {
-    /// The attitude `R(t_n)` of a declared system on `so3` or `se3`, from `dR/dt = R hat(Omega)`
+    /// The attitude `R(t_n)` of a system on `so3` or `se3`, from `dR/dt = R hat(Omega)`
     /// with `Omega` the first three components of the generated velocity, starting from `r0`.
     ///
     /// ```
@@ -157,7 +123,7 @@ where
         self.so3(|x| Vector3::from(velocity_part::<F, 3, N>(sys, x)), r0)
     }
 
-    /// The rigid motion `g(t_n) = [[R, x], [0, 1]]` of a declared system on `se3`, from
+    /// The rigid motion `g(t_n) = [[R, x], [0, 1]]` of a system on `se3`, from
     /// `dg/dt = g xi` with the generated velocity `xi = (Omega, v)`, starting from `g0`.
     pub fn rigid_motion(&self, g0: &Matrix4<f64>) -> Result<Vec<Matrix4<f64>>, Error> {
         require_algebra(self.field, &["se3"], "rigid_motion")?;
@@ -212,10 +178,11 @@ where
         self.matrix(&basis, |x| velocity_part::<F, K, N>(sys, x), g0)
     }
 
-    /// The path `Ad_{g(t_n)}` in the adjoint representation of the declared algebra (dimension
+    /// The path `Ad_{g(t_n)}` in the adjoint representation of the system's algebra (dimension
     /// `K`, checked), from `d Ad_g/dt = Ad_g ad(xi)` with the generated velocity, starting from
     /// `ad_g0` (the identity for `g(0) = e`). Works for every algebra, including ones declared
-    /// by brackets; see the [module docs](self) for what it keeps exactly.
+    /// by brackets; with [`Scheme::CayleyMidpoint`](super::Scheme::CayleyMidpoint) after
+    /// implicit midpoint it keeps [`spatial_momentum`] to round-off.
     pub fn adjoint<const K: usize>(
         &self,
         ad_g0: &SMatrix<f64, K, K>,
