@@ -2,7 +2,7 @@
 //! the Taylor series `sum A^k / k!`, and against closed forms (planar rotations, diagonal and
 //! nilpotent matrices, Jordan blocks, boosts).
 
-use ep_core::groups::{expm, lorentz, se3, so3};
+use ep_core::groups::{cayley, expm, lorentz, se3, so3};
 use ep_core::nalgebra::{Matrix2, Matrix3, Matrix4, SMatrix, Vector3};
 
 /// The Taylor series of the exponential, summed until the terms stop changing the sum. Used
@@ -34,7 +34,7 @@ fn rotation_vectors() -> Vec<Vector3<f64>> {
 fn rodrigues_matches_the_general_exponential_and_the_series() {
     for w in rotation_vectors() {
         let r = so3::exp(&w);
-        let general = expm::expm(&so3::hat(&w)).unwrap();
+        let general = expm(&so3::hat(&w)).unwrap();
         assert!(
             (r - general).amax() < 4e-15 * (1.0 + w.norm()),
             "w = {w:?}: {:e}",
@@ -86,7 +86,7 @@ fn hat_vee_and_the_so3_brackets() {
 fn cayley_closed_form_matches_the_general_transform_and_is_second_order() {
     for w in rotation_vectors() {
         let c = so3::cayley(&w);
-        let general = expm::cayley(&so3::hat(&w)).unwrap();
+        let general = cayley(&so3::hat(&w)).unwrap();
         assert!((c - general).amax() < 1e-14, "w = {w:?}");
         assert!((c.transpose() * c - Matrix3::identity()).amax() < 1e-15);
     }
@@ -152,7 +152,7 @@ fn se3_closed_form_matches_the_general_exponential_and_the_series() {
         for v in vs {
             let g = se3::exp(&w, &v);
             let a = se3::hat(&w, &v);
-            let general = expm::expm(&a).unwrap();
+            let general = expm(&a).unwrap();
             let scale = 1.0 + w.norm() + v.norm();
             assert!(
                 (g - general).amax() < 4e-15 * scale * scale,
@@ -173,7 +173,7 @@ fn se3_closed_form_matches_the_general_exponential_and_the_series() {
     for w in rotation_vectors() {
         for v in vs {
             let c = se3::cayley(&w, &v);
-            let general = expm::cayley(&se3::hat(&w, &v)).unwrap();
+            let general = cayley(&se3::hat(&w, &v)).unwrap();
             assert!((c - general).amax() < 1e-14 * (1.0 + v.norm()), "w = {w:?}");
         }
     }
@@ -200,7 +200,7 @@ fn expm_of_diagonal_nilpotent_jordan_and_planar_rotation_matrices() {
     // Diagonal, including norms that need scaling and squaring.
     for d in [[0.001, -0.002, 0.0], [1.0, -2.0, 0.5], [10.0, -20.0, 35.0]] {
         let a = Matrix3::from_diagonal(&Vector3::from(d));
-        let e = expm::expm(&a).unwrap();
+        let e = expm(&a).unwrap();
         for i in 0..3 {
             assert!((e[(i, i)] / d[i].exp() - 1.0).abs() < 1e-13, "d = {d:?}");
         }
@@ -211,16 +211,16 @@ fn expm_of_diagonal_nilpotent_jordan_and_planar_rotation_matrices() {
         0.0, 1.0, -2.0, 3.0, 0.0, 0.0, 4.0, 0.5, 0.0, 0.0, 0.0, -7.0, 0.0, 0.0, 0.0, 0.0,
     );
     let exact = SMatrix::<f64, 4, 4>::identity() + n + n * n / 2.0 + n * n * n / 6.0;
-    assert!((expm::expm(&n).unwrap() - exact).amax() < 1e-13 * exact.amax());
+    assert!((expm(&n).unwrap() - exact).amax() < 1e-13 * exact.amax());
     // Jordan block: exp [[l, 1], [0, l]] = e^l [[1, 1], [0, 1]].
     for l in [-1.0, 0.3, 6.0] {
-        let e = expm::expm(&Matrix2::new(l, 1.0, 0.0, l)).unwrap();
+        let e = expm(&Matrix2::new(l, 1.0, 0.0, l)).unwrap();
         let exact = Matrix2::new(1.0, 1.0, 0.0, 1.0) * f64::exp(l);
         assert!((e - exact).amax() < 1e-14 * exact.amax(), "l = {l}");
     }
     // Planar rotation by a large angle (scaling and squaring through many turns).
     for t in [0.5, 3.0, 30.0] {
-        let e = expm::expm(&Matrix2::new(0.0, -t, t, 0.0)).unwrap();
+        let e = expm(&Matrix2::new(0.0, -t, t, 0.0)).unwrap();
         let exact = Matrix2::new(t.cos(), -t.sin(), t.sin(), t.cos());
         assert!(
             (e - exact).amax() < 1e-14 * t.max(1.0),
@@ -233,21 +233,21 @@ fn expm_of_diagonal_nilpotent_jordan_and_planar_rotation_matrices() {
 #[test]
 fn expm_is_a_group_homomorphism_on_commuting_arguments_and_rejects_bad_input() {
     let a = SMatrix::<f64, 5, 5>::from_fn(|i, j| ((3 * i + 7 * j) % 5) as f64 * 0.3 - 0.6);
-    let e = expm::expm(&a).unwrap();
-    let inv = expm::expm(&-a).unwrap();
+    let e = expm(&a).unwrap();
+    let inv = expm(&-a).unwrap();
     assert!((e * inv - SMatrix::<f64, 5, 5>::identity()).amax() < 1e-13);
-    let two = expm::expm(&(a * 2.0)).unwrap();
+    let two = expm(&(a * 2.0)).unwrap();
     assert!((two - e * e).amax() < 1e-13 * two.amax());
     assert!((e - series(&a)).amax() < 1e-13 * e.amax());
     let mut bad = a;
     bad[(1, 2)] = f64::NAN;
-    assert!(expm::expm(&bad).is_none());
+    assert!(expm(&bad).is_none());
     assert!(
-        expm::expm(&(Matrix2::identity() * 1e3)).is_none(),
+        expm(&(Matrix2::identity() * 1e3)).is_none(),
         "e^1000 overflows"
     );
     assert!(
-        expm::cayley(&(Matrix2::identity() * 2.0)).is_none(),
+        cayley(&(Matrix2::identity() * 2.0)).is_none(),
         "I - A/2 singular"
     );
 }
@@ -279,7 +279,7 @@ fn lorentz_basis_brackets_exponentials_and_boosts() {
     let xi = ep_core::nalgebra::SVector::<f64, 6>::new(0.4, -1.1, 0.7, 0.9, 0.2, -0.5);
     let l = lorentz::exp(&xi).unwrap();
     assert!(lorentz::defect(&l) < 1e-13);
-    assert!(lorentz::defect(&expm::cayley(&lorentz::hat(&xi)).unwrap()) < 1e-14);
+    assert!(lorentz::defect(&cayley(&lorentz::hat(&xi)).unwrap()) < 1e-14);
     // Rotations embed: exp of a pure J is the spatial rotation.
     let w = Vector3::new(0.4, -1.1, 0.7);
     let xi = ep_core::nalgebra::SVector::<f64, 6>::new(w[0], w[1], w[2], 0.0, 0.0, 0.0);

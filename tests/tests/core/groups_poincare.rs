@@ -40,7 +40,7 @@ fn exponential_is_affine_with_a_lorentz_block() {
     let xi = SVector::<f64, 10>::from_column_slice(&[
         0.3, -0.2, 0.5, 0.4, 0.1, -0.6, 1.0, 0.2, -0.3, 0.1,
     ]);
-    let g = expm::expm(&poincare::hat(&xi)).unwrap();
+    let g = expm(&poincare::hat(&xi)).unwrap();
     let w = SVector::<f64, 6>::from_fn(|i, _| xi[i]);
     let lam = lorentz::exp(&w).unwrap();
     assert!((poincare::lorentz_part(&g) - lam).amax() < 1e-14);
@@ -52,7 +52,7 @@ fn exponential_is_affine_with_a_lorentz_block() {
     // Pure translation moves the event by v.
     let v = Vector4::new(1.0, 0.5, -0.25, 2.0);
     let t = SVector::<f64, 10>::from_fn(|i, _| if i >= 6 { v[i - 6] } else { 0.0 });
-    assert!((poincare::translation(&expm::expm(&poincare::hat(&t)).unwrap()) - v).amax() < 1e-15);
+    assert!((poincare::translation(&expm(&poincare::hat(&t)).unwrap()) - v).amax() < 1e-15);
     let c = poincare::compose(&lam, &v);
     assert_eq!(poincare::lorentz_part(&c), lam);
     assert_eq!(poincare::translation(&c), v);

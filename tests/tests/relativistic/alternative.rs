@@ -6,9 +6,11 @@
 
 use ep_core::nalgebra::{Vector3, Vector4};
 use ep_core::{Method, Simulation, VectorField};
+use ep_systems::relativistic::alternative::AlternativeSpinningParticle;
+use ep_systems::relativistic::bmt::Bmt;
+use ep_systems::relativistic::fields::{PlaneWave, UniformField};
 use ep_systems::relativistic::g2::uniform_b_plan;
 use ep_systems::relativistic::observe::{measure_precession, proper_rates};
-use ep_systems::relativistic::*;
 
 const ORIGIN: Vector4<f64> = Vector4::new(0.0, 0.0, 0.0, 0.0);
 

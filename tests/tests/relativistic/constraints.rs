@@ -6,7 +6,10 @@
 
 use ep_core::nalgebra::{SMatrix, SVector, Vector3, Vector4};
 use ep_core::{Method, Simulation, VectorField};
-use ep_systems::relativistic::*;
+use ep_systems::relativistic::alternative::AlternativeSpinningParticle;
+use ep_systems::relativistic::bmt::Bmt;
+use ep_systems::relativistic::charged::{ChargedSpinningParticle, Equations};
+use ep_systems::relativistic::fields::{ExternalField, MagneticQuadrupole, PlaneWave};
 
 fn worst_residuals<F: ExternalField>(
     sys: &ChargedSpinningParticle<F>,

@@ -6,10 +6,14 @@
 
 use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
 use ep_core::VectorField;
+use ep_systems::relativistic::bmt::Bmt;
+use ep_systems::relativistic::charged::ChargedSpinningParticle;
 use ep_systems::relativistic::fields::{electric_magnetic, field_tensor};
+use ep_systems::relativistic::fields::{
+    ExternalField, MagneticQuadrupole, PlaneWave, UniformField,
+};
 use ep_systems::relativistic::observe::instantaneous_rates;
 use ep_systems::relativistic::tensor::ETA;
-use ep_systems::relativistic::*;
 
 const ORIGIN: Vector4<f64> = Vector4::new(0.0, 0.0, 0.0, 0.0);
 

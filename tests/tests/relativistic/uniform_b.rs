@@ -4,9 +4,11 @@
 //! Measured by integrating BMT and the corrected seed equations and fitting the angles.
 
 use ep_core::nalgebra::{Vector3, Vector4};
+use ep_systems::relativistic::bmt::Bmt;
+use ep_systems::relativistic::charged::ChargedSpinningParticle;
+use ep_systems::relativistic::fields::UniformField;
 use ep_systems::relativistic::g2::uniform_b_plan;
 use ep_systems::relativistic::observe::{measure_precession, PrecessionMeasurement};
-use ep_systems::relativistic::*;
 use ep_tests::reference;
 
 const ORIGIN: Vector4<f64> = Vector4::new(0.0, 0.0, 0.0, 0.0);

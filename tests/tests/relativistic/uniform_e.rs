@@ -6,8 +6,10 @@
 
 use ep_core::nalgebra::{SVector, Vector3, Vector4};
 use ep_core::VectorField;
+use ep_systems::relativistic::bmt::Bmt;
+use ep_systems::relativistic::charged::ChargedSpinningParticle;
+use ep_systems::relativistic::fields::UniformField;
 use ep_systems::relativistic::observe::{instantaneous_rates, Rates, SpinObservables};
-use ep_systems::relativistic::*;
 use ep_tests::reference;
 
 const ORIGIN: Vector4<f64> = Vector4::new(0.0, 0.0, 0.0, 0.0);
