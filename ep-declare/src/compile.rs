@@ -1,10 +1,11 @@
-//! From the engine's derivation to the tapes of a declaration, one per generated method,
-//! mirroring the macro's emitter (`ep-macros/internals/src/emit/regular.rs`): each method's
-//! tape first binds the velocity (its closed form computed on the tape, or the run-time solve's
-//! result read as inputs), then computes its outputs after CSE.
+//! The tapes of a regular declaration, one per generated method, from the engine's
+//! description of those methods ([`ep_macros_internals::methods`], which the macro's emitter
+//! reads too): each method's tape first binds the velocity (its closed form computed on the
+//! tape, or the run-time solve's result read as inputs), then computes its outputs.
 
-use ep_macros_internals::derive::{Derived, Inverse};
-use ep_macros_internals::symbolic::Expr;
+use ep_macros_internals::checked::CheckedSystem;
+use ep_macros_internals::derive::Derived;
+use ep_macros_internals::methods::{self, Method, Prologue, RegularMethods, VelocityForm};
 
 use crate::tape::Tape;
 use crate::tape_builder::TapeBuilder;
@@ -86,96 +87,55 @@ impl Compiled {
     }
 }
 
-/// Which prologue a state method needs.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Prologue {
-    /// Only the state.
-    None,
-    /// The velocity.
-    Velocity,
-    /// The velocity and `d xi / d x` (the Jacobian).
-    VelocityAndDerivative,
-}
-
-/// Compile every method of `d`.
-pub fn compile(d: &mut Derived) -> Result<Compiled, String> {
-    let state = d.syms.state();
-    let n = d.syms.velocity.len();
-    let outputs = d.rhs.clone();
-    let rhs = state_tape(d, Prologue::Velocity, &outputs)?;
-    let entries: Vec<Expr> = d.jacobian.entries.iter().map(|e| e.2).collect();
-    let jacobian_prologue = if d.jacobian.reads_velocity {
-        Prologue::VelocityAndDerivative
-    } else {
-        Prologue::None
+/// Compile every method of `d` (the regular declaration `decl` as derived), as the engine
+/// describes them ([`methods::regular`]).
+pub fn compile(decl: &CheckedSystem, d: &mut Derived) -> Result<Compiled, String> {
+    let m = methods::regular(decl, d);
+    let state_len = d.syms.state().len();
+    let rhs = tape(d, &m, &m.rhs)?;
+    let jacobian = tape(d, &m, &m.jacobian)?;
+    let energy = tape(d, &m, &m.energy)?;
+    let power = match &m.power {
+        Some(power) => Some(tape(d, &m, power)?),
+        None => None,
     };
-    let jacobian = state_tape(d, jacobian_prologue, &entries)?;
-    let energy = state_tape(d, Prologue::Velocity, &[d.energy])?;
-    let power = if d.pool.is_zero_node(d.power) {
-        None
-    } else {
-        Some(state_tape(d, Prologue::Velocity, &[d.power])?)
-    };
-    let invariants = d.invariants.clone();
-    let conserved = state_tape(d, Prologue::None, &invariants)?;
-    let velocity_syms = d.syms.velocity.clone();
-    let velocity = state_tape(d, Prologue::Velocity, &velocity_syms)?;
-    let gradient = d.advected_gradient.clone();
-    let advected_gradient = state_tape(d, Prologue::Velocity, &gradient)?;
-
-    let xi_and_a: Vec<Expr> = d
-        .syms
-        .velocity
-        .iter()
-        .chain(&d.syms.configuration())
-        .copied()
-        .collect();
-    let lagrangian = plain_tape(d, &xi_and_a, &[d.lagrangian])?;
-    let momentum_map = d.legendre.momentum_map.clone();
-    let momentum = plain_tape(d, &xi_and_a, &momentum_map)?;
-    let xi_and_mu: Vec<Expr> = d
-        .syms
-        .velocity
-        .iter()
-        .chain(&d.syms.momentum)
-        .copied()
-        .collect();
-    let ad_star_exprs = d.ad_star.clone();
-    let ad_star = plain_tape(d, &xi_and_mu, &ad_star_exprs)?;
-
-    let solve = match d.legendre.inverse {
-        Inverse::Explicit(_) => None,
-        Inverse::Solve { quadratic } => {
-            let x_and_xi: Vec<Expr> = state.iter().chain(&d.syms.velocity).copied().collect();
-            let mut residual_and_hessian = Vec::new();
-            for i in 0..n {
-                let r = d.pool.sub(d.legendre.momentum_map[i], d.syms.momentum[i]);
-                residual_and_hessian.push(r);
-            }
-            residual_and_hessian.extend(d.legendre.hessian.iter().flatten().copied());
-            let legendre = plain_tape(d, &x_and_xi, &residual_and_hessian)?;
-            let flat: Vec<Expr> = d.legendre.dmu_da.iter().flatten().copied().collect();
-            let dmu_da = plain_tape(d, &x_and_xi, &flat)?;
+    let conserved = tape(d, &m, &m.conserved)?;
+    let velocity = tape(d, &m, &m.velocity)?;
+    let advected_gradient = tape(d, &m, &m.coadjoint_generator)?;
+    let lagrangian = tape(d, &m, &m.lagrangian)?;
+    let momentum = tape(d, &m, &m.momentum)?;
+    let ad_star = tape(d, &m, &m.ad_star)?;
+    let solve = match &m.velocity_form {
+        VelocityForm::ClosedForm(_) => None,
+        VelocityForm::Solved {
+            quadratic, dmu_da, ..
+        } => {
+            let residual = methods::legendre_residual(d)
+                .ok_or("internal error: a solved velocity without a Legendre residual")?;
+            let legendre = tape(d, &m, &residual)?;
+            let derivative = Method {
+                outputs: dmu_da.clone(),
+                ..residual
+            };
             Some(Solve {
                 legendre,
-                dmu_da,
-                quadratic,
+                dmu_da: tape(d, &m, &derivative)?,
+                quadratic: *quadratic,
             })
         }
     };
     Ok(Compiled {
-        dim: n,
-        state_len: state.len(),
+        dim: d.syms.velocity.len(),
+        state_len,
         rhs,
         jacobian,
-        jacobian_entries: d.jacobian.entries.iter().map(|e| (e.0, e.1)).collect(),
-        jacobian_column_major: d
-            .jacobian
-            .entries
+        jacobian_column_major: m
+            .jacobian_at
             .iter()
-            .map(|e| e.1 * state.len() + e.0)
+            .map(|&(r, c)| c * state_len + r)
             .collect(),
-        jacobian_reads_velocity: d.jacobian.reads_velocity,
+        jacobian_entries: m.jacobian_at,
+        jacobian_reads_velocity: m.jacobian.prologue == Prologue::VelocityAndDerivative,
         energy,
         power,
         conserved,
@@ -188,38 +148,34 @@ pub fn compile(d: &mut Derived) -> Result<Compiled, String> {
     })
 }
 
-/// A tape over the state (plus, for a run-time solve, the velocity and perhaps `d xi / d x`
-/// as further inputs, in that order, `d xi / d x` row-major).
-fn state_tape(d: &mut Derived, prologue: Prologue, outputs: &[Expr]) -> Result<Tape, String> {
-    let mut inputs = d.syms.state();
-    let solved = matches!(d.legendre.inverse, Inverse::Solve { .. });
-    if solved && prologue != Prologue::None {
-        inputs.extend(&d.syms.velocity);
-    }
-    if solved && prologue == Prologue::VelocityAndDerivative {
-        inputs.extend(d.syms.dxi_dx.iter().flatten());
+/// The tape of `method`: its inputs, then for a prologue with a run-time velocity solve the
+/// velocity and, for the Jacobian, `d xi / d x` row-major (computed outside the tape, see
+/// `velocity.rs`); with a closed-form velocity the prologue computes it on the tape. The
+/// parameters follow in their registers.
+fn tape(d: &mut Derived, m: &RegularMethods, method: &Method) -> Result<Tape, String> {
+    let mut inputs = method.input_symbols();
+    let mut closed_form = None;
+    match (method.prologue, &m.velocity_form) {
+        (Prologue::None, _) => {}
+        (_, VelocityForm::ClosedForm(xi)) => closed_form = Some(xi),
+        (Prologue::Velocity, VelocityForm::Solved { .. }) => inputs.extend(&d.syms.velocity),
+        (Prologue::VelocityAndDerivative, VelocityForm::Solved { dxi_dx, .. }) => {
+            inputs.extend(&d.syms.velocity);
+            inputs.extend(dxi_dx.iter().flatten());
+        }
+        (Prologue::VelocityAndParameterDerivative, VelocityForm::Solved { .. }) => {
+            return Err("internal error: the run-time path has no parameter Jacobian".into())
+        }
     }
     let params = d.syms.fields.clone();
-    let xi = match &d.legendre.inverse {
-        Inverse::Explicit(xi) if prologue != Prologue::None => Some(xi.clone()),
-        _ => None,
-    };
     let velocity = d.syms.velocity.clone();
     let mut b = TapeBuilder::new(&mut d.pool, &inputs, &params);
-    if let Some(xi) = xi {
-        let regs = b.compute(&xi)?;
+    if let Some(xi) = closed_form {
+        let regs = b.compute(xi)?;
         for (&v, r) in velocity.iter().zip(regs) {
             b.define(v, r);
         }
     }
-    let outs = b.compute(outputs)?;
-    Ok(b.finish(&outs))
-}
-
-/// A tape over `inputs` and the parameters alone.
-fn plain_tape(d: &mut Derived, inputs: &[Expr], outputs: &[Expr]) -> Result<Tape, String> {
-    let params = d.syms.fields.clone();
-    let mut b = TapeBuilder::new(&mut d.pool, inputs, &params);
-    let outs = b.compute(outputs)?;
+    let outs = b.compute(&method.outputs)?;
     Ok(b.finish(&outs))
 }

@@ -108,7 +108,7 @@ impl Declaration {
     /// state layout). First order: advected components and group entries, then the entries
     /// `g<row><column>` of the group matrix the flow carries, if it does.
     pub fn state_names(&self) -> &[String] {
-        &self.meta.state
+        &self.meta.info.state
     }
 
     /// Whether the Lagrangian is first order (linear in the velocity, with a gauge).
@@ -144,7 +144,7 @@ impl Declaration {
 
     /// The parameters, in order of first use in the text.
     pub fn parameter_names(&self) -> &[String] {
-        &self.meta.parameters
+        &self.meta.info.parameters
     }
 
     /// The parameter values, in the order of [`Declaration::parameter_names`].
@@ -154,7 +154,7 @@ impl Declaration {
 
     /// Set parameter `name` to `value` (finite), as the macro systems' `set_parameter`.
     pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), Error> {
-        let Some(k) = self.meta.parameters.iter().position(|p| p == name) else {
+        let Some(k) = self.meta.info.parameters.iter().position(|p| p == name) else {
             return Err(Error::UnknownParameter {
                 name: name.to_string(),
             });
@@ -185,19 +185,28 @@ impl Declaration {
         Ok(())
     }
 
+    /// Whether the declaration has a force (`force = [..]`): then its energy changes at the
+    /// rate [`Declaration::power`], as the macro's `has_force()` says.
+    pub fn has_force(&self) -> bool {
+        match &self.body {
+            Body::Regular { compiled, .. } => compiled.power.is_some(),
+            Body::FirstOrder(_) => false,
+        }
+    }
+
     /// The declared invariants' names, in declaration order.
     pub fn conserved_names(&self) -> &[String] {
-        &self.meta.conserved
+        &self.meta.info.conserved
     }
 
     /// `so3`, `se3`, `so31`, `poincare`, or `declared`.
     pub fn algebra_name(&self) -> &str {
-        self.meta.algebra
+        self.meta.info.algebra
     }
 
     /// The algebra's dimension n (the number of momenta).
     pub fn algebra_dimension(&self) -> usize {
-        self.meta.velocity.len()
+        self.meta.info.velocity.len()
     }
 
     /// The derived EP equations in LaTeX: the same text as the macro's `equations_latex()`.
@@ -208,7 +217,7 @@ impl Declaration {
     /// The derived equations in readable Unicode, one per line (the macro's
     /// `SystemInfo::equations_unicode`).
     pub fn equations_text(&self) -> String {
-        self.meta.equations_unicode.clone()
+        self.meta.info.equations_unicode.clone()
     }
 
     /// The metadata ep-core's traits ask for, leaked once per distinct declaration (see
@@ -255,7 +264,7 @@ impl Declaration {
             format!("{} components", x.len()),
             format!(
                 "this declaration's state has {n} components ({})",
-                self.meta.state.join(", ")
+                self.meta.info.state.join(", ")
             ),
         ))
     }

@@ -1,26 +1,14 @@
-//! From the engine's first-order derivation ([`FirstOrderDerived`]) to tapes, mirroring the
-//! macro's emitter (`ep-macros/internals/src/emit/first_order.rs`): the constraint `K(a)`
-//! row-major then `b(a)` over the configuration `a`; the momentum `mu(a)`; the advection over
-//! `a ++ xi`; the nonzero partial derivatives over `a ++ xi`, each output with its target matrix
-//! and `(row, column)` (the emitter's order: constraint, advection in `a`, advection in `xi`,
-//! each row-major). Here `a` is the configuration: advected components, then group entries.
+//! The tapes of a first-order declaration ([`FirstOrderDerived`]), one per method the engine
+//! describes ([`ep_macros_internals::methods::first_order`], which the macro's emitter reads
+//! too): the constraint `K(a)` row-major then `b(a)` over the configuration `a` (advected
+//! components, then group entries); the momentum `mu(a)`; the advection and the nonzero
+//! partial derivatives over `a ++ xi`, each with its target matrix and `(row, column)`.
 
 use ep_macros_internals::derive::FirstOrderDerived;
-use ep_macros_internals::symbolic::Expr;
+use ep_macros_internals::methods::{self, Method, PartialTarget};
 
 use crate::tape::Tape;
 use crate::tape_builder::TapeBuilder;
-
-/// Which matrix of [`ep_core::first_order::FirstOrderPartials`] a partial derivative goes to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PartialTarget {
-    /// `∂R/∂a`, `D × A`.
-    ConstraintA,
-    /// `∂(-xi.a)/∂a`, `A × A`.
-    AdvectionA,
-    /// `∂(-xi.a)/∂xi`, `A × D`.
-    AdvectionXi,
-}
 
 /// The tapes of a first-order declaration.
 #[derive(Clone, Debug)]
@@ -65,61 +53,28 @@ impl FirstOrderCompiled {
 }
 
 /// Compile the constraint, momentum, advection, partial derivatives, Lagrangian and `ad*` of
-/// `d`.
+/// `d`, as the engine describes them ([`methods::first_order`]).
 pub fn compile_first_order(d: &mut FirstOrderDerived) -> Result<FirstOrderCompiled, String> {
-    let configuration = d.syms.configuration();
-    let velocity = d.syms.velocity.clone();
-    let a_and_xi: Vec<Expr> = configuration.iter().chain(&velocity).copied().collect();
-
-    let mut k_and_b: Vec<Expr> = d.forms.constraint.iter().flatten().copied().collect();
-    k_and_b.extend(d.forms.offset.iter().copied());
-    let constraint = tape(d, &configuration, &k_and_b)?;
-    let momentum_exprs = d.forms.momentum.clone();
-    let momentum = tape(d, &configuration, &momentum_exprs)?;
-    let advection_exprs = d.forms.advection.clone();
-    let advection = tape(d, &a_and_xi, &advection_exprs)?;
-
-    let mut partial_targets = Vec::new();
-    let mut partial_exprs = Vec::new();
-    let blocks = [
-        (PartialTarget::ConstraintA, &d.forms.residual_da),
-        (PartialTarget::AdvectionA, &d.forms.advection_da),
-        (PartialTarget::AdvectionXi, &d.forms.advection_dxi),
-    ];
-    for (target, matrix) in blocks {
-        for (r, row) in matrix.iter().enumerate() {
-            for (c, &e) in row.iter().enumerate() {
-                if !d.pool.is_zero_node(e) {
-                    partial_targets.push((target, r, c));
-                    partial_exprs.push(e);
-                }
-            }
-        }
-    }
-    let partials = tape(d, &a_and_xi, &partial_exprs)?;
-
-    let xi_and_a: Vec<Expr> = velocity.iter().chain(&configuration).copied().collect();
-    let lagrangian = tape(d, &xi_and_a, &[d.lagrangian])?;
-    let xi_and_mu: Vec<Expr> = velocity.iter().chain(&d.syms.momentum).copied().collect();
-    let ad_star_exprs = d.ad_star.clone();
-    let ad_star = tape(d, &xi_and_mu, &ad_star_exprs)?;
+    let m = methods::first_order(d);
     Ok(FirstOrderCompiled {
-        config_len: configuration.len(),
-        dim: velocity.len(),
-        constraint,
-        momentum,
-        advection,
-        partials,
-        partial_targets,
-        lagrangian,
-        ad_star,
+        config_len: d.syms.configuration().len(),
+        dim: d.syms.velocity.len(),
+        constraint: tape(d, &m.constraint)?,
+        momentum: tape(d, &m.momentum)?,
+        advection: tape(d, &m.advection)?,
+        partials: tape(d, &m.partials)?,
+        partial_targets: m.partials_at,
+        lagrangian: tape(d, &m.lagrangian)?,
+        ad_star: tape(d, &m.ad_star)?,
     })
 }
 
-/// A tape over `inputs` and the parameters.
-fn tape(d: &mut FirstOrderDerived, inputs: &[Expr], outputs: &[Expr]) -> Result<Tape, String> {
+/// The tape of `method` (no prologue: a first-order method reads its inputs only), the
+/// parameters in their registers.
+fn tape(d: &mut FirstOrderDerived, method: &Method) -> Result<Tape, String> {
     let params = d.syms.fields.clone();
-    let mut b = TapeBuilder::new(&mut d.pool, inputs, &params);
-    let outs = b.compute(outputs)?;
+    let inputs = method.input_symbols();
+    let mut b = TapeBuilder::new(&mut d.pool, &inputs, &params);
+    let outs = b.compute(&method.outputs)?;
     Ok(b.finish(&outs))
 }

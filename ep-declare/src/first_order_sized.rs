@@ -8,7 +8,9 @@ use ep_core::first_order::FirstOrderPartials;
 use ep_core::nalgebra::{SMatrix, SVector};
 use ep_core::{Error, FirstOrder, SystemInfo};
 
-use crate::first_order::{FirstOrderCompiled, PartialTarget};
+use ep_macros_internals::methods::PartialTarget;
+
+use crate::first_order::FirstOrderCompiled;
 use crate::info::Meta;
 
 /// The parameter registers of a specialized tape: none, the values are constants.

@@ -102,7 +102,7 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
         ));
     }
     let meta = Meta::new(&decl, &d);
-    let compiled = compile(&mut d).map_err(|m| DeclareError::at(decl.lagrangian_span, m))?;
+    let compiled = compile(&decl, &mut d).map_err(|m| DeclareError::at(decl.lagrangian_span, m))?;
     Ok(Declaration {
         body: Body::Regular {
             compiled: Arc::new(compiled.specialize(&values)),

@@ -77,6 +77,10 @@ impl<const N: usize> LiePoisson<N> for Sized<N> {
         self.decl.power_of(x.as_slice())
     }
 
+    fn has_force(&self) -> bool {
+        self.decl.has_force()
+    }
+
     fn conserved(&self, x: &SVector<f64, N>) -> Vec<f64> {
         self.decl.conserved_of(x.as_slice())
     }

@@ -28,6 +28,7 @@ pub mod emit;
 pub mod idents;
 pub mod limits;
 pub mod linalg;
+pub mod methods;
 pub mod modp;
 pub mod parse;
 pub mod rational;

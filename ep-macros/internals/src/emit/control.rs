@@ -10,12 +10,14 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::body::lit;
+use super::info::info_tokens;
+use super::method;
 use super::regular::{self, StateTypes};
 use super::sources::{self, Sources};
-use super::{params, self_tests, text, velocity};
+use super::{params, self_tests, velocity};
 use crate::checked::{display_name, CheckedSystem};
 use crate::derive::Derived;
-use crate::symbolic::Expr;
+use crate::methods::{self, info, RegularMethods};
 
 /// The state sources plus the inputs (`__ep_u[k]`) and, if the force reads it, the time.
 fn forced_sources(decl: &CheckedSystem, d: &Derived, state: &Sources) -> Sources {
@@ -32,28 +34,32 @@ fn forced_sources(decl: &CheckedSystem, d: &Derived, state: &Sources) -> Sources
 /// `rhs(t, x, u)`, `jacobian(t, x, u)`, `input_jacobian(t, x, u)` and `power(t, x, u)`.
 fn forced_methods(
     d: &mut Derived,
+    m: &RegularMethods,
     forced: &Sources,
     ty: &StateTypes,
     input_vector: &TokenStream,
     input_matrix: &TokenStream,
 ) -> TokenStream {
     let (vector, matrix) = (&ty.vector, &ty.matrix);
-    let rhs = d.rhs.clone();
-    let (rhs_stmts, rhs_outs) = regular::state_body(d, forced, true, false, &rhs);
-    let (jac_stmts, jac_sets) = regular::jacobian_body(d, forced);
-    let b_exprs: Vec<Expr> = d.input_jacobian.entries.iter().map(|e| e.2).collect();
-    let reads_velocity = d.input_jacobian.reads_velocity && !b_exprs.is_empty();
-    let (b_stmts, b_outs) = regular::state_body(d, forced, reads_velocity, false, &b_exprs);
-    let b_sets = d
-        .input_jacobian
-        .entries
+    let form = &m.velocity_form;
+    let (rhs_stmts, rhs_outs) = method::body(d, form, forced, &m.rhs);
+    let (jac_stmts, jac_outs) = method::body(d, form, forced, &m.jacobian);
+    let jac_sets = regular::jacobian_sets(m, &jac_outs);
+    let (b_stmts, b_outs) = method::body(d, form, forced, &m.input_jacobian);
+    let b_sets = m
+        .input_jacobian_at
         .iter()
         .zip(&b_outs)
-        .map(|(&(r, c, _), out)| quote! { __ep_b[(#r, #c)] = #out; })
+        .map(|(&(r, c), out)| quote! { __ep_b[(#r, #c)] = #out; })
         .collect::<Vec<_>>();
-    let power = d.power;
-    let (power_stmts, power_outs) = regular::state_body(d, forced, true, false, &[power]);
-    let power_out = &power_outs[0];
+    // A controlled system's force reads its inputs or the time, so it has one.
+    let (power_stmts, power_out) = match &m.power {
+        Some(power) => {
+            let (stmts, mut outs) = method::body(d, form, forced, power);
+            (stmts, outs.pop().unwrap_or_else(|| quote!(0.0)))
+        }
+        None => (TokenStream::new(), quote!(0.0)),
+    };
     quote! {
         #[inline]
         fn rhs(&self, __ep_t: f64, x: &#vector, __ep_u: &#input_vector) -> #vector {
@@ -93,16 +99,17 @@ pub fn emit(decl: &CheckedSystem, mut d: Derived) -> TokenStream {
     let input_vector = quote!(::ep_core::nalgebra::SVector<f64, #ul>);
     let input_matrix = quote!(::ep_core::nalgebra::SMatrix<f64, #bl, #ul>);
     let param_matrix = quote!(::ep_core::nalgebra::SMatrix<f64, #bl, #pl>);
-    let state = sources::state(decl, &d.syms);
+    let m = methods::regular(decl, &d);
+    let state = sources::of(decl, &d.syms, &m.rhs.inputs);
     let forced = forced_sources(decl, &d, &state);
-    let latex = text::equations_latex(decl, &d);
-    let methods = forced_methods(&mut d, &forced, &ty, &input_vector, &input_matrix);
-    let energy = regular::energy_method(&mut d, &state, &ty);
-    let conserved = regular::conserved_methods(decl, &mut d, &state, &ty);
-    let velocity_fn = regular::velocity_method(decl, &mut d, &state, &ty);
-    let (dp_stmts, dp_sets) = params::param_jacobian_body(&mut d, &forced);
-    let solve_items = velocity::solve_items(decl, &mut d);
-    let info = regular::info_static(decl, &d);
+    let latex = methods::text::equations_latex(decl, &d);
+    let methods = forced_methods(&mut d, &m, &forced, &ty, &input_vector, &input_matrix);
+    let energy = regular::energy_method(decl, &mut d, &m, &ty);
+    let conserved = regular::conserved_methods(decl, &mut d, &m, &ty);
+    let velocity_fn = regular::velocity_method(decl, &mut d, &m, &ty);
+    let (dp_stmts, dp_sets) = params::param_jacobian_body(&mut d, &m, &forced);
+    let solve_items = velocity::solve_items(decl, &mut d, &m.velocity_form);
+    let info = info_tokens(&info::regular(decl, &d));
     let inputs: Vec<String> = decl.inputs.iter().map(display_name).collect();
     let self_tests = if decl.self_tests {
         self_tests::control_module(decl, big_n)

@@ -7,39 +7,47 @@
 //! (`ep_core::FirstOrderFlow` with `G = 0`).
 
 use super::body::{f64_lit, ident, lit, straight_line};
-use super::info::{info_tokens, InfoParts};
-use super::sources::{self, Sources};
-use super::text;
+use super::info::info_tokens;
+use super::sources;
 use crate::checked::CheckedSystem;
 use crate::derive::FirstOrderDerived;
-use crate::symbolic::Expr;
+use crate::methods::{self, info, Method};
 use proc_macro2::TokenStream;
 use quote::quote;
+
+/// The body of method `m`: its inputs read as its description says, no prologue.
+fn body_of(
+    decl: &CheckedSystem,
+    d: &mut FirstOrderDerived,
+    m: &Method,
+) -> (TokenStream, Vec<TokenStream>) {
+    let sources = sources::of(decl, &d.syms, &m.inputs);
+    straight_line(&mut d.pool, &sources, &m.outputs)
+}
 
 pub fn emit(decl: &CheckedSystem, mut d: FirstOrderDerived) -> TokenStream {
     let item = &decl.item;
     let name = &decl.name;
     let n = d.syms.velocity.len();
     // The trait's `a` is the configuration: advected components, then group entries.
-    let configuration = d.syms.configuration();
-    let m = configuration.len();
+    let m = d.syms.configuration().len();
     let (nl, ml) = (lit(n), lit(m));
-    let a_src = sources::fields_and(decl, &d.syms, &[("a", &configuration)]);
-    let axi_src = sources::fields_and(
-        decl,
-        &d.syms,
-        &[("a", &configuration), ("xi", &d.syms.velocity)],
-    );
+    let methods = methods::first_order(&d);
 
-    let mut outputs: Vec<Expr> = d.forms.constraint.iter().flatten().copied().collect();
-    outputs.extend(d.forms.offset.iter().copied());
-    let (k_stmts, k_outs) = straight_line(&mut d.pool, &a_src, &outputs);
+    let (k_stmts, k_outs) = body_of(decl, &mut d, &methods.constraint);
     let (k_entries, b_entries) = k_outs.split_at(n * n);
-    let momentum = d.forms.momentum.clone();
-    let (mu_stmts, mu_outs) = straight_line(&mut d.pool, &a_src, &momentum);
-    let advection = d.forms.advection.clone();
-    let (adv_stmts, adv_outs) = straight_line(&mut d.pool, &axi_src, &advection);
-    let (partial_stmts, partial_sets) = partials(&mut d, &axi_src);
+    let (mu_stmts, mu_outs) = body_of(decl, &mut d, &methods.momentum);
+    let (adv_stmts, adv_outs) = body_of(decl, &mut d, &methods.advection);
+    let (partial_stmts, partial_outs) = body_of(decl, &mut d, &methods.partials);
+    let partial_sets =
+        methods
+            .partials_at
+            .iter()
+            .zip(&partial_outs)
+            .map(|((target, r, c), out)| {
+                let field = ident(target.field());
+                quote! { __ep_p.#field[(#r, #c)] = #out; }
+            });
 
     let gauge: Vec<TokenStream> = decl
         .gauge
@@ -50,18 +58,8 @@ pub fn emit(decl: &CheckedSystem, mut d: FirstOrderDerived) -> TokenStream {
             quote!((#i, #v))
         })
         .collect();
-    let latex = text::first_order_latex(decl, &mut d);
-    let unicode = text::first_order_unicode(decl, &mut d);
-    let lagrangian_unicode = text::unicode(&d.pool, d.lagrangian);
-    let info = info_tokens(
-        decl,
-        &InfoParts {
-            legendre: quote!(::ep_core::LegendreInversion::FirstOrder),
-            unicode: &unicode,
-            lagrangian_unicode: &lagrangian_unicode,
-            momenta_in_state: false,
-        },
-    );
+    let latex = methods::text::first_order_latex(decl, &mut d);
+    let info = info_tokens(&info::first_order(decl, &mut d));
     let av = quote!(::ep_core::nalgebra::SVector<f64, #ml>);
     let xv = quote!(::ep_core::nalgebra::SVector<f64, #nl>);
     let km = quote!(::ep_core::nalgebra::SMatrix<f64, #nl, #nl>);
@@ -113,36 +111,6 @@ pub fn emit(decl: &CheckedSystem, mut d: FirstOrderDerived) -> TokenStream {
             }
         }
     }
-}
-
-/// The statements computing the nonzero partial derivatives and the assignments
-/// `__ep_p.<matrix>[(r, c)] = ..;`, in the order constraint, advection in a, advection in xi,
-/// each row-major (deterministic).
-fn partials(d: &mut FirstOrderDerived, sources: &Sources) -> (TokenStream, Vec<TokenStream>) {
-    let blocks: [(&str, &Vec<Vec<Expr>>); 3] = [
-        ("constraint_a", &d.forms.residual_da),
-        ("advection_a", &d.forms.advection_da),
-        ("advection_xi", &d.forms.advection_dxi),
-    ];
-    let mut targets = Vec::new();
-    let mut outputs = Vec::new();
-    for (name, matrix) in blocks {
-        for (r, row) in matrix.iter().enumerate() {
-            for (c, &e) in row.iter().enumerate() {
-                if !d.pool.is_zero_node(e) {
-                    targets.push((ident(name), r, c));
-                    outputs.push(e);
-                }
-            }
-        }
-    }
-    let (stmts, outs) = straight_line(&mut d.pool, sources, &outputs);
-    let sets = targets
-        .iter()
-        .zip(&outs)
-        .map(|((name, r, c), out)| quote! { __ep_p.#name[(#r, #c)] = #out; })
-        .collect();
-    (stmts, sets)
 }
 
 #[cfg(test)]

@@ -20,11 +20,11 @@ mod body;
 mod control;
 mod first_order;
 mod info;
+mod method;
 mod params;
 mod regular;
 mod self_tests;
 mod sources;
-pub mod text;
 mod velocity;
 
 use crate::checked::CheckedSystem;

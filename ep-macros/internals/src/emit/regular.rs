@@ -5,13 +5,14 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::body::{ident, lit, straight_line, Body};
-use super::info::{info_tokens, InfoParts};
-use super::sources::{self, Sources};
-use super::{params, self_tests, text, velocity};
+use super::body::lit;
+use super::info::info_tokens;
+use super::method;
+use super::sources;
+use super::{params, self_tests, velocity};
 use crate::checked::{display_name, CheckedSystem};
-use crate::derive::{Derived, Inverse};
-use crate::symbolic::{Expr, Pool};
+use crate::derive::Derived;
+use crate::methods::{self, info, Method, RegularMethods};
 
 /// The `SVector<f64, N>` and `SMatrix<f64, N, N>` types of the state.
 pub(super) struct StateTypes {
@@ -30,34 +31,24 @@ impl StateTypes {
     }
 }
 
-/// One `LiePoisson` method body over the state `x`: the velocity prologue (with `d xi / d x`
-/// when `with_dxi`) if `with_velocity`, then `outputs`; the statements and one expression per
-/// output.
-pub(super) fn state_body(
+/// The body of method `m` of `methods`, its inputs read as its description says.
+pub(super) fn body_of(
+    decl: &CheckedSystem,
     d: &mut Derived,
-    sources: &Sources,
-    with_velocity: bool,
-    with_dxi: bool,
-    outputs: &[Expr],
+    methods: &RegularMethods,
+    m: &Method,
 ) -> (TokenStream, Vec<TokenStream>) {
-    let Derived {
-        pool,
-        syms,
-        legendre,
-        ..
-    } = d;
-    let source = |_: &Pool, e: Expr| sources.get(&e).cloned();
-    let mut body = Body::new(pool, &source);
-    if with_velocity {
-        velocity::prologue(&mut body, syms, legendre, with_dxi);
-    }
-    let outs = body.compute(outputs);
-    (body.finish(), outs)
+    let sources = sources::of(decl, &d.syms, &m.inputs);
+    method::body(d, &methods.velocity_form, &sources, m)
 }
 
-fn rhs_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream {
-    let outputs = d.rhs.clone();
-    let (stmts, outs) = state_body(d, state, true, false, &outputs);
+fn rhs_method(
+    decl: &CheckedSystem,
+    d: &mut Derived,
+    m: &RegularMethods,
+    ty: &StateTypes,
+) -> TokenStream {
+    let (stmts, outs) = body_of(decl, d, m, &m.rhs);
     let vector = &ty.vector;
     quote! {
         #[inline]
@@ -68,24 +59,25 @@ fn rhs_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream 
     }
 }
 
-/// The statements of the Jacobian's body and the assignments of its nonzero entries to
-/// `__ep_j` (`sources` reads the state, and the inputs and time of a controlled system).
-pub(super) fn jacobian_body(d: &mut Derived, sources: &Sources) -> (TokenStream, TokenStream) {
-    let exprs: Vec<Expr> = d.jacobian.entries.iter().map(|&(_, _, e)| e).collect();
-    let reads_velocity = d.jacobian.reads_velocity;
-    let (stmts, outs) = state_body(d, sources, reads_velocity, true, &exprs);
-    let sets = d
-        .jacobian
-        .entries
+/// The assignments of the Jacobian's nonzero entries `outs` to `__ep_j`.
+pub(super) fn jacobian_sets(m: &RegularMethods, outs: &[TokenStream]) -> TokenStream {
+    let sets = m
+        .jacobian_at
         .iter()
-        .zip(&outs)
-        .map(|(&(r, c, _), out)| quote! { __ep_j[(#r, #c)] = #out; });
-    (stmts, quote! { #(#sets)* })
+        .zip(outs)
+        .map(|(&(r, c), out)| quote! { __ep_j[(#r, #c)] = #out; });
+    quote! { #(#sets)* }
 }
 
 /// Only the nonzero entries are assigned.
-fn jacobian_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream {
-    let (stmts, sets) = jacobian_body(d, state);
+fn jacobian_method(
+    decl: &CheckedSystem,
+    d: &mut Derived,
+    m: &RegularMethods,
+    ty: &StateTypes,
+) -> TokenStream {
+    let (stmts, outs) = body_of(decl, d, m, &m.jacobian);
+    let sets = jacobian_sets(m, &outs);
     let (vector, matrix) = (&ty.vector, &ty.matrix);
     quote! {
         #[inline]
@@ -98,9 +90,13 @@ fn jacobian_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenSt
     }
 }
 
-pub(super) fn energy_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -> TokenStream {
-    let energy = d.energy;
-    let (stmts, outs) = state_body(d, state, true, false, &[energy]);
+pub(super) fn energy_method(
+    decl: &CheckedSystem,
+    d: &mut Derived,
+    m: &RegularMethods,
+    ty: &StateTypes,
+) -> TokenStream {
+    let (stmts, outs) = body_of(decl, d, m, &m.energy);
     let (vector, out) = (&ty.vector, &outs[0]);
     quote! {
         fn energy(&self, x: &#vector) -> f64 {
@@ -115,14 +111,13 @@ pub(super) fn energy_method(d: &mut Derived, state: &Sources, ty: &StateTypes) -
 fn power_method(
     decl: &CheckedSystem,
     d: &mut Derived,
-    state: &Sources,
+    m: &RegularMethods,
     ty: &StateTypes,
 ) -> TokenStream {
-    if decl.force.is_empty() {
+    let Some(power) = &m.power else {
         return TokenStream::new();
-    }
-    let power = d.power;
-    let (stmts, outs) = state_body(d, state, true, false, &[power]);
+    };
+    let (stmts, outs) = body_of(decl, d, m, power);
     let (vector, out) = (&ty.vector, &outs[0]);
     quote! {
         fn power(&self, x: &#vector) -> f64 {
@@ -139,16 +134,11 @@ fn power_method(
 pub(super) fn conserved_methods(
     decl: &CheckedSystem,
     d: &mut Derived,
-    state: &Sources,
+    m: &RegularMethods,
     ty: &StateTypes,
 ) -> TokenStream {
-    let invariants = d.invariants.clone();
-    let (stmts, outs) = state_body(d, state, false, false, &invariants);
-    let names: Vec<String> = decl
-        .conserved
-        .iter()
-        .map(|c| display_name(&c.name))
-        .collect();
+    let (stmts, outs) = body_of(decl, d, m, &m.conserved);
+    let names = &m.conserved_names;
     let vector = &ty.vector;
     quote! {
         fn conserved(&self, x: &#vector) -> ::std::vec::Vec<f64> {
@@ -165,16 +155,15 @@ pub(super) fn conserved_methods(
 pub(super) fn velocity_method(
     decl: &CheckedSystem,
     d: &mut Derived,
-    state: &Sources,
+    m: &RegularMethods,
     ty: &StateTypes,
 ) -> TokenStream {
-    let (stmts, _) = state_body(d, state, true, false, &[]);
-    let names = decl.velocity.iter().map(|v| ident(&v.to_string()));
+    let (stmts, outs) = body_of(decl, d, m, &m.velocity);
     let vector = &ty.vector;
     quote! {
         fn velocity(&self, x: &#vector) -> ::std::vec::Vec<f64> {
             #stmts
-            ::std::vec![#(#names),*]
+            ::std::vec![#(#outs),*]
         }
     }
 }
@@ -184,13 +173,15 @@ pub(super) fn velocity_method(
 fn orbit_methods(
     decl: &CheckedSystem,
     d: &mut Derived,
-    state: &Sources,
+    m: &RegularMethods,
     ty: &StateTypes,
     big_n: usize,
 ) -> TokenStream {
-    let gradient = d.advected_gradient.clone();
-    let (stmts, outs) = state_body(d, state, true, false, &gradient);
-    let xi = decl.velocity.iter().map(|v| ident(&v.to_string()));
+    let (stmts, outs) = body_of(decl, d, m, &m.coadjoint_generator);
+    let xi = decl
+        .velocity
+        .iter()
+        .map(|v| super::body::ident(&v.to_string()));
     let padding = (decl.velocity.len() + outs.len()..big_n).map(|_| quote!(0.0));
     let vector = &ty.vector;
     let bl = lit(big_n);
@@ -208,17 +199,10 @@ fn orbit_methods(
 
 /// `lagrangian(xi, a)` and `momentum(xi, a)`: the declared `l` and its Legendre map (`a` the
 /// state after the momenta: advected components, then group entries).
-fn lagrangian_methods(decl: &CheckedSystem, d: &mut Derived) -> TokenStream {
-    let configuration = d.syms.configuration();
-    let slices = sources::fields_and(
-        decl,
-        &d.syms,
-        &[("xi", &d.syms.velocity), ("a", &configuration)],
-    );
-    let (lag_stmts, lag_outs) = straight_line(&mut d.pool, &slices, &[d.lagrangian]);
+fn lagrangian_methods(decl: &CheckedSystem, d: &mut Derived, m: &RegularMethods) -> TokenStream {
+    let (lag_stmts, lag_outs) = body_of(decl, d, m, &m.lagrangian);
     let lag_out = &lag_outs[0];
-    let momentum_map = d.legendre.momentum_map.clone();
-    let (mom_stmts, mom_outs) = straight_line(&mut d.pool, &slices, &momentum_map);
+    let (mom_stmts, mom_outs) = body_of(decl, d, m, &m.momentum);
     quote! {
         /// `xi` has the algebra's dimension and `a` the advected components then the group
         /// entries (the state after the momenta).
@@ -234,14 +218,8 @@ fn lagrangian_methods(decl: &CheckedSystem, d: &mut Derived) -> TokenStream {
     }
 }
 
-fn ad_star_method(decl: &CheckedSystem, d: &mut Derived) -> TokenStream {
-    let slices = sources::fields_and(
-        decl,
-        &d.syms,
-        &[("xi", &d.syms.velocity), ("mu", &d.syms.momentum)],
-    );
-    let ad_star = d.ad_star.clone();
-    let (stmts, outs) = straight_line(&mut d.pool, &slices, &ad_star);
+fn ad_star_method(decl: &CheckedSystem, d: &mut Derived, m: &RegularMethods) -> TokenStream {
+    let (stmts, outs) = body_of(decl, d, m, &m.ad_star);
     quote! {
         fn ad_star(&self, xi: &[f64], mu: &[f64]) -> ::std::vec::Vec<f64> {
             #stmts
@@ -272,28 +250,8 @@ fn parameter_methods(decl: &CheckedSystem) -> TokenStream {
     }
 }
 
-/// The `static INFO: SystemInfo` of the declaration and a reference to it.
-pub(super) fn info_static(decl: &CheckedSystem, d: &Derived) -> TokenStream {
-    let legendre = match d.legendre.inverse {
-        Inverse::Explicit(_) => quote!(::ep_core::LegendreInversion::Explicit),
-        Inverse::Solve { quadratic: true } => quote!(::ep_core::LegendreInversion::LinearSolve),
-        Inverse::Solve { quadratic: false } => quote!(::ep_core::LegendreInversion::Newton),
-    };
-    let unicode = text::equations_unicode(decl, d);
-    let lagrangian_unicode = text::unicode(&d.pool, d.lagrangian);
-    info_tokens(
-        decl,
-        &InfoParts {
-            legendre,
-            unicode: &unicode,
-            lagrangian_unicode: &lagrangian_unicode,
-            momenta_in_state: true,
-        },
-    )
-}
-
 fn info_method(decl: &CheckedSystem, d: &Derived) -> TokenStream {
-    let info = info_static(decl, d);
+    let info = info_tokens(&info::regular(decl, d));
     quote! {
         fn info(&self) -> &'static ::ep_core::SystemInfo {
             #info
@@ -307,20 +265,20 @@ pub fn emit(decl: &CheckedSystem, mut d: Derived) -> TokenStream {
     let big_n = decl.state_len();
     let bl = lit(big_n);
     let ty = StateTypes::new(big_n);
-    let state = sources::state(decl, &d.syms);
-    let latex = text::equations_latex(decl, &d);
-    let rhs = rhs_method(&mut d, &state, &ty);
-    let jacobian = jacobian_method(&mut d, &state, &ty);
-    let energy = energy_method(&mut d, &state, &ty);
-    let power = power_method(decl, &mut d, &state, &ty);
-    let param_jacobian = params::param_jacobian_impl(decl, &mut d, &state);
-    let conserved = conserved_methods(decl, &mut d, &state, &ty);
-    let velocity = velocity_method(decl, &mut d, &state, &ty);
-    let orbit = orbit_methods(decl, &mut d, &state, &ty, big_n);
-    let lagrangian = lagrangian_methods(decl, &mut d);
-    let ad_star = ad_star_method(decl, &mut d);
+    let m = methods::regular(decl, &d);
+    let latex = methods::text::equations_latex(decl, &d);
+    let rhs = rhs_method(decl, &mut d, &m, &ty);
+    let jacobian = jacobian_method(decl, &mut d, &m, &ty);
+    let energy = energy_method(decl, &mut d, &m, &ty);
+    let power = power_method(decl, &mut d, &m, &ty);
+    let param_jacobian = params::param_jacobian_impl(decl, &mut d, &m);
+    let conserved = conserved_methods(decl, &mut d, &m, &ty);
+    let velocity = velocity_method(decl, &mut d, &m, &ty);
+    let orbit = orbit_methods(decl, &mut d, &m, &ty, big_n);
+    let lagrangian = lagrangian_methods(decl, &mut d, &m);
+    let ad_star = ad_star_method(decl, &mut d, &m);
     let parameters = parameter_methods(decl);
-    let solve_items = velocity::solve_items(decl, &mut d);
+    let solve_items = velocity::solve_items(decl, &mut d, &m.velocity_form);
     let info = info_method(decl, &d);
     let self_tests = if decl.self_tests {
         self_tests::module(decl, big_n)

@@ -1,7 +1,7 @@
 //! Where the symbols of a generated function body are read from: the struct's fields
 //! (`self.i1`), the state vector (`x[3]`), or the slices of the `EulerPoincare` methods
-//! (`xi[0]`, `a[2]`, `mu[1]`). One map per kind of method, shared by the regular and the
-//! first-order emitters.
+//! (`xi[0]`, `a[2]`, `mu[1]`), as a method's description lists its inputs
+//! ([`crate::methods::Method::inputs`]).
 
 use std::collections::BTreeMap;
 
@@ -10,6 +10,7 @@ use quote::quote;
 
 use crate::checked::CheckedSystem;
 use crate::derive::Symbols;
+use crate::methods::Slice;
 use crate::symbolic::Expr;
 
 /// Where each symbol of a function's inputs is read from.
@@ -36,7 +37,12 @@ pub fn fields_and(decl: &CheckedSystem, syms: &Symbols, slices: &[(&str, &[Expr]
     sources
 }
 
-/// Inputs of the `LiePoisson` methods: the state vector `x` and the fields.
-pub fn state(decl: &CheckedSystem, syms: &Symbols) -> Sources {
-    fields_and(decl, syms, &[("x", &syms.state())])
+/// The inputs of a generated method: the fields and each slice's symbols read as
+/// `SLICE[i]`.
+pub fn of(decl: &CheckedSystem, syms: &Symbols, inputs: &[Slice]) -> Sources {
+    let slices: Vec<(&str, &[Expr])> = inputs
+        .iter()
+        .map(|s| (s.name, s.symbols.as_slice()))
+        .collect();
+    fields_and(decl, syms, &slices)
 }

@@ -8,29 +8,35 @@ use quote::quote;
 use super::body::{lit, straight_line, Body};
 use super::sources;
 use crate::checked::CheckedSystem;
-use crate::derive::{Derived, Inverse, Legendre, Symbols};
+use crate::derive::params::ImplicitVelocity;
+use crate::derive::Derived;
+use crate::methods::{legendre_residual, VelocityForm};
 use crate::symbolic::Expr;
 
-/// Bind the velocity `xi` in `body` (closed form, or the run-time solve); with `with_dxi`, also
-/// the symbols `d xi^i / d x_l` of the solve path.
-pub fn prologue(body: &mut Body, syms: &Symbols, legendre: &Legendre, with_dxi: bool) {
-    let n = syms.velocity.len();
-    let big_n = syms.state().len();
-    match &legendre.inverse {
-        Inverse::Explicit(xi) => {
+/// Bind the velocity `xi` (the symbols `velocity`) in `body` as `form` says, for a state of
+/// `big_n` components; with `with_dxi`, also the symbols `d xi^i / d x_l` of a run-time solve.
+pub fn prologue(
+    body: &mut Body,
+    form: &VelocityForm,
+    velocity: &[Expr],
+    big_n: usize,
+    with_dxi: bool,
+) {
+    let n = velocity.len();
+    match form {
+        VelocityForm::ClosedForm(xi) => {
             let outs = body.compute(xi);
             for (i, out) in outs.into_iter().enumerate() {
-                body.define(syms.velocity[i], out);
+                body.define(velocity[i], out);
             }
         }
-        Inverse::Solve { .. } => {
+        VelocityForm::Solved { dmu_da, dxi_dx, .. } => {
             body.push(quote! { let (__ep_xi, __ep_hess) = self.__ep_velocity(x); });
-            for i in 0..n {
-                body.define(syms.velocity[i], quote!(__ep_xi[#i]));
+            for (i, &v) in velocity.iter().enumerate() {
+                body.define(v, quote!(__ep_xi[#i]));
             }
             if with_dxi {
-                let flat: Vec<Expr> = legendre.dmu_da.iter().flatten().copied().collect();
-                let outs = body.compute(&flat);
+                let outs = body.compute(dmu_da);
                 let (nl, bl) = (lit(n), lit(big_n));
                 let mut sets = Vec::new();
                 for i in 0..n {
@@ -53,9 +59,9 @@ pub fn prologue(body: &mut Body, syms: &Symbols, legendre: &Legendre, with_dxi: 
                         .solve(&__ep_m)
                         .unwrap_or_else(|| ::ep_core::nalgebra::SMatrix::<f64, #nl, #bl>::repeat(f64::NAN));
                 });
-                for i in 0..n {
-                    for l in 0..big_n {
-                        body.define(syms.dxi_dx[i][l], quote!(__ep_d[(#i, #l)]));
+                for (i, row) in dxi_dx.iter().enumerate() {
+                    for (l, &sym) in row.iter().enumerate() {
+                        body.define(sym, quote!(__ep_d[(#i, #l)]));
                     }
                 }
             }
@@ -63,28 +69,51 @@ pub fn prologue(body: &mut Body, syms: &Symbols, legendre: &Legendre, with_dxi: 
     }
 }
 
-/// The hidden inherent methods of a run-time velocity solve (none for a closed form).
-pub fn solve_items(decl: &CheckedSystem, d: &mut Derived) -> TokenStream {
-    let Inverse::Solve { quadratic } = d.legendre.inverse else {
+/// Bind `d xi^i / d p_k = (-H^-1 ∂(dl/dxi)/∂p)_ik` after the velocity prologue.
+pub fn bind_dxi_dp(body: &mut Body, implicit: &ImplicitVelocity) {
+    let n = implicit.dxi_dp.len();
+    let p = implicit.dmomentum_dp.first().map_or(0, Vec::len);
+    let flat: Vec<Expr> = implicit.dmomentum_dp.iter().flatten().copied().collect();
+    let outs = body.compute(&flat);
+    let (nl, pl) = (lit(n), lit(p));
+    let sets = (0..n).flat_map(|i| {
+        let outs = &outs;
+        (0..p).map(move |k| {
+            let out = &outs[i * p + k];
+            quote! { __ep_dmp[(#i, #k)] = -(#out); }
+        })
+    });
+    body.push(quote! {
+        let mut __ep_dmp = ::ep_core::nalgebra::SMatrix::<f64, #nl, #pl>::zeros();
+        #(#sets)*
+        // Implicit-function theorem on dl/dxi(xi, a, p) = mu: dxi/dp = -H^-1 d(dl/dxi)/dp.
+        let __ep_dxip = __ep_hess
+            .lu()
+            .solve(&__ep_dmp)
+            .unwrap_or_else(|| ::ep_core::nalgebra::SMatrix::<f64, #nl, #pl>::repeat(f64::NAN));
+    });
+    for (i, row) in implicit.dxi_dp.iter().enumerate() {
+        for (k, &sym) in row.iter().enumerate() {
+            body.define(sym, quote!(__ep_dxip[(#i, #k)]));
+        }
+    }
+}
+
+/// The hidden inherent methods of a run-time velocity solve (none for a closed form):
+/// `__ep_legendre`, the residual and Hessian of [`legendre_residual`], and `__ep_velocity`.
+pub fn solve_items(decl: &CheckedSystem, d: &mut Derived, form: &VelocityForm) -> TokenStream {
+    let VelocityForm::Solved { quadratic, .. } = *form else {
+        return TokenStream::new();
+    };
+    let Some(residual) = legendre_residual(d) else {
         return TokenStream::new();
     };
     let name = &decl.name;
     let n = d.syms.velocity.len();
     let big_n = d.syms.state().len();
     let (nl, bl) = (lit(n), lit(big_n));
-    let state = d.syms.state();
-    let src = sources::fields_and(
-        decl,
-        &d.syms,
-        &[("x", &state), ("__ep_v", &d.syms.velocity)],
-    );
-    let mut outputs = Vec::new();
-    for i in 0..n {
-        let r = d.pool.sub(d.legendre.momentum_map[i], d.syms.momentum[i]);
-        outputs.push(r);
-    }
-    outputs.extend(d.legendre.hessian.iter().flatten().copied());
-    let (stmts, outs) = straight_line(&mut d.pool, &src, &outputs);
+    let src = sources::of(decl, &d.syms, &residual.inputs);
+    let (stmts, outs) = straight_line(&mut d.pool, &src, &residual.outputs);
     let (res, hess) = outs.split_at(n);
     let velocity_fn = if quadratic {
         linear_solve_tokens(n, big_n)
