@@ -5,7 +5,7 @@
 //! - [`DampedSpacecraft`]: a symmetric spacecraft (inertia `(a, a, c)`) with linear damping `k`
 //!   and a constant axial torque `tau`. Its steady state is the spin `w3 = tau / k` about the symmetry
 //!   axis; the transverse rate turns at `(a - c) w3 / a` and decays at `k / a`
-//!   (tests/tests/forces_closed_forms.rs checks the closed form).
+//!   (tests/tests/core/forces_closed_forms.rs checks the closed form).
 //! - [`FrictionTop`]: the heavy top with viscous friction `-k Omega` at its pivot: the energy
 //!   falls at `k |Omega|^2`, while `|Gamma|^2` stays 1 (declared and proved along the forced
 //!   flow); the spin about the vertical, `Pi · Gamma`, is not conserved any more.

@@ -16,7 +16,7 @@
 //! or the maximum of `V`, unstable. Linearized at body axis 3 along `e` the attitude errors
 //! oscillate with `omega^2 = (3 mu / r^3) (i2 - i3) / i1` and `(3 mu / r^3) (i1 - i3) / i2`
 //! (imaginary frequencies, growth, when `i3` is not the smallest):
-//! `tests/tests/group_gravity_gradient.rs` checks these against `ep_core::stability`.
+//! `tests/tests/systems/group_gravity_gradient.rs` checks these against `ep_core::stability`.
 //!
 //! Conserved identically: the energy, the spin about the vertical `e · (R Pi)` and `|R^T e|^2`.
 

@@ -28,7 +28,7 @@ use ep_core::prelude::*;
 /// What `#[euler_poincare]` derives from the declaration below (`info().equations_unicode`;
 /// `equations_latex()` returns the same in LaTeX): the Lagrangian, the Legendre map and its
 /// inverse, and the Lie–Poisson equations `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)`.
-/// `tests/tests/systems_equations.rs` compares this block with the generated text.
+/// `tests/tests/systems/equations.rs` compares this block with the generated text.
 ///
 /// ```text
 /// l = (1/2)·i1·w1² + (1/2)·i2·w2² + (1/2)·i3·w3²

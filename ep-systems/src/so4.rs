@@ -36,7 +36,7 @@ use ep_core::prelude::*;
 /// What `#[euler_poincare]` derives from the declaration below (`info().equations_unicode`;
 /// `equations_latex()` returns the same in LaTeX): the Lagrangian, the Legendre map and its
 /// inverse, and the Lie–Poisson equations `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)`.
-/// `tests/tests/systems_equations.rs` compares this block with the generated text.
+/// `tests/tests/systems/equations.rs` compares this block with the generated text.
 ///
 /// ```text
 /// l = (1/2)·i12·w12² + (1/2)·i13·w13² + (1/2)·i14·w14² + (1/2)·i23·w23² + (1/2)·i24·w24² + (1/2)·i34·w34²
@@ -131,7 +131,7 @@ impl Default for RigidBodySo4 {
 /// What `#[euler_poincare]` derives from the declaration below (`info().equations_unicode`;
 /// `equations_latex()` returns the same in LaTeX): the Lagrangian, the Legendre map and its
 /// inverse, and the Lie–Poisson equations `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)`.
-/// `tests/tests/systems_equations.rs` compares this block with the generated text.
+/// `tests/tests/systems/equations.rs` compares this block with the generated text.
 ///
 /// ```text
 /// l = (1/2)·w12²·(j1 + j2) + (1/2)·w13²·(j1 + j3) + (1/2)·w14²·(j1 + j4) + (1/2)·w23²·(j2 + j3) + (1/2)·w24²·(j2 + j4) + (1/2)·w34²·(j3 + j4)

@@ -6,7 +6,7 @@
 //! With `R` body-to-space, `R^T e3` is R's third row `(r31, r32, r33)`; the torque term is
 //! `sum_ab (dL/dR_ab) (R hat(e_i))_ab = m g (Gamma × chi)_i` with `Gamma = R^T e3`, and the third
 //! row moves as `dGamma/dt = Gamma × Omega`: the two systems agree pointwise and along
-//! trajectories (`tests/tests/group_heavy_top.rs`). The other six entries of R carry the
+//! trajectories (`tests/tests/systems/group_heavy_top.rs`). The other six entries of R carry the
 //! attitude about the vertical that the reduced top forgets.
 //!
 //! Conserved identically (no use of `R^T R = 1`): the energy, `Pi · Gamma` (the vertical spin)

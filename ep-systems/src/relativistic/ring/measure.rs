@@ -25,7 +25,7 @@ pub const DEFAULT_FIELD_TESLA: f64 = 1.4513;
 /// The pinned default field index.
 pub const DEFAULT_FIELD_INDEX: f64 = 0.108;
 /// Default number of turns: about seven g-2 periods of the muon, enough for the windowed mean
-/// to be converged to `1e-10` (test `ring_convergence`).
+/// to be converged to `1e-10` (test `tests/tests/relativistic/ring_convergence.rs`).
 pub const DEFAULT_TURNS: usize = 200;
 /// Default integration steps per turn for BMT with a fixed-step method (an adaptive method
 /// starts with this step).
@@ -35,7 +35,7 @@ pub const DEFAULT_BMT_STEPS_PER_TURN: usize = 64;
 /// gamma_m`, the scale of the state's components: positions near `R0 = beta_m gamma_m`, the
 /// 4-velocity and the spin 4-vector near `gamma_m`). In the turning frame
 /// ([`RotatingFrame`](super::RotatingFrame)) DOP853 at `1e-9` measures `f_a` to `1.5e-11` relative or better
-/// against `rtol = 1e-13` (test `ring_convergence`), in 2 to 5 steps a turn.
+/// against `rtol = 1e-13` (test `tests/tests/relativistic/ring_convergence.rs`), in 2 to 5 steps a turn.
 pub const DEFAULT_RTOL: f64 = 1e-9;
 
 /// The default integrator: for both models Dop853 at [`DEFAULT_RTOL`] measures `omega_a` to
@@ -244,7 +244,7 @@ pub fn track_particle(
         }
         G2Model::Seed => {
             // The seed's model derived by the macro; the hand model gives the initial state
-            // (the same `(z, p, S / lambda)` for both, test `ring_seed_derived`).
+            // (the same `(z, p, S / lambda)` for both, test `tests/tests/relativistic/ring_seed_derived.rs`).
             let lambda = units.spin_natural(p.mass_mev);
             let hand = ChargedSpinningParticle::new(1.0, ring.charge, p.g(), lambda, ring.field)?;
             let h0 = hand.initial_state(&launch.position, &launch.proper_velocity, &spin)?;

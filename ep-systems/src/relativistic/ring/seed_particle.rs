@@ -12,7 +12,7 @@
 //! The macro differentiates `phi` itself (the field enters the Lagrangian through `A^0 = phi`
 //! and through `Phi = S'.F'`), so its force, torque and exact Jacobian are derived from the
 //! potential alone, independently of [`RingField`]'s written-out gradients that the hand model
-//! uses (test `ring_seed_derived`).
+//! uses (test `tests/tests/relativistic/ring_seed_derived.rs`).
 
 use ep_core::prelude::*;
 

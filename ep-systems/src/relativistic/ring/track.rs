@@ -29,7 +29,7 @@ use super::window::{CrossingCounter, WindowedMean};
 
 /// The default samples of the observables per turn. The rate's betatron modulation lies below
 /// 4 cycles a turn, so 8 samples resolve it: the windowed mean is the same at 8 and 32 samples
-/// to `1e-14` relative (test `ring_convergence`).
+/// to `1e-14` relative (test `tests/tests/relativistic/ring_convergence.rs`).
 pub const SAMPLES_PER_TURN: usize = 8;
 
 /// Turns integrated per segment: the trajectory is handed over segment by segment, each started
