@@ -145,6 +145,8 @@ pub mod method;
 pub(crate) mod orbit_algebra;
 pub mod param_jacobian;
 pub mod reconstruction;
+// Called by the `#[cfg(test)]` module the macro generates in the user's crate, so public; an
+// implementation detail of the macro (its signatures follow the generated code), so hidden.
 #[doc(hidden)]
 pub mod self_test;
 pub mod sensitivity;

@@ -17,7 +17,10 @@
 //!   `(t, x, u)`.
 //!
 //! Each check returns a message describing the first failure, so the generated test can panic
-//! with it. Hidden from the docs: only generated code calls this.
+//! with it. The module is public because the generated test module, compiled in the user's
+//! crate, calls it by its `::ep_core::self_test` path; it is hidden from the docs because it is
+//! the macro's implementation detail, whose signatures follow what the macro emits, not an API
+//! to build on.
 
 use crate::groups::expm;
 use crate::system_info::{bracket, SystemInfo};
