@@ -137,7 +137,7 @@ fn the_declared_reduced_charged_particle_runs_its_first_order_flow() {
     // own flow integrated here: an independent path through the macro's generated code.
     use ep_core::nalgebra::SVector;
     use ep_core::{Method, Simulation};
-    use ep_systems::spinning::{ReducedChargedParticle, ReducedFlow};
+    use ep_systems::relativistic::spinning::{ReducedChargedParticle, ReducedFlow};
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../examples/declarations/reduced-charged-particle.ep"
