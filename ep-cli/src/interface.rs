@@ -468,6 +468,6 @@ pub trait CliSystem {
             self.name()
         )))
     }
-    /// A copy behind a new box (the registry hands out fresh systems; sweeps vary copies).
+    /// A copy behind a new box (the list of systems hands out fresh ones; sweeps vary copies).
     fn boxed_clone(&self) -> Box<dyn CliSystem>;
 }

@@ -204,7 +204,7 @@ mod tests {
         assert_eq!(sweep("i1=-1.5..2.5").unwrap().from, -1.5);
         assert!(sweep("spin=1..1").is_err());
         assert!(sweep("spin=0-10").is_err());
-        // Issue 12: three dots read as 0..0.1 before.
+        // Three dots once read as 0..0.1: a dot next to `..` is refused.
         for bad in [
             "spin=0...10",
             "spin=0. ..10",

@@ -2,12 +2,14 @@
 //! systems of the `ep` program from Python, every integration method, NumPy arrays out, LaTeX
 //! equations for notebooks.
 //!
-//! This crate is a thin layer over ep-cli used as a library: the registry, the
-//! `CliSystem` runs, the settings' defaults and the error kinds are ep-cli's, so Python and the
-//! command line cannot disagree. The modules, each depending only on those before it:
+//! This crate is a thin layer over ep-cli used as a library (without its command line, so no
+//! clap): each function fills the typed request of the matching `ep` subcommand
+//! (`ep_cli::commands`) from its keywords and converts the typed result, so the systems, the
+//! defaults, the checks, the numbers and the error kinds are the command line's and Python
+//! cannot disagree with it. The modules, each depending only on those before it:
 //!
 //! - [`errors`] (ep-cli's two error kinds as `ValueError` and [`errors::NumericalError`]),
-//!   [`arguments`] (Python arguments into plain values);
+//!   [`arguments`] (Python arguments into the requests' plain values);
 //! - [`equations`] (`ep.equations` and the LaTeX object), [`catalogue`] (`ep.systems`),
 //!   [`result`] (`SimulationResult`);
 //! - [`declared`] (`ep.declare`: a system declared at run time, through ep-declare);

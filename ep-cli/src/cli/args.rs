@@ -2,7 +2,7 @@
 //! typed request ([`crate::commands`]): `SimulateArgs::request` gives a `SimulateRequest`, and
 //! so on. Values are parsed and range-checked here (see [`crate::values`]), so every malformed
 //! number or name is a one-line usage error before anything runs; names of systems and
-//! parameters are checked against the registry by the commands.
+//! parameters are checked against the list of systems by the commands.
 
 use crate::commands::demo::DemoRequest;
 use crate::commands::equations::EquationsRequest;

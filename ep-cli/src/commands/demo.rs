@@ -6,7 +6,8 @@
 //! explicit methods drift, however accurate they are per step; `rkmk4`, stepping by the
 //! coadjoint action, keeps both Casimirs to round-off while its energy error is of order 4
 //! (`lie-poisson-variational` is left out: it takes no advected quantities). It goes through the same
-//! registry and adapter as `ep simulate heavy-top`, so what it shows is what the program does.
+//! list of systems and adapter as `ep simulate heavy-top`, so what it shows is what the program
+//! does.
 //!
 //! [`run`] integrates ([`DemoRequest`] says how far), [`Demo::text`] is the table and
 //! [`figure`] the picture.
