@@ -157,7 +157,7 @@ pub mod system;
 pub mod system_info;
 pub mod trajectory;
 
-pub use system_info::{AdvectedInfo, EulerPoincare, LegendreInversion, SystemInfo};
+pub use system_info::{AdvectedInfo, LegendreInversion, SystemInfo};
 
 pub use control::{ControlParamJacobian, ControlSystem};
 pub use error::Error;
@@ -169,7 +169,7 @@ pub use param_jacobian::ParamJacobian;
 pub use sensitivity::ParamSensitivity;
 pub use simulation::Simulation;
 pub use simulation_with_events::SimulationWithEvents;
-pub use system::{FnField, FnFieldWithJacobian, LiePoisson, VectorField};
+pub use system::{EulerPoincare, FnField, FnFieldWithJacobian, LiePoisson, VectorField};
 pub use trajectory::{EventHit, Stats, Trajectory};
 
 /// `use ep_core::prelude::*;` brings what a user needs to declare and run a system.

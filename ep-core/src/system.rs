@@ -1,4 +1,4 @@
-//! The two traits every system is integrated through.
+//! The traits every system is integrated through, and the metadata trait beside them.
 //!
 //! [`LiePoisson`] is what `#[euler_poincare]` generates: the reduced equations in momentum form,
 //! `dx/dt = (ad*_xi mu + dl/da ◇ a, -xi.a)` with `xi = xi(mu, a)`, together with their exact
@@ -10,10 +10,14 @@
 //! The method names of `VectorField` (`derivative`, `exact_jacobian`) deliberately differ from
 //! those of `LiePoisson` (`rhs`, `jacobian`), so that calling `system.jacobian(&x)` stays
 //! unambiguous with both traits in scope through the prelude.
+//!
+//! [`EulerPoincare`] is what the macro emits beside `LiePoisson`: the system's metadata
+//! ([`SystemInfo`]) and direct evaluations of the declared Lagrangian, its Legendre map and
+//! `ad*`, and the parameters by name, which reconstruction, stability analysis and the CLI read.
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::SystemInfo;
+use crate::{Error, SystemInfo};
 
 /// Reduced Euler–Poincaré equations in Lie–Poisson (momentum) form. **Pinned.**
 ///
@@ -62,6 +66,28 @@ pub trait LiePoisson<const N: usize> {
     fn system_info(&self) -> Option<&'static SystemInfo> {
         None
     }
+}
+
+/// Implemented by `#[euler_poincare]` beside [`LiePoisson`].
+pub trait EulerPoincare<const N: usize>: LiePoisson<N> {
+    /// The declaration's metadata.
+    fn info(&self) -> &'static SystemInfo;
+
+    /// The reduced Lagrangian `l(xi, a)` as declared (not derived), for checks; `a` is the state
+    /// after the momenta (advected components, then group entries).
+    fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64;
+
+    /// The Legendre map `mu = dl/dxi (xi, a)`.
+    fn momentum(&self, xi: &[f64], a: &[f64]) -> Vec<f64>;
+
+    /// `ad*_xi mu` from the structure constants.
+    fn ad_star(&self, xi: &[f64], mu: &[f64]) -> Vec<f64>;
+
+    /// The parameters (the struct's `f64` fields) with their current values.
+    fn parameters(&self) -> Vec<(&'static str, f64)>;
+
+    /// Set a parameter by name; [`Error::UnknownParameter`] for a name that is not a field.
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), Error>;
 }
 
 /// A vector field `dx/dt = f(t, x)` on `R^N`, autonomous or time-dependent.

@@ -1,10 +1,9 @@
-//! What `#[euler_poincare]` emits besides [`LiePoisson`]: the declaration's metadata (algebra,
-//! structure constants, representations, names) and direct evaluations of the declared
-//! Lagrangian, so that tools (the CLI, reconstruction, stability analysis, the generated
-//! self-tests) can work with any system, generated or declared at run time, without knowing its
-//! type.
-
-use crate::{Error, LiePoisson};
+//! A system's metadata, as `#[euler_poincare]` (or a run-time declaration) records it: the
+//! algebra, its structure constants, the representations and every name, so that tools (the
+//! CLI, reconstruction, stability analysis, the generated self-tests) can work with any system
+//! without knowing its type. Plain data with no dependency in the crate: the traits that hand
+//! it out ([`EulerPoincare::info`](crate::EulerPoincare::info),
+//! [`LiePoisson::system_info`](crate::LiePoisson::system_info)) sit above it in `system.rs`.
 
 /// One advected quantity of a system.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,28 +79,6 @@ pub struct SystemInfo {
     /// The size of the defining matrices (3 for so3, 4 for se3 and so31, 5 for poincare; for a
     /// declared algebra that of its group representation, or 0 without one).
     pub group_dim: usize,
-}
-
-/// Implemented by `#[euler_poincare]` beside [`LiePoisson`].
-pub trait EulerPoincare<const N: usize>: LiePoisson<N> {
-    /// The declaration's metadata.
-    fn info(&self) -> &'static SystemInfo;
-
-    /// The reduced Lagrangian `l(xi, a)` as declared (not derived), for checks; `a` is the state
-    /// after the momenta (advected components, then group entries).
-    fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64;
-
-    /// The Legendre map `mu = dl/dxi (xi, a)`.
-    fn momentum(&self, xi: &[f64], a: &[f64]) -> Vec<f64>;
-
-    /// `ad*_xi mu` from the structure constants.
-    fn ad_star(&self, xi: &[f64], mu: &[f64]) -> Vec<f64>;
-
-    /// The parameters (the struct's `f64` fields) with their current values.
-    fn parameters(&self) -> Vec<(&'static str, f64)>;
-
-    /// Set a parameter by name; [`Error::UnknownParameter`] for a name that is not a field.
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), Error>;
 }
 
 /// `[xi, eta]` from a table of structure constants.
