@@ -10,7 +10,7 @@ use crate::errors::to_py_err;
 /// display math, so Jupyter and IPython render it.
 #[pyclass(module = "ep", frozen)]
 pub struct Equations {
-    /// The LaTeX (an `aligned` environment for the declared systems).
+    /// The LaTeX (an `aligned` environment for the generated and the declared systems).
     #[pyo3(get)]
     latex: String,
     /// The equations in readable Unicode, for a terminal.

@@ -636,3 +636,29 @@ pub fn main(request: &G2Request, outputs: &G2Outputs) -> Result<(), CliError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The library path of `ep g2 --field 1.45 --magic`: the measured f_a agrees with the
+    /// closed form, and the request's exclusions are the command line's.
+    #[test]
+    fn a_uniform_request_measures_f_a() {
+        let outcome = run(&G2Request::uniform(1.45, Energy::Magic), &()).unwrap();
+        let G2Outcome::Uniform(result) = &outcome else {
+            panic!("{outcome:?}");
+        };
+        assert!(result.relative_error.unwrap().abs() < 1e-6, "{result:?}");
+        // serde_json's reader may round the last digit (Python's does not): compare loosely.
+        let text: Value = serde_json::from_str(&outcome.json_text()).unwrap();
+        let printed = text["f_a_hz"].as_f64().unwrap();
+        assert!((printed - result.f_a_hz).abs() <= 1e-15 * result.f_a_hz, "{printed}");
+        let both = G2Request {
+            gamma: Some(3.0),
+            ..G2Request::uniform(1.45, Energy::Magic)
+        };
+        let e = run(&both, &()).unwrap_err();
+        assert!(e.message().contains("exclude each other"), "{e}");
+    }
+}

@@ -416,3 +416,41 @@ pub fn main(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The library path: a request with every default but the end time, run without the
+    /// command line; the free rigid body keeps its Casimir |Π|² and the summary has the keys
+    /// scripts rely on.
+    #[test]
+    fn a_request_runs_without_the_command_line() {
+        let request = SimulateRequest {
+            t_end: Some(1.0),
+            ..SimulateRequest::new(SystemChoice::Builtin("free-rigid-body".into()))
+        };
+        let sim = run(&request).unwrap();
+        assert_eq!(sim.settings.method, Method::Gauss4);
+        assert_eq!(sim.run.times.last(), Some(&1.0));
+        let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+        let (first, last) = (norm(sim.run.state(0)), norm(sim.run.final_state()));
+        assert!((first - last).abs() < 1e-13, "{first} {last}");
+        let json = summary_json(&sim, &[]);
+        for key in [
+            "system",
+            "method",
+            "t_end",
+            "final_state",
+            "max_energy_deviation",
+        ] {
+            assert!(json.get(key).is_some(), "{key}");
+        }
+        let e = prepare(&SimulateRequest::new(SystemChoice::Builtin(
+            "heavy-tp".into(),
+        )))
+        .err()
+        .unwrap();
+        assert!(e.message().contains("did you mean `heavy-top`"), "{e}");
+    }
+}

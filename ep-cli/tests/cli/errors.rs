@@ -221,7 +221,7 @@ fn unwritable_or_misnamed_outputs_fail_before_the_run() {
             "raise --record-every or --dt",
         ],
     );
-    // ...and one with more steps than the step budget, naming the budget (issue 12).
+    // ...and one with more steps than the step budget, naming the budget.
     fails(
         &["simulate", "heavy-top", "--dt", "1e-9"],
         2,
@@ -233,7 +233,7 @@ fn unwritable_or_misnamed_outputs_fail_before_the_run() {
     );
 }
 
-/// Issue 12: negative numbers are values, each value is checked against its own domain with a
+/// Negative numbers are values, each value is checked against its own domain with a
 /// message naming the setting, and every run's work is bounded before it starts where it can be.
 #[test]
 fn negative_values_domains_and_budgets() {
@@ -386,7 +386,7 @@ fn negative_values_domains_and_budgets() {
     }
 }
 
-/// Issue 12: non-finite numbers are an error, never a verdict or `inf` in JSON, and messages
+/// Non-finite numbers are an error, never a verdict or `inf` in JSON, and messages
 /// name the setting the user gave.
 #[test]
 fn non_finite_results_are_errors() {

@@ -1,4 +1,4 @@
-//! Issue 12, item 10: the built `ep` binary on a table of extreme and malformed values (NaN, inf,
+//! The built `ep` binary on a table of extreme and malformed values (NaN, inf,
 //! 1e308, 5e-324, huge counts, negative numbers, unicode, empty strings) in every subcommand and
 //! its main flags. Every case must end by itself with status 0, 1 or 2 (never 101, a panic, or
 //! 134, an abort, or a signal), within [`TIME_LIMIT`] and (on Linux) [`MEMORY_LIMIT_KB`] of

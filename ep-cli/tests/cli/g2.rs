@@ -1,4 +1,4 @@
-//! `ep g2` (issue 5, item 7), run as the built binary: the muon at the magic momentum in the
+//! `ep g2`, run as the built binary: the muon at the magic momentum in the
 //! Fermilab ring's 1.4513 T field precesses at f_a = a_mu e B / (2 pi m_mu) = 229.078 kHz and the
 //! electron at 32.46 MHz per tesla (values from `shared/references/reference.json`: Fermilab
 //! Muon g-2 2025, Fan et al. PRL 130, 071801 (2023)), within 1e-5, for every model.
@@ -71,7 +71,7 @@ fn bad_g2_input_is_one_line_and_status_2() {
     }
 }
 
-/// `ep equations` for the relativistic systems (issue 5): the derived first-order constraint
+/// `ep equations` for the relativistic systems: the derived first-order constraint
 /// for the free and the fully reduced particle, the corrected seed equations and BMT.
 #[test]
 fn equations_of_the_relativistic_systems() {

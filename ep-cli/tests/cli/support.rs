@@ -108,7 +108,7 @@ pub fn check_xml(doc: &str) -> usize {
     count
 }
 
-/// The keys `ep simulate --json` must print (issue 6: pinned, scripts rely on them).
+/// The keys `ep simulate --json` must print (pinned: scripts rely on them).
 pub const SIMULATE_JSON_KEYS: [&str; 9] = [
     "system",
     "method",
