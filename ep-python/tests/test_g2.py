@@ -51,3 +51,41 @@ def test_same_keys_and_numbers_as_the_command_line(ep_binary):
     for kwargs, flags in cases:
         out = subprocess.run([ep_binary, "g2", "--json", *flags], check=True, capture_output=True, text=True)
         assert ep.g2(**kwargs) == json.loads(out.stdout)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(field=1.0, magic=True, turns=5), "turns needs ring=True"),
+        (dict(field=1.0, magic=True, beam=4), "beam needs ring=True"),
+        (dict(magic=True, ring=True, sigma_y=0.01), "sigma_y needs beam=N"),
+        (dict(magic=True, ring=True, radius=7.0, field=1.45), "radius and field exclude each other"),
+        (dict(field=math.nan, magic=True), "field = NaN is not finite"),
+        (dict(field=1.0, gamma=2.0, magic=True), "gamma and magic exclude each other"),
+        (dict(field=1.0, gamma=2.0, model="spin"), "model"),
+        (dict(magic=True, ring=True, beam=4, threads=0), "threads"),
+    ],
+)
+def test_keywords_the_command_line_refuses_are_value_errors(kwargs, match):
+    # The checks clap makes for `ep g2` before a request exists, made here on the keywords.
+    with pytest.raises(ValueError, match=match) as caught:
+        ep.g2(**kwargs)
+    assert not isinstance(caught.value, ep.NumericalError)
+    assert "--" not in str(caught.value), "messages name keywords, not command-line flags"
+
+
+def test_a_beam_is_the_command_lines_beam(ep_binary):
+    result = ep.g2(magic=True, ring=True, turns=20, beam=3, sigma_delta=1e-3, seed=7, threads=1)
+    assert result["particles"] == 3
+    assert result["seed"] == 7
+    assert result["sigma_delta"] == 1e-3
+    # The timing keys describe the process, not the measurement: the command line adds them.
+    assert "wall_seconds" not in result
+    if ep_binary is None:
+        pytest.skip("no built `ep` program (cargo build) to compare with")
+    flags = ["--magic", "--ring", "--turns", "20", "--beam", "3", "--sigma-delta", "1e-3", "--seed", "7", "--threads", "1"]
+    out = subprocess.run([ep_binary, "g2", "--json", *flags], check=True, capture_output=True, text=True)
+    printed = json.loads(out.stdout)
+    for key in ("wall_seconds", "particle_turns_per_second", "threads"):
+        del printed[key]
+    assert result == printed
