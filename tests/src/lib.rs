@@ -11,3 +11,4 @@ pub mod elliptic;
 pub mod lie_algebras;
 pub mod oracles;
 pub mod reference;
+pub mod twins;

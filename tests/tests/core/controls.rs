@@ -294,3 +294,16 @@ fn closed_loop_parameter_sensitivities_match_closed_form_and_differences() {
     assert!((column - fd).amax() < 1e-8, "{column} vs {fd}");
     assert!(fd.amax() > 0.1);
 }
+
+/// Each declaration above is refused at run time, with the message saying why (`ep_tests::twins`;
+/// the twin check of every declaration in the workspace, `declare/tape_schedule.rs`, finds
+/// this one).
+#[test]
+fn the_controlled_declarations_here_are_refused_at_run_time() {
+    // The run-time path evaluates autonomous systems only: a force reading inputs or `t` is a
+    // ControlSystem, which only a struct's generated impl provides.
+    let source = include_str!("controls.rs");
+    ep_tests::twins::refused_twin(source, "DrivenTop", "ControlSystem");
+    ep_tests::twins::refused_twin(source, "OscillatingTorque", "ControlSystem");
+    ep_tests::twins::refused_twin(source, "ThrustedSpacecraft", "ControlSystem");
+}

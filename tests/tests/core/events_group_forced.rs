@@ -173,3 +173,13 @@ fn a_terminal_event_stops_a_damped_sphere_at_the_closed_form_time() {
         assert!((traj.last().norm() - target).abs() < tol);
     }
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    let source = include_str!("events_group_forced.rs");
+    ep_tests::twins::regular_twin(source, "SphereWithAttitude", &SphereWithAttitude { i: 1.3 });
+    ep_tests::twins::regular_twin(source, "DampedSphere", &DampedSphere { i: 1.3, k: 0.2 });
+}

@@ -158,3 +158,23 @@ fn friction_top_loses_energy_at_the_derived_power() {
     let c0 = top.conserved(&x0)[0];
     assert!((top.conserved(traj.last())[0] - c0).abs() < 1e-13);
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    let source = include_str!("forces_closed_forms.rs");
+    ep_tests::twins::regular_twin(source, "DampedSphere", &DampedSphere { i: 1.3, k: 0.2 });
+    let top = FrictionTop {
+        i1: 1.0,
+        i2: 1.5,
+        i3: 2.5,
+        mg: 0.7,
+        chi1: 0.1,
+        chi2: 0.2,
+        chi3: 0.9,
+        k: 0.3,
+    };
+    ep_tests::twins::regular_twin(source, "FrictionTop", &top);
+}

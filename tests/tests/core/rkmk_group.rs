@@ -195,3 +195,13 @@ fn a_posed_body_keeps_its_rotation_block_orthogonal() {
     // The translation moved: the test is not of a body at rest.
     assert!((rkmk.last()[17] - 0.5).abs() > 1e-3);
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    let source = include_str!("rkmk_group.rs");
+    ep_tests::twins::regular_twin(source, "LorentzTop", &LorentzTop { c: 0.7 });
+    ep_tests::twins::regular_twin(source, "PosedBody", &PosedBody { k: 0.4, c: 0.3 });
+}

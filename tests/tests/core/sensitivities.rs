@@ -319,3 +319,35 @@ fn damped_sphere_sensitivities_match_the_closed_form() {
         assert_close(&format!("{method} dx/dp"), &s.dx_dp, &dx_dp, 1e-10);
     }
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    let source = include_str!("sensitivities.rs");
+    let coupled = CoupledBody {
+        i1: 1.0,
+        i2: 1.7,
+        i3: 2.3,
+        i12: 0.3,
+    };
+    ep_tests::twins::regular_twin(source, "CoupledBody", &coupled);
+    let stiff = StiffenedBody {
+        i1: 1.0,
+        i2: 1.7,
+        i3: 2.3,
+        q: 0.4,
+        k: 0.2,
+    };
+    ep_tests::twins::regular_twin(source, "StiffenedBody", &stiff);
+    let sc = Spacecraft {
+        a: 1.2,
+        c: 2.0,
+        k: 0.1,
+        tau: 0.3,
+        g: 0.05,
+    };
+    ep_tests::twins::regular_twin(source, "Spacecraft", &sc);
+    ep_tests::twins::regular_twin(source, "DampedSphere", &DampedSphere { i: 1.3, k: 0.2 });
+}

@@ -231,3 +231,14 @@ fn lqr_from_the_generated_jacobians_stabilizes_the_intermediate_axis() {
         "uncontrolled tumbles: {without}"
     );
 }
+
+/// Each declaration above is refused at run time, with the message saying why (`ep_tests::twins`;
+/// the twin check of every declaration in the workspace, `declare/tape_schedule.rs`, finds
+/// this one).
+#[test]
+fn the_controlled_declaration_here_is_refused_at_run_time() {
+    // A force reading inputs makes a ControlSystem, which only a struct's generated impl
+    // provides.
+    let source = include_str!("sensitivity_uses.rs");
+    ep_tests::twins::refused_twin(source, "TorquedBody", "ControlSystem");
+}

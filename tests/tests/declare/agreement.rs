@@ -286,3 +286,13 @@ fn set_parameter_changes_the_tapes_like_the_macro_systems_fields() {
     // The declaration it came from keeps its own values.
     assert_eq!(d.parameter_values()[3], HeavyTop::default().m);
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    ep_tests::twins::regular_text_twin(FRICTION_TOP, "FrictionTop", &FrictionTop::default());
+    ep_tests::twins::regular_text_twin(TILTED_BODY, "TiltedBody", &TiltedBody::default());
+    ep_tests::twins::regular_text_twin(QUARTIC_BODY, "QuarticBody", &QuarticBody::default());
+}

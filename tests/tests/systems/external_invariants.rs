@@ -152,3 +152,15 @@ fn external_torque_enters_the_momentum_equation() {
         );
     }
 }
+
+/// Each declaration above is refused at run time, with the message saying why (`ep_tests::twins`;
+/// the twin check of every declaration in the workspace, `declare/tape_schedule.rs`, finds
+/// this one).
+#[test]
+fn the_declarations_here_are_refused_at_run_time() {
+    // `external(..)` functions are values a struct supplies at run time: text has none.
+    let source = include_str!("external_invariants.rs");
+    let why = "`external(..)` functions";
+    ep_tests::twins::refused_twin(source, "TopInRunTimePotential", why);
+    ep_tests::twins::refused_twin(source, "TopWithRunTimeTorque", why);
+}

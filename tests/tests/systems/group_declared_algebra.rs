@@ -195,3 +195,59 @@ fn free_affine_motion_follows_the_closed_form() {
     println!("free aff(1) motion at t = 4: error {err:.3e}");
     assert!(err < 1e-10, "error {err:e}");
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    let source = include_str!("group_declared_algebra.rs");
+    ep_tests::twins::regular_twin(source, "DeclaredSo3Top", &pair().0);
+    let line = AffineLine { k: 0.7, q: -0.4 };
+    ep_tests::twins::regular_twin(source, "AffineLine", &line);
+}
+
+const EXAMPLE: &str = include_str!("../../../examples/declarations/heavy-top-so3-by-brackets.ep");
+
+/// The example declaration file of this top is `DeclaredSo3Top` at the file's parameters,
+/// bit for bit, its `SystemInfo` carrying the matrices of `group(names, rep)`.
+#[test]
+fn the_example_file_is_the_compiled_top() {
+    let (text, params, _) = ep_tests::twins::declaration_file(EXAMPLE);
+    let top = ep_tests::twins::with_parameters(pair().0, &params);
+    ep_tests::twins::regular_text_twin(&text, "heavy-top-so3-by-brackets.ep", &top);
+}
+
+/// `rkmk4` steps the group element by the matrices of `group(names = [..], rep(..))`: the
+/// example file declared at run time runs with it (what `ep simulate --declaration FILE
+/// --method rkmk4` does), along the compiled top's trajectory bit for bit, keeping R a rotation.
+#[test]
+fn the_example_file_runs_with_rkmk4_at_run_time_as_compiled() {
+    let (text, params, state) = ep_tests::twins::declaration_file(EXAMPLE);
+    let declaration = ep_declare::declare(&text, &params).expect("the example declares");
+    let declared = ep_declare::sized::<12>(&declaration).expect("twelve components");
+    let info = declared.system_info().expect("metadata");
+    assert_eq!((info.group_dim, info.matrices.len()), (3, 3));
+    let compiled = ep_tests::twins::with_parameters(pair().0, &params);
+    let x0 = SVector::<f64, 12>::from_column_slice(&state.expect("the file gives a state"));
+    let declared_run = Simulation::new(&declared, x0)
+        .method(Method::Rkmk4)
+        .dt(0.01)
+        .t_end(5.0)
+        .run()
+        .expect("rkmk4 runs the declaration");
+    let compiled_run = Simulation::new(&compiled, x0)
+        .method(Method::Rkmk4)
+        .dt(0.01)
+        .t_end(5.0)
+        .run()
+        .expect("rkmk4 runs the compiled top");
+    assert_eq!(declared_run.states().len(), compiled_run.states().len());
+    for (a, b) in declared_run.states().iter().zip(compiled_run.states()) {
+        ep_tests::twins::same_bits("rkmk4 state", a.as_slice(), b.as_slice());
+    }
+    let r = ep_core::nalgebra::Matrix3::from_row_slice(&declared_run.last().as_slice()[3..]);
+    let drift = (r.transpose() * r - ep_core::nalgebra::Matrix3::identity()).amax();
+    println!("rkmk4, 500 steps: |R^T R - 1| = {drift:.2e}");
+    assert!(drift < 1e-12, "R left SO(3) by {drift:e}");
+}

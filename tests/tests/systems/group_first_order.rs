@@ -169,3 +169,23 @@ fn exact_jacobian_matches_central_differences() {
     let err = (exact - reference).amax() / reference.amax();
     assert!(err < 1e-9, "relative error {err:e}");
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declaration_here_is_its_declared_twin() {
+    let params = [
+        ("s", SPIN.s),
+        ("gamma", SPIN.gamma),
+        ("b1", SPIN.b1),
+        ("b2", SPIN.b2),
+        ("b3", SPIN.b3),
+    ];
+    ep_tests::twins::first_order_twin::<_, 9, 3>(
+        include_str!("group_first_order.rs"),
+        "SpinInField",
+        &params,
+        &SPIN,
+    );
+}

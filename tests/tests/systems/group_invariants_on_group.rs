@@ -129,3 +129,19 @@ fn lorentz_column_norm_holds_on_the_lorentz_group_and_fails_off_it() {
     println!("off the group: drift {d:?}");
     assert!(d[0] > 1e-3, "{d:?}");
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    let source = include_str!("group_invariants_on_group.rs");
+    let body = BodyWithColumns {
+        i1: 1.0,
+        i2: 1.7,
+        i3: 2.3,
+        k: 0.4,
+    };
+    ep_tests::twins::regular_twin(source, "BodyWithColumns", &body);
+    ep_tests::twins::regular_twin(source, "LorentzTop", &LorentzTop { c: 0.7 });
+}

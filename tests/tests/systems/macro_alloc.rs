@@ -50,3 +50,17 @@ fn generated_rhs_and_jacobian_do_not_allocate() {
     });
     assert!(m >= 1);
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declaration_here_is_its_declared_twin() {
+    let body = TiltedBody {
+        i1: 1.0,
+        i2: 1.7,
+        i3: 2.3,
+        i12: 0.3,
+    };
+    ep_tests::twins::regular_twin(include_str!("macro_alloc.rs"), "TiltedBody", &body);
+}

@@ -229,3 +229,21 @@ fn declared_brackets_equal_builtin_so3() {
         assert_eq!(builtin.jacobian(&x), declared.jacobian(&x));
     }
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declaration_here_is_its_declared_twin() {
+    let top = declared_so3::DeclaredTop {
+        i1: 1.0,
+        i2: 1.7,
+        i3: 2.3,
+        m: 0.8,
+        g: 9.81,
+        chi1: 0.1,
+        chi2: -0.25,
+        chi3: 0.6,
+    };
+    ep_tests::twins::regular_twin(include_str!("macro_equivalence.rs"), "DeclaredTop", &top);
+}

@@ -119,3 +119,16 @@ fn physical_constants_are_read_exactly() {
         assert!((wi - e).abs() <= 1e-14 * e.abs(), "{w:?} vs {expected:?}");
     }
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    let source = include_str!("macro_generated_code.rs");
+    ep_tests::twins::regular_twin(source, "Empty", &one_module::Empty {});
+    ep_tests::twins::regular_twin(source, "MyTop", &one_module::MyTop { i1: 1.3 });
+    ep_tests::twins::regular_twin(source, "Mytop", &one_module::Mytop { i1: 1.3 });
+    ep_tests::twins::regular_twin(source, "RawNames", &RawNames { r#type: 1.3 });
+    ep_tests::twins::regular_twin(source, "PhysicalConstants", &PhysicalConstants {});
+}

@@ -105,3 +105,14 @@ fn root_velocity_and_a_momentum_without_velocity() {
         .run();
     assert!(run.is_err(), "{run:?}");
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    let source = include_str!("macro_implicit_velocity.rs");
+    ep_tests::twins::regular_twin(source, "QuarticBody", &QuarticBody {});
+    ep_tests::twins::regular_twin(source, "InverseBody", &InverseBody { c: 0.3 });
+    ep_tests::twins::regular_twin(source, "RootBody", &RootBody { c: 0.3 });
+}

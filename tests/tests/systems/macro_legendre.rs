@@ -149,3 +149,25 @@ fn newton_for_a_non_quadratic_lagrangian() {
         assert!((body.conserved(x)[0] - c0).abs() < 1e-12);
     }
 }
+
+/// Each declaration above, declared at run time from its own text, computes what its generated
+/// code computes, bit for bit, with the same metadata (`ep_tests::twins`; the twin check of
+/// every declaration in the workspace, `declare/tape_schedule.rs`, finds this one).
+#[test]
+fn the_declarations_here_are_their_declared_twins() {
+    let source = include_str!("macro_legendre.rs");
+    let tilted = TiltedBody {
+        i1: 1.0,
+        i2: 1.7,
+        i3: 2.3,
+        i12: 0.3,
+    };
+    ep_tests::twins::regular_twin(source, "TiltedBody", &tilted);
+    let stiffening = StiffeningBody {
+        i1: 1.0,
+        i2: 1.7,
+        i3: 2.3,
+        c: 0.2,
+    };
+    ep_tests::twins::regular_twin(source, "StiffeningBody", &stiffening);
+}
