@@ -9,7 +9,7 @@
 
 use std::collections::HashSet;
 
-use ep_macros_internals::syntax::{RawAlgebra, RawAttr};
+use ep_macros_internals::syntax::RawAttr;
 use proc_macro2::{TokenStream, TokenTree};
 use quote::ToTokens;
 
@@ -64,32 +64,11 @@ fn quote_expr(e: &syn::Expr) -> TokenStream {
     e.to_token_stream()
 }
 
-/// Every name the attribute declares.
+/// Every name the attribute declares ([`RawAttr::declared_names`], the checks' list), and the
+/// reserved words.
 fn declared_names(raw: &RawAttr) -> HashSet<String> {
     let mut names: HashSet<String> = RESERVED.iter().map(|s| s.to_string()).collect();
-    let mut add = |ids: &mut dyn Iterator<Item = &syn::Ident>| {
-        names.extend(ids.map(ToString::to_string));
-    };
-    for list in [&raw.velocity, &raw.momentum, &raw.group]
-        .into_iter()
-        .flatten()
-    {
-        add(&mut list.names.iter());
-    }
-    for a in &raw.advected {
-        add(&mut std::iter::once(&a.name));
-        add(&mut a.components.names.iter());
-    }
-    add(&mut raw.conserved.iter().map(|c| &c.name));
-    if let Some(inputs) = &raw.input {
-        add(&mut inputs.names.iter());
-    }
-    add(&mut raw.external.iter().map(|f| &f.name));
-    // A built-in algebra's basis names (`e1`, ...) may be fields, hence parameters, as in the
-    // macro (a field shadows them); a declared basis's may not (the macro reports the clash).
-    if let Some(RawAlgebra::Declared { basis, .. }) = &raw.algebra {
-        add(&mut basis.names.iter());
-    }
+    names.extend(raw.declared_names().into_iter().map(ToString::to_string));
     // In a force, `t` is the time (as in the macro, where only a field named `t` shadows it),
     // not a parameter.
     if raw.force.is_some() {

@@ -1,20 +1,31 @@
-//! The engine behind `#[euler_poincare]`.
+//! The engine behind `#[euler_poincare]`, and behind declarations read from text at run time
+//! (`ep-declare`): one pipeline, `parse → check → derive → methods → emit`, each a module with
+//! one job.
 //!
-//! The pipeline is `parse → check → derive → emit`, each a module with one job:
-//!
-//! - [`parse`]: `syn::parse::Parse` for the attribute language, into the [`model`];
-//! - [`model`]: the algebra (basis, exact rational structure constants), representations, the
-//!   Lagrangian and the declared invariants, with spans on every symbol;
-//! - [`check`]: antisymmetry, Jacobi identity, representation property, symbols;
+//! - [`parse`]: the attribute's tokens into the attribute as written ([`syntax`]), with the
+//!   `define(..)`s substituted ([`defines`]);
+//! - [`check`]: every compile-time check, into the checked IR [`checked::CheckedSystem`] (the
+//!   algebra with exact structure constants, representations, and every expression lowered to
+//!   resolved symbols and exact numbers, with spans on every symbol);
 //! - [`symbolic`]: a hash-consed expression DAG over exact rationals with differentiation,
-//!   canonical simplification, an exact zero test, CSE, and token / LaTeX printing;
-//! - [`derive`](mod@derive): the Euler–Poincaré derivation (ad*, diamond, Legendre map and inverse,
-//!   Lie–Poisson right-hand side, Jacobian, energy, invariant proofs);
-//! - [`emit`]: the generated impl blocks.
+//!   canonical simplification, an exact zero test, common-subexpression elimination, the one
+//!   lowering of a straight-line program to a back end ([`symbolic::lowering`]) and LaTeX /
+//!   Unicode printing;
+//! - [`derive`](mod@derive): the Euler–Poincaré derivation (ad*, diamond, Legendre map and
+//!   inverse, Lie–Poisson right-hand side, Jacobians, energy, invariant proofs);
+//! - [`methods`]: what each generated method computes and the metadata, as a description both
+//!   back ends read;
+//! - [`emit`]: the generated impl blocks (Rust tokens).
 //!
-//! Supporting modules: [`builtins`] (the built-in algebras and representations as matrices),
-//! [`linalg`] (exact matrix arithmetic), [`ctxt`] (the error context that collects every
-//! error), [`stub`] (the output for a rejected declaration).
+//! Vocabulary: *generated* code is what the macro writes at compile time; a *declared*
+//! system is one read from text at run time; the *checked* IR is what both are made from.
+//!
+//! Use [`expand`] for the macro's output. A run-time path runs [`parse::parse_attr`],
+//! [`check::build`] (with a struct whose fields are the parameters),
+//! [`derive::derive`](derive::derive()) and reads [`methods`]. Supporting modules:
+//! [`builtins`] (the built-in algebras as matrices), [`linalg`] (exact matrices), [`ctxt`]
+//! (the error context that collects every error), [`limits`] (the bounds on one declaration's
+//! work), [`idents`] (raw identifiers), [`stub`] (the output for a rejected declaration).
 //!
 //! Every failure is a `syn::Error` carrying the span of the user's offending tokens.
 

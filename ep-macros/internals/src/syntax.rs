@@ -183,3 +183,35 @@ pub struct RawGauge {
     /// The value, read exactly.
     pub value: Rational,
 }
+
+impl RawAttr {
+    /// Every name the attribute itself declares, in the order the checks declare them
+    /// (`check.rs`): a declared algebra's basis (a built-in's basis names may be fields),
+    /// velocities, momenta, each advected quantity and its components, group entries,
+    /// inputs, invariants, external functions and defines. The struct's fields come on top; a
+    /// declaration without a struct (from text) makes every other name its expressions use a
+    /// parameter.
+    pub fn declared_names(&self) -> Vec<&Ident> {
+        let mut names = Vec::new();
+        if let Some(RawAlgebra::Declared { basis, .. }) = &self.algebra {
+            names.extend(&basis.names);
+        }
+        for list in [&self.velocity, &self.momentum].into_iter().flatten() {
+            names.extend(&list.names);
+        }
+        for a in &self.advected {
+            names.push(&a.name);
+            names.extend(&a.components.names);
+        }
+        if let Some(group) = &self.group {
+            names.extend(&group.names);
+        }
+        if let Some(inputs) = &self.input {
+            names.extend(&inputs.names);
+        }
+        names.extend(self.conserved.iter().map(|c| &c.name));
+        names.extend(self.external.iter().map(|f| &f.name));
+        names.extend(self.defines.iter().map(|d| &d.name));
+        names
+    }
+}
