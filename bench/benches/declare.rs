@@ -11,9 +11,9 @@
 //! calls the Jacobian), recording only the ends.
 //!
 //! The first-order path likewise: ep-systems' `ReducedChargedParticle` (state 35) through its
-//! compiled `FirstOrderFlow` against the declaration of the same text as `Sized<35>` (the tapes
-//! in the same `FirstOrderFlow`, reached through the declaration's shape dispatch), as
-//! `VectorField<35>`: derivative and exact Jacobian.
+//! compiled `FirstOrderFlow` against the declaration of the same text as `DeclaredSystem<35>`
+//! (the tapes in the same `FirstOrderFlow`, reached through the declaration's shape dispatch),
+//! as `VectorField<35>`: derivative and exact Jacobian.
 
 use std::collections::BTreeMap;
 

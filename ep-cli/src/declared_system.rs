@@ -2,7 +2,7 @@
 //! FILE.ep`, the Python package's `ep.declare`), an [`ep_declare::Declaration`] as a
 //! [`CliSystem`], through the same [`Generated`] adapter as the built-in generated systems, so
 //! it runs through the same [`CliSystem::simulate`]. A first-order declaration
-//! runs the same way: its [`Sized`] is its `ep_core::FirstOrderFlow` (state: configuration,
+//! runs the same way: its [`DeclaredSystem`] is its `ep_core::FirstOrderFlow` (state: configuration,
 //! then the group matrix the flow carries).
 //!
 //! The file format is the attribute text itself (the inside of `#[euler_poincare(...)]`,
@@ -25,7 +25,7 @@ use crate::interface::{CliSystem, EquilibriumChoice, RunDefaults};
 use crate::values;
 use ep_core::nalgebra::SVector;
 use ep_core::Method;
-use ep_declare::{Declaration, Sized};
+use ep_declare::{Declaration, DeclaredSystem};
 
 /// The name a declared system is shown under.
 pub const DECLARED_NAME: &str = "declared";
@@ -66,7 +66,7 @@ pub fn from_declaration_with_state(
     Ok(boxed)
 }
 
-fn boxed<const N: usize>(sys: Sized<N>, state: Option<&[f64]>) -> Box<dyn CliSystem> {
+fn boxed<const N: usize>(sys: DeclaredSystem<N>, state: Option<&[f64]>) -> Box<dyn CliSystem> {
     let mut default_state = [0.0; N];
     if let Some(x) = state {
         default_state.copy_from_slice(x);
@@ -89,7 +89,7 @@ fn boxed<const N: usize>(sys: Sized<N>, state: Option<&[f64]>) -> Box<dyn CliSys
 }
 
 fn no_equilibrium<const N: usize>(
-    _: &Sized<N>,
+    _: &DeclaredSystem<N>,
     _: &EquilibriumChoice,
 ) -> Result<SVector<f64, N>, String> {
     Err("a declared system has no built-in families of equilibria".to_string())

@@ -6,9 +6,9 @@ use std::sync::Arc;
 use ep_core::Error;
 
 use crate::compile::{Compiled, Solve};
+use crate::declared_first_order::{DeclaredFirstOrder, FirstOrderParts};
 use crate::first_order::FirstOrderCompiled;
 use crate::first_order_shapes::{shaped_flow, SliceFlow};
-use crate::first_order_sized::{FirstOrderParts, FirstOrderSized};
 use crate::info::Meta;
 use crate::tape::Tape;
 use crate::velocity;
@@ -130,9 +130,9 @@ impl Declaration {
     /// declaration is regular or its sizes are not `(A, D)`.
     pub fn first_order_system<const A: usize, const D: usize>(
         &self,
-    ) -> Result<FirstOrderSized<A, D>, Error> {
+    ) -> Result<DeclaredFirstOrder<A, D>, Error> {
         match &self.body {
-            Body::FirstOrder(f) => FirstOrderSized::new(f.parts.clone()),
+            Body::FirstOrder(f) => DeclaredFirstOrder::new(f.parts.clone()),
             Body::Regular { .. } => Err(Error::invalid(
                 "declaration",
                 "regular",
@@ -312,7 +312,7 @@ impl Declaration {
         Ok(self.velocity_of(x))
     }
 
-    // The unchecked evaluations, for `Sized` (whose state has the right length by type).
+    // The unchecked evaluations, for `DeclaredSystem` (whose state has the right length by type).
 
     pub(crate) fn rhs_into(&self, x: &[f64], out: &mut [f64]) {
         let c = match &self.body {

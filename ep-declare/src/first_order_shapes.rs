@@ -1,14 +1,14 @@
 //! The flow of a first-order declaration on plain slices: `ep_core::FirstOrderFlow` over a
-//! [`FirstOrderSized`] for the shape `(A, D, G)` chosen once, when the declaration is made,
+//! [`DeclaredFirstOrder`] for the shape `(A, D, G)` chosen once, when the declaration is made,
 //! from [`FIRST_ORDER_SHAPES`]; behind a trait object so that [`crate::Declaration`] (and so
-//! [`crate::Sized`], the command line and Python) evaluates it without knowing the shape.
+//! [`crate::DeclaredSystem`], the command line and Python) evaluates it without knowing the shape.
 
 use std::fmt::Debug;
 
 use ep_core::nalgebra::{SMatrix, SVector};
 use ep_core::{Error, FirstOrderFlow, VectorField};
 
-use crate::first_order_sized::{FirstOrderParts, FirstOrderSized};
+use crate::declared_first_order::{DeclaredFirstOrder, FirstOrderParts};
 
 /// The shapes `(A, D, G)` a first-order declaration runs with on the run-time path: A the
 /// configuration length (advected components, then group entries), D the algebra's
@@ -43,13 +43,13 @@ pub trait SliceFlow: Debug + Send + Sync {
 
 #[derive(Debug)]
 struct Shaped<const A: usize, const D: usize, const G: usize, const N: usize> {
-    system: FirstOrderSized<A, D>,
+    system: DeclaredFirstOrder<A, D>,
 }
 
 impl<const A: usize, const D: usize, const G: usize, const N: usize> Shaped<A, D, G, N> {
     /// The flow (cheap: a check of the sizes and the algebra's D matrices of `G × G`); it was
     /// built once successfully in [`shaped_flow`], so it cannot fail here.
-    fn flow(&self) -> FirstOrderFlow<'_, FirstOrderSized<A, D>, A, D, G, N> {
+    fn flow(&self) -> FirstOrderFlow<'_, DeclaredFirstOrder<A, D>, A, D, G, N> {
         FirstOrderFlow::new(&self.system).unwrap_or_else(|e| unreachable!("checked when made: {e}"))
     }
 
@@ -96,7 +96,7 @@ impl<const A: usize, const D: usize, const G: usize, const N: usize> SliceFlow
 fn shaped<const A: usize, const D: usize, const G: usize, const N: usize>(
     parts: FirstOrderParts,
 ) -> Result<Box<dyn SliceFlow>, Error> {
-    let system = FirstOrderSized::<A, D>::new(parts)?;
+    let system = DeclaredFirstOrder::<A, D>::new(parts)?;
     FirstOrderFlow::<_, A, D, G, N>::new(&system)?;
     Ok(Box::new(Shaped::<A, D, G, N> { system }))
 }

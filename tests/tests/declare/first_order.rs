@@ -15,7 +15,7 @@ use ep_core::first_order::FirstOrderPartials;
 use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 use ep_core::prelude::*;
 use ep_core::{FirstOrder, FirstOrderFlow, LegendreInversion};
-use ep_declare::{declare, sized, Declaration, FirstOrderSized};
+use ep_declare::{declare, sized, Declaration, DeclaredFirstOrder};
 use ep_systems::relativistic::seed_particle::{group_state, SeedParticleUniform};
 use ep_systems::relativistic::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
 use ep_tests::declarations;
@@ -84,7 +84,7 @@ fn frame(eta: f64, phi: f64) -> Matrix4<f64> {
 /// `a` and velocities `xi` near `a0` (perturbed by 0.1), bit for bit: the tapes do the
 /// emitted code's arithmetic in its order (`ep-declare/src/tape_builder.rs`).
 fn first_order_agrees<S: FirstOrder<A, D>, const A: usize, const D: usize>(
-    tape: &FirstOrderSized<A, D>,
+    tape: &DeclaredFirstOrder<A, D>,
     sys: &S,
     a0: &SVector<f64, A>,
 ) {
@@ -129,9 +129,9 @@ fn first_order_agrees<S: FirstOrder<A, D>, const A: usize, const D: usize>(
     }
 }
 
-/// The declaration's flow (through `Sized<N>`, what the command line and Python run) against
-/// the compiled system's `FirstOrderFlow`: rhs and exact Jacobian to 1e-12 near `x0`, and a
-/// Gauss6 trajectory from `x0` to 1e-11.
+/// The declaration's flow (through `DeclaredSystem<N>`, what the command line and Python run)
+/// against the compiled system's `FirstOrderFlow`: rhs and exact Jacobian to 1e-12 near `x0`,
+/// and a Gauss6 trajectory from `x0` to 1e-11.
 fn flow_agrees<
     S: FirstOrder<A, D>,
     const A: usize,

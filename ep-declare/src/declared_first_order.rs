@@ -1,4 +1,4 @@
-//! [`FirstOrderSized`]: a first-order declaration's tapes as an `ep_core::FirstOrder<A, D>`, so
+//! [`DeclaredFirstOrder`]: a first-order declaration's tapes as an `ep_core::FirstOrder<A, D>`, so
 //! `ep_core::FirstOrderFlow` turns it into a `VectorField` with the gauge solve and the exact
 //! Jacobian, exactly as for a `#[euler_poincare]` struct.
 
@@ -49,11 +49,11 @@ pub struct FirstOrderParts {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Clone, Debug)]
-pub struct FirstOrderSized<const A: usize, const D: usize> {
+pub struct DeclaredFirstOrder<const A: usize, const D: usize> {
     parts: FirstOrderParts,
 }
 
-impl<const A: usize, const D: usize> FirstOrderSized<A, D> {
+impl<const A: usize, const D: usize> DeclaredFirstOrder<A, D> {
     /// `parts` as a system of sizes `(A, D)`; an error naming the declaration's sizes if they
     /// differ.
     pub(crate) fn new(parts: FirstOrderParts) -> Result<Self, Error> {
@@ -76,7 +76,7 @@ impl<const A: usize, const D: usize> FirstOrderSized<A, D> {
                 format!("the declaration's algebra has dimension {}", c.dim),
             ));
         }
-        Ok(FirstOrderSized { parts })
+        Ok(DeclaredFirstOrder { parts })
     }
 
     /// `l(xi, a) = <mu(a), xi> + l0(a)` at the velocity `xi` and configuration `a`.
@@ -111,7 +111,7 @@ fn a_and_xi<const A: usize, const D: usize>(a: &SVector<f64, A>, xi: &SVector<f6
     a.iter().chain(xi.iter()).copied().collect()
 }
 
-impl<const A: usize, const D: usize> FirstOrder<A, D> for FirstOrderSized<A, D> {
+impl<const A: usize, const D: usize> FirstOrder<A, D> for DeclaredFirstOrder<A, D> {
     fn constraint(&self, a: &SVector<f64, A>) -> (SMatrix<f64, D, D>, SVector<f64, D>) {
         let mut k = SMatrix::<f64, D, D>::zeros();
         let mut b = SVector::<f64, D>::zeros();

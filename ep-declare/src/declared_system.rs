@@ -1,4 +1,4 @@
-//! [`Sized`]: a [`Declaration`] as a fixed-size system (`LiePoisson<N>`, hence
+//! [`DeclaredSystem`]: a [`Declaration`] as a fixed-size system (`LiePoisson<N>`, hence
 //! `VectorField<N>`), so every ep-core integrator takes it; [`dispatch_sized!`] picks `N` from
 //! a run-time dimension.
 
@@ -21,14 +21,14 @@ pub const MAX_DISPATCH_DIMENSION: usize = 32;
 /// and leaked once per distinct declaration (ep-core's traits ask for `'static`; see
 /// [`Declaration::system_info`]).
 #[derive(Clone, Debug)]
-pub struct Sized<const N: usize> {
+pub struct DeclaredSystem<const N: usize> {
     decl: Declaration,
 }
 
 /// `d` as a system of state size `N`; an error if `d`'s dimension is not `N`, or if `d` is
 /// first order of a shape the run-time path does not run
 /// ([`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES)).
-pub fn sized<const N: usize>(d: &Declaration) -> Result<Sized<N>, Error> {
+pub fn sized<const N: usize>(d: &Declaration) -> Result<DeclaredSystem<N>, Error> {
     if let Some(e) = flow_refusal(d) {
         return Err(e);
     }
@@ -43,17 +43,17 @@ pub fn sized<const N: usize>(d: &Declaration) -> Result<Sized<N>, Error> {
             ),
         ));
     }
-    Ok(Sized { decl: d.clone() })
+    Ok(DeclaredSystem { decl: d.clone() })
 }
 
-impl<const N: usize> Sized<N> {
+impl<const N: usize> DeclaredSystem<N> {
     /// The declaration.
     pub fn declaration(&self) -> &Declaration {
         &self.decl
     }
 }
 
-impl<const N: usize> LiePoisson<N> for Sized<N> {
+impl<const N: usize> LiePoisson<N> for DeclaredSystem<N> {
     #[inline]
     fn rhs(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
         let mut out = SVector::<f64, N>::zeros();
@@ -113,7 +113,7 @@ impl<const N: usize> LiePoisson<N> for Sized<N> {
     }
 }
 
-impl<const N: usize> EulerPoincare<N> for Sized<N> {
+impl<const N: usize> EulerPoincare<N> for DeclaredSystem<N> {
     fn info(&self) -> &'static SystemInfo {
         self.decl.system_info()
     }
@@ -144,7 +144,7 @@ impl<const N: usize> EulerPoincare<N> for Sized<N> {
     }
 }
 
-/// Run `$body` with `$sys` bound to the declaration `$decl` as a [`Sized<N>`] for its
+/// Run `$body` with `$sys` bound to the declaration `$decl` as a [`DeclaredSystem<N>`] for its
 /// dimension `N` (`1..=32`, [`MAX_DISPATCH_DIMENSION`]); evaluates to
 /// `Result<T, ep_core::Error>`, an error for a dimension outside the range.
 ///
