@@ -1,4 +1,4 @@
-//! Expansion time of `#[euler_poincare]` (issue 3): the heavy top must expand in under 100 ms,
+//! Expansion time of `#[euler_poincare]`: the heavy top must expand in under 100 ms,
 //! a 10-dimensional algebra with a 10-dimensional advected space in under 2 s. Measured on the
 //! library entry point that the proc macro calls, so the numbers are the macro's own work.
 

@@ -48,7 +48,7 @@ pub struct RawAttr {
     /// `external(f(x, y), ..)`: functions whose values the struct supplies at run time.
     pub external: Vec<RawExternal>,
     /// `define(NAME = EXPR, ..)`: named subexpressions, already substituted into the
-    /// expressions below by the end of [`parse_attr`] ([`crate::defines`]).
+    /// expressions below by the end of [`crate::parse::parse_attr`] ([`crate::defines`]).
     pub defines: Vec<RawInvariant>,
     /// `lagrangian = EXPR`.
     pub lagrangian: Option<syn::Expr>,

@@ -1,4 +1,4 @@
-//! Property tests of the engine behind `#[euler_poincare]` (issue 12, item 10): random
+//! Property tests of the engine behind `#[euler_poincare]`: random
 //! declarations (built-in and random declared brackets, polynomial and transcendental
 //! Lagrangians, random invariants, random names including raw identifiers, extreme literals and
 //! exponents) go through `ep_macros_internals::expand` exactly as the proc macro calls it. The
@@ -212,7 +212,7 @@ proptest! {
     }
 }
 
-/// The extreme cases of issue 12 by name: each must come back (with items or errors) in budget.
+/// Extreme declarations by name: each must come back (with items or errors) in budget.
 #[test]
 fn named_extreme_declarations_expand_within_budget() {
     let kinetic = "0.5 * (w1 * w1 + w2 * w2 + w3 * w3)";

@@ -1,37 +1,12 @@
 //! First-order (presymplectic) Lagrangians: `l` linear in the velocity, `l = <mu(a), xi> + l0(a)`.
 //!
-//! The Legendre map `mu = dl/dxi = mu(a)` does not depend on xi, so the EP equation
-//! `d/dt mu(a) = ad*_xi mu(a) + dl/da ◇ a` is no evolution equation for mu but a linear
-//! constraint on xi: with `d/dt mu(a) = Dmu(a) (-xi.a)` it reads
-//!
-//! ```text
-//! K(a) xi = b(a),   K_ji = ∂R_j/∂xi^i,   b_j = -R_j|_{xi=0},
-//! R_j(xi, a) = (Dmu(a) (-xi.a))_j - (ad*_xi mu(a))_j - (dl/da ◇ a)_j,
-//! ```
-//!
-//! affine in xi because every term is. Its kernel is the gauge freedom (for the spinning
-//! particle: reparametrization and the spin phase), fixed by the declared `gauge(...)`: chosen
-//! velocity components set to constants. At compile time the macro checks, at random points
-//! modulo a prime, that `K` together with the gauge rows has full column rank, i.e. that the
-//! gauge fixes xi for generic `a`; at run time the solve reports states where it does not.
-//!
-//! For the flow's exact Jacobian the derivation also differentiates `R` in `a` at fixed xi and
-//! the advection in `a` and in xi: with those, `ep_core` gets `dxi/da` from
-//! `K dxi/da_l = -∂R/∂a_l` (implicit-function theorem, gauge components held fixed) without
-//! differencing anything.
-//!
-//! # Explicit group dependence
-//!
-//! With `group = [..]` the Lagrangian `l(xi, a, g)` also depends on the group element, and the
-//! residual gains the seed's torque `<T_e^*L_g(dl/dg), e_j>` (from the `group` module, already in
-//! the Lie–Poisson right-hand side) while `d/dt mu(a, g)` gains `Dmu_g (g rho(xi))`. The group
-//! entries are treated exactly like advected coordinates whose "advection" is `g rho(xi)`, linear
-//! in xi: `a` above stands for the configuration `(advected components, then group entries)`,
-//! `K(a, g) xi = b(a, g)` stays affine in xi (`dl/dg` is affine in xi because `l` is), and the
-//! implicit-function Jacobian applies unchanged. The compile-time rank test then evaluates K at
-//! random g that need not lie on the group; K's rank can only drop on a subvariety, so an
-//! off-group point never makes a good gauge look bad, and the run-time solve checks the state
-//! actually reached.
+//! [`first_order`] turns such an `l` into [`FirstOrderForms`]: the constraint `K(a) xi = b(a)`
+//! that replaces the momentum equation (the gauge fixes its kernel), the momentum `mu(a)`, the
+//! advection, and the partial derivatives of the residual and the advection that ep-core's
+//! `FirstOrderFlow` builds its exact Jacobian from. With `group = [..]` the group entries are
+//! part of the configuration `a` (advected components, then group entries), advected by
+//! `g rho(xi)`. The derivation of the constraint, and why the compile-time rank test of the
+//! gauge may sample off the group, are in docs/derivations.md, "First-order Lagrangians".
 
 use super::modular::{self, Residues};
 use super::symbols::Symbols;

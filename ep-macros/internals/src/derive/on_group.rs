@@ -1,21 +1,12 @@
 //! Proofs modulo the group relations: an invariant whose time derivative is not identically
-//! zero in the entries of g may still vanish on the group, where `g^T eta g = eta` (`eta = 1` for
-//! SO(3), the Lorentz metric for SO(3,1); the rotation or Lorentz block of an affine g).
+//! zero in the entries of g may still vanish on the group, where `g^T eta g = eta` (`eta = 1`
+//! for SO(3), the Lorentz metric for SO(3,1); the rotation or Lorentz block of an affine g).
 //!
-//! The derivative is an analytic function of g. It vanishes on the group O(eta) exactly when it
-//! vanishes on a dense subset of every connected component. The Cayley transform
-//! `C(s) = (1 - A)^-1 (1 + A)`, `A = sum_i s_i rho(e_i)`, maps the algebra onto the elements of
-//! the identity component without eigenvalue -1: the complement of an analytic hypersurface,
-//! dense in that component. Every component of O(eta) contains a diagonal sign matrix D (which
-//! preserves a diagonal eta), so `g = D C(s)` over all `2^m` sign matrices and all s reaches a
-//! dense subset of the whole group. The derivative with g replaced by `D C(s)` is a function of
-//! s, the momenta, the advected components and the fields. It is evaluated at random integer
-//! points s (exact rationals; [`POINTS`] per component, error bound at [`POINTS`]) and each
-//! resulting identity in the other symbols is decided by the engine's zero test as every other
-//! identity is (exactly, or by randomized evaluation with its stated bound). Group entries are
-//! only replaced, never assumed orthogonal elsewhere, so a proof found here says: conserved for
-//! every g on the group. (Symbolic s would make the zero test expand rational functions of
-//! degree 2m in six variables for SO(3,1), seconds per declaration; numbers keep it to ms.)
+//! The derivative is decided with g replaced by `D C(s)`, `C` the Cayley transform of the
+//! algebra element `s` and `D` every diagonal sign matrix, at random integer points s
+//! ([`POINTS`] per component), each identity in the remaining symbols by the engine's zero
+//! test; a proof found here says: conserved for every g on the group. Why these points reach
+//! the whole group is in docs/derivations.md, "Invariants that hold on the group only".
 
 use std::collections::BTreeMap;
 

@@ -13,8 +13,10 @@
 //! - unless `self_tests = false`, a `#[cfg(test)]` module checking the generated code.
 //!
 //! Generated code names only `::ep_core::...` paths, and binds only the symbols it uses, in
-//! the symbols' canonical order, so the output is deterministic. Emission only turns derived
-//! expressions into tokens: what is computed is decided in [`crate::derive`].
+//! the symbols' canonical order, so the output is deterministic. Emission only turns the
+//! description of each method ([`crate::methods`]) into tokens, through the engine's lowering
+//! with its Rust back end ([`crate::symbolic::tokens`]): what is computed is decided in
+//! [`crate::derive`] and [`crate::methods`], which the run-time tapes read too.
 
 mod body;
 mod control;

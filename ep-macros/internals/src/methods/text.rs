@@ -1,5 +1,5 @@
-//! The derived equations as text: LaTeX for `equations_latex()` and readable Unicode for the
-//! CLI and the docs. Momentum equations are printed with the velocity kept as its own symbols
+//! The derived equations as text: LaTeX for `equations_latex()` and readable Unicode for
+//! `SystemInfo::equations_unicode`, the CLI and the docs (the same text on both back ends). Momentum equations are printed with the velocity kept as its own symbols
 //! (`ṗ1 = p2·w3 − p3·w2 + …`, i.e. the seed's `Π̇ = Π × Ω + …` in components), followed by the
 //! Legendre map and its inverse.
 

@@ -1,4 +1,7 @@
-//! Emission as Rust tokens: straight-line `f64` arithmetic, about as lean as hand-written code.
+//! The Rust back end of the lowering ([`super::lowering`]): a straight-line [`Program`] as
+//! `f64` arithmetic tokens, about as lean as hand-written code. The lowering decides the
+//! operations and their order; this module only writes each one, parenthesized exactly where
+//! Rust's precedence needs it:
 //!
 //! - every temporary of the [`Program`] is one `let __tP_K: f64 = …;` (hygienic names, so they
 //!   cannot clash with the user's identifiers; numbered per program, so that two programs
