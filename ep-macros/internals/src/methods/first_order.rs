@@ -3,7 +3,7 @@
 //! `a` (advected components, then group entries) and the velocity; and the declared `l` and
 //! `ad*`, which the generated trait has no method for but a run-time declaration answers.
 
-use super::{Method, Prologue, Slice};
+use super::method::{Method, Prologue, Slice};
 use crate::derive::FirstOrderDerived;
 use crate::symbolic::Expr;
 

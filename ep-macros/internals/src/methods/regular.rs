@@ -3,7 +3,7 @@
 //! `momentum`, `ad_star`), `ParamJacobian<N, P>`, the `input_jacobian` of a controlled
 //! system, and the run-time velocity solve when `mu = dl/dxi` has no closed-form inverse.
 
-use super::{Method, Prologue, Slice};
+use super::method::{Method, Prologue, Slice};
 use crate::checked::CheckedSystem;
 use crate::derive::{Derived, Inverse};
 use crate::symbolic::Expr;
