@@ -319,7 +319,7 @@ mod tests {
     }
 
     #[test]
-    fn heavy_top_model() {
+    fn heavy_top_checked_ir() {
         let (decl, errors) = run(heavy_top(), top_struct());
         assert!(errors.is_empty(), "{errors:?}");
         let d = decl.unwrap();
@@ -355,7 +355,7 @@ mod tests {
     }
 
     #[test]
-    fn declared_algebra_adjoint_explicit_gauge_model() {
+    fn declared_algebra_adjoint_explicit_gauge_checked_ir() {
         let (decl, errors) = run(
             quote! {
                 algebra(basis = [a, b], brackets = [[a, b] = b]),
