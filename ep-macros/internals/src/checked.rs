@@ -1,5 +1,6 @@
-//! The checked declaration: what `#[euler_poincare]` was asked to derive, after parsing and
-//! every compile-time check. `derive` and `emit` read only this.
+//! The checked IR, [`CheckedSystem`]: what `#[euler_poincare]` (or a declaration read from
+//! text) was asked to derive, after parsing and every compile-time check. `derive`, `methods`
+//! and `emit` read only this; [`crate::check::build`] makes it.
 //!
 //! Every symbol keeps the `syn::Ident` the user wrote (hence its span), so later stages can
 //! still point at the user's tokens. Expressions are lowered once, by [`crate::check`], to an
