@@ -339,7 +339,7 @@ fn negative_values_domains_and_budgets() {
         &["rtol must be at least 2.2e-15"],
     );
     // ...and an adaptive run that needs more steps than its budget stops there, naming it
-    // (the stiff top of the issue, with a small budget to keep the test short).
+    // (the stiff top, `g = 1e10`, with a small budget to keep the test short).
     fails(
         &[
             "simulate",

@@ -1,6 +1,6 @@
 //! Every run is bounded in time (the step budget `max_steps`) and memory (the recording budget
-//! `max_recorded`), with errors that name the setting to change (issue 12, item 1). The two
-//! cases of the issue run through the library API; the peak heap of each run is measured with a
+//! `max_recorded`), with errors that name the setting to change. The two
+//! cases below (an undeliverable tolerance, a stiff run) go through the library API; the peak heap of each run is measured with a
 //! byte-counting allocator (`ep_tests::alloc_count`, per thread, as the harness runs tests in
 //! parallel).
 
@@ -19,7 +19,7 @@ fn top_state() -> SVector<f64, 6> {
     SVector::<f64, 6>::new(0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964)
 }
 
-/// Issue case 1 (`--method dopri5 --rtol 1e-30 --atol 5e-324`): a tolerance below what double
+/// Case 1 (`--method dopri5 --rtol 1e-30 --atol 5e-324`): a tolerance below what double
 /// precision can deliver is refused before any work, with the bound in the message.
 #[test]
 fn an_undeliverable_tolerance_is_refused_up_front() {
@@ -63,7 +63,7 @@ fn an_undeliverable_tolerance_is_refused_up_front() {
     assert!(peak < 400 * MIB, "peak {} MiB", peak / MIB);
 }
 
-/// Issue case 2 (`--set g=1e10 --method dopri5 --t-end 100`): the explicit method is held to
+/// Case 2 (`--set g=1e10 --method dopri5 --t-end 100`): the explicit method is held to
 /// its stability limit h ~ 1/sqrt(m g |chi|) ~ 1e-5, i.e. millions of steps. With the default
 /// budgets the run ends with an error naming a budget, with the heap below the recording budget
 /// (256 MiB, plus what one reallocation holds twice); with small budgets it ends at once.

@@ -17,7 +17,7 @@
 use ep_core::control::{ClosedLoop, LinearFeedback, NoInput};
 use ep_core::prelude::*;
 use ep_tests::differences::central_column;
-// The spacecraft of issue 14 (damping and an axial torque as a declared force), as the
+// The damped spacecraft (damping and an axial torque as a declared force), as the
 // library ships it.
 use ep_systems::DampedSpacecraft;
 

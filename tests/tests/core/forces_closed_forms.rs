@@ -12,7 +12,7 @@
 //!   with `Omega` from the generated velocity and the power written out here.
 
 use ep_core::prelude::*;
-// The spacecraft of issue 14 (damping and an axial torque as a declared force), as the
+// The damped spacecraft (damping and an axial torque as a declared force), as the
 // library ships it.
 use ep_systems::DampedSpacecraft;
 

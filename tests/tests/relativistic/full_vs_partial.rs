@@ -1,4 +1,4 @@
-//! Full and partial reductions agree (issue 5, item 6): in homogeneous fields the fully reduced
+//! Full and partial reductions agree: in homogeneous fields the fully reduced
 //! first-order system (`ReducedChargedParticle`, derived by the macro from
 //! `l = M <e0, v> + lambda wj3 + e <c, v>` with (F, c) advected in a 10-dimensional
 //! representation of poincare) and the seed's partially reduced force and torque equations

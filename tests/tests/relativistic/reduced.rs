@@ -1,4 +1,4 @@
-//! The fully reduced charged particle (issue 5, item 6) measured by the same g-2 procedure as
+//! The fully reduced charged particle measured by the same g-2 procedure as
 //! the Thomas–BMT and the corrected seed models: the precession frequency of the spin relative
 //! to the momentum in a uniform magnetic field must be `a e B / (2 pi m)` (the closed form and
 //! `reference.json`'s muon value), and agree with the partial reduction (the seed's equations).
@@ -25,7 +25,7 @@ fn reduced_model_gives_the_muon_anomalous_precession_and_agrees_with_the_seed_mo
     assert!(agree.abs() < 1e-8, "{agree:e}");
 }
 
-/// The reduced model in a uniform B for the issue's Lorentz factors: `omega_a = a e B / m` to
+/// The reduced model in a uniform B for the Lorentz factors below: `omega_a = a e B / m` to
 /// 1e-8 for a = 0.2 and 1e-6 for the muon's anomaly (closed form; the BMT and seed models are
 /// checked the same way in `uniform_b.rs`).
 #[test]

@@ -1,4 +1,4 @@
-//! The free relativistic spinning particle (issue 5, item 3), declared from the seed's `L_0` on
+//! The free relativistic spinning particle, declared from the seed's `L_0` on
 //! `poincare` with the first-order path: what the seed says must come out of the derived
 //! equations — momentum and spin conserved separately, `S^{mu nu} p_nu = 0`, a straight
 //! worldline, total angular momentum `z ∧ p + S` conserved — checked along a Gauss6 run from a

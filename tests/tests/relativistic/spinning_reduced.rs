@@ -1,4 +1,4 @@
-//! The charged spinning particle fully reduced in a homogeneous field (issue 5, item 6): the
+//! The charged spinning particle fully reduced in a homogeneous field: the
 //! 10-dimensional representation on (F, c) is accepted by the macro (it checks the
 //! representation property), the constraint's kernel has dimension 2 with F = 0 and with a
 //! generic homogeneous field, and in a uniform magnetic field the momentum obeys the Lorentz

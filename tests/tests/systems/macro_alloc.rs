@@ -1,4 +1,4 @@
-//! Generated `rhs` and `jacobian` allocate nothing (issue 3), checked with a counting global
+//! Generated `rhs` and `jacobian` allocate nothing, checked with a counting global
 //! allocator around calls on every declared system kind: closed-form velocity (heavy top,
 //! Kirchhoff) and a velocity solved at run time (a non-diagonal inertia).
 

@@ -1,4 +1,4 @@
-//! Generated systems equal hand-written ones (issue 3): the free rigid body, the heavy top with
+//! Generated systems equal hand-written ones: the free rigid body, the heavy top with
 //! general inertia and an off-axis centre of mass, and Kirchhoff's equations on se(3), at 1000
 //! random states each; their Jacobians against the hand-written Jacobian and central
 //! differences.

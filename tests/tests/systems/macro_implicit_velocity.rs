@@ -1,4 +1,4 @@
-//! Non-quadratic Lagrangians whose Legendre map has no closed-form inverse (issue 12, item 7):
+//! Non-quadratic Lagrangians whose Legendre map has no closed-form inverse:
 //! the generated code inverts `mu = dl/dxi` by damped Newton from several starts
 //! (`ep_core::legendre::invert`), where Newton from `xi = 0` alone fails, and the declared
 //! invariants are proved at compile time with the velocity as free symbols (the declarations

@@ -1,4 +1,4 @@
-//! The three ways the macro inverts the Legendre map (issue 3), each checked against an
+//! The three ways the macro inverts the Legendre map, each checked against an
 //! independent computation:
 //! - closed form (diagonal Hessian): the free rigid body, `info().legendre == Explicit`;
 //! - a generated linear solve (constant, non-diagonal Hessian): a body with a product of
