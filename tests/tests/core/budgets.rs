@@ -1,8 +1,8 @@
 //! Every run is bounded in time (the step budget `max_steps`) and memory (the recording budget
-//! `max_recorded`), with errors that name the setting to change. The two
-//! cases below (an undeliverable tolerance, a stiff run) go through the library API; the peak heap of each run is measured with a
-//! byte-counting allocator (`ep_tests::alloc_count`, per thread, as the harness runs tests in
-//! parallel).
+//! `max_recorded`), with errors that name the setting to change. The two cases below (an
+//! undeliverable tolerance, a stiff run) go through the library API; the peak heap of each run
+//! is measured with a byte-counting allocator (`ep_tests::alloc_count`, per thread, as the
+//! harness runs tests in parallel).
 
 use std::cell::Cell;
 
