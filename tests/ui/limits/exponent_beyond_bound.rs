@@ -1,6 +1,6 @@
 use ep_core::prelude::*;
 
-/// An exponent beyond MAX_EXPONENT (issue 12: `2.powi(i32::MAX)` gave a zero rhs).
+/// An exponent beyond MAX_EXPONENT (once `2.powi(i32::MAX)` silently gave a zero rhs).
 #[euler_poincare(
     algebra = so3,
     velocity = [w1, w2, w3],
