@@ -653,7 +653,10 @@ mod tests {
         // serde_json's reader may round the last digit (Python's does not): compare loosely.
         let text: Value = serde_json::from_str(&outcome.json_text()).unwrap();
         let printed = text["f_a_hz"].as_f64().unwrap();
-        assert!((printed - result.f_a_hz).abs() <= 1e-15 * result.f_a_hz, "{printed}");
+        assert!(
+            (printed - result.f_a_hz).abs() <= 1e-15 * result.f_a_hz,
+            "{printed}"
+        );
         let both = G2Request {
             gamma: Some(3.0),
             ..G2Request::uniform(1.45, Energy::Magic)
