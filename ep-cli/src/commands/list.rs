@@ -152,7 +152,7 @@ pub fn json(systems: &[SystemSummary]) -> Value {
     json!({ "systems": all })
 }
 
-/// `ep list [--json]`: print [`text`] or [`json`].
+/// `ep list [--json]`: print [`text`] or [`json()`].
 #[cfg(feature = "cli")]
 pub fn main(request: &ListRequest, as_json: bool) {
     let systems = run(request);

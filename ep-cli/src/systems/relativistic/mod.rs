@@ -3,8 +3,8 @@
 //! seed's charged particle in spacetime variables (hand-derived, with the sign correction), and
 //! the Thomas–BMT reference ([`all`]). None of them is a `LiePoisson` system: each model file
 //! ([`free`], [`reduced`], [`charged`], [`bmt`]) is one table, a [`Spec`](spec::Spec), that the
-//! one generic adapter [`Relativistic`](spec::Relativistic) makes a
-//! [`CliSystem`](crate::interface::CliSystem). What they share sits below them, each in its own
+//! one generic adapter [`Relativistic`] makes a
+//! [`CliSystem`]. What they share sits below them, each in its own
 //! module: [`params`] (the parameter table and the field's default run), [`spec`] (the table
 //! and the adapter), [`frame`] (Lorentz checks and frames), [`phase`] (the spin-precession
 //! phase), [`run`] (the lab-time integration and the result).

@@ -1,4 +1,4 @@
-//! Running a relativistic model in lab time ([`integrate`], within the budgets of
+//! Running a relativistic model in lab time ([`integrate()`], within the budgets of
 //! [`recording`]) and turning the run into a [`RunResult`] ([`assemble`]): the recorded states
 //! thinned to the stride asked for, energy and invariants judged as their [`Norm`] says, and
 //! the spin-phase panel and note. A model's run hands over an [`Observed`]: its recorded states
