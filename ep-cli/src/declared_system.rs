@@ -1,7 +1,7 @@
 //! Declared systems: a system declared from text at run time (`ep simulate --declaration
 //! FILE.ep`, the Python package's `ep.declare`), an [`ep_declare::Declaration`] as a
-//! [`CliSystem`], through the same [`Generated`] adapter as the built-in generated systems, so
-//! it runs through the same [`CliSystem::simulate`]. A first-order declaration
+//! [`CliSystem`] ([`DeclaredCli`], run at its run-time state size, whatever it is). A
+//! first-order declaration
 //! runs the same way: its [`DeclaredSystem`] is its `ep_core::FirstOrderFlow` (state: configuration,
 //! then the group matrix the flow carries).
 //!
@@ -19,29 +19,15 @@
 
 use std::collections::BTreeMap;
 
+use crate::declared_cli::DeclaredCli;
 use crate::errors::CliError;
-use crate::generated_system::{Generated, Spec};
-use crate::interface::{CliSystem, EquilibriumChoice, RunDefaults};
+use crate::interface::CliSystem;
 use crate::values;
-use ep_core::nalgebra::SVector;
-use ep_core::Method;
 use ep_declare::{Declaration, DeclaredSystem};
 
-/// The name a declared system is shown under.
-pub const DECLARED_NAME: &str = "declared";
+pub use crate::declared_cli::DECLARED_NAME;
 
-/// The state sizes the command line runs declarations with ([`ep_declare::dispatch_sized!`]
-/// instantiates the whole [`Generated`] adapter, every integrator included, once per size, so
-/// the list is short): every size up to 10 (a declared algebra, so3, se3 or so(3,1) with an
-/// advected vector, poincare), then 12 (so3 with its group element, or three vectors), 15, 18
-/// (se3 with its group element) and 20; and the flows of the first-order shapes
-/// [`ep_declare::FIRST_ORDER_SHAPES`]: 9, 12, 16 (se3's group element), 20 (the seed particle
-/// with `group = [..]`), 25 (the free spinning particle with its Poincaré group element) and
-/// 35 (the reduced charged particle).
-pub const DECLARED_STATE_SIZES: [usize; 17] =
-    [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 15, 16, 18, 20, 25, 35];
-
-/// A declaration as a boxed [`CliSystem`] (state sizes [`DECLARED_STATE_SIZES`]).
+/// A declaration as a boxed [`CliSystem`], of any state size.
 pub fn from_declaration(declaration: Declaration) -> Result<Box<dyn CliSystem>, CliError> {
     from_declaration_with_state(declaration, None)
 }
@@ -61,38 +47,8 @@ pub fn from_declaration_with_state(
             )));
         }
     }
-    let boxed = ep_declare::dispatch_sized!(&declaration, sys => boxed(sys, state);
-        1 2 3 4 5 6 7 8 9 10 12 15 16 18 20 25 35)?;
-    Ok(boxed)
-}
-
-fn boxed<const N: usize>(sys: DeclaredSystem<N>, state: Option<&[f64]>) -> Box<dyn CliSystem> {
-    let mut default_state = [0.0; N];
-    if let Some(x) = state {
-        default_state.copy_from_slice(x);
-    }
-    let spec = Spec {
-        name: DECLARED_NAME,
-        description: "a system declared at run time (ep simulate --declaration)",
-        algebra: None,
-        state_label: "the declared state",
-        default_state,
-        defaults: RunDefaults::new(Method::Gauss6, 0.01, 10.0),
-        families: &[],
-        equilibrium: no_equilibrium::<N>,
-        panels: None,
-        domains: &[],
-        joint_domain: None,
-        sensitivity: None,
-    };
-    Box::new(Generated::with_owned_spec(sys, spec))
-}
-
-fn no_equilibrium<const N: usize>(
-    _: &DeclaredSystem<N>,
-    _: &EquilibriumChoice,
-) -> Result<SVector<f64, N>, String> {
-    Err("a declared system has no built-in families of equilibria".to_string())
+    let sys = DeclaredSystem::new(&declaration)?;
+    Ok(Box::new(DeclaredCli::new(sys, state)))
 }
 
 /// A declaration file read: the attribute text (with the `param` and `state` lines blanked),

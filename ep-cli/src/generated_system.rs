@@ -395,6 +395,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Genera
         }
         poincare_section::section(
             &self.sys,
+            ep_core::dim::Const::<N>,
             self.spec.name,
             q,
             self.spec.defaults.dt,

@@ -21,8 +21,9 @@ use crate::errors::CliError;
 use crate::interface::{RunSettings, SensitivityResult};
 use crate::numbers::short;
 use crate::progress::{Progress, Tracked};
+use ep_core::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
 use ep_core::nalgebra::{SMatrix, SVector};
-use ep_core::{Error, ParamJacobian, Simulation, Trajectory, VectorField};
+use ep_core::{Error, ParamJacobian, Simulation, SimulationOf, TrajectoryOf, VectorField};
 
 /// The most states a run may record (about 1 GB for a state of size 6 with its diagnostics);
 /// beyond it the run is refused before it starts, asking for `--record-every`.
@@ -119,10 +120,13 @@ struct Setup<'a> {
 
 impl Setup<'_> {
     /// `sim` with the method, end time, tolerances, step and recording stride of this run.
-    fn apply<'f, F: VectorField<N> + ?Sized, const N: usize>(
+    fn apply<'f, F: VectorFieldOf<D> + ?Sized, D: Dim>(
         &self,
-        sim: Simulation<'f, F, N>,
-    ) -> Simulation<'f, F, N> {
+        sim: SimulationOf<'f, F, D>,
+    ) -> SimulationOf<'f, F, D>
+    where
+        DefaultAllocator: DimAlloc<D>,
+    {
         let mut sim = sim
             .method(self.st.method)
             .t_end(self.st.t_end)
@@ -145,14 +149,17 @@ impl Setup<'_> {
 /// with `default_dt` for a fixed-step method without `--dt` and `newton_tolerance` for the
 /// implicit methods when the system needs its own; through the progress display when there is
 /// one.
-pub fn integrate<F: VectorField<N>, const N: usize>(
+pub fn integrate<F: VectorFieldOf<D>, D: Dim>(
     field: &F,
-    x0: SVector<f64, N>,
+    x0: OVector<f64, D>,
     st: &RunSettings,
     default_dt: f64,
     record_every: usize,
     newton_tolerance: Option<f64>,
-) -> Result<Trajectory<N>, CliError> {
+) -> Result<TrajectoryOf<D>, CliError>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     let setup = Setup {
         st,
         dt: st.dt.or((!st.method.is_adaptive()).then_some(default_dt)),
@@ -162,12 +169,12 @@ pub fn integrate<F: VectorField<N>, const N: usize>(
     if let Some(display) = st.progress {
         let progress = Progress::new(0.0, st.t_end, Some(display));
         let tracked = Tracked::new(field, &progress);
-        let result = setup.apply(Simulation::new(&tracked, x0)).run();
+        let result = setup.apply(SimulationOf::new(&tracked, x0)).run();
         progress.finish();
         result.map_err(run_error)
     } else {
         setup
-            .apply(Simulation::new(field, x0))
+            .apply(SimulationOf::new(field, x0))
             .run()
             .map_err(run_error)
     }

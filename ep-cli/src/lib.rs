@@ -37,6 +37,7 @@ pub mod console;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod commands;
+pub mod declared_cli;
 pub mod declared_system;
 pub mod energy_surface;
 pub mod errors;

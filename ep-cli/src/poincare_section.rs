@@ -12,9 +12,41 @@ use crate::energy_surface::{project, ProjectionFailure};
 use crate::errors::CliError;
 use crate::interface::{Crossing, SectionPoint, SectionQuery, SectionResult};
 use crate::numbers::short;
+use ep_core::dim::{Const, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
 use ep_core::ensemble::SplitMix64;
-use ep_core::nalgebra::SVector;
-use ep_core::{Error, EulerPoincare, Event, Simulation, Stats};
+use ep_core::{Error, EulerPoincare, EventOf, SimulationOf, Stats};
+
+/// What a section needs of a system besides its field: the energy and invariants whose level
+/// set it draws starts on, and the names for messages. Every generated system has it at its
+/// `Const<N>`; a run-time declaration at `Dyn` (`crate::declared_system`).
+pub trait Sectioned<D: Dim>: VectorFieldOf<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    /// The energy at `x`.
+    fn energy_at(&self, x: &OVector<f64, D>) -> f64;
+    /// The declared invariants at `x`.
+    fn conserved_at(&self, x: &OVector<f64, D>) -> Vec<f64>;
+    /// The invariants' names.
+    fn invariant_names(&self) -> &'static [&'static str];
+    /// The state's names.
+    fn state_names(&self) -> &'static [&'static str];
+}
+
+impl<S: EulerPoincare<N>, const N: usize> Sectioned<Const<N>> for S {
+    fn energy_at(&self, x: &OVector<f64, Const<N>>) -> f64 {
+        self.energy(x)
+    }
+    fn conserved_at(&self, x: &OVector<f64, Const<N>>) -> Vec<f64> {
+        self.conserved(x)
+    }
+    fn invariant_names(&self) -> &'static [&'static str] {
+        self.conserved_names()
+    }
+    fn state_names(&self) -> &'static [&'static str] {
+        self.info().state
+    }
+}
 
 /// Draws of a starting point per orbit before giving up: a draw fails when Gauss–Newton does
 /// not reach the level set from it (far from it, or where the constraints are dependent).
@@ -26,22 +58,30 @@ const LEVEL_TOLERANCE: f64 = 1e-13;
 /// The section of `sys` that `q` asks for; `default_dt` is the system's step for a fixed-step
 /// method without `--dt`, `stretch` the time one run covers before the orbit's crossings are
 /// counted (a restart costs one step's setup).
-pub fn section<S: EulerPoincare<N>, const N: usize>(
+pub fn section<S: Sectioned<D>, D: Dim>(
     sys: &S,
+    dim: D,
     name: &str,
     q: &SectionQuery,
     default_dt: f64,
     stretch: f64,
-) -> Result<SectionResult, CliError> {
-    if q.base.len() != N {
+) -> Result<SectionResult, CliError>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    let n = dim.value();
+    if q.base.len() != n {
         return Err(CliError::usage(format!(
-            "{name}: the state has {} components, expected {N}",
+            "{name}: the state has {} components, expected {n}",
             q.base.len()
         )));
     }
-    let base = SVector::<f64, N>::from_column_slice(&q.base);
-    let energy = q.energy.unwrap_or_else(|| sys.energy(&base));
-    let invariant_values = sys.conserved(&base);
+    let vector = |x: &[f64]| {
+        OVector::<f64, D>::from_iterator_generic(dim, ep_core::dim::U1, x.iter().copied())
+    };
+    let base = vector(&q.base);
+    let energy = q.energy.unwrap_or_else(|| sys.energy_at(&base));
+    let invariant_values = sys.conserved_at(&base);
     if !energy.is_finite() || invariant_values.iter().any(|v| !v.is_finite()) {
         return Err(CliError::usage(format!(
             "{name}: the energy or an invariant of the base state is not finite"
@@ -51,9 +91,9 @@ pub fn section<S: EulerPoincare<N>, const N: usize>(
     targets.extend(&invariant_values);
     targets.push(q.value);
     let constraints = |x: &[f64]| {
-        let v = SVector::<f64, N>::from_column_slice(x);
-        let mut c = vec![sys.energy(&v)];
-        c.extend(sys.conserved(&v));
+        let v = vector(x);
+        let mut c = vec![sys.energy_at(&v)];
+        c.extend(sys.conserved_at(&v));
         c.push(x[q.plane]);
         c
     };
@@ -76,7 +116,7 @@ pub fn section<S: EulerPoincare<N>, const N: usize>(
                 .collect();
             match project(&constraints, &trial, &targets, LEVEL_TOLERANCE) {
                 Ok(x) => {
-                    start = Some(SVector::<f64, N>::from_column_slice(&x));
+                    start = Some(vector(&x));
                     break;
                 }
                 Err(e) => last_failure = e,
@@ -86,8 +126,8 @@ pub fn section<S: EulerPoincare<N>, const N: usize>(
             return Err(CliError::usage(format!(
                 "{name}: no start on the level set energy = {}{} with {} = {} was found in {DRAWS_PER_ORBIT} draws ({last_failure:?}); choose another --energy, --state or a smaller --spread",
                 short(energy),
-                describe_invariants(sys.conserved_names(), &invariant_values),
-                sys.info().state[q.plane],
+                describe_invariants(sys.invariant_names(), &invariant_values),
+                sys.state_names()[q.plane],
                 short(q.value),
             )));
         };
@@ -105,13 +145,13 @@ pub fn section<S: EulerPoincare<N>, const N: usize>(
             }
             let plane = q.plane;
             let value = q.value;
-            let event = Event::new("section", move |_t, x: &SVector<f64, N>| x[plane] - value);
+            let event = EventOf::new("section", move |_t, x: &OVector<f64, D>| x[plane] - value);
             let event = match q.crossing {
                 Crossing::Rising => event.rising(),
                 Crossing::Falling => event.falling(),
                 Crossing::Both => event,
             };
-            let sim = Simulation::new(sys, x)
+            let sim = SimulationOf::new(sys, x)
                 .method(st.method)
                 .t0(t)
                 .t_end(t1)
@@ -133,7 +173,7 @@ pub fn section<S: EulerPoincare<N>, const N: usize>(
                 if found == per_orbit || (t == 0.0 && hit.t <= 1e-12 * dt) {
                     continue;
                 }
-                let drift = (sys.energy(&hit.x) - energy).abs() / energy.abs().max(1.0);
+                let drift = (sys.energy_at(&hit.x) - energy).abs() / energy.abs().max(1.0);
                 energy_drift = energy_drift.max(drift);
                 points.push(SectionPoint {
                     orbit,
@@ -142,7 +182,7 @@ pub fn section<S: EulerPoincare<N>, const N: usize>(
                 });
                 found += 1;
             }
-            x = *traj.last();
+            x = traj.last().clone();
             t = traj.last_time();
         }
         if found < per_orbit {
@@ -150,7 +190,7 @@ pub fn section<S: EulerPoincare<N>, const N: usize>(
         }
     }
     let invariants = sys
-        .conserved_names()
+        .invariant_names()
         .iter()
         .copied()
         .zip(invariant_values)

@@ -17,8 +17,7 @@ use std::cell::{Cell, RefCell};
 use std::fmt;
 use std::time::{Duration, Instant};
 
-use ep_core::nalgebra::{SMatrix, SVector};
-use ep_core::VectorField;
+use ep_core::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
 
 /// Runs shorter than this show nothing.
 pub const SHOW_AFTER: Duration = Duration::from_secs(1);
@@ -153,28 +152,36 @@ impl<'a, F: ?Sized> Tracked<'a, F> {
     }
 }
 
-impl<F: VectorField<N> + ?Sized, const N: usize> VectorField<N> for Tracked<'_, F> {
+impl<F: VectorFieldOf<D> + ?Sized, D: Dim> VectorFieldOf<D> for Tracked<'_, F>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     #[inline]
-    fn derivative(&self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+    fn derivative_into(&self, t: f64, x: &OVector<f64, D>, out: &mut OVector<f64, D>) {
         self.progress.tick(t);
-        self.field.derivative(t, x)
+        self.field.derivative_into(t, x, out)
     }
 
     #[inline]
-    fn exact_jacobian(&self, t: f64, x: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
-        self.field.exact_jacobian(t, x)
+    fn exact_jacobian_into(
+        &self,
+        t: f64,
+        x: &OVector<f64, D>,
+        out: &mut OMatrix<f64, D, D>,
+    ) -> bool {
+        self.field.exact_jacobian_into(t, x, out)
     }
 
     #[inline]
-    fn algebra_info(&self) -> Option<&'static ep_core::SystemInfo> {
-        self.field.algebra_info()
+    fn field_algebra_info(&self) -> Option<&'static ep_core::SystemInfo> {
+        self.field.field_algebra_info()
     }
 
     /// Counted like an evaluation: it is what `rkmk4` evaluates at each stage.
     #[inline]
-    fn algebra_generator(&self, t: f64, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+    fn field_algebra_generator(&self, t: f64, x: &OVector<f64, D>) -> Option<OVector<f64, D>> {
         self.progress.tick(t);
-        self.field.algebra_generator(t, x)
+        self.field.field_algebra_generator(t, x)
     }
 }
 

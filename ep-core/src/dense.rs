@@ -12,48 +12,66 @@
 //! form: `a_0 = x0`, and the other coefficients are `O(h |f|)` increments whose rounding is far
 //! below the interpolation error (tested against the nested evaluation).
 
-use nalgebra::SVector;
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, U8};
 
 /// The largest degree of a step's interpolant (DOP853's, 7).
 pub(crate) const MAX_DEGREE: usize = 7;
 
 /// The interpolant of one step from `t0` to `t0 + h`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct StepPolynomial<const N: usize> {
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct StepPolynomial<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// Start of the step.
     pub(crate) t0: f64,
     /// The step size the method used (`theta = (t - t0) / h`).
     pub(crate) h: f64,
     /// Number of coefficients in use (degree + 1).
     len: usize,
-    /// Power-basis coefficients in `theta`, lowest first.
-    a: [SVector<f64, N>; MAX_DEGREE + 1],
+    /// Power-basis coefficients in `theta`, lowest first: column `j` is `a_j` (one allocation
+    /// for a run-time dimension).
+    a: OMatrix<f64, D, U8>,
 }
 
-impl<const N: usize> StepPolynomial<N> {
+impl<const N: usize> Copy for StepPolynomial<nalgebra::Const<N>> {}
+
+impl<D: Dim> StepPolynomial<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// From Hairer's nested coefficients `r[0] + theta (r[1] + (1 - theta) (r[2] + theta (...)))`
     /// (`r.len() <= MAX_DEGREE + 1`; the factors alternate `theta`, `1 - theta`, starting with
     /// `theta` after `r[0]`).
-    pub(crate) fn from_nested(t0: f64, h: f64, r: &[SVector<f64, N>]) -> Self {
+    pub(crate) fn from_nested(t0: f64, h: f64, r: &[&OVector<f64, D>]) -> Self {
         debug_assert!(!r.is_empty() && r.len() <= MAX_DEGREE + 1);
         let m = r.len();
+        let d = r[0].shape_generic().0;
+        let n = r[0].nrows();
         // Inside out: p = r[m-1]; p = r[j] + w_j p with w_j = theta (j even) or 1 - theta.
-        let mut a = [SVector::<f64, N>::zeros(); MAX_DEGREE + 1];
-        a[0] = r[m - 1];
+        let mut a = OMatrix::<f64, D, U8>::zeros_generic(d, nalgebra::Const::<8>);
+        a.set_column(0, r[m - 1]);
         let mut len = 1;
         for j in (0..m - 1).rev() {
-            // p <- w p, with w = theta (shift) or 1 - theta (p - shift p).
-            let mut shifted = [SVector::<f64, N>::zeros(); MAX_DEGREE + 1];
-            shifted[1..=len].copy_from_slice(&a[..len]);
-            if j % 2 == 0 {
-                a = shifted;
-            } else {
-                for k in 0..=len {
-                    a[k] -= shifted[k];
+            // p <- w p, with w = theta (shift) or 1 - theta (p - shift p), per component, with
+            // the roundings of the vector expressions.
+            for i in 0..n {
+                let mut shifted = [0.0f64; MAX_DEGREE + 1];
+                for k in 0..len {
+                    shifted[k + 1] = a[(i, k)];
                 }
+                if j % 2 == 0 {
+                    for k in 0..=len {
+                        a[(i, k)] = shifted[k];
+                    }
+                } else {
+                    for k in 0..=len {
+                        a[(i, k)] -= shifted[k];
+                    }
+                }
+                a[(i, 0)] += r[j][i];
             }
             len += 1;
-            a[0] += r[j];
         }
         StepPolynomial { t0, h, len, a }
     }
@@ -63,15 +81,15 @@ impl<const N: usize> StepPolynomial<N> {
     pub(crate) fn hermite(
         t0: f64,
         h: f64,
-        x0: &SVector<f64, N>,
-        x1: &SVector<f64, N>,
-        f0: &SVector<f64, N>,
-        f1: &SVector<f64, N>,
+        x0: &OVector<f64, D>,
+        x1: &OVector<f64, D>,
+        f0: &OVector<f64, D>,
+        f1: &OVector<f64, D>,
     ) -> Self {
         let d = x1 - x0;
-        let r3 = f0 * h - d;
-        let r4 = d - f1 * h - r3;
-        Self::from_nested(t0, h, &[*x0, d, r3, r4])
+        let r3 = f0 * h - &d;
+        let r4 = &d - f1 * h - &r3;
+        Self::from_nested(t0, h, &[x0, &d, &r3, &r4])
     }
 
     /// The collocation polynomial of an `S`-stage method: degree `S`, through `x0` at `theta = 0`
@@ -79,13 +97,15 @@ impl<const N: usize> StepPolynomial<N> {
     pub(crate) fn from_collocation<const S: usize>(
         t0: f64,
         h: f64,
-        x0: &SVector<f64, N>,
-        z: &[SVector<f64, N>; S],
+        x0: &OVector<f64, D>,
+        z: &[OVector<f64, D>; S],
         c: &[f64; S],
     ) -> Self {
         debug_assert!(S <= MAX_DEGREE);
-        let mut a = [SVector::<f64, N>::zeros(); MAX_DEGREE + 1];
-        a[0] = *x0;
+        let d = x0.shape_generic().0;
+        let n = x0.nrows();
+        let mut a = OMatrix::<f64, D, U8>::zeros_generic(d, nalgebra::Const::<8>);
+        a.set_column(0, x0);
         for i in 0..S {
             // l_i(theta) = theta prod_{j != i} (theta - c_j) / (c_i prod_{j != i} (c_i - c_j)),
             // which is 1 at c_i and 0 at 0 and at the other nodes.
@@ -105,7 +125,10 @@ impl<const N: usize> StepPolynomial<N> {
                 scale *= c[i] - cj;
             }
             for k in 1..=deg {
-                a[k] += z[i] * (l[k] / scale);
+                let w = l[k] / scale;
+                for r in 0..n {
+                    a[(r, k)] += z[i][r] * w;
+                }
             }
         }
         StepPolynomial {
@@ -118,11 +141,13 @@ impl<const N: usize> StepPolynomial<N> {
 
     /// The interpolated state at time `t` (meant for `t` in the step; extrapolates outside).
     #[inline]
-    pub(crate) fn at(&self, t: f64) -> SVector<f64, N> {
+    pub(crate) fn at(&self, t: f64) -> OVector<f64, D> {
         let theta = (t - self.t0) / self.h;
-        let mut p = self.a[self.len - 1];
+        let mut p = self.a.column(self.len - 1).into_owned();
         for k in (0..self.len - 1).rev() {
-            p = p * theta + self.a[k];
+            for i in 0..p.nrows() {
+                p[i] = p[i] * theta + self.a[(i, k)];
+            }
         }
         p
     }
@@ -136,6 +161,7 @@ impl<const N: usize> StepPolynomial<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::SVector;
 
     type V2 = SVector<f64, 2>;
 
@@ -155,7 +181,8 @@ mod tests {
             .map(|k| V2::new(1.0 / (k as f64 + 1.0), (k as f64 * 0.7).sin()))
             .collect();
         for m in 1..=8 {
-            let p = StepPolynomial::from_nested(0.5, 0.25, &r[..m]);
+            let refs: Vec<&V2> = r[..m].iter().collect();
+            let p = StepPolynomial::from_nested(0.5, 0.25, &refs);
             for i in 0..=10 {
                 let theta = i as f64 / 10.0;
                 let d = p.at(0.5 + 0.25 * theta) - nested(&r[..m], theta);

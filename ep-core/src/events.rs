@@ -20,11 +20,12 @@
 //! A crossing counts when `g` goes from `< 0` to `>= 0` (rising) or from `> 0` to `<= 0`
 //! (falling); a start exactly on `g = 0` is not a crossing.
 
-use nalgebra::SVector;
+use nalgebra::Const;
 
 use crate::dense::StepPolynomial;
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector};
 use crate::integrators::observer::{StepObserver, Stop};
-use crate::trajectory::EventHit;
+use crate::trajectory::EventHitOf;
 use crate::Error;
 
 /// Which sign changes of an event function count.
@@ -39,7 +40,7 @@ pub enum Direction {
 }
 
 /// The type of an event function `g(t, x)`.
-type EventFunction<'f, const N: usize> = dyn Fn(f64, &SVector<f64, N>) -> f64 + 'f;
+type EventFunction<'f, D> = dyn Fn(f64, &OVector<f64, D>) -> f64 + 'f;
 
 /// A zero crossing to locate during a run: `g(t, x) = 0`. **Pinned.**
 ///
@@ -65,17 +66,29 @@ type EventFunction<'f, const N: usize> = dyn Fn(f64, &SVector<f64, N>) -> f64 + 
 /// assert_eq!(traj.last_time(), hits[1].t);
 /// # Ok::<(), ep_core::Error>(())
 /// ```
-pub struct Event<'f, const N: usize> {
+///
+/// Generic over the state's dimension `D` (see [`crate::dim`]); [`Event`] is the fixed-size
+/// name.
+pub struct EventOf<'f, D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     pub(crate) name: &'static str,
-    g: Box<EventFunction<'f, N>>,
+    g: Box<EventFunction<'f, D>>,
     pub(crate) direction: Direction,
     pub(crate) terminal: bool,
 }
 
-impl<'f, const N: usize> Event<'f, N> {
+/// An event of a state of size `N`: [`EventOf`] at `Const<N>`. **Pinned.**
+pub type Event<'f, const N: usize> = EventOf<'f, Const<N>>;
+
+impl<'f, D: Dim> EventOf<'f, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// An event named `name` at the zeros of `g(t, x)`, in both directions, not terminal.
-    pub fn new(name: &'static str, g: impl Fn(f64, &SVector<f64, N>) -> f64 + 'f) -> Self {
-        Event {
+    pub fn new(name: &'static str, g: impl Fn(f64, &OVector<f64, D>) -> f64 + 'f) -> Self {
+        EventOf {
             name,
             g: Box::new(g),
             direction: Direction::Both,
@@ -103,7 +116,7 @@ impl<'f, const N: usize> Event<'f, N> {
 
     /// The event function's value.
     #[inline]
-    pub(crate) fn value(&self, t: f64, x: &SVector<f64, N>) -> f64 {
+    pub(crate) fn value(&self, t: f64, x: &OVector<f64, D>) -> f64 {
         (self.g)(t, x)
     }
 
@@ -120,7 +133,10 @@ impl<'f, const N: usize> Event<'f, N> {
     }
 }
 
-impl<const N: usize> std::fmt::Debug for Event<'_, N> {
+impl<D: Dim> std::fmt::Debug for EventOf<'_, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Event")
             .field("name", &self.name)
@@ -131,13 +147,16 @@ impl<const N: usize> std::fmt::Debug for Event<'_, N> {
 }
 
 /// The observer of a run with events and/or stored dense output.
-pub(crate) struct EventWatcher<'e, 'f, const N: usize> {
-    events: &'e [Event<'f, N>],
+pub(crate) struct EventWatcher<'e, 'f, D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    events: &'e [EventOf<'f, D>],
     /// Each event's value at the start of the current step.
     values: Vec<f64>,
-    pub(crate) hits: Vec<EventHit<N>>,
+    pub(crate) hits: Vec<EventHitOf<D>>,
     /// Every step's interpolant, when stored.
-    pub(crate) dense: Option<Vec<StepPolynomial<N>>>,
+    pub(crate) dense: Option<Vec<StepPolynomial<D>>>,
     /// The recording budget, which bounds the hits and the stored interpolants too.
     max_recorded: usize,
 }
@@ -146,8 +165,15 @@ pub(crate) struct EventWatcher<'e, 'f, const N: usize> {
 /// recording budget (in states).
 const DENSE_COST: usize = crate::dense::MAX_DEGREE + 2;
 
-impl<'e, 'f, const N: usize> EventWatcher<'e, 'f, N> {
-    pub(crate) fn new(events: &'e [Event<'f, N>], store_dense: bool, max_recorded: usize) -> Self {
+impl<'e, 'f, D: Dim> EventWatcher<'e, 'f, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    pub(crate) fn new(
+        events: &'e [EventOf<'f, D>],
+        store_dense: bool,
+        max_recorded: usize,
+    ) -> Self {
         EventWatcher {
             events,
             values: vec![0.0; events.len()],
@@ -166,24 +192,27 @@ impl<'e, 'f, const N: usize> EventWatcher<'e, 'f, N> {
     }
 }
 
-impl<const N: usize> StepObserver<N> for EventWatcher<'_, '_, N> {
+impl<D: Dim> StepObserver<D> for EventWatcher<'_, '_, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     const ACTIVE: bool = true;
 
-    fn start(&mut self, t0: f64, x0: &SVector<f64, N>) {
+    fn start(&mut self, t0: f64, x0: &OVector<f64, D>) {
         for (v, e) in self.values.iter_mut().zip(self.events) {
             *v = e.value(t0, x0);
         }
     }
 
-    fn step<D: FnMut() -> StepPolynomial<N>>(
+    fn step<P: FnMut() -> StepPolynomial<D>>(
         &mut self,
         t0: f64,
-        _x0: &SVector<f64, N>,
+        _x0: &OVector<f64, D>,
         t1: f64,
-        x1: &SVector<f64, N>,
-        mut dense: D,
-    ) -> Result<Stop<N>, Error> {
-        let mut poly: Option<StepPolynomial<N>> = None;
+        x1: &OVector<f64, D>,
+        mut dense: P,
+    ) -> Result<Stop<D>, Error> {
+        let mut poly: Option<StepPolynomial<D>> = None;
         if let Some(store) = &self.dense {
             if (store.len() + 1) * DENSE_COST > self.max_recorded {
                 return Err(self.budget_error(t1));
@@ -200,12 +229,12 @@ impl<const N: usize> StepObserver<N> for EventWatcher<'_, '_, N> {
             if !e.counts(before, after) {
                 continue;
             }
-            let p = *poly.get_or_insert_with(&mut dense);
+            let p = &*poly.get_or_insert_with(&mut dense);
             let t = crossing(|t| e.value(t, &p.at(t)), t0, before, t1, after);
             if self.hits.len() >= self.max_recorded {
                 return Err(self.budget_error(t));
             }
-            self.hits.push(EventHit {
+            self.hits.push(EventHitOf {
                 name: e.name,
                 t,
                 x: p.at(t),
@@ -224,8 +253,13 @@ impl<const N: usize> StepObserver<N> for EventWatcher<'_, '_, N> {
         Ok(stop.map(|t_stop| {
             // Hits after the terminal one did not happen.
             self.hits.retain(|h| h.t <= t_stop);
-            let x = self.hits.iter().rev().find(|h| h.t == t_stop).map(|h| h.x);
-            (t_stop, x.unwrap_or(*x1))
+            let x = self
+                .hits
+                .iter()
+                .rev()
+                .find(|h| h.t == t_stop)
+                .map(|h| h.x.clone());
+            (t_stop, x.unwrap_or_else(|| x1.clone()))
         }))
     }
 }

@@ -65,11 +65,12 @@ fn damped_newton<const N: usize>(
         if size == 0.0 {
             return Ok((xi, h));
         }
-        let mut lu = Lu::<f64, N>::empty();
+        let mut lu = Lu::<f64, nalgebra::Const<N>>::empty(nalgebra::Const::<N>);
         if !lu.refactor(|i, j| h[(i, j)]) {
             return Err(size);
         }
-        let step = lu.solve(&r);
+        let mut step = r;
+        lu.solve_into(&r, &mut step);
         let mut t = 1.0;
         let mut accepted = None;
         for _ in 0..MAX_HALVINGS {

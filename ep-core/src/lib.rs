@@ -133,6 +133,7 @@ pub use ep_macros::euler_poincare;
 pub mod control;
 pub(crate) mod dense;
 pub mod diagnostics;
+pub mod dim;
 pub mod ensemble;
 pub mod error;
 pub mod events;
@@ -160,17 +161,18 @@ pub mod trajectory;
 pub use system_info::{AdvectedInfo, LegendreInversion, SystemInfo};
 
 pub use control::{ControlParamJacobian, ControlSystem};
+pub use dim::VectorFieldOf;
 pub use error::Error;
-pub use events::{Direction, Event};
+pub use events::{Direction, Event, EventOf};
 pub use external::ExternalFunctions;
 pub use first_order::{FirstOrder, FirstOrderFlow};
 pub use method::Method;
 pub use param_jacobian::ParamJacobian;
 pub use sensitivity::ParamSensitivity;
-pub use simulation::Simulation;
-pub use simulation_with_events::SimulationWithEvents;
+pub use simulation::{Simulation, SimulationOf};
+pub use simulation_with_events::{SimulationWithEvents, SimulationWithEventsOf};
 pub use system::{EulerPoincare, FnField, FnFieldWithJacobian, LiePoisson, VectorField};
-pub use trajectory::{EventHit, Stats, Trajectory};
+pub use trajectory::{EventHit, EventHitOf, Stats, Trajectory, TrajectoryOf};
 
 /// `use ep_core::prelude::*;` brings what a user needs to declare and run a system.
 pub mod prelude {

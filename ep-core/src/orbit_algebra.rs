@@ -12,7 +12,9 @@
 //! bracket from the representation property is in docs/derivations.md, "The coadjoint action
 //! on the whole state".
 
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::Vector3;
+
+use crate::dim::{zeros, zeros_square, DefaultAllocator, Dim, DimAlloc, OMatrix, OVector};
 
 use crate::groups::so3;
 use crate::groups::{expm, norm1};
@@ -46,7 +48,9 @@ enum Exponential {
 
 /// The algebra of the matrices `A(z)` on an `N`-component state, precomputed once per run.
 #[derive(Debug, Clone)]
-pub struct OrbitAlgebra<const N: usize> {
+pub struct OrbitAlgebra<D: Dim> {
+    /// The state's dimension.
+    state_dim: D,
     /// Dimension `n` of the declared algebra.
     algebra_dim: usize,
     /// The nonzero `(i, j, k, c_ij^k)`.
@@ -65,11 +69,19 @@ fn layout_error(reason: String) -> Error {
     Error::invalid("method", "a coadjoint-orbit method", reason)
 }
 
-impl<const N: usize> OrbitAlgebra<N> {
+impl<D: Dim> OrbitAlgebra<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// The action of `info`'s algebra and advected quantities (and `group`, if given) on an
     /// `N`-component state; [`Error::InvalidSetting`] if they do not account for exactly `N`
     /// components or an index is out of range.
-    pub fn from_info(info: &SystemInfo, group: Option<GroupBlock>) -> Result<Self, Error> {
+    pub fn from_info(
+        info: &SystemInfo,
+        group: Option<GroupBlock>,
+        state_dim: D,
+    ) -> Result<Self, Error> {
+        let big_n = state_dim.value();
         let n = info.basis.len();
         if group.is_none() && !info.group.is_empty() {
             // A Lagrangian that depends on g adds the torque T_e^*L_g(dl/dg): the momentum then
@@ -85,9 +97,9 @@ impl<const N: usize> OrbitAlgebra<N> {
         }
         let d: usize = info.advected.iter().map(|q| q.components.len()).sum();
         let g = group.map_or(0, |b| b.dim * b.dim);
-        if n + d + g != N {
+        if n + d + g != big_n {
             return Err(layout_error(format!(
-                "the state of {} has {N} components, but its algebra ({n}) and advected \
+                "the state of {} has {big_n} components, but its algebra ({n}) and advected \
                  quantities ({d}) account for {}{}: the orbit methods step by the coadjoint \
                  action and do not know how the other components move",
                 info.name,
@@ -141,6 +153,7 @@ impl<const N: usize> OrbitAlgebra<N> {
             Exponential::Pade
         };
         Ok(OrbitAlgebra {
+            state_dim,
             algebra_dim: n,
             structure,
             rep,
@@ -150,8 +163,8 @@ impl<const N: usize> OrbitAlgebra<N> {
     }
 
     /// The matrix `A(z)` acting on the state.
-    pub fn action_matrix(&self, z: &SVector<f64, N>) -> SMatrix<f64, N, N> {
-        let mut a = SMatrix::<f64, N, N>::zeros();
+    pub fn action_matrix(&self, z: &OVector<f64, D>) -> OMatrix<f64, D, D> {
+        let mut a = zeros_square(self.state_dim);
         for (p, entries) in self.action.iter().enumerate() {
             let zp = z[p];
             if zp != 0.0 {
@@ -165,9 +178,9 @@ impl<const N: usize> OrbitAlgebra<N> {
 
     /// The coordinates of the commutator `[A(u), A(v)]` (see the module docs): `xi = [v_xi,
     /// u_xi]`, `b = rho(u_xi)^T v_b - rho(v_xi)^T u_b`, zero group part.
-    pub fn bracket(&self, u: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
+    pub fn bracket(&self, u: &OVector<f64, D>, v: &OVector<f64, D>) -> OVector<f64, D> {
         let n = self.algebra_dim;
-        let mut out = SVector::<f64, N>::zeros();
+        let mut out = zeros(self.state_dim);
         for &(i, j, k, c) in &self.structure {
             out[k] += c * v[i] * u[j];
         }
@@ -181,7 +194,7 @@ impl<const N: usize> OrbitAlgebra<N> {
     /// the next term is `[u, [u, [u, [u, k]]]]/720`, `O(h^5)` for `u, k = O(h)`, which is what an
     /// order-4 Runge–Kutta–Munthe-Kaas method needs (Munthe-Kaas 1998; Iserles, Munthe-Kaas,
     /// Nørsett, Zanna, "Lie-group methods", Acta Numerica 2000, §4).
-    pub fn dexp_inv(&self, u: &SVector<f64, N>, k: &SVector<f64, N>) -> SVector<f64, N> {
+    pub fn dexp_inv(&self, u: &OVector<f64, D>, k: &OVector<f64, D>) -> OVector<f64, D> {
         let uk = self.bracket(u, k);
         let uuk = self.bracket(u, &uk);
         k - uk * 0.5 + uuk * (1.0 / 12.0)
@@ -194,9 +207,9 @@ impl<const N: usize> OrbitAlgebra<N> {
     /// (the update itself goes through [`exp_action`](Self::exp_action)).
     pub fn exp_times(
         &self,
-        theta: &SVector<f64, N>,
-        v: &SVector<f64, N>,
-    ) -> Option<SVector<f64, N>> {
+        theta: &OVector<f64, D>,
+        v: &OVector<f64, D>,
+    ) -> Option<OVector<f64, D>> {
         if self.exponential == Exponential::Rodrigues {
             return self.exp_action(theta).map(|m| m * v);
         }
@@ -208,7 +221,7 @@ impl<const N: usize> OrbitAlgebra<N> {
         }
         let squarings = (norm / 0.5).log2().ceil().max(0.0) as u32;
         let a = a * 0.5f64.powi(squarings as i32);
-        let mut out = *v;
+        let mut out = v.clone();
         for _ in 0..(1u64 << squarings) {
             out = taylor_action(&a, &out, 0)?;
         }
@@ -216,11 +229,11 @@ impl<const N: usize> OrbitAlgebra<N> {
     }
 
     /// `exp(A(theta))`, `None` if it is not finite.
-    pub fn exp_action(&self, theta: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
+    pub fn exp_action(&self, theta: &OVector<f64, D>) -> Option<OMatrix<f64, D, D>> {
         match self.exponential {
             Exponential::Rodrigues => {
                 let r = so3::exp(&-Vector3::new(theta[0], theta[1], theta[2]));
-                let mut m = SMatrix::<f64, N, N>::zeros();
+                let mut m = zeros_square(self.state_dim);
                 for (row, col) in (0..3).flat_map(|i| (0..3).map(move |j| (i, j))) {
                     m[(row, col)] = r[(row, col)];
                 }
@@ -241,16 +254,19 @@ const MAX_SERIES_TERMS: usize = 80;
 /// `sum_{j >= 0} a^j v / ((j + shift)! / shift!)` to round-off: `exp(a) v` for `shift = 0`,
 /// `(e^a - 1)/a v` for `shift = 1`. `None` if it does not settle within 80 terms
 /// or is not finite.
-pub fn taylor_action<const N: usize>(
-    a: &SMatrix<f64, N, N>,
-    v: &SVector<f64, N>,
+pub fn taylor_action<D: Dim>(
+    a: &OMatrix<f64, D, D>,
+    v: &OVector<f64, D>,
     shift: usize,
-) -> Option<SVector<f64, N>> {
-    let mut term = *v;
-    let mut sum = *v;
+) -> Option<OVector<f64, D>>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    let mut term = v.clone();
+    let mut sum = v.clone();
     for j in 1..MAX_SERIES_TERMS {
         term = a * term / (j + shift) as f64;
-        sum += term;
+        sum += &term;
         if term.amax() <= 0.25 * f64::EPSILON * sum.amax() {
             return sum.iter().all(|c| c.is_finite()).then_some(sum);
         }
@@ -307,6 +323,7 @@ fn is_so3(structure: &[(usize, usize, usize, f64)]) -> bool {
 pub(crate) mod tests {
     use super::*;
     use crate::AdvectedInfo;
+    use nalgebra::{SMatrix, SVector};
 
     /// `[e_i, e_j] = eps_ijk e_k`, for the tests here and in `integrators::rkmk`.
     pub(crate) const EPS: [(usize, usize, usize, f64); 6] = [
@@ -375,7 +392,7 @@ pub(crate) mod tests {
     /// `Gamma' = Gamma × Omega` (docs/ARCHITECTURE.md, "The check every derivation must pass").
     #[test]
     fn heavy_top_action_is_the_documented_rhs() {
-        let alg = OrbitAlgebra::<6>::from_info(&info(&GAMMA), None).unwrap();
+        let alg = OrbitAlgebra::from_info(&info(&GAMMA), None, nalgebra::Const::<6>).unwrap();
         let (z, x) = (pseudo_random::<6>(1), pseudo_random::<6>(2));
         let (w, b) = (z.fixed_rows::<3>(0), z.fixed_rows::<3>(3));
         let (pi, gamma) = (x.fixed_rows::<3>(0), x.fixed_rows::<3>(3));
@@ -390,7 +407,7 @@ pub(crate) mod tests {
     /// and for so(3) with a group block (the rotation matrix of a rigid body).
     #[test]
     fn bracket_is_the_commutator_of_the_action() {
-        let alg = OrbitAlgebra::<6>::from_info(&info(&GAMMA), None).unwrap();
+        let alg = OrbitAlgebra::from_info(&info(&GAMMA), None, nalgebra::Const::<6>).unwrap();
         for seed in 0..5 {
             let (u, v) = (
                 pseudo_random::<6>(2 * seed),
@@ -405,7 +422,8 @@ pub(crate) mod tests {
                     < 1e-15
             );
         }
-        let alg = OrbitAlgebra::<12>::from_info(&info(&[]), Some(so3_block())).unwrap();
+        let alg =
+            OrbitAlgebra::from_info(&info(&[]), Some(so3_block()), nalgebra::Const::<12>).unwrap();
         let mut u = pseudo_random::<12>(7);
         let mut v = pseudo_random::<12>(8);
         for k in 3..12 {
@@ -444,7 +462,8 @@ pub(crate) mod tests {
         let theta = Vector3::new(0.3, -0.7, 0.45);
         let g0 = so3::exp(&Vector3::new(-0.2, 0.1, 0.9));
         let mu = Vector3::new(1.0, 2.0, -0.5);
-        let alg = OrbitAlgebra::<12>::from_info(&info(&[]), Some(so3_block())).unwrap();
+        let alg =
+            OrbitAlgebra::from_info(&info(&[]), Some(so3_block()), nalgebra::Const::<12>).unwrap();
         let mut z = SVector::<f64, 12>::zeros();
         let mut x = SVector::<f64, 12>::zeros();
         for i in 0..3 {
@@ -463,7 +482,7 @@ pub(crate) mod tests {
                 assert!((x1[3 + 3 * i + j] - g1[(i, j)]).abs() < 1e-15);
             }
         }
-        let closed = OrbitAlgebra::<3>::from_info(&info(&[]), None).unwrap();
+        let closed = OrbitAlgebra::from_info(&info(&[]), None, nalgebra::Const::<3>).unwrap();
         assert_eq!(closed.exponential, Exponential::Rodrigues);
         let z3 = SVector::<f64, 3>::from_fn(|i, _| theta[i]);
         let m3 = SVector::<f64, 3>::from_fn(|i, _| mu[i]);
@@ -474,7 +493,7 @@ pub(crate) mod tests {
     /// definition `(e^a - 1)/a` on an invertible `a`.
     #[test]
     fn series_actions_agree_with_the_pade_exponential() {
-        let alg = OrbitAlgebra::<6>::from_info(&info(&GAMMA), None).unwrap();
+        let alg = OrbitAlgebra::from_info(&info(&GAMMA), None, nalgebra::Const::<6>).unwrap();
         let v = pseudo_random::<6>(11);
         for scale in [0.05, 1.0, 6.0] {
             let theta = pseudo_random::<6>(12) * scale;
@@ -497,7 +516,7 @@ pub(crate) mod tests {
 
     #[test]
     fn a_state_the_algebra_does_not_account_for_is_refused() {
-        let err = OrbitAlgebra::<9>::from_info(&info(&GAMMA), None).unwrap_err();
+        let err = OrbitAlgebra::from_info(&info(&GAMMA), None, nalgebra::Const::<9>).unwrap_err();
         assert!(matches!(err, Error::InvalidSetting { name: "method", .. }));
         assert!(err.to_string().contains("9 components"), "{err}");
     }

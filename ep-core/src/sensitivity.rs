@@ -17,11 +17,15 @@
 mod step_derivative;
 mod tableaus;
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Const, SMatrix};
 
 use crate::dense::StepPolynomial;
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
 use crate::integrators::observer::{StepObserver, Stop};
-use crate::{Error, ParamJacobian, Simulation, Stats, Trajectory, VectorField};
+use crate::simulation::SimulationOf;
+use crate::trajectory::TrajectoryOf;
+use crate::{Error, ParamJacobian, Stats, Trajectory};
+pub(crate) use step_derivative::TangentAlloc;
 use step_derivative::{Forcing, StepAt, Tangent};
 use tableaus::Tableau;
 
@@ -38,31 +42,36 @@ pub struct ParamSensitivity<const N: usize, const P: usize> {
 }
 
 /// The observer that carries the tangent along the accepted steps.
-struct TangentObserver<'f, F: ?Sized, const N: usize, const P: usize> {
+struct TangentObserver<'f, F: ?Sized, D: Dim, const P: usize>
+where
+    DefaultAllocator: TangentAlloc<D, P>,
+{
     field: &'f F,
     tableau: Tableau,
-    forcing: Forcing<'f, N, P>,
-    tangent: Tangent<N, P>,
+    forcing: Forcing<'f, D, P>,
+    tangent: Tangent<D, P>,
     stats: Stats,
 }
 
-impl<F: VectorField<N> + ?Sized, const N: usize, const P: usize> StepObserver<N>
-    for TangentObserver<'_, F, N, P>
+impl<F: VectorFieldOf<D> + ?Sized, D: Dim, const P: usize> StepObserver<D>
+    for TangentObserver<'_, F, D, P>
+where
+    DefaultAllocator: TangentAlloc<D, P>,
 {
     const ACTIVE: bool = true;
 
-    fn start(&mut self, _t0: f64, _x0: &SVector<f64, N>) {}
+    fn start(&mut self, _t0: f64, _x0: &OVector<f64, D>) {}
 
-    fn step<D: FnMut() -> StepPolynomial<N>>(
+    fn step<Q: FnMut() -> StepPolynomial<D>>(
         &mut self,
         t0: f64,
-        x0: &SVector<f64, N>,
+        x0: &OVector<f64, D>,
         t1: f64,
-        x1: &SVector<f64, N>,
-        mut dense: D,
-    ) -> Result<Stop<N>, Error> {
+        x1: &OVector<f64, D>,
+        mut dense: Q,
+    ) -> Result<Stop<D>, Error> {
         let h = t1 - t0;
-        let stages: Option<Vec<SVector<f64, N>>> = if !self.tableau.implicit {
+        let stages: Option<Vec<OVector<f64, D>>> = if !self.tableau.implicit {
             None
         } else if self.tableau.c.len() == 1 {
             // The midpoint rule's one stage: x1 = x0 + h f(Y) and Y - x0 = (h/2) f(Y).
@@ -96,7 +105,10 @@ impl<F: VectorField<N> + ?Sized, const N: usize, const P: usize> StepObserver<N>
     }
 }
 
-impl<F: VectorField<N> + ?Sized, const N: usize> Simulation<'_, F, N> {
+impl<F: VectorFieldOf<D> + ?Sized, D: Dim> SimulationOf<'_, F, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// Run, and return beside the trajectory `dx(t_end)/dx0`, the derivative of the numerical
     /// solution with respect to the initial state. **Pinned.**
     ///
@@ -123,12 +135,41 @@ impl<F: VectorField<N> + ?Sized, const N: usize> Simulation<'_, F, N> {
     /// assert!((dx_dx0[(0, 0)] - traj.last()[0] / 3.0).abs() < 1e-15);
     /// # Ok::<(), ep_core::Error>(())
     /// ```
-    pub fn run_with_sensitivity(&self) -> Result<(Trajectory<N>, SMatrix<f64, N, N>), Error> {
-        let no_parameters = |_: f64, _: &SVector<f64, N>| SMatrix::<f64, N, 0>::zeros();
+    pub fn run_with_sensitivity(&self) -> Result<(TrajectoryOf<D>, OMatrix<f64, D, D>), Error>
+    where
+        DefaultAllocator: nalgebra::allocator::Allocator<D, Const<0>>,
+    {
+        let no_parameters = |_: f64, x: &OVector<f64, D>| {
+            OMatrix::<f64, D, Const<0>>::zeros_generic(x.shape_generic().0, Const::<0>)
+        };
         let (traj, tangent) = self.run_tangent(&no_parameters)?;
         Ok((traj, tangent.phi))
     }
 
+    /// The run with the tangent `[dx/dx0 | dx/dp]` carried along, `forcing(t, x)` being `df/dp`.
+    pub(crate) fn run_tangent<const P: usize>(
+        &self,
+        forcing: Forcing<'_, D, P>,
+    ) -> Result<(TrajectoryOf<D>, Tangent<D, P>), Error>
+    where
+        DefaultAllocator: TangentAlloc<D, P>,
+    {
+        let d = self.state_dim();
+        let mut tangent = Tangent::zeros(d);
+        tangent.phi.fill_with_identity();
+        let mut observer = TangentObserver {
+            field: self.field,
+            tableau: tableaus::of(self.method)?,
+            forcing,
+            tangent,
+            stats: Stats::default(),
+        };
+        let traj = self.run_watched(&mut observer)?;
+        Ok((traj, observer.tangent))
+    }
+}
+
+impl<F: VectorFieldOf<Const<N>> + ?Sized, const N: usize> SimulationOf<'_, F, Const<N>> {
     /// Run, and return beside the trajectory `dx(t_end)/dx0` and `dx(t_end)/dp`, the derivative
     /// with respect to the system's parameters (the columns of its [`ParamJacobian`]; for a
     /// generated system, its `f64` fields in declaration order). Same method as
@@ -140,31 +181,12 @@ impl<F: VectorField<N> + ?Sized, const N: usize> Simulation<'_, F, N> {
         F: ParamJacobian<N, P>,
     {
         let field = self.field;
-        let forcing = |_: f64, x: &SVector<f64, N>| field.param_jacobian(x);
+        let forcing = |_: f64, x: &OVector<f64, Const<N>>| field.param_jacobian(x);
         let (trajectory, tangent) = self.run_tangent(&forcing)?;
         Ok(ParamSensitivity {
             trajectory,
             dx_dx0: tangent.phi,
             dx_dp: tangent.psi,
         })
-    }
-
-    /// The run with the tangent `[dx/dx0 | dx/dp]` carried along, `forcing(t, x)` being `df/dp`.
-    pub(crate) fn run_tangent<const P: usize>(
-        &self,
-        forcing: Forcing<'_, N, P>,
-    ) -> Result<(Trajectory<N>, Tangent<N, P>), Error> {
-        let mut observer = TangentObserver {
-            field: self.field,
-            tableau: tableaus::of(self.method)?,
-            forcing,
-            tangent: Tangent {
-                phi: SMatrix::identity(),
-                psi: SMatrix::zeros(),
-            },
-            stats: Stats::default(),
-        };
-        let traj = self.run_watched(&mut observer)?;
-        Ok((traj, observer.tangent))
     }
 }

@@ -3,9 +3,10 @@
 
 use std::time::Instant;
 
-use nalgebra::SVector;
+use nalgebra::Const;
 
-use crate::events::{Event, EventWatcher};
+use crate::dim::{dim_of, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::events::{EventOf, EventWatcher};
 use crate::integrators::collocation::Collocation;
 use crate::integrators::gauss_tableau::GaussTableau;
 use crate::integrators::lie_poisson_variational::LiePoissonVariational;
@@ -14,7 +15,8 @@ use crate::integrators::observer::{StepObserver, Unobserved};
 use crate::integrators::rk4::Rk4;
 use crate::integrators::rkmk::Rkmk4;
 use crate::integrators::{dop853, dopri5, fixed, RunConfig};
-use crate::{Error, Method, Stats, Trajectory, VectorField};
+use crate::trajectory::TrajectoryOf;
+use crate::{Error, Method, Stats};
 
 /// Default relative tolerance of the adaptive method.
 pub const DEFAULT_RTOL: f64 = 1e-8;
@@ -100,9 +102,16 @@ pub const fn default_max_recorded(n: usize) -> usize {
 /// assert_eq!(traj.stats().steps, 1000);
 /// # Ok::<(), ep_core::Error>(())
 /// ```
-pub struct Simulation<'a, F: ?Sized, const N: usize> {
+///
+/// Generic over the state's dimension `D` ([`crate::dim`]): `Simulation<'_, F, N>` is the
+/// fixed-size name (`SimulationOf` at `Const<N>`), and a run-time system (a declaration) runs
+/// as `SimulationOf<'_, F, Dyn>` from an `OVector<f64, Dyn>` initial state.
+pub struct SimulationOf<'a, F: ?Sized, D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     pub(crate) field: &'a F,
-    x0: SVector<f64, N>,
+    x0: OVector<f64, D>,
     pub(crate) method: Method,
     t0: f64,
     t_end: Option<f64>,
@@ -117,20 +126,35 @@ pub struct Simulation<'a, F: ?Sized, const N: usize> {
     max_newton_iterations: usize,
 }
 
+/// Integrate a [`VectorField`](crate::VectorField) of state size `N`: [`SimulationOf`] at
+/// `Const<N>`. **Pinned.**
+pub type Simulation<'a, F, const N: usize> = SimulationOf<'a, F, Const<N>>;
+
 // By hand: a derive would require `F: Clone`, which a `dyn VectorField` is not.
-impl<F: ?Sized, const N: usize> Clone for Simulation<'_, F, N> {
+impl<F: ?Sized, D: Dim> Clone for SimulationOf<'_, F, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     fn clone(&self) -> Self {
-        *self
+        SimulationOf {
+            field: self.field,
+            x0: self.x0.clone(),
+            ..*self
+        }
     }
 }
 
-impl<F: ?Sized, const N: usize> Copy for Simulation<'_, F, N> {}
+impl<F: ?Sized, const N: usize> Copy for SimulationOf<'_, F, Const<N>> {}
 
-impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
+impl<'a, F: VectorFieldOf<D> + ?Sized, D: Dim> SimulationOf<'a, F, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// A simulation of `field` from `x0` at `t0 = 0`, with [`Method::Gauss4`] by default (fourth
     /// order and structure preserving). `t_end` must be set; `dt` too for fixed-step methods.
-    pub fn new(field: &'a F, x0: SVector<f64, N>) -> Self {
-        Simulation {
+    pub fn new(field: &'a F, x0: OVector<f64, D>) -> Self {
+        let n = x0.nrows();
+        SimulationOf {
             field,
             x0,
             method: Method::Gauss4,
@@ -141,11 +165,16 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
             atol: DEFAULT_ATOL,
             record_every: 1,
             max_steps: DEFAULT_MAX_STEPS,
-            max_recorded: default_max_recorded(N),
+            max_recorded: default_max_recorded(n),
             dense_output: false,
             newton_tolerance: DEFAULT_TOLERANCE,
             max_newton_iterations: DEFAULT_MAX_ITERATIONS,
         }
+    }
+
+    /// The dimension of the state.
+    pub(crate) fn state_dim(&self) -> D {
+        dim_of(&self.x0)
     }
 
     /// The integration method.
@@ -218,7 +247,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
 
     /// Replace the initial state (to run the same settings from many initial conditions, e.g.
     /// for a Poincaré section; see also [`run_from`](Self::run_from)).
-    pub fn initial_state(mut self, x0: SVector<f64, N>) -> Self {
+    pub fn initial_state(mut self, x0: OVector<f64, D>) -> Self {
         self.x0 = x0;
         self
     }
@@ -241,7 +270,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
     }
 
     /// Check every setting and build the run's configuration.
-    fn validate(&self) -> Result<RunConfig<N>, Error> {
+    fn validate(&self) -> Result<RunConfig<D>, Error> {
         if !self.t0.is_finite() {
             return Err(Error::invalid("t0", self.t0, "must be finite"));
         }
@@ -318,7 +347,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
         }
         Ok(RunConfig {
             method: self.method,
-            x0: self.x0,
+            x0: self.x0.clone(),
             t0: self.t0,
             t_end,
             dt: self.dt,
@@ -341,7 +370,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
     /// or [`Error::Singular`] when an implicit step cannot be solved; [`Error::StepSizeTooSmall`]
     /// when the adaptive method hits its step floor; [`Error::TooManySteps`] and
     /// [`Error::RecordingBudgetExceeded`] when a budget is exceeded (see the type's docs).
-    pub fn run(&self) -> Result<Trajectory<N>, Error> {
+    pub fn run(&self) -> Result<TrajectoryOf<D>, Error> {
         if self.dense_output {
             self.run_with_events(&[])
         } else {
@@ -350,12 +379,15 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
     }
 
     /// [`run`](Self::run) from another initial state, with the same settings.
-    pub fn run_from(&self, x0: SVector<f64, N>) -> Result<Trajectory<N>, Error> {
-        self.initial_state(x0).run()
+    pub fn run_from(&self, x0: OVector<f64, D>) -> Result<TrajectoryOf<D>, Error> {
+        self.clone().initial_state(x0).run()
     }
 
     /// Run watched for `events` (and dense output, if set), and attach what was found.
-    pub(crate) fn run_with_events(&self, events: &[Event<'_, N>]) -> Result<Trajectory<N>, Error> {
+    pub(crate) fn run_with_events(
+        &self,
+        events: &[EventOf<'_, D>],
+    ) -> Result<TrajectoryOf<D>, Error> {
         let mut watcher = EventWatcher::new(events, self.dense_output, self.max_recorded);
         let mut traj = self.run_watched(&mut watcher)?;
         traj.events = watcher.hits;
@@ -365,28 +397,30 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
 
     /// Validate, then dispatch once: each arm runs a loop monomorphized for its stepper, its
     /// field and its observer.
-    pub(crate) fn run_watched<O: StepObserver<N>>(
+    pub(crate) fn run_watched<O: StepObserver<D>>(
         &self,
         obs: &mut O,
-    ) -> Result<Trajectory<N>, Error> {
+    ) -> Result<TrajectoryOf<D>, Error> {
         let cfg = self.validate()?;
         let start = Instant::now();
         let mut stats = Stats::default();
         let (field, h) = (self.field, fixed_dt(&cfg));
+        let d = dim_of(&cfg.x0);
         let mut traj = match cfg.method {
-            Method::Rk4 => fixed::run(field, &mut Rk4, &cfg, h, &mut stats, obs),
+            Method::Rk4 => fixed::run(field, &mut Rk4::new(d), &cfg, h, &mut stats, obs),
             Method::Dopri5 => dopri5::run(field, &cfg, &mut stats, obs),
             Method::Dop853 => dop853::run(field, &cfg, &mut stats, obs),
             Method::ImplicitMidpoint => {
-                let mut s = Collocation::<N, 1>::new(GaussTableau::cached_midpoint(), cfg.newton);
+                let mut s =
+                    Collocation::<D, 1>::new(GaussTableau::cached_midpoint(), cfg.newton, d);
                 fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
             Method::Gauss4 => {
-                let mut s = Collocation::<N, 2>::new(GaussTableau::cached_gauss4(), cfg.newton);
+                let mut s = Collocation::<D, 2>::new(GaussTableau::cached_gauss4(), cfg.newton, d);
                 fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
             Method::Gauss6 => {
-                let mut s = Collocation::<N, 3>::new(GaussTableau::cached_gauss6(), cfg.newton);
+                let mut s = Collocation::<D, 3>::new(GaussTableau::cached_gauss6(), cfg.newton, d);
                 fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
             Method::Rkmk4 => {
@@ -404,6 +438,9 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
 }
 
 /// The validated step of a fixed-step method (`validate` guarantees it is set).
-fn fixed_dt<const N: usize>(cfg: &RunConfig<N>) -> f64 {
+fn fixed_dt<D: Dim>(cfg: &RunConfig<D>) -> f64
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     cfg.dt.unwrap_or(f64::NAN)
 }

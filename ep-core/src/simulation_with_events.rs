@@ -2,16 +2,22 @@
 //! settings plus a list of [`Event`]s. A separate type because events own closures, while a
 //! plain [`Simulation`] stays `Copy`.
 
-use nalgebra::SVector;
+use nalgebra::Const;
 
-use crate::events::Event;
-use crate::{Error, Method, Simulation, Trajectory, VectorField};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::events::EventOf;
+use crate::simulation::SimulationOf;
+use crate::trajectory::TrajectoryOf;
+use crate::{Error, Method};
 
-impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
+impl<'a, F: VectorFieldOf<D> + ?Sized, D: Dim> SimulationOf<'a, F, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// Locate the zero crossings of `event` during the run (see [`Event`]); found ones are in
     /// [`Trajectory::events`], and a terminal one ends the run. **Pinned.**
-    pub fn event(self, event: Event<'a, N>) -> SimulationWithEvents<'a, F, N> {
-        SimulationWithEvents {
+    pub fn event(self, event: EventOf<'a, D>) -> SimulationWithEventsOf<'a, F, D> {
+        SimulationWithEventsOf {
             simulation: self,
             events: vec![event],
         }
@@ -42,10 +48,16 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
 /// }
 /// # Ok::<(), ep_core::Error>(())
 /// ```
-pub struct SimulationWithEvents<'a, F: ?Sized, const N: usize> {
-    simulation: Simulation<'a, F, N>,
-    events: Vec<Event<'a, N>>,
+pub struct SimulationWithEventsOf<'a, F: ?Sized, D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    simulation: SimulationOf<'a, F, D>,
+    events: Vec<EventOf<'a, D>>,
 }
+
+/// [`SimulationWithEventsOf`] of a state of size `N`. **Pinned.**
+pub type SimulationWithEvents<'a, F, const N: usize> = SimulationWithEventsOf<'a, F, Const<N>>;
 
 /// The setters of [`Simulation`], forwarded.
 macro_rules! forward {
@@ -60,9 +72,12 @@ macro_rules! forward {
     };
 }
 
-impl<'a, F: VectorField<N> + ?Sized, const N: usize> SimulationWithEvents<'a, F, N> {
+impl<'a, F: VectorFieldOf<D> + ?Sized, D: Dim> SimulationWithEventsOf<'a, F, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// One more event.
-    pub fn event(mut self, event: Event<'a, N>) -> Self {
+    pub fn event(mut self, event: EventOf<'a, D>) -> Self {
         self.events.push(event);
         self
     }
@@ -87,7 +102,7 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> SimulationWithEvents<'a, F,
         /// See [`Simulation::dense_output`].
         dense_output(on: bool);
         /// See [`Simulation::initial_state`].
-        initial_state(x0: SVector<f64, N>);
+        initial_state(x0: OVector<f64, D>);
         /// See [`Simulation::newton_tolerance`].
         newton_tolerance(tol: f64);
         /// See [`Simulation::max_newton_iterations`].
@@ -96,13 +111,14 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> SimulationWithEvents<'a, F,
 
     /// Validate and integrate, locating the events. **Pinned.** Errors as
     /// [`Simulation::run`]'s; the hits count against the recording budget too.
-    pub fn run(&self) -> Result<Trajectory<N>, Error> {
+    pub fn run(&self) -> Result<TrajectoryOf<D>, Error> {
         self.simulation.run_with_events(&self.events)
     }
 
     /// [`run`](Self::run) from another initial state, with the same settings and events.
-    pub fn run_from(&self, x0: SVector<f64, N>) -> Result<Trajectory<N>, Error> {
+    pub fn run_from(&self, x0: OVector<f64, D>) -> Result<TrajectoryOf<D>, Error> {
         self.simulation
+            .clone()
             .initial_state(x0)
             .run_with_events(&self.events)
     }

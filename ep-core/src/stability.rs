@@ -24,6 +24,7 @@
 //! [`Error::NoConvergence`] is returned only if that fails too. How accurately growth rates and
 //! critical spins come out: docs/measurements.md, "Stability".
 
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
 use crate::{Error, EulerPoincare, LiePoisson};
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
@@ -56,7 +57,11 @@ pub struct Spectrum {
 
 impl Spectrum {
     /// The spectrum of a Jacobian. Errors if an entry is not finite or Schur fails to converge.
-    pub fn of_jacobian<const N: usize>(jacobian: &SMatrix<f64, N, N>) -> Result<Spectrum, Error> {
+    pub fn of_jacobian<D: Dim>(jacobian: &OMatrix<f64, D, D>) -> Result<Spectrum, Error>
+    where
+        DefaultAllocator: DimAlloc<D>,
+    {
+        let n = jacobian.nrows();
         if !jacobian.iter().all(|v| v.is_finite()) {
             return Err(Error::invalid(
                 "jacobian",
@@ -64,7 +69,7 @@ impl Spectrum {
                 "every entry must be finite",
             ));
         }
-        let dynamic = DMatrix::from_column_slice(N, N, jacobian.as_slice());
+        let dynamic = DMatrix::from_column_slice(n, n, jacobian.as_slice());
         let mut eigenvalues = schur_eigenvalues(dynamic).ok_or(Error::NoConvergence {
             what: "Schur decomposition of the Jacobian",
         })?;
@@ -155,6 +160,54 @@ where
         });
     }
     Ok(j)
+}
+
+/// Check that `x_eq` is an equilibrium of the field `field` at time `t` (see
+/// [`EQUILIBRIUM_TOLERANCE`]) and return its Jacobian there: [`equilibrium_jacobian`] for any
+/// state dimension, a run-time one (`Dyn`, a declaration) included. The field's exact Jacobian,
+/// or forward differences when it has none.
+pub fn field_equilibrium_jacobian<F, D: Dim>(
+    field: &F,
+    t: f64,
+    x_eq: &OVector<f64, D>,
+) -> Result<OMatrix<f64, D, D>, Error>
+where
+    F: VectorFieldOf<D> + ?Sized,
+    DefaultAllocator: DimAlloc<D>,
+{
+    if !x_eq.iter().all(|v| v.is_finite()) {
+        return Err(Error::invalid(
+            "x_eq",
+            "a non-finite state",
+            "the equilibrium must be finite",
+        ));
+    }
+    let mut f = x_eq.clone();
+    field.derivative_into(t, x_eq, &mut f);
+    let j = crate::integrators::newton::jacobian(field, t, x_eq, &mut crate::Stats::default());
+    let residual = f.amax();
+    let tolerance = EQUILIBRIUM_TOLERANCE * j.norm() * x_eq.amax();
+    if !f.iter().all(|v| v.is_finite()) || residual > tolerance {
+        return Err(Error::NotAnEquilibrium {
+            residual,
+            tolerance,
+        });
+    }
+    Ok(j)
+}
+
+/// The spectrum of the linearization of the field at the equilibrium `x_eq`, for any state
+/// dimension ([`spectrum`] for a `LiePoisson` system).
+pub fn field_spectrum<F, D: Dim>(
+    field: &F,
+    t: f64,
+    x_eq: &OVector<f64, D>,
+) -> Result<Spectrum, Error>
+where
+    F: VectorFieldOf<D> + ?Sized,
+    DefaultAllocator: DimAlloc<D>,
+{
+    Spectrum::of_jacobian(&field_equilibrium_jacobian(field, t, x_eq)?)
 }
 
 /// The spectrum of the linearization of `sys` at the equilibrium `x_eq`.

@@ -3,9 +3,10 @@
 use std::fmt;
 use std::time::Duration;
 
-use nalgebra::SVector;
+use nalgebra::Const;
 
 use crate::dense::StepPolynomial;
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector};
 use crate::{Error, Method};
 
 /// What a run cost. Counters are totals over the run, including rejected steps.
@@ -89,45 +90,66 @@ impl fmt::Display for Stats {
     }
 }
 
+/// One located event of a state of size `N`: [`EventHitOf`] at `Const<N>`. **Pinned.**
+pub type EventHit<const N: usize> = EventHitOf<Const<N>>;
+
 /// One located event: the event's name, the time of the crossing and the interpolated state
-/// there. **Pinned** (public fields).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EventHit<const N: usize> {
+/// there, for a state of any dimension `D` (see [`crate::dim`]). **Pinned** (public fields).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventHitOf<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// The name given to [`Event::new`](crate::Event::new).
     pub name: &'static str,
     /// The time of the crossing, refined on the step's dense output.
     pub t: f64,
     /// The state at `t`, from the step's dense output.
-    pub x: SVector<f64, N>,
+    pub x: OVector<f64, D>,
 }
+
+impl<const N: usize> Copy for EventHitOf<Const<N>> {}
+
+/// The recorded states of a run of a state of size `N`: [`TrajectoryOf`] at `Const<N>`.
+/// **Pinned.**
+pub type Trajectory<const N: usize> = TrajectoryOf<Const<N>>;
 
 /// The recorded states of a run: the initial state, every `record_every`-th accepted step, and
 /// always the final state (at `t_end`, or at a terminal event). **Pinned** (`times`, `states`,
 /// `last`, `stats`, `events`).
+///
+/// Generic over the state's dimension `D` (see [`crate::dim`]); `Trajectory<N>` is the
+/// fixed-size name.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Trajectory<const N: usize> {
+pub struct TrajectoryOf<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     method: Method,
     times: Vec<f64>,
-    states: Vec<SVector<f64, N>>,
+    states: Vec<OVector<f64, D>>,
     stats: Stats,
-    pub(crate) events: Vec<EventHit<N>>,
+    pub(crate) events: Vec<EventHitOf<D>>,
     /// Every step's interpolant, when the run stored dense output.
-    pub(crate) dense: Vec<StepPolynomial<N>>,
+    pub(crate) dense: Vec<StepPolynomial<D>>,
 }
 
-impl<const N: usize> Trajectory<N> {
+impl<D: Dim> TrajectoryOf<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// The recorded times, increasing; the first is `t0`, the last is exactly `t_end`.
     pub fn times(&self) -> &[f64] {
         &self.times
     }
 
     /// The recorded states, one per entry of [`times`](Self::times).
-    pub fn states(&self) -> &[SVector<f64, N>] {
+    pub fn states(&self) -> &[OVector<f64, D>] {
         &self.states
     }
 
     /// The final state (at `t_end`).
-    pub fn last(&self) -> &SVector<f64, N> {
+    pub fn last(&self) -> &OVector<f64, D> {
         // A trajectory always holds at least the initial state (see `Recorder::new`).
         &self.states[self.states.len() - 1]
     }
@@ -138,7 +160,7 @@ impl<const N: usize> Trajectory<N> {
     }
 
     /// The initial state.
-    pub fn first(&self) -> &SVector<f64, N> {
+    pub fn first(&self) -> &OVector<f64, D> {
         &self.states[0]
     }
 
@@ -168,12 +190,12 @@ impl<const N: usize> Trajectory<N> {
     }
 
     /// `(t, x)` pairs in order.
-    pub fn iter(&self) -> impl Iterator<Item = (f64, &SVector<f64, N>)> {
+    pub fn iter(&self) -> impl Iterator<Item = (f64, &OVector<f64, D>)> {
         self.times.iter().copied().zip(self.states.iter())
     }
 
     /// The located events, in time order. **Pinned.**
-    pub fn events(&self) -> &[EventHit<N>] {
+    pub fn events(&self) -> &[EventHitOf<D>] {
         &self.events
     }
 
@@ -198,7 +220,7 @@ impl<const N: usize> Trajectory<N> {
     /// assert!(traj.at(11.0).is_err());
     /// # Ok::<(), ep_core::Error>(())
     /// ```
-    pub fn at(&self, t: f64) -> Result<SVector<f64, N>, Error> {
+    pub fn at(&self, t: f64) -> Result<OVector<f64, D>, Error> {
         let (first, last) = (self.times[0], self.last_time());
         if !(t >= first && t <= last) {
             return Err(Error::invalid(
@@ -208,7 +230,7 @@ impl<const N: usize> Trajectory<N> {
             ));
         }
         if t == last {
-            return Ok(*self.last());
+            return Ok(self.last().clone());
         }
         if self.dense.is_empty() {
             return Err(Error::invalid(
@@ -228,14 +250,17 @@ impl<const N: usize> Trajectory<N> {
 
 /// Builds a [`Trajectory`] while a run proceeds, applying the `record_every` rule and the
 /// recording budget in one place so every integrator records the same way.
-pub(crate) struct Recorder<const N: usize> {
+pub(crate) struct Recorder<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     every: usize,
     /// Accepted steps until the next multiple of `every` (a countdown instead of `step % every`,
     /// which would put an integer division in every step of the cheapest integrators).
     countdown: usize,
     /// The most states the trajectory may hold ([`Simulation::max_recorded`](crate::Simulation::max_recorded)).
     max_recorded: usize,
-    traj: Trajectory<N>,
+    traj: TrajectoryOf<D>,
 }
 
 /// Upper bound on the entries reserved up front, so that a huge step count cannot trigger a
@@ -248,7 +273,10 @@ pub(crate) fn recorded_count(steps: usize, every: usize) -> usize {
     1 + steps / every + usize::from(steps % every != 0)
 }
 
-impl<const N: usize> Recorder<N> {
+impl<D: Dim> Recorder<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// Start recording at `(t0, x0)`; `expected_steps` (if known) sizes the buffers and, when
     /// the run would keep more than `max_recorded` states, fails before any step is taken.
     pub(crate) fn new(
@@ -256,7 +284,7 @@ impl<const N: usize> Recorder<N> {
         every: usize,
         max_recorded: usize,
         t0: f64,
-        x0: SVector<f64, N>,
+        x0: OVector<f64, D>,
         expected_steps: Option<usize>,
     ) -> Result<Self, Error> {
         if let Some(n) = expected_steps {
@@ -282,7 +310,7 @@ impl<const N: usize> Recorder<N> {
             every,
             countdown: every,
             max_recorded,
-            traj: Trajectory {
+            traj: TrajectoryOf {
                 method,
                 times,
                 states,
@@ -297,7 +325,7 @@ impl<const N: usize> Recorder<N> {
     /// kept when its 1-based index is a multiple of `record_every` or `last` is set.
     /// [`Error::RecordingBudgetExceeded`] when it should be kept and the budget is full.
     #[inline]
-    pub(crate) fn offer(&mut self, t: f64, x: &SVector<f64, N>, last: bool) -> Result<(), Error> {
+    pub(crate) fn offer(&mut self, t: f64, x: &OVector<f64, D>, last: bool) -> Result<(), Error> {
         self.countdown -= 1;
         if self.countdown == 0 || last {
             if self.countdown == 0 {
@@ -311,7 +339,7 @@ impl<const N: usize> Recorder<N> {
     /// Keep `(t, x)`, growing the buffers at most to the budget (doubling, but never past
     /// `max_recorded`, so the memory held stays within the budget).
     #[inline]
-    fn push(&mut self, t: f64, x: &SVector<f64, N>) -> Result<(), Error> {
+    fn push(&mut self, t: f64, x: &OVector<f64, D>) -> Result<(), Error> {
         let len = self.traj.states.len();
         if len >= self.max_recorded {
             return Err(Error::RecordingBudgetExceeded {
@@ -326,12 +354,12 @@ impl<const N: usize> Recorder<N> {
             self.traj.times.reserve_exact(extra);
         }
         self.traj.times.push(t);
-        self.traj.states.push(*x);
+        self.traj.states.push(x.clone());
         Ok(())
     }
 
     /// Finish with the run's statistics.
-    pub(crate) fn finish(mut self, stats: Stats) -> Trajectory<N> {
+    pub(crate) fn finish(mut self, stats: Stats) -> TrajectoryOf<D> {
         self.traj.stats = stats;
         self.traj
     }

@@ -1,136 +1,164 @@
-//! [`DeclaredSystem`]: a [`Declaration`] as a fixed-size system (`LiePoisson<N>`, hence
-//! `VectorField<N>`), so every ep-core integrator takes it; [`dispatch_sized!`] picks `N` from
-//! a run-time dimension.
+//! [`DeclaredSystem`]: a [`Declaration`] as a system of run-time dimension, an
+//! `ep_core::VectorFieldOf<Dyn>`, so every ep-core integrator runs it at any state size (the
+//! integrators are generic over the dimension, see `ep_core::dim`), with no list of sizes.
 
-use ep_core::nalgebra::{SMatrix, SVector};
-use ep_core::{Error, EulerPoincare, LiePoisson, SystemInfo};
+use ep_core::dim::{Dyn, OMatrix, OVector, VectorFieldOf};
+use ep_core::nalgebra::{DMatrix, DVector};
+use ep_core::{Error, SystemInfo};
 
 use crate::declaration::{flow_refusal, Declaration};
 
-/// The state sizes [`dispatch_sized!`](crate::dispatch_sized) covers: `1..=MAX_DISPATCH_DIMENSION`.
-pub const MAX_DISPATCH_DIMENSION: usize = 32;
-
-/// A declaration whose state size is the type-level `N`.
+/// A declaration as a system whose state size is known at run time (`Dyn`).
 ///
-/// A first-order declaration is one too: its `LiePoisson<N>` methods are those of its
+/// It evaluates into the integrators' buffers (`VectorFieldOf::derivative_into` writes the
+/// tape's outputs in place), so a run allocates nothing per stage. Its inherent methods mirror
+/// `ep_core::LiePoisson` and `ep_core::EulerPoincare` on `DVector`s.
+///
+/// A first-order declaration is one too: its methods are those of its
 /// `ep_core::FirstOrderFlow` (`rhs` the derivative, `jacobian` the exact Jacobian, no
-/// invariants, no force, the energy `<mu, xi> - l`), so the integrators and the command line
-/// take it unchanged; `coadjoint_generator` is `None` for it.
+/// invariants, no force, the energy `<mu, xi> - l`); `coadjoint_generator` is `None` for it.
 ///
 /// `conserved_names`, `equations_latex` and `system_info` return `'static` data: it is built
 /// and leaked once per distinct declaration (ep-core's traits ask for `'static`; see
 /// [`Declaration::system_info`]).
+///
+/// ```
+/// use std::collections::BTreeMap;
+/// use ep_core::nalgebra::DVector;
+/// use ep_core::{Method, SimulationOf};
+/// let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],
+///             lagrangian = 0.5 * (w1 * w1 + 2 * w2 * w2 + 3 * w3 * w3)";
+/// let d = ep_declare::declare(text, &BTreeMap::new())?;
+/// let body = ep_declare::DeclaredSystem::new(&d)?;
+/// let x0 = DVector::from_vec(vec![1.0, 0.5, -0.2]);
+/// let traj = SimulationOf::new(&body, x0.clone()).method(Method::Gauss6).dt(0.01).t_end(1.0).run()?;
+/// // The Casimir |Pi|^2 is kept to round-off.
+/// assert!((traj.last().norm_squared() - x0.norm_squared()).abs() < 1e-13);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug)]
-pub struct DeclaredSystem<const N: usize> {
+pub struct DeclaredSystem {
     decl: Declaration,
 }
 
-/// `d` as a system of state size `N`; an error if `d`'s dimension is not `N`, or if `d` is
-/// first order of a shape the run-time path does not run
-/// ([`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES)).
-pub fn sized<const N: usize>(d: &Declaration) -> Result<DeclaredSystem<N>, Error> {
-    if let Some(e) = flow_refusal(d) {
-        return Err(e);
+impl DeclaredSystem {
+    /// `d` as a system; an error if `d` is first order without a flow on the run-time path.
+    pub fn new(d: &Declaration) -> Result<DeclaredSystem, Error> {
+        if let Some(e) = flow_refusal(d) {
+            return Err(e);
+        }
+        Ok(DeclaredSystem { decl: d.clone() })
     }
-    if d.dimension() != N {
-        return Err(Error::invalid(
-            "state dimension",
-            N,
-            format!(
-                "the declaration's state has {} components ({})",
-                d.dimension(),
-                d.state_names().join(", ")
-            ),
-        ));
-    }
-    Ok(DeclaredSystem { decl: d.clone() })
-}
 
-impl<const N: usize> DeclaredSystem<N> {
     /// The declaration.
     pub fn declaration(&self) -> &Declaration {
         &self.decl
     }
-}
 
-impl<const N: usize> LiePoisson<N> for DeclaredSystem<N> {
+    /// The state's size.
+    pub fn dimension(&self) -> usize {
+        self.decl.dimension()
+    }
+
+    /// Write the right-hand side at `x` into `out` (both of the state's size), allocating
+    /// nothing: what the integrators call.
     #[inline]
-    fn rhs(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut out = SVector::<f64, N>::zeros();
+    pub fn rhs_into(&self, x: &[f64], out: &mut [f64]) {
+        self.decl.rhs_into(x, out);
+    }
+
+    /// Write the exact Jacobian at `x` into `out`, column-major (`n * n` entries).
+    #[inline]
+    pub fn jacobian_into(&self, x: &[f64], out: &mut [f64]) {
+        self.decl.jacobian_column_major(x, out);
+    }
+
+    /// The right-hand side `dx/dt`.
+    pub fn rhs(&self, x: &DVector<f64>) -> DVector<f64> {
+        let mut out = DVector::zeros(x.len());
         self.decl.rhs_into(x.as_slice(), out.as_mut_slice());
         out
     }
 
-    #[inline]
-    fn jacobian(&self, x: &SVector<f64, N>) -> SMatrix<f64, N, N> {
-        let mut j = SMatrix::<f64, N, N>::zeros();
+    /// The exact Jacobian `d rhs / d x`.
+    pub fn jacobian(&self, x: &DVector<f64>) -> DMatrix<f64> {
+        let n = x.len();
+        let mut j = DMatrix::zeros(n, n);
         self.decl
             .jacobian_column_major(x.as_slice(), j.as_mut_slice());
         j
     }
 
-    fn energy(&self, x: &SVector<f64, N>) -> f64 {
+    /// The energy `h(mu, a) = <mu, xi> - l(xi, a)`.
+    pub fn energy(&self, x: &DVector<f64>) -> f64 {
         self.decl.energy_of(x.as_slice())
     }
 
-    fn power(&self, x: &SVector<f64, N>) -> f64 {
+    /// The power of the declared force (zero without one).
+    pub fn power(&self, x: &DVector<f64>) -> f64 {
         self.decl.power_of(x.as_slice())
     }
 
-    fn has_force(&self) -> bool {
+    /// Whether the declaration has a force.
+    pub fn has_force(&self) -> bool {
         self.decl.has_force()
     }
 
-    fn conserved(&self, x: &SVector<f64, N>) -> Vec<f64> {
+    /// The declared invariants, in declaration order.
+    pub fn conserved(&self, x: &DVector<f64>) -> Vec<f64> {
         self.decl.conserved_of(x.as_slice())
     }
 
-    fn conserved_names(&self) -> &'static [&'static str] {
+    /// Names of the declared invariants.
+    pub fn conserved_names(&self) -> &'static [&'static str] {
         self.decl.system_info().conserved
     }
 
-    fn velocity(&self, x: &SVector<f64, N>) -> Vec<f64> {
+    /// The velocity `xi(mu, a)`.
+    pub fn velocity(&self, x: &DVector<f64>) -> Vec<f64> {
         self.decl.velocity_of(x.as_slice())
     }
 
-    fn equations_latex(&self) -> &'static str {
+    /// The derived equations in LaTeX.
+    pub fn equations_latex(&self) -> &'static str {
         self.decl.meta.latex_static()
     }
 
-    /// `(xi, dl/da, 0..)`, as the macro's (`None` for a first-order declaration).
-    fn coadjoint_generator(&self, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
-        let gradient = self.decl.advected_gradient_of(x.as_slice())?;
-        let xi = self.decl.velocity_of(x.as_slice());
-        let mut g = SVector::<f64, N>::zeros();
-        for (k, v) in xi.into_iter().chain(gradient).enumerate().take(N) {
+    /// `(xi, dl/da, 0..)`, as the macro's `LiePoisson::coadjoint_generator` (`None` for a
+    /// first-order declaration).
+    pub fn coadjoint_generator(&self, x: &[f64]) -> Option<DVector<f64>> {
+        let gradient = self.decl.advected_gradient_of(x)?;
+        let xi = self.decl.velocity_of(x);
+        let n = x.len();
+        let mut g = DVector::zeros(n);
+        for (k, v) in xi.into_iter().chain(gradient).enumerate().take(n) {
             g[k] = v;
         }
         Some(g)
     }
 
-    fn system_info(&self) -> Option<&'static SystemInfo> {
-        Some(self.decl.system_info())
-    }
-}
-
-impl<const N: usize> EulerPoincare<N> for DeclaredSystem<N> {
-    fn info(&self) -> &'static SystemInfo {
+    /// The declaration's metadata.
+    pub fn info(&self) -> &'static SystemInfo {
         self.decl.system_info()
     }
 
-    fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64 {
+    /// The declared Lagrangian `l(xi, a)`.
+    pub fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64 {
         self.decl.lagrangian(xi, a)
     }
 
-    fn momentum(&self, xi: &[f64], a: &[f64]) -> Vec<f64> {
+    /// The Legendre map `mu = dl/dxi (xi, a)`.
+    pub fn momentum(&self, xi: &[f64], a: &[f64]) -> Vec<f64> {
         self.decl.momentum(xi, a)
     }
 
-    fn ad_star(&self, xi: &[f64], mu: &[f64]) -> Vec<f64> {
+    /// `ad*_xi mu`.
+    pub fn ad_star(&self, xi: &[f64], mu: &[f64]) -> Vec<f64> {
         self.decl.ad_star(xi, mu)
     }
 
-    fn parameters(&self) -> Vec<(&'static str, f64)> {
+    /// The parameters with their current values.
+    pub fn parameters(&self) -> Vec<(&'static str, f64)> {
         let names = self.decl.system_info().parameters;
         names
             .iter()
@@ -139,65 +167,35 @@ impl<const N: usize> EulerPoincare<N> for DeclaredSystem<N> {
             .collect()
     }
 
-    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), Error> {
+    /// Set a parameter by name.
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), Error> {
         self.decl.set_parameter(name, value)
     }
 }
 
-/// Run `$body` with `$sys` bound to the declaration `$decl` as a [`DeclaredSystem<N>`] for its
-/// dimension `N` (`1..=32`, [`MAX_DISPATCH_DIMENSION`]); evaluates to
-/// `Result<T, ep_core::Error>`, an error for a dimension outside the range.
-///
-/// Each `N` instantiates `$body` once: keep it small (box the system behind a trait object)
-/// to keep the compile time down, or list the sizes to cover after a `;`
-/// (`dispatch_sized!(&d, sys => f(sys); 3 6 12)`); a dimension not listed is the same error.
-///
-/// ```
-/// use std::collections::BTreeMap;
-/// use ep_core::LiePoisson;
-/// let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],
-///             lagrangian = 0.5 * (w1 * w1 + 2 * w2 * w2 + 3 * w3 * w3)";
-/// let d = ep_declare::declare(text, &BTreeMap::new())?;
-/// let n = ep_declare::dispatch_sized!(&d, sys => sys.conserved_names().len())?;
-/// assert_eq!(n, 0);
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-#[macro_export]
-macro_rules! dispatch_sized {
-    ($decl:expr, $sys:ident => $body:expr; $($n:literal)+) => {
-        $crate::__dispatch_sized!($decl, $sys => $body; $($n)+)
-    };
-    ($decl:expr, $sys:ident => $body:expr) => {
-        $crate::__dispatch_sized!($decl, $sys => $body;
-            1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32)
-    };
-}
+impl VectorFieldOf<Dyn> for DeclaredSystem {
+    #[inline]
+    fn derivative_into(&self, _t: f64, x: &OVector<f64, Dyn>, out: &mut OVector<f64, Dyn>) {
+        self.decl.rhs_into(x.as_slice(), out.as_mut_slice());
+    }
 
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __dispatch_sized {
-    ($decl:expr, $sys:ident => $body:expr; $($n:literal)*) => {{
-        let decl: &$crate::Declaration = $decl;
-        match decl.dimension() {
-            $($n => match $crate::sized::<$n>(decl) {
-                ::core::result::Result::Ok($sys) => ::core::result::Result::Ok($body),
-                ::core::result::Result::Err(e) => ::core::result::Result::Err(e),
-            },)*
-            other => ::core::result::Result::Err($crate::unsupported_dimension(other, &[$($n),*])),
-        }
-    }};
-}
+    #[inline]
+    fn exact_jacobian_into(
+        &self,
+        _t: f64,
+        x: &OVector<f64, Dyn>,
+        out: &mut OMatrix<f64, Dyn, Dyn>,
+    ) -> bool {
+        self.decl
+            .jacobian_column_major(x.as_slice(), out.as_mut_slice());
+        true
+    }
 
-/// The error of [`dispatch_sized!`] for a dimension it does not cover (`covered`).
-#[doc(hidden)]
-pub fn unsupported_dimension(n: usize, covered: &[usize]) -> Error {
-    let sizes: Vec<String> = covered.iter().map(ToString::to_string).collect();
-    Error::invalid(
-        "state dimension",
-        n,
-        format!(
-            "run-time declarations run here with state sizes {}",
-            sizes.join(", ")
-        ),
-    )
+    fn field_algebra_info(&self) -> Option<&'static SystemInfo> {
+        Some(self.decl.system_info())
+    }
+
+    fn field_algebra_generator(&self, _t: f64, x: &OVector<f64, Dyn>) -> Option<OVector<f64, Dyn>> {
+        self.coadjoint_generator(x.as_slice())
+    }
 }

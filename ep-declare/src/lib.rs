@@ -10,9 +10,8 @@
 //!   values for (the names its expressions use that it does not declare);
 //! - [`Declaration`] evaluates the right-hand side, exact Jacobian, energy, invariants and the
 //!   other generated methods on slices;
-//! - [`DeclaredSystem<N>`] is a declaration as a `LiePoisson<N>` and `EulerPoincare<N>` (so a
-//!   `VectorField<N>` for every ep-core integrator): [`sized`] makes one, [`dispatch_sized!`]
-//!   picks `N` from a run-time dimension;
+//! - [`DeclaredSystem`] is a declaration as an `ep_core::VectorFieldOf<Dyn>`: every ep-core
+//!   integrator runs it at its run-time state size, whatever that is (no list of sizes);
 //! - a first-order (gauge) Lagrangian, linear in the velocity, declares too:
 //!   [`Declaration::first_order_system`] is it as an `ep_core::FirstOrder<A, D>`
 //!   ([`DeclaredFirstOrder`]), and the declaration itself evaluates its
@@ -40,7 +39,7 @@ mod velocity;
 
 pub use declaration::Declaration;
 pub use declared_first_order::DeclaredFirstOrder;
-pub use declared_system::{sized, unsupported_dimension, DeclaredSystem, MAX_DISPATCH_DIMENSION};
+pub use declared_system::DeclaredSystem;
 pub use error::DeclareError;
 pub use first_order_shapes::FIRST_ORDER_SHAPES;
 pub use from_text::{declare, parameters};

@@ -5,6 +5,7 @@
 //! can be checked against them; they also drive the integrator tests.
 
 pub mod alloc_count;
+pub mod at_size;
 pub mod declarations;
 pub mod differences;
 pub mod elliptic;

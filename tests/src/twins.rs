@@ -8,11 +8,12 @@
 //! declaration in the sources and fails when one has no `*_twin(..)` call: a new declaration
 //! cannot be forgotten. [`declarations_in`] and [`twin_calls_in`] are that scan.
 
+use crate::at_size::at_size;
 use std::collections::BTreeMap;
 
 use ep_core::nalgebra::SVector;
 use ep_core::{EulerPoincare, FirstOrder, LiePoisson, SystemInfo};
-use ep_declare::{declare, sized, Declaration};
+use ep_declare::{declare, Declaration};
 
 use crate::declarations::attribute_after;
 
@@ -268,7 +269,7 @@ pub fn regular_twin<S: EulerPoincare<N>, const N: usize>(source: &str, name: &st
 /// configurations and momenta), bit for bit. (`ParamJacobian` has no run-time counterpart.)
 pub fn regular_text_twin<S: EulerPoincare<N>, const N: usize>(text: &str, name: &str, sys: &S) {
     let d = declared_like(name, text, sys);
-    let tape = sized::<N>(&d).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let tape = at_size::<N>(&d).unwrap_or_else(|e| panic!("{name}: {e}"));
     same_info(name, tape.info(), sys.info());
     let info = tape.system_info().expect("a declaration has metadata");
     same_info(name, info, sys.system_info().expect("generated metadata"));

@@ -1,6 +1,6 @@
 //! The matrix exponential of a fixed-size matrix, for algebras without a closed form (so(3,1),
 //! the Poincaré algebra as 5x5 affine matrices, declared algebras), and the general Cayley
-//! transform. Everything lives on the stack: `SMatrix` products and a small LU solve, no heap.
+//! transform, for any square size: on the stack for fixed sizes (`SMatrix`), with a small LU solve.
 //!
 //! Method: scaling and squaring with diagonal Padé approximants, Higham, "The scaling and
 //! squaring method for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26 (2005)
@@ -9,7 +9,8 @@
 //! by `2^-s` into range and the result squared `s` times. The thresholds make the backward
 //! error at most the unit round-off `2^-53` in exact arithmetic.
 
-use nalgebra::SMatrix;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OMatrix};
 
 /// Higham (2005), Table 2.3: `theta_m` for m = 3, 5, 7, 9, 13.
 const THETA: [f64; 5] = [
@@ -58,8 +59,11 @@ pub(crate) const B13: [f64; 14] = [
 ];
 
 /// The 1-norm (largest column sum of absolute values), the norm Higham's bounds are stated in.
-pub fn norm1<const D: usize>(a: &SMatrix<f64, D, D>) -> f64 {
-    (0..D)
+pub fn norm1<D: Dim>(a: &OMatrix<f64, D, D>) -> f64
+where
+    DefaultAllocator: Allocator<D, D>,
+{
+    (0..a.ncols())
         .map(|j| a.column(j).iter().map(|x| x.abs()).sum::<f64>())
         .fold(0.0, f64::max)
 }
@@ -67,23 +71,27 @@ pub fn norm1<const D: usize>(a: &SMatrix<f64, D, D>) -> f64 {
 /// `exp(a)`, accurate to a small multiple of the unit round-off relative to `|exp(a)|` for
 /// normal and moderately non-normal `a` (scaling and squaring with diagonal Padé approximants,
 /// Higham 2005, Algorithm 2.3). `None` if `a` has a non-finite entry or the result
-/// overflows.
-pub fn expm<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
+/// overflows. For any square dimension, fixed (`SMatrix`) or run-time.
+pub fn expm<D: Dim>(a: &OMatrix<f64, D, D>) -> Option<OMatrix<f64, D, D>>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
     if !a.iter().all(|x| x.is_finite()) {
         return None;
     }
+    let (d, _) = a.shape_generic();
     let n1 = norm1(a);
-    let id = SMatrix::<f64, D, D>::identity();
+    let id = OMatrix::<f64, D, D>::identity_generic(d, d);
     let a2 = a * a;
     // Low degrees: u = a * odd part, v = even part, both in powers of a2.
-    let low = |b: &[f64]| -> Option<SMatrix<f64, D, D>> {
-        let mut pw = id; // a2^k
-        let mut u = SMatrix::<f64, D, D>::zeros();
-        let mut v = SMatrix::<f64, D, D>::zeros();
+    let low = |b: &[f64]| -> Option<OMatrix<f64, D, D>> {
+        let mut pw = id.clone(); // a2^k
+        let mut u = OMatrix::<f64, D, D>::zeros_generic(d, d);
+        let mut v = OMatrix::<f64, D, D>::zeros_generic(d, d);
         for k in 0..b.len() / 2 {
-            v += pw * b[2 * k];
-            u += pw * b[2 * k + 1];
-            pw *= a2;
+            v += &pw * b[2 * k];
+            u += &pw * b[2 * k + 1];
+            pw = &pw * &a2;
         }
         pade_quotient(&(a * u), &v)
     };
@@ -103,7 +111,7 @@ pub fn expm<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>
         let r = pade13(&a1)?;
         let mut r = r;
         for _ in 0..(s as i32) {
-            r = r * r;
+            r = &r * &r;
         }
         Some(r)
     }?;
@@ -111,25 +119,38 @@ pub fn expm<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>
 }
 
 /// The degree-13 approximant, evaluated as in Higham (2005), eq. (2.4), with six products.
-fn pade13<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
+fn pade13<D: Dim>(a: &OMatrix<f64, D, D>) -> Option<OMatrix<f64, D, D>>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
     let b = &B13;
-    let id = SMatrix::<f64, D, D>::identity();
+    let (d, _) = a.shape_generic();
+    let id = OMatrix::<f64, D, D>::identity_generic(d, d);
     let a2 = a * a;
-    let a4 = a2 * a2;
-    let a6 = a4 * a2;
-    let u_inner =
-        a6 * (a6 * b[13] + a4 * b[11] + a2 * b[9]) + a6 * b[7] + a4 * b[5] + a2 * b[3] + id * b[1];
+    let a4 = &a2 * &a2;
+    let a6 = &a4 * &a2;
+    let u_inner = &a6 * (&a6 * b[13] + &a4 * b[11] + &a2 * b[9])
+        + &a6 * b[7]
+        + &a4 * b[5]
+        + &a2 * b[3]
+        + &id * b[1];
     let u = a * u_inner;
-    let v =
-        a6 * (a6 * b[12] + a4 * b[10] + a2 * b[8]) + a6 * b[6] + a4 * b[4] + a2 * b[2] + id * b[0];
+    let v = &a6 * (&a6 * b[12] + &a4 * b[10] + &a2 * b[8])
+        + &a6 * b[6]
+        + &a4 * b[4]
+        + &a2 * b[2]
+        + &id * b[0];
     pade_quotient(&u, &v)
 }
 
 /// `(v - u)^{-1} (v + u)`, the Padé quotient `q_m(A)^{-1} p_m(A)`.
-fn pade_quotient<const D: usize>(
-    u: &SMatrix<f64, D, D>,
-    v: &SMatrix<f64, D, D>,
-) -> Option<SMatrix<f64, D, D>> {
+fn pade_quotient<D: Dim>(
+    u: &OMatrix<f64, D, D>,
+    v: &OMatrix<f64, D, D>,
+) -> Option<OMatrix<f64, D, D>>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
     solve(&(v - u), &(v + u))
 }
 
@@ -139,27 +160,37 @@ fn pade_quotient<const D: usize>(
 /// exactly in the group, `cay(a)^T J cay(a) = J`; affine matrices `[[w, v], [0, 0]]` map to
 /// affine matrices. `None` if `I - a/2` is singular (an eigenvalue of `a` equal to 2, possible
 /// for boosts: the eigenvalues of `h K_i` are `±h`) or the input is non-finite.
-pub fn cayley<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
+pub fn cayley<D: Dim>(a: &OMatrix<f64, D, D>) -> Option<OMatrix<f64, D, D>>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
     if !a.iter().all(|x| x.is_finite()) {
         return None;
     }
-    let id = SMatrix::<f64, D, D>::identity();
+    let (d, _) = a.shape_generic();
+    let id = OMatrix::<f64, D, D>::identity_generic(d, d);
     let half = a * 0.5;
-    solve(&(id - half), &(id + half))
+    solve(&(&id - &half), &(&id + &half))
 }
 
-/// Solve `m x = rhs` by Gaussian elimination with partial pivoting, on the stack.
+/// Solve `m x = rhs` by Gaussian elimination with partial pivoting (on the stack for fixed
+/// sizes).
 ///
 /// `None` when a pivot is zero or the result is non-finite (numerically singular `m`).
-pub fn solve<const D: usize, const C: usize>(
-    m: &SMatrix<f64, D, D>,
-    rhs: &SMatrix<f64, D, C>,
-) -> Option<SMatrix<f64, D, C>> {
-    let mut a = *m;
-    let mut b = *rhs;
-    for k in 0..D {
+pub fn solve<D: Dim, C: Dim>(
+    m: &OMatrix<f64, D, D>,
+    rhs: &OMatrix<f64, D, C>,
+) -> Option<OMatrix<f64, D, C>>
+where
+    DefaultAllocator: Allocator<D, D> + Allocator<D, C>,
+{
+    let mut a = m.clone();
+    let mut b = rhs.clone();
+    let n = a.nrows();
+    let cols = b.ncols();
+    for k in 0..n {
         let mut p = k;
-        for i in k + 1..D {
+        for i in k + 1..n {
             if a[(i, k)].abs() > a[(p, k)].abs() {
                 p = i;
             }
@@ -172,22 +203,22 @@ pub fn solve<const D: usize, const C: usize>(
             b.swap_rows(p, k);
         }
         let piv = a[(k, k)];
-        for i in k + 1..D {
+        for i in k + 1..n {
             let f = a[(i, k)] / piv;
             if f != 0.0 {
-                for j in k..D {
+                for j in k..n {
                     a[(i, j)] -= f * a[(k, j)];
                 }
-                for j in 0..C {
+                for j in 0..cols {
                     b[(i, j)] -= f * b[(k, j)];
                 }
             }
         }
     }
-    for k in (0..D).rev() {
-        for j in 0..C {
+    for k in (0..n).rev() {
+        for j in 0..cols {
             let mut s = b[(k, j)];
-            for i in k + 1..D {
+            for i in k + 1..n {
                 s -= a[(k, i)] * b[(i, j)];
             }
             b[(k, j)] = s / a[(k, k)];
@@ -199,6 +230,7 @@ pub fn solve<const D: usize, const C: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::SMatrix;
 
     /// Exact integer arithmetic: b_j ∝ (2m - j)! m! / ((2m)! j! (m - j)!), normalised to b_m = 1.
     #[test]

@@ -11,27 +11,15 @@
 //! comes back with a NaN error, which every controller rejects with its largest reduction, so
 //! an adaptive run reports the floor rather than a non-finite state.
 
-use nalgebra::SVector;
-
 use super::compensated::Compensated;
 use super::controller::{self, Decision, Tolerances};
 use super::finite::all_finite;
 use super::observer::StepObserver;
 use super::RunConfig;
 use crate::dense::StepPolynomial;
-use crate::trajectory::Recorder;
-use crate::{Error, Stats, Trajectory, VectorField};
-
-/// The outcome of one trial step.
-pub(crate) struct Attempt<const N: usize> {
-    /// The new state, compensated.
-    pub(crate) x1: Compensated<N>,
-    /// `f(t + h, x1)`, the next step's first stage; only read when the step is accepted.
-    pub(crate) k_next: SVector<f64, N>,
-    /// The error norm (1 = at tolerance); NaN or infinite when anything in the step was not
-    /// finite.
-    pub(crate) err: f64,
-}
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::trajectory::{Recorder, TrajectoryOf};
+use crate::{Error, Stats};
 
 /// Where a trial step starts and ends.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,19 +33,28 @@ pub(crate) struct Step {
 }
 
 /// One embedded Runge–Kutta pair with its step-size controller.
-pub(crate) trait EmbeddedPair<const N: usize> {
+pub(crate) trait EmbeddedPair<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// The order the initial-step heuristic assumes (`IORD` in Hairer's codes).
     const ORDER: u32;
 
-    /// A trial `step` from `x` at `step.t`, `k1 = f(t, x)`; counts its evaluations in `stats`.
-    fn attempt<F: VectorField<N> + ?Sized>(
+    /// A trial `step` from `x` at `step.t`, `k1 = f(t, x)`: writes the new state (compensated)
+    /// into `x1` and `f(t + h, x1)`, the next step's first stage, into `k_next` (read only when
+    /// the step is accepted), and returns the error norm (1 = at tolerance; NaN or infinite
+    /// when anything in the step was not finite). Counts its evaluations in `stats`.
+    #[allow(clippy::too_many_arguments)]
+    fn attempt<F: VectorFieldOf<D> + ?Sized>(
         &mut self,
         field: &F,
         step: Step,
-        x: &Compensated<N>,
-        k1: &SVector<f64, N>,
+        x: &Compensated<D>,
+        k1: &OVector<f64, D>,
+        x1: &mut Compensated<D>,
+        k_next: &mut OVector<f64, D>,
         stats: &mut Stats,
-    ) -> Attempt<N>;
+    ) -> f64;
 
     /// Accept or reject a step of size `h` with error norm `err`, and the next step size.
     fn decide(&mut self, h: f64, err: f64) -> Decision;
@@ -68,20 +65,23 @@ pub(crate) trait EmbeddedPair<const N: usize> {
     /// extension only on steps where an event changes sign or when dense output is stored;
     /// counts its evaluations in `stats`.
     #[allow(clippy::too_many_arguments)]
-    fn dense<F: VectorField<N> + ?Sized>(
+    fn dense<F: VectorFieldOf<D> + ?Sized>(
         &self,
         field: &F,
         step: Step,
-        x0: &SVector<f64, N>,
-        x1: &SVector<f64, N>,
-        k1: &SVector<f64, N>,
-        k_next: &SVector<f64, N>,
+        x0: &OVector<f64, D>,
+        x1: &OVector<f64, D>,
+        k1: &OVector<f64, D>,
+        k_next: &OVector<f64, D>,
         stats: &mut Stats,
-    ) -> StepPolynomial<N>;
+    ) -> StepPolynomial<D>;
 }
 
 /// The tolerances of a run.
-pub(crate) fn tolerances<const N: usize>(cfg: &RunConfig<N>) -> Tolerances {
+pub(crate) fn tolerances<D: Dim>(cfg: &RunConfig<D>) -> Tolerances
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     Tolerances {
         rtol: cfg.rtol,
         atol: cfg.atol,
@@ -91,36 +91,42 @@ pub(crate) fn tolerances<const N: usize>(cfg: &RunConfig<N>) -> Tolerances {
 /// Run `pair` over `[t0, t_end]`; `observer` sees every accepted step and may stop the run
 /// early (a terminal event).
 #[inline(always)]
-pub(crate) fn run<P, F, O, const N: usize>(
+pub(crate) fn run<P, F, O, D: Dim>(
     mut pair: P,
     field: &F,
-    cfg: &RunConfig<N>,
+    cfg: &RunConfig<D>,
     stats: &mut Stats,
     observer: &mut O,
-) -> Result<Trajectory<N>, Error>
+) -> Result<TrajectoryOf<D>, Error>
 where
-    P: EmbeddedPair<N>,
-    F: VectorField<N> + ?Sized,
-    O: StepObserver<N>,
+    P: EmbeddedPair<D>,
+    F: VectorFieldOf<D> + ?Sized,
+    O: StepObserver<D>,
+    DefaultAllocator: DimAlloc<D>,
 {
     let mut rec = Recorder::new(
         cfg.method,
         cfg.record_every,
         cfg.max_recorded,
         cfg.t0,
-        cfg.x0,
+        cfg.x0.clone(),
         None,
     )?;
     let span = cfg.t_end - cfg.t0;
     if span <= 0.0 {
         return Ok(rec.finish(*stats));
     }
-    let mut x = Compensated::new(cfg.x0);
+    let mut x = Compensated::new(cfg.x0.clone());
+    // The trial state and the trial's last stage: buffers swapped with `x` and `k1` when a step
+    // is accepted, so that after the swap they hold the step's start (for the observer).
+    let mut x_trial = x.clone();
     let mut t = cfg.t0;
     if O::ACTIVE {
         observer.start(t, x.value());
     }
-    let mut k1 = field.derivative(t, x.value());
+    let mut k1 = cfg.x0.clone();
+    field.derivative_into(t, x.value(), &mut k1);
+    let mut k_next = k1.clone();
     stats.evaluations += 1;
     if !all_finite(&k1) {
         return Err(Error::NonFiniteState { t, step: 1 });
@@ -159,18 +165,18 @@ where
         let h_try = if last { cfg.t_end - t } else { h };
         let t_new = if last { cfg.t_end } else { t + h_try };
         let step = Step { t, h: h_try, t_new };
-        let trial = pair.attempt(field, step, &x, &k1, stats);
-        match pair.decide(h_try, trial.err) {
+        let err = pair.attempt(field, step, &x, &k1, &mut x_trial, &mut k_next, stats);
+        match pair.decide(h_try, err) {
             Decision::Accept(h_new) => {
-                let (x_prev, k1_prev) = (*x.value(), k1);
-                x = trial.x1;
-                k1 = trial.k_next;
+                std::mem::swap(&mut x, &mut x_trial);
+                std::mem::swap(&mut k1, &mut k_next);
                 stats.steps += 1;
                 if O::ACTIVE {
-                    let x1 = *x.value();
+                    // After the swap: the step went from (x_trial, k_next) to (x, k1).
+                    let (x_prev, k1_prev, x1, k1_new) = (x_trial.value(), &k_next, x.value(), &k1);
                     let p = &pair;
-                    let stop = observer.step(t, &x_prev, t_new, &x1, || {
-                        p.dense(field, step, &x_prev, &x1, &k1_prev, &k1, stats)
+                    let stop = observer.step(t, x_prev, t_new, x1, || {
+                        p.dense(field, step, x_prev, x1, k1_prev, k1_new, stats)
                     })?;
                     if let Some((t_stop, x_stop)) = stop {
                         rec.offer(t_stop, &x_stop, true)?;

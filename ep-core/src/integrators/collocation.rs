@@ -20,58 +20,106 @@
 //! within a few ulps of the converged one; that keeps quadratic invariants to round-off without
 //! spending `s` more evaluations per step.
 
-use nalgebra::{Complex, SVector};
+use nalgebra::Complex;
 
 use super::gauss_tableau::GaussTableau;
 use super::lu::Lu;
 use super::newton::{self, Monitor, NewtonSettings, Verdict};
 use super::{hermite_dense, FixedStepper};
 use crate::dense::StepPolynomial;
-use crate::{Error, Stats, VectorField};
+use crate::dim::VectorFieldOf;
+use crate::dim::{zeros, zeros_square, DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, U1};
+use crate::{Error, Stats};
 
-/// The Gauss–Legendre stepper with `S` stages for states of size `N`.
-pub(crate) struct Collocation<const N: usize, const S: usize> {
+/// The Gauss–Legendre stepper with `S` stages for states of dimension `D`, with every buffer
+/// of a step (stage increments, their values of `f`, residuals, corrections, the Jacobian and
+/// the factorizations) allocated once for the run.
+pub(crate) struct Collocation<D: Dim, const S: usize>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     tableau: GaussTableau<S>,
     settings: NewtonSettings,
-    /// The previous step's stage increments and step size, for the starting guess.
-    previous: Option<([SVector<f64, N>; S], f64)>,
+    /// The previous step's stage increments, for the starting guess and the dense output.
+    previous_z: [OVector<f64, D>; S],
+    /// The previous step's size (`None` before the first step).
+    previous_h: Option<f64>,
     /// `I - h λ J` for the real eigenvalue, refactored in place every step (if the tableau has
     /// one).
-    real_lu: Lu<f64, N>,
+    real_lu: Lu<f64, D>,
     /// `I - h λ J` for the representative of the complex pair (if the tableau has one).
-    pair_lu: Lu<Complex<f64>, N>,
+    pair_lu: Lu<Complex<f64>, D>,
+    /// The Jacobian at the step's start.
+    jacobian: OMatrix<f64, D, D>,
+    /// The stage increments `Z_i`, the values `F_i = f(t + c_i h, x + Z_i)`, the residuals
+    /// `G_i` and the corrections `ΔZ_i` of the current iteration.
+    z: [OVector<f64, D>; S],
+    f: [OVector<f64, D>; S],
+    g: [OVector<f64, D>; S],
+    dz: [OVector<f64, D>; S],
+    /// A stage input `x + Z_i`, and the transformed residual and solution of the real block.
+    y: OVector<f64, D>,
+    rhs: OVector<f64, D>,
+    w: OVector<f64, D>,
+    /// The transformed residual and solution of the complex block.
+    complex_rhs: OVector<Complex<f64>, D>,
+    complex_w: OVector<Complex<f64>, D>,
 }
 
-impl<const N: usize, const S: usize> Collocation<N, S> {
-    pub(crate) fn new(tableau: GaussTableau<S>, settings: NewtonSettings) -> Self {
+impl<D: Dim, const S: usize> Collocation<D, S>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    pub(crate) fn new(tableau: GaussTableau<S>, settings: NewtonSettings, d: D) -> Self {
+        let stages = || std::array::from_fn(|_| zeros(d));
+        let complex =
+            || OVector::<Complex<f64>, D>::from_element_generic(d, U1, Complex::new(0.0, 0.0));
         Collocation {
             tableau,
             settings,
-            previous: None,
-            real_lu: Lu::empty(),
-            pair_lu: Lu::empty(),
+            previous_z: stages(),
+            previous_h: None,
+            real_lu: Lu::empty(d),
+            pair_lu: Lu::empty(d),
+            jacobian: zeros_square(d),
+            z: stages(),
+            f: stages(),
+            g: stages(),
+            dz: stages(),
+            y: zeros(d),
+            rhs: zeros(d),
+            w: zeros(d),
+            complex_rhs: complex(),
+            complex_w: complex(),
         }
     }
 
-    /// The starting guess for the stage increments of a step of size `h`.
+    /// The starting guess for the stage increments of a step of size `h`, into `z`.
     #[inline]
-    fn starting_guess(&self, h: f64) -> [SVector<f64, N>; S] {
-        match &self.previous {
-            None => [SVector::zeros(); S],
-            Some((z, h_prev)) => {
+    fn starting_guess(&mut self, h: f64) {
+        match self.previous_h {
+            None => {
+                for zj in &mut self.z {
+                    zj.fill(0.0);
+                }
+            }
+            Some(h_prev) => {
                 let r = h / h_prev;
                 let e = if r == 1.0 {
                     self.tableau.extrapolate_equal
                 } else {
                     self.tableau.extrapolation(r)
                 };
-                std::array::from_fn(|j| {
-                    let mut acc = SVector::<f64, N>::zeros();
-                    for (i, zi) in z.iter().enumerate() {
-                        acc += zi * e[j][i];
+                let n = self.y.nrows();
+                for (j, acc) in self.z.iter_mut().enumerate() {
+                    for c in 0..n {
+                        let mut v = 0.0;
+                        for (i, zi) in self.previous_z.iter().enumerate() {
+                            v += zi[c] * e[j][i];
+                        }
+                        acc[c] = v;
                     }
-                    acc
-                })
+                }
             }
         }
     }
@@ -80,7 +128,10 @@ impl<const N: usize, const S: usize> Collocation<N, S> {
 /// `max_i |v_i|`, NaN if any component is NaN (nalgebra's `amax` skips NaNs, which would let a
 /// NaN stage pass as converged).
 #[inline(always)]
-fn max_abs<const N: usize>(v: &SVector<f64, N>) -> f64 {
+fn max_abs<D: Dim>(v: &OVector<f64, D>) -> f64
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     let mut m = 0.0f64;
     let mut nan = false;
     for x in v.iter() {
@@ -126,18 +177,24 @@ fn not_converged(t: f64, step: usize, h: f64, residual: f64, iterations: usize) 
     }
 }
 
-impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
-    fn step<F: VectorField<N> + ?Sized>(
+impl<D: Dim, const S: usize> FixedStepper<D> for Collocation<D, S>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    fn step<F: VectorFieldOf<D> + ?Sized>(
         &mut self,
         field: &F,
         t: f64,
         h: f64,
-        x: &SVector<f64, N>,
+        x: &OVector<f64, D>,
         step: usize,
         stats: &mut Stats,
-    ) -> Result<SVector<f64, N>, Error> {
+        increment: &mut OVector<f64, D>,
+    ) -> Result<(), Error> {
+        let n = x.nrows();
+        newton::jacobian_into(field, t, x, &mut self.jacobian, stats);
         let tab = &self.tableau;
-        let j = newton::jacobian(field, t, x, stats);
+        let j = &self.jacobian;
         if let Some(m) = &tab.real {
             let hl = h * m.lambda;
             let ok = self.real_lu.refactor(|r, c| {
@@ -161,11 +218,11 @@ impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
             stats.factorizations += 1;
         }
 
-        let times: [f64; S] = std::array::from_fn(|i| t + tab.c()[i] * h);
-        let a = tab.a();
+        let times: [f64; S] = std::array::from_fn(|i| t + self.tableau.c()[i] * h);
         let x_scale = x.amax();
-        let mut z = self.starting_guess(h);
-        let mut f = [SVector::<f64, N>::zeros(); S];
+        self.starting_guess(h);
+        let tab = &self.tableau;
+        let a = tab.a();
         let mut monitor = Monitor::new(&self.settings);
         let mut residual = f64::INFINITY;
         let mut iterations = 0;
@@ -176,57 +233,72 @@ impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
             }
             iterations += 1;
             for i in 0..S {
-                f[i] = field.derivative(times[i], &(x + z[i]));
+                for c in 0..n {
+                    self.y[c] = x[c] + self.z[i][c];
+                }
+                field.derivative_into(times[i], &self.y, &mut self.f[i]);
             }
             stats.evaluations += S;
             // Residual of the stage equations, G_i = -Z_i + h sum_j a_ij F_j.
-            let mut g = [SVector::<f64, N>::zeros(); S];
             residual = 0.0;
             for i in 0..S {
-                let mut acc = -z[i];
-                for jj in 0..S {
-                    acc += f[jj] * (h * a[i][jj]);
+                let acc = &mut self.g[i];
+                for c in 0..n {
+                    let mut v = -self.z[i][c];
+                    for jj in 0..S {
+                        v += self.f[jj][c] * (h * a[i][jj]);
+                    }
+                    acc[c] = v;
                 }
-                residual = nan_max(residual, max_abs(&acc));
-                g[i] = acc;
+                residual = nan_max(residual, max_abs(acc));
             }
             if !residual.is_finite() {
                 stats.newton_iterations += iterations;
                 return Err(not_converged(t, step, h, residual, iterations));
             }
             // Solve (I - h A⊗J) ΔZ = G through the eigen-decomposition of A.
-            let mut dz = [SVector::<f64, N>::zeros(); S];
+            for dzi in &mut self.dz {
+                dzi.fill(0.0);
+            }
             if let Some(m) = &tab.real {
-                let mut rhs = SVector::<f64, N>::zeros();
-                for (gi, &c) in g.iter().zip(&m.tinv_row) {
-                    rhs += gi * c;
+                for c in 0..n {
+                    let mut v = 0.0;
+                    for (gi, &k) in self.g.iter().zip(&m.tinv_row) {
+                        v += gi[c] * k;
+                    }
+                    self.rhs[c] = v;
                 }
-                let w = self.real_lu.solve(&rhs);
-                for (dzi, &c) in dz.iter_mut().zip(&m.t_col) {
-                    *dzi += w * c;
+                self.real_lu.solve_into(&self.rhs, &mut self.w);
+                for (dzi, &k) in self.dz.iter_mut().zip(&m.t_col) {
+                    for c in 0..n {
+                        dzi[c] += self.w[c] * k;
+                    }
                 }
             }
             if let Some(m) = &tab.pair {
-                let mut rhs = SVector::<Complex<f64>, N>::zeros();
-                for (gi, &c) in g.iter().zip(&m.tinv_row) {
-                    for (acc, &v) in rhs.iter_mut().zip(gi.iter()) {
-                        *acc += c * v;
+                self.complex_rhs.fill(Complex::new(0.0, 0.0));
+                for (gi, &k) in self.g.iter().zip(&m.tinv_row) {
+                    for (acc, &v) in self.complex_rhs.iter_mut().zip(gi.iter()) {
+                        *acc += k * v;
                     }
                 }
-                let w = self.pair_lu.solve(&rhs);
-                for (dzi, &c) in dz.iter_mut().zip(&m.t_col) {
-                    for (d, wr) in dzi.iter_mut().zip(w.iter()) {
+                self.pair_lu
+                    .solve_into(&self.complex_rhs, &mut self.complex_w);
+                for (dzi, &k) in self.dz.iter_mut().zip(&m.t_col) {
+                    for (d, wr) in dzi.iter_mut().zip(self.complex_w.iter()) {
                         // The conjugate partner contributes the conjugate: 2 Re(c w).
-                        *d += 2.0 * (c.re * wr.re - c.im * wr.im);
+                        *d += 2.0 * (k.re * wr.re - k.im * wr.im);
                     }
                 }
             }
             let mut step_size = 0.0f64;
             let mut z_size = 0.0f64;
             for i in 0..S {
-                z[i] += dz[i];
-                step_size = nan_max(step_size, max_abs(&dz[i]));
-                z_size = nan_max(z_size, max_abs(&z[i]));
+                for c in 0..n {
+                    self.z[i][c] += self.dz[i][c];
+                }
+                step_size = nan_max(step_size, max_abs(&self.dz[i]));
+                z_size = nan_max(z_size, max_abs(&self.z[i]));
             }
             let scale = x_scale.max(z_size).max(f64::MIN_POSITIVE);
             match monitor.judge(step_size / scale) {
@@ -240,30 +312,34 @@ impl<const N: usize, const S: usize> FixedStepper<N> for Collocation<N, S> {
         }
         stats.newton_iterations += iterations;
         stats.max_newton_iterations_per_step = stats.max_newton_iterations_per_step.max(iterations);
-        self.previous = Some((z, h));
+        std::mem::swap(&mut self.z, &mut self.previous_z);
+        self.previous_h = Some(h);
         let b = tab.b();
-        let mut increment = SVector::<f64, N>::zeros();
-        for i in 0..S {
-            increment += f[i] * (h * b[i]);
+        for c in 0..n {
+            let mut v = 0.0;
+            for i in 0..S {
+                v += self.f[i][c] * (h * b[i]);
+            }
+            increment[c] = v;
         }
-        Ok(increment)
+        Ok(())
     }
 
     /// The collocation polynomial (degree `S`, through `x0` and the stage values; no
     /// evaluations) for `S >= 2`; the midpoint rule's is a straight line, so it gets the cubic
     /// Hermite interpolant instead (two evaluations).
-    fn dense<F: VectorField<N> + ?Sized>(
+    fn dense<F: VectorFieldOf<D> + ?Sized>(
         &self,
         field: &F,
         t: f64,
         h: f64,
-        x0: &SVector<f64, N>,
-        x1: &SVector<f64, N>,
+        x0: &OVector<f64, D>,
+        x1: &OVector<f64, D>,
         stats: &mut Stats,
-    ) -> StepPolynomial<N> {
-        match &self.previous {
-            Some((z, _)) if S >= 2 => {
-                StepPolynomial::from_collocation(t, h, x0, z, self.tableau.c())
+    ) -> StepPolynomial<D> {
+        match self.previous_h {
+            Some(_) if S >= 2 => {
+                StepPolynomial::from_collocation(t, h, x0, &self.previous_z, self.tableau.c())
             }
             _ => hermite_dense(field, t, h, x0, x1, stats),
         }

@@ -8,40 +8,60 @@
 //! accumulated round-off stays at a few ulps of the state regardless of the number of steps.
 //! Rust never reassociates floating-point arithmetic, so the compensation is not optimized away.
 
-use nalgebra::SVector;
-
 use super::finite::all_finite;
+use crate::dim::{zeros, DefaultAllocator, Dim, DimAlloc, OVector};
 
 /// A state carried together with the rounding error of its last update.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Compensated<const N: usize> {
-    sum: SVector<f64, N>,
-    compensation: SVector<f64, N>,
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Compensated<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    sum: OVector<f64, D>,
+    compensation: OVector<f64, D>,
 }
 
-impl<const N: usize> Compensated<N> {
+impl<const N: usize> Copy for Compensated<nalgebra::Const<N>> {}
+
+impl<D: Dim> Compensated<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// Start at `x` with no carried error.
     #[inline]
-    pub(crate) fn new(x: SVector<f64, N>) -> Self {
+    pub(crate) fn new(x: OVector<f64, D>) -> Self {
+        let compensation = zeros(x.shape_generic().0);
         Compensated {
             sum: x,
-            compensation: SVector::zeros(),
+            compensation,
         }
     }
 
     /// The current state (the rounded sum).
     #[inline]
-    pub(crate) fn value(&self) -> &SVector<f64, N> {
+    pub(crate) fn value(&self) -> &OVector<f64, D> {
         &self.sum
     }
 
     /// `x += increment`, compensated.
     #[inline]
-    pub(crate) fn add(&mut self, increment: &SVector<f64, N>) {
-        for i in 0..N {
+    pub(crate) fn add(&mut self, increment: &OVector<f64, D>) {
+        for i in 0..self.sum.nrows() {
             let y = increment[i] - self.compensation[i];
             let t = self.sum[i] + y;
             self.compensation[i] = (t - self.sum[i]) - y;
+            self.sum[i] = t;
+        }
+    }
+
+    /// `self = base + increment`, compensated: [`add`](Self::add) on a copy of `base`, rounded
+    /// identically, in one pass and without allocating.
+    #[inline]
+    pub(crate) fn set_sum(&mut self, base: &Compensated<D>, increment: &OVector<f64, D>) {
+        for i in 0..self.sum.nrows() {
+            let y = increment[i] - base.compensation[i];
+            let t = base.sum[i] + y;
+            self.compensation[i] = (t - base.sum[i]) - y;
             self.sum[i] = t;
         }
     }
@@ -56,6 +76,7 @@ impl<const N: usize> Compensated<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::SVector;
 
     /// Adding 0.1 ten million times: the plain sum is off by ~1e-9 (well known), the compensated
     /// one is the correctly rounded value of 10^7 * fl(0.1) to within an ulp.

@@ -2,26 +2,29 @@
 //! his I controller of DOP853, and his initial-step heuristic (Hairer, Nørsett & Wanner I,
 //! sec. II.4, and the DOPRI5 and DOP853 codes).
 
-use nalgebra::SVector;
-
-use crate::{Stats, VectorField};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::Stats;
 
 /// `sqrt(mean((err_i / (atol + rtol * max(|x0_i|, |x1_i|)))^2))`: 1 means "exactly at tolerance".
 #[inline]
-pub(crate) fn error_norm<const N: usize>(
-    err: &SVector<f64, N>,
-    x0: &SVector<f64, N>,
-    x1: &SVector<f64, N>,
+pub(crate) fn error_norm<D: Dim>(
+    err: &OVector<f64, D>,
+    x0: &OVector<f64, D>,
+    x1: &OVector<f64, D>,
     rtol: f64,
     atol: f64,
-) -> f64 {
+) -> f64
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    let n = x0.nrows();
     let mut sum = 0.0;
-    for i in 0..N {
+    for i in 0..n {
         let sk = atol + rtol * x0[i].abs().max(x1[i].abs());
         let q = err[i] / sk;
         sum += q * q;
     }
-    (sum / N as f64).sqrt()
+    (sum / n as f64).sqrt()
 }
 
 /// Hairer's PI controller ("Lund stabilization") with DOPRI5's constants: an accepted step
@@ -172,20 +175,24 @@ pub(crate) struct Tolerances {
 /// exponent the local error is assumed to scale with (`IORD`: 5 in DOPRI5, 8 in DOP853). Costs
 /// one evaluation (`f0` is given).
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn initial_step_of_order<F: VectorField<N> + ?Sized, const N: usize>(
+pub(crate) fn initial_step_of_order<F: VectorFieldOf<D> + ?Sized, D: Dim>(
     field: &F,
     t0: f64,
-    x0: &SVector<f64, N>,
-    f0: &SVector<f64, N>,
+    x0: &OVector<f64, D>,
+    f0: &OVector<f64, D>,
     h_max: f64,
     tol: Tolerances,
     order: u32,
     stats: &mut Stats,
-) -> f64 {
+) -> f64
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    let n = x0.nrows();
     let sk = |i: usize| tol.atol + tol.rtol * x0[i].abs();
     let mut dnf = 0.0;
     let mut dny = 0.0;
-    for i in 0..N {
+    for i in 0..n {
         dnf += (f0[i] / sk(i)).powi(2);
         dny += (x0[i] / sk(i)).powi(2);
     }
@@ -196,10 +203,11 @@ pub(crate) fn initial_step_of_order<F: VectorField<N> + ?Sized, const N: usize>(
     };
     h = h.min(h_max);
     let x1 = x0 + f0 * h;
-    let f1 = field.derivative(t0 + h, &x1);
+    let mut f1 = x1.clone();
+    field.derivative_into(t0 + h, &x1, &mut f1);
     stats.evaluations += 1;
     let mut der2 = 0.0;
-    for i in 0..N {
+    for i in 0..n {
         der2 += ((f1[i] - f0[i]) / sk(i)).powi(2);
     }
     let der2 = der2.sqrt() / h;
@@ -215,6 +223,7 @@ pub(crate) fn initial_step_of_order<F: VectorField<N> + ?Sized, const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::SVector;
 
     #[test]
     fn controller_grows_bounded_and_shrinks_on_rejection() {

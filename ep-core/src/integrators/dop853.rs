@@ -24,9 +24,7 @@
 //! the components (no temporaries), and the state update is compensated (Kahan) like every other
 //! method's (its cost: docs/measurements.md, "Integrators").
 
-use nalgebra::SVector;
-
-use super::adaptive::{self, Attempt, EmbeddedPair, Step};
+use super::adaptive::{self, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{Decision, Dop853Controller, Tolerances};
 use super::dop853_tableau::{A, A14, A15, A16, B, BHH, C, DENSE_C, DENSE_D, E5};
@@ -35,7 +33,9 @@ use super::observer::StepObserver;
 use super::stages::{stage_input, weighted};
 use super::RunConfig;
 use crate::dense::StepPolynomial;
-use crate::{Error, Stats, Trajectory, VectorField};
+use crate::dim::{zeros, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::trajectory::TrajectoryOf;
+use crate::{Error, Stats};
 
 /// The order of the local error the initial-step heuristic assumes (`IORD = 8` in DOP853).
 const ORDER: u32 = 8;
@@ -43,93 +43,114 @@ const ORDER: u32 = 8;
 /// Evaluations of a trial step before the FSAL one (stages 2..=12).
 const TRIAL_EVALUATIONS: usize = 11;
 
-/// One trial step: the compensated new state and the combined error norm.
-struct Trial<const N: usize> {
-    x1: Compensated<N>,
-    err: f64,
-}
-
 /// The 12 stages `k1..k12` of a step from `(t, x0)` with step `h` (`k1 = f(t, x0)` given),
 /// written into `out` in place (the pair keeps them for the step's continuous extension, and
-/// a copy of twelve vectors per attempt would cost about as much as the extension saves).
+/// a copy of twelve vectors per attempt would cost about as much as the extension saves); `y`
+/// is the stage input's buffer.
 #[inline(always)]
-fn stages<F: VectorField<N> + ?Sized, const N: usize>(
+fn stages<F: VectorFieldOf<D> + ?Sized, D: Dim>(
     field: &F,
     t: f64,
     h: f64,
-    x0: &SVector<f64, N>,
-    first: &SVector<f64, N>,
-    out: &mut [SVector<f64, N>; 12],
-) {
+    x0: &OVector<f64, D>,
+    first: &OVector<f64, D>,
+    out: &mut [OVector<f64, D>; 12],
+    y: &mut OVector<f64, D>,
+) where
+    DefaultAllocator: DimAlloc<D>,
+{
     let [k1, k2, k3, k4, k5, k6, k7, k8, k9, k10, k11, k12] = out;
-    *k1 = *first;
-    *k2 = field.derivative(t + C[1] * h, &stage_input!(x0, h; A[1][0], k1));
-    *k3 = field.derivative(t + C[2] * h, &stage_input!(x0, h; A[2][0], k1; A[2][1], k2));
-    *k4 = field.derivative(t + C[3] * h, &stage_input!(x0, h; A[3][0], k1; A[3][2], k3));
-    *k5 = field.derivative(
-        t + C[4] * h,
-        &stage_input!(x0, h; A[4][0], k1; A[4][2], k3; A[4][3], k4),
-    );
-    *k6 = field.derivative(
-        t + C[5] * h,
-        &stage_input!(x0, h; A[5][0], k1; A[5][3], k4; A[5][4], k5),
-    );
-    *k7 = field.derivative(
-        t + C[6] * h,
-        &stage_input!(x0, h; A[6][0], k1; A[6][3], k4; A[6][4], k5; A[6][5], k6),
-    );
-    *k8 = field.derivative(
-        t + C[7] * h,
-        &stage_input!(x0, h; A[7][0], k1; A[7][3], k4; A[7][4], k5; A[7][5], k6; A[7][6], k7),
-    );
-    *k9 = field.derivative(
-        t + C[8] * h,
-        &stage_input!(x0, h; A[8][0], k1; A[8][3], k4; A[8][4], k5; A[8][5], k6; A[8][6], k7;
-            A[8][7], k8),
-    );
-    *k10 = field.derivative(
-        t + C[9] * h,
-        &stage_input!(x0, h; A[9][0], k1; A[9][3], k4; A[9][4], k5; A[9][5], k6; A[9][6], k7;
-            A[9][7], k8; A[9][8], k9),
-    );
-    *k11 = field.derivative(
-        t + C[10] * h,
-        &stage_input!(x0, h; A[10][0], k1; A[10][3], k4; A[10][4], k5; A[10][5], k6;
-            A[10][6], k7; A[10][7], k8; A[10][8], k9; A[10][9], k10),
-    );
-    *k12 = field.derivative(
-        t + C[11] * h,
-        &stage_input!(x0, h; A[11][0], k1; A[11][3], k4; A[11][4], k5; A[11][5], k6;
-            A[11][6], k7; A[11][7], k8; A[11][8], k9; A[11][9], k10; A[11][10], k11),
-    );
+    k1.copy_from(first);
+    stage_input!(y; x0, h; A[1][0], k1);
+    field.derivative_into(t + C[1] * h, y, k2);
+    stage_input!(y; x0, h; A[2][0], k1; A[2][1], k2);
+    field.derivative_into(t + C[2] * h, y, k3);
+    stage_input!(y; x0, h; A[3][0], k1; A[3][2], k3);
+    field.derivative_into(t + C[3] * h, y, k4);
+    stage_input!(y; x0, h; A[4][0], k1; A[4][2], k3; A[4][3], k4);
+    field.derivative_into(t + C[4] * h, y, k5);
+    stage_input!(y; x0, h; A[5][0], k1; A[5][3], k4; A[5][4], k5);
+    field.derivative_into(t + C[5] * h, y, k6);
+    stage_input!(y; x0, h; A[6][0], k1; A[6][3], k4; A[6][4], k5; A[6][5], k6);
+    field.derivative_into(t + C[6] * h, y, k7);
+    stage_input!(y; x0, h; A[7][0], k1; A[7][3], k4; A[7][4], k5; A[7][5], k6; A[7][6], k7);
+    field.derivative_into(t + C[7] * h, y, k8);
+    stage_input!(y; x0, h; A[8][0], k1; A[8][3], k4; A[8][4], k5; A[8][5], k6; A[8][6], k7;
+        A[8][7], k8);
+    field.derivative_into(t + C[8] * h, y, k9);
+    stage_input!(y; x0, h; A[9][0], k1; A[9][3], k4; A[9][4], k5; A[9][5], k6; A[9][6], k7;
+        A[9][7], k8; A[9][8], k9);
+    field.derivative_into(t + C[9] * h, y, k10);
+    stage_input!(y; x0, h; A[10][0], k1; A[10][3], k4; A[10][4], k5; A[10][5], k6;
+        A[10][6], k7; A[10][7], k8; A[10][8], k9; A[10][9], k10);
+    field.derivative_into(t + C[10] * h, y, k11);
+    stage_input!(y; x0, h; A[11][0], k1; A[11][3], k4; A[11][4], k5; A[11][5], k6;
+        A[11][6], k7; A[11][7], k8; A[11][8], k9; A[11][9], k10; A[11][10], k11);
+    field.derivative_into(t + C[11] * h, y, k12);
+}
+
+/// The buffers of a step: the 12 stages, the stage input and the 8th-order slope.
+struct Buffers<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    all: [OVector<f64, D>; 12],
+    y: OVector<f64, D>,
+    slope: OVector<f64, D>,
+}
+
+impl<D: Dim> Buffers<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    fn new(d: D) -> Self {
+        Buffers {
+            all: std::array::from_fn(|_| zeros(d)),
+            y: zeros(d),
+            slope: zeros(d),
+        }
+    }
 }
 
 /// The 12 stages from `(t, x)` with step `h` (`k1 = f(t, x)` given, the stages left in
-/// `all`), the new state, and the error norm of `dop853.f` (NaN or infinite when a stage was).
+/// `b.all`), the new state into `x1`, and the error norm of `dop853.f` (NaN or infinite when a
+/// stage was).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn trial<F: VectorField<N> + ?Sized, const N: usize>(
+fn trial<F: VectorFieldOf<D> + ?Sized, D: Dim>(
     field: &F,
     t: f64,
     h: f64,
-    x: &Compensated<N>,
-    k1: &SVector<f64, N>,
+    x: &Compensated<D>,
+    k1: &OVector<f64, D>,
     tol: Tolerances,
-    all: &mut [SVector<f64, N>; 12],
-) -> Trial<N> {
+    b: &mut Buffers<D>,
+    x1: &mut Compensated<D>,
+) -> f64
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     let x0 = x.value();
-    stages(field, t, h, x0, k1, all);
-    let [_, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = &*all;
+    let n = x0.nrows();
+    stages(field, t, h, x0, k1, &mut b.all, &mut b.y);
+    let [_, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = &b.all;
+    let slope = &mut b.slope;
     // The 8th-order weights (b_2..b_5 = 0), shared by the update and the 3rd-order estimator.
-    let slope = SVector::<f64, N>::from_fn(|i, _| {
-        weighted!(i; B[0], k1; B[5], k6; B[6], k7; B[7], k8; B[8], k9; B[9], k10; B[10], k11;
-            B[11], k12)
-    });
-    let mut x1 = *x;
-    x1.add(&(slope * h));
+    for i in 0..n {
+        slope[i] = weighted!(i; B[0], k1; B[5], k6; B[6], k7; B[7], k8; B[8], k9; B[9], k10;
+            B[10], k11; B[11], k12);
+    }
+    // The increment `slope * h`, in the stage input's buffer (free after the stages; the slope
+    // itself is still needed by `e3`).
+    let increment = &mut b.y;
+    for i in 0..n {
+        increment[i] = slope[i] * h;
+    }
+    x1.set_sum(x, increment);
     let x1v = x1.value();
     let mut sum5 = 0.0;
     let mut sum3 = 0.0;
-    for i in 0..N {
+    for i in 0..n {
         let e5 = weighted!(i; E5[0], k1; E5[5], k6; E5[6], k7; E5[7], k8; E5[8], k9; E5[9], k10;
             E5[10], k11; E5[11], k12);
         let e3 = slope[i] - weighted!(i; BHH[0], k1; BHH[8], k9; BHH[11], k12);
@@ -142,12 +163,11 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
     let denominator = sum5 + 0.01 * sum3;
     // Both sums zero: a zero error (dop853.f sets the denominator to 1). A NaN sum is not
     // zero, so it reaches the controller as NaN, a rejection.
-    let err = if denominator == 0.0 {
+    if denominator == 0.0 {
         0.0
     } else {
-        h * sum5 / (N as f64 * denominator).sqrt()
-    };
-    Trial { x1, err }
+        h * sum5 / (n as f64 * denominator).sqrt()
+    }
 }
 
 /// DOP853 with its controller, for the shared [`adaptive`](super::adaptive) driver.
@@ -157,45 +177,56 @@ fn trial<F: VectorField<N> + ?Sized, const N: usize>(
 /// the three extra stages of CONTD8 instead of recomputing all twelve (the stages are the
 /// step's own either way, bit for bit; the saving is 11 of 14 evaluations per dense step,
 /// which is what the ring's sampled tracking spends most of its time on).
-struct Dop853<const N: usize> {
+struct Dop853<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     tol: Tolerances,
     controller: Dop853Controller,
-    /// The stages of the latest attempt, and the step they belong to (none before the first).
-    stages: [SVector<f64, N>; 12],
+    buffers: Buffers<D>,
+    /// The step whose stages `buffers.all` holds.
     stages_of: Option<Step>,
 }
 
-impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
+impl<D: Dim> EmbeddedPair<D> for Dop853<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     const ORDER: u32 = ORDER;
 
     #[inline(always)]
-    fn attempt<F: VectorField<N> + ?Sized>(
+    fn attempt<F: VectorFieldOf<D> + ?Sized>(
         &mut self,
         field: &F,
         step: Step,
-        x: &Compensated<N>,
-        k1: &SVector<f64, N>,
+        x: &Compensated<D>,
+        k1: &OVector<f64, D>,
+        x1: &mut Compensated<D>,
+        k_next: &mut OVector<f64, D>,
         stats: &mut Stats,
-    ) -> Attempt<N> {
-        let tr = trial(field, step.t, step.h, x, k1, self.tol, &mut self.stages);
+    ) -> f64 {
+        let mut err = trial(
+            field,
+            step.t,
+            step.h,
+            x,
+            k1,
+            self.tol,
+            &mut self.buffers,
+            x1,
+        );
         stats.evaluations += TRIAL_EVALUATIONS;
         self.stages_of = Some(step);
-        let mut err = tr.err;
-        let mut k_next = *k1;
         if err <= 1.0 {
             // Acceptable (a NaN is not): the FSAL stage, and the one finiteness check of the
             // state and of its derivative.
-            k_next = field.derivative(step.t_new, tr.x1.value());
+            field.derivative_into(step.t_new, x1.value(), k_next);
             stats.evaluations += 1;
-            if !(tr.x1.is_finite() && all_finite(&k_next)) {
+            if !(x1.is_finite() && all_finite(k_next)) {
                 err = f64::NAN;
             }
         }
-        Attempt {
-            x1: tr.x1,
-            k_next,
-            err,
-        }
+        err
     }
 
     #[inline(always)]
@@ -203,75 +234,78 @@ impl<const N: usize> EmbeddedPair<N> for Dop853<N> {
         self.controller.decide(h, err)
     }
 
-    /// CONTD8: order-7 continuous extension from the step's 12 stages (kept from its attempt;
-    /// recomputed, 11 evaluations, only if asked for another step), the FSAL stage 13 and
-    /// three more stages.
-    fn dense<F: VectorField<N> + ?Sized>(
+    /// CONTD8: the order-7 continuous extension from the step's stages (those of the latest
+    /// attempt when it is this step, as the driver guarantees; recomputed otherwise), the FSAL
+    /// stage `k13 = f(t + h, x1)` and three more stages.
+    fn dense<F: VectorFieldOf<D> + ?Sized>(
         &self,
         field: &F,
         step: Step,
-        x0: &SVector<f64, N>,
-        x1: &SVector<f64, N>,
-        k1: &SVector<f64, N>,
-        k13: &SVector<f64, N>,
+        x0: &OVector<f64, D>,
+        x1: &OVector<f64, D>,
+        k1: &OVector<f64, D>,
+        k13: &OVector<f64, D>,
         stats: &mut Stats,
-    ) -> StepPolynomial<N> {
+    ) -> StepPolynomial<D> {
         let (t, h) = (step.t, step.h);
+        let d0 = x0.shape_generic().0;
+        let mut y = zeros(d0);
         let mut recomputed;
         let kept = if self.stages_of == Some(step) {
-            &self.stages
+            &self.buffers.all
         } else {
             stats.evaluations += TRIAL_EVALUATIONS;
-            recomputed = [SVector::<f64, N>::zeros(); 12];
-            stages(field, t, h, x0, k1, &mut recomputed);
+            recomputed = std::array::from_fn(|_| zeros(d0));
+            stages(field, t, h, x0, k1, &mut recomputed, &mut y);
             &recomputed
         };
         let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12] = kept;
-        let k13 = *k13;
+        let (mut k14, mut k15, mut k16) = (zeros(d0), zeros(d0), zeros(d0));
         let a = A14;
-        let k14 = field.derivative(
-            t + DENSE_C[0] * h,
-            &stage_input!(x0, h; a[0], k1; a[1], k7; a[2], k8; a[3], k9; a[4], k10; a[5], k11;
-                a[6], k12; a[7], k13),
-        );
+        stage_input!(&mut y; x0, h; a[0], k1; a[1], k7; a[2], k8; a[3], k9; a[4], k10; a[5], k11;
+            a[6], k12; a[7], k13);
+        field.derivative_into(t + DENSE_C[0] * h, &y, &mut k14);
         let a = A15;
-        let k15 = field.derivative(
-            t + DENSE_C[1] * h,
-            &stage_input!(x0, h; a[0], k1; a[1], k6; a[2], k7; a[3], k8; a[4], k11; a[5], k12;
-                a[6], k13; a[7], k14),
-        );
+        stage_input!(&mut y; x0, h; a[0], k1; a[1], k6; a[2], k7; a[3], k8; a[4], k11; a[5], k12;
+            a[6], k13; a[7], k14);
+        field.derivative_into(t + DENSE_C[1] * h, &y, &mut k15);
         let a = A16;
-        let k16 = field.derivative(
-            t + DENSE_C[2] * h,
-            &stage_input!(x0, h; a[0], k1; a[1], k6; a[2], k7; a[3], k8; a[4], k9; a[5], k13;
-                a[6], k14; a[7], k15),
-        );
+        stage_input!(&mut y; x0, h; a[0], k1; a[1], k6; a[2], k7; a[3], k8; a[4], k9; a[5], k13;
+            a[6], k14; a[7], k15);
+        field.derivative_into(t + DENSE_C[2] * h, &y, &mut k16);
         stats.evaluations += 3;
         let d = x1 - x0;
-        let bspl = k1 * h - d;
-        let r4 = d - k13 * h - bspl;
+        let bspl = k1 * h - &d;
+        let r4 = &d - k13 * h - &bspl;
         let r = |w: &[f64; 12]| {
-            SVector::<f64, N>::from_fn(|i, _| {
-                h * weighted!(i; w[0], k1; w[1], k6; w[2], k7; w[3], k8; w[4], k9; w[5], k10;
-                    w[6], k11; w[7], k12; w[8], k13; w[9], k14; w[10], k15; w[11], k16)
-            })
+            let mut out = zeros(d0);
+            for i in 0..x0.nrows() {
+                out[i] = h * weighted!(i; w[0], k1; w[1], k6; w[2], k7; w[3], k8; w[4], k9;
+                    w[5], k10; w[6], k11; w[7], k12; w[8], k13; w[9], k14; w[10], k15;
+                    w[11], k16);
+            }
+            out
         };
         let [d4, d5, d6, d7] = &DENSE_D;
-        StepPolynomial::from_nested(t, h, &[*x0, d, bspl, r4, r(d4), r(d5), r(d6), r(d7)])
+        let (r5, r6, r7, r8) = (r(d4), r(d5), r(d6), r(d7));
+        StepPolynomial::from_nested(t, h, &[x0, &d, &bspl, &r4, &r5, &r6, &r7, &r8])
     }
 }
 
 /// Run DOP853 over `[t0, t_end]`, watched by `observer`.
-pub(crate) fn run<F: VectorField<N> + ?Sized, O: StepObserver<N>, const N: usize>(
+pub(crate) fn run<F: VectorFieldOf<D> + ?Sized, O: StepObserver<D>, D: Dim>(
     field: &F,
-    cfg: &RunConfig<N>,
+    cfg: &RunConfig<D>,
     stats: &mut Stats,
     observer: &mut O,
-) -> Result<Trajectory<N>, Error> {
+) -> Result<TrajectoryOf<D>, Error>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     let pair = Dop853 {
         tol: adaptive::tolerances(cfg),
         controller: Dop853Controller::new(),
-        stages: [SVector::<f64, N>::zeros(); 12],
+        buffers: Buffers::new(cfg.x0.shape_generic().0),
         stages_of: None,
     };
     adaptive::run(pair, field, cfg, stats, observer)
@@ -281,7 +315,8 @@ pub(crate) fn run<F: VectorField<N> + ?Sized, O: StepObserver<N>, const N: usize
 mod tests {
     use super::*;
     use crate::integrators::dop853_tableau::STAGES;
-    use crate::FnField;
+    use crate::{FnField, VectorField};
+    use nalgebra::SVector;
 
     /// The same step written generically from the full tableau (every `a_ij`, zeros included,
     /// plain sums): a check that the hand-written stage sums use the right entries and stages.
@@ -327,19 +362,21 @@ mod tests {
             rtol: 1e-8,
             atol: 1e-10,
         };
-        let tr = trial(
+        let mut x1 = Compensated::new(x);
+        let err = trial(
             &f,
             t,
             h,
             &Compensated::new(x),
             &k1,
             tol,
-            &mut [SVector::zeros(); 12],
+            &mut Buffers::new(nalgebra::Const::<3>),
+            &mut x1,
         );
         let expected = reference_step(&f, t, h, &x);
-        let diff = (tr.x1.value() - expected).amax();
+        let diff = (x1.value() - expected).amax();
         assert!(diff < 1e-15, "difference {diff:e}");
-        assert!(tr.err.is_finite() && tr.err > 0.0);
+        assert!(err.is_finite() && err > 0.0);
     }
 
     /// For small steps the combined norm is `O(h^8)` (`e5 = O(h^5)`, `e3 = O(h^3)` before the
@@ -361,9 +398,9 @@ mod tests {
                 &Compensated::new(x),
                 &k1,
                 tol,
-                &mut [SVector::zeros(); 12],
+                &mut Buffers::new(nalgebra::Const::<3>),
+                &mut Compensated::new(x),
             )
-            .err
         };
         let ratio = e(0.02) / e(0.01);
         println!("err(0.02) / err(0.01) = {ratio}");

@@ -11,16 +11,16 @@
 //! norm doubles as the finiteness check of the stages (what that saves a step:
 //! docs/measurements.md, "Integrators").
 
-use nalgebra::SVector;
-
-use super::adaptive::{self, Attempt, EmbeddedPair, Step};
+use super::adaptive::{self, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{self, Decision, PiController, Tolerances};
 use super::observer::StepObserver;
 use super::stages::{stage_input, weighted};
 use super::RunConfig;
 use crate::dense::StepPolynomial;
-use crate::{Error, Stats, Trajectory, VectorField};
+use crate::dim::{zeros, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::trajectory::TrajectoryOf;
+use crate::{Error, Stats};
 
 // Butcher tableau (Dormand & Prince 1980; Hairer, Nørsett & Wanner I, Table II.5.2).
 pub(crate) const C2: f64 = 1.0 / 5.0;
@@ -66,109 +66,170 @@ pub(crate) const D7: f64 = 69997945.0 / 29380423.0;
 /// Evaluations of a trial step: stages 2..=7 (the first is the previous step's last).
 const TRIAL_EVALUATIONS: usize = 6;
 
-/// One trial step: the new state (compensated), the last stage `f(t + h, x1)` and the error
-/// norm.
-struct Trial<const N: usize> {
-    x1: Compensated<N>,
-    k7: SVector<f64, N>,
-    /// [`controller::error_norm`] of the embedded error estimate; NaN or infinite when `k7`, the
-    /// new state or the estimate is not finite.
+/// The stages `k2..k6`, the stage input and the sums of a step: buffers for the run, so a step
+/// allocates nothing.
+struct Buffers<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    k: [OVector<f64, D>; 5],
+    y: OVector<f64, D>,
+    sum: OVector<f64, D>,
+}
+
+impl<D: Dim> Buffers<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    fn new(d: D) -> Self {
+        Buffers {
+            k: std::array::from_fn(|_| zeros(d)),
+            y: zeros(d),
+            sum: zeros(d),
+        }
+    }
+
+    /// One trial step from `(t, x)` with step `h` (`k1 = f(t, x)` given): the new state into
+    /// `x1`, the last stage `f(t + h, x1)` into `k7`, and the error norm
+    /// ([`controller::error_norm`] of the embedded error estimate; NaN or infinite when `k7`,
+    /// the new state or the estimate is not finite). Each stage input, the 5th-order increment
+    /// and the error estimate is one pass over the components through the tableau's nonzero
+    /// entries (see [`stages`](super::stages)); every sum is evaluated in the order, and so
+    /// with the rounding, of the vector expressions `x + (k1 a31 + k2 a32) h`,
+    /// `(k1 b1 + k3 b3 + ...) h` and `(k1 e1 + ... + k7 e7) h` (tested), so a trial step is bit
+    /// for bit what it was when written with those expressions.
+    ///
+    /// Finiteness is checked once, on the new state. A step is acceptable only if the new state,
+    /// `k7` (the next step's first stage) and the norm are finite: `k7`, like `k1` and `k3..k6`,
+    /// enters the error estimate with a nonzero weight, so a non-finite one makes the norm
+    /// non-finite; the new state may overflow with finite stages, so it is checked itself.
+    /// (`k2` has weight zero; it matters only through the stages it feeds.)
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn trial<F: VectorFieldOf<D> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        h: f64,
+        x: &Compensated<D>,
+        k1: &OVector<f64, D>,
+        tol: Tolerances,
+        x1: &mut Compensated<D>,
+        k7: &mut OVector<f64, D>,
+    ) -> f64 {
+        let x0 = x.value();
+        self.inner_stages(field, t, h, x0, k1);
+        let [_, k3, k4, k5, k6] = &self.k;
+        let n = x0.nrows();
+        // b2 = e2 = 0: k2 enters neither the update nor the error estimate.
+        for i in 0..n {
+            self.sum[i] = h * weighted!(i; B1, k1; B3, k3; B4, k4; B5, k5; B6, k6);
+        }
+        x1.set_sum(x, &self.sum);
+        field.derivative_into(t + h, x1.value(), k7);
+        for i in 0..n {
+            self.sum[i] = h * weighted!(i; E1, k1; E3, k3; E4, k4; E5, k5; E6, k6; E7, k7);
+        }
+        let norm = controller::error_norm(&self.sum, x0, x1.value(), tol.rtol, tol.atol);
+        if x1.is_finite() {
+            norm
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// Stages 2..=6 of a step from `(t, x0)` (`k1 = f(t, x0)` given), into `k[0..5]` (`k2`
+    /// has weight zero in the update, the estimate and the dense output).
+    #[inline(always)]
+    fn inner_stages<F: VectorFieldOf<D> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        h: f64,
+        x0: &OVector<f64, D>,
+        k1: &OVector<f64, D>,
+    ) {
+        let [k2, k3, k4, k5, k6] = &mut self.k;
+        let y = &mut self.y;
+        // One term: `h a21` folded into one coefficient, one multiplication per component.
+        let h21 = h * A21;
+        for i in 0..x0.nrows() {
+            y[i] = x0[i] + k1[i] * h21;
+        }
+        field.derivative_into(t + C2 * h, y, k2);
+        stage_input!(y; x0, h; A31, k1; A32, k2);
+        field.derivative_into(t + C3 * h, y, k3);
+        stage_input!(y; x0, h; A41, k1; A42, k2; A43, k3);
+        field.derivative_into(t + C4 * h, y, k4);
+        stage_input!(y; x0, h; A51, k1; A52, k2; A53, k3; A54, k4);
+        field.derivative_into(t + C5 * h, y, k5);
+        stage_input!(y; x0, h; A61, k1; A62, k2; A63, k3; A64, k4; A65, k5);
+        field.derivative_into(t + h, y, k6);
+    }
+}
+
+/// One trial step into new vectors (for the tests): the new state, `k7` and the error norm.
+#[cfg(test)]
+struct Trial<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    x1: Compensated<D>,
+    k7: OVector<f64, D>,
     err: f64,
 }
 
-/// The stages from `(t, x)` with step `h` (`k1 = f(t, x)` given), the new state and the error
-/// norm. Each stage input, the 5th-order increment and the error estimate is one pass over the
-/// components through the tableau's nonzero entries (see [`stages`](super::stages)), with no
-/// vector temporaries; every sum is evaluated in the order, and so with the rounding, of the
-/// vector expressions `x + (k1 a31 + k2 a32) h`, `(k1 b1 + k3 b3 + ...) h` and
-/// `(k1 e1 + ... + k7 e7) h` (tested), so a trial step is bit for bit what it was when written
-/// with those expressions.
-///
-/// Finiteness is checked once, on the new state. A step is acceptable only if the new state, `k7`
-/// (the next step's first stage) and the norm are finite: `k7`, like `k1` and `k3..k6`, enters
-/// the error estimate with a nonzero weight, so a non-finite one makes the norm non-finite; the
-/// new state may overflow with finite stages, so it is checked itself. (`k2` has weight zero; it
-/// matters only through the stages it feeds.)
-#[inline(always)]
-fn trial<F: VectorField<N> + ?Sized, const N: usize>(
+#[cfg(test)]
+fn trial<F: VectorFieldOf<D> + ?Sized, D: Dim>(
     field: &F,
     t: f64,
     h: f64,
-    x: &Compensated<N>,
-    k1: &SVector<f64, N>,
+    x: &Compensated<D>,
+    k1: &OVector<f64, D>,
     tol: Tolerances,
-) -> Trial<N> {
-    let x0 = x.value();
-    let [k3, k4, k5, k6] = inner_stages(field, t, h, x0, k1);
-    // b2 = e2 = 0: k2 enters neither the update nor the error estimate.
-    let increment =
-        SVector::<f64, N>::from_fn(|i, _| h * weighted!(i; B1, k1; B3, k3; B4, k4; B5, k5; B6, k6));
-    let mut x1 = *x;
-    x1.add(&increment);
-    let k7 = field.derivative(t + h, x1.value());
-    let estimate = SVector::<f64, N>::from_fn(|i, _| {
-        h * weighted!(i; E1, k1; E3, k3; E4, k4; E5, k5; E6, k6; E7, k7)
-    });
-    let norm = controller::error_norm(&estimate, x0, x1.value(), tol.rtol, tol.atol);
-    let err = if x1.is_finite() { norm } else { f64::NAN };
+) -> Trial<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    let mut buffers = Buffers::new(k1.shape_generic().0);
+    let (mut x1, mut k7) = (x.clone(), k1.clone());
+    let err = buffers.trial(field, t, h, x, k1, tol, &mut x1, &mut k7);
     Trial { x1, k7, err }
 }
 
-/// Stages 2..=6 of a step from `(t, x0)` (`k1 = f(t, x0)` given); returns `k3..k6` (`k2` has
-/// weight zero in the update, the estimate and the dense output).
-#[inline(always)]
-fn inner_stages<F: VectorField<N> + ?Sized, const N: usize>(
-    field: &F,
-    t: f64,
-    h: f64,
-    x0: &SVector<f64, N>,
-    k1: &SVector<f64, N>,
-) -> [SVector<f64, N>; 4] {
-    // One term: `h a21` folded into one coefficient, one multiplication per component.
-    let h21 = h * A21;
-    let k2 = field.derivative(
-        t + C2 * h,
-        &SVector::<f64, N>::from_fn(|i, _| x0[i] + k1[i] * h21),
-    );
-    let k3 = field.derivative(t + C3 * h, &stage_input!(x0, h; A31, k1; A32, k2));
-    let k4 = field.derivative(t + C4 * h, &stage_input!(x0, h; A41, k1; A42, k2; A43, k3));
-    let k5 = field.derivative(
-        t + C5 * h,
-        &stage_input!(x0, h; A51, k1; A52, k2; A53, k3; A54, k4),
-    );
-    let k6 = field.derivative(
-        t + h,
-        &stage_input!(x0, h; A61, k1; A62, k2; A63, k3; A64, k4; A65, k5),
-    );
-    [k3, k4, k5, k6]
-}
-
 /// Dopri5 with its PI controller, for the shared [`adaptive`](super::adaptive) driver.
-struct Dopri5 {
+struct Dopri5<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     tol: Tolerances,
     controller: PiController,
+    buffers: Buffers<D>,
 }
 
-impl<const N: usize> EmbeddedPair<N> for Dopri5 {
+impl<D: Dim> EmbeddedPair<D> for Dopri5<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// `IORD = 5` in DOPRI5: the error estimator's order plus one.
     const ORDER: u32 = 5;
 
     #[inline(always)]
-    fn attempt<F: VectorField<N> + ?Sized>(
+    fn attempt<F: VectorFieldOf<D> + ?Sized>(
         &mut self,
         field: &F,
         step: Step,
-        x: &Compensated<N>,
-        k1: &SVector<f64, N>,
+        x: &Compensated<D>,
+        k1: &OVector<f64, D>,
+        x1: &mut Compensated<D>,
+        k_next: &mut OVector<f64, D>,
         stats: &mut Stats,
-    ) -> Attempt<N> {
-        let tr = trial(field, step.t, step.h, x, k1, self.tol);
+    ) -> f64 {
+        let err = self
+            .buffers
+            .trial(field, step.t, step.h, x, k1, self.tol, x1, k_next);
         stats.evaluations += TRIAL_EVALUATIONS;
-        Attempt {
-            x1: tr.x1,
-            k_next: tr.k7,
-            err: tr.err,
-        }
+        err
     }
 
     #[inline(always)]
@@ -179,39 +240,46 @@ impl<const N: usize> EmbeddedPair<N> for Dopri5 {
 
     /// CONTD5: the order-4 continuous extension from the stages (recomputed, 5 evaluations)
     /// and the FSAL stage `k7`.
-    fn dense<F: VectorField<N> + ?Sized>(
+    fn dense<F: VectorFieldOf<D> + ?Sized>(
         &self,
         field: &F,
         step: Step,
-        x0: &SVector<f64, N>,
-        x1: &SVector<f64, N>,
-        k1: &SVector<f64, N>,
-        k7: &SVector<f64, N>,
+        x0: &OVector<f64, D>,
+        x1: &OVector<f64, D>,
+        k1: &OVector<f64, D>,
+        k7: &OVector<f64, D>,
         stats: &mut Stats,
-    ) -> StepPolynomial<N> {
+    ) -> StepPolynomial<D> {
         let (t, h) = (step.t, step.h);
-        let [k3, k4, k5, k6] = inner_stages(field, t, h, x0, k1);
+        let mut b = Buffers::new(x0.shape_generic().0);
+        b.inner_stages(field, t, h, x0, k1);
         stats.evaluations += TRIAL_EVALUATIONS - 1;
+        let [_, k3, k4, k5, k6] = &b.k;
         let d = x1 - x0;
-        let bspl = k1 * h - d;
-        let r4 = d - k7 * h - bspl;
-        let r5 = SVector::<f64, N>::from_fn(|i, _| {
-            h * weighted!(i; D1, k1; D3, k3; D4, k4; D5, k5; D6, k6; D7, k7)
-        });
-        StepPolynomial::from_nested(t, h, &[*x0, d, bspl, r4, r5])
+        let bspl = k1 * h - &d;
+        let r4 = &d - k7 * h - &bspl;
+        let mut r5 = d.clone();
+        for i in 0..x0.nrows() {
+            r5[i] = h * weighted!(i; D1, k1; D3, k3; D4, k4; D5, k5; D6, k6; D7, k7);
+        }
+        StepPolynomial::from_nested(t, h, &[x0, &d, &bspl, &r4, &r5])
     }
 }
 
 /// Run Dopri5 over `[t0, t_end]`, watched by `observer`.
-pub(crate) fn run<F: VectorField<N> + ?Sized, O: StepObserver<N>, const N: usize>(
+pub(crate) fn run<F: VectorFieldOf<D> + ?Sized, O: StepObserver<D>, D: Dim>(
     field: &F,
-    cfg: &RunConfig<N>,
+    cfg: &RunConfig<D>,
     stats: &mut Stats,
     observer: &mut O,
-) -> Result<Trajectory<N>, Error> {
+) -> Result<TrajectoryOf<D>, Error>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     let pair = Dopri5 {
         tol: adaptive::tolerances(cfg),
         controller: PiController::new(),
+        buffers: Buffers::new(cfg.x0.shape_generic().0),
     };
     adaptive::run(pair, field, cfg, stats, observer)
 }
@@ -223,6 +291,8 @@ mod tests {
     use super::*;
     use crate::integrators::finite::all_finite;
     use crate::FnField;
+    use crate::VectorField;
+    use nalgebra::SVector;
 
     /// A nonlinear, non-autonomous field, so that every stage input and time matters.
     fn field() -> impl VectorField<3> {

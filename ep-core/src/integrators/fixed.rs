@@ -9,8 +9,9 @@
 use super::compensated::Compensated;
 use super::observer::StepObserver;
 use super::{FixedStepper, RunConfig};
-use crate::trajectory::Recorder;
-use crate::{Error, Stats, Trajectory, VectorField};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, VectorFieldOf};
+use crate::trajectory::{Recorder, TrajectoryOf};
+use crate::{Error, Stats};
 
 /// Relative distance from an integer within which `(t_end - t0)/h` counts as that integer.
 const SNAP: f64 = 1e-10;
@@ -42,18 +43,19 @@ pub(crate) fn step_count(t0: f64, t_end: f64, h: f64, max_steps: usize) -> Resul
 
 /// Run a fixed-step method over `[t0, t_end]` and record the trajectory; `observer` sees every
 /// step and may stop the run early (a terminal event).
-pub(crate) fn run<F, S, O, const N: usize>(
+pub(crate) fn run<F, S, O, D: Dim>(
     field: &F,
     stepper: &mut S,
-    cfg: &RunConfig<N>,
+    cfg: &RunConfig<D>,
     h: f64,
     stats: &mut Stats,
     observer: &mut O,
-) -> Result<Trajectory<N>, Error>
+) -> Result<TrajectoryOf<D>, Error>
 where
-    F: VectorField<N> + ?Sized,
-    S: FixedStepper<N>,
-    O: StepObserver<N>,
+    F: VectorFieldOf<D> + ?Sized,
+    S: FixedStepper<D>,
+    O: StepObserver<D>,
+    DefaultAllocator: DimAlloc<D>,
 {
     let n = step_count(cfg.t0, cfg.t_end, h, cfg.max_steps)?;
     let mut rec = Recorder::new(
@@ -61,10 +63,13 @@ where
         cfg.record_every,
         cfg.max_recorded,
         cfg.t0,
-        cfg.x0,
+        cfg.x0.clone(),
         Some(n),
     )?;
-    let mut x = Compensated::new(cfg.x0);
+    let mut x = Compensated::new(cfg.x0.clone());
+    // The step's increment, and the state before it (for the observer): buffers for the run.
+    let mut increment = cfg.x0.clone();
+    let mut x_prev = cfg.x0.clone();
     let mut t = cfg.t0;
     if O::ACTIVE {
         observer.start(t, x.value());
@@ -76,18 +81,20 @@ where
         } else {
             (cfg.t0 + k as f64 * h, h)
         };
-        let x_prev = *x.value();
-        let increment = stepper.step(field, t, hk, x.value(), k, stats)?;
+        if O::ACTIVE {
+            x_prev.copy_from(x.value());
+        }
+        stepper.step(field, t, hk, x.value(), k, stats, &mut increment)?;
         x.add(&increment);
         if !x.is_finite() {
             return Err(Error::NonFiniteState { t, step: k });
         }
         stats.steps = k;
         if O::ACTIVE {
-            let x1 = *x.value();
+            let x1 = x.value();
             let s: &S = stepper;
-            let stop = observer.step(t, &x_prev, t_next, &x1, || {
-                s.dense(field, t, hk, &x_prev, &x1, stats)
+            let stop = observer.step(t, &x_prev, t_next, x1, || {
+                s.dense(field, t, hk, &x_prev, x1, stats)
             })?;
             if let Some((t_stop, x_stop)) = stop {
                 rec.offer(t_stop, &x_stop, true)?;

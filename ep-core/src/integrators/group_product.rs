@@ -17,7 +17,9 @@
 //! on the group by an exact exponential, so `g` stays on it to round-off (`g g^T = 1` for SO(3),
 //! `g^T eta g = eta` for the Lorentz group) with an explicit method.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SMatrix;
+
+use crate::dim::{zeros, DefaultAllocator, Dim, DimAlloc, OVector};
 
 use crate::groups::expm;
 use crate::{Error, SystemInfo};
@@ -91,8 +93,11 @@ impl GroupProduct {
     }
 
     /// `[u, v]` in the basis, from the structure constants.
-    fn bracket<const N: usize>(&self, u: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut out = SVector::<f64, N>::zeros();
+    fn bracket<D: Dim>(&self, u: &OVector<f64, D>, v: &OVector<f64, D>) -> OVector<f64, D>
+    where
+        DefaultAllocator: DimAlloc<D>,
+    {
+        let mut out = zeros(u.shape_generic().0);
         for &(i, j, k, c) in self.structure {
             out[k] += c * u[i] * v[j];
         }
@@ -101,62 +106,80 @@ impl GroupProduct {
 
     /// `dexp^{-1}_{-theta}(xi) = xi + [theta, xi]/2 + [theta, [theta, xi]]/12`, enough for order 4
     /// (the next term is `O(h^5)`); `theta` and `xi` are the first `n` entries.
-    pub(crate) fn dexp_inv<const N: usize>(
+    pub(crate) fn dexp_inv<D: Dim>(
         &self,
-        theta: &SVector<f64, N>,
-        xi: &SVector<f64, N>,
-    ) -> SVector<f64, N> {
+        theta: &OVector<f64, D>,
+        xi: &OVector<f64, D>,
+    ) -> OVector<f64, D>
+    where
+        DefaultAllocator: DimAlloc<D>,
+    {
         let once = self.bracket(theta, xi);
         let twice = self.bracket(theta, &once);
         xi + once * 0.5 + twice * (1.0 / 12.0)
     }
 
     /// `xi`: the first `n` entries of the coadjoint generator, zero elsewhere.
-    pub(crate) fn algebra_part<const N: usize>(&self, z: &SVector<f64, N>) -> SVector<f64, N> {
-        SVector::<f64, N>::from_fn(|k, _| if k < self.n { z[k] } else { 0.0 })
+    pub(crate) fn algebra_part<D: Dim>(&self, z: &OVector<f64, D>) -> OVector<f64, D>
+    where
+        DefaultAllocator: DimAlloc<D>,
+    {
+        OVector::<f64, D>::from_fn_generic(z.shape_generic().0, nalgebra::U1, |k, _| {
+            if k < self.n {
+                z[k]
+            } else {
+                0.0
+            }
+        })
     }
 
     /// `g exp(rho(theta))` written back into the group entries of `x` (`theta` the first `n`
     /// entries); `None` when the exponential is not finite.
-    pub(crate) fn move_group<const N: usize>(
+    pub(crate) fn move_group<D: Dim>(
         &self,
-        x: &SVector<f64, N>,
-        theta: &SVector<f64, N>,
-    ) -> Option<SVector<f64, N>> {
+        x: &OVector<f64, D>,
+        theta: &OVector<f64, D>,
+    ) -> Option<OVector<f64, D>>
+    where
+        DefaultAllocator: DimAlloc<D>,
+    {
         match self.dim {
-            3 => self.move_group_d::<N, 3>(x, theta),
-            4 => self.move_group_d::<N, 4>(x, theta),
-            5 => self.move_group_d::<N, 5>(x, theta),
+            3 => self.move_group_d::<D, 3>(x, theta),
+            4 => self.move_group_d::<D, 4>(x, theta),
+            5 => self.move_group_d::<D, 5>(x, theta),
             _ => None,
         }
     }
 
-    fn move_group_d<const N: usize, const D: usize>(
+    fn move_group_d<D: Dim, const G: usize>(
         &self,
-        x: &SVector<f64, N>,
-        theta: &SVector<f64, N>,
-    ) -> Option<SVector<f64, N>> {
-        let generator = SMatrix::<f64, D, D>::from_fn(|r, c| {
+        x: &OVector<f64, D>,
+        theta: &OVector<f64, D>,
+    ) -> Option<OVector<f64, D>>
+    where
+        DefaultAllocator: DimAlloc<D>,
+    {
+        let generator = SMatrix::<f64, G, G>::from_fn(|r, c| {
             (0..self.n)
-                .map(|i| theta[i] * self.matrices[i][r * D + c])
+                .map(|i| theta[i] * self.matrices[i][r * G + c])
                 .sum()
         });
-        let step = expm(&generator)?;
+        let step = expm::<nalgebra::Const<G>>(&generator)?;
         // The affine groups' last row is the constant (0, .., 0, 1).
-        let g = SMatrix::<f64, D, D>::from_fn(|r, c| {
+        let g = SMatrix::<f64, G, G>::from_fn(|r, c| {
             if r < self.rows {
-                x[self.offset + r * D + c]
-            } else if c + 1 == D {
+                x[self.offset + r * G + c]
+            } else if c + 1 == G {
                 1.0
             } else {
                 0.0
             }
         });
         let moved = g * step;
-        let mut out = *x;
+        let mut out = x.clone();
         for r in 0..self.rows {
-            for c in 0..D {
-                out[self.offset + r * D + c] = moved[(r, c)];
+            for c in 0..G {
+                out[self.offset + r * G + c] = moved[(r, c)];
             }
         }
         out.iter().all(|v| v.is_finite()).then_some(out)

@@ -8,7 +8,9 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use nalgebra::{Complex, SMatrix, SVector, Scalar};
+use nalgebra::{Complex, Scalar};
+
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, U1};
 
 /// The scalars the LU works over: `f64` and `Complex<f64>`.
 pub(crate) trait LuScalar:
@@ -43,26 +45,32 @@ impl LuScalar for Complex<f64> {
 
 /// `P A = L U`, stored compactly: `L` (unit diagonal) below, `U` on and above the diagonal.
 /// The diagonal of `U` is stored inverted, so solves multiply instead of divide.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Lu<T: LuScalar, const N: usize> {
-    lu: SMatrix<T, N, N>,
-    perm: [usize; N],
+#[derive(Debug, Clone)]
+pub(crate) struct Lu<T: LuScalar, D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    lu: OMatrix<T, D, D>,
+    perm: OVector<usize, D>,
 }
 
-impl<T: LuScalar, const N: usize> Lu<T, N> {
+impl<T: LuScalar, D: Dim> Lu<T, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// Storage for a factorization, to be filled by [`Lu::refactor`]. Steppers keep one per
     /// Newton matrix and refactor it in place every step, so no matrix is moved around.
-    pub(crate) fn empty() -> Self {
+    pub(crate) fn empty(d: D) -> Self {
         Lu {
-            lu: SMatrix::from_element(T::ONE),
-            perm: std::array::from_fn(|i| i),
+            lu: OMatrix::<T, D, D>::from_element_generic(d, d, T::ONE),
+            perm: OVector::<usize, D>::from_fn_generic(d, U1, |i, _| i),
         }
     }
 
     /// Factor `a`; `None` if a pivot is zero or not finite (singular or non-finite matrix).
     #[cfg(test)]
-    pub(crate) fn factor(a: SMatrix<T, N, N>) -> Option<Self> {
-        let mut lu = Self::empty();
+    pub(crate) fn factor(a: OMatrix<T, D, D>) -> Option<Self> {
+        let mut lu = Self::empty(a.shape_generic().0);
         lu.refactor(|i, j| a[(i, j)]).then_some(lu)
     }
 
@@ -70,20 +78,21 @@ impl<T: LuScalar, const N: usize> Lu<T, N> {
     /// finite (singular or non-finite matrix), in which case the storage must not be used.
     #[inline]
     pub(crate) fn refactor(&mut self, entry: impl Fn(usize, usize) -> T) -> bool {
+        let n = self.lu.nrows();
         let a = &mut self.lu;
-        for j in 0..N {
-            for i in 0..N {
+        for j in 0..n {
+            for i in 0..n {
                 a[(i, j)] = entry(i, j);
             }
         }
         for (i, p) in self.perm.iter_mut().enumerate() {
             *p = i;
         }
-        for k in 0..N {
+        for k in 0..n {
             // Pivot: the largest entry of column k on or below the diagonal.
             let mut p = k;
             let mut best = a[(k, k)].pivot_size();
-            for i in k + 1..N {
+            for i in k + 1..n {
                 let s = a[(i, k)].pivot_size();
                 if s > best {
                     best = s;
@@ -95,17 +104,17 @@ impl<T: LuScalar, const N: usize> Lu<T, N> {
             }
             if p != k {
                 a.swap_rows(p, k);
-                self.perm.swap(p, k);
+                self.perm.swap_rows(p, k);
             }
             let inv = T::ONE / a[(k, k)];
             a[(k, k)] = inv;
-            for i in k + 1..N {
+            for i in k + 1..n {
                 a[(i, k)] = a[(i, k)] * inv;
             }
             // Rank-one update of the trailing block, column by column (column-major storage).
-            for j in k + 1..N {
+            for j in k + 1..n {
                 let u = a[(k, j)];
-                for i in k + 1..N {
+                for i in k + 1..n {
                     let l = a[(i, k)];
                     a[(i, j)] = a[(i, j)] - l * u;
                 }
@@ -115,31 +124,42 @@ impl<T: LuScalar, const N: usize> Lu<T, N> {
     }
 
     /// Solve `A x = b`.
+    #[cfg(test)]
+    pub(crate) fn solve(&self, b: &OVector<T, D>) -> OVector<T, D> {
+        let mut x = b.clone();
+        self.solve_into(b, &mut x);
+        x
+    }
+
+    /// Solve `A x = b` into `x` (a buffer of the same size; no allocation).
     #[inline(always)]
-    pub(crate) fn solve(&self, b: &SVector<T, N>) -> SVector<T, N> {
-        let mut x = SVector::<T, N>::from_fn(|i, _| b[self.perm[i]]);
+    pub(crate) fn solve_into(&self, b: &OVector<T, D>, x: &mut OVector<T, D>) {
+        let n = self.lu.nrows();
+        for i in 0..n {
+            x[i] = b[self.perm[i]];
+        }
         // Forward substitution with the unit lower triangle, column-oriented.
-        for j in 0..N {
+        for j in 0..n {
             let xj = x[j];
-            for i in j + 1..N {
+            for i in j + 1..n {
                 x[i] = x[i] - self.lu[(i, j)] * xj;
             }
         }
         // Back substitution with the upper triangle (inverted diagonal), column-oriented.
-        for j in (0..N).rev() {
+        for j in (0..n).rev() {
             let xj = x[j] * self.lu[(j, j)];
             x[j] = xj;
             for i in 0..j {
                 x[i] = x[i] - self.lu[(i, j)] * xj;
             }
         }
-        x
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{SMatrix, SVector};
 
     #[test]
     fn real_solve_matches_inverse() {

@@ -1,7 +1,10 @@
 //! The integrators behind [`Simulation`](crate::Simulation).
 //!
-//! Every integrator works on nalgebra static vectors and matrices (`SVector<f64, N>`,
-//! `SMatrix<f64, N, N>`) and allocates nothing inside a step; only the trajectory's buffers grow.
+//! Every integrator is generic over the state's dimension `D` ([`crate::dim`]): it works on
+//! `OVector<f64, D>` and `OMatrix<f64, D, D>` (stack storage for a compiled system's
+//! `Const<N>`, heap buffers allocated once per run for a run-time `Dyn`) and allocates nothing
+//! inside a step: every stage writes into buffers the stepper owns. Only the trajectory's
+//! buffers grow.
 //! The simulation dispatches on the [`Method`](crate::Method) once, before the loop, so each step
 //! loop is monomorphized for its method and its system.
 //!
@@ -46,17 +49,19 @@ pub(crate) mod rk4;
 pub(crate) mod rkmk;
 pub(crate) mod stages;
 
-use nalgebra::SVector;
-
 use crate::dense::StepPolynomial;
-use crate::{Error, Stats, VectorField};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::{Error, Stats};
 
 /// Everything a run needs, validated by [`Simulation::run`](crate::Simulation::run) before any
 /// integrator sees it.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct RunConfig<const N: usize> {
+#[derive(Debug, Clone)]
+pub(crate) struct RunConfig<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     pub(crate) method: crate::Method,
-    pub(crate) x0: SVector<f64, N>,
+    pub(crate) x0: OVector<f64, D>,
     pub(crate) t0: f64,
     pub(crate) t_end: f64,
     /// The fixed step, or the first step of an adaptive method (`None`: chosen automatically).
@@ -69,46 +74,57 @@ pub(crate) struct RunConfig<const N: usize> {
     pub(crate) newton: newton::NewtonSettings,
 }
 
-/// One step of a fixed-step method: from `x` at time `t`, return the increment `x_{n+1} - x_n`
-/// (the driver adds it with compensated summation). `step` is the 1-based index, for errors.
-pub(crate) trait FixedStepper<const N: usize> {
-    fn step<F: VectorField<N> + ?Sized>(
+/// One step of a fixed-step method: from `x` at time `t`, write the increment `x_{n+1} - x_n`
+/// into `increment` (the driver adds it with compensated summation; the stepper keeps its own
+/// stage buffers, so a step allocates nothing). `step` is the 1-based index, for errors.
+pub(crate) trait FixedStepper<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    #[allow(clippy::too_many_arguments)]
+    fn step<F: VectorFieldOf<D> + ?Sized>(
         &mut self,
         field: &F,
         t: f64,
         h: f64,
-        x: &SVector<f64, N>,
+        x: &OVector<f64, D>,
         step: usize,
         stats: &mut Stats,
-    ) -> Result<SVector<f64, N>, Error>;
+        increment: &mut OVector<f64, D>,
+    ) -> Result<(), Error>;
 
     /// The interpolant of the step just taken from `(t, x0)` to `(t + h, x1)`: by default the
     /// cubic Hermite interpolant (two more evaluations of the field; called only on steps where
     /// an event changes sign, or when dense output is stored).
-    fn dense<F: VectorField<N> + ?Sized>(
+    fn dense<F: VectorFieldOf<D> + ?Sized>(
         &self,
         field: &F,
         t: f64,
         h: f64,
-        x0: &SVector<f64, N>,
-        x1: &SVector<f64, N>,
+        x0: &OVector<f64, D>,
+        x1: &OVector<f64, D>,
         stats: &mut Stats,
-    ) -> StepPolynomial<N> {
+    ) -> StepPolynomial<D> {
         hermite_dense(field, t, h, x0, x1, stats)
     }
 }
 
 /// The cubic Hermite interpolant of a step, from the field at both ends (two evaluations).
-pub(crate) fn hermite_dense<F: VectorField<N> + ?Sized, const N: usize>(
+pub(crate) fn hermite_dense<F: VectorFieldOf<D> + ?Sized, D: Dim>(
     field: &F,
     t: f64,
     h: f64,
-    x0: &SVector<f64, N>,
-    x1: &SVector<f64, N>,
+    x0: &OVector<f64, D>,
+    x1: &OVector<f64, D>,
     stats: &mut Stats,
-) -> StepPolynomial<N> {
-    let f0 = field.derivative(t, x0);
-    let f1 = field.derivative(t + h, x1);
+) -> StepPolynomial<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    let mut f0 = x0.clone();
+    let mut f1 = x1.clone();
+    field.derivative_into(t, x0, &mut f0);
+    field.derivative_into(t + h, x1, &mut f1);
     stats.evaluations += 2;
     StepPolynomial::hermite(t, h, x0, x1, &f0, &f1)
 }

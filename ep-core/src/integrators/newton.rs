@@ -12,9 +12,8 @@
 //! round-off floor, and anything else (growth, a non-finite value, the iteration cap) is an
 //! error. A slightly inaccurate step is never silently accepted.
 
-use nalgebra::{SMatrix, SVector};
-
-use crate::{Stats, VectorField};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
+use crate::Stats;
 
 /// Settings of the Newton iteration on the stage equations.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,41 +45,68 @@ impl Default for NewtonSettings {
 /// which costs `N + 1` evaluations and is accurate to about `sqrt(eps)`. The inexact Jacobian
 /// only slows Newton's convergence; the converged solution is the same.
 #[inline]
-pub(crate) fn jacobian<F: VectorField<N> + ?Sized, const N: usize>(
+pub(crate) fn jacobian_into<F: VectorFieldOf<D> + ?Sized, D: Dim>(
     field: &F,
     t: f64,
-    x: &SVector<f64, N>,
+    x: &OVector<f64, D>,
+    j: &mut OMatrix<f64, D, D>,
     stats: &mut Stats,
-) -> SMatrix<f64, N, N> {
+) where
+    DefaultAllocator: DimAlloc<D>,
+{
     stats.jacobian_evaluations += 1;
-    if let Some(j) = field.exact_jacobian(t, x) {
-        return j;
+    if field.exact_jacobian_into(t, x, j) {
+        return;
     }
-    finite_difference_jacobian(field, t, x, stats)
+    finite_difference_jacobian(field, t, x, j, stats)
+}
+
+/// [`jacobian_into`] into a new matrix.
+#[inline]
+pub(crate) fn jacobian<F: VectorFieldOf<D> + ?Sized, D: Dim>(
+    field: &F,
+    t: f64,
+    x: &OVector<f64, D>,
+    stats: &mut Stats,
+) -> OMatrix<f64, D, D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    let d = x.shape_generic().0;
+    let mut j = OMatrix::<f64, D, D>::zeros_generic(d, d);
+    jacobian_into(field, t, x, &mut j, stats);
+    j
 }
 
 #[cold]
 #[inline(never)]
-fn finite_difference_jacobian<F: VectorField<N> + ?Sized, const N: usize>(
+fn finite_difference_jacobian<F: VectorFieldOf<D> + ?Sized, D: Dim>(
     field: &F,
     t: f64,
-    x: &SVector<f64, N>,
+    x: &OVector<f64, D>,
+    j: &mut OMatrix<f64, D, D>,
     stats: &mut Stats,
-) -> SMatrix<f64, N, N> {
+) where
+    DefaultAllocator: DimAlloc<D>,
+{
+    let n = x.nrows();
     stats.finite_difference_jacobians += 1;
-    stats.evaluations += N + 1;
-    let f0 = field.derivative(t, x);
-    let mut j = SMatrix::<f64, N, N>::zeros();
-    for k in 0..N {
+    stats.evaluations += n + 1;
+    let mut f0 = x.clone();
+    field.derivative_into(t, x, &mut f0);
+    let mut xp = x.clone();
+    let mut fp = x.clone();
+    for k in 0..n {
         let delta = (f64::EPSILON * x[k].abs().max(1e-5)).sqrt();
-        let mut xp = *x;
+        xp.copy_from(x);
         xp[k] += delta;
         // The step actually taken, after rounding x_k + delta.
         let dk = xp[k] - x[k];
-        let col = (field.derivative(t, &xp) - f0) / dk;
-        j.set_column(k, &col);
+        field.derivative_into(t, &xp, &mut fp);
+        for i in 0..n {
+            j[(i, k)] = (fp[i] - f0[i]) / dk;
+        }
     }
-    j
 }
 
 /// What the monitor concludes after an iteration.
@@ -145,6 +171,7 @@ impl Monitor {
 mod tests {
     use super::*;
     use crate::FnField;
+    use nalgebra::{SMatrix, SVector};
 
     #[test]
     fn monitor_accepts_convergence_and_stagnation_rejects_growth() {

@@ -21,27 +21,32 @@
 //!
 //! [`Method::Rkmk4`]: crate::Method::Rkmk4
 
-use nalgebra::SVector;
-
 use super::group_product::GroupProduct;
 use super::FixedStepper;
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
 use crate::orbit_algebra::{GroupBlock, OrbitAlgebra};
-use crate::{Error, Stats, VectorField};
+use crate::{Error, Stats};
 
 const SIXTH: f64 = 1.0 / 6.0;
 
 /// The RKMK4 stepper with its run's precomputed algebra.
 #[derive(Debug, Clone)]
-pub(crate) struct Rkmk4<const N: usize> {
-    mode: Mode<N>,
+pub(crate) struct Rkmk4<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    mode: Mode<D>,
 }
 
 /// What the algebra moves.
 #[derive(Debug, Clone)]
-enum Mode<const N: usize> {
+enum Mode<D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// The whole state, by the coadjoint action (nothing but momenta and advected quantities,
     /// or group entries that only follow the motion, [`GroupBlock`]).
-    Orbit(OrbitAlgebra<N>),
+    Orbit(OrbitAlgebra<D>),
     /// A state with its group element, whose Lagrangian may depend on it: the momenta and
     /// advected quantities by RK4, g by right multiplication (see [`GroupProduct`]).
     Group(GroupProduct),
@@ -61,20 +66,23 @@ fn no_generator(why: &str) -> Error {
     )
 }
 
-impl<const N: usize> Rkmk4<N> {
+impl<D: Dim> Rkmk4<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// The stepper for `field`, or [`Error::InvalidSetting`] (`method`) when the field is not a
     /// Lie–Poisson system with metadata or its state has components the algebra does not move.
-    pub(crate) fn for_field<F: VectorField<N> + ?Sized>(
+    pub(crate) fn for_field<F: VectorFieldOf<D> + ?Sized>(
         field: &F,
         t0: f64,
-        x0: &SVector<f64, N>,
+        x0: &OVector<f64, D>,
     ) -> Result<Self, Error> {
         let info = field
-            .algebra_info()
+            .field_algebra_info()
             .ok_or_else(|| no_generator("this system does not describe its algebra"))?;
-        match GroupProduct::from_info(info, N)? {
+        match GroupProduct::from_info(info, x0.nrows())? {
             Some(group) => {
-                if field.algebra_generator(t0, x0).is_none() {
+                if field.field_algebra_generator(t0, x0).is_none() {
                     return Err(no_generator(
                         "this system has no generating algebra element",
                     ));
@@ -89,17 +97,17 @@ impl<const N: usize> Rkmk4<N> {
 
     /// [`for_field`](Self::for_field) for a state whose entries from `group.offset` on are a
     /// group element, row by row of the defining representation.
-    pub(crate) fn with_group<F: VectorField<N> + ?Sized>(
+    pub(crate) fn with_group<F: VectorFieldOf<D> + ?Sized>(
         field: &F,
         t0: f64,
-        x0: &SVector<f64, N>,
+        x0: &OVector<f64, D>,
         group: Option<GroupBlock>,
     ) -> Result<Self, Error> {
         let info = field
-            .algebra_info()
+            .field_algebra_info()
             .ok_or_else(|| no_generator("this system does not describe its algebra"))?;
-        let algebra = OrbitAlgebra::from_info(info, group)?;
-        if field.algebra_generator(t0, x0).is_none() {
+        let algebra = OrbitAlgebra::from_info(info, group, x0.shape_generic().0)?;
+        if field.field_algebra_generator(t0, x0).is_none() {
             return Err(no_generator(
                 "this system has no generating algebra element",
             ));
@@ -109,108 +117,121 @@ impl<const N: usize> Rkmk4<N> {
         })
     }
 
-    fn generator<F: VectorField<N> + ?Sized>(
+    fn generator<F: VectorFieldOf<D> + ?Sized>(
         field: &F,
         t: f64,
-        x: &SVector<f64, N>,
+        x: &OVector<f64, D>,
         stats: &mut Stats,
-    ) -> Result<SVector<f64, N>, Error> {
+    ) -> Result<OVector<f64, D>, Error> {
         stats.evaluations += 1;
         field
-            .algebra_generator(t, x)
+            .field_algebra_generator(t, x)
             .ok_or_else(|| no_generator("this system stopped giving a generating element"))
     }
 }
 
-impl<const N: usize> Rkmk4<N> {
+impl<D: Dim> Rkmk4<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     /// One step on the coadjoint orbit.
-    fn orbit_step<F: VectorField<N> + ?Sized>(
-        alg: &OrbitAlgebra<N>,
+    fn orbit_step<F: VectorFieldOf<D> + ?Sized>(
+        alg: &OrbitAlgebra<D>,
         field: &F,
         t: f64,
         h: f64,
-        x: &SVector<f64, N>,
+        x: &OVector<f64, D>,
         step: usize,
         stats: &mut Stats,
-    ) -> Result<SVector<f64, N>, Error> {
+    ) -> Result<OVector<f64, D>, Error> {
         let non_finite = || Error::NonFiniteState { t, step };
         let half = 0.5 * h;
         // The stages need exp(A(u)) x only; the update is the full exponential.
-        let flow = |u: &SVector<f64, N>| alg.exp_times(u, x).ok_or_else(non_finite);
+        let flow = |u: &OVector<f64, D>| alg.exp_times(u, x).ok_or_else(non_finite);
         let k1 = Self::generator(field, t, x, stats)? * h;
-        let u2 = k1 * 0.5;
+        let u2 = &k1 * 0.5;
         let k2 = alg.dexp_inv(
             &u2,
             &(Self::generator(field, t + half, &flow(&u2)?, stats)? * h),
         );
-        let u3 = k2 * 0.5;
+        let u3 = &k2 * 0.5;
         let k3 = alg.dexp_inv(
             &u3,
             &(Self::generator(field, t + half, &flow(&u3)?, stats)? * h),
         );
-        let u4 = k3;
-        let k4 = alg.dexp_inv(
-            &u4,
-            &(Self::generator(field, t + h, &flow(&u4)?, stats)? * h),
-        );
-        let theta = (k1 + (k2 + k3) * 2.0 + k4) * SIXTH;
+        let u4 = &k3;
+        let k4 = alg.dexp_inv(u4, &(Self::generator(field, t + h, &flow(u4)?, stats)? * h));
+        let theta = (k1 + (k2 + &k3) * 2.0 + k4) * SIXTH;
         Ok(alg.exp_action(&theta).ok_or_else(non_finite)? * x - x)
     }
 
     /// One step on `R^m × G`: RK4 in the momenta and advected quantities, RKMK4 in g.
     #[allow(clippy::too_many_arguments)]
-    fn group_step<F: VectorField<N> + ?Sized>(
+    fn group_step<F: VectorFieldOf<D> + ?Sized>(
         group: &GroupProduct,
         field: &F,
         t: f64,
         h: f64,
-        x: &SVector<f64, N>,
+        x: &OVector<f64, D>,
         step: usize,
         stats: &mut Stats,
-    ) -> Result<SVector<f64, N>, Error> {
+    ) -> Result<OVector<f64, D>, Error> {
         let non_finite = || Error::NonFiniteState { t, step };
         let offset = group.offset();
         // (h f_y(x), h xi(x)) at a stage: the rate of the vector part and the algebra element.
-        let mut rates = |s: f64, at: &SVector<f64, N>| -> Result<_, Error> {
+        let mut rates = |s: f64, at: &OVector<f64, D>| -> Result<_, Error> {
             stats.evaluations += 1;
-            let f = field.derivative(s, at);
-            let y = SVector::<f64, N>::from_fn(|k, _| if k < offset { h * f[k] } else { 0.0 });
+            let mut f = at.clone();
+            field.derivative_into(s, at, &mut f);
+            let y =
+                OVector::<f64, D>::from_fn_generic(at.shape_generic().0, nalgebra::U1, |k, _| {
+                    if k < offset {
+                        h * f[k]
+                    } else {
+                        0.0
+                    }
+                });
             let xi = group.algebra_part(&Self::generator(field, s, at, stats)?) * h;
             Ok((y, xi))
         };
-        let stage = |uy: &SVector<f64, N>, ut: &SVector<f64, N>| {
+        let stage = |uy: &OVector<f64, D>, ut: &OVector<f64, D>| {
             group.move_group(&(x + uy), ut).ok_or_else(non_finite)
         };
         let half = 0.5 * h;
         let (k1y, k1t) = rates(t, x)?;
-        let (u2y, u2t) = (k1y * 0.5, k1t * 0.5);
+        let (u2y, u2t) = (&k1y * 0.5, &k1t * 0.5);
         let (k2y, xi2) = rates(t + half, &stage(&u2y, &u2t)?)?;
         let k2t = group.dexp_inv(&u2t, &xi2);
-        let (u3y, u3t) = (k2y * 0.5, k2t * 0.5);
+        let (u3y, u3t) = (&k2y * 0.5, &k2t * 0.5);
         let (k3y, xi3) = rates(t + half, &stage(&u3y, &u3t)?)?;
         let k3t = group.dexp_inv(&u3t, &xi3);
         let (k4y, xi4) = rates(t + h, &stage(&k3y, &k3t)?)?;
         let k4t = group.dexp_inv(&k3t, &xi4);
-        let theta_y = (k1y + (k2y + k3y) * 2.0 + k4y) * SIXTH;
-        let theta_t = (k1t + (k2t + k3t) * 2.0 + k4t) * SIXTH;
+        let theta_y = (k1y + (k2y + &k3y) * 2.0 + k4y) * SIXTH;
+        let theta_t = (k1t + (k2t + &k3t) * 2.0 + k4t) * SIXTH;
         Ok(stage(&theta_y, &theta_t)? - x)
     }
 }
 
-impl<const N: usize> FixedStepper<N> for Rkmk4<N> {
-    fn step<F: VectorField<N> + ?Sized>(
+impl<D: Dim> FixedStepper<D> for Rkmk4<D>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
+    fn step<F: VectorFieldOf<D> + ?Sized>(
         &mut self,
         field: &F,
         t: f64,
         h: f64,
-        x: &SVector<f64, N>,
+        x: &OVector<f64, D>,
         step: usize,
         stats: &mut Stats,
-    ) -> Result<SVector<f64, N>, Error> {
-        match &self.mode {
+        increment: &mut OVector<f64, D>,
+    ) -> Result<(), Error> {
+        *increment = match &self.mode {
             Mode::Orbit(alg) => Self::orbit_step(alg, field, t, h, x, step, stats),
             Mode::Group(group) => Self::group_step(group, field, t, h, x, step, stats),
-        }
+        }?;
+        Ok(())
     }
 }
 
@@ -220,7 +241,7 @@ mod tests {
     use crate::integrators::rk4::Rk4;
     use crate::orbit_algebra::tests::{SO3_INFO, SO3_MATRICES};
     use crate::{LiePoisson, SystemInfo};
-    use nalgebra::{Matrix3, SMatrix, Vector3};
+    use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
     static SO3: SystemInfo = SystemInfo {
         name: "body-with-rotation",
@@ -306,9 +327,15 @@ mod tests {
         let mut stats = Stats::default();
         let mut rkmk = Rkmk4::with_group(&body, 0.0, &x0, Some(block)).unwrap();
         let (mut x, mut y) = (x0, x0);
+        let mut rk4 = Rk4::new(nalgebra::Const::<12>);
+        let mut increment = x0;
         for k in 1..=2000 {
-            x += rkmk.step(&body, 0.0, 0.05, &x, k, &mut stats).unwrap();
-            y += Rk4.step(&body, 0.0, 0.05, &y, k, &mut stats).unwrap();
+            rkmk.step(&body, 0.0, 0.05, &x, k, &mut stats, &mut increment)
+                .unwrap();
+            x += increment;
+            rk4.step(&body, 0.0, 0.05, &y, k, &mut stats, &mut increment)
+                .unwrap();
+            y += increment;
         }
         let (on, off) = (orthogonality_defect(&x), orthogonality_defect(&y));
         assert!(on < 1e-13, "rkmk4: {on:e}");

@@ -13,14 +13,15 @@ macro_rules! weighted {
     };
 }
 
-/// The stage input `x + h sum_j a_j k_j`, one pass over the components (an `SVector<f64, N>`,
-/// with `N` the caller's dimension).
+/// Write the stage input `x + h sum_j a_j k_j` into the buffer `y`, one pass over the
+/// components.
 macro_rules! stage_input {
-    ($x:ident, $h:ident; $($w:expr, $k:ident);+) => {
-        ::nalgebra::SVector::<f64, N>::from_fn(|i, _| {
-            $x[i] + $h * ($crate::integrators::stages::weighted!(i; $($w, $k);+))
-        })
-    };
+    ($y:expr; $x:ident, $h:ident; $($w:expr, $k:ident);+) => {{
+        let y = &mut *$y;
+        for i in 0..$x.nrows() {
+            y[i] = $x[i] + $h * ($crate::integrators::stages::weighted!(i; $($w, $k);+));
+        }
+    }};
 }
 
 pub(crate) use stage_input;

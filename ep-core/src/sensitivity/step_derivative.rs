@@ -20,43 +20,77 @@
 // Index loops mirror the block elimination (M_ij -= L M_kj reads row k while writing row i).
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::allocator::Allocator;
+use nalgebra::Const;
 
 use super::tableaus::Tableau;
+use crate::dim::{zeros_square, DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
 use crate::integrators::newton;
-use crate::{Error, Stats, VectorField};
+use crate::{Error, Stats};
 
-/// The sensitivities carried along a run: `Phi = dx/dx0` and `Psi = dx/dp`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Tangent<const N: usize, const P: usize> {
-    pub(crate) phi: SMatrix<f64, N, N>,
-    pub(crate) psi: SMatrix<f64, N, P>,
+/// The storage of a tangent with `P` parameter columns: the state's, and `D x P` matrices.
+pub(crate) trait TangentAlloc<D: Dim, const P: usize>:
+    DimAlloc<D> + Allocator<D, Const<P>>
+{
 }
 
-/// One step's inputs: where it starts, its size, and its stage values `Y_i`.
-pub(crate) struct StepAt<'s, const N: usize> {
+impl<D: Dim, const P: usize> TangentAlloc<D, P> for DefaultAllocator where
+    DefaultAllocator: DimAlloc<D> + Allocator<D, Const<P>>
+{
+}
+
+/// `W = [Phi | Psi]`: the derivative of the state with respect to the initial state (`Phi`,
+/// `D x D`) and to the parameters (`Psi`, `D x P`).
+#[derive(Clone, Debug)]
+pub(crate) struct Tangent<D: Dim, const P: usize>
+where
+    DefaultAllocator: TangentAlloc<D, P>,
+{
+    pub(crate) phi: OMatrix<f64, D, D>,
+    pub(crate) psi: OMatrix<f64, D, Const<P>>,
+}
+
+impl<D: Dim, const P: usize> Tangent<D, P>
+where
+    DefaultAllocator: TangentAlloc<D, P>,
+{
+    /// Zero blocks of the dimension `d`.
+    pub(crate) fn zeros(d: D) -> Self {
+        Tangent {
+            phi: zeros_square(d),
+            psi: OMatrix::<f64, D, Const<P>>::zeros_generic(d, Const::<P>),
+        }
+    }
+}
+
+/// Where a step is taken: its start, size, initial state and (for implicit methods) stages.
+pub(crate) struct StepAt<'s, D: Dim>
+where
+    DefaultAllocator: DimAlloc<D>,
+{
     pub(crate) t: f64,
     pub(crate) h: f64,
-    pub(crate) x0: &'s SVector<f64, N>,
+    pub(crate) x0: &'s OVector<f64, D>,
     /// The stage values of an implicit step (`None`: recompute the explicit stages from `x0`).
-    pub(crate) stages: Option<&'s [SVector<f64, N>]>,
+    pub(crate) stages: Option<&'s [OVector<f64, D>]>,
 }
 
-/// `df/dp` at a stage (zero columns for state sensitivities only).
-pub(crate) type Forcing<'f, const N: usize, const P: usize> =
-    &'f dyn Fn(f64, &SVector<f64, N>) -> SMatrix<f64, N, P>;
+/// The parameter forcing `df/dp (t, x)` (`D x P`).
+pub(crate) type Forcing<'f, D, const P: usize> =
+    &'f dyn Fn(f64, &OVector<f64, D>) -> OMatrix<f64, D, Const<P>>;
 
-/// Advance `tangent` over one step of `tableau`.
-pub(crate) fn advance<F, const N: usize, const P: usize>(
+/// The tangent after one step from the tangent `tangent` before it.
+pub(crate) fn advance<F, D: Dim, const P: usize>(
     field: &F,
     tableau: &Tableau,
-    forcing: Forcing<'_, N, P>,
-    step: &StepAt<'_, N>,
-    tangent: &Tangent<N, P>,
+    forcing: Forcing<'_, D, P>,
+    step: &StepAt<'_, D>,
+    tangent: &Tangent<D, P>,
     stats: &mut Stats,
-) -> Result<Tangent<N, P>, Error>
+) -> Result<Tangent<D, P>, Error>
 where
-    F: VectorField<N> + ?Sized,
+    F: VectorFieldOf<D> + ?Sized,
+    DefaultAllocator: TangentAlloc<D, P>,
 {
     match step.stages {
         Some(stages) => implicit(field, tableau, forcing, step, stages, tangent, stats),
@@ -64,63 +98,70 @@ where
     }
 }
 
-fn explicit<F, const N: usize, const P: usize>(
+/// Forward substitution through an explicit tableau's stages.
+fn explicit<F, D: Dim, const P: usize>(
     field: &F,
     tableau: &Tableau,
-    forcing: Forcing<'_, N, P>,
-    step: &StepAt<'_, N>,
-    w: &Tangent<N, P>,
+    forcing: Forcing<'_, D, P>,
+    step: &StepAt<'_, D>,
+    w: &Tangent<D, P>,
     stats: &mut Stats,
-) -> Tangent<N, P>
+) -> Tangent<D, P>
 where
-    F: VectorField<N> + ?Sized,
+    F: VectorFieldOf<D> + ?Sized,
+    DefaultAllocator: TangentAlloc<D, P>,
 {
     let s = tableau.b.len();
     let h = step.h;
-    let mut k: Vec<SVector<f64, N>> = Vec::with_capacity(s);
-    let mut k_phi: Vec<SMatrix<f64, N, N>> = Vec::with_capacity(s);
-    let mut k_psi: Vec<SMatrix<f64, N, P>> = Vec::with_capacity(s);
+    let mut k: Vec<OVector<f64, D>> = Vec::with_capacity(s);
+    let mut k_phi: Vec<OMatrix<f64, D, D>> = Vec::with_capacity(s);
+    let mut k_psi: Vec<OMatrix<f64, D, Const<P>>> = Vec::with_capacity(s);
     for i in 0..s {
-        let (mut y, mut y_phi, mut y_psi) = (*step.x0, w.phi, w.psi);
+        let (mut y, mut y_phi, mut y_psi) = (step.x0.clone(), w.phi.clone(), w.psi.clone());
         for (j, &a) in tableau.a[i].iter().enumerate().take(i) {
             if a != 0.0 {
-                y += k[j] * (h * a);
-                y_phi += k_phi[j] * (h * a);
-                y_psi += k_psi[j] * (h * a);
+                y += &k[j] * (h * a);
+                y_phi += &k_phi[j] * (h * a);
+                y_psi += &k_psi[j] * (h * a);
             }
         }
         let ti = step.t + tableau.c[i] * h;
-        k.push(field.derivative(ti, &y));
+        let mut ki = y.clone();
+        field.derivative_into(ti, &y, &mut ki);
+        k.push(ki);
         stats.evaluations += 1;
         let jac = newton::jacobian(field, ti, &y, stats);
-        k_phi.push(jac * y_phi);
-        k_psi.push(jac * y_psi + forcing(ti, &y));
+        k_phi.push(&jac * y_phi);
+        k_psi.push(&jac * y_psi + forcing(ti, &y));
     }
-    let mut out = *w;
+    let mut out = w.clone();
     for i in 0..s {
         let hb = h * tableau.b[i];
         if hb != 0.0 {
-            out.phi += k_phi[i] * hb;
-            out.psi += k_psi[i] * hb;
+            out.phi += &k_phi[i] * hb;
+            out.psi += &k_psi[i] * hb;
         }
     }
     out
 }
 
-fn implicit<F, const N: usize, const P: usize>(
+/// The collocation stages' linear system, by block elimination.
+fn implicit<F, D: Dim, const P: usize>(
     field: &F,
     tableau: &Tableau,
-    forcing: Forcing<'_, N, P>,
-    step: &StepAt<'_, N>,
-    stages: &[SVector<f64, N>],
-    w: &Tangent<N, P>,
+    forcing: Forcing<'_, D, P>,
+    step: &StepAt<'_, D>,
+    stages: &[OVector<f64, D>],
+    w: &Tangent<D, P>,
     stats: &mut Stats,
-) -> Result<Tangent<N, P>, Error>
+) -> Result<Tangent<D, P>, Error>
 where
-    F: VectorField<N> + ?Sized,
+    F: VectorFieldOf<D> + ?Sized,
+    DefaultAllocator: TangentAlloc<D, P>,
 {
     let s = tableau.b.len();
     let h = step.h;
+    let d0 = step.x0.shape_generic().0;
     let singular = || Error::Singular {
         what: "the linearized stage equations I - h (A ⊗ I) diag(J) of a sensitivity step",
         t: step.t,
@@ -132,36 +173,33 @@ where
         let tj = step.t + tableau.c[j] * h;
         let jac = newton::jacobian(field, tj, y, stats);
         g.push(Tangent {
-            phi: jac * w.phi,
-            psi: jac * w.psi + forcing(tj, y),
+            phi: &jac * &w.phi,
+            psi: &jac * &w.psi + forcing(tj, y),
         });
         jacobians.push(jac);
     }
     // Blocks M_ij = delta_ij I - h a_ij J_j and right-hand sides R_i = h sum_j a_ij G_j.
-    let mut m: Vec<Vec<SMatrix<f64, N, N>>> = (0..s)
+    let mut m: Vec<Vec<OMatrix<f64, D, D>>> = (0..s)
         .map(|i| {
             (0..s)
                 .map(|j| {
                     let d = if i == j {
-                        SMatrix::identity()
+                        OMatrix::<f64, D, D>::identity_generic(d0, d0)
                     } else {
-                        SMatrix::zeros()
+                        zeros_square(d0)
                     };
-                    d - jacobians[j] * (h * tableau.a[i][j])
+                    d - &jacobians[j] * (h * tableau.a[i][j])
                 })
                 .collect()
         })
         .collect();
-    let mut r: Vec<Tangent<N, P>> = (0..s)
+    let mut r: Vec<Tangent<D, P>> = (0..s)
         .map(|i| {
-            let mut acc = Tangent {
-                phi: SMatrix::zeros(),
-                psi: SMatrix::zeros(),
-            };
+            let mut acc = Tangent::zeros(d0);
             for (j, gj) in g.iter().enumerate() {
                 let ha = h * tableau.a[i][j];
-                acc.phi += gj.phi * ha;
-                acc.psi += gj.psi * ha;
+                acc.phi += &gj.phi * ha;
+                acc.psi += &gj.psi * ha;
             }
             acc
         })
@@ -170,14 +208,14 @@ where
     // sizes the Newton iteration converged with), then back substitution.
     let mut inverses = Vec::with_capacity(s);
     for k in 0..s {
-        let inv = m[k][k].try_inverse().ok_or_else(singular)?;
+        let inv = m[k][k].clone().try_inverse().ok_or_else(singular)?;
         for i in k + 1..s {
-            let l = m[i][k] * inv;
+            let l = &m[i][k] * &inv;
             for j in k + 1..s {
-                let update = l * m[k][j];
+                let update = &l * &m[k][j];
                 m[i][j] -= update;
             }
-            let (phi, psi) = (l * r[k].phi, l * r[k].psi);
+            let (phi, psi) = (&l * &r[k].phi, &l * &r[k].psi);
             r[i].phi -= phi;
             r[i].psi -= psi;
         }
@@ -185,22 +223,22 @@ where
     }
     let mut d = r.clone();
     for k in (0..s).rev() {
-        let mut acc = r[k];
+        let mut acc = r[k].clone();
         for j in k + 1..s {
-            acc.phi -= m[k][j] * d[j].phi;
-            acc.psi -= m[k][j] * d[j].psi;
+            acc.phi -= &m[k][j] * &d[j].phi;
+            acc.psi -= &m[k][j] * &d[j].psi;
         }
         d[k] = Tangent {
-            phi: inverses[k] * acc.phi,
-            psi: inverses[k] * acc.psi,
+            phi: &inverses[k] * acc.phi,
+            psi: &inverses[k] * acc.psi,
         };
     }
     // W1 = W + h sum_i b_i (G_i + J_i D_i).
-    let mut out = *w;
+    let mut out = w.clone();
     for i in 0..s {
         let hb = h * tableau.b[i];
-        out.phi += (g[i].phi + jacobians[i] * d[i].phi) * hb;
-        out.psi += (g[i].psi + jacobians[i] * d[i].psi) * hb;
+        out.phi += (&g[i].phi + &jacobians[i] * &d[i].phi) * hb;
+        out.psi += (&g[i].psi + &jacobians[i] * &d[i].psi) * hb;
     }
     if out.phi.iter().chain(out.psi.iter()).all(|v| v.is_finite()) {
         Ok(out)

@@ -7,12 +7,13 @@
 //! the macro compiled; the forced and solved-velocity systems are declared here once, as a
 //! macro item and (through `stringify!`) as text.
 
+use ep_tests::at_size::at_size;
 use std::collections::BTreeMap;
 
 use ep_core::nalgebra::SVector;
 use ep_core::prelude::*;
 use ep_core::EulerPoincare;
-use ep_declare::{declare, sized, Declaration};
+use ep_declare::{declare, Declaration};
 use ep_systems::{FreeRigidBody, GravityGradientBody, HeavyTop, Kirchhoff, RigidBodySo4};
 use ep_tests::declarations;
 
@@ -55,7 +56,7 @@ fn close(a: f64, b: f64, what: &str) {
 
 /// Every method at sample states, then a Gauss6 trajectory, against the compiled `sys`.
 fn agrees<S: EulerPoincare<N>, const N: usize>(sys: &S, d: &Declaration, x0: SVector<f64, N>) {
-    let tape = sized::<N>(d).expect("the dimension matches");
+    let tape = at_size::<N>(d).expect("the dimension matches");
     assert_eq!(d.state_names(), sys.info().state);
     assert_eq!(d.conserved_names(), sys.conserved_names());
     assert_eq!(d.equations_latex(), sys.equations_latex());
@@ -261,7 +262,7 @@ fn set_parameter_changes_the_tapes_like_the_macro_systems_fields() {
     );
     let mut top = HeavyTop::default();
     let d = declared_like(&text, &top);
-    let mut tape = sized::<6>(&d).expect("six components");
+    let mut tape = at_size::<6>(&d).expect("six components");
     tape.set_parameter("m", 2.5).expect("m is a parameter");
     tape.set_parameter("i3", 0.7).expect("i3 is a parameter");
     top.m = 2.5;

@@ -9,13 +9,14 @@
 //! path: only the rhs), the closed-form energy of a Lagrangian homogeneous of degree one in
 //! the velocity, and the refusals.
 
+use ep_tests::at_size::at_size;
 use std::collections::BTreeMap;
 
 use ep_core::first_order::FirstOrderPartials;
 use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 use ep_core::prelude::*;
 use ep_core::{FirstOrder, FirstOrderFlow, LegendreInversion};
-use ep_declare::{declare, sized, Declaration, DeclaredFirstOrder};
+use ep_declare::{declare, Declaration, DeclaredFirstOrder};
 use ep_systems::relativistic::seed_particle::{group_state, SeedParticleUniform};
 use ep_systems::relativistic::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
 use ep_tests::declarations;
@@ -143,7 +144,7 @@ fn flow_agrees<
     sys: &S,
     x0: SVector<f64, N>,
 ) {
-    let declared = sized::<N>(d).expect("the flow's state size");
+    let declared = at_size::<N>(d).expect("the flow's state size");
     let compiled = FirstOrderFlow::<_, A, D, G, N>::new(sys).expect("compiled flow");
     let mut next = noise();
     for _ in 0..5 {
@@ -179,7 +180,7 @@ fn flow_agrees<
 /// The exact Jacobian against central differences of the rhs (step 1e-6 relative; the error
 /// of the differences is about 1e-9 here), near `x0`.
 fn jacobian_matches_differences<const N: usize>(d: &Declaration, x0: SVector<f64, N>) {
-    let sys = sized::<N>(d).expect("the flow's state size");
+    let sys = at_size::<N>(d).expect("the flow's state size");
     let mut next = noise();
     let x = x0 + SVector::<f64, N>::from_fn(|_, _| 0.05 * next());
     let j = sys.jacobian(&x);
@@ -336,7 +337,7 @@ fn energy_of_a_velocity_free_term_is_conserved() {
     }
     let h = d.energy(&x0).expect("length");
     close(h, 2.0 * 0.8, 1e-14, "energy k g3");
-    let sys = sized::<12>(&d).expect("size");
+    let sys = at_size::<12>(&d).expect("size");
     let run = Simulation::new(&sys, SVector::<f64, 12>::from_column_slice(&x0))
         .method(Method::Gauss6)
         .dt(0.05)
@@ -354,7 +355,7 @@ fn a_wrong_shape_is_an_error() {
     assert!(e.contains("configuration has 10 components"), "{e}");
     let e = d.first_order_system::<10, 6>().unwrap_err().to_string();
     assert!(e.contains("algebra has dimension 10"), "{e}");
-    assert!(sized::<34>(&d).is_err());
+    assert!(at_size::<34>(&d).is_err());
     let regular = declared(
         "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],
          lagrangian = 0.5 * (w1 * w1 + w2 * w2 + w3 * w3)",
@@ -384,7 +385,7 @@ fn a_shape_outside_the_dispatch_list_names_the_covered_shapes() {
     ];
     for e in [
         d.rhs(&x0).unwrap_err().to_string(),
-        sized::<15>(&d).unwrap_err().to_string(),
+        at_size::<15>(&d).unwrap_err().to_string(),
     ] {
         assert!(e.contains("(6, 3, 3)"), "{e}");
         assert!(e.contains("(10, 10, 5)"), "{e}");

@@ -8,12 +8,13 @@
 //! their structs, in their binaries. [`every_declaration_in_the_workspace_has_a_twin`] scans the
 //! sources and fails for a declaration without its twin check, so none can be forgotten.
 
+use ep_tests::at_size::at_size;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 use ep_core::nalgebra::SVector;
 use ep_core::LiePoisson;
-use ep_declare::{declare, sized};
+use ep_declare::declare;
 use ep_systems::dipole_in_field::DipoleInQuadrupole;
 use ep_systems::relativistic::ring::SeedParticleRing;
 use ep_systems::relativistic::seed_particle::{
@@ -367,7 +368,7 @@ fn declaring_the_same_text_again_shares_its_static_metadata() {
     params.insert("m".to_string(), 7.0);
     let again = declare(&text, &params).expect("declares");
     assert!(std::ptr::eq(first.system_info(), again.system_info()));
-    let (a, b) = (sized::<6>(&first).unwrap(), sized::<6>(&again).unwrap());
+    let (a, b) = (at_size::<6>(&first).unwrap(), at_size::<6>(&again).unwrap());
     assert!(std::ptr::eq(a.equations_latex(), b.equations_latex()));
     assert_ne!(
         a.rhs(&SVector::from([0.1, 0.2, 0.3, 0.0, 0.6, 0.8])),

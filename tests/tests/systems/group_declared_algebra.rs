@@ -13,6 +13,7 @@ use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::prelude::*;
 use ep_core::self_test::SplitMix;
 use ep_systems::HeavyTopInSpace;
+use ep_tests::at_size::at_size;
 
 /// The heavy top of `HeavyTopInSpace`, with so3 declared: `[e1, e2] = e3` cyclically, and g
 /// written in the hats `(hat e_i)_jk = -eps_ijk`.
@@ -225,7 +226,7 @@ fn the_example_file_is_the_compiled_top() {
 fn the_example_file_runs_with_rkmk4_at_run_time_as_compiled() {
     let (text, params, state) = ep_tests::twins::declaration_file(EXAMPLE);
     let declaration = ep_declare::declare(&text, &params).expect("the example declares");
-    let declared = ep_declare::sized::<12>(&declaration).expect("twelve components");
+    let declared = at_size::<12>(&declaration).expect("twelve components");
     let info = declared.system_info().expect("metadata");
     assert_eq!((info.group_dim, info.matrices.len()), (3, 3));
     let compiled = ep_tests::twins::with_parameters(pair().0, &params);
