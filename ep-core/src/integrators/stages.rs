@@ -17,8 +17,13 @@ macro_rules! weighted {
 /// components.
 macro_rules! stage_input {
     ($y:expr; $x:ident, $h:ident; $($w:expr, $k:ident);+) => {{
-        let y = &mut *$y;
-        for i in 0..$x.nrows() {
+        // Slices of one length, so the loop indexes without bounds checks at a run-time
+        // dimension as at a fixed one.
+        let y = (&mut *$y).as_mut_slice();
+        let n = y.len();
+        let $x = &$x.as_slice()[..n];
+        $(let $k = &$k.as_slice()[..n];)+
+        for i in 0..n {
             y[i] = $x[i] + $h * ($crate::integrators::stages::weighted!(i; $($w, $k);+));
         }
     }};

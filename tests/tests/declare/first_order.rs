@@ -130,7 +130,7 @@ fn first_order_agrees<S: FirstOrder<A, D>, const A: usize, const D: usize>(
     }
 }
 
-/// The declaration's flow (through `DeclaredSystem<N>`, what the command line and Python run)
+/// The declaration's flow (through `DeclaredSystem`, what the command line and Python run)
 /// against the compiled system's `FirstOrderFlow`: rhs and exact Jacobian to 1e-12 near `x0`,
 /// and a Gauss6 trajectory from `x0` to 1e-11.
 fn flow_agrees<
