@@ -17,8 +17,34 @@ use crate::commands::{
 use crate::errors::CliError;
 
 /// The clap command, with the list of equilibria in `ep stability --help`.
+///
+/// Every flag that takes a value takes one that starts with `-`, so a negative number is a
+/// value (`--momentum-offset -0.002`, `--radial-amplitude -1e-3`): clap would otherwise read it
+/// as a short flag and refuse it as unexpected (its `allow_negative_numbers` misses exponents).
+/// Set here on every flag of every command, so a flag added later cannot forget it.
 pub fn command() -> clap::Command {
-    Cli::command().mut_subcommand("stability", |c| c.after_help(list::families_help()))
+    values_may_start_with_a_hyphen(
+        Cli::command().mut_subcommand("stability", |c| c.after_help(list::families_help())),
+    )
+}
+
+/// `cmd` and its subcommands with `allow_hyphen_values` on every flag that takes a value.
+fn values_may_start_with_a_hyphen(cmd: clap::Command) -> clap::Command {
+    let flags: Vec<clap::Id> = cmd
+        .get_arguments()
+        .filter(|a| a.get_action().takes_values() && !a.is_positional())
+        .map(|a| a.get_id().clone())
+        .collect();
+    let subcommands: Vec<String> = cmd
+        .get_subcommands()
+        .map(|s| s.get_name().to_string())
+        .collect();
+    let cmd = flags
+        .into_iter()
+        .fold(cmd, |c, id| c.mut_arg(id, |a| a.allow_hyphen_values(true)));
+    subcommands.iter().fold(cmd, |c, name| {
+        c.mut_subcommand(name, values_may_start_with_a_hyphen)
+    })
 }
 
 /// A clap error as one line: its `error:` line and any `tip:`.

@@ -9,6 +9,7 @@ mod errors;
 mod extremes;
 mod forced;
 mod g2;
+mod negative_values;
 mod relativistic;
 mod ring;
 mod section;
