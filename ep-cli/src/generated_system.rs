@@ -21,12 +21,13 @@ use crate::integrate::{
 use crate::interface::{
     no_sensitivity, CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo, Linearization,
     ParamDomain, RunDefaults, RunResult, RunSettings, SectionQuery, SectionResult,
-    SensitivityResult, Series, SweepQuery, SweepResult, SweepTarget,
+    SensitivityResult, Series, StabilityChange, SweepQuery, SweepResult, SweepTarget,
 };
 use crate::poincare_section;
 use ep_core::diagnostics::series_deviation;
 use ep_core::nalgebra::SVector;
 use ep_core::stability::{self, Spectrum, NEUTRAL_TOLERANCE};
+use ep_core::stability_scan::stability_changes_jacobian;
 use ep_core::{Error, EulerPoincare, Trajectory};
 
 /// How to build an equilibrium of a family: the state, or a message saying why there is none.
@@ -360,7 +361,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Genera
         // failure in the middle of the bisection.
         member(q.from)?;
         member(q.to)?;
-        let transition = stability::loss_of_stability_jacobian(
+        let transitions = stability_changes_jacobian(
             |p| {
                 let (sys, x) =
                     member(p).map_err(|e| Error::invalid("equilibrium", p, e.message()))?;
@@ -368,18 +369,28 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Genera
             },
             q.from,
             q.to,
+            q.samples,
             q.rtol,
             NEUTRAL_TOLERANCE,
         )?;
-        // The spectrum at the critical value itself is on a knife's edge; the stable end of the
+        // The spectrum at a critical value itself is on a knife's edge; the stable end of each
         // final bracket shows what is about to be lost.
-        let (sys, x) = member(transition.stable_side)?;
+        let changes = transitions
+            .into_iter()
+            .map(|t| {
+                let (sys, x) = member(t.stable_side)?;
+                Ok(StabilityChange {
+                    critical: t.critical,
+                    stable_side: t.stable_side,
+                    unstable_side: t.unstable_side,
+                    iterations: t.iterations,
+                    at_stable_side: Self::linearization(&x, stability::spectrum(&sys, &x)?)?,
+                })
+            })
+            .collect::<Result<Vec<_>, CliError>>()?;
         Ok(SweepResult {
-            critical: transition.critical,
-            stable_side: transition.stable_side,
-            unstable_side: transition.unstable_side,
-            iterations: transition.iterations,
-            at_stable_side: Self::linearization(&x, stability::spectrum(&sys, &x)?)?,
+            changes,
+            samples: q.samples,
         })
     }
 

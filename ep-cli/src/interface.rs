@@ -272,6 +272,9 @@ pub struct SweepQuery {
     pub to: f64,
     /// Relative width of the final bisection bracket.
     pub rtol: f64,
+    /// Points sampled on `[from, to]` (ends included) before bisecting every change between
+    /// neighbours (see [`ep_core::stability_scan`]).
+    pub samples: usize,
 }
 
 /// The linearization at one equilibrium.
@@ -287,9 +290,18 @@ pub struct Linearization {
     pub spectrally_stable: bool,
 }
 
-/// Where stability changes along a sweep.
+/// Every change of stability along a sweep, in the order met from `from` to `to`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepResult {
+    /// The changes (at least one).
+    pub changes: Vec<StabilityChange>,
+    /// The points sampled to find them, ends included.
+    pub samples: usize,
+}
+
+/// One change of stability along a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StabilityChange {
     /// The critical value (midpoint of the final bracket).
     pub critical: f64,
     /// The bracket end at which the family is spectrally stable.

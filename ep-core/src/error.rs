@@ -114,11 +114,13 @@ pub enum Error {
         tolerance: f64,
     },
 
-    /// A one-parameter family has the same linear stability at both ends of the searched
-    /// interval, so there is no loss of stability to bracket.
+    /// A one-parameter family has the same linear stability at every point of the searched
+    /// interval that was looked at (its two ends, and for a scan the points sampled between),
+    /// so there is no change of stability to bracket.
     #[error(
-        "no change of stability on [{from}, {to}]: {} at both ends (largest real parts {re_from:e}, {re_to:e})",
-        stability_word(.unstable)
+        "no change of stability on [{from}, {to}]: {} at both ends{} (largest real parts {re_from:e}, {re_to:e})",
+        stability_word(.unstable),
+        sampled_between(.samples)
     )]
     NoStabilityChange {
         /// The first end of the interval.
@@ -131,6 +133,8 @@ pub enum Error {
         re_from: f64,
         /// Largest real part of the spectrum at `to`.
         re_to: f64,
+        /// How many points were looked at, the ends included (2 for a plain bisection).
+        samples: usize,
     },
 
     /// An iterative numerical algorithm (e.g. the Schur decomposition) did not converge.
@@ -187,6 +191,15 @@ fn stability_word(unstable: &bool) -> &'static str {
         "unstable"
     } else {
         "spectrally stable"
+    }
+}
+
+/// The part of [`Error::NoStabilityChange`]'s message that names the points sampled between
+/// the ends, if any were.
+fn sampled_between(samples: &usize) -> String {
+    match samples.saturating_sub(2) {
+        0 => String::new(),
+        inner => format!(" and at the {inner} points sampled between"),
     }
 }
 

@@ -153,6 +153,7 @@ pub mod sensitivity;
 pub mod simulation;
 pub mod simulation_with_events;
 pub mod stability;
+pub mod stability_scan;
 pub mod system;
 pub mod system_info;
 pub mod trajectory;

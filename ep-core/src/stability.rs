@@ -353,6 +353,7 @@ where
             unstable: u_from,
             re_from,
             re_to,
+            samples: 2,
         });
     }
     // Invariant: `stable` is spectrally stable, `unstable` is not.

@@ -448,8 +448,9 @@ pub struct StabilityArgs {
     #[arg(long, value_name = "FAMILY,NAME=VALUE,...", value_parser = values::equilibrium, allow_hyphen_values = true)]
     pub equilibrium: Option<EquilibriumSpec>,
 
-    /// Find where the family changes stability as NAME (a system or family parameter) runs
-    /// from FROM to TO, by bisection on the largest real part.
+    /// Find every change of stability of the family as NAME (a system or family parameter)
+    /// runs from FROM to TO: sampled at --sweep-samples points, every change between
+    /// neighbouring samples bisected on the largest real part.
     #[arg(long, value_name = "NAME=FROM..TO", value_parser = values::sweep, allow_hyphen_values = true)]
     pub sweep: Option<SweepSpec>,
 
@@ -461,6 +462,12 @@ pub struct StabilityArgs {
     /// Relative width of the final bisection bracket of a sweep.
     #[arg(long, value_name = "R", value_parser = values::positive, default_value = "1e-12", allow_hyphen_values = true)]
     pub rtol: f64,
+
+    /// Points a sweep samples on its interval, ends included (a window of other stability
+    /// narrower than the spacing between samples is not seen).
+    #[arg(long, value_name = "K", default_value_t = 64, requires = "sweep",
+          value_parser = clap::value_parser!(u64).range(2..=1_000_000))]
+    pub sweep_samples: u64,
 
     /// Print one JSON object on stdout (keys: eigenvalues as [re, im], and critical for a sweep).
     #[arg(long)]
@@ -659,6 +666,7 @@ impl StabilityArgs {
             sweep: self.sweep.clone(),
             state: self.state.as_ref().map(|s| s.0.clone()),
             rtol: self.rtol,
+            samples: self.sweep_samples as usize,
         }
     }
 }

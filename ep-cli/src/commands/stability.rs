@@ -33,6 +33,8 @@ pub struct StabilityRequest {
     pub state: Option<Vec<f64>>,
     /// Relative width of the final bisection bracket of a sweep.
     pub rtol: f64,
+    /// Points a sweep samples (ends included) before bisecting every change between them.
+    pub samples: usize,
 }
 
 /// What `ep stability` found.
@@ -154,6 +156,7 @@ pub fn run(request: &StabilityRequest) -> Result<Stability, CliError> {
             from: sweep.from,
             to: sweep.to,
             rtol: request.rtol,
+            samples: request.samples,
         };
         let result = sys.sweep(&at, &q).map_err(|e| e.context(sys.name()))?;
         return Ok(Stability {
@@ -185,25 +188,38 @@ impl Stability {
                 assignments(&sys.parameters()),
                 eigen_text(&sys.state_names(), lin, "there")
             ),
-            Analysis::Sweep { sweep, result } => format!(
-                "{}: {heading}, parameters {}\n\
-                 critical {} = {:.12} (spectrally stable at {}, unstable at {}; {} bisection steps)\n{}",
-                sys.name(),
-                assignments(&without(&sys.parameters(), &sweep.name)),
-                sweep.name,
-                result.critical,
-                result.stable_side,
-                result.unstable_side,
-                result.iterations,
-                eigen_text(
-                    &sys.state_names(),
-                    &result.at_stable_side,
-                    &format!(
-                        "at the stable side, {} = {}",
-                        sweep.name, result.stable_side
-                    )
+            Analysis::Sweep { sweep, result } => {
+                let changes: Vec<String> = result
+                    .changes
+                    .iter()
+                    .map(|c| {
+                        format!(
+                            "critical {} = {:.12} (spectrally stable at {}, unstable at {}; {} bisection steps)\n{}",
+                            sweep.name,
+                            c.critical,
+                            c.stable_side,
+                            c.unstable_side,
+                            c.iterations,
+                            eigen_text(
+                                &sys.state_names(),
+                                &c.at_stable_side,
+                                &format!("at the stable side, {} = {}", sweep.name, c.stable_side)
+                            )
+                        )
+                    })
+                    .collect();
+                format!(
+                    "{}: {heading}, parameters {}\n{} change{} of stability on [{}, {}] ({} points sampled)\n{}",
+                    sys.name(),
+                    assignments(&without(&sys.parameters(), &sweep.name)),
+                    changes.len(),
+                    if changes.len() == 1 { "" } else { "s" },
+                    sweep.from,
+                    sweep.to,
+                    result.samples,
+                    changes.join("\n")
                 )
-            ),
+            }
         }
     }
 
@@ -215,15 +231,32 @@ impl Stability {
         let (lin, sweep) = match &self.analysis {
             Analysis::At(lin) => (lin, None),
             Analysis::Sweep { sweep, result } => {
+                // The first change's numbers at the top of `sweep`, as when a sweep found one
+                // change; all of them, in order, in `changes`.
+                let first = &result.changes[0];
                 let mut m = serde_json::Map::new();
-                m.insert("critical".into(), json!(result.critical));
+                m.insert("critical".into(), json!(first.critical));
                 m.insert("parameter".into(), json!(sweep.name));
                 m.insert("from".into(), json!(sweep.from));
                 m.insert("to".into(), json!(sweep.to));
-                m.insert("stable_side".into(), json!(result.stable_side));
-                m.insert("unstable_side".into(), json!(result.unstable_side));
-                m.insert("iterations".into(), json!(result.iterations));
-                (&result.at_stable_side, Some(m))
+                m.insert("stable_side".into(), json!(first.stable_side));
+                m.insert("unstable_side".into(), json!(first.unstable_side));
+                m.insert("iterations".into(), json!(first.iterations));
+                m.insert("samples".into(), json!(result.samples));
+                let changes: Vec<Value> = result
+                    .changes
+                    .iter()
+                    .map(|c| {
+                        json!({
+                            "critical": c.critical,
+                            "stable_side": c.stable_side,
+                            "unstable_side": c.unstable_side,
+                            "iterations": c.iterations,
+                        })
+                    })
+                    .collect();
+                m.insert("changes".into(), Value::Array(changes));
+                (&first.at_stable_side, Some(m))
             }
         };
         let mut m = linearization_json(&sys.state_names(), lin);

@@ -411,6 +411,62 @@ fn sleeping_top_loses_stability_at_the_critical_spin() {
 }
 
 #[test]
+fn a_sweep_reports_every_change_of_stability_inside_its_interval() {
+    // Stable at both ends of [-5, 5] (|spin| above omega_c = 2 sqrt(I1 m g l) / I3 = 4, the
+    // defaults I1 = 1, I3 = 0.5, m g l = 1) and unstable between: two changes, at -4 and +4,
+    // which the ends alone would hide.
+    let v = json(&[
+        "stability",
+        "lagrange-top",
+        "--sweep",
+        "spin=-5..5",
+        "--json",
+    ]);
+    let changes = v["sweep"]["changes"].as_array().unwrap();
+    assert_eq!(changes.len(), 2, "{v}");
+    assert!((f(&changes[0]["critical"]) + 4.0).abs() < 1e-8, "{v}");
+    assert!((f(&changes[1]["critical"]) - 4.0).abs() < 1e-8, "{v}");
+    assert_eq!(f(&v["critical"]), f(&changes[0]["critical"]));
+    assert_eq!(v["sweep"]["samples"], 64);
+    let text = ok(&["stability", "lagrange-top", "--sweep", "spin=-5..5"]);
+    assert!(text.contains("2 changes of stability on [-5, 5]"), "{text}");
+    // With only the two ends sampled, the two changes cancel: reported as none, the message
+    // saying what was looked at.
+    let o = crate::support::ep(&[
+        "stability",
+        "lagrange-top",
+        "--sweep",
+        "spin=-5..5",
+        "--sweep-samples",
+        "2",
+    ]);
+    // A numerical verdict, not a usage error: status 1, as for any interval without a change.
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("spectrally stable at both ends"), "{err}");
+    // Three samples see the unstable middle.
+    let v = json(&[
+        "stability",
+        "lagrange-top",
+        "--sweep",
+        "spin=-5..5",
+        "--sweep-samples",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(v["sweep"]["changes"].as_array().unwrap().len(), 2, "{v}");
+    let o = crate::support::ep(&[
+        "stability",
+        "lagrange-top",
+        "--sweep",
+        "spin=-5..5",
+        "--sweep-samples",
+        "1",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "one sample is refused");
+}
+
+#[test]
 fn stability_at_every_systems_default_equilibrium() {
     // The relativistic particles have no equilibria (relativistic.rs checks the error).
     for sys in declared() {
