@@ -251,8 +251,7 @@ pub fn main(request: &DemoRequest, out_dir: &std::path::Path) -> Result<(), CliE
         "ep demo: heavy top, I = (1, 1.5, 2.5), χ = (0.1, 0.2, 0.9), m g = 1",
         &figure(&demo.runs),
     )?;
-    std::fs::write(&path, svg)
-        .map_err(|e| CliError::usage(format!("cannot write `{}`: {e}", path.display())))?;
+    crate::output::files::write_atomically(&path, svg.as_bytes())?;
     text.push_str(&format!("wrote picture: {}\n", path.display()));
     crate::console::emit(&text);
     Ok(())

@@ -607,9 +607,7 @@ pub fn main(request: &G2Request, outputs: &G2Outputs) -> Result<(), CliError> {
                     base.particle.name, base.field_index, base.turns, base.model
                 );
                 let svg = render_svg(&title, &scan_figure(label, base.model.name(), points))?;
-                std::fs::write(path, svg).map_err(|e| {
-                    CliError::usage(format!("cannot write `{}`: {e}", path.display()))
-                })?;
+                crate::output::files::write_atomically(path, svg.as_bytes())?;
             }
             if outputs.json {
                 say!("{}", outcome.json_text());

@@ -1,12 +1,47 @@
 //! Output files opened before a run starts, so that a long run is never lost to a typo in a
-//! directory name: [`OutputFile::open`] checks the extension and that the path is writable, the
-//! run goes ahead, and [`OutputFile::write_all`] (or [`OutputFile::discard`] after a failure)
-//! finishes the job.
+//! directory name: [`OutputFile::open`] checks the extension and creates the file's temporary
+//! sibling (so the directory is known to be writable), the run goes ahead, and
+//! [`OutputFile::write_all`] (or [`OutputFile::discard`] after a failure) finishes the job.
+//!
+//! Every file is written atomically ([`write_atomically`]): the bytes go to a temporary file in
+//! the same directory, are synced, and the temporary is renamed over the target. A run that
+//! fails or is killed at any moment leaves the old file (or none) or the whole new one, never
+//! half of one; what it can leave is a stray `.NAME.tmp-PID` beside it.
 
 use crate::errors::CliError;
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+
+/// The temporary sibling `path` is written through: same directory (so the rename stays on one
+/// file system and is atomic), hidden, named after the process so two runs cannot share one.
+fn temporary_sibling(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}
+
+/// Write `bytes` to `file` (the temporary), sync it, and rename `temporary` over `path`.
+fn finish(file: &File, temporary: &Path, path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut w = BufWriter::new(file);
+    w.write_all(bytes)?;
+    w.flush()?;
+    file.sync_all()?;
+    std::fs::rename(temporary, path)
+}
+
+/// Replace `path`'s contents with `bytes` atomically (see the module docs); on failure the
+/// temporary is removed and `path` is untouched.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    let temporary = temporary_sibling(path);
+    let result = File::create(&temporary).and_then(|f| finish(&f, &temporary, path, bytes));
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&temporary);
+        CliError::usage(format!("cannot write `{}`: {e}", path.display()))
+    })
+}
 
 /// What a trajectory file holds, by its extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -19,19 +54,21 @@ pub enum Format {
     Svg,
 }
 
-/// An output file opened (and so known to be writable) before the run.
+/// An output file whose temporary sibling is open (so the directory is known to be writable)
+/// before the run; the target is replaced only by [`OutputFile::write_all`].
 #[derive(Debug)]
 pub struct OutputFile {
     path: PathBuf,
+    temporary: PathBuf,
     file: File,
-    created: bool,
     /// The format its extension asks for.
     pub format: Format,
 }
 
 impl OutputFile {
-    /// Open `path` for one of `allowed` formats (by extension), without truncating yet. A
-    /// missing directory, a read-only location or a wrong extension is a usage error.
+    /// Prepare `path` for one of `allowed` formats (by extension), leaving any existing file as
+    /// it is until the run has finished. A missing directory, a read-only location or a wrong
+    /// extension is a usage error.
     pub fn open(path: &Path, flag: &str, allowed: &[Format]) -> Result<OutputFile, CliError> {
         let ext = path
             .extension()
@@ -59,19 +96,25 @@ impl OutputFile {
                 names.join(" or ")
             )));
         }
-        let existed = path.exists();
+        if path.is_dir() {
+            return Err(CliError::usage(format!(
+                "{flag} `{}`: is a directory",
+                path.display()
+            )));
+        }
+        let temporary = temporary_sibling(path);
         let file = OpenOptions::new()
             .write(true)
             .create(true)
-            .truncate(false)
-            .open(path)
+            .truncate(true)
+            .open(&temporary)
             .map_err(|e| {
                 CliError::usage(format!("{flag} `{}`: cannot write: {e}", path.display()))
             })?;
         Ok(OutputFile {
             path: path.to_path_buf(),
+            temporary,
             file,
-            created: !existed,
             format,
         })
     }
@@ -81,22 +124,17 @@ impl OutputFile {
         &self.path
     }
 
-    /// Replace the file's contents.
+    /// Replace the file's contents with `bytes`, atomically.
     pub fn write_all(self, bytes: &[u8]) -> Result<(), CliError> {
-        let fail = |e: std::io::Error| {
+        finish(&self.file, &self.temporary, &self.path, bytes).map_err(|e| {
+            let _ = std::fs::remove_file(&self.temporary);
             CliError::usage(format!("cannot write `{}`: {e}", self.path.display()))
-        };
-        self.file.set_len(0).map_err(fail)?;
-        let mut w = BufWriter::new(&self.file);
-        w.write_all(bytes).map_err(fail)?;
-        w.flush().map_err(fail)
+        })
     }
 
-    /// Remove the file if this program created it (after a failed run).
+    /// Leave the target as it was (after a failed run): remove the temporary.
     pub fn discard(self) {
-        if self.created {
-            let _ = std::fs::remove_file(&self.path);
-        }
+        let _ = std::fs::remove_file(&self.temporary);
     }
 }
 

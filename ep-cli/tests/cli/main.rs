@@ -3,6 +3,7 @@
 //! declarations, the error messages, and a table of extreme and malformed values. One module
 //! per topic, in one test binary, so the test harness is linked once for all of them.
 
+mod atomic_files;
 mod commands;
 mod declaration;
 mod errors;
