@@ -4,6 +4,7 @@
 //! the string path the same. They share one binary so that the engine is linked once.
 
 mod agreement;
+mod dynamic_runs;
 mod errors;
 mod first_order;
 mod tape_schedule;
