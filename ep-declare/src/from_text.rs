@@ -170,9 +170,27 @@ pub fn parameters(text: &str) -> Result<Vec<String>, DeclareError> {
     Ok(parameter_idents(&raw).iter().map(display_name).collect())
 }
 
+/// The longest declaration text [`declare`] reads, in bytes. The macro's bounds start at the
+/// tokens (`ep_macros_internals::limits`); text arrives before there are tokens, and a text of
+/// comments or white space alone would make the lexer's work unbounded. A megabyte holds the
+/// largest declaration the token bound allows, with long names and comments.
+pub const MAX_TEXT_BYTES: usize = 1 << 20;
+
 /// The tokens of `text` within the macro's size limits, raw identifiers normalized (as the
 /// macro's `expand` does before parsing).
 fn bounded_tokens(text: &str) -> Result<TokenStream, DeclareError> {
+    if text.len() > MAX_TEXT_BYTES {
+        return Err(DeclareError {
+            message: format!(
+                "the declaration is {} bytes long; at most MAX_TEXT_BYTES = {MAX_TEXT_BYTES} \
+                 bytes are read (ep_declare::MAX_TEXT_BYTES)",
+                text.len()
+            ),
+            line: 1,
+            column: 1,
+            more: Vec::new(),
+        });
+    }
     let tokens = TokenStream::from_str(text).map_err(|e| {
         DeclareError::at(
             e.span(),

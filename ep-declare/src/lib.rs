@@ -43,5 +43,5 @@ pub use declared_first_order::DeclaredFirstOrder;
 pub use declared_system::{sized, unsupported_dimension, DeclaredSystem, MAX_DISPATCH_DIMENSION};
 pub use error::DeclareError;
 pub use first_order_shapes::FIRST_ORDER_SHAPES;
-pub use from_text::{declare, parameters};
+pub use from_text::{declare, parameters, MAX_TEXT_BYTES};
 pub use velocity::MAX_NEWTON_DIM;

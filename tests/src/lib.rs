@@ -8,6 +8,7 @@ pub mod alloc_count;
 pub mod declarations;
 pub mod differences;
 pub mod elliptic;
+pub mod fuzz;
 pub mod lie_algebras;
 pub mod oracles;
 pub mod reference;

@@ -304,6 +304,16 @@ fn huge_declarations_are_refused_with_the_limits_messages() {
     )
     .unwrap_err();
     assert!(e.message.contains("MAX_NESTING_DEPTH"), "{e}");
+
+    // Text that is long before it has tokens (here a comment of two megabytes) is refused by
+    // its length, before the lexer reads it.
+    let padded = format!(
+        "{head}w1 * w1 + w2 * w2 + w3 * w3 // {}",
+        "x".repeat(2 * ep_declare::MAX_TEXT_BYTES)
+    );
+    let e = declare(&padded, &BTreeMap::new()).unwrap_err();
+    assert!(e.message.contains("MAX_TEXT_BYTES = 1048576"), "{e}");
+    assert_eq!((e.line, e.column), (1, 1));
 }
 
 /// What the macro accepts but a text cannot run: external functions (their values come from a

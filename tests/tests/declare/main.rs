@@ -3,7 +3,12 @@
 //! values bit for bit, first-order declarations, and every error the macro reports comes out of
 //! the string path the same. They share one binary so that the engine is linked once.
 
+/// The fuzz campaign measures each case's peak heap; a binary has one global allocator.
+#[global_allocator]
+static GLOBAL: ep_tests::alloc_count::Counting = ep_tests::alloc_count::Counting;
+
 mod agreement;
 mod errors;
 mod first_order;
+mod fuzz;
 mod tape_schedule;
