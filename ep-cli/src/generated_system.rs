@@ -16,7 +16,7 @@
 use crate::errors::{unknown_name, CliError};
 use crate::figure::Panel;
 use crate::integrate::{
-    check_recording, check_steps, fixed_steps, integrate, MAX_STEPS_FOR_PANELS,
+    check_recording, check_steps, fixed_steps, integrate_planned, MAX_STEPS_FOR_PANELS,
 };
 use crate::interface::{
     no_sensitivity, CliSystem, EquationFormat, EquilibriumChoice, FamilyInfo, Linearization,
@@ -24,6 +24,7 @@ use crate::interface::{
     SensitivityResult, Series, SweepQuery, SweepResult, SweepTarget,
 };
 use crate::poincare_section;
+use crate::run_plan::{DenseRun, EventRecord, RunPlan};
 use ep_core::diagnostics::series_deviation;
 use ep_core::nalgebra::SVector;
 use ep_core::stability::{self, Spectrum, NEUTRAL_TOLERANCE};
@@ -253,6 +254,15 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Genera
     }
 
     fn simulate(&self, x0: &[f64], st: &RunSettings) -> Result<RunResult, CliError> {
+        self.simulate_planned(x0, st, &RunPlan::default())
+    }
+
+    fn simulate_planned(
+        &self,
+        x0: &[f64],
+        st: &RunSettings,
+        plan: &RunPlan<'_>,
+    ) -> Result<RunResult, CliError> {
         if x0.len() != N {
             return Err(CliError::usage(format!(
                 "{}: the state has {} components, expected {N}",
@@ -276,7 +286,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Genera
         // keep every k-th afterwards, which is exactly what `record_every(k)` would keep.
         let record = if full_panels { 1 } else { st.record_every };
         check_recording(steps, st, record)?;
-        let traj = integrate(&self.sys, x0, st, self.spec.defaults.dt, record, None)?;
+        let traj = integrate_planned(&self.sys, x0, st, self.spec.defaults.dt, record, None, plan)?;
         let panels = match (full_panels, self.spec.panels) {
             (true, Some(f)) => f(&self.sys, &traj)?,
             _ => Vec::new(),
@@ -321,6 +331,8 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Genera
             stats: *traj.stats(),
             panels,
             notes,
+            events: EventRecord::of(&traj),
+            dense: plan.dense.then(|| DenseRun::of(traj)),
         })
     }
 

@@ -21,8 +21,9 @@ use crate::errors::CliError;
 use crate::interface::{RunSettings, SensitivityResult};
 use crate::numbers::short;
 use crate::progress::{Progress, Tracked};
+use crate::run_plan::{RunPlan, WATCH_EVENT};
 use ep_core::nalgebra::{SMatrix, SVector};
-use ep_core::{Error, ParamJacobian, Simulation, Trajectory, VectorField};
+use ep_core::{Direction, Error, Event, ParamJacobian, Simulation, Trajectory, VectorField};
 
 /// The most states a run may record (about 1 GB for a state of size 6 with its diagnostics);
 /// beyond it the run is refused before it starts, asking for `--record-every`.
@@ -170,6 +171,75 @@ pub fn integrate<F: VectorField<N>, const N: usize>(
             .apply(Simulation::new(field, x0))
             .run()
             .map_err(run_error)
+    }
+}
+
+/// [`integrate`] with what `plan` asks besides (see [`crate::run_plan`]): its events located
+/// (each [`ep_core::Event`] of this state size calling the plan's slice function), every
+/// step's interpolant kept when it asks for dense output, and its watcher as one more
+/// terminal event whose function is `-1` while the watcher says go on and `+1` once it says
+/// stop, so the run ends within the step where the watcher first refused. Observing a run
+/// does not change its steps: the states are those of the plain run, bit for bit.
+pub fn integrate_planned<F: VectorField<N>, const N: usize>(
+    field: &F,
+    x0: SVector<f64, N>,
+    st: &RunSettings,
+    default_dt: f64,
+    record_every: usize,
+    newton_tolerance: Option<f64>,
+    plan: &RunPlan<'_>,
+) -> Result<Trajectory<N>, CliError> {
+    if plan.is_plain() {
+        return integrate(field, x0, st, default_dt, record_every, newton_tolerance);
+    }
+    let setup = Setup {
+        st,
+        dt: st.dt.or((!st.method.is_adaptive()).then_some(default_dt)),
+        record_every,
+        newton_tolerance,
+    };
+    if let Some(display) = st.progress {
+        let progress = Progress::new(0.0, st.t_end, Some(display));
+        let tracked = Tracked::new(field, &progress);
+        let result = run_planned(setup.apply(Simulation::new(&tracked, x0)), plan);
+        progress.finish();
+        result.map_err(run_error)
+    } else {
+        run_planned(setup.apply(Simulation::new(field, x0)), plan).map_err(run_error)
+    }
+}
+
+/// `sim` run with `plan`'s events, dense output and watcher.
+fn run_planned<F: VectorField<N> + ?Sized, const N: usize>(
+    sim: Simulation<'_, F, N>,
+    plan: &RunPlan<'_>,
+) -> Result<Trajectory<N>, Error> {
+    let sim = sim.dense_output(plan.dense);
+    let mut events: Vec<Event<'_, N>> = plan
+        .events
+        .iter()
+        .map(|e| {
+            let event = Event::new(e.name, move |t, x: &SVector<f64, N>| (e.g)(t, x.as_slice()));
+            let event = match e.direction {
+                Direction::Rising => event.rising(),
+                Direction::Falling => event.falling(),
+                Direction::Both => event,
+            };
+            if e.terminal {
+                event.terminal()
+            } else {
+                event
+            }
+        })
+        .collect();
+    if let Some(watch) = plan.watch {
+        let stop = move |t: f64, _: &SVector<f64, N>| if watch(t) { -1.0 } else { 1.0 };
+        events.push(Event::new(WATCH_EVENT, stop).rising().terminal());
+    }
+    let mut events = events.into_iter();
+    match events.next() {
+        None => sim.run(),
+        Some(first) => events.fold(sim.event(first), |s, e| s.event(e)).run(),
     }
 }
 

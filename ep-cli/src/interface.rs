@@ -15,6 +15,7 @@ use crate::errors::CliError;
 use crate::figure::Panel;
 use crate::numbers::short;
 use crate::progress::ProgressDisplay;
+use crate::run_plan::{DenseRun, EventRecord, RunPlan};
 use ep_core::diagnostics::Deviation;
 use ep_core::{Method, Stats};
 
@@ -185,6 +186,10 @@ pub struct RunResult {
     pub panels: Vec<Panel>,
     /// Remarks for the user (stderr), e.g. a picture that was skipped.
     pub notes: Vec<String>,
+    /// The events located (a run with a [`RunPlan`] asking for them), in time order.
+    pub events: Vec<EventRecord>,
+    /// The dense output (a run with a [`RunPlan`] asking for it).
+    pub dense: Option<DenseRun>,
 }
 
 impl RunResult {
@@ -405,6 +410,25 @@ pub trait CliSystem {
     fn equations(&self, format: EquationFormat) -> String;
     /// Integrate from `x0` (already checked to have the right length).
     fn simulate(&self, x0: &[f64], settings: &RunSettings) -> Result<RunResult, CliError>;
+    /// [`simulate`](Self::simulate) with what `plan` asks besides: events, dense output, a
+    /// watcher that may stop the run early (see [`crate::run_plan`]). A system whose state is
+    /// not the integrated one (the relativistic particles, run in lab time) refuses a plan
+    /// that asks for anything.
+    fn simulate_planned(
+        &self,
+        x0: &[f64],
+        settings: &RunSettings,
+        plan: &RunPlan<'_>,
+    ) -> Result<RunResult, CliError> {
+        if plan.is_plain() {
+            self.simulate(x0, settings)
+        } else {
+            Err(CliError::usage(format!(
+                "{} cannot run with events, dense output or a watcher: its reported state is not the integrated one",
+                self.name()
+            )))
+        }
+    }
     /// Integrate from `x0` carrying `dx/dx0` and `dx/dp` along (`ep sensitivity`); a usage
     /// error for systems without a generated parameter Jacobian.
     fn sensitivity(

@@ -16,7 +16,8 @@
 //! - infrastructure: `console` (feature `cli`: stdout and stderr that cannot panic, the only
 //!   printing), [`numbers`] (numbers in text), [`errors`] (exit status and one-line messages), [`values`] (parsers for the values
 //!   the command line takes), [`figure`] (what a picture shows), [`progress`] (watching a long
-//!   run), [`interface`] (the object-safe [`CliSystem`](interface::CliSystem) every system is
+//!   run), [`run_plan`] (what a library caller asks of a run beyond its settings: events,
+//!   dense output, a watcher), [`interface`] (the object-safe [`CliSystem`](interface::CliSystem) every system is
 //!   seen through, and the data it takes and gives), [`integrate`] (a run as its settings say,
 //!   with its budgets);
 //! - the adapters: [`energy_surface`] and [`poincare_section`] (the section of a generated
@@ -49,5 +50,6 @@ pub mod nutation;
 pub mod output;
 pub mod poincare_section;
 pub mod progress;
+pub mod run_plan;
 pub mod systems;
 pub mod values;

@@ -85,3 +85,16 @@ pub fn count(name: &str, value: i64) -> PyResult<usize> {
         .filter(|&n| n >= 1)
         .ok_or_else(|| bad_input(format!("{name} = {value} must be a whole number >= 1")))
 }
+
+/// `value` as times: a 1-D sequence (list, tuple, NumPy array) of numbers.
+pub fn times(value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let shape_error = || bad_input("t must be a number or a 1-D sequence of numbers");
+    if value.is_instance_of::<pyo3::types::PyString>() {
+        return Err(shape_error());
+    }
+    let mut out = Vec::new();
+    for item in value.try_iter().map_err(|_| shape_error())? {
+        out.push(item?.extract::<f64>().map_err(|_| shape_error())?);
+    }
+    Ok(out)
+}

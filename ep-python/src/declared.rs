@@ -63,6 +63,8 @@ fn declaration_error(py: Python<'_>, e: DeclareError) -> PyErr {
 pub struct DeclaredSystem {
     declaration: Declaration,
     default_state: Option<Vec<f64>>,
+    /// The text it was declared from (what it pickles as, with its parameter values).
+    text: String,
 }
 
 impl DeclaredSystem {
@@ -177,6 +179,31 @@ impl DeclaredSystem {
         self.declaration.dimension()
     }
 
+    /// Pickled as its text, its parameter values and its default state, declared again when
+    /// unpickled (so a worker process derives it once and gets the same tapes).
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Bound<'py, PyAny>,
+        (String, Bound<'py, PyDict>, Option<Vec<f64>>),
+    )> {
+        let restore = py.import("ep")?.getattr("_declared")?;
+        Ok((
+            restore,
+            (
+                self.text.clone(),
+                self.parameters(py)?,
+                self.default_state.clone(),
+            ),
+        ))
+    }
+
+    /// The equations as LaTeX, for a notebook's display.
+    fn _repr_latex_(&self) -> String {
+        self.equations().display_math()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "DeclaredSystem(algebra={}, state_names={:?}, conserved={:?})",
@@ -207,7 +234,7 @@ pub fn declare(
     let params: BTreeMap<String, f64> = parameters(params)?.into_iter().collect();
     let default_state = state.map(|s| numbers(s, "state")).transpose()?;
     let declaration = py
-        .detach(move || ep_declare::declare(&text, &params))
+        .detach(|| ep_declare::declare(&text, &params))
         .map_err(|e| declaration_error(py, e))?;
     if let Some(x) = &default_state {
         if x.len() != declaration.dimension() {
@@ -222,5 +249,18 @@ pub fn declare(
     Ok(DeclaredSystem {
         declaration,
         default_state,
+        text,
     })
+}
+
+/// A pickled declared system declared again (what `DeclaredSystem.__reduce__` names).
+#[pyfunction]
+#[pyo3(name = "_declared", signature = (text, params, state = None))]
+pub fn declared_again(
+    py: Python<'_>,
+    text: String,
+    params: &Bound<'_, PyDict>,
+    state: Option<&Bound<'_, PyAny>>,
+) -> PyResult<DeclaredSystem> {
+    declare(py, text, Some(params), state)
 }

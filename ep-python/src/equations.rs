@@ -23,13 +23,18 @@ impl Equations {
     pub fn new(latex: String, unicode: String) -> Self {
         Equations { latex, unicode }
     }
+
+    /// Display math for a notebook.
+    pub fn display_math(&self) -> String {
+        format!("$$\n{}\n$$", self.latex.trim())
+    }
 }
 
 #[pymethods]
 impl Equations {
     /// Display math for a notebook.
     fn _repr_latex_(&self) -> String {
-        format!("$$\n{}\n$$", self.latex.trim())
+        self.display_math()
     }
 
     fn __str__(&self) -> String {

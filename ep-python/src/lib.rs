@@ -18,11 +18,21 @@
 pub mod arguments;
 pub mod catalogue;
 pub mod declared;
+pub mod ensemble;
 pub mod equations;
 pub mod errors;
+pub mod events;
+pub mod expression;
 pub mod g2;
+pub mod plotting;
 pub mod result;
+pub mod runner;
+pub mod section;
+pub mod sensitivity;
 pub mod simulate;
+pub mod stability;
+pub mod system_arg;
+pub mod watch;
 
 use pyo3::prelude::*;
 
@@ -39,12 +49,21 @@ fn ep_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(equations::equations, m)?)?;
     m.add_function(wrap_pyfunction!(g2::g2, m)?)?;
     m.add_function(wrap_pyfunction!(declared::declare, m)?)?;
+    m.add_function(wrap_pyfunction!(declared::declared_again, m)?)?;
+    m.add_function(wrap_pyfunction!(section::section, m)?)?;
+    m.add_function(wrap_pyfunction!(sensitivity::sensitivity, m)?)?;
+    m.add_function(wrap_pyfunction!(stability::stability, m)?)?;
+    m.add_class::<section::Section>()?;
+    m.add_function(wrap_pyfunction!(ensemble::ensemble, m)?)?;
+    m.add_class::<ensemble::Ensemble>()?;
     m.add_class::<declared::DeclaredSystem>()?;
     m.add(
         "DeclarationError",
         m.py().get_type::<declared::DeclarationError>(),
     )?;
     m.add_class::<result::SimulationResult>()?;
+    m.add_class::<events::Event>()?;
+    m.add_class::<events::EventHit>()?;
     m.add_class::<equations::Equations>()?;
     m.add(
         "NumericalError",

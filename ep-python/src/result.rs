@@ -1,15 +1,24 @@
-//! [`SimulationResult`]: what `ep.simulate` returns, ep-cli's [`RunResult`] as NumPy arrays.
+//! [`SimulationResult`]: what `ep.simulate` returns, ep-cli's [`RunResult`] as NumPy arrays,
+//! with the located events and the dense output (`at(t)`).
+
+use std::sync::Mutex;
 
 use ep_cli::interface::RunResult;
+use ep_cli::run_plan::DenseRun;
 use ep_core::Stats;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
+
+use crate::errors::{bad_input, to_py_err};
+use crate::events::EventHit;
+use crate::runner::{execute, RunInputs};
 
 /// One run: `t` (recorded times, 1-D), `x` (one row per recorded time), `final_state`,
 /// `energy` (`None` for a system without one), `conserved` (invariant name -> values along
-/// `t`), `stats` (the run's cost), `state_names` and `method`.
+/// `t`), `stats` (the run's cost), `state_names`, `method`, `events` (the located hits, in
+/// time order) and `at(t)` (the dense output between the recorded times).
 #[pyclass(module = "ep", frozen)]
 pub struct SimulationResult {
     /// The recorded times.
@@ -36,12 +45,19 @@ pub struct SimulationResult {
     /// The method that ran.
     #[pyo3(get)]
     method: &'static str,
+    /// The located events (`EventHit`s), in time order.
+    #[pyo3(get)]
+    events: Py<PyList>,
     /// The number of recorded times (for the repr).
     recorded: usize,
+    /// The dense output, once computed (with the run, or by the first `at`).
+    dense: Mutex<Option<DenseRun>>,
+    /// What the run was, to compute the dense output when first asked for.
+    inputs: RunInputs,
 }
 
 /// The run's cost as a dict (the counters of [`Stats`], `wall_time_s`, `steps_per_second`).
-fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
+pub fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("steps", s.steps)?;
     d.set_item("evaluations", s.evaluations)?;
@@ -60,9 +76,37 @@ fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
 }
 
 impl SimulationResult {
-    /// The arrays of `run`, moved into NumPy without copying the trajectory.
-    pub fn new(py: Python<'_>, run: RunResult) -> PyResult<Self> {
+    /// The dense output, computed by running the inputs again when the run did not keep it.
+    fn dense_output(&self, py: Python<'_>) -> PyResult<DenseRun> {
+        if let Some(d) = self
+            .dense
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .as_ref()
+        {
+            return Ok(d.clone());
+        }
+        let run = execute(py, &self.inputs, true, false)?;
+        let dense = run.dense.ok_or_else(|| {
+            pyo3::exceptions::PyRuntimeError::new_err("the run kept no dense output")
+        })?;
+        *self.dense.lock().unwrap_or_else(|e| e.into_inner()) = Some(dense.clone());
+        Ok(dense)
+    }
+
+    /// The arrays of `run` (a run of `inputs`), moved into NumPy without copying the
+    /// trajectory.
+    pub fn new(py: Python<'_>, run: RunResult, inputs: RunInputs) -> PyResult<Self> {
         let rows = run.times.len();
+        let events = PyList::empty(py);
+        for hit in &run.events {
+            let hit = EventHit {
+                name: hit.name.to_string(),
+                t: hit.t,
+                x: hit.x.clone().into_pyarray(py).unbind(),
+            };
+            events.append(Py::new(py, hit)?)?;
+        }
         let final_state = run.final_state().to_vec().into_pyarray(py).unbind();
         let conserved = PyDict::new(py);
         for series in run.invariants {
@@ -83,13 +127,46 @@ impl SimulationResult {
             stats: stats_dict(py, &run.stats)?.unbind(),
             state_names: run.state_names,
             method: run.method.name(),
+            events: events.unbind(),
             recorded: rows,
+            dense: Mutex::new(run.dense),
+            inputs,
         })
     }
 }
 
 #[pymethods]
 impl SimulationResult {
+    /// The state at time `t` of the run from the method's dense output (its continuous
+    /// extension: the collocation polynomial of the Gauss methods, order 4 for dopri5 and 7
+    /// for dop853, cubic Hermite for rk4 and the midpoint rule). `t` a float gives a 1-D array
+    /// (the state), an array of times a 2-D one (one row per time). Every `t` must lie in the
+    /// run's interval. The first call runs the same computation again with dense output
+    /// (the same steps, bit for bit) unless `ep.simulate` was given `dense_output=True`.
+    fn at<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let dense = self.dense_output(py)?;
+        let eval = |t: f64| -> PyResult<Vec<f64>> {
+            if !t.is_finite() {
+                return Err(bad_input(format!("t = {t} is not finite")));
+            }
+            dense
+                .at(t)
+                .map_err(|e| to_py_err(ep_cli::errors::CliError::from(e)))
+        };
+        if let Ok(t) = t.extract::<f64>() {
+            return Ok(eval(t)?.into_pyarray(py).into_any());
+        }
+        let times = crate::arguments::times(t)?;
+        let n = self.state_names.len();
+        let mut rows = Vec::with_capacity(times.len() * n);
+        for &t in &times {
+            rows.extend(eval(t)?);
+        }
+        let matrix = Array2::from_shape_vec((times.len(), n), rows)
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("shape: {e}")))?;
+        Ok(matrix.into_pyarray(py).into_any())
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "SimulationResult(method={}, recorded={}, state_names={:?})",

@@ -203,5 +203,7 @@ pub fn assemble<const N: usize>(
         stats: rec.stats,
         panels,
         notes,
+        events: Vec::new(),
+        dense: None,
     }
 }
