@@ -5,25 +5,36 @@
 #
 #   scripts/python-tests.sh [PYTEST ARGS...]
 #
-# PYTHON selects the interpreter (default python3, 3.9 or newer). The tests compare with the
-# `ep` program (EP_BIN, else the one this script builds with cargo in target/release), and
-# run the tour notebook (examples/python/tour.ipynb) headless with nbclient, checking that
-# its figures were drawn. From PyPI besides: dask[distributed] (the pickling test on a local
-# cluster), tqdm (progress bars), matplotlib (plots), nbclient, nbformat and ipykernel.
+# PYTHON selects the interpreter (default python3, 3.9 or newer); EP_VENV=DIR keeps the
+# virtual environment in DIR (made there if missing) for the next run instead of removing it.
+# The tests compare with the `ep` program (EP_BIN, else cargo's newest build of it, which
+# this script makes if there is none), and the tour notebook (examples/python/tour.ipynb)
+# runs headless with nbclient, its figures checked. From PyPI besides: dask[distributed] (the
+# pickling test on a local cluster), tqdm (progress bars), matplotlib (plots), nbclient,
+# nbformat and ipykernel (the notebook's kernel).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PYTHON="${PYTHON:-python3}"
-venv="$(mktemp -d "${TMPDIR:-/tmp}/ep-python-tests.XXXXXX")"
-trap 'rm -rf "$venv"' EXIT
-"$PYTHON" -m venv "$venv"
+if [ -n "${EP_VENV:-}" ]; then
+    venv="$EP_VENV"
+    [ -x "$venv/bin/python" ] || "$PYTHON" -m venv "$venv"
+else
+    venv="$(mktemp -d "${TMPDIR:-/tmp}/ep-python-tests.XXXXXX")"
+    trap 'rm -rf "$venv"' EXIT
+    "$PYTHON" -m venv "$venv"
+fi
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 # Nothing pinned: the package must install with what PyPI serves today. maturin builds in the
 # workspace's target directory (target/release, or $CARGO_TARGET_DIR), so a rebuild is warm.
-"$venv/bin/python" -m pip install --quiet ./ep-python pytest numpy "dask[distributed]" tqdm matplotlib \
+"$venv/bin/python" -m pip install --quiet pytest numpy "dask[distributed]" tqdm matplotlib \
     nbclient nbformat ipykernel
-if [ -z "${EP_BIN:-}" ]; then
+# Reinstalled every time, so that a kept venv (EP_VENV) gets this tree's build.
+"$venv/bin/python" -m pip install --quiet --force-reinstall --no-deps ./ep-python
+# The `ep` program the tests compare with: EP_BIN, else a build cargo made already (CI's
+# `cargo test --workspace` leaves target/debug/ep), else a release build made here.
+target="${CARGO_TARGET_DIR:-target}"
+if [ -z "${EP_BIN:-}" ] && [ ! -x "$target/release/ep" ] && [ ! -x "$target/debug/ep" ]; then
     cargo build --quiet --release -p ep-cli --bin ep
-    export EP_BIN="${CARGO_TARGET_DIR:-target}/release/ep"
 fi
 "$venv/bin/python" -m pytest ep-python/tests "$@"
 # The tour notebook, executed as a reader would (a fresh kernel of this venv), cannot rot.

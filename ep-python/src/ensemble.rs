@@ -95,7 +95,8 @@ fn per_run_parameters(
 /// one number for all) or `None`. `method`, `dt`, `t_end`, `rtol`, `atol` as for
 /// `ep.simulate`, with its defaults (`"gauss6"`, 0.01, 10.0). `threads` workers (default:
 /// one per core). With `record_every`, every run keeps every `record_every`-th step in
-/// `runs`; without, only the final states are kept. `progress=True` shows a bar over the
+/// `runs`; without, only the final states are kept. At most `max_steps` steps per run.
+/// `progress=True` shows a bar over the
 /// runs; Ctrl-C stops the ensemble with `KeyboardInterrupt`.
 ///
 /// Each row equals `ep.simulate(system, params=<that row's>, state=row, ...)` bit for bit,
@@ -197,6 +198,10 @@ pub fn ensemble(
                         inputs
                             .par_iter()
                             .map(|run| {
+                                if watcher.stopped() {
+                                    // Stopped: the result is the watcher's failure.
+                                    return Err(bad_input("stopped"));
+                                }
                                 let watch = |t: f64| watcher.flag_only(t);
                                 let r = runner::run(run, false, watcher, &watch);
                                 done.fetch_add(1, Ordering::Relaxed);

@@ -167,6 +167,24 @@ impl SimulationResult {
         Ok(matrix.into_pyarray(py).into_any())
     }
 
+    /// Every state component against `t`, one line each labelled by its name, on the
+    /// matplotlib axes `ax` (default: a new figure's). Returns the axes. Needs matplotlib.
+    #[pyo3(signature = (ax = None))]
+    fn plot<'py>(&self, py: Python<'py>, ax: Option<Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+        let ax = crate::plotting::axes(py, ax)?;
+        let t = self.t.bind(py);
+        let x = self.x.bind(py);
+        let all = pyo3::types::PySlice::full(py);
+        for (k, name) in self.state_names.iter().enumerate() {
+            let kwargs = PyDict::new(py);
+            kwargs.set_item("label", name)?;
+            ax.call_method("plot", (t, x.get_item((&all, k))?), Some(&kwargs))?;
+        }
+        ax.call_method1("set_xlabel", ("t",))?;
+        ax.call_method0("legend")?;
+        Ok(ax)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "SimulationResult(method={}, recorded={}, state_names={:?})",

@@ -19,7 +19,8 @@ use crate::system_arg::builtin_name;
 /// `param_names`), integrated along the run with the system's exact Jacobian and parameter
 /// Jacobian (the variational equations, by the same method). `params` sets parameters,
 /// `state` the initial state (default: the system's), `method`, `dt` and `t_end` the run
-/// (default: the system's, as `ep simulate`); `rtol`/`atol` for the adaptive methods.
+/// (default: the system's, as `ep simulate`); `rtol`/`atol` for the adaptive methods;
+/// at most `max_steps` steps.
 ///
 /// Returns the dict `ep sensitivity --json` prints (`system`, `method`, `t_end`, `dt`,
 /// `state_names`, `parameters`, `initial_state`, `final_state`, `dx_dx0`, `dx_dp`, `steps`)

@@ -42,6 +42,13 @@ def test_a_process_pool_gives_the_serial_bits():
 
 def test_dask_on_a_local_cluster_gives_the_serial_bits():
     distributed = pytest.importorskip("dask.distributed")
+    import sys
+
+    import cloudpickle
+
+    # The workers are fresh processes that cannot import this test module: ship the
+    # function itself (its body refers only to `ep`, which they import).
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
     top = ep.declare(HEAVY_TOP, PARAMS, state=STATE)
     gs = [0.5, 1.0, 1.5]
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
