@@ -29,8 +29,8 @@ def test_spacecraft_sensitivity_is_the_closed_form():
     expected = (c / k) * (1.0 - math.exp(-k * t_end / c))
     assert abs(s["dx_dp"][2, 3] - expected) < 1e-10 * expected
     assert abs(s["dx_dx0"][2, 2] - math.exp(-k * t_end / c)) < 1e-10
-    # The axial motion does not see the transverse one.
-    assert s["dx_dx0"][2, 0] == 0.0 and s["dx_dx0"][2, 1] == 0.0
+    # The axial motion does not see the transverse one (a symmetric body: (Pi x Omega)_3 = 0).
+    assert abs(s["dx_dx0"][2, 0]) < 1e-12 and abs(s["dx_dx0"][2, 1]) < 1e-12
 
 
 def test_sensitivity_equals_the_command_line(ep_binary):

@@ -11,7 +11,7 @@ import pytest
 import ep
 
 STUBS = pathlib.Path(__file__).resolve().parents[1] / "ep.pyi"
-PUBLIC = [n for n in dir(ep) if not n.startswith("_")]
+PUBLIC = [n for n in dir(ep) if not n.startswith("_") and not inspect.ismodule(getattr(ep, n))]
 
 
 def stub_signatures():
