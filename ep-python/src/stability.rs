@@ -37,8 +37,9 @@ pub fn stability<'py>(
         equilibrium: None,
         sweep: None,
         state: None,
-        // Unused without a sweep; the command line's default.
+        // Unused without a sweep; the command line's defaults.
         rtol: 1e-12,
+        samples: 64,
     };
     match equilibrium {
         None => {}
