@@ -28,6 +28,13 @@ create_exception!(
      as `(message, line, column)` tuples, this one first."
 );
 
+/// What `DeclaredSystem.__reduce__` gives pickle: `ep._declared` and its arguments (the
+/// text, the parameter values, the default state).
+type Reduced<'py> = (
+    Bound<'py, PyAny>,
+    (String, Bound<'py, PyDict>, Option<Vec<f64>>),
+);
+
 /// The refusal as a [`DeclarationError`] with its parts as attributes.
 fn declaration_error(py: Python<'_>, e: DeclareError) -> PyErr {
     let err = DeclarationError::new_err(e.to_string());
@@ -181,13 +188,7 @@ impl DeclaredSystem {
 
     /// Pickled as its text, its parameter values and its default state, declared again when
     /// unpickled (so a worker process derives it once and gets the same tapes).
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(
-        Bound<'py, PyAny>,
-        (String, Bound<'py, PyDict>, Option<Vec<f64>>),
-    )> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
         let restore = py.import("ep")?.getattr("_declared")?;
         Ok((
             restore,

@@ -40,6 +40,9 @@ pub struct Event {
     terminal: bool,
 }
 
+/// What `Event.__reduce__` gives pickle: the class and its arguments.
+type Reduced<'py> = (Bound<'py, PyAny>, (String, Py<PyAny>, String, bool));
+
 /// `direction` as ep-core's, or a `ValueError` naming the choices.
 fn direction_of(direction: &str) -> PyResult<Direction> {
     match direction {
@@ -85,9 +88,7 @@ impl Event {
     }
 
     /// Pickled by its arguments.
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, PyAny>, (String, Py<PyAny>, String, bool))> {
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
         let e = slf.get();
         Ok((
             slf.get_type().into_any(),

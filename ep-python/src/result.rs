@@ -170,7 +170,11 @@ impl SimulationResult {
     /// Every state component against `t`, one line each labelled by its name, on the
     /// matplotlib axes `ax` (default: a new figure's). Returns the axes. Needs matplotlib.
     #[pyo3(signature = (ax = None))]
-    fn plot<'py>(&self, py: Python<'py>, ax: Option<Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+    fn plot<'py>(
+        &self,
+        py: Python<'py>,
+        ax: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let ax = crate::plotting::axes(py, ax)?;
         let t = self.t.bind(py);
         let x = self.x.bind(py);
