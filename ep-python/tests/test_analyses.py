@@ -37,7 +37,7 @@ def test_sensitivity_equals_the_command_line(ep_binary):
     if ep_binary is None:
         pytest.skip("no ep binary built")
     s = ep.sensitivity("heavy-top", params={"m": 1.2}, method="gauss6", dt=0.02, t_end=2.0)
-    cli = json.loads(run_ep(ep_binary, "sensitivity", "heavy-top", "--set", "m=1.2", "--method", "gauss6", "--dt", "0.02", "--t-end", "2", "--json"))
+    cli = json.loads(run_ep(ep_binary, "sensitivity", "heavy-top", "--set", "m=1.2", "--method", "gauss6", "--dt", "0.02", "--t-end", "2"))
     assert s["param_names"] == cli["parameters"]
     assert np.array_equal(s["dx_dx0"], np.array(cli["dx_dx0"]))
     assert np.array_equal(s["dx_dp"], np.array(cli["dx_dp"]))
@@ -70,7 +70,8 @@ def test_stability_equals_the_command_line(ep_binary):
     if ep_binary is None:
         pytest.skip("no ep binary built")
     for system, eq, sets in [
-        ("heavy-top", "upright,spin=5", []),
+        ("heavy-top", "hanging", []),
+        ("kovalevskaya-top", None, []),
         ("lagrange-top", None, ["spin=2"]),
         ("free-rigid-body", "steady,axis=2", []),
     ]:
