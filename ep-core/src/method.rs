@@ -20,6 +20,11 @@ use crate::Error;
 /// | [`Gauss6`](Method::Gauss6) | 6 | implicit, fixed step | yes |
 /// | [`Rkmk4`](Method::Rkmk4) | 4 | explicit, fixed step, on the coadjoint orbit | Casimirs only |
 /// | [`LiePoissonVariational`](Method::LiePoissonVariational) | 2 | implicit, fixed step, on the coadjoint orbit, Poisson | Casimirs only (energy bounded) |
+/// | [`Rkmk45`](Method::Rkmk45) | 5(4) | explicit, adaptive, on the coadjoint orbit | Casimirs only |
+/// | [`Rkmk853`](Method::Rkmk853) | 8(5,3) | explicit, adaptive, on the coadjoint orbit | Casimirs only |
+/// | [`Cfree4`](Method::Cfree4) | 4 | explicit, fixed step, on the coadjoint orbit, no commutators | Casimirs only |
+/// | [`CrouchGrossman3`](Method::CrouchGrossman3) | 3 | explicit, fixed step, on the coadjoint orbit, no commutators | Casimirs only |
+/// | [`LiePoissonVariational4`](Method::LiePoissonVariational4) | 4 | implicit, fixed step, on the coadjoint orbit, Poisson | Casimirs only (energy bounded) |
 ///
 /// The implicit methods are Gauss–Legendre collocation with 1, 2 and 3 stages. They are
 /// symplectic and keep every quadratic invariant (the Casimir `|Pi|^2` of a rigid body, the
@@ -89,14 +94,35 @@ pub enum Method {
     /// The discrete Euler–Poincaré (Lie–Poisson variational) integrator with the exponential
     /// retraction, order 2, implicit (simplified Newton on the generated Jacobian), symmetric:
     /// a Poisson map on the coadjoint orbit, so every Casimir is kept to round-off and the
-    /// energy error stays bounded over long runs. For systems on `g*` without advected
-    /// quantities (command-line name `lie-poisson-variational`).
+    /// energy error stays bounded over long runs. With advected quantities (a Lagrangian
+    /// `k(xi) + l_a(a)`, the heavy top's) it is the discrete Euler–Poincaré equations with
+    /// advection: half kicks by `l_a` around the variational step of `k`, as in Lee, Leok and
+    /// McClamroch's Lie group variational integrator; a Lagrangian coupling the velocity and
+    /// the advected quantities is refused (command-line name `lie-poisson-variational`).
     LiePoissonVariational,
+    /// Runge–Kutta–Munthe-Kaas with the Dormand–Prince 5(4) pair in the algebra, adaptive, with
+    /// `Dopri5`'s error control and order-4 dense output (command-line name `rkmk45`). **Pinned.**
+    Rkmk45,
+    /// Runge–Kutta–Munthe-Kaas with DOP853's 8(5,3) stages and error norm in the algebra,
+    /// adaptive (command-line name `rkmk853`).
+    Rkmk853,
+    /// The fourth-order commutator-free Lie-group method of Celledoni, Marthinsen and Owren:
+    /// four evaluations and five exponentials per step, no brackets (command-line name
+    /// `cfree4`). **Pinned.**
+    Cfree4,
+    /// The third-order Crouch–Grossman method: three evaluations, six exponentials per step
+    /// (command-line name `crouch-grossman3`). **Pinned.**
+    CrouchGrossman3,
+    /// The variational Lie–Poisson method of order 4: the symmetric triple jump of
+    /// [`LiePoissonVariational`](Method::LiePoissonVariational) (three implicit steps per step),
+    /// Poisson, Casimirs at round-off, bounded energy error (command-line name
+    /// `lie-poisson-variational4`). **Pinned.**
+    LiePoissonVariational4,
 }
 
 impl Method {
     /// Every method, in a stable order (the order of [`Method::name`] in error messages).
-    pub const ALL: [Method; 8] = [
+    pub const ALL: [Method; 13] = [
         Method::Rk4,
         Method::Dopri5,
         Method::Dop853,
@@ -105,10 +131,16 @@ impl Method {
         Method::Gauss6,
         Method::Rkmk4,
         Method::LiePoissonVariational,
+        Method::Rkmk45,
+        Method::Rkmk853,
+        Method::Cfree4,
+        Method::CrouchGrossman3,
+        Method::LiePoissonVariational4,
     ];
 
     /// The method's name as the command line spells it: `"rk4"`, `"dopri5"`, `"dop853"`,
-    /// `"implicit-midpoint"`, `"gauss4"`, `"gauss6"`, `"rkmk4"`, `"lie-poisson-variational"`.
+    /// `"implicit-midpoint"`, `"gauss4"`, `"gauss6"`, `"rkmk4"`, `"lie-poisson-variational"`,
+    /// `"rkmk45"`, `"rkmk853"`, `"cfree4"`, `"crouch-grossman3"`, `"lie-poisson-variational4"`.
     pub const fn name(self) -> &'static str {
         match self {
             Method::Rk4 => "rk4",
@@ -119,6 +151,11 @@ impl Method {
             Method::Gauss6 => "gauss6",
             Method::Rkmk4 => "rkmk4",
             Method::LiePoissonVariational => "lie-poisson-variational",
+            Method::Rkmk45 => "rkmk45",
+            Method::Rkmk853 => "rkmk853",
+            Method::Cfree4 => "cfree4",
+            Method::CrouchGrossman3 => "crouch-grossman3",
+            Method::LiePoissonVariational4 => "lie-poisson-variational4",
         }
     }
 
@@ -134,6 +171,11 @@ impl Method {
             Method::Gauss6 => 6,
             Method::Rkmk4 => 4,
             Method::LiePoissonVariational => 2,
+            Method::Rkmk45 => 5,
+            Method::Rkmk853 => 8,
+            Method::Cfree4 => 4,
+            Method::CrouchGrossman3 => 3,
+            Method::LiePoissonVariational4 => 4,
         }
     }
 
@@ -145,12 +187,16 @@ impl Method {
                 | Method::Gauss4
                 | Method::Gauss6
                 | Method::LiePoissonVariational
+                | Method::LiePoissonVariational4
         )
     }
 
     /// Whether the step size is chosen automatically from `rtol`/`atol`.
     pub const fn is_adaptive(self) -> bool {
-        matches!(self, Method::Dopri5 | Method::Dop853)
+        matches!(
+            self,
+            Method::Dopri5 | Method::Dop853 | Method::Rkmk45 | Method::Rkmk853
+        )
     }
 
     /// Whether the method keeps every quadratic invariant exactly (up to round-off): the
@@ -167,14 +213,23 @@ impl Method {
     /// Casimir to round-off). Such a method needs a system generated by `#[euler_poincare]` (or
     /// declared at run time) with a regular Lagrangian; on any other field it is an [`Error::InvalidSetting`].
     pub const fn steps_on_coadjoint_orbit(self) -> bool {
-        matches!(self, Method::Rkmk4 | Method::LiePoissonVariational)
+        matches!(
+            self,
+            Method::Rkmk4
+                | Method::LiePoissonVariational
+                | Method::Rkmk45
+                | Method::Rkmk853
+                | Method::Cfree4
+                | Method::CrouchGrossman3
+                | Method::LiePoissonVariational4
+        )
     }
 
-    /// Whether the method integrates systems with advected quantities (the heavy top): all but
-    /// [`LiePoissonVariational`](Method::LiePoissonVariational), whose discrete variational
-    /// principle needs a Lagrangian of the velocity alone.
+    /// Whether the method integrates systems with advected quantities (the heavy top): all of
+    /// them (the variational methods those whose Lagrangian splits into a kinetic part of the
+    /// velocity and a part of the advected quantities; they refuse the others with an error).
     pub const fn handles_advected_quantities(self) -> bool {
-        !matches!(self, Method::LiePoissonVariational)
+        true
     }
 
     /// The valid names, comma separated, for error messages.
@@ -246,10 +301,19 @@ mod tests {
 
     #[test]
     fn classification() {
-        assert_eq!(Method::ALL.map(Method::order), [4, 5, 8, 2, 4, 6, 4, 2]);
+        assert_eq!(
+            Method::ALL.map(Method::order),
+            [4, 5, 8, 2, 4, 6, 4, 2, 5, 8, 4, 3, 4]
+        );
         assert!(Method::LiePoissonVariational.is_implicit());
         assert!(!Method::LiePoissonVariational.preserves_quadratic_invariants());
-        assert!(!Method::LiePoissonVariational.handles_advected_quantities());
+        assert!(Method::LiePoissonVariational.handles_advected_quantities());
+        assert!(Method::Rkmk45.is_adaptive() && Method::Rkmk45.steps_on_coadjoint_orbit());
+        assert!(Method::LiePoissonVariational4.is_implicit());
+        assert_eq!(
+            "crouch_grossman3".parse::<Method>(),
+            Ok(Method::CrouchGrossman3)
+        );
         assert!(Method::Rkmk4.handles_advected_quantities());
         assert!(Method::Rkmk4.steps_on_coadjoint_orbit());
         assert!(!Method::Rkmk4.is_implicit() && !Method::Rkmk4.is_adaptive());

@@ -7,12 +7,15 @@ use nalgebra::SVector;
 
 use crate::events::{Event, EventWatcher};
 use crate::integrators::collocation::Collocation;
+use crate::integrators::commutator_free::{ProductOfExponentials, CFREE4, CROUCH_GROSSMAN3};
 use crate::integrators::gauss_tableau::GaussTableau;
 use crate::integrators::lie_poisson_variational::LiePoissonVariational;
+use crate::integrators::lie_poisson_variational4::LiePoissonVariational4;
 use crate::integrators::newton::{NewtonSettings, DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE};
 use crate::integrators::observer::{StepObserver, Unobserved};
 use crate::integrators::rk4::Rk4;
 use crate::integrators::rkmk::Rkmk4;
+use crate::integrators::rkmk_adaptive;
 use crate::integrators::{dop853, dopri5, fixed, RunConfig};
 use crate::{Error, Method, Stats, Trajectory, VectorField};
 
@@ -394,7 +397,28 @@ impl<'a, F: VectorField<N> + ?Sized, const N: usize> Simulation<'a, F, N> {
                 fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
             Method::LiePoissonVariational => {
-                let mut s = LiePoissonVariational::for_field(field, cfg.t0, &cfg.x0, cfg.newton)?;
+                let mut s = LiePoissonVariational::for_field(
+                    "lie-poisson-variational",
+                    field,
+                    cfg.t0,
+                    &cfg.x0,
+                    cfg.newton,
+                )?;
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
+            }
+            Method::LiePoissonVariational4 => {
+                let mut s = LiePoissonVariational4::for_field(field, cfg.t0, &cfg.x0, cfg.newton)?;
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
+            }
+            Method::Rkmk45 => rkmk_adaptive::run_45(field, &cfg, &mut stats, obs),
+            Method::Rkmk853 => rkmk_adaptive::run_853(field, &cfg, &mut stats, obs),
+            Method::Cfree4 => {
+                let mut s = ProductOfExponentials::for_field(&CFREE4, field, cfg.t0, &cfg.x0)?;
+                fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
+            }
+            Method::CrouchGrossman3 => {
+                let mut s =
+                    ProductOfExponentials::for_field(&CROUCH_GROSSMAN3, field, cfg.t0, &cfg.x0)?;
                 fixed::run(field, &mut s, &cfg, h, &mut stats, obs)
             }
         }?;

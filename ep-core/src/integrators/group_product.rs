@@ -91,7 +91,11 @@ impl GroupProduct {
     }
 
     /// `[u, v]` in the basis, from the structure constants.
-    fn bracket<const N: usize>(&self, u: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
+    pub(crate) fn bracket<const N: usize>(
+        &self,
+        u: &SVector<f64, N>,
+        v: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
         let mut out = SVector::<f64, N>::zeros();
         for &(i, j, k, c) in self.structure {
             out[k] += c * u[i] * v[j];
@@ -129,6 +133,31 @@ impl GroupProduct {
             5 => self.move_group_d::<N, 5>(x, theta),
             _ => None,
         }
+    }
+
+    /// `g rho(theta)` in the group entries of the result (zero elsewhere): the velocity of g under
+    /// `theta`, to first order (`theta` the first `n` entries).
+    pub(crate) fn group_velocity<const N: usize>(
+        &self,
+        x: &SVector<f64, N>,
+        theta: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        let d = self.dim;
+        let mut out = SVector::<f64, N>::zeros();
+        for r in 0..self.rows {
+            for c in 0..d {
+                let mut v = 0.0;
+                for m in 0..d {
+                    let g_rm = x[self.offset + r * d + m];
+                    let rho_mc: f64 = (0..self.n)
+                        .map(|i| theta[i] * self.matrices[i][m * d + c])
+                        .sum();
+                    v += g_rm * rho_mc;
+                }
+                out[self.offset + r * d + c] = v;
+            }
+        }
+        out
     }
 
     fn move_group_d<const N: usize, const D: usize>(

@@ -22,8 +22,24 @@
 //! stays bounded with no drift, and the momentum map of any symmetry of `l`. For the rigid body
 //! it is the exponential-retraction analogue of Moser–Veselov.
 //!
-//! Advected quantities are refused: the Hamiltonian of a semidirect product is linear in `a`,
-//! so it has no Lagrangian on `g ⋉ V*` to discretize.
+//! **Advected quantities** (a Lagrangian `l(xi, a) = k(xi) + l_a(a)` on `g ⋉ V*`, the heavy top's
+//! `kinetic - potential`): the Hamiltonian of a semidirect product is linear in the momentum of
+//! `a`, so it has no Lagrangian on `g ⋉ V` to discretize as a whole. The step is then the
+//! discrete Euler–Poincaré equations with advection of the discrete Lagrangian
+//! `h k(xi_k) + h/2 (l_a(a_k) + l_a(a_{k+1}))`, `a_{k+1} = exp(-h rho(xi_k)) a_k` (the potential by
+//! the trapezoidal rule, as in the Lie group variational integrator of Lee, Leok and McClamroch,
+//! "A Lie group variational integrator for the attitude dynamics of a rigid body with
+//! applications to the 3D pendulum", Proc. IEEE CCA 2005, whose discrete kinetic term is the
+//! Moser–Veselov one where this one takes the exponential): a half kick
+//! `mu += h/2 b ◇ a`, `b = dl/da`, which is the exact flow of `l_a` and the coadjoint action of
+//! the translation `exp(A(0, h/2 b))` (so `a` is unchanged and every Casimir of the semidirect
+//! product is kept), the variational step of `k` moving `(mu, a)` together by `exp(A(h xi))`,
+//! and another half kick at the new `a`. Each piece is a Poisson map of `g ⋉ V*` (the drift is
+//! the reduction of a left-invariant symplectic map of `T*G`, the kicks exact flows), and the
+//! composition is symmetric, so the method stays of order 2 with bounded energy error. The
+//! split needs `b` to depend on `a` alone and `xi` on `mu` alone; a Lagrangian coupling them is
+//! refused (checked at two probe states: see [`is_split`]). The half kick that ends a step is
+//! the one that starts the next at the same `a`, so its `b` is evaluated once.
 //!
 //! [`Method::LiePoissonVariational`]: crate::Method::LiePoissonVariational
 
@@ -41,15 +57,65 @@ pub(crate) struct LiePoissonVariational<const N: usize> {
     newton: NewtonSettings,
     /// The Newton matrix's factorization, refactored in place every step.
     lu: Lu<f64, N>,
+    /// Dimension of the algebra: the momenta are `x[..n]`, the advected quantities `x[n..]`.
+    n: usize,
+    /// Whether there are advected quantities (and so kicks).
+    advected: bool,
+    /// The kick's `(0, b(a))` at the advected quantities it was evaluated at (the state with its
+    /// momenta zeroed).
+    kick: Option<(SVector<f64, N>, SVector<f64, N>)>,
 }
 
-fn refuse(why: String) -> Error {
-    Error::invalid("method", "lie-poisson-variational", why)
+fn refuse(method: &'static str, why: String) -> Error {
+    Error::invalid("method", method, why)
+}
+
+/// A pseudo-random perturbation of the components `range` of `x` (deterministic: a fixed
+/// linear congruential sequence), of relative size about 0.3.
+fn perturbed<const N: usize>(
+    x: &SVector<f64, N>,
+    range: std::ops::Range<usize>,
+    seed: u64,
+) -> SVector<f64, N> {
+    let mut s = seed;
+    SVector::<f64, N>::from_fn(|i, _| {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let r = (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        if range.contains(&i) {
+            x[i] + 0.6 * r * x[i].abs().max(1.0)
+        } else {
+            x[i]
+        }
+    })
+}
+
+/// Whether the generator `z = (xi, b)` splits, `xi` a function of the momenta alone and `b` of
+/// the advected quantities alone, at `x0` and at two states perturbed in one block each: the
+/// generated code computes each from what it depends on, so for a split Lagrangian the
+/// untouched half is bit for bit the same.
+fn is_split<F: VectorField<N> + ?Sized, const N: usize>(
+    field: &F,
+    t0: f64,
+    x0: &SVector<f64, N>,
+    n: usize,
+) -> bool {
+    let z = |x: &SVector<f64, N>| field.algebra_generator(t0, x);
+    let (Some(z0), Some(zm), Some(za)) = (
+        z(x0),
+        z(&perturbed(x0, 0..n, 7)),
+        z(&perturbed(x0, n..N, 11)),
+    ) else {
+        return false;
+    };
+    (n..N).all(|i| zm[i] == z0[i]) && (0..n).all(|i| za[i] == z0[i])
 }
 
 impl<const N: usize> LiePoissonVariational<N> {
     /// The stepper for `field`: a Lie–Poisson system with metadata on `g*` (no advected quantities).
     pub(crate) fn for_field<F: VectorField<N> + ?Sized>(
+        method: &'static str,
         field: &F,
         t0: f64,
         x0: &SVector<f64, N>,
@@ -57,6 +123,7 @@ impl<const N: usize> LiePoissonVariational<N> {
     ) -> Result<Self, Error> {
         let info = field.algebra_info().ok_or_else(|| {
             refuse(
+                method,
                 "the variational Lie–Poisson method steps by the coadjoint action of the \
                  system's Lie algebra: it needs a system with a regular Lagrangian, generated by \
                  #[euler_poincare] or declared at run time (a first-order or hand-written system \
@@ -64,23 +131,62 @@ impl<const N: usize> LiePoissonVariational<N> {
                     .to_string(),
             )
         })?;
-        if !info.advected.is_empty() {
-            return Err(refuse(format!(
-                "{} has advected quantities; the discrete Euler–Poincaré principle needs a \
-                 Lagrangian of the velocity alone (use rkmk4, which keeps the semidirect \
-                 product's Casimirs, or gauss6)",
-                info.name
-            )));
-        }
         let algebra = OrbitAlgebra::from_info(info, None)?;
         if field.algebra_generator(t0, x0).is_none() {
-            return Err(refuse(format!("{} gives no generating element", info.name)));
+            return Err(refuse(
+                method,
+                format!("{} gives no generating element", info.name),
+            ));
+        }
+        let n = info.basis.len();
+        let advected = !info.advected.is_empty();
+        if advected && !is_split(field, t0, x0, n) {
+            return Err(refuse(
+                method,
+                format!(
+                    "{method} splits the Lagrangian of a system with advected quantities into \
+                     k(velocity) + l_a(advected) (kinetic minus potential, as the heavy top's): \
+                     in {} the velocity depends on the advected quantities or dl/da on the \
+                     momenta; use rkmk4 or rkmk45 (which keep the semidirect product's \
+                     Casimirs) or gauss6",
+                    info.name
+                ),
+            ));
         }
         Ok(LiePoissonVariational {
             algebra,
             newton,
             lu: Lu::empty(),
+            n,
+            advected,
+            kick: None,
         })
+    }
+
+    /// `x` moved by the half kick `exp(A(0, tau b(a)))`, which is `1 + A(0, tau b)`: the
+    /// translations commute, `A(0, b)^2 = 0`.
+    fn kicked<F: VectorField<N> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        tau: f64,
+        x: &SVector<f64, N>,
+        stats: &mut Stats,
+    ) -> Option<SVector<f64, N>> {
+        let n = self.n;
+        let key = SVector::<f64, N>::from_fn(|i, _| if i < n { 0.0 } else { x[i] });
+        let b = match self.kick {
+            Some((at, b)) if at == key => b,
+            _ => {
+                stats.evaluations += 1;
+                let z = field.algebra_generator(t, x)?;
+                let b = SVector::<f64, N>::from_fn(|i, _| if i < n { 0.0 } else { z[i] });
+                self.kick = Some((key, b));
+                b
+            }
+        };
+        let kicked = x + self.algebra.action_matrix(&(b * tau)) * x;
+        kicked.iter().all(|v| v.is_finite()).then_some(kicked)
     }
 }
 
@@ -94,16 +200,73 @@ impl<const N: usize> FixedStepper<N> for LiePoissonVariational<N> {
         step: usize,
         stats: &mut Stats,
     ) -> Result<SVector<f64, N>, Error> {
-        let alg = &self.algebra;
+        Ok(self.advance(field, t, h, x, step, stats)? - x)
+    }
+}
+
+impl<const N: usize> LiePoissonVariational<N> {
+    /// One step from `x`: the new state.
+    pub(crate) fn advance<F: VectorField<N> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        step: usize,
+        stats: &mut Stats,
+    ) -> Result<SVector<f64, N>, Error> {
+        if !self.advected {
+            return self.drift(field, t, h, x, step, stats);
+        }
         let non_finite = || Error::NonFiniteState { t, step };
-        let action_at = |m: &SVector<f64, N>, stats: &mut Stats| -> Result<_, Error> {
+        let half = 0.5 * h;
+        let x_a = self
+            .kicked(field, t, half, x, stats)
+            .ok_or_else(non_finite)?;
+        let x_b = self.drift(field, t, h, &x_a, step, stats)?;
+        self.kicked(field, t + h, half, &x_b, stats)
+            .ok_or_else(non_finite)
+    }
+
+    /// The variational step of the velocity's Lagrangian from `x` (the whole of a step without
+    /// advected quantities): the new state.
+    fn drift<F: VectorField<N> + ?Sized>(
+        &mut self,
+        field: &F,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, N>,
+        step: usize,
+        stats: &mut Stats,
+    ) -> Result<SVector<f64, N>, Error> {
+        let alg = &self.algebra;
+        let (n, advected) = (self.n, self.advected);
+        let non_finite = || Error::NonFiniteState { t, step };
+        // The velocity part (xi(m), 0) of the generator: with advected quantities, the kicks
+        // account for b.
+        let velocity = |m: &SVector<f64, N>, stats: &mut Stats| -> Result<_, Error> {
             stats.evaluations += 1;
             let z = field.algebra_generator(t, m).ok_or_else(non_finite)?;
-            Ok(alg.action_matrix(&(z * h)))
+            Ok(if advected {
+                SVector::<f64, N>::from_fn(|i, _| if i < n { z[i] } else { 0.0 })
+            } else {
+                z
+            })
+        };
+        let action_at = |m: &SVector<f64, N>, stats: &mut Stats| -> Result<_, Error> {
+            Ok(alg.action_matrix(&(velocity(m, stats)? * h)))
         };
         // Predictor: psi(X(M_k)) M_k, the midpoint momentum to O(h^2).
         let mut m = taylor_action(&action_at(x, stats)?, x, 1).ok_or_else(non_finite)?;
-        let jac = newton::jacobian(field, t + 0.5 * h, &m, stats);
+        let mut jac = newton::jacobian(field, t + 0.5 * h, &m, stats);
+        if advected {
+            // The drift's field has no b ◇ a: drop its derivative in a from the momenta's rows.
+            for r in 0..n {
+                for c in n..N {
+                    jac[(r, c)] = 0.0;
+                }
+            }
+        }
         let generator = action_at(&m, stats)?;
         let iteration = SMatrix::<f64, N, N>::identity() - (jac * h - generator) * 0.5;
         stats.factorizations += 1;
@@ -152,9 +315,7 @@ impl<const N: usize> FixedStepper<N> for LiePoissonVariational<N> {
                 iterations: self.newton.max_iterations,
             });
         }
-        let z = field.algebra_generator(t, &m).ok_or_else(non_finite)?;
-        stats.evaluations += 1;
-        let x1 = alg.exp_action(&(z * h)).ok_or_else(non_finite)? * x;
-        Ok(x1 - x)
+        let z = velocity(&m, stats)?;
+        Ok(alg.exp_action(&(z * h)).ok_or_else(non_finite)? * x)
     }
 }

@@ -9,9 +9,16 @@
 //!   shared by the explicit and implicit fixed-step methods;
 //! - `rk4`: classical Runge–Kutta;
 //! - `lie_poisson_variational`: the discrete Euler–Poincaré integrator (implicit, Poisson, on
-//!   the coadjoint orbit);
+//!   the coadjoint orbit; with advected quantities, half kicks around the variational step);
 //! - `rkmk`: Runge–Kutta–Munthe-Kaas of order 4 on the coadjoint orbit, through
 //!   [`orbit_algebra`](crate::orbit_algebra);
+//! - `lie_mode`: what the explicit Lie-group methods move a state by (the coadjoint orbit, or
+//!   `R^m × G` for a state with its group element), their rates and truncated `dexp^{-1}`;
+//! - `rkmk_tableau` and `rkmk_adaptive`: RKMK for any explicit tableau, and the adaptive
+//!   Dormand–Prince pairs in the algebra (`Rkmk45`, `Rkmk853`) on the shared adaptive driver;
+//! - `commutator_free`: products of exponentials without commutators (`Cfree4`,
+//!   `CrouchGrossman3`);
+//! - `lie_poisson_variational4`: the triple jump of the variational method (order 4);
 //! - `adaptive`: the driver shared by the adaptive explicit methods (first step, floor, landing
 //!   on `t_end`, accept/reject, recording);
 //! - `dopri5` and `controller`: adaptive Dormand–Prince 5(4) with Hairer's PI controller and
@@ -29,6 +36,7 @@
 
 pub(crate) mod adaptive;
 pub(crate) mod collocation;
+pub(crate) mod commutator_free;
 pub(crate) mod compensated;
 pub(crate) mod controller;
 pub(crate) mod dop853;
@@ -38,12 +46,16 @@ pub(crate) mod finite;
 pub(crate) mod fixed;
 pub(crate) mod gauss_tableau;
 pub(crate) mod group_product;
+pub(crate) mod lie_mode;
 pub(crate) mod lie_poisson_variational;
+pub(crate) mod lie_poisson_variational4;
 pub(crate) mod lu;
 pub(crate) mod newton;
 pub(crate) mod observer;
 pub(crate) mod rk4;
 pub(crate) mod rkmk;
+pub(crate) mod rkmk_adaptive;
+pub(crate) mod rkmk_tableau;
 pub(crate) mod stages;
 
 use nalgebra::SVector;

@@ -92,7 +92,13 @@ pub(crate) fn of(method: Method) -> Result<Tableau, Error> {
         Method::ImplicitMidpoint => collocation(&GaussTableau::cached_midpoint()),
         Method::Gauss4 => collocation(&GaussTableau::cached_gauss4()),
         Method::Gauss6 => collocation(&GaussTableau::cached_gauss6()),
-        Method::Rkmk4 | Method::LiePoissonVariational => {
+        Method::Rkmk4
+        | Method::LiePoissonVariational
+        | Method::Rkmk45
+        | Method::Rkmk853
+        | Method::Cfree4
+        | Method::CrouchGrossman3
+        | Method::LiePoissonVariational4 => {
             return Err(Error::invalid(
                 "method",
                 method.name(),
