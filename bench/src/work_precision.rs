@@ -119,8 +119,8 @@ pub struct Point {
 type Abscissa = fn(&Point) -> f64;
 
 fn colour(i: usize) -> RGBColor {
-    // Ten distinct colours: one per method of `Method::ALL` (8) with room to spare.
-    const PALETTE: [RGBColor; 10] = [
+    // Distinct colours: one per method of `Method::ALL` (13) with room to spare.
+    const PALETTE: [RGBColor; 15] = [
         RGBColor(31, 119, 180),
         RGBColor(255, 127, 14),
         RGBColor(44, 160, 44),
@@ -131,6 +131,11 @@ fn colour(i: usize) -> RGBColor {
         RGBColor(23, 190, 207),
         RGBColor(188, 189, 34),
         RGBColor(127, 127, 127),
+        RGBColor(0, 0, 0),
+        RGBColor(255, 215, 0),
+        RGBColor(0, 0, 139),
+        RGBColor(139, 0, 0),
+        RGBColor(0, 100, 0),
     ];
     PALETTE[i % PALETTE.len()]
 }

@@ -158,3 +158,64 @@ pub fn sl3_matrix(x: &SVector<f64, 8>) -> Matrix3<f64> {
         .zip(coefficients.iter())
         .fold(Matrix3::zeros(), |acc, (b, c)| acc + b * *c)
 }
+
+/// A free rigid body on so(4) declared by its brackets, basis `E_ij = e_i e_j^T - e_j e_i^T`,
+/// `i < j` lexicographic (the brackets computed from those matrices' commutators), inertia
+/// `I_ab = j_a j_b` (not Manakov's integrable `j_a + j_b`); Casimirs `tr M^2` and `tr M^4`
+/// of `M = so4_matrix(m)`, computed without any code of ep.
+#[euler_poincare(
+    algebra(
+        basis = [e12, e13, e14, e23, e24, e34],
+        brackets = [
+            [e12, e13] = -e23, [e12, e14] = -e24, [e12, e23] = e13, [e12, e24] = e14,
+            [e13, e14] = -e34, [e13, e23] = -e12, [e13, e34] = e14, [e14, e24] = -e12,
+            [e14, e34] = -e13, [e23, e24] = -e34, [e23, e34] = e24, [e24, e34] = -e23,
+        ],
+    ),
+    velocity = [w12, w13, w14, w23, w24, w34],
+    momentum = [m12, m13, m14, m23, m24, m34],
+    lagrangian = 0.5 * (j1 * j2 * w12 * w12 + j1 * j3 * w13 * w13 + j1 * j4 * w14 * w14 + j2 * j3 * w23 * w23 + j2 * j4 * w24 * w24 + j3 * j4 * w34 * w34),
+)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct So4Body {
+    /// `J_11`.
+    pub j1: f64,
+    /// `J_22`.
+    pub j2: f64,
+    /// `J_33`.
+    pub j3: f64,
+    /// `J_44`.
+    pub j4: f64,
+}
+
+impl Default for So4Body {
+    fn default() -> Self {
+        So4Body {
+            j1: 0.6,
+            j2: 1.1,
+            j3: 1.7,
+            j4: 2.4,
+        }
+    }
+}
+
+/// The antisymmetric `4 x 4` matrix `M` with `M_ab = m_ab` for `a < b`.
+pub fn so4_matrix(x: &SVector<f64, 6>) -> SMatrix<f64, 4, 4> {
+    let mut m = SMatrix::<f64, 4, 4>::zeros();
+    let mut k = 0;
+    for a in 0..4 {
+        for b in a + 1..4 {
+            m[(a, b)] = x[k];
+            m[(b, a)] = -x[k];
+            k += 1;
+        }
+    }
+    m
+}
+
+/// `(tr M^2, tr M^4)` of an so(4) state.
+pub fn so4_casimirs(x: &SVector<f64, 6>) -> [f64; 2] {
+    let m = so4_matrix(x);
+    let m2 = m * m;
+    [m2.trace(), (m2 * m2).trace()]
+}

@@ -388,3 +388,214 @@ pub(crate) fn run_853<F: VectorField<N> + ?Sized, O: StepObserver<N>, const N: u
     };
     adaptive::run(pair, field, cfg, stats, observer)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::orbit_algebra::tests::SO3_INFO;
+    use crate::{LiePoisson, Method, Simulation, SystemInfo};
+    use nalgebra::SMatrix;
+
+    /// A free body on an algebra given by its structure constants, written by hand:
+    /// `z = (x_i / I_i)`, `x'_j = sum_ik z_i c_ij^k x_k` (docs/ARCHITECTURE.md's coadjoint
+    /// action).
+    struct Body<const N: usize> {
+        info: &'static SystemInfo,
+        inertia: [f64; N],
+    }
+
+    impl<const N: usize> LiePoisson<N> for Body<N> {
+        fn rhs(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
+            let z = SVector::<f64, N>::from_fn(|i, _| x[i] / self.inertia[i]);
+            let mut out = SVector::<f64, N>::zeros();
+            for &(i, j, k, c) in self.info.structure_constants {
+                out[j] += z[i] * c * x[k];
+            }
+            out
+        }
+        fn jacobian(&self, _x: &SVector<f64, N>) -> SMatrix<f64, N, N> {
+            SMatrix::zeros()
+        }
+        fn energy(&self, x: &SVector<f64, N>) -> f64 {
+            (0..N).map(|i| 0.5 * x[i] * x[i] / self.inertia[i]).sum()
+        }
+        fn conserved(&self, _x: &SVector<f64, N>) -> Vec<f64> {
+            Vec::new()
+        }
+        fn conserved_names(&self) -> &'static [&'static str] {
+            &[]
+        }
+        fn velocity(&self, x: &SVector<f64, N>) -> Vec<f64> {
+            (0..N).map(|i| x[i] / self.inertia[i]).collect()
+        }
+        fn equations_latex(&self) -> &'static str {
+            ""
+        }
+        fn coadjoint_generator(&self, x: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+            Some(SVector::<f64, N>::from_fn(|i, _| x[i] / self.inertia[i]))
+        }
+        fn system_info(&self) -> Option<&'static SystemInfo> {
+            Some(self.info)
+        }
+    }
+
+    /// so(4) with the basis `E_ij = e_i e_j^T - e_j e_i^T`, `i < j` lexicographic, its structure
+    /// constants from the matrices' commutators.
+    fn so4_info() -> &'static SystemInfo {
+        let pairs: Vec<(usize, usize)> = (0..4)
+            .flat_map(|i| (i + 1..4).map(move |j| (i, j)))
+            .collect();
+        let e = |(i, j): (usize, usize)| {
+            SMatrix::<f64, 4, 4>::from_fn(|r, c| {
+                if (r, c) == (i, j) {
+                    1.0
+                } else if (r, c) == (j, i) {
+                    -1.0
+                } else {
+                    0.0
+                }
+            })
+        };
+        let mut structure = Vec::new();
+        for (a, &pa) in pairs.iter().enumerate() {
+            for (b, &pb) in pairs.iter().enumerate() {
+                let m = e(pa) * e(pb) - e(pb) * e(pa);
+                for (k, &(i, j)) in pairs.iter().enumerate() {
+                    if m[(i, j)] != 0.0 {
+                        structure.push((a, b, k, m[(i, j)]));
+                    }
+                }
+            }
+        }
+        let names: &'static [&'static str] = &["e12", "e13", "e14", "e23", "e24", "e34"];
+        Box::leak(Box::new(SystemInfo {
+            name: "so4-body",
+            algebra: "declared",
+            basis: names,
+            velocity: names,
+            momentum: names,
+            structure_constants: Box::leak(structure.into_boxed_slice()),
+            ..SO3_INFO
+        }))
+    }
+
+    /// `n` steps of size `t_end / n` of an adaptive pair, every step taken as it comes.
+    fn fixed_steps<P: EmbeddedPair<N>, F: VectorField<N>, const N: usize>(
+        mut pair: P,
+        field: &F,
+        x0: SVector<f64, N>,
+        t_end: f64,
+        n: usize,
+    ) -> SVector<f64, N> {
+        let mut stats = Stats::default();
+        let h = t_end / n as f64;
+        let mut x = Compensated::new(x0);
+        let mut k1 = field.derivative(0.0, &x0);
+        for i in 0..n {
+            let t = i as f64 * h;
+            let step = Step { t, h, t_new: t + h };
+            let a = pair.attempt(field, step, &x, &k1, &mut stats);
+            assert!(a.err.is_finite());
+            x = a.x1;
+            k1 = a.k_next;
+        }
+        *x.value()
+    }
+
+    fn reference<F: VectorField<N>, const N: usize>(
+        field: &F,
+        x0: SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        *Simulation::new(field, x0)
+            .method(Method::Dop853)
+            .tolerance(3e-15, 1e-17)
+            .t_end(10.0)
+            .run()
+            .unwrap()
+            .last()
+    }
+
+    fn orders(errors: &[f64]) -> Vec<f64> {
+        errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+    }
+
+    fn tol() -> Tolerances {
+        Tolerances {
+            rtol: 1e-8,
+            atol: 1e-10,
+        }
+    }
+
+    fn pair_45<F: VectorField<N>, const N: usize>(f: &F, x0: &SVector<f64, N>) -> Rkmk45<N> {
+        Rkmk45 {
+            mode: LieMode::for_field("rkmk45", f, 0.0, x0).unwrap(),
+            tol: tol(),
+            controller: PiController::new(),
+            rates: RateCache::new(),
+            stages: [Increment::zero(); d5::STAGES],
+            stages_of: None,
+        }
+    }
+
+    fn pair_853<F: VectorField<N>, const N: usize>(f: &F, x0: &SVector<f64, N>) -> Rkmk853<N> {
+        Rkmk853 {
+            mode: LieMode::for_field("rkmk853", f, 0.0, x0).unwrap(),
+            tol: tol(),
+            controller: Dop853Controller::new(),
+            rates: RateCache::new(),
+            stages: [Increment::zero(); d8::STAGES],
+        }
+    }
+
+    /// The propagated solutions at fixed steps, error at t = 10 against Dop853 at rtol 3e-15
+    /// (a classical method of order 8 on the same field): Rkmk45 of order 5 within 0.15 on the
+    /// Hairer–Lubich–Wanner body (h = 1/16, 1/32: measured 5.14; at h = 1/64 its error is
+    /// 3e-14, its own round-off, and the ratio no longer measures the order) and on an so(4)
+    /// body (h = 0.05, 0.025, 0.0125). Rkmk853: at least 8 less 0.15; measured 8.6 to
+    /// 9.2 at these steps (HLW h = 0.83, 0.42, 0.21; so(4) h = 0.5, 0.25, 0.125), where
+    /// the ninth-order term still outweighs the small eighth-order one, as for DOP853 itself.
+    #[test]
+    fn fixed_step_orders() {
+        let hlw = Body::<3> {
+            info: &SO3_INFO,
+            inertia: [2.0, 1.0, 2.0 / 3.0],
+        };
+        let p0 = SVector::<f64, 3>::new(1.1f64.cos(), 0.0, 1.1f64.sin());
+        let so4 = Body::<6> {
+            info: so4_info(),
+            inertia: [0.66, 1.02, 1.44, 1.87, 2.64, 4.08],
+        };
+        let m0 = SVector::<f64, 6>::from([0.9, -0.4, 0.7, -1.1, 0.5, 0.3]);
+        let (r3, r6) = (reference(&hlw, p0), reference(&so4, m0));
+        let e45: Vec<f64> = [160, 320]
+            .iter()
+            .map(|&n| (fixed_steps(pair_45(&hlw, &p0), &hlw, p0, 10.0, n) - r3).amax())
+            .collect();
+        let f45: Vec<f64> = [200, 400, 800]
+            .iter()
+            .map(|&n| (fixed_steps(pair_45(&so4, &m0), &so4, m0, 10.0, n) - r6).amax())
+            .collect();
+        let e853: Vec<f64> = [12, 24, 48]
+            .iter()
+            .map(|&n| (fixed_steps(pair_853(&hlw, &p0), &hlw, p0, 10.0, n) - r3).amax())
+            .collect();
+        let f853: Vec<f64> = [20, 40, 80]
+            .iter()
+            .map(|&n| (fixed_steps(pair_853(&so4, &m0), &so4, m0, 10.0, n) - r6).amax())
+            .collect();
+        let mut failures = 0;
+        for (what, errors, p, slack) in [
+            ("rkmk45 HLW", &e45, 5.0, 0.15),
+            ("rkmk45 so(4)", &f45, 5.0, 0.15),
+            ("rkmk853 HLW", &e853, 8.0, 1.5),
+            ("rkmk853 so(4)", &f853, 8.0, 1.5),
+        ] {
+            let o = orders(errors);
+            let shown: Vec<String> = errors.iter().map(|e| format!("{e:.3e}")).collect();
+            eprintln!("{what}: errors {shown:?}, orders {o:.3?}");
+            // At least the order (less 0.15), at most `slack` above it.
+            failures += usize::from(!o.iter().all(|q| *q >= p - 0.15 && *q <= p + slack));
+        }
+        assert_eq!(failures, 0);
+    }
+}
