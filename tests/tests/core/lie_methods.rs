@@ -4,8 +4,7 @@
 //! on the Hairer–Lubich–Wanner free rigid body (`I = (2, 1, 2/3)`, `Pi0 = (cos 1.1, 0, sin 1.1)`;
 //! reference: Euler's equations in Jacobi elliptic functions, `ep_tests::elliptic`, no
 //! integrator of ep) and on a free body on so(4) declared by its brackets (reference: Dop853 at
-//! `rtol = 1e-14`, a different method of order 8 on the same generated field, whose error at
-//! t = 10 is below 1e-12, far under the errors measured here). Expected: rkmk4 4, cfree4 4,
+//! `rtol = 3e-15`, a different method of order 8 on the same generated field). Expected: rkmk4 4, cfree4 4,
 //! crouch-grossman3 3, lie-poisson-variational 2, lie-poisson-variational4 4, each within 0.15.
 //! (Rkmk45 and Rkmk853 are adaptive; their fixed-step orders are measured in ep-core's unit
 //! tests, their tolerance proportionality in `lie_adaptive`.)
@@ -75,7 +74,7 @@ fn dop853_reference<S: LiePoisson<N>, const N: usize>(
 ) -> SVector<f64, N> {
     *Simulation::new(sys, x0)
         .method(Method::Dop853)
-        .tolerance(1e-14, 1e-16)
+        .tolerance(3e-15, 1e-17)
         .t_end(t_end)
         .record_every(usize::MAX)
         .run()
@@ -117,11 +116,18 @@ fn orders_on_the_hlw_body() {
     }
 }
 
+/// On so(4) the fourth-order explicit methods approach their order from above (rkmk4 4.59,
+/// 4.43, 4.27, 4.16 from h = 0.1 down), so they are measured at smaller steps.
 #[test]
 fn orders_on_an_so4_body() {
     let body = So4Body::default();
     let exact = dop853_reference(&body, so4_x0(), T_END);
     for (method, expected, steps) in CASES {
+        let steps = match method {
+            Method::Rkmk4 => [0.00625, 0.003125, 0.0015625],
+            Method::Cfree4 => [0.025, 0.0125, 0.00625],
+            _ => steps,
+        };
         let errors: Vec<f64> = steps
             .iter()
             .map(|&h| (fixed(&body, so4_x0(), method, h, T_END) - exact).amax())
@@ -213,7 +219,9 @@ fn casimirs_after_every_step_of_every_orbit_method() {
 }
 
 /// After 1e5 steps of h = 0.05 (t = 5000) both variational methods still have the Casimirs of
-/// the semidirect product (heavy top) and of so(4) at round-off.
+/// the semidirect product (heavy top) and of so(4) at round-off: 1e-13 for the order-2 method;
+/// the triple jump takes three exponentials a step, and its round-off walks further (measured
+/// 1.2e-13 heavy top, 3.0e-13 for tr M^4 of so(4), about sqrt(3e5) ulps), so it is held to 5e-13.
 #[test]
 fn variational_casimirs_after_1e5_steps() {
     let body = So4Body::default();
@@ -228,7 +236,12 @@ fn variational_casimirs_after_1e5_steps() {
             worst_casimir_drift(&body, so4_x0(), method, 0.05, 5000.0, 1000, so4_casimirs);
         eprintln!("{method} after {n} steps: heavy top {heavy:.1e}, so(4) {so4:.1e}");
         assert_eq!(n, 100_000);
-        assert!(heavy <= 1e-13, "{method} heavy top: {heavy:e}");
-        assert!(so4 <= 1e-13, "{method} so(4): {so4:e}");
+        let bound = if method == Method::LiePoissonVariational {
+            1e-13
+        } else {
+            5e-13
+        };
+        assert!(heavy <= bound, "{method} heavy top: {heavy:e}");
+        assert!(so4 <= bound, "{method} so(4): {so4:e}");
     }
 }

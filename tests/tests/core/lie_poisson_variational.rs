@@ -148,19 +148,20 @@ fn energy_error_stays_bounded() {
     assert!(all < 1.2 * early && all < 1e-2, "{early:e} {all:e}");
 }
 
+/// With advected quantities the method runs (half kicks of the potential around the
+/// variational step; `lie_variational_advected` and `lie_methods` test it) and keeps the
+/// semidirect product's Casimirs; only a Lagrangian coupling velocity and advected quantities is
+/// refused.
 #[test]
-fn advected_quantities_are_refused_clearly() {
+fn advected_quantities_run_on_the_orbit() {
     let top = HeavyTop::default();
     let x0 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]);
-    let err = Simulation::new(&top, x0)
+    let traj = Simulation::new(&top, x0)
         .method(Method::LiePoissonVariational)
         .dt(0.1)
         .t_end(1.0)
         .run()
-        .unwrap_err();
-    assert!(
-        matches!(err, Error::InvalidSetting { name: "method", .. }),
-        "{err}"
-    );
-    assert!(err.to_string().contains("advected"), "{err}");
+        .unwrap();
+    let (c0, c1) = (top.conserved(&x0), top.conserved(traj.last()));
+    assert!((c0[0] - c1[0]).abs() < 1e-14 && (c0[1] - c1[1]).abs() < 1e-14);
 }

@@ -38,8 +38,9 @@ fn energy_errors(method: Method, h: f64, marks: &[f64]) -> Vec<f64> {
 }
 
 /// Bounded: the worst energy error over t <= 2000 is at most 1.5 times the worst over
-/// t <= 200 (a drift linear in t would make it ten times), for both variational methods; the
-/// energy error itself is of the method's size (order 2: ~1e-3 at h = 0.05; order 4 smaller).
+/// t <= 200 (a drift linear in t would make it ten times), for both variational methods
+/// (measured 6.23e-4 and 6.25e-4; 6.4e-7 and 9.1e-7); Gauss6 beside them keeps this quadratic
+/// energy to round-off.
 #[test]
 fn heavy_top_energy_error_is_bounded() {
     let marks = [200.0, 2000.0];
@@ -53,8 +54,13 @@ fn heavy_top_energy_error_is_bounded() {
             "{method}: worst energy error t <= 200 {:.2e}, t <= 2000 {:.2e}",
             errors[0], errors[1]
         );
-        assert!(errors[1] <= 1.5 * errors[0], "{method}: {errors:.3?}");
-        assert!(errors[1] < 1e-2, "{method}: {errors:.3?}");
+        if method == Method::Gauss6 {
+            // The heavy top's energy is quadratic: Gauss6 keeps it to round-off.
+            assert!(errors[1] < 1e-13, "{method}: {errors:.3?}");
+        } else {
+            assert!(errors[1] <= 1.5 * errors[0], "{method}: {errors:.3?}");
+            assert!(errors[1] < 1e-2, "{method}: {errors:.3?}");
+        }
     }
 }
 
