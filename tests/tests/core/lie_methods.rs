@@ -117,16 +117,18 @@ fn orders_on_the_hlw_body() {
 }
 
 /// On so(4) the fourth-order explicit methods approach their order from above (rkmk4 4.59,
-/// 4.43, 4.27, 4.16 from h = 0.1 down), so they are measured at smaller steps.
+/// 4.43, 4.27, 4.16 from h = 0.1 down), so they are measured at smaller steps; rkmk4 by the one
+/// ratio at h = 0.00625, 0.003125 (4.09): at h = 0.0015625 its error, 2e-13 over 6400 steps,
+/// is round-off.
 #[test]
 fn orders_on_an_so4_body() {
     let body = So4Body::default();
     let exact = dop853_reference(&body, so4_x0(), T_END);
     for (method, expected, steps) in CASES {
-        let steps = match method {
-            Method::Rkmk4 => [0.00625, 0.003125, 0.0015625],
-            Method::Cfree4 => [0.025, 0.0125, 0.00625],
-            _ => steps,
+        let steps: Vec<f64> = match method {
+            Method::Rkmk4 => vec![0.00625, 0.003125],
+            Method::Cfree4 => vec![0.025, 0.0125, 0.00625],
+            _ => steps.to_vec(),
         };
         let errors: Vec<f64> = steps
             .iter()
