@@ -3,12 +3,14 @@
 //! declarations, the error messages, and a table of extreme and malformed values. One module
 //! per topic, in one test binary, so the test harness is linked once for all of them.
 
+mod atomic_files;
 mod commands;
 mod declaration;
 mod errors;
 mod extremes;
 mod forced;
 mod g2;
+mod negative_values;
 mod relativistic;
 mod ring;
 mod section;
