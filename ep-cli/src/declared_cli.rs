@@ -14,12 +14,13 @@ use ep_core::Error;
 use ep_declare::DeclaredSystem;
 
 use crate::errors::{unknown_name, CliError};
-use crate::integrate::{check_recording, check_steps, fixed_steps, integrate};
+use crate::integrate::{check_recording, check_steps, fixed_steps, integrate_planned};
 use crate::interface::{
     no_sensitivity, CliSystem, EquationFormat, Linearization, RunDefaults, RunResult, RunSettings,
     SectionQuery, SectionResult, SensitivityResult, Series,
 };
 use crate::poincare_section::{self, Sectioned};
+use crate::run_plan::{DenseRun, EventRecord, RunPlan};
 
 /// The name a declared system is shown under.
 pub const DECLARED_NAME: &str = "declared";
@@ -155,11 +156,28 @@ impl CliSystem for DeclaredCli {
     }
 
     fn simulate(&self, x0: &[f64], st: &RunSettings) -> Result<RunResult, CliError> {
+        self.simulate_planned(x0, st, &RunPlan::default())
+    }
+
+    fn simulate_planned(
+        &self,
+        x0: &[f64],
+        st: &RunSettings,
+        plan: &RunPlan<'_>,
+    ) -> Result<RunResult, CliError> {
         let x0 = self.state(x0)?;
         let steps = fixed_steps(st, self.defaults.dt);
         check_steps(steps, st)?;
         check_recording(steps, st, st.record_every)?;
-        let traj = integrate(&self.sys, x0, st, self.defaults.dt, st.record_every, None)?;
+        let traj = integrate_planned(
+            &self.sys,
+            x0,
+            st,
+            self.defaults.dt,
+            st.record_every,
+            None,
+            plan,
+        )?;
         let times = traj.times().to_vec();
         let energy: Vec<f64> = traj.states().iter().map(|x| self.sys.energy(x)).collect();
         let conserved: Vec<Vec<f64>> = traj
@@ -203,6 +221,8 @@ impl CliSystem for DeclaredCli {
             stats: *traj.stats(),
             panels: Vec::new(),
             notes: Vec::new(),
+            events: EventRecord::of(&traj),
+            dense: plan.dense.then(|| DenseRun::of(traj)),
         })
     }
 

@@ -9,6 +9,7 @@ pub mod at_size;
 pub mod declarations;
 pub mod differences;
 pub mod elliptic;
+pub mod fuzz;
 pub mod lie_algebras;
 pub mod oracles;
 pub mod reference;

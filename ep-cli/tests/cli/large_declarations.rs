@@ -114,9 +114,7 @@ fn reference_rhs(n: usize, p: &[f64]) -> Vec<f64> {
         .iter()
         .map(|&(i, j)| {
             let (r, c) = (i - 1, j - 1);
-            (0..n)
-                .map(|k| m[r][k] * w[k][c] - w[r][k] * m[k][c])
-                .sum()
+            (0..n).map(|k| m[r][k] * w[k][c] - w[r][k] * m[k][c]).sum()
         })
         .collect()
 }
@@ -173,9 +171,15 @@ fn so_n_body(n: usize, method: &str, dt: &str, t_end: &str, tolerance: f64) {
         (c1 - c0).abs() <= tolerance * c0,
         "so({n}): tr M^2 moved from {c0} to {c1}"
     );
-    let dev = v["max_energy_deviation"].as_f64().expect("energy deviation");
+    let dev = v["max_energy_deviation"]
+        .as_f64()
+        .expect("energy deviation");
     assert!(dev <= tolerance, "so({n}): energy deviation {dev:e}");
-    let moved: f64 = x0.iter().zip(&x1).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let moved: f64 = x0
+        .iter()
+        .zip(&x1)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     assert!(moved > 1e-3, "so({n}): the body did not move ({moved:e})");
 
     // dM/dt = [M, Omega]: (x(h) - x0) / h = f(x0) + O(h), with h = 1e-4 (one step).

@@ -93,7 +93,11 @@ impl GroupProduct {
     }
 
     /// `[u, v]` in the basis, from the structure constants.
-    fn bracket<D: Dim>(&self, u: &OVector<f64, D>, v: &OVector<f64, D>) -> OVector<f64, D>
+    pub(crate) fn bracket<D: Dim>(
+        &self,
+        u: &OVector<f64, D>,
+        v: &OVector<f64, D>,
+    ) -> OVector<f64, D>
     where
         DefaultAllocator: DimAlloc<D>,
     {
@@ -149,6 +153,34 @@ impl GroupProduct {
             5 => self.move_group_d::<D, 5>(x, theta),
             _ => None,
         }
+    }
+
+    /// `g rho(theta)` in the group entries of the result (zero elsewhere): the velocity of g under
+    /// `theta`, to first order (`theta` the first `n` entries).
+    pub(crate) fn group_velocity<D: Dim>(
+        &self,
+        x: &OVector<f64, D>,
+        theta: &OVector<f64, D>,
+    ) -> OVector<f64, D>
+    where
+        DefaultAllocator: DimAlloc<D>,
+    {
+        let d = self.dim;
+        let mut out = zeros(x.shape_generic().0);
+        for r in 0..self.rows {
+            for c in 0..d {
+                let mut v = 0.0;
+                for m in 0..d {
+                    let g_rm = x[self.offset + r * d + m];
+                    let rho_mc: f64 = (0..self.n)
+                        .map(|i| theta[i] * self.matrices[i][m * d + c])
+                        .sum();
+                    v += g_rm * rho_mc;
+                }
+                out[self.offset + r * d + c] = v;
+            }
+        }
+        out
     }
 
     fn move_group_d<D: Dim, const G: usize>(

@@ -11,7 +11,7 @@ use ep_core::dim::Dyn;
 use ep_core::nalgebra::{DVector, SVector};
 use ep_core::prelude::*;
 use ep_core::stability;
-use ep_core::{Event, EventOf, EulerPoincare, SimulationOf};
+use ep_core::{EulerPoincare, Event, EventOf, SimulationOf};
 use ep_declare::{declare, DeclaredSystem};
 use ep_systems::HeavyTop;
 use ep_tests::declarations::attribute_of;
@@ -71,8 +71,18 @@ fn every_method_runs_a_declaration_at_dyn_bit_for_bit_like_the_compiled_system()
         }
         let (sa, sb) = (a.stats(), b.stats());
         assert_eq!(
-            (sa.steps, sa.evaluations, sa.rejections, sa.newton_iterations),
-            (sb.steps, sb.evaluations, sb.rejections, sb.newton_iterations),
+            (
+                sa.steps,
+                sa.evaluations,
+                sa.rejections,
+                sa.newton_iterations
+            ),
+            (
+                sb.steps,
+                sb.evaluations,
+                sb.rejections,
+                sb.newton_iterations
+            ),
             "{method}: stats"
         );
     }
@@ -104,7 +114,11 @@ fn events_dense_output_sensitivity_and_stability_at_dyn_equal_the_compiled_ones(
         assert_eq!(a.events().len(), b.events().len(), "{method}: hits");
         for (p, q) in a.events().iter().zip(b.events()) {
             assert_eq!(p.t.to_bits(), q.t.to_bits(), "{method}: hit time");
-            assert_eq!(bits(p.x.as_slice()), bits(q.x.as_slice()), "{method}: hit state");
+            assert_eq!(
+                bits(p.x.as_slice()),
+                bits(q.x.as_slice()),
+                "{method}: hit state"
+            );
         }
         for t in [0.123, 4.5, 9.99] {
             let (p, q) = (a.at(t).expect("in range"), b.at(t).expect("in range"));
@@ -123,7 +137,11 @@ fn events_dense_output_sensitivity_and_stability_at_dyn_equal_the_compiled_ones(
             .run_with_sensitivity()
             .expect("declared tangent");
         assert_eq!(bits(ta.last().as_slice()), bits(tb.last().as_slice()));
-        assert_eq!(bits(phi_a.as_slice()), bits(phi_b.as_slice()), "{method}: dx/dx0");
+        assert_eq!(
+            bits(phi_a.as_slice()),
+            bits(phi_b.as_slice()),
+            "{method}: dx/dx0"
+        );
     }
     // The sleeping top (spin about the vertical, gravity along it) is an equilibrium.
     let sleeping = [0.0, 0.0, 3.0, 0.0, 0.0, 1.0];
