@@ -25,7 +25,7 @@ use ep_systems::{
     HeavyTop, HeavyTopInSpace, Kirchhoff, KovalevskayaTop, LagrangeTop, ManakovTop,
     ReducedChargedParticle, RigidBodySo4,
 };
-use ep_tests::lie_algebras::{Sl3Body, So5Body};
+use ep_tests::lie_algebras::{Sl3Body, So4Body, So5Body};
 use ep_tests::twins::{
     declaration_file, declarations_in, declared_like, first_order_text_twin, first_order_twin,
     refused_twin, regular_text_twin, regular_twin, text_of, twin_calls_in, with_parameters,
@@ -128,6 +128,7 @@ fn every_regular_library_declaration_is_its_declared_twin_bit_for_bit() {
     let algebras = include_str!("../../src/lie_algebras.rs");
     regular_twin(algebras, "So5Body", &So5Body::default());
     regular_twin(algebras, "Sl3Body", &Sl3Body::default());
+    regular_twin(algebras, "So4Body", &So4Body::default());
 }
 
 #[test]
