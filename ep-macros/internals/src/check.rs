@@ -198,6 +198,10 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<CheckedSystem>
 pub fn state_len_hint(raw: &RawAttr) -> Option<usize> {
     let dim = match raw.algebra.as_ref()? {
         RawAlgebra::Builtin(name) => crate::builtins::lookup(&name.to_string())?.basis.len(),
+        RawAlgebra::Family { name, size } => {
+            let b = crate::builtins::family(&name.to_string(), size.base10_parse().ok()?).ok()?;
+            b.basis.len()
+        }
         RawAlgebra::Declared { basis, .. } => {
             let distinct: HashSet<String> = basis.names.iter().map(|b| b.to_string()).collect();
             distinct.len()

@@ -11,6 +11,7 @@
 //! | [`MAX_LITERAL_EXPONENT`] | 1000 | `|e|` in a literal `1.5e-300` |
 //! | [`MAX_DERIVATION_NODES`] | 2 000 000 | distinct expressions the derivation may build |
 //! | [`MAX_PROOF_TERMS`] | 100 000 | terms of an expanded time derivative in an invariant proof |
+//! | [`MAX_BUILTIN_N`] | 20 | `N` in `algebra = so(N)` and `se(N)` |
 //!
 //! The syntax bounds are checked on the tokens before anything parses them, so no recursive
 //! walk (syn's parser, the checks, the derivation) ever meets a deeper input: the macro runs on
@@ -35,6 +36,12 @@ pub const MAX_LITERAL_EXPONENT: i64 = 1000;
 pub const MAX_DERIVATION_NODES: usize = 2_000_000;
 /// Most terms in the expanded time derivative of one declared invariant.
 pub const MAX_PROOF_TERMS: usize = 100_000;
+
+/// Largest `N` in `algebra = so(N)` and `algebra = se(N)`. The structure constants are held
+/// dense, `dim³` exact rationals of 32 bytes: `so(20)` (dim 190) takes 220 MB while it is
+/// checked and derived, `se(20)` (dim 210) 300 MB; past that the memory, not the arithmetic,
+/// is what grows out of hand.
+pub const MAX_BUILTIN_N: usize = 20;
 
 /// Check the attribute's tokens against [`MAX_ATTRIBUTE_TOKENS`] and [`MAX_NESTING_DEPTH`],
 /// iteratively (an explicit stack), so that the check itself cannot overflow the stack.

@@ -346,7 +346,21 @@ fn parse_algebra(key: &Ident, input: ParseStream) -> syn::Result<RawAlgebra> {
             list(&crate::builtins::names())
         )));
     }
-    Ok(RawAlgebra::Builtin(input.parse()?))
+    let name: Ident = input.parse()?;
+    if !input.peek(syn::token::Paren) {
+        return Ok(RawAlgebra::Builtin(name));
+    }
+    let content;
+    parenthesized!(content in input);
+    let size: syn::LitInt = content.parse().map_err(|_| {
+        content.error(format!(
+            "expected the size N of `{name}(N)`, an integer literal such as `{name}(4)`"
+        ))
+    })?;
+    if !content.is_empty() {
+        return Err(content.error(format!("`{name}(N)` takes one integer, e.g. `{name}(4)`")));
+    }
+    Ok(RawAlgebra::Family { name, size })
 }
 
 /// `[[a, b] = rhs, ..]`.

@@ -102,6 +102,13 @@ pub struct NameList {
 pub enum RawAlgebra {
     /// `algebra = so3`.
     Builtin(Ident),
+    /// `algebra = so(4)`: a member of a built-in family.
+    Family {
+        /// `so`.
+        name: Ident,
+        /// `4`, as written.
+        size: syn::LitInt,
+    },
     /// `algebra(basis = [..], brackets = [..])`.
     Declared {
         /// The `algebra` key and its parenthesized body, for spans.

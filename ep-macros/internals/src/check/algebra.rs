@@ -145,6 +145,41 @@ pub struct Built {
     pub structure_ok: bool,
 }
 
+/// The built-in `b`, its algebra made at `span`.
+fn from_builtin(
+    cx: &Ctxt,
+    b: &'static builtins::Builtin,
+    span: proc_macro2::Span,
+) -> Option<Built> {
+    match b.algebra(span) {
+        Ok(algebra) => Some(Built {
+            algebra,
+            builtin: Some(b),
+            structure_ok: true,
+        }),
+        Err(msg) => {
+            cx.error_at(span, msg);
+            None
+        }
+    }
+}
+
+/// `; did you mean `so(4)`?` for `so4` (and `so`, `se12`, ..), which name a family member
+/// without its parentheses.
+fn family_hint(text: &str) -> Option<String> {
+    let (family, digits) = text.split_at(text.len().min(2));
+    if family != "so" && family != "se" {
+        return None;
+    }
+    if digits.is_empty() {
+        return Some(format!(
+            "; `{family}` needs its size: `{family}(N)`, e.g. `{family}(4)`"
+        ));
+    }
+    let n: u64 = digits.parse().ok()?;
+    Some(format!("; did you mean `{family}({n})`?"))
+}
+
 /// Build and check the algebra; `None` if even its dimension is unknown (unknown built-in).
 pub fn build(cx: &Ctxt, raw: &RawAlgebra) -> Option<Built> {
     match raw {
@@ -152,25 +187,61 @@ pub fn build(cx: &Ctxt, raw: &RawAlgebra) -> Option<Built> {
             let text = name.to_string();
             let Some(b) = builtins::lookup(&text) else {
                 let names = builtins::names();
+                let hint = family_hint(&text)
+                    .unwrap_or_else(|| did_you_mean(&text, names.iter().copied()));
                 cx.error_at(
                     name.span(),
                     format!(
                         "unknown algebra `{text}`; the built-in algebras are {}, or declare one with \
-                         `algebra(basis = [e1, e2, ..], brackets = [[e1, e2] = .., ..])`{}",
+                         `algebra(basis = [e1, e2, ..], brackets = [[e1, e2] = .., ..])`{hint}",
                         list(&names),
-                        did_you_mean(&text, names.iter().copied())
                     ),
                 );
                 return None;
             };
-            match b.algebra(name.span()) {
-                Ok(algebra) => Some(Built {
-                    algebra,
-                    builtin: Some(b),
-                    structure_ok: true,
-                }),
-                Err(msg) => {
-                    cx.error_at(name.span(), msg);
+            from_builtin(cx, b, name.span())
+        }
+        RawAlgebra::Family { name, size } => {
+            let text = name.to_string();
+            let n = size.base10_parse::<u64>().ok();
+            let found = match n {
+                Some(n) => builtins::family(&text, n),
+                None => Err(builtins::FamilyError::TooLarge),
+            };
+            match found {
+                Ok(b) => from_builtin(cx, b, name.span()),
+                Err(builtins::FamilyError::UnknownFamily) => {
+                    cx.error_at(
+                        name.span(),
+                        format!(
+                            "unknown family of algebras `{text}(..)`; the built-in families are {}, \
+                             the fixed built-ins {}{}",
+                            list(builtins::FAMILIES),
+                            list(&builtins::BUILTINS.iter().map(|b| b.name).collect::<Vec<_>>()),
+                            did_you_mean(&text, ["so", "se"]),
+                        ),
+                    );
+                    None
+                }
+                Err(builtins::FamilyError::TooSmall) => {
+                    cx.error_at(
+                        size.span(),
+                        format!(
+                            "`{text}(N)` is built in for N ≥ 2 (so(1) is the zero algebra); found {size}"
+                        ),
+                    );
+                    None
+                }
+                Err(builtins::FamilyError::TooLarge) => {
+                    let max = crate::limits::MAX_BUILTIN_N;
+                    cx.error_at(
+                        size.span(),
+                        format!(
+                            "`{text}(N)` is built in for N ≤ MAX_BUILTIN_N = {max}, the bound on the \
+                             size of a built-in family (its structure constants are held dense); \
+                             found {size}"
+                        ),
+                    );
                     None
                 }
             }

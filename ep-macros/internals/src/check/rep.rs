@@ -33,7 +33,7 @@ pub fn build(cx: &Ctxt, raw: &RawAdvected, built: &Built) -> Option<Advected> {
                 "vector" => match built.builtin {
                     Some(b) => (
                         Representation::Vector,
-                        (b.vector)(),
+                        b.vector(),
                         b.vector_space.to_string(),
                     ),
                     None => {

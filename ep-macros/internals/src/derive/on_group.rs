@@ -226,7 +226,7 @@ mod tests {
 
     fn metric(name: &str, m: usize) -> Option<Vec<Rational>> {
         let b = builtins::lookup(name).unwrap();
-        diagonal_metric(&(b.matrices)(), m)
+        diagonal_metric(&b.matrices(), m)
     }
 
     #[test]
