@@ -28,7 +28,7 @@
 //!
 //! ```text
 //! #[euler_poincare(
-//!     algebra = so3 | se3 | so31 | poincare
+//!     algebra = so3 | se3 | so31 | poincare | so(N) | se(N)    // 2 ≤ N ≤ 20
 //!             | algebra(basis = [e1, e2, e3], brackets = [[e1, e2] = e3, ...]),
 //!     velocity = [..],                  // xi, basis order
 //!     momentum = [..],                  // mu, basis order
@@ -55,6 +55,20 @@
 //!   its elements. A bracket's right side is a linear combination with rational coefficients
 //!   (`2 * e3 - e1 / 2`); brackets not listed are zero; antisymmetry is implied. The built-ins'
 //!   bases are fixed (docs/ARCHITECTURE.md, "Conventions"), and `rep(..)` refers to their names.
+//! - **`so(N)` and `se(N)`** (`2 ≤ N ≤ 20`, the bound `MAX_BUILTIN_N` of the engine's limits):
+//!   the basis of `so(N)` is `E_ij = e_i e_j^T - e_j e_i^T` for `i < j`, lexicographic
+//!   (`E12, E13, .., E1N, E23, ..`; written `E1_2, ..` when `N ≥ 10`), the bracket the matrix
+//!   commutator, so velocities and momenta are the upper triangles of the antisymmetric
+//!   matrices `Omega` and `M`, row by row. For a kinetic Lagrangian the equation is
+//!   `dM/dt = [M, Omega]` (the sign of so3's `dPi/dt = Pi × Omega`); with
+//!   `l = 1/2 sum_{i<j} (J_i + J_j) w_ij^2` it is Manakov's n-dimensional rigid body,
+//!   `M = J Omega + Omega J`. `se(N) = so(N) ⋉ R^N`: those rotations, then the translations
+//!   `T1..TN`, in the `(N+1) × (N+1)` affine matrices `[[Omega, v], [0, 0]]`. The defining
+//!   matrices (what `group = [..]`, the reconstruction and `Method::Rkmk4` use) are these
+//!   matrices; `rep = vector` is `R^N` (translations act by zero). `so(3)` is `so3` in another
+//!   basis, `E12 = -e3`, `E13 = e2`, `E23 = -e1`: a so3 vector `(x1, x2, x3)` has the `so(3)`
+//!   coordinates `(-x3, x2, -x1)`, the upper triangle of `hat(x)`. `so3` and `se3` keep their
+//!   own basis.
 //! - **Expressions** use Rust syntax over the declared names, the struct's `f64` fields and
 //!   numeric literals: `+ - * /`, unary minus, `.powi(n)`, `.sqrt()`, `.sin()`, `.cos()`,
 //!   `.exp()`, `.ln()`. Literals are exact rationals (`0.5` is 1/2), so identities are decided

@@ -40,7 +40,7 @@ pub enum LegendreInversion {
 pub struct SystemInfo {
     /// The struct's name.
     pub name: &'static str,
-    /// `"so3"`, `"se3"`, `"so31"`, `"poincare"` or `"declared"`.
+    /// `"so3"`, `"se3"`, `"so31"`, `"poincare"`, `"so(4)"`, `"se(3)"`, .. or `"declared"`.
     pub algebra: &'static str,
     /// Basis names in order.
     pub basis: &'static [&'static str],

@@ -199,7 +199,7 @@ impl Declaration {
         &self.meta.info.conserved
     }
 
-    /// `so3`, `se3`, `so31`, `poincare`, or `declared`.
+    /// `so3`, `se3`, `so31`, `poincare`, `so(N)` and `se(N)` as `so(4)`, .., or `declared`.
     pub fn algebra_name(&self) -> &str {
         self.meta.info.algebra
     }

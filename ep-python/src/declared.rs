@@ -165,7 +165,7 @@ impl DeclaredSystem {
         Ok(d)
     }
 
-    /// The algebra's name (`so3`, `se3`, `so31`, `poincare`, or `declared`).
+    /// The algebra's name (`so3`, `se3`, `so31`, `poincare`, `so(4)`, `se(3)`, .., or `declared`).
     #[getter]
     fn algebra(&self) -> String {
         self.declaration.algebra_name().to_string()

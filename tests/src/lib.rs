@@ -10,5 +10,6 @@ pub mod differences;
 pub mod elliptic;
 pub mod lie_algebras;
 pub mod oracles;
+pub mod orthogonal;
 pub mod reference;
 pub mod twins;

@@ -62,7 +62,7 @@ pub struct CheckedSystem {
 /// Where an algebra comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AlgebraKind {
-    /// A built-in, by its name in `algebra = NAME` (`so3`, `se3`, `so31`, `poincare`).
+    /// A built-in, by its name in `algebra = NAME` (`so3`, `se3`, `so31`, `poincare`, `so(4)`, `se(3)`, ..).
     Builtin(&'static str),
     /// Declared in the attribute by `algebra(basis = [..], brackets = [..])`.
     Declared,

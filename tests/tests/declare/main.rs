@@ -6,4 +6,5 @@
 mod agreement;
 mod errors;
 mod first_order;
+mod so_n;
 mod tape_schedule;

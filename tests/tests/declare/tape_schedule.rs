@@ -25,6 +25,7 @@ use ep_systems::{
     ReducedChargedParticle, RigidBodySo4,
 };
 use ep_tests::lie_algebras::{Sl3Body, So5Body};
+use ep_tests::orthogonal::{KirchhoffSe3, ManakovSo4, ManakovSo5};
 use ep_tests::twins::{
     declaration_file, declarations_in, declared_like, first_order_text_twin, first_order_twin,
     refused_twin, regular_text_twin, regular_twin, text_of, twin_calls_in, with_parameters,
@@ -127,6 +128,10 @@ fn every_regular_library_declaration_is_its_declared_twin_bit_for_bit() {
     let algebras = include_str!("../../src/lie_algebras.rs");
     regular_twin(algebras, "So5Body", &So5Body::default());
     regular_twin(algebras, "Sl3Body", &Sl3Body::default());
+    let orthogonal = include_str!("../../src/orthogonal.rs");
+    regular_twin(orthogonal, "ManakovSo4", &ManakovSo4::default());
+    regular_twin(orthogonal, "ManakovSo5", &ManakovSo5::default());
+    regular_twin(orthogonal, "KirchhoffSe3", &KirchhoffSe3::default());
 }
 
 #[test]
@@ -209,7 +214,7 @@ fn every_first_order_ep_systems_declaration_is_its_declared_twin_bit_for_bit() {
     );
 }
 
-/// Each example declaration file against the ep-systems system it is a copy of, at the file's
+/// Each example declaration file against the compiled system it is a copy of, at the file's
 /// parameter values (the so(3) declared by its brackets has its compiled twin in
 /// `tests/tests/systems/group_declared_algebra.rs`).
 #[test]
@@ -228,6 +233,11 @@ fn every_example_declaration_file_is_its_compiled_twin_bit_for_bit() {
         g_factor: params["g_factor"],
     };
     first_order_text_twin::<_, 10, 10>(&text, "reduced-charged-particle.ep", &params, &particle);
+    // A copy of ep_tests::orthogonal::ManakovSo5 (the test crate's built-in so(5) body).
+    let (text, params, _) =
+        declaration_file(include_str!("../../../examples/declarations/manakov-so5.ep"));
+    let body = with_parameters(ManakovSo5::default(), &params);
+    regular_text_twin(&text, "manakov-so5.ep", &body);
 }
 
 /// The workspace's root.

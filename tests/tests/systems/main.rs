@@ -32,4 +32,5 @@ mod macro_generated_code;
 mod macro_implicit_velocity;
 mod macro_legendre;
 mod reconstruction;
+mod so_n;
 mod stability;

@@ -1,6 +1,6 @@
 use ep_core::prelude::*;
 
-/// `so4` is not a built-in algebra.
+/// `so4` is not a built-in algebra (`so(4)` is).
 #[euler_poincare(
     algebra = so4,
     velocity = [w1, w2, w3],

@@ -620,6 +620,50 @@ mod tests {
     }
 
     #[test]
+    fn family_members_and_their_errors() {
+        let (built, errors) = declared(quote! { algebra = so(4) });
+        assert!(errors.is_empty(), "{errors:?}");
+        let built = built.unwrap();
+        assert_eq!(built.algebra.kind, AlgebraKind::Builtin("so(4)"));
+        assert_eq!(built.algebra.dim(), 6);
+        assert_eq!(built.builtin.unwrap().name, "so(4)");
+        let (_, errors) = declared(quote! { algebra = se(1) });
+        assert!(
+            errors[0].contains("`se(N)` is built in for N ≥ 2"),
+            "{errors:?}"
+        );
+        let (_, errors) = declared(quote! { algebra = so(99999999999999999999999) });
+        assert!(errors[0].contains("MAX_BUILTIN_N"), "{errors:?}");
+        let (_, errors) = declared(quote! { algebra = so5 });
+        assert!(errors[0].ends_with("did you mean `so(5)`?"), "{errors:?}");
+        let (_, errors) = declared(quote! { algebra = se });
+        assert!(
+            errors[0].contains("`se` needs its size: `se(N)`"),
+            "{errors:?}"
+        );
+        let (_, errors) = declared(quote! { algebra = sp(4) });
+        assert!(
+            errors[0].contains("unknown family of algebras `sp(..)`"),
+            "{errors:?}"
+        );
+        let cx = Ctxt::new();
+        let _ = parse_attr(
+            &cx,
+            quote! { algebra = so(n), velocity = [w], momentum = [p], lagrangian = w },
+        );
+        let errors: Vec<String> = cx
+            .finish()
+            .unwrap_err()
+            .into_iter()
+            .map(|e| e.to_string())
+            .collect();
+        assert!(
+            errors[0].contains("an integer literal such as `so(4)`"),
+            "{errors:?}"
+        );
+    }
+
+    #[test]
     fn linear_right_sides_and_antisymmetry() {
         // A solvable 2-dim algebra [a, b] = 2 b - 0 a, written with a redundant consistent pair.
         let (built, errors) = declared(quote! {

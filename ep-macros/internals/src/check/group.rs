@@ -161,4 +161,39 @@ mod tests {
             "{errors:?}"
         );
     }
+
+    #[test]
+    fn the_families_write_g_in_their_defining_matrices() {
+        // so(4): all of the 4×4 matrix; se(2): the top 2 rows of the 3×3 affine matrix.
+        let g: Vec<syn::Ident> = (0..16).map(|i| quote::format_ident!("g{i}")).collect();
+        let (state, errors) = run(quote! {
+            algebra = so(4),
+            group = [#(#g),*],
+            velocity = [x0, x1, x2, x3, x4, x5],
+            momentum = [y0, y1, y2, y3, y4, y5],
+            lagrangian = 0.5 * (x0 * x0 + x1 * x1 + x2 * x2 + x3 * x3 + x4 * x4 + x5 * x5) - k * g15,
+        });
+        assert!(errors.is_empty(), "{errors:?}");
+        assert_eq!(state.unwrap().len(), 22);
+        let (state, errors) = run(quote! {
+            algebra = se(2),
+            group = [c, ms, x, s, c2, y],
+            velocity = [w, v1, v2],
+            momentum = [p, q1, q2],
+            lagrangian = 0.5 * (w * w + v1 * v1 + v2 * v2) - k * y,
+        });
+        assert!(errors.is_empty(), "{errors:?}");
+        assert_eq!(state.unwrap().len(), 9);
+        let (_, errors) = run(quote! {
+            algebra = se(2),
+            group = [a, b],
+            velocity = [w, v1, v2],
+            momentum = [p, q1, q2],
+            lagrangian = w * w,
+        });
+        assert!(
+            errors[0].contains("`se(2)` has 6 group entries") && errors[0].contains("top 2 rows"),
+            "{errors:?}"
+        );
+    }
 }

@@ -55,7 +55,12 @@ impl Hasher for FxHasher {
         self.add((i >> 64) as u64);
     }
     fn finish(&self) -> u64 {
-        self.hash
+        // The product's high bits mix every input bit, its low bits only the inputs' low bits;
+        // the table takes its bucket from the low bits, so they are rotated in (as
+        // rustc-hash 2 does). Without this, keys that differ in high bits only (the symbol
+        // bitsets of an so(8) proof) share buckets and the lookups probe long chains: the
+        // proof of tr M^4 on so(8) spent 60% of its time there.
+        self.hash.rotate_left(26)
     }
 }
 
