@@ -1,6 +1,8 @@
 //! Expansion time of `#[euler_poincare]`: the heavy top must expand in under 100 ms,
 //! a 10-dimensional algebra with a 10-dimensional advected space in under 2 s. Measured on the
 //! library entry point that the proc macro calls, so the numbers are the macro's own work.
+//! `expand/manakov_so_N` is the n-dimensional rigid body on the built-in `so(N)` with its
+//! three proved invariants (`sum p_ab^2`, `tr M^4`, `-tr(M^2 J^2)`), the proofs' growth in N.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use quote::quote;
@@ -66,6 +68,78 @@ fn lorentz_group_invariant() -> (proc_macro2::TokenStream, proc_macro2::TokenStr
     (attr, item)
 }
 
+/// Manakov's body on `so(n)`, `l = 1/2 sum_{a<b} (j_a + j_b) w_ab^2`, with the invariants
+/// `sum p_ab^2`, `tr M^4` (through defines `s_ac = (M^2)_ac`) and `-tr(M^2 J^2)`; the same
+/// text as `ep_tests::orthogonal::manakov_text`.
+fn manakov(n: usize) -> (proc_macro2::TokenStream, proc_macro2::TokenStream) {
+    use std::fmt::Write;
+    let pairs: Vec<(usize, usize)> = (1..=n)
+        .flat_map(|a| (a + 1..=n).map(move |b| (a, b)))
+        .collect();
+    let join = |v: Vec<String>, sep: &str| v.join(sep);
+    let entry = |a: usize, b: usize| match a.cmp(&b) {
+        std::cmp::Ordering::Less => Some((format!("p{a}_{b}"), 1)),
+        std::cmp::Ordering::Greater => Some((format!("p{b}_{a}"), -1)),
+        std::cmp::Ordering::Equal => None,
+    };
+    let mut defines = Vec::new();
+    for a in 1..=n {
+        for c in a..=n {
+            let mut body = String::from("0");
+            for b in 1..=n {
+                if let (Some((x, sx)), Some((y, sy))) = (entry(a, b), entry(b, c)) {
+                    let op = if sx * sy < 0 { '-' } else { '+' };
+                    write!(body, " {op} {x} * {y}").unwrap();
+                }
+            }
+            defines.push(format!("s{a}_{c} = {body}"));
+        }
+    }
+    let mut quartic: Vec<String> = (1..=n).map(|a| format!("s{a}_{a} * s{a}_{a}")).collect();
+    quartic.extend(
+        pairs
+            .iter()
+            .map(|(a, c)| format!("2 * s{a}_{c} * s{a}_{c}")),
+    );
+    let text = format!(
+        "algebra = so({n}), velocity = [{}], momentum = [{}], define({}), \
+         lagrangian = 0.5 * ({}), conserved(casimir2 = {}, casimir4 = {}, manakov = 0 {})",
+        join(
+            pairs.iter().map(|(a, b)| format!("w{a}_{b}")).collect(),
+            ", "
+        ),
+        join(
+            pairs.iter().map(|(a, b)| format!("p{a}_{b}")).collect(),
+            ", "
+        ),
+        defines.join(", "),
+        join(
+            pairs
+                .iter()
+                .map(|(a, b)| format!("(j{a} + j{b}) * w{a}_{b} * w{a}_{b}"))
+                .collect(),
+            " + "
+        ),
+        join(
+            pairs
+                .iter()
+                .map(|(a, b)| format!("p{a}_{b} * p{a}_{b}"))
+                .collect(),
+            " + "
+        ),
+        quartic.join(" + "),
+        join(
+            (1..=n)
+                .map(|a| format!("- s{a}_{a} * j{a} * j{a}"))
+                .collect(),
+            " "
+        ),
+    );
+    let fields: Vec<String> = (1..=n).map(|a| format!("pub j{a}: f64")).collect();
+    let item = format!("pub struct Manakov {{ {} }}", fields.join(", "));
+    (text.parse().unwrap(), item.parse().unwrap())
+}
+
 fn expansion(c: &mut Criterion) {
     let (attr, item) = heavy_top();
     let out = ep_macros_internals::expand(attr.clone(), item.clone()).to_string();
@@ -96,6 +170,17 @@ fn expansion(c: &mut Criterion) {
     group.bench_function("lorentz_group_invariant", |b| {
         b.iter(|| ep_macros_internals::expand(black_box(attr.clone()), black_box(item.clone())))
     });
+    for n in [4, 6, 8] {
+        let (attr, item) = manakov(n);
+        let out = ep_macros_internals::expand(attr.clone(), item.clone()).to_string();
+        assert!(
+            !out.contains("compile_error"),
+            "so({n}) must expand cleanly: {out}"
+        );
+        group.bench_function(format!("manakov_so_{n}"), |b| {
+            b.iter(|| ep_macros_internals::expand(black_box(attr.clone()), black_box(item.clone())))
+        });
+    }
     group.finish();
 }
 

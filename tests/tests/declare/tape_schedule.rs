@@ -234,8 +234,9 @@ fn every_example_declaration_file_is_its_compiled_twin_bit_for_bit() {
     };
     first_order_text_twin::<_, 10, 10>(&text, "reduced-charged-particle.ep", &params, &particle);
     // A copy of ep_tests::orthogonal::ManakovSo5 (the test crate's built-in so(5) body).
-    let (text, params, _) =
-        declaration_file(include_str!("../../../examples/declarations/manakov-so5.ep"));
+    let (text, params, _) = declaration_file(include_str!(
+        "../../../examples/declarations/manakov-so5.ep"
+    ));
     let body = with_parameters(ManakovSo5::default(), &params);
     regular_text_twin(&text, "manakov-so5.ep", &body);
 }

@@ -80,15 +80,12 @@ fn so_n_and_se_n_brackets_are_the_matrix_commutators() {
             for &(i, j, k, v) in info.structure_constants {
                 c[i][j][k] = v;
             }
-            for a in 0..dim {
-                for b in 0..dim {
-                    let comm = &basis[a] * &basis[b] - &basis[b] * &basis[a];
+            for (a, (ea, ca)) in basis.iter().zip(&c).enumerate() {
+                for (b, (eb, cab)) in basis.iter().zip(ca).enumerate() {
+                    let comm = ea * eb - eb * ea;
                     let expected = coordinates(n, affine, &basis, &comm);
-                    assert_eq!(
-                        c[a][b], expected,
-                        "{algebra}: [{}, {}]",
-                        info.basis[a], info.basis[b]
-                    );
+                    let names = (info.basis[a], info.basis[b]);
+                    assert_eq!(cab, &expected, "{algebra}: {names:?}");
                 }
             }
         }
@@ -173,7 +170,7 @@ fn gauss6_keeps_manakovs_integrals_on_so5() {
         (0..k - 1).fold(a.clone(), |p, _| &p * &a).trace()
     };
     let mut worst = 0.0_f64;
-    for lambda in [0.0, 0.7, -1.3] {
+    for lambda in [0.0_f64, 0.7, -1.3] {
         // The size of the terms of tr A^k, to measure the drift of those that vanish.
         let scale = (antisymmetric(5, x0.as_slice()).norm() + lambda.abs() * j2.norm()).max(1.0);
         for k in 2..=5 {
@@ -210,8 +207,8 @@ fn rkmk4_keeps_the_so5_casimirs_to_round_off() {
     let c0 = body.conserved(&x0);
     for x in traj.states() {
         let c = body.conserved(x);
-        for k in 0..2 {
-            assert!((c[k] - c0[k]).abs() < 1e-13 * c0[k].abs(), "casimir {k}");
+        for (k, (now, start)) in c.iter().zip(&c0).take(2).enumerate() {
+            assert!((now - start).abs() < 1e-13 * start.abs(), "casimir {k}");
         }
     }
 }
