@@ -38,9 +38,9 @@ pub const MAX_DERIVATION_NODES: usize = 2_000_000;
 pub const MAX_PROOF_TERMS: usize = 100_000;
 
 /// Largest `N` in `algebra = so(N)` and `algebra = se(N)`. The structure constants are held
-/// dense, `dim³` exact rationals of 32 bytes: `so(20)` (dim 190) takes 220 MB while it is
-/// checked and derived, `se(20)` (dim 210) 300 MB; past that the memory, not the arithmetic,
-/// is what grows out of hand.
+/// dense, `dim³` exact rationals of 32 bytes: 220 MB for `so(20)` (dim 190), 300 MB for
+/// `se(20)` (dim 210); a free body on so(20) peaks at 440 MB while it is derived. Past that
+/// the memory, not the arithmetic, is what grows out of hand.
 pub const MAX_BUILTIN_N: usize = 20;
 
 /// Check the attribute's tokens against [`MAX_ATTRIBUTE_TOKENS`] and [`MAX_NESTING_DEPTH`],

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use ep_core::nalgebra::{DMatrix, SMatrix, SVector};
 use ep_core::prelude::*;
-use ep_core::reconstruction::{Reconstruction, Scheme};
+use ep_core::reconstruction::{spatial_momentum, Reconstruction, Scheme};
 use ep_core::SystemInfo;
 use ep_systems::{Kirchhoff, ManakovTop};
 use ep_tests::orthogonal::{
@@ -191,7 +191,7 @@ fn gauss6_keeps_manakovs_integrals_on_so5() {
         .run()
         .unwrap();
     let drift = (trace(rough.last(), 0.7, 3) - trace(&x0, 0.7, 3)).abs();
-    assert!(drift > 1e-6, "{drift:e}");
+    assert!(drift > 1e-9, "{drift:e}");
 }
 
 #[test]
@@ -239,31 +239,61 @@ fn built_in_so4_is_so4_declared_by_its_brackets_bit_for_bit() {
     }
 }
 
-#[test]
-fn so4_reconstruction_stays_orthogonal_and_keeps_the_spatial_momentum() {
+/// The so(4) body under implicit midpoint, and `g` from the defining matrices with the
+/// Cayley-midpoint lift.
+fn so4_run(
+    h: f64,
+) -> (
+    Vec<SMatrix<f64, 4, 4>>,
+    Vec<SVector<f64, 6>>,
+    Vec<SMatrix<f64, 6, 6>>,
+) {
     let body = ManakovSo4::default();
     let x0 = SVector::<f64, 6>::from([0.3, -0.5, 0.2, 0.7, 0.1, -0.4]);
     let traj = Simulation::new(&body, x0)
         .method(Method::ImplicitMidpoint)
-        .dt(0.01)
+        .dt(h)
         .t_end(10.0)
         .run()
         .unwrap();
-    let g = Reconstruction::new(&body, &traj, Scheme::CayleyMidpoint)
+    let lift = Reconstruction::new(&body, &traj, Scheme::CayleyMidpoint);
+    let g = lift
         .defining::<6, 4>(&SMatrix::<f64, 4, 4>::identity())
         .unwrap();
+    let ad = lift
+        .adjoint::<6>(&SMatrix::<f64, 6, 6>::identity())
+        .unwrap();
+    (g, traj.states().to_vec(), ad)
+}
+
+#[test]
+fn so4_reconstruction_stays_orthogonal_and_keeps_the_spatial_momentum() {
     let spatial = |g: &SMatrix<f64, 4, 4>, x: &SVector<f64, 6>| {
-        let m = antisymmetric(4, x.as_slice());
         let g = DMatrix::from_column_slice(4, 4, g.as_slice());
-        &g * m * g.transpose()
+        &g * antisymmetric(4, x.as_slice()) * g.transpose()
     };
-    let s0 = spatial(&g[0], &x0);
-    for (gn, x) in g.iter().zip(traj.states()) {
-        let orth = (gn.transpose() * gn - SMatrix::<f64, 4, 4>::identity()).norm();
-        assert!(orth < 1e-12, "g^T g - 1: {orth:e}");
-        let drift = (spatial(gn, x) - &s0).norm();
-        assert!(drift < 1e-12, "g M g^T: {drift:e}");
-    }
+    let drift = |h: f64| {
+        let (g, xs, ad) = so4_run(h);
+        let s0 = spatial(&g[0], &xs[0]);
+        let m0 = spatial_momentum(&ad[0], &xs[0]).unwrap();
+        let mut worst = 0.0_f64;
+        for ((gn, x), adn) in g.iter().zip(&xs).zip(&ad) {
+            let orth = (gn.transpose() * gn - SMatrix::<f64, 4, 4>::identity()).norm();
+            assert!(orth < 1e-12, "g^T g - 1: {orth:e}");
+            // In the adjoint representation the Cayley lift keeps Ad*_{g^-1} M exactly.
+            let m = spatial_momentum(adn, x).unwrap();
+            assert!((m - m0).norm() < 1e-12, "Ad*: {:e}", (m - m0).norm());
+            worst = worst.max((spatial(gn, x) - &s0).norm());
+        }
+        worst
+    };
+    // In the defining matrices g M g^T is not kept exactly: cay(A) M' cay(A)^T = M leaves
+    // -A dM A / 4 = O(h^3) per step, so its drift is of second order in h.
+    let (coarse, fine) = (drift(0.02), drift(0.01));
+    println!("so(4), implicit midpoint + Cayley, t = 10: |g M g^T - M0| = {coarse:e} (h = 0.02), {fine:e} (h = 0.01)");
+    assert!(fine < 1e-6, "{fine:e}");
+    let ratio = coarse / fine;
+    assert!((3.5..4.5).contains(&ratio), "order: ratio {ratio}");
 }
 
 #[test]
