@@ -487,7 +487,16 @@ pub fn run_case(text: &str) -> Verdict {
         let macro_refused = match TokenStream::from_str(text) {
             Err(_) => None,
             Ok(attr) => {
-                let fields: Vec<String> = names.iter().map(|n| format!("{n}: f64")).collect();
+                // A parameter may be a keyword written raw in the text (`r#type`): the
+                // struct's field is then the raw identifier too (those that cannot be raw,
+                // `self` and the like, stay as they are and make the item unparsable).
+                let fields: Vec<String> = names
+                    .iter()
+                    .map(|n| match n.as_str() {
+                        "self" | "Self" | "super" | "crate" | "_" => format!("{n}: f64"),
+                        _ => format!("r#{n}: f64"),
+                    })
+                    .collect();
                 let item =
                     TokenStream::from_str(&format!("struct Fuzzed {{ {} }}", fields.join(", ")))
                         .unwrap_or_else(|_| TokenStream::from_str("struct Fuzzed;").unwrap());
