@@ -11,5 +11,6 @@ pub mod elliptic;
 pub mod fuzz;
 pub mod lie_algebras;
 pub mod oracles;
+pub mod orthogonal;
 pub mod reference;
 pub mod twins;

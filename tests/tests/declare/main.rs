@@ -11,4 +11,5 @@ mod agreement;
 mod errors;
 mod first_order;
 mod fuzz;
+mod so_n;
 mod tape_schedule;
