@@ -402,6 +402,10 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Genera
         )
     }
 
+    fn system_info(&self) -> Option<&'static ep_core::SystemInfo> {
+        Some(self.sys.info())
+    }
+
     fn boxed_clone(&self) -> Box<dyn CliSystem> {
         Box::new(Generated {
             sys: self.sys.clone(),

@@ -468,6 +468,11 @@ pub trait CliSystem {
             self.name()
         )))
     }
+    /// The metadata `#[euler_poincare]` recorded (a generated or declared system), whose
+    /// declaration text `ep export` derives the C from; `None` for a hand-written model.
+    fn system_info(&self) -> Option<&'static ep_core::SystemInfo> {
+        None
+    }
     /// A copy behind a new box (the list of systems hands out fresh ones; sweeps vary copies).
     fn boxed_clone(&self) -> Box<dyn CliSystem>;
 }

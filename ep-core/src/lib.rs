@@ -153,6 +153,7 @@ pub mod sensitivity;
 pub mod simulation;
 pub mod simulation_with_events;
 pub mod stability;
+pub mod step_map;
 pub mod system;
 pub mod system_info;
 pub mod trajectory;
@@ -169,6 +170,7 @@ pub use param_jacobian::ParamJacobian;
 pub use sensitivity::ParamSensitivity;
 pub use simulation::Simulation;
 pub use simulation_with_events::SimulationWithEvents;
+pub use step_map::{StepJacobians, StepMap};
 pub use system::{EulerPoincare, FnField, FnFieldWithJacobian, LiePoisson, VectorField};
 pub use trajectory::{EventHit, Stats, Trajectory};
 

@@ -345,6 +345,7 @@ pub(crate) mod tests {
         matrices: &[],
         group_dim: 0,
         group: &[],
+        declaration: "",
     };
 
     fn info(advected: &'static [AdvectedInfo]) -> SystemInfo {

@@ -25,6 +25,12 @@ use crate::{Error, ParamJacobian, Simulation, Stats, Trajectory, VectorField};
 use step_derivative::{Forcing, StepAt, Tangent};
 use tableaus::Tableau;
 
+/// `Ok` when `method`'s steps have a derivative here (a Runge–Kutta tableau), else the
+/// [`Error::InvalidSetting`] the sensitivity runs give.
+pub(crate) fn check_method(method: crate::Method) -> Result<(), Error> {
+    tableaus::of(method).map(|_| ())
+}
+
 /// A run with its sensitivities to the initial state and the parameters; see
 /// [`Simulation::run_with_param_sensitivity`].
 #[derive(Debug, Clone)]

@@ -79,6 +79,10 @@ pub struct SystemInfo {
     /// The size of the defining matrices (3 for so3, 4 for se3 and so31, 5 for poincare; for a
     /// declared algebra that of its group representation, or 0 without one).
     pub group_dim: usize,
+    /// The declaration's text, the inside of `#[euler_poincare(...)]` (as the macro's tokens,
+    /// or the run-time declaration's text): what exporting a system derives its equations from
+    /// again (`ep export`, `ep_declare::export`). Empty for a system written by hand.
+    pub declaration: &'static str,
 }
 
 /// `[xi, eta]` from a table of structure constants.

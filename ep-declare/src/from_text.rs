@@ -55,12 +55,13 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     };
     let decl = check::build(&cx, raw, &item);
     cx.finish().map_err(DeclareError::from_syn)?;
-    let Some(decl) = decl else {
+    let Some(mut decl) = decl else {
         return Err(DeclareError::at(
             Span::call_site(),
             "internal error: the checks returned no declaration and no error",
         ));
     };
+    decl.declaration = text.to_string();
     // A missing value first: it is most often a misspelt symbol, which explains what the
     // derivation would report next.
     let values = parameter_values(&idents, params, &decl)?;
@@ -172,7 +173,7 @@ pub fn parameters(text: &str) -> Result<Vec<String>, DeclareError> {
 
 /// The tokens of `text` within the macro's size limits, raw identifiers normalized (as the
 /// macro's `expand` does before parsing).
-fn bounded_tokens(text: &str) -> Result<TokenStream, DeclareError> {
+pub(crate) fn bounded_tokens(text: &str) -> Result<TokenStream, DeclareError> {
     let tokens = TokenStream::from_str(text).map_err(|e| {
         DeclareError::at(
             e.span(),

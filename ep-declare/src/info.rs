@@ -136,6 +136,7 @@ fn system_info(info: &Info) -> SystemInfo {
                 .collect(),
         ),
         group_dim: info.group_dim,
+        declaration: String::leak(info.declaration.clone()),
     }
 }
 

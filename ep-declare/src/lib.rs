@@ -18,6 +18,9 @@
 //!   ([`DeclaredFirstOrder`]), and the declaration itself evaluates its
 //!   `ep_core::FirstOrderFlow` for the shapes [`FIRST_ORDER_SHAPES`].
 //!
+//! - [`export::export`] writes a declaration's equations as C source (plain, or behind
+//!   CasADi's external-function interface) with the generated code's operations in its order.
+//!
 //! What only a struct can supply is refused, after the checks: `external(..)` functions and
 //! forces that read control inputs or the time.
 
@@ -26,6 +29,7 @@ mod declaration;
 mod declared_first_order;
 mod declared_system;
 mod error;
+pub mod export;
 mod first_order;
 mod first_order_shapes;
 mod from_text;

@@ -20,6 +20,7 @@ pub mod catalogue;
 pub mod declared;
 pub mod equations;
 pub mod errors;
+pub mod export;
 pub mod g2;
 pub mod result;
 pub mod simulate;
@@ -40,6 +41,9 @@ fn ep_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(g2::g2, m)?)?;
     m.add_function(wrap_pyfunction!(declared::declare, m)?)?;
     m.add_class::<declared::DeclaredSystem>()?;
+    m.add_function(wrap_pyfunction!(export::step_map, m)?)?;
+    m.add_function(wrap_pyfunction!(export::casadi, m)?)?;
+    m.add_class::<export::StepMap>()?;
     m.add(
         "DeclarationError",
         m.py().get_type::<declared::DeclarationError>(),

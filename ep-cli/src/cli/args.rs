@@ -6,6 +6,7 @@
 
 use crate::commands::demo::DemoRequest;
 use crate::commands::equations::EquationsRequest;
+use crate::commands::export::{ExportRequest, ExportSource, Language};
 use crate::commands::g2::{BeamRequest, G2Outputs, G2Request, RingRequest};
 use crate::commands::list::ListRequest;
 use crate::commands::merge::MergeRequest;
@@ -36,6 +37,7 @@ Examples:
   ep section heavy-top --plane g3=0 --direction rising --count 2000 --axes g1,p3 --plot section.svg --out section.csv
   ep sensitivity heavy-top --method gauss6 --dt 0.01 --t-end 5
   ep stability lagrange-top --set i1=1 --set i3=0.5 --set m=1 --set g=1 --set l=1 --sweep spin=0..10
+  ep export heavy-top --lang c --out gen
 
 Exit status: 0 success, 2 bad input (one line on stderr), 1 a run that failed numerically.";
 
@@ -73,6 +75,50 @@ pub enum Command {
     Section(SectionArgs),
     /// Merge the partial results of `ep g2 --ring --beam N --shard I/N` into the full beam's.
     Merge(MergeArgs),
+    /// Write a system's equations as C source (plain C99, or CasADi's external functions).
+    Export(ExportArgs),
+}
+
+/// `ep export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The system (see `ep list`); or give `--declaration FILE.ep` instead.
+    #[arg(required_unless_present = "declaration", conflicts_with = "declaration")]
+    pub system: Option<String>,
+    /// A system declared in a file instead of a built-in (as for `ep simulate`; its `param`
+    /// and `state` lines are not needed: the C takes the parameters as an argument).
+    #[arg(long, value_name = "FILE")]
+    pub declaration: Option<PathBuf>,
+    /// `c`: plain C99 functions; `casadi`: CasADi's external-function interface
+    /// (`casadi.external("NAME_rhs", "NAME.so")`, with its exact Jacobian).
+    #[arg(long, value_name = "LANG", value_parser = language)]
+    pub lang: Language,
+    /// The directory for NAME.h and NAME.c (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+fn language(s: &str) -> Result<Language, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "c" => Ok(Language::C),
+        "casadi" => Ok(Language::Casadi),
+        _ => Err(format!("`{s}` is not an export language: c or casadi")),
+    }
+}
+
+impl ExportArgs {
+    /// The request.
+    pub fn request(&self) -> ExportRequest {
+        let source = match (&self.declaration, &self.system) {
+            (Some(path), _) => ExportSource::Declaration(path.clone()),
+            (None, system) => ExportSource::System(system.clone().unwrap_or_default()),
+        };
+        ExportRequest {
+            source,
+            language: self.lang,
+            out: self.out.clone(),
+        }
+    }
 }
 
 /// `ep merge`.

@@ -12,7 +12,7 @@ use args::{Cli, Command};
 use clap::{CommandFactory, FromArgMatches};
 
 use crate::commands::{
-    demo, equations, g2, list, merge, section, sensitivity, simulate, stability,
+    demo, equations, export, g2, list, merge, section, sensitivity, simulate, stability,
 };
 use crate::errors::CliError;
 
@@ -86,6 +86,7 @@ where
         Some(Command::G2(a)) => g2::main(&a.request(), &a.outputs()),
         Some(Command::Section(a)) => section::main(&a.request(), &a.outputs()),
         Some(Command::Merge(a)) => merge::main(&a.request()),
+        Some(Command::Export(a)) => export::main(&a.request()),
     }
 }
 

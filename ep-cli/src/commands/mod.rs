@@ -16,11 +16,13 @@
 //! - [`sensitivity`]: a run with `dx(T)/dx0` and `dx(T)/dp`;
 //! - [`section`]: a Poincaré section;
 //! - [`g2`]: the g-2 measurement, uniform field, storage ring, beams and scans (`ep.g2`);
+//! - [`export`]: a system's equations as C source (`ep export`, `ep.casadi`);
 //! - [`merge`]: the partial results of beam shards combined;
 //! - [`demo`]: the demonstration `ep` runs without a subcommand.
 
 pub mod demo;
 pub mod equations;
+pub mod export;
 pub mod g2;
 pub mod list;
 pub mod merge;

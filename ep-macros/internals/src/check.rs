@@ -189,6 +189,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<CheckedSystem>
         externals,
         self_tests: self_tests.is_none_or(|b| b.value),
         attr_span: proc_macro2::Span::call_site(),
+        declaration: String::new(),
     })
 }
 

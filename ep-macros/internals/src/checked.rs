@@ -57,6 +57,11 @@ pub struct CheckedSystem {
     pub self_tests: bool,
     /// The span of the whole attribute (`Span::call_site()` of the macro).
     pub attr_span: Span,
+    /// The attribute's text (its tokens as the macro received them, raw identifiers kept),
+    /// from which the run-time path derives the same equations again: recorded in
+    /// `SystemInfo::declaration` so that tools can export a compiled system. Empty until the
+    /// caller of [`crate::check::build`] sets it.
+    pub declaration: String,
 }
 
 /// Where an algebra comes from.

@@ -56,6 +56,7 @@ use proc_macro2::TokenStream;
 /// On any error the output is the item unchanged, one `compile_error!` per independent
 /// mistake, and stub impls (see [`stub`]), so that the user sees only the errors.
 pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
+    let declaration = attr.to_string();
     let bounded = limits::check_tokens(&attr);
     let attr = if bounded.is_ok() {
         idents::unraw_tokens(attr)
@@ -79,7 +80,10 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let inputs = raw.input.as_ref().map(|list| list.names.len());
     let decl = check::build(&cx, raw, &parsed);
     let decl = match (cx.finish(), decl, inputs) {
-        (Ok(()), Some(decl), _) => decl,
+        (Ok(()), Some(mut decl), _) => {
+            decl.declaration = declaration;
+            decl
+        }
         (Err(errors), _, Some(u)) => return stub::error_output_controlled(&parsed, errors, len, u),
         (Err(errors), _, None) => return stub::error_output_item(&parsed, errors, len),
         // As serde_derive's `ctxt.check().unwrap_err()`: the checks return nothing only after

@@ -5,5 +5,6 @@
 
 mod agreement;
 mod errors;
+mod export_c;
 mod first_order;
 mod tape_schedule;

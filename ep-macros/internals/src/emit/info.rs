@@ -46,6 +46,7 @@ pub fn info_tokens(info: &Info) -> TokenStream {
     let state = &info.state;
     let group = &info.group;
     let conserved = &info.conserved;
+    let declaration = &info.declaration;
     quote! {
         static INFO: ::ep_core::SystemInfo = ::ep_core::SystemInfo {
             name: #name,
@@ -64,6 +65,7 @@ pub fn info_tokens(info: &Info) -> TokenStream {
             lagrangian_unicode: #lagrangian_unicode,
             matrices: #matrices,
             group_dim: #group_dim,
+            declaration: #declaration,
         };
         &INFO
     }

@@ -82,6 +82,8 @@ pub struct Info {
     pub matrices: Vec<Vec<f64>>,
     /// Their size (0 without).
     pub group_dim: usize,
+    /// The attribute's text ([`CheckedSystem::declaration`]).
+    pub declaration: String,
 }
 
 fn names(ids: &[syn::Ident]) -> Vec<String> {
@@ -192,5 +194,6 @@ fn with(
         lagrangian_unicode,
         matrices,
         group_dim,
+        declaration: decl.declaration.clone(),
     }
 }

@@ -23,7 +23,8 @@
 //! Submodules: `pool` (nodes, hash-consing, queries), `canon` (canonical construction), `diff`,
 //! `substitute`, `expand`, `eval` (f64 and mod p), `zero` (the zero test), [`cse`] (common
 //! subexpressions → straight-line program), [`lowering`] (that program to the operations of a
-//! back end), [`tokens`] (the Rust back end), [`print`](mod@print) (LaTeX, Unicode).
+//! back end), [`tokens`] (the Rust back end), [`c`] (the C back end of exported files),
+//! [`print`](mod@print) (LaTeX, Unicode).
 
 mod canon;
 mod diff;
@@ -37,6 +38,7 @@ mod pool;
 mod substitute;
 mod zero;
 
+pub mod c;
 pub mod cse;
 pub mod lowering;
 pub mod print;
