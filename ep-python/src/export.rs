@@ -204,17 +204,25 @@ fn exported(system: &Bound<'_, PyAny>) -> PyResult<Exported> {
 /// declaration with inputs) whose `jacobian()` is ep's exact Jacobian: the system exported
 /// for CasADi, compiled with the C compiler (`$CC` or `cc`) into a shared library in a
 /// temporary directory, loaded with `casadi.external`. `system`: a name from `ep.systems()`,
-/// a system from `ep.declare`, or the text of a declaration (inputs allowed). Raises
-/// `RuntimeError` without a C compiler, `ImportError` without casadi.
+/// a system from `ep.declare`, or the text of a declaration (inputs allowed). `options` go to
+/// `casadi.external` (e.g. `{"enable_fd": True}` for second derivatives by differences of the
+/// exact Jacobian). Raises `RuntimeError` without a C compiler, `ImportError` without casadi.
 #[pyfunction]
-pub fn casadi<'py>(py: Python<'py>, system: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+#[pyo3(signature = (system, options = None))]
+pub fn casadi<'py>(
+    py: Python<'py>,
+    system: &Bound<'py, PyAny>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
     let e = exported(system)?;
     let casadi = py.import("casadi")?;
     let library = build_library(&e)?;
-    casadi.call_method1(
-        "external",
-        (format!("{}_rhs", e.name), library.display().to_string()),
-    )
+    let name = format!("{}_rhs", e.name);
+    let path = library.display().to_string();
+    match options {
+        Some(o) => casadi.call_method1("external", (name, path, o)),
+        None => casadi.call_method1("external", (name, path)),
+    }
 }
 
 /// Write and compile `e` into `NAME.so` in a directory of its own; its path.

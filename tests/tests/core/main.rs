@@ -35,3 +35,4 @@ mod rkmk_order;
 mod sensitivities;
 mod sensitivity_uses;
 mod stability_equilibria;
+mod step_map;

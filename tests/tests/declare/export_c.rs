@@ -195,6 +195,7 @@ where
         let err = export(info.declaration, &name, Some(&fields), Language::C)
             .expect_err("a run-time velocity solve is refused");
         assert!(err.message.contains("solved"), "{name}: {err}");
+        println!("{name}: refused ({:?} velocity)", info.legendre);
         return;
     }
     let exe = build(info.declaration, &name, Some(&fields), false);
@@ -211,6 +212,29 @@ where
         rust.extend(sys.conserved(x));
     }
     same_bits(&name, &c, &rust);
+    println!("{name}: {} values equal bit for bit", rust.len());
+    casadi_compiles(info.declaration, &name, Some(&fields));
+}
+
+/// The CasADi layout of the same export compiles under the same flags (its values are
+/// checked through CasADi itself by the Python tests).
+fn casadi_compiles(text: &str, name: &str, params: Option<&[&str]>) {
+    let e = export(text, name, params, Language::Casadi)
+        .unwrap_or_else(|err| panic!("{name}: CasADi export refused: {err}"));
+    let dir = scratch(&format!("{name}-casadi"));
+    std::fs::write(dir.join(format!("{name}.h")), &e.header).expect("write");
+    std::fs::write(dir.join(format!("{name}.c")), &e.source).expect("write");
+    let out = Command::new("cc")
+        .args(FLAGS)
+        .args(["-c", &format!("{name}.c"), "-o", &format!("{name}.o")])
+        .current_dir(&dir)
+        .output()
+        .expect("cc");
+    assert!(
+        out.status.success(),
+        "{name}: the CasADi export does not compile:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
@@ -295,6 +319,7 @@ fn every_example_declaration_exports_to_c_that_computes_its_tapes_bits() {
             .map(|(&c, &t)| if t.is_nan() { f64::NAN } else { c })
             .collect();
         same_bits(&name, &c, &tape);
+        casadi_compiles(&text, &name, None);
         exported += 1;
     }
     assert!(exported >= 2, "{exported} example declarations exported");
