@@ -80,7 +80,10 @@ impl StepMap {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         self.no_inputs(u)?;
         let x = self.state(x)?;
-        let run = self.system.simulate(&x, &self.settings).map_err(to_py_err)?;
+        let run = self
+            .system
+            .simulate(&x, &self.settings)
+            .map_err(to_py_err)?;
         Ok(PyArray1::from_slice(py, run.final_state()))
     }
 

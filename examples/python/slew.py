@@ -93,19 +93,22 @@ def slew(f, label):
         {"print_time": False},
         {"print_level": 0, "sb": "yes", "tol": 1e-12, "constr_viol_tol": 1e-12},
     )
-    start = time.perf_counter()
+    # CPU time (this machine is shared: wall time would count the waits), of the whole solve
+    # (CasADi building the derivative functions, then IPOPT) and of IPOPT's iterations alone.
+    start = time.process_time()
     sol = opti.solve()
-    elapsed = time.perf_counter() - start
+    elapsed = time.process_time() - start
     stats = opti.stats()
+    ipopt = stats["t_proc_total"]
     xs, us = sol.value(X), sol.value(U)
     rates = xs[0:3, K] / INERTIA
     r = xs[3:12, K].reshape(3, 3)
     cos_err = (np.trace(target.T @ r) - 1) / 2
     angle_err = float(np.arccos(np.clip(cos_err, -1, 1)))
     print(
-        f"{label:>24}: cost {sol.value(opti.f):.12f}, {stats['iter_count']} iterations, "
-        f"{elapsed * 1e3:.1f} ms; final |rates| {np.abs(rates).max():.1e}, "
-        f"attitude error {angle_err:.1e} rad"
+        f"{label:>22}: cost {sol.value(opti.f):.12f}, {stats['iter_count']} iterations, "
+        f"CPU {elapsed * 1e3:.0f} ms (IPOPT {ipopt * 1e3:.1f} ms); "
+        f"final |rates| {np.abs(rates).max():.1e}, attitude error {angle_err:.1e} rad"
     )
     return sol.value(opti.f), xs, us, rates, elapsed
 

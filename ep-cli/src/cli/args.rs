@@ -83,7 +83,10 @@ pub enum Command {
 #[derive(Debug, Args)]
 pub struct ExportArgs {
     /// The system (see `ep list`); or give `--declaration FILE.ep` instead.
-    #[arg(required_unless_present = "declaration", conflicts_with = "declaration")]
+    #[arg(
+        required_unless_present = "declaration",
+        conflicts_with = "declaration"
+    )]
     pub system: Option<String>,
     /// A system declared in a file instead of a built-in (as for `ep simulate`; its `param`
     /// and `state` lines are not needed: the C takes the parameters as an argument).

@@ -43,9 +43,11 @@ pub fn run(source: &ExportSource, language: Language) -> Result<Exported, CliErr
                 .filter(|i| !i.declaration.is_empty())
                 .ok_or_else(|| {
                     CliError::usage(format!(
-                        "{} is written by hand in Rust, not declared with #[euler_poincare], \
-                         so there are no derived equations to export",
-                        sys.name()
+                        "{} runs through hand-written code in the ep program, not a \
+                         #[euler_poincare] declaration it can export; the generated systems \
+                         (the first {} of `ep list`) and declaration files export",
+                        sys.name(),
+                        systems::generated().len()
                     ))
                 })?;
             let c = ep_declare::export::c_name(sys.name());
@@ -72,15 +74,13 @@ pub fn run(source: &ExportSource, language: Language) -> Result<Exported, CliErr
 /// Write `exported` as `dir/NAME.h` and `dir/NAME.c` (the directory created if missing);
 /// the two paths.
 pub fn write(exported: &Exported, dir: &Path) -> Result<[PathBuf; 2], CliError> {
-    std::fs::create_dir_all(dir).map_err(|e| {
-        CliError::usage(format!("--out {}: cannot create it: {e}", dir.display()))
-    })?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::usage(format!("--out {}: cannot create it: {e}", dir.display())))?;
     let header = dir.join(format!("{}.h", exported.name));
     let source = dir.join(format!("{}.c", exported.name));
     for (path, text) in [(&header, &exported.header), (&source, &exported.source)] {
-        std::fs::write(path, text).map_err(|e| {
-            CliError::usage(format!("cannot write {}: {e}", path.display()))
-        })?;
+        std::fs::write(path, text)
+            .map_err(|e| CliError::usage(format!("cannot write {}: {e}", path.display())))?;
     }
     Ok([header, source])
 }

@@ -6,6 +6,7 @@
 mod commands;
 mod declaration;
 mod errors;
+mod export;
 mod extremes;
 mod forced;
 mod g2;

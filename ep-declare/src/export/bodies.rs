@@ -82,10 +82,7 @@ pub fn write(
 /// `statements` indented by `indent` spaces, one per line.
 pub fn indented(statements: &[String], indent: usize) -> String {
     let pad = " ".repeat(indent);
-    statements
-        .iter()
-        .map(|s| format!("{pad}{s}\n"))
-        .collect()
+    statements.iter().map(|s| format!("{pad}{s}\n")).collect()
 }
 
 /// `"a", "b"` for a C initializer of names.

@@ -43,7 +43,11 @@ impl Shape {
             state,
             params: names(&decl.fields),
             inputs: names(&decl.inputs),
-            conserved: decl.conserved.iter().map(|c| display_name(&c.name)).collect(),
+            conserved: decl
+                .conserved
+                .iter()
+                .map(|c| display_name(&c.name))
+                .collect(),
         }
     }
 }

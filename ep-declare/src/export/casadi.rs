@@ -246,7 +246,11 @@ fn function(
     out += &format!("casadi_int {name}_n_in(void)\n{{\n    return {n_in};\n}}\n\n");
     out += &format!("casadi_int {name}_n_out(void)\n{{\n    return {n_out};\n}}\n\n");
     let in_names = f.inputs.iter().map(|(s, _)| format!("\"{s}\"")).collect();
-    let out_names = f.outputs.iter().map(|b| format!("\"{}\"", b.name)).collect();
+    let out_names = f
+        .outputs
+        .iter()
+        .map(|b| format!("\"{}\"", b.name))
+        .collect();
     out += &format!(
         "const char *{name}_name_in(casadi_int i)\n{{\n    switch (i) {{\n{}    default: return 0;\n    }}\n}}\n\n",
         cases(in_names)
@@ -256,7 +260,9 @@ fn function(
         cases(out_names)
     );
     let in_patterns = (0..n_in).map(|k| format!("{name}_s{k}")).collect();
-    let out_patterns = (0..n_out).map(|k| format!("{name}_s{}", n_in + k)).collect();
+    let out_patterns = (0..n_out)
+        .map(|k| format!("{name}_s{}", n_in + k))
+        .collect();
     out += &format!(
         "const casadi_int *{name}_sparsity_in(casadi_int i)\n{{\n    switch (i) {{\n{}    default: return 0;\n    }}\n}}\n\n",
         cases(in_patterns)
@@ -297,14 +303,9 @@ fn function(
     let mut uses_powi = false;
     for (j, block) in f.outputs.iter().enumerate() {
         let place = block.place.clone();
-        let written = bodies::write(
-            decl,
-            d,
-            &m.velocity_form,
-            block.method,
-            &arrays,
-            &|k, v| format!("r[{}] = {v};", place[k]),
-        )?;
+        let written = bodies::write(decl, d, &m.velocity_form, block.method, &arrays, &|k, v| {
+            format!("r[{}] = {v};", place[k])
+        })?;
         uses_powi |= written.uses_powi;
         // Every nonzero of the pattern is one output of the method: nothing to zero.
         let mut inner = vec![format!("casadi_real *r = res[{j}];")];
@@ -312,10 +313,7 @@ fn function(
             inner.push("(void)r;".to_string());
         }
         inner.extend(written.statements);
-        body.push(format!(
-            "if (res[{j}]) {{\n{}    }}",
-            indented(&inner, 8)
-        ));
+        body.push(format!("if (res[{j}]) {{\n{}    }}", indented(&inner, 8)));
     }
     body.push("return 0;".to_string());
     out += &format!(

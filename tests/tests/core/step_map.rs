@@ -30,14 +30,22 @@ struct TorquedTop {
 const X: [f64; 6] = [0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964];
 
 fn worst(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
 fn heavy_top_step_jacobians_are_central_differences_of_whole_steps() {
     let top = HeavyTop::default();
     let x = SVector::<f64, 6>::from(X);
-    for method in [Method::Gauss6, Method::Gauss4, Method::ImplicitMidpoint, Method::Rk4] {
+    for method in [
+        Method::Gauss6,
+        Method::Gauss4,
+        Method::ImplicitMidpoint,
+        Method::Rk4,
+    ] {
         let map = StepMap::new(&top, method, 0.05).unwrap();
         let j = map.jacobians::<8>(&x).unwrap();
         assert_eq!(j.x_next, map.step(&x).unwrap(), "{method:?}");
@@ -111,13 +119,19 @@ fn a_controlled_step_maps_a_b_and_p_are_central_differences() {
         let mut e = SVector::<f64, 6>::zeros();
         e[c] = eps;
         let fd = (at(&(x + e), &u) - at(&(x - e), &u)) / (2.0 * eps);
-        assert!(worst(fd.as_slice(), j.a.column(c).as_slice()) < 1e-8, "A {c}");
+        assert!(
+            worst(fd.as_slice(), j.a.column(c).as_slice()) < 1e-8,
+            "A {c}"
+        );
     }
     for c in 0..3 {
         let mut e = SVector::<f64, 3>::zeros();
         e[c] = eps;
         let fd = (at(&x, &(u + e)) - at(&x, &(u - e))) / (2.0 * eps);
-        assert!(worst(fd.as_slice(), j.b.column(c).as_slice()) < 1e-8, "B {c}");
+        assert!(
+            worst(fd.as_slice(), j.b.column(c).as_slice()) < 1e-8,
+            "B {c}"
+        );
     }
     // The torque u1 acts on p1 directly: over one step dp1/du1 is about h.
     assert!((j.b[(0, 0)] - 0.05).abs() < 0.01, "{}", j.b);
@@ -138,7 +152,10 @@ fn a_controlled_step_maps_a_b_and_p_are_central_differences() {
                 .unwrap()
         };
         let fd = (moved(eps) - moved(-eps)) / (2.0 * eps);
-        assert!(worst(fd.as_slice(), j.p.column(k).as_slice()) < 1e-8, "P {k}");
+        assert!(
+            worst(fd.as_slice(), j.p.column(k).as_slice()) < 1e-8,
+            "P {k}"
+        );
     }
     let _: SMatrix<f64, 6, 3> = j.b;
 }
@@ -152,7 +169,7 @@ fn step_maps_refuse_adaptive_methods_and_bad_steps() {
         (Method::Gauss6, f64::NAN, "finite and > 0"),
         (Method::Rkmk4, 0.01, "derivative"),
     ] {
-        match StepMap::new(&top, method, h) {
+        match StepMap::<_, 6>::new(&top, method, h) {
             Ok(_) => panic!("{method:?}, h = {h}: accepted"),
             Err(e) => assert!(e.to_string().contains(what), "{method:?}: {e}"),
         }

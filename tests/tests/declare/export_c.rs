@@ -21,13 +21,20 @@ use ep_core::{EulerPoincare, LegendreInversion, ParamJacobian};
 use ep_declare::export::{c_name, export, Language};
 use ep_systems::dipole_in_field::DipoleInQuadrupole;
 use ep_systems::{
-    DampedSpacecraft, FreeRigidBody, FrictionTop, GravityGradientBody, HeavyTop,
-    HeavyTopInSpace, Kirchhoff, KovalevskayaTop, LagrangeTop, ManakovTop, RigidBodySo4,
+    DampedSpacecraft, FreeRigidBody, FrictionTop, GravityGradientBody, HeavyTop, HeavyTopInSpace,
+    Kirchhoff, KovalevskayaTop, LagrangeTop, ManakovTop, RigidBodySo4,
 };
 use ep_tests::twins::{declaration_file, samples};
 
 /// The flags every export must compile under.
-pub const FLAGS: &[&str] = &["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2"];
+pub const FLAGS: &[&str] = &[
+    "-std=c99",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-pedantic",
+    "-O2",
+];
 
 /// A fresh directory under the system's temporary directory.
 pub fn scratch(tag: &str) -> PathBuf {
@@ -162,12 +169,7 @@ fn build(text: &str, name: &str, params: Option<&[&str]>, controlled: bool) -> P
     std::fs::write(dir.join(format!("{name}.h")), &e.header).expect("write");
     std::fs::write(dir.join(format!("{name}.c")), &e.source).expect("write");
     std::fs::write(dir.join("driver.c"), driver(name, controlled)).expect("write");
-    compile(
-        &dir,
-        &[&format!("{name}.c"), "driver.c"],
-        "driver",
-        &[],
-    )
+    compile(&dir, &[&format!("{name}.c"), "driver.c"], "driver", &[])
 }
 
 /// Every entry of `c` equal to `rust` bit for bit (two NaNs equal).
@@ -189,7 +191,10 @@ where
 {
     let info = sys.info();
     let name = c_name(&info.name.to_ascii_lowercase());
-    assert!(!info.declaration.is_empty(), "{name}: no recorded declaration");
+    assert!(
+        !info.declaration.is_empty(),
+        "{name}: no recorded declaration"
+    );
     let fields = info.parameters.to_vec();
     if info.legendre != LegendreInversion::Explicit {
         let err = export(info.declaration, &name, Some(&fields), Language::C)
