@@ -58,7 +58,7 @@ def test_every_exportable_builtin_loads_in_casadi_with_the_derivative_of_its_rhs
             f = ep.casadi(name)
         except ValueError as e:
             # Hand-written models and run-time velocity solves are refused, with the reason.
-            assert "by hand" in str(e) or "solved" in str(e) or "first order" in str(e), str(e)
+            assert "hand-written" in str(e) or "solved" in str(e) or "first order" in str(e), str(e)
             continue
         n = f.size1_in(0)
         np_ = f.size1_in(f.n_in() - 1)
