@@ -13,7 +13,8 @@
 //! - [`equations`] (`ep.equations` and the LaTeX object), [`catalogue`] (`ep.systems`),
 //!   [`result`] (`SimulationResult`);
 //! - [`declared`] (`ep.declare`: a system declared at run time, through ep-declare);
-//! - [`simulate`] (`ep.simulate`, of a built-in or declared system), [`g2`] (`ep.g2`).
+//! - [`simulate`] (`ep.simulate`, of a built-in or declared system), [`g2`] (`ep.g2`);
+//! - [`export`] (`ep.step_map`, `ep.casadi`: for optimal control).
 
 pub mod arguments;
 pub mod catalogue;
