@@ -15,7 +15,7 @@ use ep_cli::commands::export::{ExportSource, Exported, Language};
 use ep_cli::commands::simulate::{chosen_system, run_settings, SystemChoice};
 use ep_cli::interface::CliSystem;
 use ep_cli::values;
-use numpy::{PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
