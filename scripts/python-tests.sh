@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The Python package's tests: build and install ./ep-python into a fresh temporary virtual
-# environment (pip, maturin and numpy from PyPI; the Rust build reuses the workspace's target
-# directory), then run pytest on ep-python/tests. The venv is removed afterwards.
+# environment (pip, maturin, numpy and casadi from PyPI; the Rust build reuses the workspace's
+# target directory), then run pytest on ep-python/tests and the optimal-control example
+# examples/python/slew.py (CasADi + IPOPT on ep's exported dynamics; it needs a C compiler,
+# `cc` or $CC, which the exports are compiled with). The venv is removed afterwards.
 #
 #   scripts/python-tests.sh [PYTEST ARGS...]
 #
@@ -27,7 +29,7 @@ fi
 # Nothing pinned: the package must install with what PyPI serves today. maturin builds in the
 # workspace's target directory (target/release, or $CARGO_TARGET_DIR), so a rebuild is warm.
 "$venv/bin/python" -m pip install --quiet pytest numpy "dask[distributed]" tqdm matplotlib \
-    nbclient nbformat ipykernel
+    nbclient nbformat ipykernel casadi
 # Reinstalled every time, so that a kept venv (EP_VENV) gets this tree's build.
 "$venv/bin/python" -m pip install --quiet --force-reinstall --no-deps ./ep-python
 # The `ep` program the tests compare with: EP_BIN, else a build cargo made already (CI's
@@ -39,3 +41,5 @@ fi
 "$venv/bin/python" -m pytest ep-python/tests "$@"
 # The tour notebook, executed as a reader would (a fresh kernel of this venv), cannot rot.
 "$venv/bin/python" scripts/run-notebook.py examples/python/tour.ipynb
+# The optimal-control example: ep's exported dynamics in CasADi against CasADi's own.
+"$venv/bin/python" examples/python/slew.py

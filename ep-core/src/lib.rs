@@ -168,6 +168,7 @@ pub mod simulation;
 pub mod simulation_with_events;
 pub mod stability;
 pub mod stability_scan;
+pub mod step_map;
 pub mod system;
 pub mod system_info;
 pub mod trajectory;
@@ -184,6 +185,7 @@ pub use param_jacobian::ParamJacobian;
 pub use sensitivity::ParamSensitivity;
 pub use simulation::Simulation;
 pub use simulation_with_events::SimulationWithEvents;
+pub use step_map::{StepJacobians, StepMap};
 pub use system::{EulerPoincare, FnField, FnFieldWithJacobian, LiePoisson, VectorField};
 pub use trajectory::{EventHit, Stats, Trajectory};
 

@@ -7,6 +7,7 @@ mod atomic_files;
 mod commands;
 mod declaration;
 mod errors;
+mod export;
 mod extremes;
 mod forced;
 mod g2;

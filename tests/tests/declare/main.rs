@@ -9,6 +9,7 @@ static GLOBAL: ep_tests::alloc_count::Counting = ep_tests::alloc_count::Counting
 
 mod agreement;
 mod errors;
+mod export_c;
 mod first_order;
 mod fuzz;
 mod so_n;
