@@ -146,6 +146,7 @@ pub fn g2<'py>(
             }
         }),
         scan: None,
+        ..defaults
     });
     let request = G2Request {
         particle: particle.to_string(),

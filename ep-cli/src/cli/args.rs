@@ -160,11 +160,27 @@ pub struct RingArgs {
     /// Turns tracked (the f_a window).
     #[arg(long, value_name = "K", default_value_t = 200, requires = "ring")]
     pub turns: usize,
+    /// Quadrupole stations: K stations, station k covering the azimuth [2 pi k/K, 2 pi k/K +
+    /// 2 pi F/K) with field index n/F (1 with coverage 1: the continuous quadrupole).
+    #[arg(long, value_name = "K", default_value_t = 1, requires = "ring")]
+    pub quads: usize,
+    /// The fraction F of the circumference the stations cover (the Fermilab ring: --quads 4
+    /// --quad-coverage 0.43).
+    #[arg(long, value_name = "F", default_value_t = 1.0, requires = "ring")]
+    pub quad_coverage: f64,
+    /// Aperture: a circle of radius R metres about the nominal orbit; a particle that leaves
+    /// it is lost there and excluded from f_a.
+    #[arg(long, value_name = "R", requires = "ring")]
+    pub aperture: Option<f64>,
+    /// Electric dipole moment eta (d = eta e hbar / (4 m c)): tilts the precession plane.
+    #[arg(long, value_name = "ETA", default_value_t = 0.0, requires = "ring")]
+    pub edm: f64,
     /// Track a sampled beam of N particles instead of one.
     #[arg(long, value_name = "N", requires = "ring")]
     pub beam: Option<u64>,
     /// Track one particle per value of a quantity and print the measured shift beside the
-    /// estimate: vertical-amplitude=A1,A2,.. (metres), radial-amplitude=.., momentum-offset=..
+    /// estimate: vertical-amplitude=A1,A2,.. (metres), radial-amplitude=.., momentum-offset=..,
+    /// quad-coverage=F1,F2,.., edm=ETA1,ETA2,..
     #[arg(
         long,
         value_name = "QUANTITY=V1,V2,..",
@@ -488,6 +504,10 @@ impl G2Args {
             radial_amplitude: r.radial_amplitude,
             momentum_offset: r.momentum_offset,
             turns: r.turns,
+            quads: r.quads,
+            quad_coverage: r.quad_coverage,
+            aperture: r.aperture,
+            edm: r.edm,
             beam: r.beam.map(|particles| BeamRequest {
                 particles,
                 sigma_delta: r.sigma_delta,

@@ -96,10 +96,19 @@ pub struct RingRequest {
     pub momentum_offset: f64,
     /// Turns tracked (the `f_a` window).
     pub turns: usize,
+    /// The number of quadrupole stations `K` (1 with coverage 1: the continuous quadrupole).
+    pub quads: usize,
+    /// The fraction `F` of the circumference the stations cover (field index `n / F` inside).
+    pub quad_coverage: f64,
+    /// The aperture radius about the nominal orbit, metres (`None`: no aperture).
+    pub aperture: Option<f64>,
+    /// The electric dipole moment `eta` (`d = eta e hbar / (4 m c)`).
+    pub edm: f64,
     /// A sampled beam instead of one particle.
     pub beam: Option<BeamRequest>,
     /// One particle per value of a quantity, `QUANTITY=V1,V2,..` with QUANTITY one of
-    /// `vertical-amplitude`, `radial-amplitude`, `momentum-offset` (excludes `beam`).
+    /// `vertical-amplitude`, `radial-amplitude`, `momentum-offset`, `quad-coverage`, `edm`
+    /// (excludes `beam`).
     pub scan: Option<String>,
 }
 
@@ -114,6 +123,10 @@ impl Default for RingRequest {
             radial_amplitude: 0.0,
             momentum_offset: 0.0,
             turns: 200,
+            quads: 1,
+            quad_coverage: 1.0,
+            aperture: None,
+            edm: 0.0,
             beam: None,
             scan: None,
         }
@@ -305,6 +318,10 @@ pub fn ring_config(
     config.vertical_amplitude_m = ring.vertical_amplitude;
     config.radial_amplitude_m = ring.radial_amplitude;
     config.turns = ring.turns;
+    config.quads = ring.quads;
+    config.quad_coverage = ring.quad_coverage;
+    config.aperture_m = ring.aperture;
+    config.edm = ring.edm;
     config.model = request.model.parse::<G2Model>()?;
     Ok(config)
 }
@@ -385,11 +402,16 @@ fn run_scan(base: &RingConfig, spec: &str) -> Result<G2Outcome, CliError> {
 }
 
 /// The quantities a scan can vary: name, axis label, and the field of the configuration.
-const QUANTITIES: [(&str, &str); 3] = [
+const QUANTITIES: [(&str, &str); 5] = [
     ("vertical-amplitude", "vertical betatron amplitude A (m)"),
     ("radial-amplitude", "radial betatron amplitude (m)"),
     ("momentum-offset", "momentum offset delta = dp/p"),
+    ("quad-coverage", "quadrupole coverage F"),
+    ("edm", "electric dipole moment eta"),
 ];
+
+/// The index of `edm` in [`QUANTITIES`] (its scan draws the tilt).
+const EDM: usize = 4;
 
 /// The most points a scan tracks (each is a full run).
 const MAX_SCAN_POINTS: usize = 200;
@@ -428,7 +450,9 @@ fn with_value(base: &RingConfig, which: usize, value: f64) -> RingConfig {
     match which {
         0 => c.vertical_amplitude_m = value,
         1 => c.radial_amplitude_m = value,
-        _ => c.momentum_offset = value,
+        2 => c.momentum_offset = value,
+        3 => c.quad_coverage = value,
+        _ => c.edm = value,
     }
     c
 }
@@ -444,7 +468,56 @@ fn point_json(value: f64, r: &RingResult) -> Value {
         "electric_correction": r.electric_correction,
         "estimate": estimate,
         "ratio": r.measured_shift / estimate,
+        "tune_radial_theory": r.tunes_theory.0,
+        "tune_vertical_theory": r.tunes_theory.1,
+        "spin_tune": r.spin_tune,
+        "spin_tilt_rad": r.spin_tilt_rad,
+        "spin_tilt_theory_rad": r.spin_tilt_theory_rad,
+        "lost": r.loss.is_some(),
     })
+}
+
+/// The EDM scan's picture: the measured tilt beside `atan(eta beta / 2 a)`, and `f_a` against
+/// `f_a(0) / cos(tilt)` as a ratio.
+fn tilt_figure(label: &str, model: &str, points: &[(f64, RingResult)]) -> Vec<Vec<Panel>> {
+    let series = |f: &dyn Fn(&RingResult) -> f64| -> Vec<(f64, f64)> {
+        points.iter().map(|(v, r)| (*v, f(r))).collect()
+    };
+    let tilt = Panel {
+        title: "tilt of the precession plane: tracked (circles) and atan(eta beta / 2a) (line)"
+            .to_string(),
+        x_label: label.to_string(),
+        y_label: "tilt (rad)".to_string(),
+        curves: vec![
+            Curve {
+                label: "atan(eta beta / 2a)".to_string(),
+                points: series(&|r| r.spin_tilt_theory_rad),
+                style: LineStyle::Solid,
+            },
+            Curve {
+                label: format!("tracked ({model})"),
+                points: series(&|r| r.spin_tilt_rad),
+                style: LineStyle::Markers,
+            },
+        ],
+        y_scale: Scale::Linear,
+        equal_aspect: false,
+        thinning: Thinning::Stride,
+    };
+    let ratio = Panel {
+        title: "tracked tilt / atan(eta beta / 2a)".to_string(),
+        x_label: label.to_string(),
+        y_label: "ratio".to_string(),
+        curves: vec![Curve {
+            label: "tracked / theory".to_string(),
+            points: series(&|r| r.spin_tilt_rad / r.spin_tilt_theory_rad),
+            style: LineStyle::Markers,
+        }],
+        y_scale: Scale::Linear,
+        equal_aspect: false,
+        thinning: Thinning::Stride,
+    };
+    vec![vec![tilt, ratio]]
 }
 
 /// The scan's picture, two panels: shift and estimate in parts per billion, and their ratio.
@@ -539,6 +612,15 @@ pub fn main(request: &G2Request, outputs: &G2Outputs) -> Result<(), CliError> {
         G2Outcome::Ring(result) => {
             if outputs.json {
                 say!("{}", outcome.json_text());
+            } else if let Some(loss) = result.loss {
+                say!(
+                    "{} in the ring (R0 = {:.4} m, aperture {} m): lost in turn {} at azimuth {:.4} rad; nothing measured",
+                    result.particle,
+                    result.radius_m,
+                    result.aperture_m.unwrap_or(f64::NAN),
+                    loss.turn,
+                    loss.azimuth
+                );
             } else {
                 say!(
                     "{} in the ring (R0 = {:.4} m, B0 = {} T, n = {}), model {}: f_a = {:.6} Hz, theory {:.6} Hz, shift {:.4e} (estimates C_p {:.4e} + C_e {:.4e})",
@@ -583,9 +665,11 @@ pub fn main(request: &G2Request, outputs: &G2Outputs) -> Result<(), CliError> {
                 say!("{value}");
             } else {
                 say!(
-                    "beam of {} {}s: f_a = {:.6} Hz (spread {:.3} Hz), theory {:.6} Hz, shift {:.4e} (estimates from the sampled moments: C_p {:.4e} + C_e {:.4e}); {throughput:.3e} particle-turns/s",
+                    "beam of {} {}s ({} lost, survival {:.4}): f_a = {:.6} Hz (spread {:.3} Hz), theory {:.6} Hz, shift {:.4e} (estimates from the sampled moments: C_p {:.4e} + C_e {:.4e}); {throughput:.3e} particle-turns/s",
                     result.particles,
                     config.ring.particle.name,
+                    result.lost,
+                    result.survival,
                     result.f_a_hz,
                     result.f_a_spread_hz,
                     result.f_a_theory_hz,
@@ -606,7 +690,12 @@ pub fn main(request: &G2Request, outputs: &G2Outputs) -> Result<(), CliError> {
                     "{} in the ring (n = {}, {} turns, model {})",
                     base.particle.name, base.field_index, base.turns, base.model
                 );
-                let svg = render_svg(&title, &scan_figure(label, base.model.name(), points))?;
+                let figure = if *quantity == QUANTITIES[EDM].0 {
+                    tilt_figure(label, base.model.name(), points)
+                } else {
+                    scan_figure(label, base.model.name(), points)
+                };
+                let svg = render_svg(&title, &figure)?;
                 std::fs::write(path, svg).map_err(|e| {
                     CliError::usage(format!("cannot write `{}`: {e}", path.display()))
                 })?;

@@ -38,6 +38,18 @@ pub fn ring_result_json(r: &RingResult) -> Value {
         "tune_vertical": r.tune_vertical,
         "tune_radial_theory": r.tunes_theory.0,
         "tune_vertical_theory": r.tunes_theory.1,
+        "quads": r.quads,
+        "quad_coverage": r.quad_coverage,
+        "aperture_m": r.aperture_m,
+        "edm": r.edm,
+        "spin_tune": r.spin_tune,
+        "spin_tune_theory": r.spin_tune_theory,
+        "spin_tilt_rad": r.spin_tilt_rad,
+        "spin_tilt_theory_rad": r.spin_tilt_theory_rad,
+        "lost": r.loss.is_some(),
+        "survival": if r.loss.is_some() { 0.0 } else { 1.0 },
+        "lost_turn": r.loss.map(|l| l.turn),
+        "lost_azimuth_rad": r.loss.map(|l| l.azimuth),
         "turns": r.turns,
         "steps": r.tracked.stats.steps,
         "evaluations": r.tracked.stats.evaluations,
@@ -57,7 +69,14 @@ pub fn beam_result_json(config: &BeamConfig, r: &BeamResult) -> Value {
         "field_tesla": r.field_tesla,
         "radius_m": r.radius_m,
         "field_index": config.ring.field_index,
+        "quads": config.ring.quads,
+        "quad_coverage": config.ring.quad_coverage,
+        "aperture_m": config.ring.aperture_m,
+        "edm": config.ring.edm,
         "turns": config.ring.turns,
+        "lost": r.lost,
+        "survival": r.survival,
+        "losses_by_turn": r.losses_by_turn,
         "f_a_hz": r.f_a_hz,
         "f_a_theory_hz": r.f_a_theory_hz,
         "f_a_spread_hz": r.f_a_spread_hz,
@@ -80,6 +99,8 @@ pub fn beam_config_json(c: &BeamConfig) -> Value {
         "turns": r.turns, "model": r.model.name(), "steps_per_turn": r.steps_per_turn,
         "samples_per_turn": r.samples_per_turn,
         "method": r.method.name(), "rtol": r.rtol,
+        "quads": r.quads, "quad_coverage": r.quad_coverage, "aperture_m": r.aperture_m,
+        "edm": r.edm,
         "particles": c.particles, "sigma_delta": c.sigma_delta, "sigma_y": c.sigma_y,
         "sigma_x": c.sigma_x,
         "seed": c.seed,
@@ -127,6 +148,16 @@ pub fn beam_config_from_json(v: &Value) -> Result<BeamConfig, CliError> {
     ring.samples_per_turn = integer(v, "samples_per_turn")? as usize;
     ring.method = method;
     ring.rtol = number(v, "rtol")?;
+    // Partial results written before the lattice, the aperture and the EDM existed have the
+    // defaults.
+    ring.quads = v
+        .get("quads")
+        .map_or(Ok(ring.quads as u64), |_| integer(v, "quads"))? as usize;
+    ring.quad_coverage = v
+        .get("quad_coverage")
+        .map_or(Ok(ring.quad_coverage), |_| number(v, "quad_coverage"))?;
+    ring.aperture_m = v.get("aperture_m").and_then(Value::as_f64);
+    ring.edm = v.get("edm").map_or(Ok(0.0), |_| number(v, "edm"))?;
     Ok(BeamConfig {
         ring,
         particles: integer(v, "particles")?,

@@ -11,6 +11,7 @@ mod forced;
 mod g2;
 mod relativistic;
 mod ring;
+mod ring_lattice;
 mod section;
 mod sensitivity;
 mod support;

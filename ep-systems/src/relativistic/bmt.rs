@@ -12,6 +12,13 @@
 //! with `F` the mixed tensor `F^mu_nu` and `u . F W = u_mu F^mu_nu W^nu`. The last term is fixed
 //! by `d(W.u)/dtau = 0`. In the rest frame `ds/dt = (g e / 2m) s x B = mu x B`. (Jackson,
 //! *Classical Electrodynamics*, 3rd ed., eq. 11.162; the seed's boxed BMT equation is the same.)
+//!
+//! An electric dipole moment `d = eta e hbar / (4 m c)` ([`Bmt::with_edm`]) adds
+//! `(eta e / 2m) (G W + u (u . G W))`, with `G` the dual field tensor in the convention
+//! `G = F(E -> -B, B -> E)` ([`dual_tensor`]): the rest frame sees `ds/dt = d x E`, and in the
+//! lab the rest-frame spin's precession vector gains `-(eta e / 2m) (E - gamma / (gamma + 1)
+//! (beta . E) beta + beta x B)`, the pinned `omega_edm = -(eta q / 2m) (E/c + beta x B)` where
+//! `beta . E = 0` (on the ring's design orbit).
 
 use ep_core::nalgebra::{SVector, Vector3, Vector4};
 use ep_core::Error;
@@ -20,7 +27,7 @@ use super::charged::check_parameters;
 use super::fields::{self, tensor_at, ExternalField};
 use super::observe::SpinObservables;
 use super::real::Real;
-use super::tensor::{boost_to, mat_vec, mdot, V4};
+use super::tensor::{boost_to, dual_tensor, mat_vec, mdot, V4};
 
 /// Size of the state `(z^0..z^3, u^0..u^3, W^0..W^3)`.
 pub const BMT_STATE: usize = 12;
@@ -31,6 +38,7 @@ pub struct Bmt<F> {
     mass: f64,
     charge: f64,
     g: f64,
+    edm: f64,
     field: F,
 }
 
@@ -42,8 +50,20 @@ impl<F: ExternalField> Bmt<F> {
             mass,
             charge,
             g,
+            edm: 0.0,
             field,
         })
+    }
+
+    /// The particle with an electric dipole moment `d = eta e hbar / (4 m c)` (`eta`
+    /// dimensionless, the analogue of `g` for the magnetic moment). Errors unless `eta` is
+    /// finite.
+    pub fn with_edm(mut self, eta: f64) -> Result<Self, Error> {
+        if !eta.is_finite() {
+            return Err(Error::invalid("edm eta", eta, "must be finite"));
+        }
+        self.edm = eta;
+        Ok(self)
     }
 
     /// The rest mass.
@@ -102,6 +122,14 @@ impl<F: ExternalField> Bmt<F> {
             out[4 + i] = fu[i].scale(e / m);
             out[8 + i] =
                 fw[i].scale(g * e / (2.0 * m)) + (u[i] * ufw).scale(e * (g - 2.0) / (2.0 * m));
+        }
+        if self.edm != 0.0 {
+            let gw = mat_vec(&dual_tensor(&f), &w);
+            let ugw = mdot(&u, &gw);
+            let k = self.edm * e / (2.0 * m);
+            for i in 0..4 {
+                out[8 + i] = out[8 + i] + (gw[i] + u[i] * ugw).scale(k);
+            }
         }
         out
     }

@@ -19,6 +19,22 @@ pub type V4<T> = [T; 4];
 /// A 4x4 array, row index first.
 pub type M4<T> = [[T; 4]; 4];
 
+/// The dual of the mixed field tensor `F` (of `(E, B)`) in the convention the electric dipole
+/// moment couples to: the mixed tensor of `(E', B') = (-B, E)`, so that it acts on a spin at
+/// rest as `F` does with `B` replaced by `E` (`(G W)^i = (s x E)_i`).
+pub fn dual_tensor<T: Real>(f: &M4<T>) -> M4<T> {
+    let e = [f[1][0], f[2][0], f[3][0]];
+    let b = [f[2][3], f[3][1], f[1][2]];
+    let z = T::cst(0.0);
+    let n = |x: T| x.scale(-1.0);
+    [
+        [z, n(b[0]), n(b[1]), n(b[2])],
+        [n(b[0]), z, e[2], n(e[1])],
+        [n(b[1]), n(e[2]), z, e[0]],
+        [n(b[2]), e[1], n(e[0]), z],
+    ]
+}
+
 /// The diagonal of the metric, `eta_{mu mu}` (equal to `eta^{mu mu}`).
 pub const ETA: [f64; 4] = [-1.0, 1.0, 1.0, 1.0];
 

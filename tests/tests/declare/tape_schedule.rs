@@ -200,6 +200,7 @@ fn every_first_order_ep_systems_declaration_is_its_declared_twin_bit_for_bit() {
         b0: 1.0,
         kappa: 0.1,
         r0: 3.0,
+        eta: 0.3,
     });
     first_order_twin::<_, 20, 10>(
         include_str!("../../../ep-systems/src/relativistic/ring/seed_particle.rs"),

@@ -12,6 +12,7 @@ mod g2;
 mod reduced;
 mod ring_convergence;
 mod ring_corrections;
+mod ring_lattice;
 mod ring_seed_derived;
 mod ring_tunes;
 mod seed_particle_bmt;

@@ -194,6 +194,7 @@ fn tracker_measures_the_same_rates_with_the_derived_and_the_hand_model() {
         method: Method::Dop853,
         rtol: 1e-12,
         atol: 1e-12 * s.gamma,
+        aperture: None,
     };
     let radius = s.derived.r0;
     let hand = track(&s.hand, h0, radius, 0.0, &plan).unwrap();

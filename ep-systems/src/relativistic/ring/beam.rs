@@ -13,12 +13,17 @@
 //! R0^2` (the radial betatron motion about the closed orbit has no first-order estimate of its
 //! own: the electric term averages over it; what tracking measures beyond that is its own
 //! answer).
+//!
+//! With an aperture, a lost particle counts in `particles`, `lost` and `losses_by_turn` only:
+//! the rates and moments are sums over the survivors. With discrete quadrupole stations the
+//! phase space is matched to the lattice's Twiss functions at the start.
 
 use ep_core::ensemble::{run_ensemble, ExactSum, Reduction, Shard, SplitMix64};
 use ep_core::Error;
 
 use super::estimates::{electric_correction, pitch_correction};
 use super::measure::{track_particle, RingConfig, RingUnits};
+use super::optics::PlaneOptics;
 use super::particle::BeamParticle;
 
 /// A beam run.
@@ -67,11 +72,30 @@ impl BeamConfig {
         let sigma_x = self.sigma_x / units.length_m;
         let (nu_x, nu_y) = ring.linear_tunes();
         let delta = self.sigma_delta * rng.standard_normal();
-        let y = sigma_y * rng.standard_normal();
-        let y_slope = sigma_y * nu_y / ring.radius() * rng.standard_normal();
-        let amplitude_sq = y * y + (y_slope * ring.radius() / nu_y).powi(2);
-        let x = sigma_x * rng.standard_normal();
-        let x_slope = sigma_x * nu_x / ring.radius() * rng.standard_normal();
+        let (y, y_slope, amplitude_sq, x, x_slope);
+        match ring.optics().ok().filter(|_| !ring.lattice.is_uniform()) {
+            None => {
+                y = sigma_y * rng.standard_normal();
+                y_slope = sigma_y * nu_y / ring.radius() * rng.standard_normal();
+                amplitude_sq = y * y + (y_slope * ring.radius() / nu_y).powi(2);
+                x = sigma_x * rng.standard_normal();
+                x_slope = sigma_x * nu_x / ring.radius() * rng.standard_normal();
+            }
+            Some((radial, vertical)) => {
+                // Matched to the lattice's Twiss functions at the start: y = sigma a,
+                // y' = (sigma / beta) (b - alpha a); the amplitude of the smooth approximation,
+                // A^2 = eps R0 / nu with the invariant eps = (y^2 + (alpha y + beta y')^2) / beta.
+                let matched = |sigma: f64, a: f64, b: f64, plane: &PlaneOptics| {
+                    let (u, slope) = (sigma * a, sigma / plane.beta * (b - plane.alpha * a));
+                    let eps = (u * u + (plane.alpha * u + plane.beta * slope).powi(2)) / plane.beta;
+                    (u, slope, eps * ring.radius() / plane.tune)
+                };
+                let (a, b) = (rng.standard_normal(), rng.standard_normal());
+                (y, y_slope, amplitude_sq) = matched(sigma_y, a, b, &vertical);
+                let (a, b) = (rng.standard_normal(), rng.standard_normal());
+                (x, x_slope, _) = matched(sigma_x, a, b, &radial);
+            }
+        }
         (
             BeamParticle {
                 delta,
@@ -108,11 +132,23 @@ pub struct BeamSums {
     pub steps: u64,
     /// Right-hand-side evaluations.
     pub evaluations: u64,
+    /// Particles lost on the aperture (their rates are not in the sums).
+    pub lost: u64,
+    /// The lost particles by the turn they were lost in (index = turn; trailing zeros
+    /// dropped).
+    pub losses_by_turn: Vec<u64>,
 }
 
 impl Reduction for BeamSums {
     fn merge(&mut self, other: Self) {
         self.particles += other.particles;
+        self.lost += other.lost;
+        if self.losses_by_turn.len() < other.losses_by_turn.len() {
+            self.losses_by_turn.resize(other.losses_by_turn.len(), 0);
+        }
+        for (mine, theirs) in self.losses_by_turn.iter_mut().zip(&other.losses_by_turn) {
+            *mine += theirs;
+        }
         self.omega_a.merge(&other.omega_a);
         self.omega_a_sq.merge(&other.omega_a_sq);
         self.amplitude_sq.merge(&other.amplitude_sq);
@@ -125,17 +161,27 @@ impl Reduction for BeamSums {
 impl BeamSums {
     /// A one-line text form that [`decode`](Self::decode) reads back exactly:
     /// `particles:N steps:N evaluations:N omega_a:SUM omega_a_sq:SUM amplitude_sq:SUM
-    /// closed_orbit_sq:SUM` with [`ExactSum::encode`]'s sums.
+    /// closed_orbit_sq:SUM lost:N losses:TURN=N,TURN=N..` with [`ExactSum::encode`]'s sums
+    /// (`lost` and `losses` optional when reading: a beam without losses).
     pub fn encode(&self) -> String {
+        let losses: Vec<String> = self
+            .losses_by_turn
+            .iter()
+            .enumerate()
+            .filter(|(_, &n)| n > 0)
+            .map(|(turn, n)| format!("{turn}={n}"))
+            .collect();
         format!(
-            "particles:{} steps:{} evaluations:{} omega_a:{} omega_a_sq:{} amplitude_sq:{} closed_orbit_sq:{}",
+            "particles:{} steps:{} evaluations:{} omega_a:{} omega_a_sq:{} amplitude_sq:{} closed_orbit_sq:{} lost:{} losses:{}",
             self.particles,
             self.steps,
             self.evaluations,
             self.omega_a.encode(),
             self.omega_a_sq.encode(),
             self.amplitude_sq.encode(),
-            self.closed_orbit_sq.encode()
+            self.closed_orbit_sq.encode(),
+            self.lost,
+            losses.join(",")
         )
     }
 
@@ -155,7 +201,30 @@ impl BeamSums {
         };
         let int = |k: &str| get(k)?.parse::<u64>().map_err(|_| bad());
         let sum = |k: &str| ExactSum::decode(get(k)?);
+        let lost = get("lost").map_or(Ok(0), |v| v.parse::<u64>().map_err(|_| bad()))?;
+        let mut losses_by_turn: Vec<u64> = Vec::new();
+        for pair in get("losses")
+            .unwrap_or("")
+            .split(',')
+            .filter(|p| !p.is_empty())
+        {
+            let (turn, n) = pair.split_once('=').ok_or_else(bad)?;
+            let turn = turn.parse::<usize>().map_err(|_| bad())?;
+            let n = n.parse::<u64>().map_err(|_| bad())?;
+            if turn >= 1 << 32 {
+                return Err(bad());
+            }
+            if losses_by_turn.len() <= turn {
+                losses_by_turn.resize(turn + 1, 0);
+            }
+            losses_by_turn[turn] += n;
+        }
+        if losses_by_turn.iter().sum::<u64>() != lost {
+            return Err(bad());
+        }
         Ok(BeamSums {
+            lost,
+            losses_by_turn,
             particles: int("particles")?,
             steps: int("steps")?,
             evaluations: int("evaluations")?,
@@ -187,6 +256,12 @@ pub fn run_beam_shard(
             evaluations: tracked.stats.evaluations as u64,
             ..BeamSums::default()
         };
+        if let Some(loss) = tracked.loss {
+            s.lost = 1;
+            s.losses_by_turn = vec![0; loss.turn + 1];
+            s.losses_by_turn[loss.turn] = 1;
+            return Ok(s);
+        }
         s.omega_a.add(tracked.omega_a);
         s.omega_a_sq.add(tracked.omega_a * tracked.omega_a);
         s.amplitude_sq.add(amplitude_sq);
@@ -264,7 +339,13 @@ pub fn merge_partials(parts: &[BeamPartial]) -> Result<BeamSums, Error> {
 pub struct BeamResult {
     /// Particles tracked.
     pub particles: u64,
-    /// The beam-mean `f_a`, Hz.
+    /// Particles lost on the aperture.
+    pub lost: u64,
+    /// The fraction that survived, `1 - lost / particles`.
+    pub survival: f64,
+    /// The losses by turn (index = turn, one entry per turn tracked).
+    pub losses_by_turn: Vec<u64>,
+    /// The mean `f_a` over the surviving particles, Hz (NaN when none survived).
     pub f_a_hz: f64,
     /// `a e B0 / (2 pi m)`, Hz.
     pub f_a_theory_hz: f64,
@@ -272,7 +353,7 @@ pub struct BeamResult {
     pub f_a_spread_hz: f64,
     /// `1 - f_a / f_a_theory`.
     pub measured_shift: f64,
-    /// `C_p = n <A^2> / (4 R0^2)` from the sampled amplitudes.
+    /// `C_p = n <A^2> / (4 R0^2)` from the surviving particles' sampled amplitudes.
     pub pitch_correction: f64,
     /// `C_e = 2 n (1 - n) beta^2 <rho_e^2> / R0^2` from the sampled closed orbits.
     pub electric_correction: f64,
@@ -292,8 +373,10 @@ pub struct BeamResult {
 pub fn beam_result(config: &BeamConfig, sums: &BeamSums) -> Result<BeamResult, Error> {
     let units = RingUnits::new(&config.ring)?;
     let ring = &units.ring;
-    let n = sums.particles as f64;
+    let n = (sums.particles - sums.lost.min(sums.particles)) as f64;
     let tau = std::f64::consts::TAU;
+    let mut losses_by_turn = sums.losses_by_turn.clone();
+    losses_by_turn.resize(config.ring.turns.max(losses_by_turn.len()), 0);
     let mean = sums.omega_a.value() / n;
     let spread = (sums.omega_a_sq.value() / n - mean * mean).max(0.0).sqrt();
     let f_a_theory_hz = (config.ring.particle.anomaly * units.omega0).abs() / tau;
@@ -304,6 +387,9 @@ pub fn beam_result(config: &BeamConfig, sums: &BeamSums) -> Result<BeamResult, E
     let rho_rms = (sums.closed_orbit_sq.value() / n).sqrt();
     Ok(BeamResult {
         particles: sums.particles,
+        lost: sums.lost,
+        survival: n / sums.particles as f64,
+        losses_by_turn,
         f_a_hz,
         f_a_theory_hz,
         f_a_spread_hz: spread * units.omega0 / tau,

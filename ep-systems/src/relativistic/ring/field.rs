@@ -78,6 +78,18 @@ impl RingField {
         self.kappa
     }
 
+    /// The same ring with the quadrupole strength scaled by `scale`: a station of a lattice
+    /// covering the fraction `F` of the circumference is `scaled(1 / F)`, the field-free arc
+    /// between stations `scaled(0)` (see [`Lattice`](super::Lattice)). Each is smooth
+    /// everywhere: the tracker continues an element's field past its edge within the step that
+    /// crosses it and restarts at the edge with the next element.
+    pub fn scaled(&self, scale: f64) -> RingField {
+        RingField {
+            kappa: self.kappa * scale,
+            ..*self
+        }
+    }
+
     /// The potential `phi = (kappa / 2) (y^2 - rho^2)` at the point `(x, y, z)`.
     pub fn potential(&self, x: f64, y: f64, z: f64) -> f64 {
         let rho = (x * x + z * z).sqrt() - self.radius;

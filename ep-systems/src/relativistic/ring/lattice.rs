@@ -7,6 +7,7 @@
 use ep_core::Error;
 
 use super::field::RingField;
+use super::optics::{Lattice, PlaneOptics};
 
 /// A ring built for a particle of magic Lorentz factor `gamma_m`, in natural units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,6 +20,8 @@ pub struct Ring {
     pub gamma_magic: f64,
     /// The charge, `+1` or `-1`.
     pub charge: f64,
+    /// The quadrupole stations (by default the continuous quadrupole).
+    pub lattice: Lattice,
 }
 
 impl Ring {
@@ -39,7 +42,49 @@ impl Ring {
             field_index,
             gamma_magic,
             charge,
+            lattice: Lattice::default(),
         })
+    }
+
+    /// The ring with its quadrupole split into the stations of `lattice` (average field index
+    /// unchanged). Errors when a plane of the lattice is unstable.
+    pub fn with_lattice(mut self, lattice: Lattice) -> Result<Self, Error> {
+        self.lattice = lattice;
+        self.optics()?;
+        Ok(self)
+    }
+
+    /// The field inside a quadrupole station (field index `n / F`).
+    pub fn station_field(&self) -> RingField {
+        self.field.scaled(1.0 / self.lattice.coverage)
+    }
+
+    /// The field between stations: the uniform `B0` alone.
+    pub fn arc_field(&self) -> RingField {
+        self.field.scaled(0.0)
+    }
+
+    /// The lattice's radial and vertical optics at the entrance of station 0 (the start).
+    pub fn optics(&self) -> Result<(PlaneOptics, PlaneOptics), Error> {
+        self.lattice.optics(self.field_index, self.radius())
+    }
+
+    /// The closed orbit at the start (the entrance of station 0) for momentum offset `delta`:
+    /// the offset `rho_e` and the slope `d rho / ds`. For the continuous quadrupole (coverage
+    /// 1) the orbit is the circle of [`closed_orbit`](Self::closed_orbit), slope 0; for discrete
+    /// stations the exact circle's offset scaled by the lattice's periodic dispersion at the
+    /// start against the continuous one, `D(0) / (R0 / (1 - n))` (and the slope `D'(0)` alike):
+    /// the closed orbit to first order in `delta`, with the continuous ring's second-order
+    /// terms.
+    pub fn closed_orbit_at_start(&self, delta: f64) -> Result<(f64, f64), Error> {
+        let rho = self.closed_orbit(delta)?;
+        if self.lattice.is_uniform() {
+            return Ok((rho, 0.0));
+        }
+        let (radial, _) = self.optics()?;
+        let continuous = self.radius() / (1.0 - self.field_index);
+        let (d, dp) = radial.dispersion;
+        Ok((rho * d / continuous, rho * dp / continuous))
     }
 
     /// The nominal radius `R0 = p_magic` (natural units).
@@ -94,10 +139,16 @@ impl Ring {
         ))
     }
 
-    /// The linear betatron tunes of the continuous quadrupole, `(sqrt(1 - n), sqrt(n))`
-    /// (radial, vertical): the closed forms the measured tunes are tested against.
+    /// The linear betatron tunes `(radial, vertical)`: for coverage 1 the continuous
+    /// quadrupole's closed forms `(sqrt(1 - n), sqrt(n))`, otherwise the lattice's
+    /// `K mu_cell / (2 pi)` from the one-turn transfer matrix ([`Lattice::optics`]; NaN for an
+    /// unstable lattice, which [`with_lattice`](Self::with_lattice) refuses).
     pub fn linear_tunes(&self) -> (f64, f64) {
-        ((1.0 - self.field_index).sqrt(), self.field_index.sqrt())
+        if self.lattice.is_uniform() {
+            return ((1.0 - self.field_index).sqrt(), self.field_index.sqrt());
+        }
+        self.optics()
+            .map_or((f64::NAN, f64::NAN), |(x, y)| (x.tune, y.tune))
     }
 }
 

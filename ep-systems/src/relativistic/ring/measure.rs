@@ -17,8 +17,9 @@ use crate::relativistic::g2::{fastest_rate, G2Model, Particle};
 use super::derived::SeedColumns;
 use super::estimates::{electric_correction, pitch_correction};
 use super::lattice::Ring;
+use super::optics::{Lattice, DEFAULT_QUADS, DEFAULT_QUAD_COVERAGE};
 use super::particle::BeamParticle;
-use super::track::{track, TrackPlan, Tracked, SAMPLES_PER_TURN};
+use super::track::{track_lattice, Loss, TrackPlan, Tracked, SAMPLES_PER_TURN};
 
 /// The pinned default vertical field, tesla.
 pub const DEFAULT_FIELD_TESLA: f64 = 1.4513;
@@ -37,6 +38,12 @@ pub const DEFAULT_BMT_STEPS_PER_TURN: usize = 64;
 /// ([`RotatingFrame`](super::RotatingFrame)) DOP853 at `1e-9` measures `f_a` to `1.5e-11` relative or better
 /// against `rtol = 1e-13` (test `tests/tests/relativistic/ring_convergence.rs`), in 2 to 5 steps a turn.
 pub const DEFAULT_RTOL: f64 = 1e-9;
+
+/// The tolerance the seed model runs at, at most, on a lattice of discrete stations: restarted
+/// at every edge, its fast spin-boost modes cost it accuracy, and at the default `1e-9` its
+/// f_a on the Fermilab lattice is off by `1.1e-9` (against `2e-11` at this tolerance, test
+/// `tests/tests/relativistic/ring_lattice.rs`).
+pub const SEED_LATTICE_RTOL: f64 = 1e-11;
 
 /// The default integrator: for both models Dop853 at [`DEFAULT_RTOL`] measures `omega_a` to
 /// `1e-10` relative with a fraction of the evaluations of Gauss6 (which needs an exact Jacobian
@@ -74,6 +81,14 @@ pub struct RingConfig {
     pub method: Method,
     /// Relative (and absolute) tolerance of an adaptive method.
     pub rtol: f64,
+    /// The number of quadrupole stations `K` ([`Lattice`]).
+    pub quads: usize,
+    /// The fraction `F` of the circumference they cover.
+    pub quad_coverage: f64,
+    /// The aperture: a circle of this radius about the nominal orbit, metres; `None`: none.
+    pub aperture_m: Option<f64>,
+    /// The electric dipole moment `eta` (`d = eta e hbar / (4 m c)`).
+    pub edm: f64,
 }
 
 impl RingConfig {
@@ -94,6 +109,10 @@ impl RingConfig {
             samples_per_turn: SAMPLES_PER_TURN,
             method: DEFAULT_METHOD,
             rtol: DEFAULT_RTOL,
+            quads: DEFAULT_QUADS,
+            quad_coverage: DEFAULT_QUAD_COVERAGE,
+            aperture_m: None,
+            edm: 0.0,
         }
     }
 }
@@ -117,7 +136,8 @@ impl RingUnits {
         let p = &config.particle;
         p.validate()?;
         let gamma = p.magic_gamma()?;
-        let ring = Ring::new(config.field_index, gamma, p.charge_e.signum())?;
+        let ring = Ring::new(config.field_index, gamma, p.charge_e.signum())?
+            .with_lattice(Lattice::new(config.quads, config.quad_coverage)?)?;
         let rest_ev = p.mass_mev * 1e6;
         let q = p.charge_e.abs();
         let field_tesla = match config.radius_m {
@@ -133,6 +153,14 @@ impl RingUnits {
                 field_tesla,
                 "must be finite and > 0 (tesla)",
             ));
+        }
+        if let Some(r) = config.aperture_m {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(Error::invalid("aperture", r, "must be finite and > 0 (m)"));
+            }
+        }
+        if !config.edm.is_finite() {
+            return Err(Error::invalid("edm", config.edm, "must be finite"));
         }
         Ok(RingUnits {
             ring,
@@ -163,6 +191,14 @@ pub struct RingResult {
     pub radius_m: f64,
     /// The field index `n`.
     pub field_index: f64,
+    /// The quadrupole stations `K`.
+    pub quads: usize,
+    /// The fraction `F` of the circumference they cover.
+    pub quad_coverage: f64,
+    /// The aperture radius, metres.
+    pub aperture_m: Option<f64>,
+    /// The electric dipole moment `eta`.
+    pub edm: f64,
     /// `delta = dp / p`.
     pub momentum_offset: f64,
     /// Vertical amplitude, metres.
@@ -186,8 +222,20 @@ pub struct RingResult {
     pub tune_radial: Option<f64>,
     /// Measured vertical tune, when it oscillates vertically.
     pub tune_vertical: Option<f64>,
-    /// `(sqrt(1 - n), sqrt(n))`.
+    /// The linear tunes `(radial, vertical)` of the lattice's one-turn transfer matrix
+    /// (`(sqrt(1 - n), sqrt(n))` for coverage 1).
     pub tunes_theory: (f64, f64),
+    /// The measured spin tune: spin rotations relative to the momentum per turn.
+    pub spin_tune: f64,
+    /// `a gamma_m`, the spin tune on the ideal orbit.
+    pub spin_tune_theory: f64,
+    /// The measured tilt of the precession plane: the arcsine of the amplitude of the vertical
+    /// polarization's oscillation.
+    pub spin_tilt_rad: f64,
+    /// `atan(eta beta / (2 a))`, the tilt on the magic orbit.
+    pub spin_tilt_theory_rad: f64,
+    /// Where the particle left the aperture (then the rates are NaN: nothing was measured).
+    pub loss: Option<Loss>,
     /// Turns tracked.
     pub turns: usize,
     /// The tracker's output (natural units) with the integrator's counters.
@@ -217,6 +265,14 @@ pub fn track_particle(
 ) -> Result<Tracked, Error> {
     let ring = &units.ring;
     let p = &config.particle;
+    let aperture = config.aperture_m.map(|r| r / units.length_m);
+    if let Some(r) = aperture {
+        let (rho_e, _) = ring.closed_orbit_at_start(start.delta)?;
+        let rho = rho_e + start.x;
+        if rho * rho + start.y * start.y > r * r {
+            return Ok(Tracked::lost_at_start());
+        }
+    }
     let launch = start.launch(ring)?;
     let spin = launch.proper_velocity;
     let gamma = ring.gamma_magic;
@@ -228,14 +284,18 @@ pub fn track_particle(
         method: config.method,
         rtol: config.rtol,
         atol: config.rtol * gamma,
+        aperture,
     };
     let radius = ring.radius();
+    let lattice = &ring.lattice;
     match config.model {
         G2Model::Bmt => {
-            let sys = Bmt::new(1.0, ring.charge, p.g(), ring.field)?;
-            let x0 = sys.initial_state(&launch.position, &launch.proper_velocity, &spin)?;
-            track(
-                &sys,
+            let model = |field| Bmt::new(1.0, ring.charge, p.g(), field)?.with_edm(config.edm);
+            let (station, arc) = (model(ring.station_field())?, model(ring.arc_field())?);
+            let x0 = station.initial_state(&launch.position, &launch.proper_velocity, &spin)?;
+            track_lattice(
+                [&station, &arc],
+                lattice,
                 x0,
                 radius,
                 launch.closed_orbit,
@@ -246,13 +306,37 @@ pub fn track_particle(
             // The seed's model derived by the macro; the hand model gives the initial state
             // (the same `(z, p, S / lambda)` for both, test `tests/tests/relativistic/ring_seed_derived.rs`).
             let lambda = units.spin_natural(p.mass_mev);
-            let hand = ChargedSpinningParticle::new(1.0, ring.charge, p.g(), lambda, ring.field)?;
+            let station_field = ring.station_field();
+            let hand =
+                ChargedSpinningParticle::new(1.0, ring.charge, p.g(), lambda, station_field)?;
             let h0 = hand.initial_state(&launch.position, &launch.proper_velocity, &spin)?;
-            let derived = SeedParticleRing::in_field(1.0, ring.charge, p.g(), lambda, &ring.field);
-            let sys = SeedColumns::new(&derived)?;
-            let x0 = sys.state_of_spacetime(&h0)?;
+            let derived = |field: &_| {
+                SeedParticleRing::in_field(1.0, ring.charge, p.g(), lambda, field)
+                    .with_edm(config.edm)
+            };
+            let (station, arc) = (derived(&station_field), derived(&ring.arc_field()));
+            let (station, arc) = (SeedColumns::new(&station)?, SeedColumns::new(&arc)?);
+            let x0 = station.state_of_spacetime(&h0)?;
             let fastest = (32.0 * fastest_rate(p.anomaly, gamma) * gamma).ceil() as usize;
-            track(&sys, x0, radius, launch.closed_orbit, &plan(fastest))
+            // Restarted at every edge, the seed model's fast modes cost accuracy: at most
+            // SEED_LATTICE_RTOL there.
+            let rtol = if lattice.is_continuous() {
+                config.rtol
+            } else {
+                config.rtol.min(SEED_LATTICE_RTOL)
+            };
+            track_lattice(
+                [&station, &arc],
+                lattice,
+                x0,
+                radius,
+                launch.closed_orbit,
+                &TrackPlan {
+                    rtol,
+                    atol: rtol * gamma,
+                    ..plan(fastest)
+                },
+            )
         }
         G2Model::Reduced => Err(Error::invalid(
             "model",
@@ -278,6 +362,7 @@ fn result(
     let tau = std::f64::consts::TAU;
     let f_a_theory_hz = (a * units.omega0).abs() / tau;
     let f_a_hz = (tracked.omega_a * units.omega0).abs() / tau;
+    let lost = tracked.loss.is_some();
     // A tune is reported for a plane whose betatron motion was asked for: the radius of a
     // particle started with only a vertical amplitude also moves (its kinetic energy changes
     // with height), but as a mixture of frequencies that is not the radial betatron motion.
@@ -290,6 +375,10 @@ fn result(
         field_tesla: units.field_tesla,
         radius_m: radius * units.length_m,
         field_index: config.field_index,
+        quads: config.quads,
+        quad_coverage: config.quad_coverage,
+        aperture_m: config.aperture_m,
+        edm: config.edm,
         momentum_offset: start.delta,
         vertical_amplitude_m: config.vertical_amplitude_m,
         radial_amplitude_m: config.radial_amplitude_m,
@@ -299,9 +388,20 @@ fn result(
         measured_shift: 1.0 - f_a_hz / f_a_theory_hz,
         pitch_correction: pitch_correction(config.field_index, start.y, radius),
         electric_correction: electric_correction(config.field_index, beta, rho_e, radius),
-        tune_radial: tune(tracked.radial, start.x != 0.0 || start.x_slope != 0.0),
-        tune_vertical: tune(tracked.vertical, start.y != 0.0 || start.y_slope != 0.0),
+        tune_radial: tune(
+            tracked.radial,
+            !lost && (start.x != 0.0 || start.x_slope != 0.0),
+        ),
+        tune_vertical: tune(
+            tracked.vertical,
+            !lost && (start.y != 0.0 || start.y_slope != 0.0),
+        ),
         tunes_theory: ring.linear_tunes(),
+        spin_tune: tracked.spin_tune(),
+        spin_tune_theory: a * gamma,
+        spin_tilt_rad: tracked.vertical_spin_amplitude.clamp(-1.0, 1.0).asin(),
+        spin_tilt_theory_rad: (config.edm * beta / (2.0 * a)).atan(),
+        loss: tracked.loss,
         turns: config.turns,
         tracked,
     }

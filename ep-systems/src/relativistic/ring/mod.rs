@@ -23,7 +23,8 @@
 //!
 //! The files behind this module are private and every public item is re-exported here, so each
 //! has the one path `ring::Item`:
-//! `field.rs` (the field and its exact gradients), `lattice.rs` (closed orbits, tunes),
+//! `field.rs` (the field and its exact gradients), `lattice.rs` (closed orbits, tunes), `optics.rs` (the quadrupole stations and their
+//! transfer matrices),
 //! `particle.rs` (launch conditions), `rotating.rs` (the turning frame), `window.rs` (streaming
 //! estimators), `track.rs` (one particle, turn by turn), `estimates.rs`, `measure.rs` (one
 //! particle in SI units), `beam.rs` (sampled beams, exact sums), `seed_particle.rs` and
@@ -35,6 +36,7 @@ mod estimates;
 mod field;
 mod lattice;
 mod measure;
+mod optics;
 mod particle;
 mod rotating;
 mod seed_particle;
@@ -52,6 +54,7 @@ pub use measure::{
     run, track_particle, RingConfig, RingResult, RingUnits, DEFAULT_BMT_STEPS_PER_TURN,
     DEFAULT_FIELD_INDEX, DEFAULT_FIELD_TESLA, DEFAULT_METHOD, DEFAULT_RTOL, DEFAULT_TURNS,
 };
+pub use optics::{Lattice, PlaneOptics, DEFAULT_QUADS, DEFAULT_QUAD_COVERAGE};
 pub use particle::{BeamParticle, Launch};
 pub use rotating::{RotatingFrame, SpatialVectors};
 pub use seed_particle::SeedParticleRing;

@@ -9,6 +9,10 @@
 //! conservation in the quadrupole potential, `gamma = gamma_e + e (phi(rho_e, 0) - phi(x, y))`,
 //! so that a particle started at a betatron turning point oscillates about its own closed orbit.
 //! A betatron amplitude `A` is a start at the turning point: `y = A, y' = 0`.
+//!
+//! With discrete quadrupole stations ([`Ring::with_lattice`]) the start is the entrance of
+//! station 0, the potential there the station's, and the closed orbit that of the lattice
+//! ([`Ring::closed_orbit_at_start`]: an offset and a slope).
 
 use ep_core::nalgebra::{Vector3, Vector4};
 use ep_core::Error;
@@ -64,7 +68,7 @@ impl BeamParticle {
                 "offsets must be finite",
             ));
         }
-        let rho_e = ring.closed_orbit(self.delta)?;
+        let (rho_e, slope_e) = ring.closed_orbit_at_start(self.delta)?;
         let r = ring.radius() + rho_e + self.x;
         if r <= 0.0 {
             return Err(Error::invalid(
@@ -75,7 +79,8 @@ impl BeamParticle {
         }
         let p_e = ring.magic_momentum() * (1.0 + self.delta);
         let gamma_e = (1.0 + p_e * p_e).sqrt();
-        let f = &ring.field;
+        // The start is the entrance of station 0: the station's potential.
+        let f = &ring.station_field();
         let gamma = gamma_e
             + ring.charge
                 * (f.potential(ring.radius() + rho_e, 0.0, 0.0) - f.potential(r, self.y, 0.0));
@@ -87,7 +92,7 @@ impl BeamParticle {
             ));
         }
         let p = (gamma * gamma - 1.0).sqrt();
-        let direction = Vector3::new(self.x_slope, self.y_slope, ring.charge).normalize();
+        let direction = Vector3::new(self.x_slope + slope_e, self.y_slope, ring.charge).normalize();
         Ok(Launch {
             position: Vector4::new(0.0, r, self.y, 0.0),
             proper_velocity: direction * p,

@@ -9,6 +9,11 @@
 //! A^0 = phi,   A = B x r / 2 = (B0 z, 0, -B0 x) / 2.
 //! ```
 //!
+//! The electric dipole moment enters like the magnetic one: with `Phi~ = S'.G'`, `G` the dual
+//! field tensor `(E, B) -> (-B, E)`, the mass is `M = m - (e g / 4m) Phi - (e eta / 4m) Phi~`,
+//! so the macro derives its torque (`d x E` in the rest frame) and its force from the same
+//! Lagrangian.
+//!
 //! The macro differentiates `phi` itself (the field enters the Lagrangian through `A^0 = phi`
 //! and through `Phi = S'.F'`), so its force, torque and exact Jacobian are derived from the
 //! potential alone, independently of [`RingField`]'s written-out gradients that the hand model
@@ -64,8 +69,13 @@ use super::field::RingField;
         // u_k the spatial part of Lambda's column k (Lambda^-1 = eta Lambda^T eta on the group).
         f12 = fe1 * (l02 * l11 - l01 * l12) + fe2 * (l02 * l21 - l01 * l22) + fe3 * (l02 * l31 - l01 * l32)
             + fb2 * (l31 * l12 - l11 * l32),
+        // The same component of the dual tensor (E, B) -> (-B, E), which the electric dipole
+        // moment couples to: Phi~ = 2 lambda f12d.
+        f12d = -fb2 * (l02 * l21 - l01 * l22)
+            + fe1 * (l21 * l32 - l31 * l22) + fe2 * (l31 * l12 - l11 * l32) + fe3 * (l11 * l22 - l21 * l12),
     ),
-    lagrangian = -(m - e * g_factor / (4 * m) * 2 * lambda * f12) * v0 + lambda * wj3
+    lagrangian = -(m - e * g_factor / (4 * m) * 2 * lambda * f12 - e * eta / (4 * m) * 2 * lambda * f12d) * v0
+        + lambda * wj3
         + e * (-phi * zd0 + a1 * zd1 + a3 * zd3),
     gauge(v0 = 1, wj3 = 0),
 )]
@@ -85,6 +95,9 @@ pub struct SeedParticleRing {
     pub kappa: f64,
     /// The nominal radius `R0`.
     pub r0: f64,
+    /// The electric dipole moment `d = eta e hbar / (4 m c)` in units of the magnetic
+    /// moment's `g`: the mass gains `-(e eta / 4m) Phi~` beside `-(e g / 4m) Phi`.
+    pub eta: f64,
 }
 
 impl SeedParticleRing {
@@ -101,6 +114,12 @@ impl SeedParticleRing {
             b0: field.b0(),
             kappa: field.kappa(),
             r0: field.radius(),
+            eta: 0.0,
         }
+    }
+
+    /// The particle with an electric dipole moment `eta` (see the field's docs).
+    pub fn with_edm(self, eta: f64) -> Self {
+        SeedParticleRing { eta, ..self }
     }
 }
