@@ -137,3 +137,59 @@ fn the_seed_model_with_an_edm_agrees_with_bmt() {
         assert!(rel(seed.spin_tilt_rad, bmt.spin_tilt_rad) < 0.01);
     }
 }
+
+/// The accuracy the Fermilab lattice's throughput is quoted at: at the default tolerance f_a
+/// agrees with a run at `rtol = 1e-13` to better than 1e-11 (one DOP853 step an element).
+#[test]
+fn fermilab_f_a_is_converged_in_the_integrator_tolerance() {
+    for (delta, vertical, radial) in [(1e-3, 0.04, 0.0), (2e-3, 0.01, 0.005), (-1e-3, 0.02, 0.0)] {
+        let mut c = config(4, 0.43, 100);
+        c.momentum_offset = delta;
+        c.vertical_amplitude_m = vertical;
+        c.radial_amplitude_m = radial;
+        let default = run(&c).unwrap();
+        c.rtol = 1e-13;
+        let tight = run(&c).unwrap();
+        let r = rel(default.f_a_hz, tight.f_a_hz);
+        println!(
+            "delta {delta}, A {vertical}, x {radial}: {r:e}, {:.2} steps a turn",
+            default.tracked.stats.steps as f64 / 100.0
+        );
+        assert!(r < 1e-11, "{r:e}");
+    }
+}
+
+/// A particle launched at a vertical offset with the slope of the matched beam's largest
+/// excursion crosses the aperture where the linear motion says (the continuous ring:
+/// `y = y0 cos(nu s / R0) + y0' (R0 / nu) sin(nu s / R0)`), is counted lost there, and has no
+/// rates.
+#[test]
+fn a_particle_is_lost_where_it_crosses_the_aperture() {
+    use ep_systems::relativistic::ring::{track_particle, BeamParticle, RingUnits};
+    let mut c = config(1, 1.0, 20);
+    c.aperture_m = Some(0.045);
+    let units = RingUnits::new(&c).unwrap();
+    let l = units.length_m;
+    let r0 = units.ring.radius();
+    let nu = 0.108f64.sqrt();
+    // y0 = 3 cm, y0' so that the amplitude is 6 cm: y = A sin(nu s / R0 + phi0).
+    let (y0, amplitude) = (0.03 / l, 0.06 / l);
+    let phi0 = (y0 / amplitude).asin();
+    let start = BeamParticle {
+        y: y0,
+        y_slope: (amplitude * amplitude - y0 * y0).sqrt() * nu / r0,
+        ..BeamParticle::default()
+    };
+    let tracked = track_particle(&c, &units, &start).unwrap();
+    let loss = tracked.loss.expect("lost");
+    // y reaches 4.5 cm at nu theta + phi0 = asin(0.75).
+    let theta = ((0.045f64 / 0.06).asin() - phi0) / nu;
+    println!("lost at azimuth {} (linear motion: {theta})", loss.azimuth);
+    assert_eq!(loss.turn, 0);
+    assert!((loss.azimuth - theta).abs() < 2e-3 * theta, "{}", loss.azimuth);
+    assert!(tracked.omega_a.is_nan() && tracked.vertical.is_none());
+    // Started outside: lost at once.
+    let outside = BeamParticle::with_amplitudes(0.0, 0.0, 0.05 / l);
+    let tracked = track_particle(&c, &units, &outside).unwrap();
+    assert_eq!(tracked.loss.map(|l| l.turn), Some(0));
+}
