@@ -696,9 +696,7 @@ pub fn main(request: &G2Request, outputs: &G2Outputs) -> Result<(), CliError> {
                     scan_figure(label, base.model.name(), points)
                 };
                 let svg = render_svg(&title, &figure)?;
-                std::fs::write(path, svg).map_err(|e| {
-                    CliError::usage(format!("cannot write `{}`: {e}", path.display()))
-                })?;
+                crate::output::files::write_atomically(path, svg.as_bytes())?;
             }
             if outputs.json {
                 say!("{}", outcome.json_text());
