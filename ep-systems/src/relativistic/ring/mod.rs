@@ -1,5 +1,7 @@
 //! Spin tracking in a storage ring: the pinned ring field ([`RingField`]), the ring's closed
-//! orbits and linear tunes ([`Ring`]), the initial conditions a beam physicist gives
+//! orbits and linear tunes ([`Ring`]), its quadrupole stations and their transfer matrices
+//! ([`Lattice`], tracked element by element by [`track_lattice`], with an aperture and losses,
+//! [`Loss`]), the initial conditions a beam physicist gives
 //! ([`BeamParticle`]), the tracking in the frame turning with the beam ([`RotatingFrame`]) with
 //! its streaming reduction ([`track()`]), the analytic beam-dynamics corrections
 //! ([`pitch_correction`], [`electric_correction`]), the measurement in SI units ([`run()`]) and
@@ -53,10 +55,14 @@ pub use lattice::Ring;
 pub use measure::{
     run, track_particle, RingConfig, RingResult, RingUnits, DEFAULT_BMT_STEPS_PER_TURN,
     DEFAULT_FIELD_INDEX, DEFAULT_FIELD_TESLA, DEFAULT_METHOD, DEFAULT_RTOL, DEFAULT_TURNS,
+    SEED_LATTICE_RTOL,
 };
 pub use optics::{Lattice, PlaneOptics, DEFAULT_QUADS, DEFAULT_QUAD_COVERAGE};
 pub use particle::{BeamParticle, Launch};
 pub use rotating::{RotatingFrame, SpatialVectors};
 pub use seed_particle::SeedParticleRing;
-pub use track::{track, TrackPlan, Tracked, MAX_TRACK_STEPS, SAMPLES_PER_TURN, TURNS_PER_SEGMENT};
+pub use track::{
+    track, track_lattice, Loss, TrackPlan, Tracked, APERTURE_CHECKS_PER_TURN, MAX_TRACK_STEPS,
+    SAMPLES_PER_TURN, TURNS_PER_SEGMENT,
+};
 pub use window::{CrossingCounter, WindowedMean};
