@@ -14,6 +14,7 @@ mod g2;
 mod negative_values;
 mod relativistic;
 mod ring;
+mod ring_lattice;
 mod section;
 mod sensitivity;
 mod support;
