@@ -186,7 +186,11 @@ fn a_particle_is_lost_where_it_crosses_the_aperture() {
     let theta = ((0.045f64 / 0.06).asin() - phi0) / nu;
     println!("lost at azimuth {} (linear motion: {theta})", loss.azimuth);
     assert_eq!(loss.turn, 0);
-    assert!((loss.azimuth - theta).abs() < 2e-3 * theta, "{}", loss.azimuth);
+    assert!(
+        (loss.azimuth - theta).abs() < 2e-3 * theta,
+        "{}",
+        loss.azimuth
+    );
     assert!(tracked.omega_a.is_nan() && tracked.vertical.is_none());
     // Started outside: lost at once.
     let outside = BeamParticle::with_amplitudes(0.0, 0.0, 0.05 / l);
