@@ -7,6 +7,9 @@ use ep_macros_internals::checked::CheckedSystem;
 use ep_macros_internals::derive::Derived;
 use ep_macros_internals::methods::{self, Method, Prologue, RegularMethods, VelocityForm};
 
+use std::sync::Arc;
+
+use crate::native::{self, Request};
 use crate::tape::Tape;
 use crate::tape_builder::TapeBuilder;
 
@@ -24,7 +27,7 @@ pub struct Compiled {
     /// `(row, column)` of each Jacobian output.
     pub jacobian_entries: Vec<(usize, usize)>,
     /// Where each Jacobian output goes in a column-major `N × N` matrix (nalgebra's layout).
-    pub jacobian_column_major: Vec<usize>,
+    pub jacobian_column_major: Arc<[usize]>,
     /// Whether the Jacobian tape reads the velocity and `d xi / d x` (a run-time solve).
     pub jacobian_reads_velocity: bool,
     /// `h(x)`.
@@ -87,6 +90,48 @@ impl Compiled {
     }
 }
 
+impl Compiled {
+    /// The same tapes, each also compiled to native code (into one module); an error when
+    /// native code cannot be made here. The Jacobian's code writes straight into the
+    /// column-major matrix.
+    pub fn with_native(&self) -> Result<Compiled, String> {
+        let mut c = self.clone();
+        let mut tapes: Vec<&mut Tape> = vec![
+            &mut c.rhs,
+            &mut c.energy,
+            &mut c.conserved,
+            &mut c.velocity,
+            &mut c.advected_gradient,
+            &mut c.lagrangian,
+            &mut c.momentum,
+            &mut c.ad_star,
+        ];
+        tapes.extend(c.power.as_mut());
+        if let Some(s) = c.solve.as_mut() {
+            tapes.push(&mut s.legendre);
+            tapes.push(&mut s.dmu_da);
+        }
+        let mut requests: Vec<Request> = tapes
+            .iter()
+            .map(|t| Request {
+                tape: &**t,
+                layout: None,
+            })
+            .collect();
+        requests.push(Request {
+            tape: &self.jacobian,
+            layout: Some(self.jacobian_column_major.clone()),
+        });
+        let mut programs = native::compile(&requests)?;
+        let jacobian = programs.pop().flatten();
+        for (tape, program) in tapes.into_iter().zip(programs) {
+            tape.native = program.map(Arc::new);
+        }
+        c.jacobian.native = jacobian.map(Arc::new);
+        Ok(c)
+    }
+}
+
 /// Compile every method of `d` (the regular declaration `decl` as derived), as the engine
 /// describes them ([`methods::regular`]).
 pub fn compile(decl: &CheckedSystem, d: &mut Derived) -> Result<Compiled, String> {
@@ -133,7 +178,8 @@ pub fn compile(decl: &CheckedSystem, d: &mut Derived) -> Result<Compiled, String
             .jacobian_at
             .iter()
             .map(|&(r, c)| c * state_len + r)
-            .collect(),
+            .collect::<Vec<_>>()
+            .into(),
         jacobian_entries: m.jacobian_at,
         jacobian_reads_velocity: m.jacobian.prologue == Prologue::VelocityAndDerivative,
         energy,

@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use ep_core::Error;
 
+use crate::backend::Backend;
 use crate::compile::{Compiled, Solve};
 use crate::declared_first_order::{DeclaredFirstOrder, FirstOrderParts};
 use crate::first_order::FirstOrderCompiled;
@@ -33,6 +34,8 @@ pub struct Declaration {
     pub(crate) body: Body,
     pub(crate) meta: Arc<Meta>,
     pub(crate) params: Vec<f64>,
+    /// What evaluates it; [`Backend::Native`] only when its code was made.
+    pub(crate) backend: Backend,
 }
 
 /// What a declaration evaluates with.
@@ -40,9 +43,11 @@ pub struct Declaration {
 pub(crate) enum Body {
     /// A regular Lagrangian: Lie–Poisson tapes.
     Regular {
-        /// The tapes with parameter registers.
+        /// The tapes with parameter registers, with their native code when the declaration
+        /// has it (evaluated then, with [`Declaration::params`] in the parameter registers:
+        /// new parameter values need no new code).
         generic: Arc<Compiled>,
-        /// The same specialized to [`Declaration::params`] (what is evaluated).
+        /// The same specialized to [`Declaration::params`] (what the tape back end evaluates).
         compiled: Arc<Compiled>,
     },
     /// A first-order Lagrangian: constraint, advection and partial-derivative tapes.
@@ -54,8 +59,11 @@ pub(crate) enum Body {
 pub(crate) struct FirstOrderBody {
     /// The tapes with parameter registers.
     pub generic: Arc<FirstOrderCompiled>,
-    /// The same specialized, with the metadata and gauge.
+    /// The same specialized, with the metadata and gauge (and native code, compiled for these
+    /// parameter values, with [`Backend::Native`]).
     pub parts: FirstOrderParts,
+    /// What evaluates `parts`.
+    pub backend: Backend,
     /// `(A, D, G)`.
     pub shape: (usize, usize, usize),
     /// `ep_core::FirstOrderFlow` of `parts` for `shape`, or why there is none on the run-time
@@ -73,9 +81,18 @@ impl FirstOrderBody {
         gauge: &'static [(usize, f64)],
         flow_group: usize,
         params: &[f64],
+        backend: Backend,
     ) -> FirstOrderBody {
+        let specialized = generic.specialize(params);
+        let (compiled, backend) = match backend {
+            Backend::Native => match specialized.with_native() {
+                Ok(native) => (native, Backend::Native),
+                Err(_) => (specialized, Backend::Tape),
+            },
+            Backend::Tape => (specialized, Backend::Tape),
+        };
         let parts = FirstOrderParts {
-            compiled: Arc::new(generic.specialize(params)),
+            compiled: Arc::new(compiled),
             meta,
             gauge,
         };
@@ -84,6 +101,7 @@ impl FirstOrderBody {
         FirstOrderBody {
             generic,
             parts,
+            backend,
             shape,
             flow,
         }
@@ -96,6 +114,57 @@ impl FirstOrderBody {
 }
 
 impl Declaration {
+    /// What evaluates this declaration.
+    pub fn backend(&self) -> Backend {
+        self.backend
+    }
+
+    /// The same declaration evaluated by `backend` (compiling its native code if it has none
+    /// yet): both give the same values bit for bit. An error when native code cannot be made
+    /// on this host.
+    pub fn with_backend(&self, backend: Backend) -> Result<Declaration, Error> {
+        let refused = |why: String| Error::invalid("backend", "native", why);
+        let mut d = self.clone();
+        match &mut d.body {
+            Body::Regular { generic, .. } => {
+                if backend == Backend::Native && !generic.rhs.is_native() {
+                    *generic = Arc::new(generic.with_native().map_err(refused)?);
+                }
+            }
+            Body::FirstOrder(f) => {
+                if f.backend != backend {
+                    *f = FirstOrderBody::new(
+                        f.generic.clone(),
+                        f.parts.meta.clone(),
+                        f.parts.gauge,
+                        f.shape.2,
+                        &self.params,
+                        backend,
+                    );
+                    if f.backend != backend {
+                        return Err(refused(
+                            "native code cannot be made on this host".to_string(),
+                        ));
+                    }
+                }
+            }
+        }
+        d.backend = backend;
+        Ok(d)
+    }
+
+    /// The regular tapes to evaluate and the parameter values they read: the generic ones
+    /// with the values (native code), or the specialized ones with none (the tape).
+    fn regular(&self) -> Option<(&Compiled, &[f64])> {
+        match &self.body {
+            Body::Regular { generic, .. } if self.backend == Backend::Native => {
+                Some((generic, &self.params))
+            }
+            Body::Regular { compiled, .. } => Some((compiled, FIXED)),
+            Body::FirstOrder(_) => None,
+        }
+    }
+
     /// N, the length of the state `x = (mu, a, g)` (first order: `(a, g)`, the flow's).
     pub fn dimension(&self) -> usize {
         match &self.body {
@@ -179,6 +248,7 @@ impl Declaration {
                 f.parts.gauge,
                 f.shape.2,
                 &params,
+                f.backend,
             )),
         };
         self.params = params;
@@ -315,15 +385,18 @@ impl Declaration {
     // The unchecked evaluations, for `DeclaredSystem` (whose state has the right length by type).
 
     pub(crate) fn rhs_into(&self, x: &[f64], out: &mut [f64]) {
-        let c = match &self.body {
-            Body::Regular { compiled, .. } => compiled,
-            Body::FirstOrder(f) => return flow_or_nan(f, out, |flow, out| flow.rhs(x, out)),
+        let (c, p) = match (&self.body, self.regular()) {
+            (_, Some(regular)) => regular,
+            (Body::FirstOrder(f), None) => {
+                return flow_or_nan(f, out, |flow, out| flow.rhs(x, out))
+            }
+            (Body::Regular { .. }, None) => return out.fill(f64::NAN),
         };
         match &c.solve {
-            None => c.rhs.eval(x, FIXED, out),
+            None => c.rhs.eval(x, p, out),
             Some(s) => {
-                let (inputs, _) = with_velocity(c, s, x, false);
-                c.rhs.eval(&inputs, FIXED, out)
+                let (inputs, _) = with_velocity(c, s, p, x, false);
+                c.rhs.eval(&inputs, p, out)
             }
         }
     }
@@ -331,26 +404,27 @@ impl Declaration {
     /// The Jacobian into `out`, column-major `N × N`, which holds zeros where the Jacobian
     /// is structurally zero.
     pub(crate) fn jacobian_column_major(&self, x: &[f64], out: &mut [f64]) {
-        let c = match &self.body {
-            Body::Regular { compiled, .. } => compiled,
-            Body::FirstOrder(f) => {
+        let (c, p) = match (&self.body, self.regular()) {
+            (_, Some(regular)) => regular,
+            (Body::FirstOrder(f), None) => {
                 return flow_or_nan(f, out, |flow, out| flow.jacobian_column_major(x, out))
             }
+            (Body::Regular { .. }, None) => return out.fill(f64::NAN),
         };
         let slots = &c.jacobian_column_major;
         match (&c.solve, c.jacobian_reads_velocity) {
             (Some(s), true) => {
-                let (inputs, _) = with_velocity(c, s, x, true);
-                c.jacobian.eval_scatter(&inputs, FIXED, out, slots)
+                let (inputs, _) = with_velocity(c, s, p, x, true);
+                c.jacobian.eval_scatter(&inputs, p, out, slots)
             }
-            _ => c.jacobian.eval_scatter(x, FIXED, out, slots),
+            _ => c.jacobian.eval_scatter(x, p, out, slots),
         }
     }
 
     pub(crate) fn jacobian_each(&self, x: &[f64], mut sink: impl FnMut(usize, usize, f64)) {
-        let c = match &self.body {
-            Body::Regular { compiled, .. } => compiled,
-            Body::FirstOrder(f) => {
+        let (c, p) = match (&self.body, self.regular()) {
+            (_, Some(regular)) => regular,
+            (Body::FirstOrder(f), None) => {
                 let n = x.len();
                 let mut column_major = vec![0.0; n * n];
                 flow_or_nan(f, &mut column_major, |flow, out| {
@@ -361,6 +435,7 @@ impl Declaration {
                 }
                 return;
             }
+            (Body::Regular { .. }, None) => return,
         };
         let entries = &c.jacobian_entries;
         let mut put = |k: usize, v: f64| {
@@ -369,95 +444,98 @@ impl Declaration {
         };
         match (&c.solve, c.jacobian_reads_velocity) {
             (Some(s), true) => {
-                let (inputs, _) = with_velocity(c, s, x, true);
-                c.jacobian.eval_each(&inputs, FIXED, &mut put)
+                let (inputs, _) = with_velocity(c, s, p, x, true);
+                c.jacobian.eval_each(&inputs, p, &mut put)
             }
-            _ => c.jacobian.eval_each(x, FIXED, &mut put),
+            _ => c.jacobian.eval_each(x, p, &mut put),
         }
     }
 
     pub(crate) fn energy_of(&self, x: &[f64]) -> f64 {
-        match &self.body {
-            Body::Regular { compiled, .. } => scalar(compiled, &compiled.energy, x),
-            Body::FirstOrder(f) => f.flow.as_ref().map_or(f64::NAN, |flow| flow.energy(x)),
+        match (&self.body, self.regular()) {
+            (_, Some((c, p))) => scalar(c, p, &c.energy, x),
+            (Body::FirstOrder(f), None) => {
+                f.flow.as_ref().map_or(f64::NAN, |flow| flow.energy(x))
+            }
+            (Body::Regular { .. }, None) => f64::NAN,
         }
     }
 
     pub(crate) fn power_of(&self, x: &[f64]) -> f64 {
-        match &self.body {
-            Body::Regular { compiled, .. } => match &compiled.power {
-                Some(p) => scalar(compiled, p, x),
+        match self.regular() {
+            Some((c, p)) => match &c.power {
+                Some(power) => scalar(c, p, power, x),
                 None => 0.0,
             },
-            Body::FirstOrder(_) => 0.0,
+            None => 0.0,
         }
     }
 
     pub(crate) fn conserved_of(&self, x: &[f64]) -> Vec<f64> {
-        match &self.body {
-            Body::Regular { compiled, .. } => compiled.conserved.eval_vec(x, FIXED),
-            Body::FirstOrder(_) => Vec::new(),
+        match self.regular() {
+            Some((c, p)) => c.conserved.eval_vec(x, p),
+            None => Vec::new(),
         }
     }
 
     pub(crate) fn velocity_of(&self, x: &[f64]) -> Vec<f64> {
-        match &self.body {
-            Body::Regular { compiled, .. } => state_vec(compiled, &compiled.velocity, x),
-            Body::FirstOrder(f) => match &f.flow {
+        match (&self.body, self.regular()) {
+            (_, Some((c, p))) => state_vec(c, p, &c.velocity, x),
+            (Body::FirstOrder(f), None) => match &f.flow {
                 Ok(flow) => flow.velocity(x),
                 Err(_) => vec![f64::NAN; self.algebra_dimension()],
             },
+            (Body::Regular { .. }, None) => vec![f64::NAN; self.algebra_dimension()],
         }
     }
 
     /// `dl/da` at the state (regular only: a first-order flow is not on a coadjoint orbit of
     /// the Lie–Poisson kind).
     pub(crate) fn advected_gradient_of(&self, x: &[f64]) -> Option<Vec<f64>> {
-        match &self.body {
-            Body::Regular { compiled, .. } => {
-                Some(state_vec(compiled, &compiled.advected_gradient, x))
-            }
-            Body::FirstOrder(_) => None,
-        }
+        let (c, p) = self.regular()?;
+        Some(state_vec(c, p, &c.advected_gradient, x))
     }
 
     /// `l(xi, a)` (`a`: the state after the momenta; first order: the configuration, the
     /// state without the entries of the group matrix the flow carries). NaN for lengths
     /// that do not fit.
     pub fn lagrangian(&self, xi: &[f64], a: &[f64]) -> f64 {
-        let tape = match &self.body {
-            Body::Regular { compiled, .. } => &compiled.lagrangian,
-            Body::FirstOrder(f) => &f.parts.compiled.lagrangian,
-        };
         let inputs: Vec<f64> = xi.iter().chain(a).copied().collect();
-        slice_tape(tape, &inputs)[0]
+        match (&self.body, self.regular()) {
+            (_, Some((c, p))) => slice_tape(&c.lagrangian, p, &inputs)[0],
+            (Body::FirstOrder(f), None) => {
+                slice_tape(&f.parts.compiled.lagrangian, FIXED, &inputs)[0]
+            }
+            (Body::Regular { .. }, None) => f64::NAN,
+        }
     }
 
     /// `dl/dxi(xi, a)` (first order: `mu(a)`, whatever `xi`; `a` the configuration).
     pub fn momentum(&self, xi: &[f64], a: &[f64]) -> Vec<f64> {
-        match &self.body {
-            Body::Regular { compiled, .. } => {
+        match (&self.body, self.regular()) {
+            (_, Some((c, p))) => {
                 let inputs: Vec<f64> = xi.iter().chain(a).copied().collect();
-                slice_tape(&compiled.momentum, &inputs)
+                slice_tape(&c.momentum, p, &inputs)
             }
-            Body::FirstOrder(f) => {
+            (Body::FirstOrder(f), None) => {
                 let mu = &f.parts.compiled.momentum;
                 if xi.len() != self.algebra_dimension() {
                     return vec![f64::NAN; mu.output_len()];
                 }
-                slice_tape(mu, a)
+                slice_tape(mu, FIXED, a)
             }
+            (Body::Regular { .. }, None) => vec![f64::NAN; self.algebra_dimension()],
         }
     }
 
     /// `ad*_xi mu`.
     pub fn ad_star(&self, xi: &[f64], mu: &[f64]) -> Vec<f64> {
-        let tape = match &self.body {
-            Body::Regular { compiled, .. } => &compiled.ad_star,
-            Body::FirstOrder(f) => &f.parts.compiled.ad_star,
-        };
         let inputs: Vec<f64> = xi.iter().chain(mu).copied().collect();
-        slice_tape(tape, &inputs)
+        match (&self.body, self.regular()) {
+            (_, Some((c, p))) => slice_tape(&c.ad_star, p, &inputs),
+            (Body::FirstOrder(f), None) => slice_tape(&f.parts.compiled.ad_star, FIXED, &inputs),
+            (Body::Regular { .. }, None) => vec![f64::NAN; self.algebra_dimension()],
+        }
     }
 }
 
@@ -478,46 +556,53 @@ pub(crate) fn flow_refusal(d: &Declaration) -> Option<Error> {
     }
 }
 
-fn scalar(c: &Compiled, tape: &Tape, x: &[f64]) -> f64 {
+/// `tape` (an output of `c`) at `x`, with the parameter values `p`.
+fn scalar(c: &Compiled, p: &[f64], tape: &Tape, x: &[f64]) -> f64 {
     let mut out = [0.0];
     match &c.solve {
-        None => tape.eval(x, FIXED, &mut out),
+        None => tape.eval(x, p, &mut out),
         Some(s) => {
-            let (inputs, _) = with_velocity(c, s, x, false);
-            tape.eval(&inputs, FIXED, &mut out)
+            let (inputs, _) = with_velocity(c, s, p, x, false);
+            tape.eval(&inputs, p, &mut out)
         }
     }
     out[0]
 }
 
-fn state_vec(c: &Compiled, tape: &Tape, x: &[f64]) -> Vec<f64> {
+fn state_vec(c: &Compiled, p: &[f64], tape: &Tape, x: &[f64]) -> Vec<f64> {
     match &c.solve {
-        None => tape.eval_vec(x, FIXED),
+        None => tape.eval_vec(x, p),
         Some(s) => {
-            let (inputs, _) = with_velocity(c, s, x, false);
-            tape.eval_vec(&inputs, FIXED)
+            let (inputs, _) = with_velocity(c, s, p, x, false);
+            tape.eval_vec(&inputs, p)
         }
     }
 }
 
 /// `x ++ xi` (and `++ d xi / d x` with `derivative`) for a run-time solve, and `xi`.
-fn with_velocity(c: &Compiled, s: &Solve, x: &[f64], derivative: bool) -> (Vec<f64>, Vec<f64>) {
+fn with_velocity(
+    c: &Compiled,
+    s: &Solve,
+    p: &[f64],
+    x: &[f64],
+    derivative: bool,
+) -> (Vec<f64>, Vec<f64>) {
     let n = c.dim;
-    let (xi, h) = velocity::solve(s, n, FIXED, x);
+    let (xi, h) = velocity::solve(s, n, p, x);
     let mut inputs = Vec::with_capacity(x.len() * (n + 1) + n);
     inputs.extend_from_slice(x);
     inputs.extend_from_slice(&xi);
     if derivative {
-        inputs.extend(velocity::derivative(s, n, FIXED, x, &xi, h));
+        inputs.extend(velocity::derivative(s, n, p, x, &xi, h));
     }
     (inputs, xi)
 }
 
 /// NaN outputs for inputs of the wrong length (the `EulerPoincare` methods return no
 /// `Result`).
-fn slice_tape(tape: &Tape, inputs: &[f64]) -> Vec<f64> {
+fn slice_tape(tape: &Tape, p: &[f64], inputs: &[f64]) -> Vec<f64> {
     if inputs.len() != tape.inputs {
         return vec![f64::NAN; tape.output_len()];
     }
-    tape.eval_vec(inputs, FIXED)
+    tape.eval_vec(inputs, p)
 }

@@ -7,6 +7,9 @@
 use ep_macros_internals::derive::FirstOrderDerived;
 use ep_macros_internals::methods::{self, Method, PartialTarget};
 
+use std::sync::Arc;
+
+use crate::native::{self, Request};
 use crate::tape::Tape;
 use crate::tape_builder::TapeBuilder;
 
@@ -49,6 +52,34 @@ impl FirstOrderCompiled {
             lagrangian: sp(&self.lagrangian),
             ad_star: sp(&self.ad_star),
         }
+    }
+}
+
+impl FirstOrderCompiled {
+    /// The same tapes, each also compiled to native code (into one module); an error when
+    /// native code cannot be made here.
+    pub fn with_native(&self) -> Result<FirstOrderCompiled, String> {
+        let mut c = self.clone();
+        let tapes: Vec<&mut Tape> = vec![
+            &mut c.constraint,
+            &mut c.momentum,
+            &mut c.advection,
+            &mut c.partials,
+            &mut c.lagrangian,
+            &mut c.ad_star,
+        ];
+        let requests: Vec<Request> = tapes
+            .iter()
+            .map(|t| Request {
+                tape: &**t,
+                layout: None,
+            })
+            .collect();
+        let programs = native::compile(&requests)?;
+        for (tape, program) in tapes.into_iter().zip(programs) {
+            tape.native = program.map(Arc::new);
+        }
+        Ok(c)
     }
 }
 

@@ -11,6 +11,7 @@ use ep_macros_internals::derive::{self, Derivation, FirstOrderDerived};
 use ep_macros_internals::{check, idents, limits, parse};
 use proc_macro2::{Span, TokenStream};
 
+use crate::backend::Backend;
 use crate::compile::compile;
 use crate::declaration::{Body, Declaration, FirstOrderBody};
 use crate::error::DeclareError;
@@ -41,6 +42,16 @@ use crate::velocity::MAX_NEWTON_DIM;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration, DeclareError> {
+    declare_with(text, params, Backend::from_env())
+}
+
+/// [`declare`] evaluated by `backend` (native code when it can be made here, else the tape:
+/// see [`Declaration::backend`]), whatever `EP_JIT` says.
+pub fn declare_with(
+    text: &str,
+    params: &BTreeMap<String, f64>,
+    backend: Backend,
+) -> Result<Declaration, DeclareError> {
     let tokens = bounded_tokens(text)?;
     let cx = Ctxt::new();
     let raw = parse::parse_attr(&cx, tokens);
@@ -86,7 +97,7 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     }
     let mut d = match derivation {
         Derivation::Regular(d) => d,
-        Derivation::FirstOrder(d) => return first_order(&decl, d, values),
+        Derivation::FirstOrder(d) => return first_order(&decl, d, values, backend),
     };
     if let (Some(ep_core::LegendreInversion::Newton), true) =
         (newton_kind(&d), decl.algebra.dim() > MAX_NEWTON_DIM)
@@ -103,13 +114,24 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
     }
     let meta = Meta::new(&decl, &d);
     let compiled = compile(&decl, &mut d).map_err(|m| DeclareError::at(decl.lagrangian_span, m))?;
+    let specialized = compiled.specialize(&values);
+    // Native code for the generic tapes, which read the parameter values at run time: one
+    // compilation serves every value of the parameters.
+    let (generic, backend) = match backend {
+        Backend::Native => match compiled.with_native() {
+            Ok(native) => (native, Backend::Native),
+            Err(_) => (compiled, Backend::Tape),
+        },
+        Backend::Tape => (compiled, Backend::Tape),
+    };
     Ok(Declaration {
         body: Body::Regular {
-            compiled: Arc::new(compiled.specialize(&values)),
-            generic: Arc::new(compiled),
+            compiled: Arc::new(specialized),
+            generic: Arc::new(generic),
         },
         meta: Arc::new(meta),
         params: values,
+        backend,
     })
 }
 
@@ -119,6 +141,7 @@ fn first_order(
     decl: &CheckedSystem,
     mut d: FirstOrderDerived,
     values: Vec<f64>,
+    backend: Backend,
 ) -> Result<Declaration, DeclareError> {
     // The flow carries the group matrix unless the Lagrangian depends on g, which is then in
     // the configuration (ep_core::FirstOrderFlow's G = 0).
@@ -145,8 +168,10 @@ fn first_order(
         interned(format!("{gauge:?}"), || gauge.clone()).as_slice(),
         flow_group,
         &values,
+        backend,
     );
     Ok(Declaration {
+        backend: body.backend,
         body: Body::FirstOrder(body),
         meta,
         params: values,

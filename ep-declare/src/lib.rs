@@ -21,6 +21,7 @@
 //! What only a struct can supply is refused, after the checks: `external(..)` functions and
 //! forces that read control inputs or the time.
 
+mod backend;
 mod compile;
 mod declaration;
 mod declared_first_order;
@@ -31,6 +32,7 @@ mod first_order_shapes;
 mod from_text;
 mod info;
 mod interned;
+mod native;
 mod op;
 mod parameters;
 mod schedule;
@@ -38,10 +40,12 @@ mod tape;
 mod tape_builder;
 mod velocity;
 
+pub use backend::Backend;
 pub use declaration::Declaration;
+pub use native::MAX_NATIVE_OPS;
 pub use declared_first_order::DeclaredFirstOrder;
 pub use declared_system::{sized, unsupported_dimension, DeclaredSystem, MAX_DISPATCH_DIMENSION};
 pub use error::DeclareError;
 pub use first_order_shapes::FIRST_ORDER_SHAPES;
-pub use from_text::{declare, parameters};
+pub use from_text::{declare, declare_with, parameters};
 pub use velocity::MAX_NEWTON_DIM;

@@ -9,7 +9,9 @@
 //! has grown.
 
 use std::cell::RefCell;
+use std::sync::Arc;
 
+use crate::native::NativeProgram;
 pub use crate::op::Op;
 use crate::schedule::Schedule;
 
@@ -30,6 +32,9 @@ pub struct Tape {
     pub(crate) registers: usize,
     /// Where each output is read.
     pub(crate) outputs: Vec<Output>,
+    /// The same program as native code, run instead of the interpreter when present (see
+    /// `native/`); never carried over to a transformed tape ([`Tape::specialize`]).
+    pub(crate) native: Option<Arc<NativeProgram>>,
 }
 
 /// An output: register `reg` times `sign` (±1, exact).
@@ -88,7 +93,30 @@ impl Tape {
             program,
             registers,
             outputs,
+            native: None,
         }
+    }
+
+    /// Whether this tape runs as native code.
+    pub fn is_native(&self) -> bool {
+        self.native.is_some()
+    }
+
+    /// Run the native code, if any, handing each output to `sink(index, value)`; `false` when
+    /// there is none or the slices do not fit it (then the interpreter runs).
+    fn native_each(&self, inputs: &[f64], params: &[f64], mut sink: impl FnMut(usize, f64)) -> bool {
+        let Some(native) = &self.native else {
+            return false;
+        };
+        let mut buffer = vec![0.0; native.out_len()];
+        if !native.run(inputs, params, &mut buffer) {
+            return false;
+        }
+        match native.layout() {
+            Some(layout) => layout.iter().enumerate().for_each(|(k, &s)| sink(k, buffer[s])),
+            None => buffer.into_iter().enumerate().for_each(|(k, v)| sink(k, v)),
+        }
+        true
     }
 
     /// How many outputs the tape computes.
@@ -112,6 +140,9 @@ impl Tape {
     /// Evaluate at `inputs` (exactly as many values as the tape has inputs) with parameter
     /// values `params`, handing each output to `sink(index, value)` in order.
     pub fn eval_each(&self, inputs: &[f64], params: &[f64], mut sink: impl FnMut(usize, f64)) {
+        if self.native_each(inputs, params, &mut sink) {
+            return;
+        }
         self.with_registers(inputs, params, |r| {
             for (k, o) in self.outputs.iter().enumerate() {
                 sink(k, r[o.reg as usize] * o.sign);
@@ -123,6 +154,18 @@ impl Tape {
     /// its matrix). `slots` has one entry per output, each less than `out.len()`.
     pub fn eval_scatter(&self, inputs: &[f64], params: &[f64], out: &mut [f64], slots: &[usize]) {
         debug_assert_eq!(slots.len(), self.outputs.len());
+        if let Some(native) = &self.native {
+            // Compiled for this very layout (the Jacobian's): straight into `out`.
+            let same = native
+                .layout()
+                .is_some_and(|l| std::ptr::eq(l.as_ptr(), slots.as_ptr()) || **l == *slots);
+            if same && native.run(inputs, params, out) {
+                return;
+            }
+            if self.native_each(inputs, params, |k, v| out[slots[k]] = v) {
+                return;
+            }
+        }
         self.with_registers(inputs, params, |r| {
             for (o, &slot) in self.outputs.iter().zip(slots) {
                 out[slot] = r[o.reg as usize] * o.sign;
@@ -251,6 +294,14 @@ impl Tape {
     /// Evaluate into `out` (one value per output).
     pub fn eval(&self, inputs: &[f64], params: &[f64], out: &mut [f64]) {
         debug_assert_eq!(out.len(), self.outputs.len());
+        if let Some(native) = &self.native {
+            if native.layout().is_none() && native.run(inputs, params, out) {
+                return;
+            }
+            if self.native_each(inputs, params, |k, v| out[k] = v) {
+                return;
+            }
+        }
         self.with_registers(inputs, params, |r| {
             let value = |o: &Output| r[o.reg as usize] * o.sign;
             // In pairs: a caller reading the result with 16-byte loads (nalgebra's vector

@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 
 use ep_core::nalgebra::SVector;
 use ep_core::{EulerPoincare, FirstOrder, LiePoisson, SystemInfo};
-use ep_declare::{declare, sized, Declaration};
+use ep_declare::{declare, declare_with, sized, Backend, Declaration};
 
 use crate::declarations::attribute_after;
 
@@ -244,18 +244,48 @@ pub fn same_info(what: &str, declared: &SystemInfo, compiled: &SystemInfo) {
     }
 }
 
+/// Both back ends of a declaration: every twin check runs through each.
+pub const BACKENDS: [Backend; 2] = [Backend::Native, Backend::Tape];
+
 /// The declaration of `text` with the parameter values of `sys` (compiled from the same text).
 pub fn declared_like<S: EulerPoincare<N>, const N: usize>(
     what: &str,
     text: &str,
     sys: &S,
 ) -> Declaration {
+    declared_with::<S, N>(what, text, sys, Backend::from_env())
+}
+
+/// [`declared_like`] evaluated by `backend`, which must be the one it gets (native code can
+/// be made on every host the tests run on).
+pub fn declared_with<S: EulerPoincare<N>, const N: usize>(
+    what: &str,
+    text: &str,
+    sys: &S,
+    backend: Backend,
+) -> Declaration {
     let params: BTreeMap<String, f64> = sys
         .parameters()
         .into_iter()
         .map(|(n, v)| (n.to_string(), v))
         .collect();
-    declare(text, &params).unwrap_or_else(|e| panic!("{what}: {e}"))
+    let d = declare_with(text, &params, backend).unwrap_or_else(|e| panic!("{what}: {e}"));
+    assert_eq!(d.backend(), backend, "{what}: the back end");
+    d
+}
+
+/// States where the arithmetic meets its edge values: each component in turn NaN, +inf,
+/// -inf, -0.0 and a huge value, the others those of `base`.
+pub fn edge_states<const N: usize>(base: &SVector<f64, N>) -> Vec<SVector<f64, N>> {
+    let mut out = Vec::new();
+    for k in 0..N {
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 1e300] {
+            let mut x = *base;
+            x[k] = v;
+            out.push(x);
+        }
+    }
+    out
 }
 
 /// The declaration of `name` in `source` against the compiled `sys` (see [`regular_text_twin`]).
@@ -266,8 +296,27 @@ pub fn regular_twin<S: EulerPoincare<N>, const N: usize>(source: &str, name: &st
 /// The regular declaration `text` (named `name` in messages) against the compiled `sys`: the
 /// metadata, then every `LiePoisson` and `EulerPoincare` method at 64 states (and velocities,
 /// configurations and momenta), bit for bit. (`ParamJacobian` has no run-time counterpart.)
+///
+/// It runs through both back ends ([`BACKENDS`]): native code and the tape's interpreter each
+/// give the macro's bits. Then at edge values (NaN, infinities, signed zero, huge components:
+/// [`edge_states`]) the right-hand side, Jacobian and energy of the two back ends and the
+/// macro agree too (NaN with NaN).
 pub fn regular_text_twin<S: EulerPoincare<N>, const N: usize>(text: &str, name: &str, sys: &S) {
-    let d = declared_like(name, text, sys);
+    for backend in BACKENDS {
+        let what = format!("{name} ({})", backend.name());
+        regular_backend_twin(text, &what, sys, backend);
+    }
+}
+
+fn regular_backend_twin<S: EulerPoincare<N>, const N: usize>(
+    text: &str,
+    name: &str,
+    sys: &S,
+    backend: Backend,
+) {
+    let name = name.to_string();
+    let name = name.as_str();
+    let d = declared_with(name, text, sys, backend);
     let tape = sized::<N>(&d).unwrap_or_else(|e| panic!("{name}: {e}"));
     same_info(name, tape.info(), sys.info());
     let info = tape.system_info().expect("a declaration has metadata");
@@ -317,6 +366,16 @@ pub fn regular_text_twin<S: EulerPoincare<N>, const N: usize>(text: &str, name: 
         let mu = &x.as_slice()[..n];
         same_bits(&at("ad_star"), &tape.ad_star(xi, mu), &sys.ad_star(xi, mu));
     }
+    for x in edge_states(&xs[0]) {
+        let at = |method: &str| format!("{name}: {method} at the edge {:?}", x.as_slice());
+        same_bits(&at("rhs"), tape.rhs(&x).as_slice(), sys.rhs(&x).as_slice());
+        same_bits(
+            &at("jacobian"),
+            tape.jacobian(&x).as_slice(),
+            sys.jacobian(&x).as_slice(),
+        );
+        same_bits(&at("energy"), &[tape.energy(&x)], &[sys.energy(&x)]);
+    }
 }
 
 /// The first-order declaration of `name` in `source`, with the parameter values `params`,
@@ -332,14 +391,29 @@ pub fn first_order_twin<S: FirstOrder<A, D>, const A: usize, const D: usize>(
 }
 
 /// The first-order declaration `text` against the compiled `sys`: the metadata, the gauge and
-/// the LaTeX, then every `FirstOrder` method at 64 configurations and velocities, bit for bit.
+/// the LaTeX, then every `FirstOrder` method at 64 configurations and velocities, bit for bit,
+/// through both back ends ([`BACKENDS`]).
 pub fn first_order_text_twin<S: FirstOrder<A, D>, const A: usize, const D: usize>(
     text: &str,
     name: &str,
     params: &BTreeMap<String, f64>,
     sys: &S,
 ) {
-    let d = declare(text, params).unwrap_or_else(|e| panic!("{name}: {e}"));
+    for backend in BACKENDS {
+        let what = format!("{name} ({})", backend.name());
+        first_order_backend_twin(text, &what, params, sys, backend);
+    }
+}
+
+fn first_order_backend_twin<S: FirstOrder<A, D>, const A: usize, const D: usize>(
+    text: &str,
+    name: &str,
+    params: &BTreeMap<String, f64>,
+    sys: &S,
+    backend: Backend,
+) {
+    let d = declare_with(text, params, backend).unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert_eq!(d.backend(), backend, "{name}: the back end");
     let tape = d
         .first_order_system::<A, D>()
         .unwrap_or_else(|e| panic!("{name}: {e}"));

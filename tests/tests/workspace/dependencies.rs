@@ -19,6 +19,12 @@ use std::path::{Path, PathBuf};
 const CURRENT_MAJORS: &[(&str, &str)] = &[
     ("approx", "0.7"),
     ("clap", "4"),
+    // 0.138 is out, but asks for Rust 1.97; 0.135 is the newest that builds with 1.95.
+    ("cranelift-codegen", "0.135"),
+    ("cranelift-frontend", "0.135"),
+    ("cranelift-jit", "0.135"),
+    ("cranelift-module", "0.135"),
+    ("cranelift-native", "0.135"),
     ("criterion", "0.8"),
     ("indicatif", "0.18"),
     ("nalgebra", "0.35"),
