@@ -1,8 +1,9 @@
-//! The run-time declaration path against the compiled generated code, side by side in one run
-//! (targets: the heavy top's `rhs` through the tape within 3x of the macro's, `jacobian`
-//! within 4x).
+//! The run-time declaration path against the compiled generated code, side by side in one run:
+//! the declaration's native code (`native`), its tape's interpreter (`tape`, `EP_JIT=0`) and
+//! the macro's code (`compiled`); targets: the heavy top's `rhs`, `jacobian` and whole runs
+//! through native code within 1.10x of the macro's.
 //!
-//! Both sides are the same declaration (ep-systems' `HeavyTop`, its attribute text read from
+//! All sides are the same declaration (ep-systems' `HeavyTop`, its attribute text read from
 //! the source) at the same state, called through `LiePoisson<6>` as an integrator calls them;
 //! each iteration offsets the first component by `(i mod 1024) 1e-12` through `black_box`, so
 //! nothing is hoisted out of the loop (as in `generated.rs`). The `run/` group times whole
@@ -17,7 +18,8 @@
 
 use std::collections::BTreeMap;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use ep_declare::{declare_with, Backend};
 use ep_core::nalgebra::SVector;
 use ep_core::nalgebra::{Matrix4, Vector4};
 use ep_core::{EulerPoincare, FirstOrderFlow, LiePoisson, Method, Simulation, VectorField};
@@ -100,13 +102,150 @@ fn heavy_top(c: &mut Criterion) {
         .into_iter()
         .map(|(n, v)| (n.to_string(), v))
         .collect();
-    let d = ep_declare::declare(&heavy_top_text(), &params).expect("the heavy top declares");
-    let tape = ep_declare::sized::<6>(&d).expect("six components");
+    let declared = |backend| {
+        let d = declare_with(&heavy_top_text(), &params, backend).expect("the heavy top declares");
+        assert_eq!(d.backend(), backend);
+        ep_declare::sized::<6>(&d).expect("six components")
+    };
+    let (native, tape) = (declared(Backend::Native), declared(Backend::Tape));
     let x0 = SVector::<f64, 6>::from([0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964]);
     bench(c, "compiled", &top, x0);
+    bench(c, "native", &native, x0);
     bench(c, "tape", &tape, x0);
     runs(c, "compiled", &top, x0);
+    runs(c, "native", &native, x0);
     runs(c, "tape", &tape, x0);
+}
+
+/// `ep.declare` to the first evaluation: the heavy top's text, each iteration a new text (its
+/// `0.5` becomes `0.5000..k`, so the cache never hits), declared and its right-hand side
+/// evaluated once; and the same text declared again (a cache hit).
+fn declare_latency(c: &mut Criterion) {
+    let top = HeavyTop::default();
+    let params: BTreeMap<String, f64> = top
+        .parameters()
+        .into_iter()
+        .map(|(n, v)| (n.to_string(), v))
+        .collect();
+    let text = heavy_top_text();
+    let x0 = [0.4, -0.3, 2.0, 0.1, 0.2, 0.9746794344808964];
+    let mut group = c.benchmark_group("declare/latency");
+    group.sample_size(20);
+    let mut k = 0u64;
+    for backend in [Backend::Native, Backend::Tape] {
+        group.bench_function(format!("new_text_to_first_rhs/{}", backend.name()), |b| {
+            b.iter(|| {
+                k += 1;
+                let new = text.replacen("0.5 *", &format!("0.5{k:012} *"), 1);
+                let d = declare_with(&new, &params, backend).expect("declares");
+                black_box(d.rhs(&x0).expect("six components"))
+            })
+        });
+    }
+    let cached = declare_with(&text, &params, Backend::Native).expect("declares");
+    group.bench_function("cached_to_first_rhs/native", |b| {
+        b.iter(|| {
+            let d = declare_with(&text, &params, Backend::Native).expect("declares");
+            black_box(d.rhs(&x0).expect("six components"))
+        })
+    });
+    drop(cached);
+    group.finish();
+}
+
+/// The so(n) rigid body `l = 1/2 sum_{i<j} (J_i + J_j) w_ij^2` (`J_k = 1 + k/10 + eps`),
+/// so(n) given by its brackets in the basis `E_ij = e_i e_j^T - e_j e_i^T`, `i < j`
+/// lexicographic: `[E_ij, E_kl]` is the commutator of the matrices, read back in the basis.
+fn so_n_text(n: usize, eps: u64) -> String {
+    let pairs: Vec<(usize, usize)> = (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+        .collect();
+    let name = |&(i, j): &(usize, usize)| format!("{}_{}", i + 1, j + 1);
+    let matrix = |&(i, j): &(usize, usize)| {
+        let mut m = vec![vec![0i64; n]; n];
+        m[i][j] = 1;
+        m[j][i] = -1;
+        m
+    };
+    let product = |a: &Vec<Vec<i64>>, b: &Vec<Vec<i64>>| {
+        let mut m = vec![vec![0i64; n]; n];
+        for (r, row) in m.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = (0..n).map(|k| a[r][k] * b[k][c]).sum();
+            }
+        }
+        m
+    };
+    let mut brackets = Vec::new();
+    for (x, p) in pairs.iter().enumerate() {
+        for q in &pairs[x + 1..] {
+            let (a, b) = (matrix(p), matrix(q));
+            let (ab, ba) = (product(&a, &b), product(&b, &a));
+            let mut terms = String::new();
+            for r in &pairs {
+                let coefficient = ab[r.0][r.1] - ba[r.0][r.1];
+                if coefficient != 0 {
+                    let sign = if coefficient < 0 { "-" } else if terms.is_empty() { "" } else { "+" };
+                    let magnitude = if coefficient.abs() == 1 { String::new() } else { format!("{} * ", coefficient.abs()) };
+                    terms.push_str(&format!("{sign}{magnitude}e{}", name(r)));
+                }
+            }
+            if !terms.is_empty() {
+                brackets.push(format!("[e{}, e{}] = {terms}", name(p), name(q)));
+            }
+        }
+    }
+    let list = |prefix: &str| {
+        pairs
+            .iter()
+            .map(|p| format!("{prefix}{}", name(p)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let kinetic = pairs
+        .iter()
+        .map(|p| {
+            let inertia = 2.0 + (p.0 + p.1 + 2) as f64 / 10.0 + eps as f64 * 1e-9;
+            format!("{inertia:?} * w{0} * w{0}", name(p))
+        })
+        .collect::<Vec<_>>()
+        .join(" + ");
+    format!(
+        "algebra(basis = [{}], brackets = [{}]), velocity = [{}], momentum = [{}], \
+         lagrangian = 0.5 * ({kinetic})",
+        list("e"),
+        brackets.join(", "),
+        list("w"),
+        list("p"),
+    )
+}
+
+/// Declaring (parse, check, derive, compile) the so(n) rigid body, n = 4..10, each iteration
+/// a new text, natively and for the tape; the operation counts are printed beside.
+fn compile_growth(c: &mut Criterion) {
+    let mut group = c.benchmark_group("declare/so_n");
+    group.sample_size(10);
+    let mut eps = 0u64;
+    for n in 4..=10 {
+        let d = declare_with(&so_n_text(n, 0), &BTreeMap::new(), Backend::Native)
+            .expect("so(n) declares");
+        let (rhs_ops, jacobian_ops) = d.op_counts();
+        eprintln!(
+            "so({n}): state {}, rhs {rhs_ops} operations, Jacobian {jacobian_ops}",
+            d.dimension()
+        );
+        for backend in [Backend::Native, Backend::Tape] {
+            group.bench_with_input(BenchmarkId::new(backend.name(), n), &n, |b, &n| {
+                b.iter(|| {
+                    eps += 1;
+                    let d = declare_with(&so_n_text(n, eps), &BTreeMap::new(), backend)
+                        .expect("so(n) declares");
+                    black_box(d.dimension())
+                })
+            });
+        }
+    }
+    group.finish();
 }
 
 fn bench_flow<F: VectorField<35>>(c: &mut Criterion, id: &str, flow: &F, x0: SVector<f64, 35>) {
@@ -143,8 +282,12 @@ fn reduced_charged_particle(c: &mut Criterion) {
         ("e".to_string(), particle.e),
         ("g_factor".to_string(), particle.g_factor),
     ]);
-    let d = ep_declare::declare(&text, &params).expect("the reduced particle declares");
-    let tape = ep_declare::sized::<35>(&d).expect("35 components");
+    let declared = |backend| {
+        let d = declare_with(&text, &params, backend).expect("the reduced particle declares");
+        assert_eq!(d.backend(), backend);
+        ep_declare::sized::<35>(&d).expect("35 components")
+    };
+    let (native, tape) = (declared(Backend::Native), declared(Backend::Tape));
     let compiled = FirstOrderFlow::<_, 10, 10, 5, 35>::new(&particle).expect("flow");
     let field = field_tensor([0.1, 0.0, 0.2], [0.0, 0.3, 1.0]);
     let x0 = ReducedFlow::new(&particle)
@@ -152,8 +295,15 @@ fn reduced_charged_particle(c: &mut Criterion) {
         .initial_state(&field, &Matrix4::identity(), &Vector4::zeros())
         .expect("the gauge solves");
     bench_flow(c, "compiled", &compiled, x0);
+    bench_flow(c, "native", &native, x0);
     bench_flow(c, "tape", &tape, x0);
 }
 
-criterion_group!(benches, heavy_top, reduced_charged_particle);
+criterion_group!(
+    benches,
+    heavy_top,
+    reduced_charged_particle,
+    declare_latency,
+    compile_growth
+);
 criterion_main!(benches);

@@ -114,12 +114,12 @@ impl Compiled {
         let mut requests: Vec<Request> = tapes
             .iter()
             .map(|t| Request {
-                tape: &**t,
+                tape: t.source(),
                 layout: None,
             })
             .collect();
         requests.push(Request {
-            tape: &self.jacobian,
+            tape: self.jacobian.source(),
             layout: Some(self.jacobian_column_major.clone()),
         });
         let mut programs = native::compile(&requests)?;

@@ -237,6 +237,17 @@ impl Declaration {
         }
         let mut params = self.params.clone();
         params[k] = value;
+        self.set_values(params);
+        Ok(())
+    }
+
+    /// Every parameter value at once (`params`: one finite value per parameter, in order):
+    /// the specialized tapes anew; a regular declaration's native code reads the values at
+    /// run time and is kept, a first-order one's is compiled for the new values.
+    pub(crate) fn set_values(&mut self, params: Vec<f64>) {
+        if params == self.params {
+            return;
+        }
         self.body = match &self.body {
             Body::Regular { generic, .. } => Body::Regular {
                 compiled: Arc::new(generic.specialize(&params)),
@@ -252,7 +263,6 @@ impl Declaration {
             )),
         };
         self.params = params;
-        Ok(())
     }
 
     /// Whether the declaration has a force (`force = [..]`): then its energy changes at the

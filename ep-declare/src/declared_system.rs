@@ -86,7 +86,7 @@ impl<const N: usize> LiePoisson<N> for DeclaredSystem<N> {
     }
 
     fn conserved_names(&self) -> &'static [&'static str] {
-        self.decl.system_info().conserved
+        self.decl.meta.conserved_static()
     }
 
     fn velocity(&self, x: &SVector<f64, N>) -> Vec<f64> {
@@ -131,7 +131,8 @@ impl<const N: usize> EulerPoincare<N> for DeclaredSystem<N> {
     }
 
     fn parameters(&self) -> Vec<(&'static str, f64)> {
-        let names = self.decl.system_info().parameters;
+        // The names interned by themselves: the whole `SystemInfo` is not leaked for them.
+        let names = crate::interned::interned_strs(&self.decl.meta.info.parameters);
         names
             .iter()
             .copied()

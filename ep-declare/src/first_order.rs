@@ -71,7 +71,7 @@ impl FirstOrderCompiled {
         let requests: Vec<Request> = tapes
             .iter()
             .map(|t| Request {
-                tape: &**t,
+                tape: t.source(),
                 layout: None,
             })
             .collect();

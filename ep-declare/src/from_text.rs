@@ -12,6 +12,7 @@ use ep_macros_internals::{check, idents, limits, parse};
 use proc_macro2::{Span, TokenStream};
 
 use crate::backend::Backend;
+use crate::cache;
 use crate::compile::compile;
 use crate::declaration::{Body, Declaration, FirstOrderBody};
 use crate::error::DeclareError;
@@ -48,6 +49,20 @@ pub fn declare(text: &str, params: &BTreeMap<String, f64>) -> Result<Declaration
 /// [`declare`] evaluated by `backend` (native code when it can be made here, else the tape:
 /// see [`Declaration::backend`]), whatever `EP_JIT` says.
 pub fn declare_with(
+    text: &str,
+    params: &BTreeMap<String, f64>,
+    backend: Backend,
+) -> Result<Declaration, DeclareError> {
+    if let Some(d) = cache::lookup(text, params, backend) {
+        return Ok(d);
+    }
+    let d = declare_uncached(text, params, backend)?;
+    cache::insert(text, backend, &d);
+    Ok(d)
+}
+
+/// [`declare_with`] without the cache.
+fn declare_uncached(
     text: &str,
     params: &BTreeMap<String, f64>,
     backend: Backend,

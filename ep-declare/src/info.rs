@@ -5,7 +5,7 @@
 
 use std::sync::OnceLock;
 
-use crate::interned::interned;
+use crate::interned::{interned, interned_str, interned_strs};
 
 use ep_core::{AdvectedInfo, LegendreInversion, SystemInfo};
 use ep_macros_internals::checked::CheckedSystem;
@@ -26,6 +26,7 @@ pub struct Meta {
     pub equations_latex: String,
     leaked: OnceLock<&'static SystemInfo>,
     leaked_latex: OnceLock<&'static str>,
+    leaked_conserved: OnceLock<&'static [&'static str]>,
 }
 
 impl Meta {
@@ -58,6 +59,7 @@ impl Meta {
             equations_latex,
             leaked: OnceLock::new(),
             leaked_latex: OnceLock::new(),
+            leaked_conserved: OnceLock::new(),
         }
     }
 
@@ -88,19 +90,23 @@ impl Meta {
     /// `equations_latex` with the `'static` lifetime `LiePoisson` asks for (interned with
     /// [`Meta::leak`]'s reasoning: once per distinct text).
     pub fn latex_static(&self) -> &'static str {
-        self.leaked_latex.get_or_init(|| {
-            interned(self.equations_latex.clone(), || {
-                self.equations_latex.clone()
-            })
-            .as_str()
-        })
+        self.leaked_latex
+            .get_or_init(|| interned_str(&self.equations_latex))
+    }
+
+    /// The invariants' names with the `'static` lifetime `LiePoisson::conserved_names` asks
+    /// for: interned as a list of names, which does not depend on the rest of the text (an
+    /// integrator asks for them on every run; the whole `SystemInfo` is not leaked for that).
+    pub fn conserved_static(&self) -> &'static [&'static str] {
+        self.leaked_conserved
+            .get_or_init(|| interned_strs(&self.info.conserved))
     }
 }
 
 /// ep-core's `SystemInfo` of the engine's description, field by field, leaked.
 fn system_info(info: &Info) -> SystemInfo {
     SystemInfo {
-        name: String::leak(info.name.clone()),
+        name: interned_str(&info.name),
         algebra: info.algebra,
         basis: leak_strs(&info.basis),
         structure_constants: Vec::leak(info.structure_constants.clone()),
@@ -110,7 +116,7 @@ fn system_info(info: &Info) -> SystemInfo {
             info.advected
                 .iter()
                 .map(|a| AdvectedInfo {
-                    name: String::leak(a.name.clone()),
+                    name: interned_str(&a.name),
                     components: leak_strs(&a.components),
                     rep_name: a.rep_name,
                     rep: Vec::leak(a.rep.clone()),
@@ -127,8 +133,8 @@ fn system_info(info: &Info) -> SystemInfo {
             Inversion::Newton => LegendreInversion::Newton,
             Inversion::FirstOrder => LegendreInversion::FirstOrder,
         },
-        equations_unicode: String::leak(info.equations_unicode.clone()),
-        lagrangian_unicode: String::leak(info.lagrangian_unicode.clone()),
+        equations_unicode: interned_str(&info.equations_unicode),
+        lagrangian_unicode: interned_str(&info.lagrangian_unicode),
         matrices: Vec::leak(
             info.matrices
                 .iter()
@@ -140,5 +146,5 @@ fn system_info(info: &Info) -> SystemInfo {
 }
 
 fn leak_strs(v: &[String]) -> &'static [&'static str] {
-    Vec::leak(v.iter().map(|s| &*String::leak(s.clone())).collect())
+    interned_strs(v)
 }

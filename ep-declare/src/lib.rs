@@ -22,6 +22,7 @@
 //! forces that read control inputs or the time.
 
 mod backend;
+mod cache;
 mod compile;
 mod declaration;
 mod declared_first_order;
@@ -41,6 +42,7 @@ mod tape_builder;
 mod velocity;
 
 pub use backend::Backend;
+pub use cache::{clear as clear_cache, CAPACITY as CACHE_CAPACITY};
 pub use declaration::Declaration;
 pub use native::MAX_NATIVE_OPS;
 pub use declared_first_order::DeclaredFirstOrder;

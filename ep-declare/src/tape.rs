@@ -11,7 +11,7 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use crate::native::NativeProgram;
+use crate::native::{NativeProgram, Source};
 pub use crate::op::Op;
 use crate::schedule::Schedule;
 
@@ -94,6 +94,18 @@ impl Tape {
             registers,
             outputs,
             native: None,
+        }
+    }
+
+    /// The program as native code compiles it.
+    pub(crate) fn source(&self) -> Source<'_> {
+        Source {
+            inputs: self.inputs,
+            params: self.params,
+            constants: &self.constants,
+            ops: &self.ops,
+            outputs: self.outputs.iter().map(|o| (o.reg, o.sign)).collect(),
+            registers: self.registers,
         }
     }
 

@@ -19,8 +19,8 @@ use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 
 use super::shims;
 use super::split::Split;
+use super::Source;
 use crate::op::Op;
-use crate::tape::Tape;
 
 /// The signature every native function has: `(inputs, params, out, spill)`, four pointers.
 pub(super) fn entry_signature(pointer: types::Type, call_conv: CallConv) -> Signature {
@@ -33,7 +33,7 @@ pub(super) fn entry_signature(pointer: types::Type, call_conv: CallConv) -> Sign
 /// What one function computes: function `index` of `split` of `tape`, writing output `k` to
 /// `out[slots[k]]` (`out[k]` without `slots`).
 pub(super) struct Piece<'a> {
-    pub tape: &'a Tape,
+    pub tape: &'a Source<'a>,
     pub split: &'a Split,
     pub index: usize,
     pub slots: Option<&'a [usize]>,
@@ -79,16 +79,16 @@ pub(super) fn emit(
             e.b.ins().store(e.flags, v, e.spill, offset(d as usize));
         }
     }
-    for (k, o) in tape.outputs.iter().enumerate() {
+    for (k, &(reg, sign)) in tape.outputs.iter().enumerate() {
         if piece.split.output_function[k] != piece.index {
             continue;
         }
-        let v = e.get(o.reg);
+        let v = e.get(reg);
         // The tape reads an output as `register * sign`; so does this.
-        let v = if o.sign == 1.0 {
+        let v = if sign == 1.0 {
             v
         } else {
-            let s = e.b.ins().f64const(o.sign);
+            let s = e.b.ins().f64const(sign);
             e.b.ins().fmul(v, s)
         };
         let slot = piece.slots.map_or(k, |s| s[k]);
@@ -108,7 +108,7 @@ struct Emitter<'a, 'f> {
     b: FunctionBuilder<'f>,
     /// The flags of every load and store.
     flags: MemFlagsData,
-    tape: &'a Tape,
+    tape: &'a Source<'a>,
     inputs: Value,
     params: Value,
     spill: Value,

@@ -24,7 +24,7 @@ use std::sync::Arc;
 use cranelift_module::Module;
 use cranelift_frontend::FunctionBuilderContext;
 
-use crate::tape::Tape;
+use crate::op::Op;
 use codegen::Piece;
 use jit::CodeMemory;
 use split::Split;
@@ -111,9 +111,21 @@ impl NativeProgram {
     }
 }
 
-/// What to compile: a tape, and where its outputs go (`None`: output `k` at `k`).
+/// A straight-line program as the tape lays it out (see `tape.rs`): registers
+/// `[inputs | parameters | constants | temporaries]`, SSA operations in order, and each
+/// output a register read times a sign (±1).
+pub(crate) struct Source<'a> {
+    pub inputs: usize,
+    pub params: usize,
+    pub constants: &'a [f64],
+    pub ops: &'a [Op],
+    pub outputs: Vec<(u32, f64)>,
+    pub registers: usize,
+}
+
+/// What to compile: a program, and where its outputs go (`None`: output `k` at `k`).
 pub(crate) struct Request<'a> {
-    pub tape: &'a Tape,
+    pub tape: Source<'a>,
     pub layout: Option<Arc<[usize]>>,
 }
 
@@ -138,7 +150,7 @@ pub(crate) fn compile_split(
     let mut builder_context = FunctionBuilderContext::new();
     let mut planned = Vec::with_capacity(requests.len());
     for request in requests {
-        let tape = request.tape;
+        let tape = &request.tape;
         if tape.ops.len() > MAX_NATIVE_OPS || tape.registers >= 1 << 28 {
             planned.push(None);
             continue;
@@ -198,7 +210,7 @@ pub(crate) fn compile_split(
         .zip(functions)
         .map(|(request, f)| {
             let (functions, spills) = f?;
-            let tape = request.tape;
+            let tape = &request.tape;
             let out_len = match &request.layout {
                 Some(l) => l.iter().map(|&s| s + 1).max().unwrap_or(0),
                 None => tape.outputs.len(),
@@ -214,4 +226,129 @@ pub(crate) fn compile_split(
             })
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tape::{Output, Tape};
+    use ep_macros_internals::symbolic::Func;
+
+    /// A tape over inputs `x0, x1`, parameter `p` and constants `0.1, 3`, with every kind of
+    /// operation, chains long enough to cross function boundaries, and outputs of every
+    /// register kind (input, parameter, constant, temporary, negated).
+    fn tape() -> Tape {
+        let (x0, x1, p, c1, c3) = (0, 1, 2, 3, 4);
+        let mut ops = vec![
+            Op::Add(5, x0, x1),
+            Op::Sub(6, 5, p),
+            Op::Mul(7, 6, c1),
+            Op::Div(8, 7, x1),
+            Op::MulAdd(9, 8, x0, c3),
+            Op::MulSub(10, 9, 5, p),
+            Op::Dot(11, 10, 6, 7, 8),
+            Op::DotSub(12, 11, x0, 9, x1),
+            Op::Neg(13, 12),
+            Op::Powi(14, 13, 5),
+            Op::Powi(15, 8, -3),
+            Op::Call(16, Func::Sin, 14),
+            Op::Call(17, Func::Cos, 15),
+            Op::Call(18, Func::Exp, 8),
+            Op::Call(19, Func::Ln, 5),
+            Op::Call(20, Func::Sqrt, 6),
+        ];
+        // A long chain reading early registers late (spilled across functions).
+        let mut last = 20;
+        for k in 0..40u32 {
+            let d = 21 + k;
+            ops.push(Op::MulAdd(d, last, 5 + k % 16, c1));
+            last = d;
+        }
+        let registers = last as usize + 1;
+        let outputs = [0, 2, 3, 13, 16, 17, 18, 19, 20, last, 7]
+            .map(Output::of)
+            .into_iter()
+            .chain([Output {
+                reg: 11,
+                sign: -1.0,
+            }])
+            .collect();
+        Tape::assemble(2, 1, vec![0.1, 3.0], ops, outputs, registers)
+    }
+
+    fn same_bits(a: &[f64], b: &[f64], what: &str) {
+        assert_eq!(a.len(), b.len());
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(
+                x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                "{what}: output {k}: native {x:e}, tape {y:e}"
+            );
+        }
+    }
+
+    /// Native code gives the interpreter's bits, in one function or split into functions of
+    /// 1, 2, 7 operations (values passing through the spill buffer), at ordinary and edge
+    /// inputs; a scattered layout writes the same values where it says.
+    #[test]
+    fn native_code_computes_the_tapes_bits_whole_and_split() {
+        let t = tape();
+        let points = [
+            [0.7, -1.3, 0.25],
+            [2.0, 0.5, -3.0],
+            [f64::NAN, 1.0, 1.0],
+            [f64::INFINITY, -0.0, 2.0],
+            [-0.0, f64::NEG_INFINITY, 0.0],
+            [1e300, 1e-300, 1e300],
+        ];
+        for max_ops in [1, 2, 7, MAX_FUNCTION_OPS] {
+            let programs = compile_split(
+                &[Request {
+                    tape: t.source(),
+                    layout: None,
+                }],
+                max_ops,
+            )
+            .expect("native code on the test host");
+            let program = programs[0].as_ref().expect("a small tape compiles");
+            assert_eq!(program.functions.len(), t.ops.len().div_ceil(max_ops.min(t.ops.len())));
+            for x in points {
+                let expected = t.eval_vec(&x[..2], &x[2..]);
+                let mut out = vec![0.0; t.output_len()];
+                assert!(program.run(&x[..2], &x[2..], &mut out));
+                same_bits(&out, &expected, &format!("max_ops {max_ops} at {x:?}"));
+            }
+        }
+        let layout: Arc<[usize]> = (0..t.output_len()).map(|k| 3 * k + 1).collect();
+        let programs = compile_split(
+            &[Request {
+                tape: t.source(),
+                layout: Some(layout.clone()),
+            }],
+            5,
+        )
+        .expect("native code on the test host");
+        let program = programs[0].as_ref().expect("a small tape compiles");
+        let x = points[0];
+        let mut out = vec![0.0; program.out_len()];
+        assert!(program.run(&x[..2], &x[2..], &mut out));
+        let gathered: Vec<f64> = layout.iter().map(|&s| out[s]).collect();
+        same_bits(&gathered, &t.eval_vec(&x[..2], &x[2..]), "scattered");
+    }
+
+    /// Slices shorter than the code reads or writes are refused, not read past their end.
+    #[test]
+    fn short_slices_are_refused() {
+        let t = tape();
+        let programs = compile(&[Request {
+            tape: t.source(),
+            layout: None,
+        }])
+        .expect("native code on the test host");
+        let program = programs[0].as_ref().expect("a small tape compiles");
+        let mut out = vec![0.0; t.output_len()];
+        assert!(!program.run(&[1.0], &[1.0], &mut out));
+        assert!(!program.run(&[1.0, 2.0], &[], &mut out));
+        assert!(!program.run(&[1.0, 2.0], &[1.0], &mut out[1..]));
+        assert!(out.iter().all(|&v| v == 0.0));
+    }
 }

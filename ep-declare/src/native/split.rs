@@ -5,7 +5,7 @@
 //! later one passes through a spill buffer (one slot per register), everything else stays in
 //! machine registers.
 
-use crate::tape::Tape;
+use super::Source;
 
 /// The most tape operations in one native function.
 pub(crate) const MAX_FUNCTION_OPS: usize = 1500;
@@ -24,7 +24,7 @@ pub(super) struct Split {
 
 impl Split {
     /// The split of `tape` into functions of at most `max_ops` operations.
-    pub fn new(tape: &Tape, max_ops: usize) -> Split {
+    pub fn new(tape: &Source, max_ops: usize) -> Split {
         let n = tape.ops.len();
         let max_ops = max_ops.max(1);
         let ranges: Vec<_> = if n == 0 {
@@ -58,7 +58,7 @@ impl Split {
         let output_function = tape
             .outputs
             .iter()
-            .map(|o| match defined_in[o.reg as usize] {
+            .map(|&(reg, _)| match defined_in[reg as usize] {
                 usize::MAX => 0,
                 f => f,
             })

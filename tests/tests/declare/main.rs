@@ -6,4 +6,5 @@
 mod agreement;
 mod errors;
 mod first_order;
+mod native_cache;
 mod tape_schedule;
