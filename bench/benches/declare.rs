@@ -19,10 +19,10 @@
 use std::collections::BTreeMap;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use ep_declare::{declare_with, Backend};
 use ep_core::nalgebra::SVector;
 use ep_core::nalgebra::{Matrix4, Vector4};
 use ep_core::{EulerPoincare, FirstOrderFlow, LiePoisson, Method, Simulation, VectorField};
+use ep_declare::{declare_with, Backend};
 use ep_systems::relativistic::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
 use ep_systems::HeavyTop;
 use std::hint::black_box;
@@ -185,8 +185,18 @@ fn so_n_text(n: usize, eps: u64) -> String {
             for r in &pairs {
                 let coefficient = ab[r.0][r.1] - ba[r.0][r.1];
                 if coefficient != 0 {
-                    let sign = if coefficient < 0 { "-" } else if terms.is_empty() { "" } else { "+" };
-                    let magnitude = if coefficient.abs() == 1 { String::new() } else { format!("{} * ", coefficient.abs()) };
+                    let sign = if coefficient < 0 {
+                        "-"
+                    } else if terms.is_empty() {
+                        ""
+                    } else {
+                        "+"
+                    };
+                    let magnitude = if coefficient.abs() == 1 {
+                        String::new()
+                    } else {
+                        format!("{} * ", coefficient.abs())
+                    };
                     terms.push_str(&format!("{sign}{magnitude}e{}", name(r)));
                 }
             }

@@ -464,9 +464,7 @@ impl Declaration {
     pub(crate) fn energy_of(&self, x: &[f64]) -> f64 {
         match (&self.body, self.regular()) {
             (_, Some((c, p))) => scalar(c, p, &c.energy, x),
-            (Body::FirstOrder(f), None) => {
-                f.flow.as_ref().map_or(f64::NAN, |flow| flow.energy(x))
-            }
+            (Body::FirstOrder(f), None) => f.flow.as_ref().map_or(f64::NAN, |flow| flow.energy(x)),
             (Body::Regular { .. }, None) => f64::NAN,
         }
     }

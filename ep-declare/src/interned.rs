@@ -48,7 +48,10 @@ pub(crate) fn interned_str(s: &str) -> &'static str {
 /// The list `v` of interned strings, itself interned (`v` is its own key).
 pub(crate) fn interned_strs(v: &[String]) -> &'static [&'static str] {
     let key = format!("{v:?}");
-    interned(key, || v.iter().map(|s| interned_str(s)).collect::<Vec<_>>()).as_slice()
+    interned(key, || {
+        v.iter().map(|s| interned_str(s)).collect::<Vec<_>>()
+    })
+    .as_slice()
 }
 
 #[cfg(test)]

@@ -116,7 +116,12 @@ impl Tape {
 
     /// Run the native code, if any, handing each output to `sink(index, value)`; `false` when
     /// there is none or the slices do not fit it (then the interpreter runs).
-    fn native_each(&self, inputs: &[f64], params: &[f64], mut sink: impl FnMut(usize, f64)) -> bool {
+    fn native_each(
+        &self,
+        inputs: &[f64],
+        params: &[f64],
+        mut sink: impl FnMut(usize, f64),
+    ) -> bool {
         let Some(native) = &self.native else {
             return false;
         };
@@ -125,7 +130,10 @@ impl Tape {
             return false;
         }
         match native.layout() {
-            Some(layout) => layout.iter().enumerate().for_each(|(k, &s)| sink(k, buffer[s])),
+            Some(layout) => layout
+                .iter()
+                .enumerate()
+                .for_each(|(k, &s)| sink(k, buffer[s])),
             None => buffer.into_iter().enumerate().for_each(|(k, v)| sink(k, v)),
         }
         true

@@ -135,7 +135,9 @@ impl Emitter<'_, '_> {
         let v = if k < ni {
             self.b.ins().load(types::F64, flags, self.inputs, offset(k))
         } else if k < ni + np {
-            self.b.ins().load(types::F64, flags, self.params, offset(k - ni))
+            self.b
+                .ins()
+                .load(types::F64, flags, self.params, offset(k - ni))
         } else if k < nc {
             self.b.ins().f64const(self.tape.constants[k - ni - np])
         } else {

@@ -21,8 +21,8 @@ mod split;
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use cranelift_module::Module;
 use cranelift_frontend::FunctionBuilderContext;
+use cranelift_module::Module;
 
 use crate::op::Op;
 use codegen::Piece;
@@ -79,8 +79,7 @@ impl NativeProgram {
     /// Run on `inputs` and `params`, writing the outputs into `out` (by the layout). `false`,
     /// writing nothing, when a slice is shorter than the code reads or writes.
     pub fn run(&self, inputs: &[f64], params: &[f64], out: &mut [f64]) -> bool {
-        if inputs.len() < self.inputs || params.len() < self.params || out.len() < self.out_len
-        {
+        if inputs.len() < self.inputs || params.len() < self.params || out.len() < self.out_len {
             return false;
         }
         let (i, p, o) = (inputs.as_ptr(), params.as_ptr(), out.as_mut_ptr());
@@ -310,7 +309,10 @@ mod tests {
             )
             .expect("native code on the test host");
             let program = programs[0].as_ref().expect("a small tape compiles");
-            assert_eq!(program.functions.len(), t.ops.len().div_ceil(max_ops.min(t.ops.len())));
+            assert_eq!(
+                program.functions.len(),
+                t.ops.len().div_ceil(max_ops.min(t.ops.len()))
+            );
             for x in points {
                 let expected = t.eval_vec(&x[..2], &x[2..]);
                 let mut out = vec![0.0; t.output_len()];
