@@ -48,6 +48,6 @@ pub use declared_first_order::DeclaredFirstOrder;
 pub use declared_system::{sized, unsupported_dimension, DeclaredSystem, MAX_DISPATCH_DIMENSION};
 pub use error::DeclareError;
 pub use first_order_shapes::FIRST_ORDER_SHAPES;
-pub use from_text::{declare, declare_with, parameters};
+pub use from_text::{declare, declare_with, parameters, MAX_TEXT_BYTES};
 pub use native::MAX_NATIVE_OPS;
 pub use velocity::MAX_NEWTON_DIM;
