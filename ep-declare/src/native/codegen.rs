@@ -18,8 +18,8 @@ use cranelift_codegen::isa::{CallConv, TargetFrontendConfig};
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 
 use super::shims;
+use super::source::Source;
 use super::split::Split;
-use super::Source;
 use crate::op::Op;
 
 /// The signature every native function has: `(inputs, params, out, spill)`, four pointers.

@@ -16,6 +16,7 @@
 mod codegen;
 mod jit;
 mod shims;
+mod source;
 mod split;
 
 use std::cell::RefCell;
@@ -24,11 +25,11 @@ use std::sync::Arc;
 use cranelift_frontend::FunctionBuilderContext;
 use cranelift_module::Module;
 
-use crate::op::Op;
 use codegen::Piece;
 use jit::CodeMemory;
 use split::Split;
 
+pub(crate) use source::Source;
 pub(crate) use split::MAX_FUNCTION_OPS;
 
 /// The most operations a tape may have to be compiled to native code.
@@ -108,18 +109,6 @@ impl NativeProgram {
         });
         true
     }
-}
-
-/// A straight-line program as the tape lays it out (see `tape.rs`): registers
-/// `[inputs | parameters | constants | temporaries]`, SSA operations in order, and each
-/// output a register read times a sign (±1).
-pub(crate) struct Source<'a> {
-    pub inputs: usize,
-    pub params: usize,
-    pub constants: &'a [f64],
-    pub ops: &'a [Op],
-    pub outputs: Vec<(u32, f64)>,
-    pub registers: usize,
 }
 
 /// What to compile: a program, and where its outputs go (`None`: output `k` at `k`).
@@ -230,6 +219,7 @@ pub(crate) fn compile_split(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::op::Op;
     use crate::tape::{Output, Tape};
     use ep_macros_internals::symbolic::Func;
 

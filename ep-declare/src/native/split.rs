@@ -5,7 +5,7 @@
 //! later one passes through a spill buffer (one slot per register), everything else stays in
 //! machine registers.
 
-use super::Source;
+use super::source::Source;
 
 /// The most tape operations in one native function.
 pub(crate) const MAX_FUNCTION_OPS: usize = 1500;

@@ -283,8 +283,22 @@ const ALLOWED_EXTERNAL: [(&str, &[&str]); 5] = [
     ),
     // The run-time declaration path: the engine's syn types and token streams (proc-macro2
     // with `span-locations` for line and column outside a proc macro), nalgebra for the
-    // fixed-size systems and the velocity solve.
-    ("ep-declare", &["nalgebra", "proc-macro2", "quote", "syn"]),
+    // fixed-size systems and the velocity solve; Cranelift (pure Rust) for the native code
+    // of the declarations' programs.
+    (
+        "ep-declare",
+        &[
+            "cranelift-codegen",
+            "cranelift-frontend",
+            "cranelift-jit",
+            "cranelift-module",
+            "cranelift-native",
+            "nalgebra",
+            "proc-macro2",
+            "quote",
+            "syn",
+        ],
+    ),
 ];
 
 /// The names under `[workspace.dependencies]` that are the workspace's own crates (`path = ...`).
