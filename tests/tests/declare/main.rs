@@ -12,5 +12,6 @@ mod errors;
 mod export_c;
 mod first_order;
 mod fuzz;
+mod native_cache;
 mod so_n;
 mod tape_schedule;

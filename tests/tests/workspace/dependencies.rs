@@ -19,6 +19,12 @@ use std::path::{Path, PathBuf};
 const CURRENT_MAJORS: &[(&str, &str)] = &[
     ("approx", "0.7"),
     ("clap", "4"),
+    // 0.138 is out, but asks for Rust 1.97; 0.135 is the newest that builds with 1.95.
+    ("cranelift-codegen", "0.135"),
+    ("cranelift-frontend", "0.135"),
+    ("cranelift-jit", "0.135"),
+    ("cranelift-module", "0.135"),
+    ("cranelift-native", "0.135"),
     ("criterion", "0.8"),
     ("indicatif", "0.18"),
     ("nalgebra", "0.35"),
@@ -277,8 +283,22 @@ const ALLOWED_EXTERNAL: [(&str, &[&str]); 5] = [
     ),
     // The run-time declaration path: the engine's syn types and token streams (proc-macro2
     // with `span-locations` for line and column outside a proc macro), nalgebra for the
-    // fixed-size systems and the velocity solve.
-    ("ep-declare", &["nalgebra", "proc-macro2", "quote", "syn"]),
+    // fixed-size systems and the velocity solve; Cranelift (pure Rust) for the native code
+    // of the declarations' programs.
+    (
+        "ep-declare",
+        &[
+            "cranelift-codegen",
+            "cranelift-frontend",
+            "cranelift-jit",
+            "cranelift-module",
+            "cranelift-native",
+            "nalgebra",
+            "proc-macro2",
+            "quote",
+            "syn",
+        ],
+    ),
 ];
 
 /// The names under `[workspace.dependencies]` that are the workspace's own crates (`path = ...`).
