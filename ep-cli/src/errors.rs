@@ -12,6 +12,9 @@ use std::fmt;
 pub const EXIT_USAGE: u8 = 2;
 /// Exit status for a numerical failure of a correctly specified run.
 pub const EXIT_NUMERICAL: u8 = 1;
+/// Exit status for a run stopped by SIGTERM or SIGINT after writing its checkpoint (so a batch
+/// system can tell "requeue me" from a failure).
+pub const EXIT_INTERRUPTED: u8 = 3;
 
 /// Which of the two kinds of failure this is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,6 +23,9 @@ pub enum ErrorKind {
     Usage,
     /// The run failed numerically (exit status [`EXIT_NUMERICAL`]).
     Numerical,
+    /// The run was stopped by a signal and left a checkpoint (exit status
+    /// [`EXIT_INTERRUPTED`]).
+    Interrupted,
 }
 
 /// A failure of the `ep` program: a kind and a one-line message.
@@ -47,6 +53,14 @@ impl CliError {
         }
     }
 
+    /// A run stopped by a signal, its checkpoint written.
+    pub fn interrupted(message: impl Into<String>) -> Self {
+        CliError {
+            kind: ErrorKind::Interrupted,
+            message: one_line(message.into()),
+        }
+    }
+
     /// The message, guaranteed to be a single line.
     pub fn message(&self) -> &str {
         &self.message
@@ -57,6 +71,7 @@ impl CliError {
         match self.kind {
             ErrorKind::Usage => EXIT_USAGE,
             ErrorKind::Numerical => EXIT_NUMERICAL,
+            ErrorKind::Interrupted => EXIT_INTERRUPTED,
         }
     }
 

@@ -44,6 +44,7 @@ pub mod figure;
 pub mod generated_system;
 pub mod integrate;
 pub mod interface;
+pub mod interrupt;
 pub mod numbers;
 pub mod nutation;
 pub mod output;

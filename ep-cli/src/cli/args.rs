@@ -209,6 +209,14 @@ pub struct RingArgs {
     /// Run only shard I of N and print its partial result (for `ep merge`).
     #[arg(long, value_name = "I/N", requires = "beam")]
     pub shard: Option<String>,
+    /// Keep the beam's progress in FILE (written atomically every few seconds, and on SIGTERM
+    /// or SIGINT, which then end the run with exit status 3).
+    #[arg(long, value_name = "FILE", requires = "beam")]
+    pub checkpoint: Option<PathBuf>,
+    /// Continue the beam from the checkpoint FILE (of the same flags and seed) instead of
+    /// starting over.
+    #[arg(long, value_name = "FILE", requires = "beam")]
+    pub resume: Option<PathBuf>,
 }
 
 /// `ep demo`.
@@ -523,6 +531,8 @@ impl G2Args {
                 seed: r.seed,
                 threads: r.threads,
                 shard: r.shard.clone(),
+                checkpoint: r.checkpoint.clone(),
+                resume: r.resume.clone(),
             }),
             scan: r.scan.clone(),
         });

@@ -109,7 +109,19 @@ where
         Some(Command::Simulate(a)) => simulate::main(&a.request(quiet)?, &a.outputs(), quiet),
         Some(Command::Stability(a)) => stability::main(&a.request(), a.json),
         Some(Command::Sensitivity(a)) => sensitivity::main(&a.request()),
-        Some(Command::G2(a)) => g2::main(&a.request(), &a.outputs()),
+        Some(Command::G2(a)) => {
+            let request = a.request();
+            // A beam that keeps a checkpoint stops cleanly on SIGTERM/SIGINT (exit status 3).
+            let checkpointed = request
+                .ring
+                .as_ref()
+                .and_then(|r| r.beam.as_ref())
+                .is_some_and(|b| b.checkpoint.is_some());
+            if checkpointed {
+                crate::interrupt::install();
+            }
+            g2::main(&request, &a.outputs())
+        }
         Some(Command::Section(a)) => section::main(&a.request(), &a.outputs()),
         Some(Command::Merge(a)) => merge::main(&a.request()),
     }

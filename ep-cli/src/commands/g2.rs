@@ -16,8 +16,8 @@ use std::time::Instant;
 use ep_core::ensemble::Shard;
 use ep_systems::relativistic::g2::{self, Energy, G2Config, G2Model, G2Result, Particle};
 use ep_systems::relativistic::ring::{
-    beam_result, run as run_ring, run_beam_shard, BeamConfig, BeamResult, BeamSums, RingConfig,
-    RingResult,
+    beam_result, continue_beam_shard, run as run_ring, run_beam_shard, BeamConfig, BeamProgress,
+    BeamResult, BeamSums, RingConfig, RingResult,
 };
 use serde_json::{json, Value};
 
@@ -25,6 +25,7 @@ use crate::errors::CliError;
 use crate::figure::{Curve, LineStyle, Panel, Scale, Thinning};
 use crate::numbers::short;
 use crate::output::beam::{beam_result_json, partial_json, ring_result_json};
+use crate::output::checkpoint;
 use crate::progress::CountProgress;
 
 /// One g-2 measurement: the particle (by name, each constant overridable), the field, the
@@ -150,6 +151,10 @@ pub struct BeamRequest {
     pub threads: Option<usize>,
     /// Only shard `I/N` of the beam, whose partial result `ep merge` combines.
     pub shard: Option<String>,
+    /// Where to keep the run's progress ([`crate::output::checkpoint`]).
+    pub checkpoint: Option<std::path::PathBuf>,
+    /// A checkpoint to continue from.
+    pub resume: Option<std::path::PathBuf>,
 }
 
 impl BeamRequest {
@@ -163,6 +168,8 @@ impl BeamRequest {
             seed: 1,
             threads: None,
             shard: None,
+            checkpoint: None,
+            resume: None,
         }
     }
 }
@@ -360,7 +367,11 @@ pub fn run(request: &G2Request, progress: &dyn CountProgress) -> Result<G2Outcom
     let range = shard.range(config.particles);
     progress.start(range.end - range.start);
     let start = Instant::now();
-    let sums = run_beam_shard(&config, shard, beam.threads, &|_| progress.advance());
+    let sums = if beam.checkpoint.is_some() || beam.resume.is_some() {
+        checkpointed_run(&config, shard, beam, progress)
+    } else {
+        run_beam_shard(&config, shard, beam.threads, &|_| progress.advance()).map_err(Into::into)
+    };
     progress.finish();
     let sums = sums?;
     let seconds = start.elapsed().as_secs_f64();
@@ -382,6 +393,76 @@ pub fn run(request: &G2Request, progress: &dyn CountProgress) -> Result<G2Outcom
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
     })
 }
+
+/// The beam's shard run in chunks, continuing from `beam.resume` if given, its progress written
+/// to `beam.checkpoint` every [`CHECKPOINT_SECONDS`] and when a stop is requested
+/// ([`crate::interrupt`]), which ends the run with [`CliError::interrupted`]. The sums are
+/// those of an uninterrupted run bit for bit ([`continue_beam_shard`]).
+fn checkpointed_run(
+    config: &BeamConfig,
+    shard: Shard,
+    beam: &BeamRequest,
+    progress: &dyn CountProgress,
+) -> Result<BeamSums, CliError> {
+    let mut state = match &beam.resume {
+        Some(path) => checkpoint::read(path, config, shard)?,
+        None => BeamProgress::start(config, shard),
+    };
+    for _ in 0..state.done(config) {
+        progress.advance();
+    }
+    let threads = beam
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    // Chunks long enough to keep every thread busy, short enough that a stop waits little.
+    let chunk = 8 * threads as u64;
+    let mut last_written = Instant::now();
+    let mut write_error = None;
+    let mut write = |state: &BeamProgress| {
+        if let Some(path) = &beam.checkpoint {
+            if let Err(e) = checkpoint::write(path, config, state) {
+                write_error = Some(e);
+            }
+        }
+    };
+    let finished = continue_beam_shard(
+        config,
+        &mut state,
+        beam.threads,
+        chunk,
+        &|_| progress.advance(),
+        &mut |state| {
+            let stop = crate::interrupt::requested();
+            if stop || last_written.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS {
+                write(state);
+                last_written = Instant::now();
+            }
+            !stop
+        },
+    )?;
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    if !finished {
+        let done = state.done(config);
+        let total = shard.range(config.particles).end - shard.range(config.particles).start;
+        return Err(CliError::interrupted(match &beam.checkpoint {
+            Some(path) => format!(
+                "interrupted after {done} of {total} particles; progress kept in `{}`: continue with --resume {}",
+                path.display(),
+                path.display()
+            ),
+            None => format!("interrupted after {done} of {total} particles (no --checkpoint to keep them)"),
+        }));
+    }
+    if let Some(path) = &beam.checkpoint {
+        checkpoint::write(path, config, &state)?;
+    }
+    Ok(state.sums)
+}
+
+/// The longest time between two checkpoints of a running beam, seconds.
+pub const CHECKPOINT_SECONDS: f64 = 5.0;
 
 /// One tracked particle per value of the scanned quantity.
 fn run_scan(base: &RingConfig, spec: &str) -> Result<G2Outcome, CliError> {

@@ -172,6 +172,7 @@ pub fn beam_config_from_json(v: &Value) -> Result<BeamConfig, CliError> {
 pub fn partial_json(config: &BeamConfig, shard: Shard, sums: &BeamSums) -> Value {
     json!({
         "kind": PARTIAL_KIND,
+        "version": super::checkpoint::VERSION,
         "config": beam_config_json(config),
         "shard": shard.to_string(),
         "sums": sums.encode(),
@@ -182,6 +183,14 @@ pub fn partial_json(config: &BeamConfig, shard: Shard, sums: &BeamSums) -> Value
 pub fn partial_from_json(v: &Value) -> Result<(BeamConfig, BeamPartial), CliError> {
     if v.get("kind").and_then(Value::as_str) != Some(PARTIAL_KIND) {
         return Err(bad("no `kind` marker"));
+    }
+    // Another version of ep may sum other numbers: refused, not mixed in.
+    let version = v.get("version").and_then(Value::as_str).unwrap_or("none");
+    if version != super::checkpoint::VERSION {
+        return Err(CliError::usage(format!(
+            "a partial result of ep {version} cannot be merged by ep {}",
+            super::checkpoint::VERSION
+        )));
     }
     let config = beam_config_from_json(v.get("config").ok_or_else(|| bad("config"))?)?;
     let shard: Shard = text(v, "shard")?.parse()?;

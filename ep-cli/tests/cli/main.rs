@@ -4,6 +4,7 @@
 //! per topic, in one test binary, so the test harness is linked once for all of them.
 
 mod atomic_files;
+mod checkpoint;
 mod commands;
 mod declaration;
 mod errors;

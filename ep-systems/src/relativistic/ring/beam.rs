@@ -244,6 +244,19 @@ pub fn run_beam_shard(
     threads: Option<usize>,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<BeamSums, Error> {
+    run_beam_particles(config, shard.range(config.particles), threads, progress)
+}
+
+/// Track the beam's particles `range` (indices into the whole beam) on `threads` threads. The
+/// sums are exact, so splitting a shard's range into pieces and merging their sums gives the
+/// whole range's sums bit for bit (what [`continue_beam_shard`](super::continue_beam_shard)
+/// relies on).
+pub fn run_beam_particles(
+    config: &BeamConfig,
+    range: std::ops::Range<u64>,
+    threads: Option<usize>,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<BeamSums, Error> {
     config.validate()?;
     let units = RingUnits::new(&config.ring)?;
     let per_particle = |i: u64| -> Result<BeamSums, Error> {
@@ -268,12 +281,7 @@ pub fn run_beam_shard(
         s.closed_orbit_sq.add(rho * rho);
         Ok(s)
     };
-    run_ensemble(
-        shard.range(config.particles),
-        threads,
-        per_particle,
-        progress,
-    )
+    run_ensemble(range, threads, per_particle, progress)
 }
 
 /// The partial result of one shard: what `ep g2 --ring --beam N --shard I/N` writes.

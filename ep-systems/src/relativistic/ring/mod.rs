@@ -38,14 +38,17 @@ mod lattice;
 mod measure;
 mod optics;
 mod particle;
+mod resumable;
 mod rotating;
 mod seed_particle;
 mod track;
 mod window;
 
 pub use beam::{
-    beam_result, merge_partials, run_beam_shard, BeamConfig, BeamPartial, BeamResult, BeamSums,
+    beam_result, merge_partials, run_beam_particles, run_beam_shard, BeamConfig, BeamPartial,
+    BeamResult, BeamSums,
 };
+pub use resumable::{continue_beam_shard, BeamProgress};
 pub use derived::{to_columns, to_rows, SeedColumns};
 pub use estimates::{electric_correction, pitch_correction};
 pub use field::RingField;
