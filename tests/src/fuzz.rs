@@ -9,9 +9,12 @@
 //!   corpus ([`corpus`]): every example declaration file, every ui case and every declaration
 //!   in the workspace's sources.
 //!
-//! Each case goes through the run-time path ([`ep_declare::declare`], with a value for every
-//! parameter it names) and through the macro's engine ([`ep_macros_internals::expand`], on the
-//! same text as tokens, with a struct of those parameters), each under `catch_unwind`.
+//! Each case goes through the run-time path ([`ep_declare::declare_with`] and the tape, with a
+//! value for every parameter it names) and through the macro's engine
+//! ([`ep_macros_internals::expand`], on the same text as tokens, with a struct of those
+//! parameters), each under `catch_unwind`. A declaration the run-time path accepts is also
+//! compiled to native code and compared with the tape bit for bit at ordinary, overflowing,
+//! infinite, NaN and signed-zero states (the differential check of the back ends).
 //! [`run_case`] says what happened; [`Verdict::problem`] is what must never happen: a panic in
 //! either, an error pointing outside the text, or the run-time path accepting what the macro
 //! refuses.
@@ -23,6 +26,7 @@ use std::str::FromStr;
 use std::time::Duration;
 
 use ep_core::ensemble::SplitMix64;
+use ep_declare::Backend;
 use proc_macro2::TokenStream;
 
 use crate::alloc_count::peak_bytes_during;
@@ -383,6 +387,8 @@ pub struct Verdict {
     pub panic: Option<String>,
     /// An error whose position is not inside the text.
     pub bad_position: Option<String>,
+    /// A value where the native code and the tape's interpreter give different bits.
+    pub differs: Option<String>,
     /// CPU time of the slower of the two paths (each is what a user waits for).
     pub time: Duration,
     /// Peak heap of both paths (bytes above the start).
@@ -390,14 +396,17 @@ pub struct Verdict {
 }
 
 impl Verdict {
-    /// What must never happen, if it did: a panic, an error outside the text, or a declaration
-    /// the run-time path accepts and the macro refuses.
+    /// What must never happen, if it did: a panic, an error outside the text, native code that
+    /// differs from the tape, or a declaration the run-time path accepts and the macro refuses.
     pub fn problem(&self) -> Option<String> {
         if let Some(p) = &self.panic {
             return Some(format!("panic: {p}"));
         }
         if let Some(p) = &self.bad_position {
             return Some(p.clone());
+        }
+        if let Some(d) = &self.differs {
+            return Some(format!("back ends differ: {d}"));
         }
         if self.accepted && self.macro_refused == Some(true) {
             return Some("the run-time path accepted what the macro refused".into());
@@ -430,6 +439,68 @@ fn thread_cpu_time() -> Duration {
     Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
 }
 
+/// The states a declaration's back ends are compared at: ordinary values, and values that
+/// overflow (1e300 squared), are infinite, NaN or a signed zero, where every back end must
+/// agree on what comes out.
+fn probe_states(n: usize) -> Vec<Vec<f64>> {
+    let mut rng = SplitMix64::new(0x5eed);
+    let mut states: Vec<Vec<f64>> = (0..3)
+        .map(|_| (0..n).map(|_| 4.0 * rng.uniform() - 2.0).collect())
+        .collect();
+    for special in [1e300, f64::INFINITY, f64::NAN, -0.0] {
+        let mut x: Vec<f64> = (0..n).map(|_| 0.5 + rng.uniform()).collect();
+        x[below(&mut rng, n)] = special;
+        states.push(x);
+    }
+    states
+}
+
+/// Same bits, or NaN on both sides (a NaN's payload is not part of any contract).
+fn same(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+/// Where `tape`'s native code (compiled from its tapes) gives other bits than the tape's
+/// interpreter, if anywhere: the right-hand side, the Jacobian, the energy, the power and the
+/// invariants at [`probe_states`]. Both failing at a state (a first-order declaration has no
+/// regular right-hand side) counts as agreeing.
+fn native_differs(tape: &ep_declare::Declaration) -> Option<String> {
+    let native = match tape.with_backend(Backend::Native) {
+        Ok(d) => d,
+        Err(e) => return Some(format!("no native code: {e}")),
+    };
+    let vectors: [(
+        &str,
+        fn(&ep_declare::Declaration, &[f64]) -> Result<Vec<f64>, ep_core::Error>,
+    ); 3] = [
+        ("rhs", |d, x| d.rhs(x)),
+        ("jacobian", |d, x| d.jacobian(x)),
+        ("conserved", |d, x| d.conserved(x)),
+    ];
+    let scalars: [(
+        &str,
+        fn(&ep_declare::Declaration, &[f64]) -> Result<f64, ep_core::Error>,
+    ); 2] = [("energy", |d, x| d.energy(x)), ("power", |d, x| d.power(x))];
+    for x in probe_states(tape.dimension()) {
+        for (what, f) in vectors {
+            match (f(tape, &x), f(&native, &x)) {
+                (Ok(a), Ok(b))
+                    if a.len() == b.len() && a.iter().zip(&b).all(|(p, q)| same(*p, *q)) => {}
+                (Err(_), Err(_)) => {}
+                (a, b) => return Some(format!("{what} at {x:?}: tape {a:?}, native {b:?}")),
+            }
+        }
+        for (what, f) in scalars {
+            match (f(tape, &x), f(&native, &x)) {
+                (Ok(a), Ok(b)) if same(a, b) => {}
+                (Err(_), Err(_)) => {}
+                (a, b) => return Some(format!("{what} at {x:?}: tape {a:?}, native {b:?}")),
+            }
+        }
+    }
+    None
+}
+
 fn panic_text(e: Box<dyn std::any::Any + Send>) -> String {
     e.downcast_ref::<&str>()
         .map(|s| s.to_string())
@@ -451,6 +522,7 @@ pub fn run_case(text: &str) -> Verdict {
     let (verdict, peak_bytes) = peak_bytes_during(|| {
         let mut panic = None;
         let mut bad_position = None;
+        let mut differs = None;
         let names = catch_unwind(AssertUnwindSafe(|| ep_declare::parameters(text)));
         let names = match names {
             Ok(Ok(names)) => names,
@@ -465,8 +537,18 @@ pub fn run_case(text: &str) -> Verdict {
             .enumerate()
             .map(|(k, n)| (n.clone(), 1.0 + 0.25 * k as f64))
             .collect();
-        let accepted = match catch_unwind(AssertUnwindSafe(|| ep_declare::declare(text, &params))) {
-            Ok(Ok(_)) => true,
+        let declared = catch_unwind(AssertUnwindSafe(|| {
+            ep_declare::declare_with(text, &params, Backend::Tape)
+        }));
+        let accepted = match declared {
+            Ok(Ok(tape)) => {
+                match catch_unwind(AssertUnwindSafe(|| native_differs(&tape))) {
+                    Ok(Some(d)) => differs = Some(d),
+                    Ok(None) => {}
+                    Err(e) => panic = Some(format!("native code: {}", panic_text(e))),
+                }
+                true
+            }
             Ok(Err(e)) => {
                 for err in std::iter::once(&e).chain(e.more.iter()) {
                     if !inside(text, err.line, err.column) && bad_position.is_none() {
@@ -514,6 +596,7 @@ pub fn run_case(text: &str) -> Verdict {
             macro_refused,
             panic,
             bad_position,
+            differs,
             time: Duration::ZERO,
             peak_bytes: 0,
         }
