@@ -54,13 +54,14 @@ pub fn keyword_names(message: &str) -> String {
     out
 }
 
-/// `ValueError` for bad input, [`NumericalError`] for a failed run, with the flags in the
-/// message renamed to `ep.simulate`'s keywords.
+/// `ValueError` for bad input, [`NumericalError`] for a failed run, `KeyboardInterrupt` for a
+/// run stopped by a signal, with the flags in the message renamed to `ep.simulate`'s keywords.
 pub fn to_py_err(e: CliError) -> PyErr {
     let message = keyword_names(e.message());
     match e.kind {
         ErrorKind::Usage => PyValueError::new_err(message),
         ErrorKind::Numerical => NumericalError::new_err(message),
+        ErrorKind::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(message),
     }
 }
 
