@@ -245,7 +245,7 @@ const MAX_RESERVE: usize = 1 << 16;
 /// The number of states a fixed-step run of `steps` steps keeps with `record_every = every`:
 /// the initial state, every `every`-th step, and the last step if it is not one of those.
 pub(crate) fn recorded_count(steps: usize, every: usize) -> usize {
-    1 + steps / every + usize::from(steps % every != 0)
+    1 + steps / every + usize::from(!steps.is_multiple_of(every))
 }
 
 impl<const N: usize> Recorder<N> {

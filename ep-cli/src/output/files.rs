@@ -98,7 +98,7 @@ impl OutputFile {
         }
         if path.is_dir() {
             return Err(CliError::usage(format!(
-                "{flag} `{}`: is a directory",
+                "{flag} `{}`: cannot write: it is a directory",
                 path.display()
             )));
         }

@@ -78,6 +78,13 @@ struct CoupledTop {
     c: f64,
 }
 
+/// The coupled top's declaration, read at run time, is its compiled twin bit for bit.
+#[test]
+fn the_coupled_top_declared_is_its_twin() {
+    let source = include_str!("lie_variational_advected.rs");
+    ep_tests::twins::regular_twin(source, "CoupledTop", &CoupledTop { c: 0.3 });
+}
+
 #[test]
 fn a_coupled_lagrangian_is_refused_by_name() {
     let top = CoupledTop { c: 0.3 };

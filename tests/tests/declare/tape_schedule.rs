@@ -24,7 +24,7 @@ use ep_systems::{
     HeavyTop, HeavyTopInSpace, Kirchhoff, KovalevskayaTop, LagrangeTop, ManakovTop,
     ReducedChargedParticle, RigidBodySo4,
 };
-use ep_tests::lie_algebras::{Sl3Body, So5Body};
+use ep_tests::lie_algebras::{Sl3Body, So4Body, So5Body};
 use ep_tests::orthogonal::{KirchhoffSe3, ManakovSo4, ManakovSo5};
 use ep_tests::twins::{
     declaration_file, declarations_in, declared_like, first_order_text_twin, first_order_twin,
@@ -132,6 +132,7 @@ fn every_regular_library_declaration_is_its_declared_twin_bit_for_bit() {
     regular_twin(orthogonal, "ManakovSo4", &ManakovSo4::default());
     regular_twin(orthogonal, "ManakovSo5", &ManakovSo5::default());
     regular_twin(orthogonal, "KirchhoffSe3", &KirchhoffSe3::default());
+    regular_twin(algebras, "So4Body", &So4Body::default());
 }
 
 #[test]
