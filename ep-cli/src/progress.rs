@@ -104,7 +104,7 @@ impl Progress {
         }
         let calls = self.calls.get().wrapping_add(1);
         self.calls.set(calls);
-        if calls % CHECK_EVERY == 0 {
+        if calls.is_multiple_of(CHECK_EVERY) {
             self.refresh();
         }
     }

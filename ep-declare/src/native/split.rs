@@ -28,7 +28,7 @@ impl Split {
         let n = tape.ops.len();
         let max_ops = max_ops.max(1);
         let ranges: Vec<_> = if n == 0 {
-            vec![0..0]
+            std::iter::once(0..0).collect()
         } else {
             (0..n)
                 .step_by(max_ops)

@@ -70,8 +70,8 @@ impl Ring {
     }
 
     /// The closed orbit at the start (the entrance of station 0) for momentum offset `delta`:
-    /// the offset `rho_e` and the slope `d rho / ds`. For the continuous quadrupole (coverage
-    /// 1) the orbit is the circle of [`closed_orbit`](Self::closed_orbit), slope 0; for discrete
+    /// the offset `rho_e` and the slope `d rho / ds`. For the continuous quadrupole (coverage of
+    /// one) the orbit is the circle of [`closed_orbit`](Self::closed_orbit), slope 0; for discrete
     /// stations the exact circle's offset scaled by the lattice's periodic dispersion at the
     /// start against the continuous one, `D(0) / (R0 / (1 - n))` (and the slope `D'(0)` alike):
     /// the closed orbit to first order in `delta`, with the continuous ring's second-order

@@ -50,7 +50,6 @@ pub use beam::{
     beam_result, merge_partials, run_beam_particles, run_beam_shard, BeamConfig, BeamPartial,
     BeamResult, BeamSums,
 };
-pub use resumable::{continue_beam_shard, BeamProgress};
 pub use derived::{to_columns, to_rows, SeedColumns};
 pub use estimates::{electric_correction, pitch_correction};
 pub use field::RingField;
@@ -62,6 +61,7 @@ pub use measure::{
 };
 pub use optics::{Lattice, PlaneOptics, DEFAULT_QUADS, DEFAULT_QUAD_COVERAGE};
 pub use particle::{BeamParticle, Launch};
+pub use resumable::{continue_beam_shard, BeamProgress};
 pub use rotating::{RotatingFrame, SpatialVectors};
 pub use seed_particle::SeedParticleRing;
 pub use track::{

@@ -172,7 +172,7 @@ impl Lattice {
                 compose(&thick_lens(k, l, radius), &acc)
             });
         let half_trace = 0.5 * (m[0][0] + m[1][1]);
-        if !(half_trace.abs() < 1.0) {
+        if half_trace.is_nan() || half_trace.abs() >= 1.0 {
             return Err(Error::invalid(
                 "lattice",
                 format!(

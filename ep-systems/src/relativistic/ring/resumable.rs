@@ -49,7 +49,10 @@ impl BeamProgress {
         {
             return Err(Error::invalid(
                 "checkpoint",
-                format!("next particle {}, {} summed", self.next, self.sums.particles),
+                format!(
+                    "next particle {}, {} summed",
+                    self.next, self.sums.particles
+                ),
                 format!(
                     "does not fit the shard's particles {}..{}",
                     range.start, range.end
