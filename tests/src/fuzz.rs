@@ -460,6 +460,11 @@ fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
 }
 
+/// A method of a declaration with a vector value, as the differential check calls it.
+type VectorMethod = fn(&ep_declare::Declaration, &[f64]) -> Result<Vec<f64>, ep_core::Error>;
+/// A method with a scalar value.
+type ScalarMethod = fn(&ep_declare::Declaration, &[f64]) -> Result<f64, ep_core::Error>;
+
 /// Where `tape`'s native code (compiled from its tapes) gives other bits than the tape's
 /// interpreter, if anywhere: the right-hand side, the Jacobian, the energy, the power and the
 /// invariants at [`probe_states`]. Both failing at a state (a first-order declaration has no
@@ -469,18 +474,13 @@ fn native_differs(tape: &ep_declare::Declaration) -> Option<String> {
         Ok(d) => d,
         Err(e) => return Some(format!("no native code: {e}")),
     };
-    let vectors: [(
-        &str,
-        fn(&ep_declare::Declaration, &[f64]) -> Result<Vec<f64>, ep_core::Error>,
-    ); 3] = [
+    let vectors: [(&str, VectorMethod); 3] = [
         ("rhs", |d, x| d.rhs(x)),
         ("jacobian", |d, x| d.jacobian(x)),
         ("conserved", |d, x| d.conserved(x)),
     ];
-    let scalars: [(
-        &str,
-        fn(&ep_declare::Declaration, &[f64]) -> Result<f64, ep_core::Error>,
-    ); 2] = [("energy", |d, x| d.energy(x)), ("power", |d, x| d.power(x))];
+    let scalars: [(&str, ScalarMethod); 2] =
+        [("energy", |d, x| d.energy(x)), ("power", |d, x| d.power(x))];
     for x in probe_states(tape.dimension()) {
         for (what, f) in vectors {
             match (f(tape, &x), f(&native, &x)) {
