@@ -206,3 +206,26 @@ def g2(
     seed: Optional[int] = None,
     threads: Optional[int] = None,
 ) -> Dict[str, Any]: ...
+
+class StepMap:
+    """One fixed step of a method as a map `x_next = phi(x, u, p)` with exact Jacobians."""
+
+    def __call__(self, x: ArrayLike, u: Optional[ArrayLike] = None) -> np.ndarray: ...
+    def jacobians(
+        self, x: ArrayLike, u: Optional[ArrayLike] = None
+    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
+    @property
+    def param_names(self) -> List[str]: ...
+    @property
+    def state_names(self) -> List[str]: ...
+
+def step_map(
+    system: Union[str, DeclaredSystem],
+    method: str = "gauss6",
+    h: float = 0.01,
+    params: Optional[Mapping[str, float]] = None,
+) -> StepMap: ...
+def casadi(
+    system: Union[str, DeclaredSystem],
+    options: Optional[Mapping[str, Any]] = None,
+) -> Any: ...
