@@ -90,8 +90,16 @@ def slew(f, label):
         opti.set_initial(X[3:12, k], rotation(AXIS, ANGLE * k / K).reshape(9))
     opti.solver(
         "ipopt",
-        {"print_time": False},
-        {"print_level": 0, "sb": "yes", "tol": 1e-12, "constr_viol_tol": 1e-12},
+        {"print_time": False, "record_time": True},
+        # Quasi-Newton Hessians for both dynamics alike: ep's export gives exact first
+        # derivatives (the Jacobian), not second ones.
+        {
+            "print_level": 0,
+            "sb": "yes",
+            "tol": 1e-12,
+            "constr_viol_tol": 1e-12,
+            "hessian_approximation": "limited-memory",
+        },
     )
     # CPU time (this machine is shared: wall time would count the waits), of the whole solve
     # (CasADi building the derivative functions, then IPOPT) and of IPOPT's iterations alone.
