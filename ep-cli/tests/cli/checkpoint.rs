@@ -2,13 +2,14 @@
 //! with the result of a run that never stopped, in every key but the timings.
 
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use serde_json::Value;
 
 use crate::support::{scratch, stderr};
 
-/// A beam of a few seconds (in the test profile's unoptimized `ep`).
+/// A beam of a few seconds (about 400,000 particle-turns), long enough that five stops of at
+/// most half a second each leave work for the next run.
 const BEAM: [&str; 16] = [
     "g2",
     "--particle",
@@ -16,9 +17,9 @@ const BEAM: [&str; 16] = [
     "--magic",
     "--ring",
     "--beam",
-    "384",
+    "4096",
     "--turns",
-    "20",
+    "100",
     "--sigma-delta",
     "0.001",
     "--sigma-y",
@@ -40,23 +41,21 @@ fn without_timings(mut v: Value) -> Value {
 #[test]
 fn a_beam_stopped_by_sigterm_and_resumed_equals_an_uninterrupted_run() {
     let dir = scratch("checkpoint");
-    let started = Instant::now();
     let o = Command::new(env!("CARGO_BIN_EXE_ep"))
         .args(BEAM)
         .current_dir(&dir)
         .output()
         .unwrap();
-    let whole_run = started.elapsed();
     assert!(o.status.success(), "{}", stderr(&o));
     let reference = without_timings(serde_json::from_slice(&o.stdout).unwrap());
 
     let checkpoint = dir.join("beam.checkpoint.json");
     let mut interruptions = 0;
     let mut result = None;
-    // Stop points spread over the run (fractions of an uninterrupted run's time, a fixed
-    // pseudo-random sequence, so every run of this test is the same test).
-    let fractions = [0.23, 0.11, 0.37, 0.17, 0.29, 0.08, 0.41, 0.19, 0.33, 0.13];
-    for (k, fraction) in fractions.iter().cycle().take(40).enumerate() {
+    // Stop points 120 to 480 ms after each start (a fixed pseudo-random sequence, so every run
+    // of this test is the same test); the uninterrupted run takes several seconds.
+    let delays_ms = [230, 120, 370, 170, 290, 480, 190, 330, 130, 410];
+    for (k, delay) in delays_ms.iter().cycle().take(40).enumerate() {
         let mut args: Vec<String> = BEAM.iter().map(|s| s.to_string()).collect();
         args.push("--checkpoint".into());
         args.push(checkpoint.display().to_string());
@@ -72,7 +71,7 @@ fn a_beam_stopped_by_sigterm_and_resumed_equals_an_uninterrupted_run() {
             .spawn()
             .unwrap();
         if interruptions < 5 {
-            std::thread::sleep(whole_run.mul_f64(*fraction).max(Duration::from_millis(50)));
+            std::thread::sleep(Duration::from_millis(*delay));
             let _ = Command::new("kill")
                 .args(["-TERM", &child.id().to_string()])
                 .status();

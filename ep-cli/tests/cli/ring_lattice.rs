@@ -87,7 +87,7 @@ fn a_beam_taller_than_the_aperture_loses_particles_and_merges_them() {
     assert_eq!(histogram.len(), 6);
     assert_eq!(histogram.iter().sum::<u64>(), lost);
     let survival = whole["survival"].as_f64().unwrap();
-    assert_eq!(survival, 1.0 - lost as f64 / 12.0);
+    assert_eq!(survival, (12 - lost) as f64 / 12.0);
     assert!(whole["f_a_hz"].as_f64().is_some());
     let dir = scratch("cli_ring_losses");
     let mut files = Vec::new();
