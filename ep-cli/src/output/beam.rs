@@ -12,6 +12,10 @@ use serde_json::{json, Value};
 
 use crate::errors::CliError;
 
+/// The version of ep that wrote a file: a checkpoint or partial result of another version may
+/// sum other numbers, so it is refused rather than mixed in.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 /// The marker of a partial-result file.
 pub const PARTIAL_KIND: &str = "ep g2 --ring --beam partial result";
 
@@ -172,7 +176,7 @@ pub fn beam_config_from_json(v: &Value) -> Result<BeamConfig, CliError> {
 pub fn partial_json(config: &BeamConfig, shard: Shard, sums: &BeamSums) -> Value {
     json!({
         "kind": PARTIAL_KIND,
-        "version": super::checkpoint::VERSION,
+        "version": VERSION,
         "config": beam_config_json(config),
         "shard": shard.to_string(),
         "sums": sums.encode(),
@@ -186,10 +190,10 @@ pub fn partial_from_json(v: &Value) -> Result<(BeamConfig, BeamPartial), CliErro
     }
     // Another version of ep may sum other numbers: refused, not mixed in.
     let version = v.get("version").and_then(Value::as_str).unwrap_or("none");
-    if version != super::checkpoint::VERSION {
+    if version != VERSION {
         return Err(CliError::usage(format!(
             "a partial result of ep {version} cannot be merged by ep {}",
-            super::checkpoint::VERSION
+            VERSION
         )));
     }
     let config = beam_config_from_json(v.get("config").ok_or_else(|| bad("config"))?)?;

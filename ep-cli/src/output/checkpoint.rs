@@ -10,16 +10,12 @@ use ep_core::ensemble::Shard;
 use ep_systems::relativistic::ring::{BeamConfig, BeamProgress, BeamSums};
 use serde_json::{json, Value};
 
-use super::beam::{beam_config_from_json, beam_config_json};
+use super::beam::{beam_config_from_json, beam_config_json, VERSION};
 use super::files::write_atomically;
 use crate::errors::CliError;
 
 /// The marker of a checkpoint file.
 pub const CHECKPOINT_KIND: &str = "ep g2 --ring --beam checkpoint";
-
-/// The version of ep that wrote a file: a checkpoint or partial result of another version may
-/// sum other numbers, so it is refused rather than mixed in.
-pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// `progress` of the run of `config` as JSON.
 pub fn to_json(config: &BeamConfig, progress: &BeamProgress) -> Value {
