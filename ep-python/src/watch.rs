@@ -145,7 +145,7 @@ impl Watcher {
         }
         let calls = self.calls.fetch_add(1, Ordering::Relaxed).wrapping_add(1);
         let stride = self.stride.load(Ordering::Relaxed);
-        if calls % stride != 0 {
+        if !calls.is_multiple_of(stride) {
             return true;
         }
         let now = Instant::now();

@@ -53,8 +53,7 @@ fn the_casimirs_and_manakovs_integral_are_proved_on_so_n_up_to_8() {
 #[test]
 fn an_invariant_that_is_not_conserved_on_so_8_is_refused() {
     let e = ep_declare::declare(&manakov_text(8, true), &inertia(8))
-        .err()
-        .expect("sum_a j_a (M^2)_aa is not conserved");
+        .expect_err("sum_a j_a (M^2)_aa is not conserved");
     assert!(
         e.message
             .contains("the declared invariant `not_conserved` is not conserved"),

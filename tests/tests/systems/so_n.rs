@@ -239,15 +239,17 @@ fn built_in_so4_is_so4_declared_by_its_brackets_bit_for_bit() {
     }
 }
 
-/// The so(4) body under implicit midpoint, and `g` from the defining matrices with the
-/// Cayley-midpoint lift.
-fn so4_run(
-    h: f64,
-) -> (
+/// A run's attitudes in the defining matrices, momenta, and attitudes in the adjoint
+/// representation.
+type So4Run = (
     Vec<SMatrix<f64, 4, 4>>,
     Vec<SVector<f64, 6>>,
     Vec<SMatrix<f64, 6, 6>>,
-) {
+);
+
+/// The so(4) body under implicit midpoint, and `g` from the defining matrices with the
+/// Cayley-midpoint lift.
+fn so4_run(h: f64) -> So4Run {
     let body = ManakovSo4::default();
     let x0 = SVector::<f64, 6>::from([0.3, -0.5, 0.2, 0.7, 0.1, -0.4]);
     let traj = Simulation::new(&body, x0)
