@@ -111,7 +111,7 @@ impl DeclaredSystem {
 
     /// Names of the declared invariants.
     pub fn conserved_names(&self) -> &'static [&'static str] {
-        self.decl.system_info().conserved
+        self.decl.meta.conserved_static()
     }
 
     /// The velocity `xi(mu, a)`.
@@ -159,7 +159,8 @@ impl DeclaredSystem {
 
     /// The parameters with their current values.
     pub fn parameters(&self) -> Vec<(&'static str, f64)> {
-        let names = self.decl.system_info().parameters;
+        // The names interned by themselves: the whole `SystemInfo` is not leaked for them.
+        let names = crate::interned::interned_strs(&self.decl.meta.info.parameters);
         names
             .iter()
             .copied()

@@ -17,19 +17,26 @@
 //!   ([`DeclaredFirstOrder`]), and the declaration itself evaluates its
 //!   `ep_core::FirstOrderFlow` for the shapes [`FIRST_ORDER_SHAPES`].
 //!
+//! - [`export::export`] writes a declaration's equations as C source (plain, or behind
+//!   CasADi's external-function interface) with the generated code's operations in its order.
+//!
 //! What only a struct can supply is refused, after the checks: `external(..)` functions and
 //! forces that read control inputs or the time.
 
+mod backend;
+mod cache;
 mod compile;
 mod declaration;
 mod declared_first_order;
 mod declared_system;
 mod error;
+pub mod export;
 mod first_order;
 mod first_order_shapes;
 mod from_text;
 mod info;
 mod interned;
+mod native;
 mod op;
 mod parameters;
 mod schedule;
@@ -37,10 +44,13 @@ mod tape;
 mod tape_builder;
 mod velocity;
 
+pub use backend::Backend;
+pub use cache::{clear as clear_cache, CAPACITY as CACHE_CAPACITY};
 pub use declaration::Declaration;
 pub use declared_first_order::DeclaredFirstOrder;
 pub use declared_system::DeclaredSystem;
 pub use error::DeclareError;
 pub use first_order_shapes::FIRST_ORDER_SHAPES;
-pub use from_text::{declare, parameters, MAX_TEXT_BYTES};
+pub use from_text::{declare, declare_with, parameters, MAX_TEXT_BYTES};
+pub use native::MAX_NATIVE_OPS;
 pub use velocity::MAX_NEWTON_DIM;

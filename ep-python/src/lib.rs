@@ -13,7 +13,8 @@
 //! - [`equations`] (`ep.equations` and the LaTeX object), [`catalogue`] (`ep.systems`),
 //!   [`result`] (`SimulationResult`);
 //! - [`declared`] (`ep.declare`: a system declared at run time, through ep-declare);
-//! - [`simulate`] (`ep.simulate`, of a built-in or declared system), [`g2`] (`ep.g2`).
+//! - [`simulate`] (`ep.simulate`, of a built-in or declared system), [`g2`] (`ep.g2`);
+//! - [`export`] (`ep.step_map`, `ep.casadi`: for optimal control).
 
 pub mod arguments;
 pub mod catalogue;
@@ -22,6 +23,7 @@ pub mod ensemble;
 pub mod equations;
 pub mod errors;
 pub mod events;
+pub mod export;
 pub mod expression;
 pub mod g2;
 pub mod plotting;
@@ -57,6 +59,9 @@ fn ep_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ensemble::ensemble, m)?)?;
     m.add_class::<ensemble::Ensemble>()?;
     m.add_class::<declared::DeclaredSystem>()?;
+    m.add_function(wrap_pyfunction!(export::step_map, m)?)?;
+    m.add_function(wrap_pyfunction!(export::casadi, m)?)?;
+    m.add_class::<export::StepMap>()?;
     m.add(
         "DeclarationError",
         m.py().get_type::<declared::DeclarationError>(),

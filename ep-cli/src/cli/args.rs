@@ -6,6 +6,7 @@
 
 use crate::commands::demo::DemoRequest;
 use crate::commands::equations::EquationsRequest;
+use crate::commands::export::{ExportRequest, ExportSource, Language};
 use crate::commands::g2::{BeamRequest, G2Outputs, G2Request, RingRequest};
 use crate::commands::list::ListRequest;
 use crate::commands::merge::MergeRequest;
@@ -36,6 +37,7 @@ Examples:
   ep section heavy-top --plane g3=0 --direction rising --count 2000 --axes g1,p3 --plot section.svg --out section.csv
   ep sensitivity heavy-top --method gauss6 --dt 0.01 --t-end 5
   ep stability lagrange-top --set i1=1 --set i3=0.5 --set m=1 --set g=1 --set l=1 --sweep spin=0..10
+  ep export heavy-top --lang c --out gen
 
 Exit status: 0 success, 2 bad input (one line on stderr), 1 a run that failed numerically.";
 
@@ -73,6 +75,53 @@ pub enum Command {
     Section(SectionArgs),
     /// Merge the partial results of `ep g2 --ring --beam N --shard I/N` into the full beam's.
     Merge(MergeArgs),
+    /// Write a system's equations as C source (plain C99, or CasADi's external functions).
+    Export(ExportArgs),
+}
+
+/// `ep export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The system (see `ep list`); or give `--declaration FILE.ep` instead.
+    #[arg(
+        required_unless_present = "declaration",
+        conflicts_with = "declaration"
+    )]
+    pub system: Option<String>,
+    /// A system declared in a file instead of a built-in (as for `ep simulate`; its `param`
+    /// and `state` lines are not needed: the C takes the parameters as an argument).
+    #[arg(long, value_name = "FILE")]
+    pub declaration: Option<PathBuf>,
+    /// `c`: plain C99 functions; `casadi`: CasADi's external-function interface
+    /// (`casadi.external("NAME_rhs", "NAME.so")`, with its exact Jacobian).
+    #[arg(long, value_name = "LANG", value_parser = language)]
+    pub lang: Language,
+    /// The directory for NAME.h and NAME.c (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+fn language(s: &str) -> Result<Language, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "c" => Ok(Language::C),
+        "casadi" => Ok(Language::Casadi),
+        _ => Err(format!("`{s}` is not an export language: c or casadi")),
+    }
+}
+
+impl ExportArgs {
+    /// The request.
+    pub fn request(&self) -> ExportRequest {
+        let source = match (&self.declaration, &self.system) {
+            (Some(path), _) => ExportSource::Declaration(path.clone()),
+            (None, system) => ExportSource::System(system.clone().unwrap_or_default()),
+        };
+        ExportRequest {
+            source,
+            language: self.lang,
+            out: self.out.clone(),
+        }
+    }
 }
 
 /// `ep merge`.
@@ -160,11 +209,27 @@ pub struct RingArgs {
     /// Turns tracked (the f_a window).
     #[arg(long, value_name = "K", default_value_t = 200, requires = "ring")]
     pub turns: usize,
+    /// Quadrupole stations: K stations, station k covering the azimuth [2 pi k/K, 2 pi k/K +
+    /// 2 pi F/K) with field index n/F (1 with coverage 1: the continuous quadrupole).
+    #[arg(long, value_name = "K", default_value_t = 1, requires = "ring")]
+    pub quads: usize,
+    /// The fraction F of the circumference the stations cover (the Fermilab ring: --quads 4
+    /// --quad-coverage 0.43).
+    #[arg(long, value_name = "F", default_value_t = 1.0, requires = "ring")]
+    pub quad_coverage: f64,
+    /// Aperture: a circle of radius R metres about the nominal orbit; a particle that leaves
+    /// it is lost there and excluded from f_a.
+    #[arg(long, value_name = "R", requires = "ring")]
+    pub aperture: Option<f64>,
+    /// Electric dipole moment eta (d = eta e hbar / (4 m c)): tilts the precession plane.
+    #[arg(long, value_name = "ETA", default_value_t = 0.0, requires = "ring")]
+    pub edm: f64,
     /// Track a sampled beam of N particles instead of one.
     #[arg(long, value_name = "N", requires = "ring")]
     pub beam: Option<u64>,
     /// Track one particle per value of a quantity and print the measured shift beside the
-    /// estimate: vertical-amplitude=A1,A2,.. (metres), radial-amplitude=.., momentum-offset=..
+    /// estimate: vertical-amplitude=A1,A2,.. (metres), radial-amplitude=.., momentum-offset=..,
+    /// quad-coverage=F1,F2,.., edm=ETA1,ETA2,..
     #[arg(
         long,
         value_name = "QUANTITY=V1,V2,..",
@@ -193,6 +258,14 @@ pub struct RingArgs {
     /// Run only shard I of N and print its partial result (for `ep merge`).
     #[arg(long, value_name = "I/N", requires = "beam")]
     pub shard: Option<String>,
+    /// Keep the beam's progress in FILE (written atomically every few seconds, and on SIGTERM
+    /// or SIGINT, which then end the run with exit status 3).
+    #[arg(long, value_name = "FILE", requires = "beam")]
+    pub checkpoint: Option<PathBuf>,
+    /// Continue the beam from the checkpoint FILE (of the same flags and seed) instead of
+    /// starting over.
+    #[arg(long, value_name = "FILE", requires = "beam")]
+    pub resume: Option<PathBuf>,
 }
 
 /// `ep demo`.
@@ -495,6 +568,10 @@ impl G2Args {
             radial_amplitude: r.radial_amplitude,
             momentum_offset: r.momentum_offset,
             turns: r.turns,
+            quads: r.quads,
+            quad_coverage: r.quad_coverage,
+            aperture: r.aperture,
+            edm: r.edm,
             beam: r.beam.map(|particles| BeamRequest {
                 particles,
                 sigma_delta: r.sigma_delta,
@@ -503,6 +580,8 @@ impl G2Args {
                 seed: r.seed,
                 threads: r.threads,
                 shard: r.shard.clone(),
+                checkpoint: r.checkpoint.clone(),
+                resume: r.resume.clone(),
             }),
             scan: r.scan.clone(),
         });

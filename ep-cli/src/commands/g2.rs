@@ -16,8 +16,8 @@ use std::time::Instant;
 use ep_core::ensemble::Shard;
 use ep_systems::relativistic::g2::{self, Energy, G2Config, G2Model, G2Result, Particle};
 use ep_systems::relativistic::ring::{
-    beam_result, run as run_ring, run_beam_shard, BeamConfig, BeamResult, BeamSums, RingConfig,
-    RingResult,
+    beam_result, continue_beam_shard, run as run_ring, run_beam_shard, BeamConfig, BeamProgress,
+    BeamResult, BeamSums, RingConfig, RingResult,
 };
 use serde_json::{json, Value};
 
@@ -25,6 +25,7 @@ use crate::errors::CliError;
 use crate::figure::{Curve, LineStyle, Panel, Scale, Thinning};
 use crate::numbers::short;
 use crate::output::beam::{beam_result_json, partial_json, ring_result_json};
+use crate::output::checkpoint;
 use crate::progress::CountProgress;
 
 /// One g-2 measurement: the particle (by name, each constant overridable), the field, the
@@ -96,10 +97,19 @@ pub struct RingRequest {
     pub momentum_offset: f64,
     /// Turns tracked (the `f_a` window).
     pub turns: usize,
+    /// The number of quadrupole stations `K` (1 with coverage 1: the continuous quadrupole).
+    pub quads: usize,
+    /// The fraction `F` of the circumference the stations cover (field index `n / F` inside).
+    pub quad_coverage: f64,
+    /// The aperture radius about the nominal orbit, metres (`None`: no aperture).
+    pub aperture: Option<f64>,
+    /// The electric dipole moment `eta` (`d = eta e hbar / (4 m c)`).
+    pub edm: f64,
     /// A sampled beam instead of one particle.
     pub beam: Option<BeamRequest>,
     /// One particle per value of a quantity, `QUANTITY=V1,V2,..` with QUANTITY one of
-    /// `vertical-amplitude`, `radial-amplitude`, `momentum-offset` (excludes `beam`).
+    /// `vertical-amplitude`, `radial-amplitude`, `momentum-offset`, `quad-coverage`, `edm`
+    /// (excludes `beam`).
     pub scan: Option<String>,
 }
 
@@ -114,6 +124,10 @@ impl Default for RingRequest {
             radial_amplitude: 0.0,
             momentum_offset: 0.0,
             turns: 200,
+            quads: 1,
+            quad_coverage: 1.0,
+            aperture: None,
+            edm: 0.0,
             beam: None,
             scan: None,
         }
@@ -137,6 +151,10 @@ pub struct BeamRequest {
     pub threads: Option<usize>,
     /// Only shard `I/N` of the beam, whose partial result `ep merge` combines.
     pub shard: Option<String>,
+    /// Where to keep the run's progress ([`crate::output::checkpoint`]).
+    pub checkpoint: Option<std::path::PathBuf>,
+    /// A checkpoint to continue from.
+    pub resume: Option<std::path::PathBuf>,
 }
 
 impl BeamRequest {
@@ -150,6 +168,8 @@ impl BeamRequest {
             seed: 1,
             threads: None,
             shard: None,
+            checkpoint: None,
+            resume: None,
         }
     }
 }
@@ -305,6 +325,10 @@ pub fn ring_config(
     config.vertical_amplitude_m = ring.vertical_amplitude;
     config.radial_amplitude_m = ring.radial_amplitude;
     config.turns = ring.turns;
+    config.quads = ring.quads;
+    config.quad_coverage = ring.quad_coverage;
+    config.aperture_m = ring.aperture;
+    config.edm = ring.edm;
     config.model = request.model.parse::<G2Model>()?;
     Ok(config)
 }
@@ -343,7 +367,11 @@ pub fn run(request: &G2Request, progress: &dyn CountProgress) -> Result<G2Outcom
     let range = shard.range(config.particles);
     progress.start(range.end - range.start);
     let start = Instant::now();
-    let sums = run_beam_shard(&config, shard, beam.threads, &|_| progress.advance());
+    let sums = if beam.checkpoint.is_some() || beam.resume.is_some() {
+        checkpointed_run(&config, shard, beam, progress)
+    } else {
+        run_beam_shard(&config, shard, beam.threads, &|_| progress.advance()).map_err(Into::into)
+    };
     progress.finish();
     let sums = sums?;
     let seconds = start.elapsed().as_secs_f64();
@@ -366,6 +394,76 @@ pub fn run(request: &G2Request, progress: &dyn CountProgress) -> Result<G2Outcom
     })
 }
 
+/// The beam's shard run in chunks, continuing from `beam.resume` if given, its progress written
+/// to `beam.checkpoint` every [`CHECKPOINT_SECONDS`] and when a stop is requested
+/// ([`crate::interrupt`]), which ends the run with [`CliError::interrupted`]. The sums are
+/// those of an uninterrupted run bit for bit ([`continue_beam_shard`]).
+fn checkpointed_run(
+    config: &BeamConfig,
+    shard: Shard,
+    beam: &BeamRequest,
+    progress: &dyn CountProgress,
+) -> Result<BeamSums, CliError> {
+    let mut state = match &beam.resume {
+        Some(path) => checkpoint::read(path, config, shard)?,
+        None => BeamProgress::start(config, shard),
+    };
+    for _ in 0..state.done(config) {
+        progress.advance();
+    }
+    let threads = beam
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    // Chunks long enough to keep every thread busy, short enough that a stop waits little.
+    let chunk = 8 * threads as u64;
+    let mut last_written = Instant::now();
+    let mut write_error = None;
+    let mut write = |state: &BeamProgress| {
+        if let Some(path) = &beam.checkpoint {
+            if let Err(e) = checkpoint::write(path, config, state) {
+                write_error = Some(e);
+            }
+        }
+    };
+    let finished = continue_beam_shard(
+        config,
+        &mut state,
+        beam.threads,
+        chunk,
+        &|_| progress.advance(),
+        &mut |state| {
+            let stop = crate::interrupt::requested();
+            if stop || last_written.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS {
+                write(state);
+                last_written = Instant::now();
+            }
+            !stop
+        },
+    )?;
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    if !finished {
+        let done = state.done(config);
+        let total = shard.range(config.particles).end - shard.range(config.particles).start;
+        return Err(CliError::interrupted(match &beam.checkpoint {
+            Some(path) => format!(
+                "interrupted after {done} of {total} particles; progress kept in `{}`: continue with --resume {}",
+                path.display(),
+                path.display()
+            ),
+            None => format!("interrupted after {done} of {total} particles (no --checkpoint to keep them)"),
+        }));
+    }
+    if let Some(path) = &beam.checkpoint {
+        checkpoint::write(path, config, &state)?;
+    }
+    Ok(state.sums)
+}
+
+/// The longest time between two checkpoints of a running beam, seconds.
+pub const CHECKPOINT_SECONDS: f64 = 5.0;
+
 /// One tracked particle per value of the scanned quantity.
 fn run_scan(base: &RingConfig, spec: &str) -> Result<G2Outcome, CliError> {
     let (which, values) = parse(spec)?;
@@ -385,11 +483,16 @@ fn run_scan(base: &RingConfig, spec: &str) -> Result<G2Outcome, CliError> {
 }
 
 /// The quantities a scan can vary: name, axis label, and the field of the configuration.
-const QUANTITIES: [(&str, &str); 3] = [
+const QUANTITIES: [(&str, &str); 5] = [
     ("vertical-amplitude", "vertical betatron amplitude A (m)"),
     ("radial-amplitude", "radial betatron amplitude (m)"),
     ("momentum-offset", "momentum offset delta = dp/p"),
+    ("quad-coverage", "quadrupole coverage F"),
+    ("edm", "electric dipole moment eta"),
 ];
+
+/// The index of `edm` in [`QUANTITIES`] (its scan draws the tilt).
+const EDM: usize = 4;
 
 /// The most points a scan tracks (each is a full run).
 const MAX_SCAN_POINTS: usize = 200;
@@ -428,7 +531,9 @@ fn with_value(base: &RingConfig, which: usize, value: f64) -> RingConfig {
     match which {
         0 => c.vertical_amplitude_m = value,
         1 => c.radial_amplitude_m = value,
-        _ => c.momentum_offset = value,
+        2 => c.momentum_offset = value,
+        3 => c.quad_coverage = value,
+        _ => c.edm = value,
     }
     c
 }
@@ -444,7 +549,56 @@ fn point_json(value: f64, r: &RingResult) -> Value {
         "electric_correction": r.electric_correction,
         "estimate": estimate,
         "ratio": r.measured_shift / estimate,
+        "tune_radial_theory": r.tunes_theory.0,
+        "tune_vertical_theory": r.tunes_theory.1,
+        "spin_tune": r.spin_tune,
+        "spin_tilt_rad": r.spin_tilt_rad,
+        "spin_tilt_theory_rad": r.spin_tilt_theory_rad,
+        "lost": r.loss.is_some(),
     })
+}
+
+/// The EDM scan's picture: the measured tilt beside `atan(eta beta / 2 a)`, and `f_a` against
+/// `f_a(0) / cos(tilt)` as a ratio.
+fn tilt_figure(label: &str, model: &str, points: &[(f64, RingResult)]) -> Vec<Vec<Panel>> {
+    let series = |f: &dyn Fn(&RingResult) -> f64| -> Vec<(f64, f64)> {
+        points.iter().map(|(v, r)| (*v, f(r))).collect()
+    };
+    let tilt = Panel {
+        title: "tilt of the precession plane: tracked (circles) and atan(eta beta / 2a) (line)"
+            .to_string(),
+        x_label: label.to_string(),
+        y_label: "tilt (rad)".to_string(),
+        curves: vec![
+            Curve {
+                label: "atan(eta beta / 2a)".to_string(),
+                points: series(&|r| r.spin_tilt_theory_rad),
+                style: LineStyle::Solid,
+            },
+            Curve {
+                label: format!("tracked ({model})"),
+                points: series(&|r| r.spin_tilt_rad),
+                style: LineStyle::Markers,
+            },
+        ],
+        y_scale: Scale::Linear,
+        equal_aspect: false,
+        thinning: Thinning::Stride,
+    };
+    let ratio = Panel {
+        title: "tracked tilt / atan(eta beta / 2a)".to_string(),
+        x_label: label.to_string(),
+        y_label: "ratio".to_string(),
+        curves: vec![Curve {
+            label: "tracked / theory".to_string(),
+            points: series(&|r| r.spin_tilt_rad / r.spin_tilt_theory_rad),
+            style: LineStyle::Markers,
+        }],
+        y_scale: Scale::Linear,
+        equal_aspect: false,
+        thinning: Thinning::Stride,
+    };
+    vec![vec![tilt, ratio]]
 }
 
 /// The scan's picture, two panels: shift and estimate in parts per billion, and their ratio.
@@ -539,6 +693,15 @@ pub fn main(request: &G2Request, outputs: &G2Outputs) -> Result<(), CliError> {
         G2Outcome::Ring(result) => {
             if outputs.json {
                 say!("{}", outcome.json_text());
+            } else if let Some(loss) = result.loss {
+                say!(
+                    "{} in the ring (R0 = {:.4} m, aperture {} m): lost in turn {} at azimuth {:.4} rad; nothing measured",
+                    result.particle,
+                    result.radius_m,
+                    result.aperture_m.unwrap_or(f64::NAN),
+                    loss.turn,
+                    loss.azimuth
+                );
             } else {
                 say!(
                     "{} in the ring (R0 = {:.4} m, B0 = {} T, n = {}), model {}: f_a = {:.6} Hz, theory {:.6} Hz, shift {:.4e} (estimates C_p {:.4e} + C_e {:.4e})",
@@ -583,9 +746,11 @@ pub fn main(request: &G2Request, outputs: &G2Outputs) -> Result<(), CliError> {
                 say!("{value}");
             } else {
                 say!(
-                    "beam of {} {}s: f_a = {:.6} Hz (spread {:.3} Hz), theory {:.6} Hz, shift {:.4e} (estimates from the sampled moments: C_p {:.4e} + C_e {:.4e}); {throughput:.3e} particle-turns/s",
+                    "beam of {} {}s ({} lost, survival {:.4}): f_a = {:.6} Hz (spread {:.3} Hz), theory {:.6} Hz, shift {:.4e} (estimates from the sampled moments: C_p {:.4e} + C_e {:.4e}); {throughput:.3e} particle-turns/s",
                     result.particles,
                     config.ring.particle.name,
+                    result.lost,
+                    result.survival,
                     result.f_a_hz,
                     result.f_a_spread_hz,
                     result.f_a_theory_hz,
@@ -606,7 +771,12 @@ pub fn main(request: &G2Request, outputs: &G2Outputs) -> Result<(), CliError> {
                     "{} in the ring (n = {}, {} turns, model {})",
                     base.particle.name, base.field_index, base.turns, base.model
                 );
-                let svg = render_svg(&title, &scan_figure(label, base.model.name(), points))?;
+                let figure = if *quantity == QUANTITIES[EDM].0 {
+                    tilt_figure(label, base.model.name(), points)
+                } else {
+                    scan_figure(label, base.model.name(), points)
+                };
+                let svg = render_svg(&title, &figure)?;
                 crate::output::files::write_atomically(path, svg.as_bytes())?;
             }
             if outputs.json {

@@ -4,9 +4,11 @@
 //! per topic, in one test binary, so the test harness is linked once for all of them.
 
 mod atomic_files;
+mod checkpoint;
 mod commands;
 mod declaration;
 mod errors;
+mod export;
 mod extremes;
 mod forced;
 mod g2;
@@ -14,6 +16,7 @@ mod large_declarations;
 mod negative_values;
 mod relativistic;
 mod ring;
+mod ring_lattice;
 mod section;
 mod sensitivity;
 mod support;

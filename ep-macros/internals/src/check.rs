@@ -189,6 +189,7 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<CheckedSystem>
         externals,
         self_tests: self_tests.is_none_or(|b| b.value),
         attr_span: proc_macro2::Span::call_site(),
+        declaration: String::new(),
     })
 }
 
@@ -198,6 +199,10 @@ pub fn build(cx: &Ctxt, raw: RawAttr, item: &syn::Item) -> Option<CheckedSystem>
 pub fn state_len_hint(raw: &RawAttr) -> Option<usize> {
     let dim = match raw.algebra.as_ref()? {
         RawAlgebra::Builtin(name) => crate::builtins::lookup(&name.to_string())?.basis.len(),
+        RawAlgebra::Family { name, size } => {
+            let b = crate::builtins::family(&name.to_string(), size.base10_parse().ok()?).ok()?;
+            b.basis.len()
+        }
         RawAlgebra::Declared { basis, .. } => {
             let distinct: HashSet<String> = basis.names.iter().map(|b| b.to_string()).collect();
             distinct.len()

@@ -57,12 +57,17 @@ pub struct CheckedSystem {
     pub self_tests: bool,
     /// The span of the whole attribute (`Span::call_site()` of the macro).
     pub attr_span: Span,
+    /// The attribute's text (its tokens as the macro received them, raw identifiers kept),
+    /// from which the run-time path derives the same equations again: recorded in
+    /// `SystemInfo::declaration` so that tools can export a compiled system. Empty until the
+    /// caller of [`crate::check::build`] sets it.
+    pub declaration: String,
 }
 
 /// Where an algebra comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AlgebraKind {
-    /// A built-in, by its name in `algebra = NAME` (`so3`, `se3`, `so31`, `poincare`).
+    /// A built-in, by its name in `algebra = NAME` (`so3`, `se3`, `so31`, `poincare`, `so(4)`, `se(3)`, ..).
     Builtin(&'static str),
     /// Declared in the attribute by `algebra(basis = [..], brackets = [..])`.
     Declared,

@@ -10,6 +10,9 @@ static GLOBAL: ep_tests::alloc_count::Counting = ep_tests::alloc_count::Counting
 mod agreement;
 mod dynamic_runs;
 mod errors;
+mod export_c;
 mod first_order;
 mod fuzz;
+mod native_cache;
+mod so_n;
 mod tape_schedule;

@@ -26,6 +26,7 @@ use ep_systems::{
     ReducedChargedParticle, RigidBodySo4,
 };
 use ep_tests::lie_algebras::{Sl3Body, So4Body, So5Body};
+use ep_tests::orthogonal::{KirchhoffSe3, ManakovSo4, ManakovSo5};
 use ep_tests::twins::{
     declaration_file, declarations_in, declared_like, first_order_text_twin, first_order_twin,
     refused_twin, regular_text_twin, regular_twin, text_of, twin_calls_in, with_parameters,
@@ -128,6 +129,10 @@ fn every_regular_library_declaration_is_its_declared_twin_bit_for_bit() {
     let algebras = include_str!("../../src/lie_algebras.rs");
     regular_twin(algebras, "So5Body", &So5Body::default());
     regular_twin(algebras, "Sl3Body", &Sl3Body::default());
+    let orthogonal = include_str!("../../src/orthogonal.rs");
+    regular_twin(orthogonal, "ManakovSo4", &ManakovSo4::default());
+    regular_twin(orthogonal, "ManakovSo5", &ManakovSo5::default());
+    regular_twin(orthogonal, "KirchhoffSe3", &KirchhoffSe3::default());
     regular_twin(algebras, "So4Body", &So4Body::default());
 }
 
@@ -202,6 +207,7 @@ fn every_first_order_ep_systems_declaration_is_its_declared_twin_bit_for_bit() {
         b0: 1.0,
         kappa: 0.1,
         r0: 3.0,
+        eta: 0.3,
     });
     first_order_twin::<_, 20, 10>(
         include_str!("../../../ep-systems/src/relativistic/ring/seed_particle.rs"),
@@ -211,7 +217,7 @@ fn every_first_order_ep_systems_declaration_is_its_declared_twin_bit_for_bit() {
     );
 }
 
-/// Each example declaration file against the ep-systems system it is a copy of, at the file's
+/// Each example declaration file against the compiled system it is a copy of, at the file's
 /// parameter values (the so(3) declared by its brackets has its compiled twin in
 /// `tests/tests/systems/group_declared_algebra.rs`).
 #[test]
@@ -230,6 +236,12 @@ fn every_example_declaration_file_is_its_compiled_twin_bit_for_bit() {
         g_factor: params["g_factor"],
     };
     first_order_text_twin::<_, 10, 10>(&text, "reduced-charged-particle.ep", &params, &particle);
+    // A copy of ep_tests::orthogonal::ManakovSo5 (the test crate's built-in so(5) body).
+    let (text, params, _) = declaration_file(include_str!(
+        "../../../examples/declarations/manakov-so5.ep"
+    ));
+    let body = with_parameters(ManakovSo5::default(), &params);
+    regular_text_twin(&text, "manakov-so5.ep", &body);
 }
 
 /// The workspace's root.
