@@ -27,16 +27,21 @@ else
 fi
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 # Nothing pinned: the package must install with what PyPI serves today. maturin builds in the
-# workspace's target directory (target/release, or $CARGO_TARGET_DIR), so a rebuild is warm.
+# workspace's target directory (target/debug here, or $CARGO_TARGET_DIR), so a rebuild is warm.
 "$venv/bin/python" -m pip install --quiet pytest numpy "dask[distributed]" tqdm matplotlib \
     nbclient nbformat ipykernel casadi
-# Reinstalled every time, so that a kept venv (EP_VENV) gets this tree's build.
-"$venv/bin/python" -m pip install --quiet --force-reinstall --no-deps ./ep-python
+# Reinstalled every time, so that a kept venv (EP_VENV) gets this tree's build. Built with the
+# dev profile (maturin's `--profile dev`; EP_WHEEL_PROFILE=release for a user's build), whose
+# settings the test profile shares (root Cargo.toml), so that after `cargo test --workspace`
+# only the crates whose features differ in the package's own build are compiled again, not the
+# whole tree at opt-level 3 (in CI that was 6 of its 29 minutes).
+MATURIN_PEP517_ARGS="--profile ${EP_WHEEL_PROFILE:-dev}" \
+    "$venv/bin/python" -m pip install --quiet --force-reinstall --no-deps ./ep-python
 # The `ep` program the tests compare with: EP_BIN, else a build cargo made already (CI's
-# `cargo test --workspace` leaves target/debug/ep), else a release build made here.
+# `cargo test --workspace` leaves target/debug/ep), else a build made here.
 target="${CARGO_TARGET_DIR:-target}"
-if [ -z "${EP_BIN:-}" ] && [ ! -x "$target/release/ep" ] && [ ! -x "$target/debug/ep" ]; then
-    cargo build --quiet --release -p ep-cli --bin ep
+if [ -z "${EP_BIN:-}" ] && [ ! -x "$target/debug/ep" ]; then
+    cargo build --quiet -p ep-cli --bin ep
 fi
 "$venv/bin/python" -m pytest ep-python/tests "$@"
 # The tour notebook, executed as a reader would (a fresh kernel of this venv), cannot rot.
