@@ -1,6 +1,6 @@
-//! Checks of the workspace as a whole: its dependency tree, the import structure of its
-//! source files, and the macro's compile errors (the trybuild cases in `tests/ui/`).
+//! Checks of the workspace as a whole: its dependency tree and the import structure of its
+//! source files. (The macro's compile errors, the trybuild cases, are the `ep-ui-tests` package
+//! in `tests/ui/`.)
 
 mod dependencies;
 mod module_imports;
-mod ui;
