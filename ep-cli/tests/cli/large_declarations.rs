@@ -1,7 +1,8 @@
 //! `ep simulate --declaration` of states far beyond any fixed list of sizes: rigid bodies on
 //! so(7), so(10) and so(20) (states of 21, 45 and 190 momenta), their declaration files
-//! generated here from explicit brackets. The basis is `E_ij = e_i e_j^T - e_j e_i^T` for
-//! `i < j` in lexicographic order, with
+//! generated here: so(7) and so(10) from explicit brackets, so(20) as the built-in `so(20)`
+//! (its 3,420 nonzero brackets, written out, exceed the bound on a declaration's tokens). The
+//! basis is `E_ij = e_i e_j^T - e_j e_i^T` for `i < j` in lexicographic order, with
 //! `[E_ij, E_kl] = δ_jk E_il − δ_ik E_jl − δ_jl E_ik + δ_il E_jk` and `E_ba = −E_ab`; the
 //! Lagrangian `l = 1/2 sum_{i<j} (J_i + J_j) w_ij^2` with `J_i = i`. References, independent of
 //! the program: the Casimir `tr M^2 = -2 sum p_ij^2` and the energy are conserved by the flow,
@@ -51,8 +52,9 @@ fn bracket(n: usize, (i, j): (usize, usize), (k, l): (usize, usize)) -> Vec<(i32
     terms
 }
 
-/// The declaration file of the so(n) rigid body, with the initial state `x0`.
-fn declaration(n: usize, x0: &[f64]) -> String {
+/// The declaration file of the so(n) rigid body, with the initial state `x0`: the algebra given
+/// by its brackets, or (`builtin`) as `so(n)`, whose pinned basis is the same.
+fn declaration(n: usize, x0: &[f64], builtin: bool) -> String {
     let p = pairs(n);
     let name = |prefix: &str, (i, j): (usize, usize)| format!("{prefix}{i}_{j}");
     let list = |prefix: &str| {
@@ -85,6 +87,15 @@ fn declaration(n: usize, x0: &[f64]) -> String {
         .map(|&(i, j)| format!("{} * {w} * {w}", i + j, w = name("w", (i, j))))
         .collect();
     let state: Vec<String> = x0.iter().map(|v| format!("{v:e}")).collect();
+    if builtin {
+        return format!(
+            "algebra = so({n}),\nvelocity = [{}],\nmomentum = [{}],\nlagrangian = 0.5 * ({}),\nstate = [{}]\n",
+            list("w"),
+            list("p"),
+            kinetic.join(" + "),
+            state.join(", ")
+        );
+    }
     format!(
         "algebra(basis = [{}], brackets = [{}]),\nvelocity = [{}],\nmomentum = [{}],\nlagrangian = 0.5 * ({}),\nstate = [{}]\n",
         list("e"),
@@ -140,9 +151,10 @@ fn casimir(p: &[f64]) -> f64 {
 
 /// Run the so(n) body with `method`, step `dt`, to `t_end`; returns the JSON.
 fn run(n: usize, x0: &[f64], method: &str, dt: &str, t_end: &str) -> serde_json::Value {
+    let builtin = n > 10;
     let dir = scratch(&format!("so{n}-{method}-{t_end}"));
     let path = dir.join("body.ep");
-    std::fs::write(&path, declaration(n, x0)).expect("write the declaration");
+    std::fs::write(&path, declaration(n, x0, builtin)).expect("write the declaration");
     let path = path.display().to_string();
     json(&[
         "simulate",
