@@ -149,6 +149,7 @@ pub(crate) mod dense;
 pub mod diagnostics;
 pub mod dim;
 pub mod ensemble;
+mod erased_field;
 pub mod error;
 pub mod events;
 pub mod external;

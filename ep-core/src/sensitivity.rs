@@ -21,6 +21,7 @@ use nalgebra::{Const, SMatrix};
 
 use crate::dense::StepPolynomial;
 use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
+use crate::erased_field::ErasedField;
 use crate::integrators::observer::{StepObserver, Stop};
 use crate::simulation::SimulationOf;
 use crate::trajectory::TrajectoryOf;
@@ -163,8 +164,12 @@ where
         let d = self.state_dim();
         let mut tangent = Tangent::zeros(d);
         tangent.phi.fill_with_identity();
+        // Behind `dyn`, as in `run_watched`: the observer's type, and with it every integrator's
+        // tangent variant, then depends on the dimension alone.
+        let erased = ErasedField(self.field);
+        let field: &dyn VectorFieldOf<D> = &erased;
         let mut observer = TangentObserver {
-            field: self.field,
+            field,
             tableau: tableaus::of(self.method)?,
             forcing,
             tangent,

@@ -6,6 +6,7 @@ use std::time::Instant;
 use nalgebra::Const;
 
 use crate::dim::{dim_of, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::erased_field::ErasedField;
 use crate::events::{EventOf, EventWatcher};
 use crate::integrators::collocation::Collocation;
 use crate::integrators::commutator_free::{ProductOfExponentials, CFREE4, CROUCH_GROSSMAN3};
@@ -398,8 +399,9 @@ where
         Ok(traj)
     }
 
-    /// Validate, then dispatch once: each arm runs a loop monomorphized for its stepper, its
-    /// field and its observer.
+    /// Validate, then dispatch once: each arm runs a loop monomorphized for its stepper and its
+    /// observer, with the field behind `dyn VectorFieldOf<D>` ([`ErasedField`]: the integrators
+    /// are compiled once per dimension, not once per field type).
     pub(crate) fn run_watched<O: StepObserver<D>>(
         &self,
         obs: &mut O,
@@ -407,7 +409,9 @@ where
         let cfg = self.validate()?;
         let start = Instant::now();
         let mut stats = Stats::default();
-        let (field, h) = (self.field, fixed_dt(&cfg));
+        let erased = ErasedField(self.field);
+        let field: &dyn VectorFieldOf<D> = &erased;
+        let h = fixed_dt(&cfg);
         let d = dim_of(&cfg.x0);
         let mut traj = match cfg.method {
             Method::Rk4 => fixed::run(field, &mut Rk4::new(d), &cfg, h, &mut stats, obs),
