@@ -136,3 +136,26 @@ where
 {
     x.shape_generic().0
 }
+
+/// The matrix product `a b`, column by column (`gemv` on each column of `b`), in the same order
+/// at every dimension.
+///
+/// nalgebra multiplies fixed-size matrices that way, but hands run-time (`Dyn`) matrices larger
+/// than 5 × 5 to `matrixmultiply`, whose blocked kernels sum in another order (and use FMA
+/// where the processor has it): a declaration run at `Dyn` would then differ from the same
+/// system at `Const<N>` in the last bits. Every matrix product on the stepping side (the
+/// tangent of the sensitivities, the matrix exponential) goes through here.
+pub(crate) fn product<R: Dim, K: Dim, C: Dim>(
+    a: &OMatrix<f64, R, K>,
+    b: &OMatrix<f64, K, C>,
+) -> OMatrix<f64, R, C>
+where
+    DefaultAllocator: Allocator<R, K> + Allocator<K, C> + Allocator<R, C>,
+{
+    let (rows, cols) = (a.shape_generic().0, b.shape_generic().1);
+    let mut out = OMatrix::<f64, R, C>::zeros_generic(rows, cols);
+    for j in 0..b.ncols() {
+        out.column_mut(j).gemv(1.0, a, &b.column(j), 0.0);
+    }
+    out
+}

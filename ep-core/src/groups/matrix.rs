@@ -9,6 +9,7 @@
 //! by `2^-s` into range and the result squared `s` times. The thresholds make the backward
 //! error at most the unit round-off `2^-53` in exact arithmetic.
 
+use crate::dim::product;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OMatrix};
 
@@ -82,7 +83,7 @@ where
     let (d, _) = a.shape_generic();
     let n1 = norm1(a);
     let id = OMatrix::<f64, D, D>::identity_generic(d, d);
-    let a2 = a * a;
+    let a2 = product(a, a);
     // Low degrees: u = a * odd part, v = even part, both in powers of a2.
     let low = |b: &[f64]| -> Option<OMatrix<f64, D, D>> {
         let mut pw = id.clone(); // a2^k
@@ -91,9 +92,9 @@ where
         for k in 0..b.len() / 2 {
             v += &pw * b[2 * k];
             u += &pw * b[2 * k + 1];
-            pw = &pw * &a2;
+            pw = product(&pw, &a2);
         }
-        pade_quotient(&(a * u), &v)
+        pade_quotient(&product(a, &u), &v)
     };
     let result = if n1 <= THETA[0] {
         low(&B3)
@@ -111,7 +112,7 @@ where
         let r = pade13(&a1)?;
         let mut r = r;
         for _ in 0..(s as i32) {
-            r = &r * &r;
+            r = product(&r, &r);
         }
         Some(r)
     }?;
@@ -126,16 +127,16 @@ where
     let b = &B13;
     let (d, _) = a.shape_generic();
     let id = OMatrix::<f64, D, D>::identity_generic(d, d);
-    let a2 = a * a;
-    let a4 = &a2 * &a2;
-    let a6 = &a4 * &a2;
-    let u_inner = &a6 * (&a6 * b[13] + &a4 * b[11] + &a2 * b[9])
+    let a2 = product(a, a);
+    let a4 = product(&a2, &a2);
+    let a6 = product(&a4, &a2);
+    let u_inner = product(&a6, &(&a6 * b[13] + &a4 * b[11] + &a2 * b[9]))
         + &a6 * b[7]
         + &a4 * b[5]
         + &a2 * b[3]
         + &id * b[1];
-    let u = a * u_inner;
-    let v = &a6 * (&a6 * b[12] + &a4 * b[10] + &a2 * b[8])
+    let u = product(a, &u_inner);
+    let v = product(&a6, &(&a6 * b[12] + &a4 * b[10] + &a2 * b[8]))
         + &a6 * b[6]
         + &a4 * b[4]
         + &a2 * b[2]

@@ -24,7 +24,9 @@ use nalgebra::allocator::Allocator;
 use nalgebra::Const;
 
 use super::tableaus::Tableau;
-use crate::dim::{zeros_square, DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
+use crate::dim::{
+    product, zeros_square, DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf,
+};
 use crate::integrators::newton;
 use crate::{Error, Stats};
 
@@ -131,8 +133,8 @@ where
         k.push(ki);
         stats.evaluations += 1;
         let jac = newton::jacobian(field, ti, &y, stats);
-        k_phi.push(&jac * y_phi);
-        k_psi.push(&jac * y_psi + forcing(ti, &y));
+        k_phi.push(product(&jac, &y_phi));
+        k_psi.push(product(&jac, &y_psi) + forcing(ti, &y));
     }
     let mut out = w.clone();
     for i in 0..s {
@@ -173,8 +175,8 @@ where
         let tj = step.t + tableau.c[j] * h;
         let jac = newton::jacobian(field, tj, y, stats);
         g.push(Tangent {
-            phi: &jac * &w.phi,
-            psi: &jac * &w.psi + forcing(tj, y),
+            phi: product(&jac, &w.phi),
+            psi: product(&jac, &w.psi) + forcing(tj, y),
         });
         jacobians.push(jac);
     }
@@ -210,12 +212,12 @@ where
     for k in 0..s {
         let inv = m[k][k].clone().try_inverse().ok_or_else(singular)?;
         for i in k + 1..s {
-            let l = &m[i][k] * &inv;
+            let l = product(&m[i][k], &inv);
             for j in k + 1..s {
-                let update = &l * &m[k][j];
+                let update = product(&l, &m[k][j]);
                 m[i][j] -= update;
             }
-            let (phi, psi) = (&l * &r[k].phi, &l * &r[k].psi);
+            let (phi, psi) = (product(&l, &r[k].phi), product(&l, &r[k].psi));
             r[i].phi -= phi;
             r[i].psi -= psi;
         }
@@ -225,20 +227,20 @@ where
     for k in (0..s).rev() {
         let mut acc = r[k].clone();
         for j in k + 1..s {
-            acc.phi -= &m[k][j] * &d[j].phi;
-            acc.psi -= &m[k][j] * &d[j].psi;
+            acc.phi -= product(&m[k][j], &d[j].phi);
+            acc.psi -= product(&m[k][j], &d[j].psi);
         }
         d[k] = Tangent {
-            phi: &inverses[k] * acc.phi,
-            psi: &inverses[k] * acc.psi,
+            phi: product(&inverses[k], &acc.phi),
+            psi: product(&inverses[k], &acc.psi),
         };
     }
     // W1 = W + h sum_i b_i (G_i + J_i D_i).
     let mut out = w.clone();
     for i in 0..s {
         let hb = h * tableau.b[i];
-        out.phi += (&g[i].phi + &jacobians[i] * &d[i].phi) * hb;
-        out.psi += (&g[i].psi + &jacobians[i] * &d[i].psi) * hb;
+        out.phi += (&g[i].phi + product(&jacobians[i], &d[i].phi)) * hb;
+        out.psi += (&g[i].psi + product(&jacobians[i], &d[i].psi)) * hb;
     }
     if out.phi.iter().chain(out.psi.iter()).all(|v| v.is_finite()) {
         Ok(out)

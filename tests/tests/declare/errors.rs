@@ -91,13 +91,14 @@ fn errors(stderr: &str) -> Vec<(String, usize, usize)> {
     found
 }
 
-/// The `.rs` cases under `dir`, in its folders (one per check) at any depth.
-fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
+/// The `.rs` cases under `dir`, in its folders (one per check) at any depth; the files at the
+/// top (`lib.rs`, `ui.rs`: the ui package's own crates) are not cases.
+fn cases(dir: &Path, out: &mut Vec<PathBuf>, in_folder: bool) {
     for entry in std::fs::read_dir(dir).expect("tests/ui") {
         let path = entry.expect("entry").path();
         if path.is_dir() {
-            cases(&path, out);
-        } else if path.extension().is_some_and(|e| e == "rs") {
+            cases(&path, out, true);
+        } else if in_folder && path.extension().is_some_and(|e| e == "rs") {
             out.push(path);
         }
     }
@@ -110,7 +111,7 @@ fn every_attribute_error_of_the_ui_cases_comes_out_of_the_string_path() {
     let mut several = 0;
     let mut failures = Vec::new();
     let mut entries = Vec::new();
-    cases(&dir, &mut entries);
+    cases(&dir, &mut entries, false);
     entries.sort();
     let mut item_cases = Vec::new();
     for path in &entries {

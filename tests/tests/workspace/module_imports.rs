@@ -865,10 +865,11 @@ fn members(root: &Path) -> Vec<String> {
         .collect()
 }
 
-/// The root files of the crates of a member: `src/lib.rs`, `src/main.rs`, and each file or
-/// folder with a `main.rs` in `src/bin/`, `tests/`, `benches/` and `examples/`.
+/// The root files of the crates of a member: `src/lib.rs`, `src/main.rs` (or a `lib.rs` at the
+/// member's top, as the ui package has), and each file or folder with a `main.rs` in
+/// `src/bin/`, `tests/`, `benches/` and `examples/`.
 fn crate_roots(member: &Path) -> Vec<PathBuf> {
-    let mut roots: Vec<PathBuf> = ["src/lib.rs", "src/main.rs"]
+    let mut roots: Vec<PathBuf> = ["src/lib.rs", "src/main.rs", "lib.rs"]
         .iter()
         .map(|r| member.join(r))
         .filter(|r| r.is_file())
