@@ -1,7 +1,7 @@
 //! The built `ep` binary on a table of extreme and malformed values (NaN, inf,
 //! 1e308, 5e-324, huge counts, negative numbers, unicode, empty strings) in every subcommand and
 //! its main flags. Every case must end by itself with status 0, 1 or 2 (never 101, a panic, or
-//! 134, an abort, or a signal), within [`TIME_LIMIT`] and (on Linux) [`MEMORY_LIMIT_KB`] of
+//! 134, an abort, or a signal), within [`CPU_LIMIT_SECONDS`] of CPU time and (on Linux) [`MEMORY_LIMIT_KB`] of
 //! resident memory; a status 2 is exactly one line on stderr; a status 0 with `--json` prints
 //! JSON (so no `inf` or `NaN`). The cases run on a few threads so the table stays in seconds.
 
@@ -12,9 +12,15 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-/// A case that has not finished after this long is a failure (the program must refuse work it
-/// cannot finish in seconds, not start it).
-const TIME_LIMIT: Duration = Duration::from_secs(20);
+/// A case that has used this much CPU time is a failure (the program must refuse work it cannot
+/// finish in seconds, not start it). CPU time, not the wall clock: the cases run several at a
+/// time on a machine that may be busy, and the slowest legitimate one (`demo`, every method on
+/// the heavy top, in the unoptimized test build) takes about 10 s of CPU.
+const CPU_LIMIT_SECONDS: f64 = 20.0;
+
+/// A case still running after this long on the wall clock is a failure too (a hang that uses
+/// no CPU).
+const WALL_LIMIT: Duration = Duration::from_secs(120);
 
 /// Largest resident set a case may reach (checked while it runs, Linux only).
 const MEMORY_LIMIT_KB: u64 = 1_500_000;
@@ -241,6 +247,18 @@ fn parameter_names(system: &str) -> Vec<String> {
 }
 
 /// The resident set of a running process, in kB (Linux); `None` elsewhere or once it exited.
+/// The CPU time (user + system, seconds) process `pid` has used, from `/proc/PID/stat`
+/// (Linux; `None` elsewhere or once it has ended).
+fn cpu_seconds(pid: u32) -> Option<f64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The fields after the command name (in parentheses, which may contain spaces): state is
+    // field 3, utime and stime fields 14 and 15, in clock ticks (100 per second on Linux).
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: u64 = fields.get(11)?.parse::<u64>().ok()? + fields.get(12)?.parse::<u64>().ok()?;
+    Some(ticks as f64 / 100.0)
+}
+
 fn resident_kb(pid: u32) -> Option<u64> {
     let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
     let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
@@ -272,16 +290,18 @@ fn check(case: &[String], dir: &std::path::Path) -> Option<String> {
     });
     let start = Instant::now();
     let mut peak_kb = 0;
+    let mut cpu = 0.0;
     let status = loop {
         if let Some(status) = child.try_wait().expect("wait") {
             break status;
         }
         peak_kb = peak_kb.max(resident_kb(child.id()).unwrap_or(0));
-        if peak_kb > MEMORY_LIMIT_KB || start.elapsed() > TIME_LIMIT {
+        cpu = cpu_seconds(child.id()).unwrap_or(cpu);
+        if peak_kb > MEMORY_LIMIT_KB || cpu > CPU_LIMIT_SECONDS || start.elapsed() > WALL_LIMIT {
             let _ = child.kill();
             let _ = child.wait();
             return Some(format!(
-                "killed after {:.1} s at {peak_kb} kB resident",
+                "killed after {:.1} s ({cpu:.1} s of CPU) at {peak_kb} kB resident",
                 start.elapsed().as_secs_f64()
             ));
         }
