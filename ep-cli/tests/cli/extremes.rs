@@ -1,8 +1,8 @@
 //! The built `ep` binary on a table of extreme and malformed values (NaN, inf,
 //! 1e308, 5e-324, huge counts, negative numbers, unicode, empty strings) in every subcommand and
 //! its main flags. Every case must end by itself with status 0, 1 or 2 (never 101, a panic, or
-//! 134, an abort, or a signal), within [`CPU_LIMIT_SECONDS`] of CPU time and (on Linux) [`MEMORY_LIMIT_KB`] of
-//! resident memory; a status 2 is exactly one line on stderr; a status 0 with `--json` prints
+//! 134, an abort, or a signal), within [`CPU_LIMIT_SECONDS`] of CPU time and (on Linux)
+//! [`MEMORY_LIMIT_KB`] of resident memory; a status 2 is exactly one line on stderr; a status 0 with `--json` prints
 //! JSON (so no `inf` or `NaN`). The cases run on a few threads so the table stays in seconds.
 
 use crate::support::{scratch, RELATIVISTIC, SYSTEMS};
