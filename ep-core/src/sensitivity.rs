@@ -142,6 +142,7 @@ where
     /// assert!((dx_dx0[(0, 0)] - traj.last()[0] / 3.0).abs() < 1e-15);
     /// # Ok::<(), ep_core::Error>(())
     /// ```
+    #[allow(clippy::type_complexity)]
     pub fn run_with_sensitivity(&self) -> Result<(TrajectoryOf<D>, OMatrix<f64, D, D>), Error>
     where
         DefaultAllocator: nalgebra::allocator::Allocator<D, Const<0>>,

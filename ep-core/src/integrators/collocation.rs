@@ -181,6 +181,9 @@ impl<D: Dim, const S: usize> FixedStepper<D> for Collocation<D, S>
 where
     DefaultAllocator: DimAlloc<D>,
 {
+    // Index loops over stages and components: they spell out the summation order, which is the
+    // order the results' bits depend on, the same at every dimension.
+    #[allow(clippy::needless_range_loop)]
     fn step<F: VectorFieldOf<D> + ?Sized>(
         &mut self,
         field: &F,
