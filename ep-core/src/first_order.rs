@@ -13,9 +13,12 @@
 
 mod elimination;
 
-use crate::{Error, SystemInfo, VectorField};
+use std::ops::Deref;
+
+use crate::{Error, SystemInfo, VectorField, VectorFieldOf};
 use elimination::{equilibrated, GaugedElimination, RANK_TOLERANCE};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::allocator::Allocator;
+use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SMatrix, SVector, U1};
 
 /// Implemented by `#[euler_poincare]` for a Lagrangian linear in the velocity. `A` is the number
 /// of advected components, `D` the algebra's dimension.
@@ -138,6 +141,109 @@ pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usi
     GaugedElimination::solve(system.constraint(a), system.gauge()).map(|(_, xi)| xi)
 }
 
+/// The partial derivatives of [`FirstOrderPartials`] at any sizes: `(∂R/∂a, ∂(-xi.a)/∂a,
+/// ∂(-xi.a)/∂xi)`.
+pub type PartialsOf<A, D> = (
+    OMatrix<f64, D, A>,
+    OMatrix<f64, A, A>,
+    OMatrix<f64, A, D>,
+);
+
+/// A first-order system at any nalgebra sizes: the configuration length `A` and the algebra's
+/// dimension `D` are `Const` for a compiled system (every [`FirstOrder<A, D>`] is a
+/// `FirstOrderOf<Const<A>, Const<D>>` through a blanket impl) or `Dyn` for one declared at run
+/// time, whose sizes are known only then. [`FirstOrderFlowOf`] is written against this trait
+/// once, so both run the same gauge solve and the same flow.
+pub trait FirstOrderOf<A: Dim, D: Dim>
+where
+    DefaultAllocator: FirstOrderAlloc<A, D>,
+{
+    /// The sizes `(A, D)` (for `Const` the types say it; for `Dyn` the system).
+    fn dimensions(&self) -> (A, D);
+    /// The constraint `K(a) xi = b(a)`.
+    fn constraint_of(&self, a: &OVector<f64, A>) -> (OMatrix<f64, D, D>, OVector<f64, D>);
+    /// The advection `-xi.a`.
+    fn advection_of(&self, a: &OVector<f64, A>, xi: &OVector<f64, D>) -> OVector<f64, A>;
+    /// The partial derivatives at `(a, xi)`, if the system has them (see
+    /// [`FirstOrder::partial_derivatives`]).
+    fn partials_of(&self, a: &OVector<f64, A>, xi: &OVector<f64, D>) -> Option<PartialsOf<A, D>>;
+    /// The declared gauge: `(velocity index, value)`.
+    fn gauge_of(&self) -> &[(usize, f64)];
+    /// The declaration's metadata.
+    fn info_of(&self) -> &'static SystemInfo;
+}
+
+/// The storage a first-order system of sizes `(A, D)` needs: its vectors, the constraint and
+/// the partial derivatives. Every pair of nalgebra dimensions has it.
+pub trait FirstOrderAlloc<A: Dim, D: Dim>:
+    Allocator<A> + Allocator<D> + Allocator<D, D> + Allocator<D, A> + Allocator<A, A> + Allocator<A, D>
+{
+}
+
+impl<A: Dim, D: Dim> FirstOrderAlloc<A, D> for DefaultAllocator where
+    DefaultAllocator: Allocator<A>
+        + Allocator<D>
+        + Allocator<D, D>
+        + Allocator<D, A>
+        + Allocator<A, A>
+        + Allocator<A, D>
+{
+}
+
+impl<S, const A: usize, const D: usize> FirstOrderOf<Const<A>, Const<D>> for S
+where
+    S: FirstOrder<A, D> + ?Sized,
+{
+    #[inline(always)]
+    fn dimensions(&self) -> (Const<A>, Const<D>) {
+        (Const, Const)
+    }
+
+    #[inline(always)]
+    fn constraint_of(&self, a: &SVector<f64, A>) -> (SMatrix<f64, D, D>, SVector<f64, D>) {
+        self.constraint(a)
+    }
+
+    #[inline(always)]
+    fn advection_of(&self, a: &SVector<f64, A>, xi: &SVector<f64, D>) -> SVector<f64, A> {
+        self.advection(a, xi)
+    }
+
+    #[inline(always)]
+    fn partials_of(
+        &self,
+        a: &SVector<f64, A>,
+        xi: &SVector<f64, D>,
+    ) -> Option<PartialsOf<Const<A>, Const<D>>> {
+        self.partial_derivatives(a, xi)
+            .map(|p| (p.constraint_a, p.advection_a, p.advection_xi))
+    }
+
+    #[inline(always)]
+    fn gauge_of(&self) -> &[(usize, f64)] {
+        self.gauge()
+    }
+
+    #[inline(always)]
+    fn info_of(&self) -> &'static SystemInfo {
+        self.info()
+    }
+}
+
+/// The storage a first-order flow of sizes `(A, D, G, N)` needs.
+pub trait FirstOrderFlowAlloc<A: Dim, D: Dim, G: Dim, N: Dim>:
+    FirstOrderAlloc<A, D> + Allocator<G, G> + Allocator<N> + Allocator<N, N>
+{
+}
+
+impl<A: Dim, D: Dim, G: Dim, N: Dim> FirstOrderFlowAlloc<A, D, G, N> for DefaultAllocator where
+    DefaultAllocator: FirstOrderAlloc<A, D>
+        + Allocator<G, G>
+        + Allocator<N>
+        + Allocator<N, N>
+{
+}
+
 /// The reduced dynamics of a first-order system with the group motion: state
 /// `x = (a, g)` with `g` the `G × G` group matrix in row-major order, `N = A + G*G`.
 /// `da/dt = -xi(a).a`, `dg/dt = g hat(xi(a))` with `hat(xi) = sum_i xi^i E_i` from the built-in
@@ -153,32 +259,43 @@ pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usi
 ///
 /// A state where the gauge degenerates makes the derivative NaN, which the integrators report as
 /// [`Error::NonFiniteState`]; check the initial state with [`FirstOrderFlow::velocity`].
-pub struct FirstOrderFlow<
-    'a,
-    S: ?Sized,
-    const A: usize,
-    const D: usize,
-    const G: usize,
-    const N: usize,
-> {
-    system: &'a S,
-    basis: [SMatrix<f64, G, G>; D],
+///
+/// This is [`FirstOrderFlowOf`] at `Const` sizes over a borrowed system.
+pub type FirstOrderFlow<'a, S, const A: usize, const D: usize, const G: usize, const N: usize> =
+    FirstOrderFlowOf<&'a S, Const<A>, Const<D>, Const<G>, Const<N>>;
+
+/// [`FirstOrderFlow`] at any nalgebra sizes, over any handle `P` to the system (a reference, an
+/// `Arc`): at `Const` sizes it is a [`VectorField<N>`], at `Dyn` (a system declared at run
+/// time, whose sizes are known only then; `G` and `N` follow from its algebra) a
+/// [`VectorFieldOf<Dyn>`]. Both run the code below, so they agree bit for bit.
+pub struct FirstOrderFlowOf<P, A: Dim, D: Dim, G: Dim, N: Dim>
+where
+    DefaultAllocator: Allocator<G, G>,
+{
+    system: P,
+    /// The algebra's defining matrices `E_i` (none when `G = 0`).
+    basis: Vec<OMatrix<f64, G, G>>,
+    dims: (A, D, G, N),
 }
 
-impl<'a, S, const A: usize, const D: usize, const G: usize, const N: usize>
-    FirstOrderFlow<'a, S, A, D, G, N>
+impl<P, A: Dim, D: Dim, G: Dim, N: Dim> FirstOrderFlowOf<P, A, D, G, N>
 where
-    S: FirstOrder<A, D> + ?Sized,
+    P: Deref,
+    P::Target: FirstOrderOf<A, D>,
+    DefaultAllocator: FirstOrderFlowAlloc<A, D, G, N>,
 {
     /// The flow of `system`; `Err` if the sizes do not match its algebra (`G` must be its
     /// defining matrices' size and `N = A + G*G`; for a system whose Lagrangian depends on g,
-    /// which carries g in its configuration, `G = 0` and `N = A`).
-    pub fn new(system: &'a S) -> Result<Self, Error> {
-        let info = system.info();
-        if info.matrices.len() != D {
+    /// which carries g in its configuration, `G = 0` and `N = A`). At `Dyn` sizes `G` and `N`
+    /// are taken from the system.
+    pub fn new(system: P) -> Result<Self, Error> {
+        let info = system.info_of();
+        let (a_dim, d_dim) = system.dimensions();
+        let (a, d) = (a_dim.value(), d_dim.value());
+        if info.matrices.len() != d {
             return Err(Error::invalid(
                 "algebra dimension",
-                D,
+                d,
                 format!(
                     "the algebra `{}` has {} defining matrices",
                     info.algebra,
@@ -186,10 +303,12 @@ where
                 ),
             ));
         }
-        if !info.group.is_empty() && G != 0 {
+        let carries_g = !info.group.is_empty();
+        let g = G::try_to_usize().unwrap_or(if carries_g { 0 } else { info.group_dim });
+        if carries_g && g != 0 {
             return Err(Error::invalid(
                 "group dimension",
-                G,
+                g,
                 format!(
                     "`{}` depends on g and carries its {} group entries in the configuration \
                      (`a`): use G = 0 and N = A",
@@ -198,83 +317,163 @@ where
                 ),
             ));
         }
-        if info.group.is_empty() && info.group_dim != G {
+        if !carries_g && info.group_dim != g {
             return Err(Error::invalid(
                 "group dimension",
-                G,
+                g,
                 format!(
                     "the algebra `{}` has defining matrices of size {}",
                     info.algebra, info.group_dim
                 ),
             ));
         }
-        if N != A + G * G {
+        let n = N::try_to_usize().unwrap_or(a + g * g);
+        if n != a + g * g {
             return Err(Error::invalid(
                 "state size",
-                N,
-                format!("must be A + G*G = {}", A + G * G),
+                n,
+                format!("must be A + G*G = {}", a + g * g),
             ));
         }
+        let g_dim = G::from_usize(g);
         // With G = 0 (g in the configuration) the flow multiplies no matrices.
-        let basis = std::array::from_fn(|i| {
-            if G == 0 {
-                SMatrix::<f64, G, G>::zeros()
-            } else {
-                SMatrix::<f64, G, G>::from_row_slice(info.matrices[i])
-            }
-        });
-        Ok(FirstOrderFlow { system, basis })
+        let basis = (0..d)
+            .map(|i| {
+                if g == 0 {
+                    OMatrix::<f64, G, G>::zeros_generic(g_dim, g_dim)
+                } else {
+                    OMatrix::<f64, G, G>::from_row_slice_generic(g_dim, g_dim, info.matrices[i])
+                }
+            })
+            .collect();
+        Ok(FirstOrderFlowOf {
+            system,
+            basis,
+            dims: (a_dim, d_dim, g_dim, N::from_usize(n)),
+        })
+    }
+
+    /// The system this is the flow of.
+    pub fn system(&self) -> &P::Target {
+        &self.system
+    }
+
+    /// The sizes `(A, D, G, N)`.
+    pub fn shape(&self) -> (usize, usize, usize, usize) {
+        let (a, d, g, n) = self.dims;
+        (a.value(), d.value(), g.value(), n.value())
     }
 
     /// Split a state into `(a, g)`.
-    pub fn split(&self, x: &SVector<f64, N>) -> (SVector<f64, A>, SMatrix<f64, G, G>) {
-        let a = SVector::<f64, A>::from_fn(|i, _| x[i]);
-        let g = SMatrix::<f64, G, G>::from_fn(|r, c| x[A + r * G + c]);
+    #[inline(always)]
+    pub fn split(&self, x: &OVector<f64, N>) -> (OVector<f64, A>, OMatrix<f64, G, G>) {
+        let (a_dim, _, g_dim, _) = self.dims;
+        let (na, ng) = (a_dim.value(), g_dim.value());
+        let a = OVector::<f64, A>::from_fn_generic(a_dim, U1, |i, _| x[i]);
+        let g = OMatrix::<f64, G, G>::from_fn_generic(g_dim, g_dim, |r, c| x[na + r * ng + c]);
         (a, g)
     }
 
     /// Join `(a, g)` into a state.
-    pub fn join(&self, a: &SVector<f64, A>, g: &SMatrix<f64, G, G>) -> SVector<f64, N> {
-        SVector::<f64, N>::from_fn(|i, _| {
-            if i < A {
+    #[inline(always)]
+    pub fn join(&self, a: &OVector<f64, A>, g: &OMatrix<f64, G, G>) -> OVector<f64, N> {
+        let (a_dim, _, g_dim, n_dim) = self.dims;
+        let (na, ng) = (a_dim.value(), g_dim.value());
+        OVector::<f64, N>::from_fn_generic(n_dim, U1, |i, _| {
+            if i < na {
                 a[i]
             } else {
-                g[((i - A) / G, (i - A) % G)]
+                g[((i - na) / ng, (i - na) % ng)]
             }
         })
     }
 
     /// The velocity at state `x`.
-    pub fn velocity(&self, x: &SVector<f64, N>) -> Result<SVector<f64, D>, Error> {
+    pub fn velocity(&self, x: &OVector<f64, N>) -> Result<OVector<f64, D>, Error> {
         let (a, _) = self.split(x);
-        solve_velocity(self.system, &a)
+        GaugedElimination::solve(self.system.constraint_of(&a), self.system.gauge_of())
+            .map(|(_, xi)| xi)
     }
 
     /// `hat(xi) = sum_i xi^i E_i`.
-    pub fn hat(&self, xi: &SVector<f64, D>) -> SMatrix<f64, G, G> {
-        let mut m = SMatrix::<f64, G, G>::zeros();
+    #[inline(always)]
+    pub fn hat(&self, xi: &OVector<f64, D>) -> OMatrix<f64, G, G> {
+        let g_dim = self.dims.2;
+        let mut m = OMatrix::<f64, G, G>::zeros_generic(g_dim, g_dim);
         for (i, e) in self.basis.iter().enumerate() {
-            m += e * xi[i];
+            let x = xi[i];
+            for (v, ev) in m.as_mut_slice().iter_mut().zip(e.as_slice()) {
+                *v += ev * x;
+            }
         }
         m
     }
-}
 
-impl<S, const A: usize, const D: usize, const G: usize, const N: usize> VectorField<N>
-    for FirstOrderFlow<'_, S, A, D, G, N>
-where
-    S: FirstOrder<A, D> + ?Sized,
-{
-    fn derivative(&self, _t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+    /// `dx/dt` at `x` (NaN where the gauge solve fails).
+    #[inline(always)]
+    fn derivative_of(&self, x: &OVector<f64, N>) -> OVector<f64, N> {
         let (a, g) = self.split(x);
-        match solve_velocity(self.system, &a) {
-            Ok(xi) => {
-                let da = self.system.advection(&a, &xi);
+        match GaugedElimination::solve(self.system.constraint_of(&a), self.system.gauge_of()) {
+            Ok((_, xi)) => {
+                let da = self.system.advection_of(&a, &xi);
                 let dg = g * self.hat(&xi);
                 self.join(&da, &dg)
             }
-            Err(_) => SVector::<f64, N>::repeat(f64::NAN),
+            Err(_) => OVector::<f64, N>::from_element_generic(self.dims.3, U1, f64::NAN),
         }
+    }
+
+    /// The exact Jacobian (see [`VectorField::exact_jacobian`] on [`FirstOrderFlow`]).
+    #[inline(always)]
+    fn jacobian_of(&self, x: &OVector<f64, N>) -> Option<OMatrix<f64, N, N>> {
+        let (a_dim, _, g_dim, n_dim) = self.dims;
+        let (na, ng) = (a_dim.value(), g_dim.value());
+        let (a, g) = self.split(x);
+        let (elimination, xi) =
+            match GaugedElimination::solve(self.system.constraint_of(&a), self.system.gauge_of()) {
+                Ok(solved) => solved,
+                Err(_) => {
+                    return Some(OMatrix::<f64, N, N>::from_element_generic(
+                        n_dim,
+                        n_dim,
+                        f64::NAN,
+                    ))
+                }
+            };
+        let (constraint_a, advection_a, advection_xi) = self.system.partials_of(&a, &xi)?;
+        let dxi = elimination.velocity_derivatives(&constraint_a);
+        let mut j = OMatrix::<f64, N, N>::zeros_generic(n_dim, n_dim);
+        let advection = advection_a + advection_xi * &dxi;
+        j.generic_view_mut((0, 0), (a_dim, a_dim))
+            .copy_from(&advection);
+        for l in 0..na {
+            let dg = &g * self.hat(&dxi.column(l).into_owned());
+            for r in 0..ng {
+                for c in 0..ng {
+                    j[(na + r * ng + c, l)] = dg[(r, c)];
+                }
+            }
+        }
+        let h = self.hat(&xi);
+        for r in 0..ng {
+            for c in 0..ng {
+                for k in 0..ng {
+                    j[(na + r * ng + c, na + r * ng + k)] = h[(k, c)];
+                }
+            }
+        }
+        Some(j)
+    }
+}
+
+impl<P, const A: usize, const D: usize, const G: usize, const N: usize> VectorField<N>
+    for FirstOrderFlowOf<P, Const<A>, Const<D>, Const<G>, Const<N>>
+where
+    P: Deref,
+    P::Target: FirstOrder<A, D>,
+{
+    fn derivative(&self, _t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+        self.derivative_of(x)
     }
 
     /// The exact Jacobian from the system's [`FirstOrderPartials`] (`None` without them):
@@ -287,33 +486,34 @@ where
     ///
     /// A state where the velocity solve fails gives NaN, like [`VectorField::derivative`].
     fn exact_jacobian(&self, _t: f64, x: &SVector<f64, N>) -> Option<SMatrix<f64, N, N>> {
-        let (a, g) = self.split(x);
-        let (elimination, xi) =
-            match GaugedElimination::solve(self.system.constraint(&a), self.system.gauge()) {
-                Ok(solved) => solved,
-                Err(_) => return Some(SMatrix::<f64, N, N>::repeat(f64::NAN)),
-            };
-        let partials = self.system.partial_derivatives(&a, &xi)?;
-        let dxi = elimination.velocity_derivatives(&partials.constraint_a);
-        let mut j = SMatrix::<f64, N, N>::zeros();
-        let advection = partials.advection_a + partials.advection_xi * dxi;
-        j.fixed_view_mut::<A, A>(0, 0).copy_from(&advection);
-        for l in 0..A {
-            let dg = g * self.hat(&dxi.column(l).into_owned());
-            for r in 0..G {
-                for c in 0..G {
-                    j[(A + r * G + c, l)] = dg[(r, c)];
-                }
+        self.jacobian_of(x)
+    }
+}
+
+/// The run-time flow: the same derivative and Jacobian as the `Const` one, written into the
+/// integrator's buffers (the gauge solve and the group products make their own buffers per
+/// evaluation at this size).
+impl<P> VectorFieldOf<Dyn> for FirstOrderFlowOf<P, Dyn, Dyn, Dyn, Dyn>
+where
+    P: Deref,
+    P::Target: FirstOrderOf<Dyn, Dyn>,
+{
+    fn derivative_into(&self, _t: f64, x: &OVector<f64, Dyn>, out: &mut OVector<f64, Dyn>) {
+        out.copy_from(&self.derivative_of(x));
+    }
+
+    fn exact_jacobian_into(
+        &self,
+        _t: f64,
+        x: &OVector<f64, Dyn>,
+        out: &mut OMatrix<f64, Dyn, Dyn>,
+    ) -> bool {
+        match self.jacobian_of(x) {
+            Some(j) => {
+                out.copy_from(&j);
+                true
             }
+            None => false,
         }
-        let h = self.hat(&xi);
-        for r in 0..G {
-            for c in 0..G {
-                for k in 0..G {
-                    j[(A + r * G + c, A + r * G + k)] = h[(k, c)];
-                }
-            }
-        }
-        Some(j)
     }
 }

@@ -181,7 +181,7 @@ pub use dim::VectorFieldOf;
 pub use error::Error;
 pub use events::{Direction, Event, EventOf};
 pub use external::ExternalFunctions;
-pub use first_order::{FirstOrder, FirstOrderFlow};
+pub use first_order::{FirstOrder, FirstOrderFlow, FirstOrderFlowOf, FirstOrderOf};
 pub use method::Method;
 pub use param_jacobian::ParamJacobian;
 pub use sensitivity::ParamSensitivity;

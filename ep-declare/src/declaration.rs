@@ -9,7 +9,7 @@ use crate::backend::Backend;
 use crate::compile::{Compiled, Solve};
 use crate::declared_first_order::{DeclaredFirstOrder, FirstOrderParts};
 use crate::first_order::FirstOrderCompiled;
-use crate::first_order_shapes::{shaped_flow, SliceFlow};
+use crate::first_order_flow::SliceFlow;
 use crate::info::Meta;
 use crate::tape::Tape;
 use crate::velocity;
@@ -70,7 +70,7 @@ pub(crate) struct FirstOrderBody {
     /// path (a shape outside [`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES), or sizes the
     /// flow refuses): the evaluations on slices return it, while
     /// [`Declaration::first_order_system`] still gives the system for Rust's own flow.
-    pub flow: Result<Arc<dyn SliceFlow>, Error>,
+    pub flow: Result<Arc<SliceFlow>, Error>,
 }
 
 impl FirstOrderBody {
@@ -97,7 +97,7 @@ impl FirstOrderBody {
             gauge,
         };
         let shape = (generic.config_len, generic.dim, flow_group);
-        let flow = shaped_flow(parts.clone(), shape).map(Arc::from);
+        let flow = SliceFlow::new(parts.clone()).map(Arc::new);
         FirstOrderBody {
             generic,
             parts,
@@ -549,7 +549,7 @@ impl Declaration {
 
 /// `eval(flow, out)`, or NaN in `out` without a flow (unreachable through the checked methods
 /// and [`crate::sized`], which refuse such a declaration).
-fn flow_or_nan(f: &FirstOrderBody, out: &mut [f64], eval: impl FnOnce(&dyn SliceFlow, &mut [f64])) {
+fn flow_or_nan(f: &FirstOrderBody, out: &mut [f64], eval: impl FnOnce(&SliceFlow, &mut [f64])) {
     match &f.flow {
         Ok(flow) => eval(flow.as_ref(), out),
         Err(_) => out.fill(f64::NAN),
