@@ -10,6 +10,11 @@
 //! its [`FirstOrderPartials`] (generated systems do), the flow also has an exact Jacobian, by
 //! the implicit-function theorem on the constraint, so implicit integrators need no finite
 //! differences.
+//!
+//! The gauge solve and the flow are written once, over nalgebra dimensions
+//! ([`FirstOrderOf`], [`FirstOrderFlowOf`]): a compiled system runs them at `Const` sizes with
+//! stack storage ([`FirstOrderFlow`] is that alias), a system declared at run time at `Dyn`,
+//! with the same operations in the same order.
 
 mod elimination;
 
@@ -143,11 +148,7 @@ pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usi
 
 /// The partial derivatives of [`FirstOrderPartials`] at any sizes: `(∂R/∂a, ∂(-xi.a)/∂a,
 /// ∂(-xi.a)/∂xi)`.
-pub type PartialsOf<A, D> = (
-    OMatrix<f64, D, A>,
-    OMatrix<f64, A, A>,
-    OMatrix<f64, A, D>,
-);
+pub type PartialsOf<A, D> = (OMatrix<f64, D, A>, OMatrix<f64, A, A>, OMatrix<f64, A, D>);
 
 /// A first-order system at any nalgebra sizes: the configuration length `A` and the algebra's
 /// dimension `D` are `Const` for a compiled system (every [`FirstOrder<A, D>`] is a
@@ -237,10 +238,7 @@ pub trait FirstOrderFlowAlloc<A: Dim, D: Dim, G: Dim, N: Dim>:
 }
 
 impl<A: Dim, D: Dim, G: Dim, N: Dim> FirstOrderFlowAlloc<A, D, G, N> for DefaultAllocator where
-    DefaultAllocator: FirstOrderAlloc<A, D>
-        + Allocator<G, G>
-        + Allocator<N>
-        + Allocator<N, N>
+    DefaultAllocator: FirstOrderAlloc<A, D> + Allocator<G, G> + Allocator<N> + Allocator<N, N>
 {
 }
 
@@ -369,8 +367,15 @@ where
     pub fn split(&self, x: &OVector<f64, N>) -> (OVector<f64, A>, OMatrix<f64, G, G>) {
         let (a_dim, _, g_dim, _) = self.dims;
         let (na, ng) = (a_dim.value(), g_dim.value());
-        let a = OVector::<f64, A>::from_fn_generic(a_dim, U1, |i, _| x[i]);
-        let g = OMatrix::<f64, G, G>::from_fn_generic(g_dim, g_dim, |r, c| x[na + r * ng + c]);
+        let xs = x.as_slice();
+        let mut a = OVector::<f64, A>::zeros_generic(a_dim, U1);
+        a.as_mut_slice().copy_from_slice(&xs[..na]);
+        let mut g = OMatrix::<f64, G, G>::zeros_generic(g_dim, g_dim);
+        for r in 0..ng {
+            for c in 0..ng {
+                g[(r, c)] = xs[na + r * ng + c];
+            }
+        }
         (a, g)
     }
 
@@ -379,13 +384,15 @@ where
     pub fn join(&self, a: &OVector<f64, A>, g: &OMatrix<f64, G, G>) -> OVector<f64, N> {
         let (a_dim, _, g_dim, n_dim) = self.dims;
         let (na, ng) = (a_dim.value(), g_dim.value());
-        OVector::<f64, N>::from_fn_generic(n_dim, U1, |i, _| {
-            if i < na {
-                a[i]
-            } else {
-                g[((i - na) / ng, (i - na) % ng)]
+        let mut x = OVector::<f64, N>::zeros_generic(n_dim, U1);
+        let xs = x.as_mut_slice();
+        xs[..na].copy_from_slice(a.as_slice());
+        for r in 0..ng {
+            for c in 0..ng {
+                xs[na + r * ng + c] = g[(r, c)];
             }
-        })
+        }
+        x
     }
 
     /// The velocity at state `x`.
@@ -413,10 +420,15 @@ where
     #[inline(always)]
     fn derivative_of(&self, x: &OVector<f64, N>) -> OVector<f64, N> {
         let (a, g) = self.split(x);
-        match GaugedElimination::solve(self.system.constraint_of(&a), self.system.gauge_of()) {
-            Ok((_, xi)) => {
+        // The elimination is dropped inside `map`, so that only the velocity leaves the solve
+        // (matching on the whole result would keep the elimination in memory to drop it).
+        let solved =
+            GaugedElimination::solve(self.system.constraint_of(&a), self.system.gauge_of())
+                .map(|(_, xi)| xi);
+        match solved {
+            Ok(xi) => {
                 let da = self.system.advection_of(&a, &xi);
-                let dg = g * self.hat(&xi);
+                let dg = product(&g, &self.hat(&xi));
                 self.join(&da, &dg)
             }
             Err(_) => OVector::<f64, N>::from_element_generic(self.dims.3, U1, f64::NAN),
@@ -443,11 +455,18 @@ where
         let (constraint_a, advection_a, advection_xi) = self.system.partials_of(&a, &xi)?;
         let dxi = elimination.velocity_derivatives(&constraint_a);
         let mut j = OMatrix::<f64, N, N>::zeros_generic(n_dim, n_dim);
-        let advection = advection_a + advection_xi * &dxi;
+        let mut advection = product(&advection_xi, &dxi);
+        for (v, p) in advection
+            .as_mut_slice()
+            .iter_mut()
+            .zip(advection_a.as_slice())
+        {
+            *v = p + *v;
+        }
         j.generic_view_mut((0, 0), (a_dim, a_dim))
             .copy_from(&advection);
         for l in 0..na {
-            let dg = &g * self.hat(&dxi.column(l).into_owned());
+            let dg = product(&g, &self.hat(&dxi.column(l).into_owned()));
             for r in 0..ng {
                 for c in 0..ng {
                     j[(na + r * ng + c, l)] = dg[(r, c)];
@@ -464,6 +483,40 @@ where
         }
         Some(j)
     }
+}
+
+/// `a b` (column-major `r × k` times `k × c`), each entry summed over `k` in ascending order,
+/// at every size: nalgebra's own product hands large `Dyn` matrices to a blocked kernel with
+/// another summation order, which would make the run-time flow differ from the compiled one in
+/// the last bits.
+#[inline(always)]
+fn product<R: Dim, K: Dim, C: Dim>(
+    a: &OMatrix<f64, R, K>,
+    b: &OMatrix<f64, K, C>,
+) -> OMatrix<f64, R, C>
+where
+    DefaultAllocator: Allocator<R, K> + Allocator<K, C> + Allocator<R, C>,
+{
+    let (r, k) = a.shape_generic();
+    let c = b.shape_generic().1;
+    let mut out = OMatrix::<f64, R, C>::zeros_generic(r, c);
+    let (nr, nk) = (r.value(), k.value());
+    if nr == 0 || nk == 0 {
+        return out;
+    }
+    let (a, b) = (a.as_slice(), b.as_slice());
+    for (column, bj) in out
+        .as_mut_slice()
+        .chunks_exact_mut(nr)
+        .zip(b.chunks_exact(nk))
+    {
+        for (a_k, &b_kj) in a.chunks_exact(nr).zip(bj) {
+            for (o, a_ik) in column.iter_mut().zip(a_k) {
+                *o += a_ik * b_kj;
+            }
+        }
+    }
+    out
 }
 
 impl<P, const A: usize, const D: usize, const G: usize, const N: usize> VectorField<N>

@@ -24,9 +24,9 @@ const FIXED: &[f64] = &[];
 /// is the flow's (the configuration, then the group entries `ep_core::FirstOrderFlow`
 /// carries), [`Declaration::rhs`] and [`Declaration::jacobian`] are that flow's derivative
 /// and exact Jacobian, [`Declaration::energy`] is `<mu(a), xi> - l` at the solved velocity,
-/// and it declares no invariants (the checks refuse `conserved(..)` on it). It runs here for
-/// the shapes [`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES); any shape through
-/// [`Declaration::first_order_system`].
+/// and it declares no invariants (the checks refuse `conserved(..)` on it). It runs at any
+/// shape (ep-core's `FirstOrderFlowOf` at `Dyn`); [`Declaration::first_order_system`] gives it
+/// as a sized `ep_core::FirstOrder<A, D>` for Rust's `FirstOrderFlow`.
 ///
 /// Cloning is cheap (the tapes and metadata are shared); parameter values are per clone.
 #[derive(Clone, Debug)]
@@ -66,10 +66,8 @@ pub(crate) struct FirstOrderBody {
     pub backend: Backend,
     /// `(A, D, G)`.
     pub shape: (usize, usize, usize),
-    /// `ep_core::FirstOrderFlow` of `parts` for `shape`, or why there is none on the run-time
-    /// path (a shape outside [`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES), or sizes the
-    /// flow refuses): the evaluations on slices return it, while
-    /// [`Declaration::first_order_system`] still gives the system for Rust's own flow.
+    /// The flow of `parts` at its run-time sizes, or why there is none (an algebra and group
+    /// the flow refuses): the evaluations on slices return it.
     pub flow: Result<Arc<SliceFlow>, Error>,
 }
 

@@ -145,9 +145,7 @@ impl FirstOrderParts {
     }
 
     fn advection_into(&self, a: &[f64], xi: &[f64], da: &mut [f64]) {
-        self.compiled
-            .advection
-            .eval(&a_and_xi(a, xi), FIXED, da);
+        self.compiled.advection.eval(&a_and_xi(a, xi), FIXED, da);
     }
 
     /// The partial derivatives into zeroed column-major `∂R/∂a` (`D × A`), `∂(-xi.a)/∂a`

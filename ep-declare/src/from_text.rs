@@ -151,8 +151,8 @@ fn declare_uncached(
     })
 }
 
-/// The declaration of a first-order Lagrangian: its tapes, and its flow for its shape (when
-/// the run-time path covers the shape; see `FirstOrderBody::flow`).
+/// The declaration of a first-order Lagrangian: its tapes, and its flow at its run-time sizes
+/// (see `FirstOrderBody::flow`).
 fn first_order(
     decl: &CheckedSystem,
     mut d: FirstOrderDerived,

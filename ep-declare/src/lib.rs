@@ -14,8 +14,9 @@
 //!   integrator runs it at its run-time state size, whatever that is (no list of sizes);
 //! - a first-order (gauge) Lagrangian, linear in the velocity, declares too:
 //!   [`Declaration::first_order_system`] is it as an `ep_core::FirstOrder<A, D>`
-//!   ([`DeclaredFirstOrder`]), and the declaration itself evaluates its
-//!   `ep_core::FirstOrderFlow` for the shapes [`FIRST_ORDER_SHAPES`].
+//!   ([`DeclaredFirstOrder`]), and the declaration itself evaluates its flow,
+//!   `ep_core::FirstOrderFlowOf` at its run-time sizes (`Dyn`), for any shape: the code of the
+//!   compiled `ep_core::FirstOrderFlow`, so both agree bit for bit.
 //!
 //! - [`export::export`] writes a declaration's equations as C source (plain, or behind
 //!   CasADi's external-function interface) with the generated code's operations in its order.

@@ -248,3 +248,35 @@ def test_a_first_order_declaration_simulates_and_keeps_its_energy(gauge_top):
     # Gauss-Legendre keeps the rotation on SO(3) to round-off (R^T R is a quadratic invariant).
     rotation = run.x[-1][3:].reshape(3, 3)
     assert np.max(np.abs(rotation.T @ rotation - np.eye(3))) < 1e-12
+
+
+# A spin in two fields: l = lambda w3 - k e3.(u + v) with two advected vectors (configuration
+# 6, group matrix 3: state 15, a shape no built-in has). With B = U + V fixed in space (u0 + v0
+# here, R0 = 1), the axis s = R e3 obeys ds/dt = (k / lambda) B x s: it precesses about B at
+# the rate k |B| / lambda (closed form by Rodrigues' rotation), and U = R u, V = R v stay put.
+TWO_FIELDS = """algebra = so3,
+velocity = [w1, w2, w3],
+momentum = [p1, p2, p3],
+advected(u = [u1, u2, u3], rep = vector),
+advected(v = [v1, v2, v3], rep = vector),
+lagrangian = lambda * w3 - k * (u3 + v3),
+gauge(w3 = 1)"""
+
+
+def test_a_first_order_declaration_of_any_shape_precesses_in_closed_form():
+    params = {"lambda": 0.8, "k": 1.3}
+    u0, v0 = np.array([0.6, 0.0, 0.8]), np.array([0.0, 0.6, 0.8])
+    state = list(u0) + list(v0) + [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    spin = ep.declare(TWO_FIELDS, params, state=state)
+    assert spin.dimension == 15
+    run = ep.simulate(spin, method="gauss6", dt=0.01, t_end=2.0)
+    b = u0 + v0
+    n = b / np.linalg.norm(b)
+    e3 = np.array([0.0, 0.0, 1.0])
+    for t, x in zip(run.t, run.x):
+        theta = params["k"] * np.linalg.norm(b) * t / params["lambda"]
+        s = e3 * math.cos(theta) + np.cross(n, e3) * math.sin(theta) + n * (n @ e3) * (1 - math.cos(theta))
+        rotation = x[6:].reshape(3, 3)
+        assert np.max(np.abs(rotation[:, 2] - s)) < 1e-9
+        assert np.max(np.abs(rotation @ x[:3] - u0)) < 1e-12
+        assert np.max(np.abs(rotation @ x[3:6] - v0)) < 1e-12

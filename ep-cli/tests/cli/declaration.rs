@@ -191,3 +191,62 @@ fn the_declared_reduced_charged_particle_runs_its_first_order_flow() {
         );
     }
 }
+
+#[test]
+fn a_first_order_declaration_of_any_shape_runs() {
+    // A spin in two fields, `l = lambda w3 - k e3.(u + v)` with u, v advected (configuration 6,
+    // algebra so3, group matrix 3: state 15, a shape no built-in has). The axis s = g e3 obeys
+    // ds/dt = (k / lambda) B x s with B = U + V fixed in space (here u0 + v0, g0 = 1): it
+    // precesses about B at the rate k |B| / lambda. The reference is that closed form.
+    let text = "\
+algebra = so3,
+velocity = [w1, w2, w3],
+momentum = [p1, p2, p3],
+advected(u = [u1, u2, u3], rep = vector),
+advected(v = [v1, v2, v3], rep = vector),
+lagrangian = lambda * w3 - k * (u3 + v3),
+gauge(w3 = 1),
+param lambda = 0.8
+param k = 1.3
+state = [0.6, 0, 0.8, 0, 0.6, 0.8, 1, 0, 0, 0, 1, 0, 0, 0, 1]
+";
+    let path = write("first-order-any-shape", text);
+    let t_end = 2.0;
+    let v = json(&[
+        "simulate",
+        "--declaration",
+        &path,
+        "--method",
+        "gauss6",
+        "--dt",
+        "0.01",
+        "--t-end",
+        "2",
+        "--json",
+    ]);
+    let x = final_state(&v);
+    assert_eq!(x.len(), 15);
+    let b: [f64; 3] = [0.6, 0.6, 1.6];
+    let norm = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
+    let n = [b[0] / norm, b[1] / norm, b[2] / norm];
+    let theta = 1.3 * norm * t_end / 0.8;
+    // Rodrigues' rotation of s0 = e3 about n by theta.
+    let (c, s) = (theta.cos(), theta.sin());
+    let n_cross_e3 = [n[1], -n[0], 0.0];
+    let expected: Vec<f64> = (0..3)
+        .map(|i| {
+            let e3 = if i == 2 { 1.0 } else { 0.0 };
+            e3 * c + n_cross_e3[i] * s + n[i] * n[2] * (1.0 - c)
+        })
+        .collect();
+    // The third column of the row-major g (entries 6..15).
+    let axis = [x[6 + 2], x[6 + 5], x[6 + 8]];
+    for i in 0..3 {
+        assert!(
+            (axis[i] - expected[i]).abs() < 1e-9,
+            "s[{i}]: {} vs closed form {}",
+            axis[i],
+            expected[i]
+        );
+    }
+}

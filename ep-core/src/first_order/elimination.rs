@@ -39,6 +39,9 @@ fn larger(m: f64, v: f64) -> f64 {
 #[inline(always)]
 fn scale_rows(k: &mut [f64], b: &mut [f64], inv: &mut [f64]) {
     let d = b.len();
+    if d == 0 {
+        return;
+    }
     inv.fill(0.0);
     for col in k.chunks_exact(d) {
         for (m, v) in inv.iter_mut().zip(col) {
@@ -115,7 +118,11 @@ where
         let dim = rhs.shape_generic().0;
         let d = dim.value();
         let mut row_scale = OVector::<f64, D>::zeros_generic(dim, U1);
-        scale_rows(k.as_mut_slice(), rhs.as_mut_slice(), row_scale.as_mut_slice());
+        scale_rows(
+            k.as_mut_slice(),
+            rhs.as_mut_slice(),
+            row_scale.as_mut_slice(),
+        );
         let k = k.as_slice();
         let rhs_s = rhs.as_mut_slice();
         let mut xi = OVector::<f64, D>::from_element_generic(dim, U1, f64::NAN);
@@ -246,7 +253,12 @@ where
                 *v = -r * s;
             }
             self.forward(rhs.as_mut_slice(), factors.as_mut_slice());
-            back_substitute(self.cols.as_slice(), self.nf, rhs.as_slice(), y.as_mut_slice());
+            back_substitute(
+                self.cols.as_slice(),
+                self.nf,
+                rhs.as_slice(),
+                y.as_mut_slice(),
+            );
             for (c, &i) in free.iter().enumerate() {
                 out[(i, l)] = y[c];
             }

@@ -1,7 +1,9 @@
 //! First-order (gauge) declarations at run time (`ep_declare::declare`) against the macro's
-//! compiled systems for the same text (their tapes bit for bit, their flows to round-off): the reduced charged particle (`ReducedChargedParticle`,
-//! flow shape (10, 10, 5)) and the seed particle in a uniform field (`SeedParticleUniform`,
-//! `group = [..]`, shape (20, 10, 0)). The texts are read from ep-systems' sources, so both
+//! compiled systems for the same text (their tapes and their flows bit for bit): the reduced
+//! charged particle (`ReducedChargedParticle`, flow shape (10, 10, 5)), the seed particle in a
+//! uniform field (`SeedParticleUniform`, `group = [..]`, shape (20, 10, 0)) and a spin in two
+//! fields declared here (`SpinInTwoFields`, shape (6, 3, 3), checked against its precession in
+//! closed form too). The texts are read from ep-systems' sources, so both
 //! sides are exactly the declaration the macro compiled; the reference is the independent
 //! path through the engine's output: compiled Rust (the macro) versus the register tapes.
 //!
@@ -13,10 +15,10 @@ use ep_tests::at_size::at_size;
 use std::collections::BTreeMap;
 
 use ep_core::first_order::FirstOrderPartials;
-use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
+use ep_core::nalgebra::{DVector, Matrix3, Matrix4, SMatrix, SVector, Vector3, Vector4};
 use ep_core::prelude::*;
-use ep_core::{FirstOrder, FirstOrderFlow, LegendreInversion};
-use ep_declare::{declare, Declaration, DeclaredFirstOrder};
+use ep_core::{FirstOrder, FirstOrderFlow, LegendreInversion, SimulationOf};
+use ep_declare::{declare, Declaration, DeclaredFirstOrder, DeclaredSystem};
 use ep_systems::relativistic::seed_particle::{group_state, SeedParticleUniform};
 use ep_systems::relativistic::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
 use ep_tests::declarations;
@@ -131,8 +133,10 @@ fn first_order_agrees<S: FirstOrder<A, D>, const A: usize, const D: usize>(
 }
 
 /// The declaration's flow (through `DeclaredSystem`, what the command line and Python run)
-/// against the compiled system's `FirstOrderFlow`: rhs and exact Jacobian to 1e-12 near `x0`,
-/// and a Gauss6 trajectory from `x0` to 1e-11.
+/// against the compiled system's `FirstOrderFlow`: rhs and exact Jacobian near `x0`, and a
+/// Gauss6 trajectory from `x0` (both at the compiled size), bit for bit. The run-time flow is
+/// ep-core's `FirstOrderFlowOf` at `Dyn`, the same code as the compiled `FirstOrderFlow` at
+/// `Const`, over tapes that do the emitted code's arithmetic, so no rounding may differ.
 fn flow_agrees<
     S: FirstOrder<A, D>,
     const A: usize,
@@ -151,10 +155,10 @@ fn flow_agrees<
         let x = x0 + SVector::<f64, N>::from_fn(|_, _| 0.05 * next());
         let (f, g) = (declared.rhs(&x), compiled.derivative(0.0, &x));
         assert!(g.iter().all(|v| v.is_finite()), "the gauge solves at {x:?}");
-        close_matrix(&f, &g, 1e-12, "rhs");
+        close_matrix(&f, &g, EXACT, "rhs");
         let jd = declared.jacobian(&x);
         let jc = compiled.exact_jacobian(0.0, &x).expect("compiled partials");
-        close_matrix(&jd, &jc, 1e-12, "jacobian");
+        close_matrix(&jd, &jc, EXACT, "jacobian");
         let slice = d.rhs(x.as_slice()).expect("right length");
         assert_eq!(slice.as_slice(), f.as_slice());
     }
@@ -171,7 +175,7 @@ fn flow_agrees<
         close(
             a.last()[k],
             b.last()[k],
-            1e-11,
+            EXACT,
             &format!("final state [{k}]"),
         );
     }
@@ -369,37 +373,137 @@ fn a_wrong_shape_is_an_error() {
     assert!(e.contains("regular"), "{e}");
 }
 
-#[test]
-fn a_shape_outside_the_dispatch_list_names_the_covered_shapes() {
-    // so3 with two advected vectors: configuration 6, group matrix 3, not in the list. The
-    // declaration is made; its evaluations on slices say why they do not run, and Rust's own
-    // FirstOrderFlow over first_order_system runs it.
-    let text = "algebra = so3, velocity = [w1, w2, w3], momentum = [p1, p2, p3],
-                advected(u = [u1, u2, u3], rep = vector),
-                advected(v = [v1, v2, v3], rep = vector),
-                lagrangian = lambda * w3 - k * (u3 + v3), gauge(w3 = 1)";
-    let d = declared(text, &[("lambda", 1.0), ("k", 1.0)]);
-    assert_eq!(d.first_order_shape(), Some((6, 3, 3)));
-    let x0 = [
+/// A spin in two fields: `l = lambda w3 - k e3.(u + v)` on so3 with two advected vectors,
+/// the body-frame images `u = g^T U`, `v = g^T V` of two fixed fields (a magnetic moment along
+/// the body 3-axis with spin `lambda`, coupled to the total field `B = U + V` with strength
+/// `k`). Configuration 6, algebra 3, group matrix 3: state 15, a size no other declaration here
+/// has. The EP constraint `0 = e3 x (lambda xi - k (u + v))` with the spin phase `w3 = 1` as
+/// gauge gives `xi = (k b1 / lambda, k b2 / lambda, 1)` (`b = u + v`), and the axis `s = g e3`
+/// obeys `ds/dt = g (xi x e3) = (k / lambda) B x s`: precession about B at the rate
+/// `k |B| / lambda` (closed form by Rodrigues' rotation), while U, V (so B) and the energy
+/// `h = k s.B` stay constant.
+#[euler_poincare(
+    algebra = so3,
+    velocity = [w1, w2, w3],
+    momentum = [p1, p2, p3],
+    advected(u = [u1, u2, u3], rep = vector),
+    advected(v = [v1, v2, v3], rep = vector),
+    lagrangian = lambda * w3 - k * (u3 + v3),
+    gauge(w3 = 1),
+)]
+struct SpinInTwoFields {
+    lambda: f64,
+    k: f64,
+}
+
+const TWO_FIELDS: SpinInTwoFields = SpinInTwoFields {
+    lambda: 0.8,
+    k: 1.3,
+};
+
+const TWO_FIELDS_TEXT: &str = include_str!("first_order.rs");
+
+fn two_fields_declared() -> Declaration {
+    let text = ep_tests::twins::text_of(TWO_FIELDS_TEXT, "SpinInTwoFields");
+    declared(&text, &[("lambda", TWO_FIELDS.lambda), ("k", TWO_FIELDS.k)])
+}
+
+/// u = U, v = V (g = 1 at t = 0) and the identity.
+fn two_fields_x0() -> SVector<f64, 15> {
+    SVector::<f64, 15>::from_column_slice(&[
         0.6, 0.0, 0.8, 0.0, 0.6, 0.8, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0,
-    ];
-    for e in [
-        d.rhs(&x0).unwrap_err().to_string(),
-        at_size::<15>(&d).unwrap_err().to_string(),
-    ] {
-        assert!(e.contains("(6, 3, 3)"), "{e}");
-        assert!(e.contains("(10, 10, 5)"), "{e}");
-    }
-    let system = d.first_order_system::<6, 3>().expect("shape (6, 3)");
-    let flow = FirstOrderFlow::<_, 6, 3, 3, 15>::new(&system).expect("flow");
-    // By hand: 0 = lambda e3 x xi + k (u + v) x e3 gives
-    // xi = (k (u1 + v1) / lambda, k (u2 + v2) / lambda, 1), here (0.6, 0.6, 1).
-    let xi = flow
-        .velocity(&SVector::<f64, 15>::from_column_slice(&x0))
-        .expect("the gauge solves");
-    for (got, want) in xi.iter().zip([0.6, 0.6, 1.0]) {
+    ])
+}
+
+#[test]
+fn spin_in_two_fields_is_its_declared_twin() {
+    ep_tests::twins::first_order_twin::<_, 6, 3>(
+        TWO_FIELDS_TEXT,
+        "SpinInTwoFields",
+        &[("lambda", TWO_FIELDS.lambda), ("k", TWO_FIELDS.k)],
+        &TWO_FIELDS,
+    );
+}
+
+#[test]
+fn a_first_order_declaration_of_any_shape_runs_at_run_time() {
+    // (6, 3, 3) was not among the sizes the run-time path used to be compiled for.
+    let d = two_fields_declared();
+    assert_eq!(d.first_order_shape(), Some((6, 3, 3)));
+    assert_eq!(d.dimension(), 15);
+    let x0 = two_fields_x0();
+    // The velocity by hand: xi = (k b1 / lambda, k b2 / lambda, 1), b = u + v = (0.6, 0.6, 1.6).
+    let (lambda, k) = (TWO_FIELDS.lambda, TWO_FIELDS.k);
+    let xi = d.velocity(x0.as_slice()).expect("length");
+    for (got, want) in xi.iter().zip([k * 0.6 / lambda, k * 0.6 / lambda, 1.0]) {
         close(*got, want, 1e-15, "xi");
     }
+    // The run-time flow is the compiled FirstOrderFlow's code at Dyn: rhs, Jacobian and a
+    // Gauss6 run at the compiled size agree bit for bit.
+    first_order_agrees(
+        &d.first_order_system::<6, 3>().expect("shape (6, 3)"),
+        &TWO_FIELDS,
+        &SVector::<f64, 6>::from_fn(|i, _| x0[i]),
+    );
+    flow_agrees::<_, 6, 3, 3, 15>(&d, &TWO_FIELDS, x0);
+    jacobian_matches_differences(&d, x0);
+
+    // Gauss6 through DeclaredSystem at Dyn (what the command line and Python run).
+    let system = DeclaredSystem::new(&d).expect("the flow runs");
+    let (dt, t_end) = (0.01, 2.0);
+    let run = SimulationOf::new(&system, DVector::from_column_slice(x0.as_slice()))
+        .method(Method::Gauss6)
+        .dt(dt)
+        .t_end(t_end)
+        .run()
+        .expect("run");
+    let compiled = FirstOrderFlow::<_, 6, 3, 3, 15>::new(&TWO_FIELDS).expect("flow");
+    let reference = Simulation::new(&compiled, x0)
+        .method(Method::Gauss6)
+        .dt(dt)
+        .t_end(t_end)
+        .run()
+        .expect("run");
+    for (k, (a, b)) in run.last().iter().zip(reference.last().iter()).enumerate() {
+        close(*a, *b, 1e-13, &format!("Dyn vs Const final state [{k}]"));
+    }
+
+    // The physics, by closed form: B = U + V fixed in space, s = g e3 precessing about B.
+    let b_space = Vector3::new(0.6, 0.6, 1.6);
+    let n = b_space.normalize();
+    let s0 = Vector3::new(0.0, 0.0, 1.0);
+    let h0 = d.energy(x0.as_slice()).expect("length");
+    close(h0, k * s0.dot(&b_space), 1e-15, "energy k s.B");
+    for (t, x) in run.times().iter().zip(run.states()) {
+        let g = Matrix3::from_fn(|r, c| x[6 + 3 * r + c]);
+        let (u, v) = (
+            Vector3::new(x[0], x[1], x[2]),
+            Vector3::new(x[3], x[4], x[5]),
+        );
+        let theta = k * b_space.norm() * t / lambda;
+        let s =
+            s0 * theta.cos() + n.cross(&s0) * theta.sin() + n * n.dot(&s0) * (1.0 - theta.cos());
+        let axis = g.column(2).into_owned();
+        assert!(
+            (axis - s).amax() < 1e-10,
+            "t = {t}: s = {axis:?}, closed form {s:?}"
+        );
+        assert!(
+            (g * u - Vector3::new(0.6, 0.0, 0.8)).amax() < 1e-12,
+            "U at t = {t}"
+        );
+        assert!(
+            (g * v - Vector3::new(0.0, 0.6, 0.8)).amax() < 1e-12,
+            "V at t = {t}"
+        );
+        close(
+            system.declaration().energy(x.as_slice()).expect("length"),
+            h0,
+            1e-12,
+            "energy",
+        );
+    }
+    assert!((run.last_time() - t_end).abs() < 1e-12);
 }
 
 #[test]
