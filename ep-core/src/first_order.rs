@@ -138,7 +138,8 @@ fn numerical_rank<const D: usize>(m: &SMatrix<f64, D, D>) -> usize {
 /// of a unit row), or there is no velocity at all: [`Error::InconsistentConstraint`]. Unlike
 /// the normal equations, this does not square the condition number, which matters when the
 /// spin rows are 1e-15 of the mass rows (a real muon). This runs at every evaluation of the
-/// flow, so it works on plain arrays without allocation.
+/// flow: at these fixed sizes it works on arrays on the stack, without allocation (the same
+/// code serves run-time sizes through [`FirstOrderFlowOf::velocity`]).
 pub fn solve_velocity<S: FirstOrder<A, D> + ?Sized, const A: usize, const D: usize>(
     system: &S,
     a: &SVector<f64, A>,
@@ -461,7 +462,7 @@ where
             .iter_mut()
             .zip(advection_a.as_slice())
         {
-            *v = p + *v;
+            *v += p;
         }
         j.generic_view_mut((0, 0), (a_dim, a_dim))
             .copy_from(&advection);

@@ -241,12 +241,10 @@ state = [0.6, 0, 0.8, 0, 0.6, 0.8, 1, 0, 0, 0, 1, 0, 0, 0, 1]
         .collect();
     // The third column of the row-major g (entries 6..15).
     let axis = [x[6 + 2], x[6 + 5], x[6 + 8]];
-    for i in 0..3 {
+    for (i, (got, want)) in axis.iter().zip(&expected).enumerate() {
         assert!(
-            (axis[i] - expected[i]).abs() < 1e-9,
-            "s[{i}]: {} vs closed form {}",
-            axis[i],
-            expected[i]
+            (got - want).abs() < 1e-9,
+            "s[{i}]: {got} vs closed form {want}"
         );
     }
 }
