@@ -20,6 +20,7 @@ mod elimination;
 
 use std::ops::Deref;
 
+use crate::dim::product;
 use crate::{Error, SystemInfo, VectorField, VectorFieldOf};
 use elimination::{equilibrated, GaugedElimination, RANK_TOLERANCE};
 use nalgebra::allocator::Allocator;
@@ -484,40 +485,6 @@ where
         }
         Some(j)
     }
-}
-
-/// `a b` (column-major `r × k` times `k × c`), each entry summed over `k` in ascending order,
-/// at every size: nalgebra's own product hands large `Dyn` matrices to a blocked kernel with
-/// another summation order, which would make the run-time flow differ from the compiled one in
-/// the last bits.
-#[inline(always)]
-fn product<R: Dim, K: Dim, C: Dim>(
-    a: &OMatrix<f64, R, K>,
-    b: &OMatrix<f64, K, C>,
-) -> OMatrix<f64, R, C>
-where
-    DefaultAllocator: Allocator<R, K> + Allocator<K, C> + Allocator<R, C>,
-{
-    let (r, k) = a.shape_generic();
-    let c = b.shape_generic().1;
-    let mut out = OMatrix::<f64, R, C>::zeros_generic(r, c);
-    let (nr, nk) = (r.value(), k.value());
-    if nr == 0 || nk == 0 {
-        return out;
-    }
-    let (a, b) = (a.as_slice(), b.as_slice());
-    for (column, bj) in out
-        .as_mut_slice()
-        .chunks_exact_mut(nr)
-        .zip(b.chunks_exact(nk))
-    {
-        for (a_k, &b_kj) in a.chunks_exact(nr).zip(bj) {
-            for (o, a_ik) in column.iter_mut().zip(a_k) {
-                *o += a_ik * b_kj;
-            }
-        }
-    }
-    out
 }
 
 impl<P, const A: usize, const D: usize, const G: usize, const N: usize> VectorField<N>
