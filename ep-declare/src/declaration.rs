@@ -9,7 +9,7 @@ use crate::backend::Backend;
 use crate::compile::{Compiled, Solve};
 use crate::declared_first_order::{DeclaredFirstOrder, FirstOrderParts};
 use crate::first_order::FirstOrderCompiled;
-use crate::first_order_shapes::{shaped_flow, SliceFlow};
+use crate::first_order_flow::SliceFlow;
 use crate::info::Meta;
 use crate::tape::Tape;
 use crate::velocity;
@@ -24,9 +24,9 @@ const FIXED: &[f64] = &[];
 /// is the flow's (the configuration, then the group entries `ep_core::FirstOrderFlow`
 /// carries), [`Declaration::rhs`] and [`Declaration::jacobian`] are that flow's derivative
 /// and exact Jacobian, [`Declaration::energy`] is `<mu(a), xi> - l` at the solved velocity,
-/// and it declares no invariants (the checks refuse `conserved(..)` on it). It runs here for
-/// the shapes [`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES); any shape through
-/// [`Declaration::first_order_system`].
+/// and it declares no invariants (the checks refuse `conserved(..)` on it). It runs at any
+/// shape (ep-core's `FirstOrderFlowOf` at `Dyn`); [`Declaration::first_order_system`] gives it
+/// as a sized `ep_core::FirstOrder<A, D>` for Rust's `FirstOrderFlow`.
 ///
 /// Cloning is cheap (the tapes and metadata are shared); parameter values are per clone.
 #[derive(Clone, Debug)]
@@ -66,11 +66,9 @@ pub(crate) struct FirstOrderBody {
     pub backend: Backend,
     /// `(A, D, G)`.
     pub shape: (usize, usize, usize),
-    /// `ep_core::FirstOrderFlow` of `parts` for `shape`, or why there is none on the run-time
-    /// path (a shape outside [`FIRST_ORDER_SHAPES`](crate::FIRST_ORDER_SHAPES), or sizes the
-    /// flow refuses): the evaluations on slices return it, while
-    /// [`Declaration::first_order_system`] still gives the system for Rust's own flow.
-    pub flow: Result<Arc<dyn SliceFlow>, Error>,
+    /// The flow of `parts` at its run-time sizes, or why there is none (an algebra and group
+    /// the flow refuses): the evaluations on slices return it.
+    pub flow: Result<Arc<SliceFlow>, Error>,
 }
 
 impl FirstOrderBody {
@@ -97,7 +95,7 @@ impl FirstOrderBody {
             gauge,
         };
         let shape = (generic.config_len, generic.dim, flow_group);
-        let flow = shaped_flow(parts.clone(), shape).map(Arc::from);
+        let flow = SliceFlow::new(parts.clone()).map(Arc::new);
         FirstOrderBody {
             generic,
             parts,
@@ -549,7 +547,7 @@ impl Declaration {
 
 /// `eval(flow, out)`, or NaN in `out` without a flow (unreachable through the checked methods
 /// and [`crate::sized`], which refuse such a declaration).
-fn flow_or_nan(f: &FirstOrderBody, out: &mut [f64], eval: impl FnOnce(&dyn SliceFlow, &mut [f64])) {
+fn flow_or_nan(f: &FirstOrderBody, out: &mut [f64], eval: impl FnOnce(&SliceFlow, &mut [f64])) {
     match &f.flow {
         Ok(flow) => eval(flow.as_ref(), out),
         Err(_) => out.fill(f64::NAN),

@@ -14,8 +14,9 @@
 //!   integrator runs it at its run-time state size, whatever that is (no list of sizes);
 //! - a first-order (gauge) Lagrangian, linear in the velocity, declares too:
 //!   [`Declaration::first_order_system`] is it as an `ep_core::FirstOrder<A, D>`
-//!   ([`DeclaredFirstOrder`]), and the declaration itself evaluates its
-//!   `ep_core::FirstOrderFlow` for the shapes [`FIRST_ORDER_SHAPES`].
+//!   ([`DeclaredFirstOrder`]), and the declaration itself evaluates its flow,
+//!   `ep_core::FirstOrderFlowOf` at its run-time sizes (`Dyn`), for any shape: the code of the
+//!   compiled `ep_core::FirstOrderFlow`, so both agree bit for bit.
 //!
 //! - [`export::export`] writes a declaration's equations as C source (plain, or behind
 //!   CasADi's external-function interface) with the generated code's operations in its order.
@@ -32,7 +33,7 @@ mod declared_system;
 mod error;
 pub mod export;
 mod first_order;
-mod first_order_shapes;
+mod first_order_flow;
 mod from_text;
 mod info;
 mod interned;
@@ -50,7 +51,6 @@ pub use declaration::Declaration;
 pub use declared_first_order::DeclaredFirstOrder;
 pub use declared_system::DeclaredSystem;
 pub use error::DeclareError;
-pub use first_order_shapes::FIRST_ORDER_SHAPES;
 pub use from_text::{declare, declare_with, parameters, MAX_TEXT_BYTES};
 pub use native::MAX_NATIVE_OPS;
 pub use velocity::MAX_NEWTON_DIM;
