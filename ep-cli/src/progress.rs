@@ -1,6 +1,6 @@
 //! Watching a long run from the inside, for a progress display.
 //!
-//! The integrators take a [`VectorField`] and report nothing while they run, so progress is
+//! The integrators take a [`VectorField`](ep_core::VectorField) and report nothing while they run, so progress is
 //! observed from the inside: [`Tracked`] forwards every evaluation to the system and notes the
 //! largest time it was asked about in a [`Progress`]. Nothing is shown for the first
 //! [`SHOW_AFTER`] of wall time, so short runs print nothing; after that the [`ProgressView`]

@@ -37,10 +37,10 @@ pub(crate) fn check_method(method: crate::Method) -> Result<(), Error> {
 }
 
 /// A run with its sensitivities to the initial state and the parameters; see
-/// [`Simulation::run_with_param_sensitivity`].
+/// [`Simulation::run_with_param_sensitivity`](crate::SimulationOf::run_with_param_sensitivity).
 #[derive(Debug, Clone)]
 pub struct ParamSensitivity<const N: usize, const P: usize> {
-    /// The trajectory, identical to that of [`Simulation::run`].
+    /// The trajectory, identical to that of [`Simulation::run`](crate::SimulationOf::run).
     pub trajectory: Trajectory<N>,
     /// `dx(t_end) / dx0`.
     pub dx_dx0: SMatrix<f64, N, N>,

@@ -46,7 +46,7 @@ pub const fn default_max_recorded(n: usize) -> usize {
     DEFAULT_RECORDING_BYTES / (8 * (n + 1))
 }
 
-/// Integrate a [`VectorField`] from an initial state. **Pinned.**
+/// Integrate a [`VectorField`](crate::VectorField) from an initial state. **Pinned.**
 ///
 /// Settings are checked when [`run`](Simulation::run) is called, all at once, and any that is
 /// out of its domain is an [`Error::InvalidSetting`]; nothing panics on user input.
@@ -239,7 +239,7 @@ where
         self
     }
 
-    /// Store every step's interpolant, so that [`Trajectory::at`] can evaluate the solution at
+    /// Store every step's interpolant, so that [`Trajectory::at`](crate::TrajectoryOf::at) can evaluate the solution at
     /// any time of the run (default off). Costs memory (counted against
     /// [`max_recorded`](Self::max_recorded) as 9 states per step) and, per step, the dense
     /// output's own price: nothing for Gauss4/Gauss6, two evaluations for RK4 and the midpoint

@@ -1,6 +1,6 @@
-//! [`Simulation::event`] and the builder it returns, [`SimulationWithEvents`]: the same
-//! settings plus a list of [`Event`]s. A separate type because events own closures, while a
-//! plain [`Simulation`] stays `Copy`.
+//! [`Simulation::event`](crate::SimulationOf::event) and the builder it returns, [`SimulationWithEvents`]: the same
+//! settings plus a list of [`Event`](crate::Event)s. A separate type because events own closures, while a
+//! plain [`Simulation`](crate::Simulation) stays `Copy`.
 
 use nalgebra::Const;
 
@@ -14,8 +14,8 @@ impl<'a, F: VectorFieldOf<D> + ?Sized, D: Dim> SimulationOf<'a, F, D>
 where
     DefaultAllocator: DimAlloc<D>,
 {
-    /// Locate the zero crossings of `event` during the run (see [`Event`]); found ones are in
-    /// [`Trajectory::events`], and a terminal one ends the run. **Pinned.**
+    /// Locate the zero crossings of `event` during the run (see [`Event`](crate::Event)); found ones are in
+    /// [`Trajectory::events`](crate::TrajectoryOf::events), and a terminal one ends the run. **Pinned.**
     pub fn event(self, event: EventOf<'a, D>) -> SimulationWithEventsOf<'a, F, D> {
         SimulationWithEventsOf {
             simulation: self,
@@ -24,7 +24,7 @@ where
     }
 }
 
-/// A [`Simulation`] with events (built by [`Simulation::event`]); every setting of
+/// A [`Simulation`](crate::Simulation) with events (built by [`Simulation::event`](crate::SimulationOf::event)); every setting of
 /// `Simulation` is available here too, in any order.
 ///
 /// Many initial conditions with the same events (a Poincaré section): build it once and call
@@ -59,7 +59,7 @@ where
 /// [`SimulationWithEventsOf`] of a state of size `N`. **Pinned.**
 pub type SimulationWithEvents<'a, F, const N: usize> = SimulationWithEventsOf<'a, F, Const<N>>;
 
-/// The setters of [`Simulation`], forwarded.
+/// The setters of [`Simulation`](crate::Simulation), forwarded.
 macro_rules! forward {
     ($($(#[$doc:meta])* $name:ident($($arg:ident: $ty:ty),*);)*) => {
         $(
@@ -83,34 +83,34 @@ where
     }
 
     forward! {
-        /// See [`Simulation::method`].
+        /// See [`Simulation::method`](crate::SimulationOf::method).
         method(method: Method);
-        /// See [`Simulation::dt`].
+        /// See [`Simulation::dt`](crate::SimulationOf::dt).
         dt(dt: f64);
-        /// See [`Simulation::t0`].
+        /// See [`Simulation::t0`](crate::SimulationOf::t0).
         t0(t0: f64);
-        /// See [`Simulation::t_end`].
+        /// See [`Simulation::t_end`](crate::SimulationOf::t_end).
         t_end(t_end: f64);
-        /// See [`Simulation::tolerance`].
+        /// See [`Simulation::tolerance`](crate::SimulationOf::tolerance).
         tolerance(rtol: f64, atol: f64);
-        /// See [`Simulation::record_every`].
+        /// See [`Simulation::record_every`](crate::SimulationOf::record_every).
         record_every(k: usize);
-        /// See [`Simulation::max_steps`].
+        /// See [`Simulation::max_steps`](crate::SimulationOf::max_steps).
         max_steps(n: usize);
-        /// See [`Simulation::max_recorded`].
+        /// See [`Simulation::max_recorded`](crate::SimulationOf::max_recorded).
         max_recorded(n: usize);
-        /// See [`Simulation::dense_output`].
+        /// See [`Simulation::dense_output`](crate::SimulationOf::dense_output).
         dense_output(on: bool);
-        /// See [`Simulation::initial_state`].
+        /// See [`Simulation::initial_state`](crate::SimulationOf::initial_state).
         initial_state(x0: OVector<f64, D>);
-        /// See [`Simulation::newton_tolerance`].
+        /// See [`Simulation::newton_tolerance`](crate::SimulationOf::newton_tolerance).
         newton_tolerance(tol: f64);
-        /// See [`Simulation::max_newton_iterations`].
+        /// See [`Simulation::max_newton_iterations`](crate::SimulationOf::max_newton_iterations).
         max_newton_iterations(n: usize);
     }
 
     /// Validate and integrate, locating the events. **Pinned.** Errors as
-    /// [`Simulation::run`]'s; the hits count against the recording budget too.
+    /// [`Simulation::run`](crate::SimulationOf::run)'s; the hits count against the recording budget too.
     pub fn run(&self) -> Result<TrajectoryOf<D>, Error> {
         self.simulation.run_with_events(&self.events)
     }
