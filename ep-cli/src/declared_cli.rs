@@ -185,23 +185,7 @@ impl CliSystem for DeclaredCli {
             .iter()
             .map(|x| self.sys.conserved(x))
             .collect();
-        let invariants = self
-            .sys
-            .conserved_names()
-            .iter()
-            .enumerate()
-            .map(|(i, &name)| {
-                let values: Vec<f64> = conserved
-                    .iter()
-                    .map(|c| c.get(i).copied().unwrap_or(f64::NAN))
-                    .collect();
-                Series {
-                    name,
-                    deviation: series_deviation(&times, &values),
-                    values,
-                }
-            })
-            .collect();
+        let invariants = Series::invariants(self.sys.conserved_names(), &conserved, &times);
         Ok(RunResult {
             method: st.method,
             state_names: self.state_names(),

@@ -300,23 +300,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Genera
         let kept: Vec<&SVector<f64, N>> = keep.iter().map(|&k| &traj.states()[k]).collect();
         let energy: Vec<f64> = kept.iter().map(|x| self.sys.energy(x)).collect();
         let conserved: Vec<Vec<f64>> = kept.iter().map(|x| self.sys.conserved(x)).collect();
-        let invariants = self
-            .sys
-            .conserved_names()
-            .iter()
-            .enumerate()
-            .map(|(i, &name)| {
-                let values: Vec<f64> = conserved
-                    .iter()
-                    .map(|c| c.get(i).copied().unwrap_or(f64::NAN))
-                    .collect();
-                Series {
-                    name,
-                    deviation: series_deviation(&times, &values),
-                    values,
-                }
-            })
-            .collect();
+        let invariants = Series::invariants(self.sys.conserved_names(), &conserved, &times);
         Ok(RunResult {
             method: st.method,
             state_names: self.state_names(),

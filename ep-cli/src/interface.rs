@@ -162,6 +162,32 @@ pub struct Series {
     pub deviation: Deviation,
 }
 
+impl Series {
+    /// The series of each named invariant from the values at the recorded `times`
+    /// (`conserved[k][i]`: invariant `i` at time `k`; a missing value is NaN).
+    pub fn invariants(
+        names: &[&'static str],
+        conserved: &[Vec<f64>],
+        times: &[f64],
+    ) -> Vec<Series> {
+        names
+            .iter()
+            .enumerate()
+            .map(|(i, &name)| {
+                let values: Vec<f64> = conserved
+                    .iter()
+                    .map(|c| c.get(i).copied().unwrap_or(f64::NAN))
+                    .collect();
+                Series {
+                    name,
+                    deviation: ep_core::diagnostics::series_deviation(times, &values),
+                    values,
+                }
+            })
+            .collect()
+    }
+}
+
 /// What a run produced, without the state size in its type.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunResult {
