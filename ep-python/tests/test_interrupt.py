@@ -11,9 +11,13 @@ import time
 import pytest
 
 SCRIPT = r"""
-import sys, time
+import signal, sys, time
 import numpy as np
 import ep
+# Python raises KeyboardInterrupt on SIGINT only if SIGINT was not ignored when it started; a
+# process started in the background by a shell without job control (as some CI runners start
+# their jobs) inherits it ignored. A terminal's Ctrl-C finds the default handler: install it.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 # Warm up (the module's first use), then tell the parent the long run starts.
 ep.simulate("free-rigid-body", t_end=0.1)
 print("start", flush=True)
