@@ -73,25 +73,9 @@ impl Sectioned<Dyn> for DeclaredSystem {
     }
 }
 
-/// The linearization at `x`, or a numerical error when the spectrum is not finite.
+/// The linearization at `x` (no advice: a declaration's equilibrium is the user's own).
 fn linearization(x: &DVector<f64>, spectrum: Spectrum) -> Result<Linearization, CliError> {
-    let finite = spectrum.jacobian_norm.is_finite()
-        && spectrum
-            .eigenvalues
-            .iter()
-            .all(|z| z.re.is_finite() && z.im.is_finite());
-    if !finite {
-        return Err(CliError::numerical(format!(
-            "the Jacobian at the equilibrium is not finite in double precision (|J|_F = {:e}), so there is no stability verdict",
-            spectrum.jacobian_norm
-        )));
-    }
-    Ok(Linearization {
-        state: x.iter().copied().collect(),
-        spectrally_stable: spectrum.is_spectrally_stable(),
-        eigenvalues: spectrum.eigenvalues.iter().map(|z| (z.re, z.im)).collect(),
-        jacobian_norm: spectrum.jacobian_norm,
-    })
+    Linearization::of(x.as_slice(), spectrum, "")
 }
 
 impl CliSystem for DeclaredCli {

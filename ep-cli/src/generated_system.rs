@@ -148,26 +148,13 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> Generated<S, N> {
         (self.spec.equilibrium)(sys, at).map_err(CliError::usage)
     }
 
-    /// The linearization at `x`, or a numerical error when the Jacobian or its spectrum is not
-    /// finite (an equilibrium so large that the Jacobian overflows): no verdict from inf/NaN.
+    /// The linearization at `x` ([`Linearization::of`]).
     fn linearization(x: &SVector<f64, N>, spectrum: Spectrum) -> Result<Linearization, CliError> {
-        let finite = spectrum.jacobian_norm.is_finite()
-            && spectrum
-                .eigenvalues
-                .iter()
-                .all(|z| z.re.is_finite() && z.im.is_finite());
-        if !finite {
-            return Err(CliError::numerical(format!(
-                "the Jacobian at the equilibrium is not finite in double precision (|J|_F = {:e}), so there is no stability verdict; use smaller equilibrium values (e.g. spin) or parameters",
-                spectrum.jacobian_norm
-            )));
-        }
-        Ok(Linearization {
-            state: x.iter().copied().collect(),
-            spectrally_stable: spectrum.is_spectrally_stable(),
-            eigenvalues: spectrum.eigenvalues.iter().map(|z| (z.re, z.im)).collect(),
-            jacobian_norm: spectrum.jacobian_norm,
-        })
+        Linearization::of(
+            x.as_slice(),
+            spectrum,
+            "; use smaller equilibrium values (e.g. spin) or parameters",
+        )
     }
 }
 

@@ -321,6 +321,35 @@ pub struct Linearization {
     pub spectrally_stable: bool,
 }
 
+impl Linearization {
+    /// The linearization at `state` from its `spectrum`, or a numerical error when the Jacobian
+    /// or its spectrum is not finite (an equilibrium so large that the Jacobian overflows): no
+    /// verdict from inf/NaN. `advice` ends the message (what the user may change).
+    pub fn of(
+        state: &[f64],
+        spectrum: ep_core::stability::Spectrum,
+        advice: &str,
+    ) -> Result<Linearization, CliError> {
+        let finite = spectrum.jacobian_norm.is_finite()
+            && spectrum
+                .eigenvalues
+                .iter()
+                .all(|z| z.re.is_finite() && z.im.is_finite());
+        if !finite {
+            return Err(CliError::numerical(format!(
+                "the Jacobian at the equilibrium is not finite in double precision (|J|_F = {:e}), so there is no stability verdict{advice}",
+                spectrum.jacobian_norm
+            )));
+        }
+        Ok(Linearization {
+            state: state.to_vec(),
+            spectrally_stable: spectrum.is_spectrally_stable(),
+            eigenvalues: spectrum.eigenvalues.iter().map(|z| (z.re, z.im)).collect(),
+            jacobian_norm: spectrum.jacobian_norm,
+        })
+    }
+}
+
 /// Every change of stability along a sweep, in the order met from `from` to `to`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepResult {
