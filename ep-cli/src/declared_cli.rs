@@ -90,9 +90,7 @@ impl CliSystem for DeclaredCli {
     fn algebra(&self) -> String {
         let info = self.sys.info();
         let base = format!("{} ({}-dimensional)", info.algebra, info.basis.len());
-        info.advected
-            .iter()
-            .fold(base, |acc, a| format!("{acc} ⋉ R^{}", a.components.len()))
+        crate::interface::with_advected(base, info)
     }
 
     fn state_names(&self) -> Vec<&'static str> {

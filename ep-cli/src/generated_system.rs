@@ -177,9 +177,7 @@ impl<S: EulerPoincare<N> + Clone + 'static, const N: usize> CliSystem for Genera
             (None, "poincare") => "poincaré".to_string(),
             (None, other) => format!("{other} ({}-dimensional)", info.basis.len()),
         };
-        info.advected
-            .iter()
-            .fold(base, |acc, a| format!("{acc} ⋉ R^{}", a.components.len()))
+        crate::interface::with_advected(base, info)
     }
 
     fn state_names(&self) -> Vec<&'static str> {

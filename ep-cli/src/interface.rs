@@ -151,6 +151,14 @@ pub struct RunSettings {
     pub progress: Option<ProgressDisplay>,
 }
 
+/// The algebra's name `base` with the semidirect factor of each advected quantity
+/// (`so3 ⋉ R^3`), as `ep list` and the JSON name a system's algebra.
+pub fn with_advected(base: String, info: &ep_core::SystemInfo) -> String {
+    info.advected
+        .iter()
+        .fold(base, |acc, a| format!("{acc} ⋉ R^{}", a.components.len()))
+}
+
 /// A recorded quantity along a run and its largest deviation from the initial value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
