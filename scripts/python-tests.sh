@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The Python package's tests: build and install ./ep-python into a fresh temporary virtual
-# environment (pip, maturin, numpy and casadi from PyPI; the Rust build reuses the workspace's
-# target directory), then run pytest on ep-python/tests and the optimal-control example
-# examples/python/slew.py (CasADi + IPOPT on ep's exported dynamics; it needs a C compiler,
+# environment (scripts/python-venv.sh: pytest, numpy, casadi and the rest from PyPI; the Rust
+# build reuses the workspace's target directory), then run pytest on ep-python/tests, the
+# tour notebook and the optimal-control example examples/python/slew.py (CasADi + IPOPT on ep's exported dynamics; it needs a C compiler,
 # `cc` or $CC, which the exports are compiled with). The venv is removed afterwards.
 #
 #   scripts/python-tests.sh [PYTEST ARGS...]
@@ -16,20 +16,14 @@
 # nbformat and ipykernel (the notebook's kernel).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PYTHON="${PYTHON:-python3}"
 if [ -n "${EP_VENV:-}" ]; then
     venv="$EP_VENV"
-    [ -x "$venv/bin/python" ] || "$PYTHON" -m venv "$venv"
 else
     venv="$(mktemp -d "${TMPDIR:-/tmp}/ep-python-tests.XXXXXX")"
     trap 'rm -rf "$venv"' EXIT
-    "$PYTHON" -m venv "$venv"
 fi
-"$venv/bin/python" -m pip install --quiet --upgrade pip
-# Nothing pinned: the package must install with what PyPI serves today. maturin builds in the
-# workspace's target directory (target/debug here, or $CARGO_TARGET_DIR), so a rebuild is warm.
-"$venv/bin/python" -m pip install --quiet pytest numpy "dask[distributed]" tqdm matplotlib \
-    nbclient nbformat ipykernel casadi
+# The interpreter and the PyPI packages (already there, this takes a few seconds).
+scripts/python-venv.sh "$venv"
 # Reinstalled every time, so that a kept venv (EP_VENV) gets this tree's build. Built with the
 # dev profile (maturin's `--profile dev`; EP_WHEEL_PROFILE=release for a user's build), whose
 # settings the test profile shares (root Cargo.toml), so that after `cargo test --workspace`

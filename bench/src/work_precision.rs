@@ -3,7 +3,7 @@
 //!
 //! The problem is HLW's (Geometric Numerical Integration, sec. IV.1): `I = (2, 1, 2/3)`,
 //! `Pi0 = (cos 1.1, 0, sin 1.1)`, integrated to `t = 100`. The reference is Euler's equations
-//! solved in Jacobi elliptic functions ([`ep_tests::elliptic::FreeBodySolution`], written
+//! solved in Jacobi elliptic functions ([`ep_tests::elliptic::free_body_pi`], written
 //! independently of ep and checked against a 30-digit mpmath integration in the tests crate),
 //! so the error of every run is measured against something no integrator here produced. Its
 //! own error at `t = 100` is a few 1e-14 (the argument `lambda t` carries ~100 ulps), which is
@@ -14,7 +14,7 @@ use std::path::Path;
 use ep_core::nalgebra::SVector;
 use ep_core::prelude::*;
 use ep_systems::FreeRigidBody;
-use ep_tests::elliptic::FreeBodySolution;
+use ep_tests::elliptic::free_body_pi;
 use plotters::prelude::*;
 
 /// The end time of every run.
@@ -34,16 +34,13 @@ pub fn initial_state() -> SVector<f64, 3> {
     SVector::<f64, 3>::new(1.1f64.cos(), 0.0, 1.1f64.sin())
 }
 
-/// `Pi(T_END)` in closed form. [`FreeBodySolution`] wants `I1 < I2 < I3`, so the axes are
-/// relabelled `(1, 2, 3) -> (3, 2, 1)` (`I = (2/3, 1, 2)`). That relabelling is an odd
-/// permutation, which flips the sign of the cross product in `Pi' = Pi x Omega`: the relabelled
-/// state solves Euler's equations backwards in time, so it is evaluated at `-T_END` and
-/// relabelled back (checked in `tests` below against a tight Gauss6 run).
+/// `Pi(T_END)` in closed form ([`free_body_pi`] relabels the axes for the elliptic solution,
+/// which wants increasing moments; checked against tight Gauss6 runs in the tests crate).
 pub fn exact_final_state() -> SVector<f64, 3> {
+    let b = body();
     let p0 = initial_state();
-    let solution = FreeBodySolution::new([2.0 / 3.0, 1.0, 2.0], [p0[2], p0[1], p0[0]]);
-    let p = solution.pi(-T_END);
-    SVector::<f64, 3>::new(p[2], p[1], p[0])
+    let p = free_body_pi([b.i1, b.i2, b.i3], [p0[0], p0[1], p0[2]], T_END);
+    SVector::<f64, 3>::new(p[0], p[1], p[2])
 }
 
 /// The settings of one run: a step for a fixed-step method, a tolerance for an adaptive one.
@@ -226,18 +223,4 @@ pub fn table(points: &[Point]) -> String {
         ));
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The relabelled closed form agrees with a tight Gauss6 run (h = 1e-3, error ~1e-15 per
-    /// unit time): the sign reasoning in [`exact_final_state`] is right.
-    #[test]
-    fn closed_form_matches_a_tight_gauss6_run() {
-        let traj = run(&body(), Method::Gauss6, Setting::Step(1e-3)).unwrap();
-        let diff = (traj.last() - exact_final_state()).amax();
-        assert!(diff < 1e-13, "closed form vs Gauss6: {diff:e}");
-    }
 }

@@ -229,6 +229,28 @@ impl FreeBodySolution {
     }
 }
 
+/// `Pi(t)` of a free rigid body with distinct principal moments in any order.
+///
+/// [`FreeBodySolution`] wants `I1 < I2 < I3`, so the axes are relabelled in increasing order of
+/// inertia. An odd relabelling flips the sign of the cross product in `Pi' = Pi x Omega`: the
+/// relabelled state then solves Euler's equations backwards in time, so it is evaluated at
+/// `-t` before the axes are put back.
+pub fn free_body_pi(inertia: [f64; 3], pi0: [f64; 3], t: f64) -> [f64; 3] {
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| inertia[a].total_cmp(&inertia[b]));
+    let inversions = (0..3)
+        .flat_map(|a| (a + 1..3).map(move |b| (a, b)))
+        .filter(|&(a, b)| order[a] > order[b])
+        .count();
+    let sorted = FreeBodySolution::new(order.map(|k| inertia[k]), order.map(|k| pi0[k]));
+    let p = sorted.pi(if inversions % 2 == 1 { -t } else { t });
+    let mut back = [0.0; 3];
+    for (slot, &axis) in order.iter().enumerate() {
+        back[axis] = p[slot];
+    }
+    back
+}
+
 /// The period of a free rigid body measured on a Gauss6 run of step `h`: the first return of
 /// `Pi_2` to its initial value with the same slope after `t_min`, located by a linear guess
 /// between recorded steps and refined by Newton on a partial Gauss6 step.

@@ -177,43 +177,6 @@ impl LiePoisson<6> for HeavyTop {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The oracles' Jacobians against central differences of their own right-hand sides.
-    #[test]
-    fn jacobians_match_central_differences() {
-        let top = HeavyTop::reference();
-        let x = SVector::<f64, 6>::new(0.4, -0.3, 2.0, 0.1, 0.2, 0.97);
-        let j = top.jacobian(&x);
-        for k in 0..6 {
-            let mut e = SVector::<f64, 6>::zeros();
-            e[k] = 1e-6;
-            let fd = (top.rhs(&(x + e)) - top.rhs(&(x - e))) / 2e-6;
-            for i in 0..6 {
-                assert!(
-                    (fd[i] - j[(i, k)]).abs() < 1e-8,
-                    "d f{i}/d x{k}: {} vs {}",
-                    fd[i],
-                    j[(i, k)]
-                );
-            }
-        }
-        let body = RigidBody::hlw();
-        let p = RigidBody::hlw_initial_state();
-        let j = body.jacobian(&p);
-        for k in 0..3 {
-            let mut e = SVector::<f64, 3>::zeros();
-            e[k] = 1e-6;
-            let fd = (body.rhs(&(p + e)) - body.rhs(&(p - e))) / 2e-6;
-            for i in 0..3 {
-                assert!((fd[i] - j[(i, k)]).abs() < 1e-8);
-            }
-        }
-    }
-}
-
 /// Kirchhoff's equations for a rigid body in ideal fluid (Lamb, *Hydrodynamics*, §126; Holm,
 /// Marsden & Ratiu 1998), diagonal added-mass and inertia: `Omega_i = Pi_i / I_i`,
 /// `v_i = P_i / m_i`, `dPi/dt = Pi × Omega + P × v`, `dP/dt = P × Omega`. State `(Pi, P)`.

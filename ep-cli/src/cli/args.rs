@@ -274,6 +274,9 @@ pub struct DemoArgs {
     /// Directory for the picture (created if missing).
     #[arg(long, value_name = "DIR", default_value = "ep-out")]
     pub out_dir: PathBuf,
+    /// End time of every run (each method's picture and row stop there).
+    #[arg(long, value_name = "T", value_parser = values::positive, allow_hyphen_values = true, default_value_t = crate::commands::demo::T_END)]
+    pub t_end: f64,
 }
 
 /// `ep list`.
@@ -609,9 +612,9 @@ impl G2Args {
 }
 
 impl DemoArgs {
-    /// The request (the demonstration's own end time).
+    /// The request.
     pub fn request(&self) -> DemoRequest {
-        DemoRequest::default()
+        DemoRequest { t_end: self.t_end }
     }
 }
 

@@ -1,6 +1,6 @@
 //! Every subcommand of the built `ep` binary on every system, run as a user would run it.
 
-use crate::support::{check_xml, ep_in, json, ok, scratch, stdout, RELATIVISTIC, SYSTEMS};
+use crate::support::{check_xml, ep_in, json, ok, scratch, stderr, stdout, RELATIVISTIC, SYSTEMS};
 use serde_json::Value;
 
 fn f(v: &Value) -> f64 {
@@ -72,9 +72,24 @@ fn no_arguments_runs_the_demo_table_and_picture() {
     let svg = std::fs::read_to_string(dir.join("ep-out/heavy-top.svg")).expect("the demo's SVG");
     assert!(svg.starts_with("<svg") && check_xml(&svg) > 100);
     assert!(svg.contains("Nutation") && svg.contains("Energy error"));
-    // `ep demo` is the same program.
-    let again = ep_in(&dir, &["demo", "--out-dir", "pics"]);
+    // `ep demo` is the same program; `--t-end` shortens every run (and the test).
+    let again = ep_in(&dir, &["demo", "--out-dir", "pics", "--t-end", "1"]);
     assert!(again.status.success() && dir.join("pics/heavy-top.svg").exists());
+    let short = stdout(&again);
+    assert!(short.contains("to t = 1, h = 0.01"), "{short}");
+    let rk4 = short
+        .lines()
+        .find(|l| l.starts_with("heavy-top") && l.split_whitespace().nth(1) == Some("rk4"))
+        .unwrap_or_else(|| panic!("no rk4 row: {short}"));
+    assert_eq!(rk4.split_whitespace().nth(2), Some("100"), "{rk4}");
+    let refused = ep_in(&dir, &["demo", "--t-end", "-1"]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert_eq!(
+        stderr(&refused).trim().lines().count(),
+        1,
+        "{}",
+        stderr(&refused)
+    );
 }
 
 #[test]

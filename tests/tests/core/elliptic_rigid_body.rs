@@ -8,7 +8,7 @@
 //! numerical trajectory as the first return of `Pi_2` to its initial value with the same slope.
 
 use ep_core::prelude::*;
-use ep_tests::elliptic::FreeBodySolution;
+use ep_tests::elliptic::{free_body_pi, FreeBodySolution};
 use ep_tests::oracles::RigidBody;
 use ep_tests::reference::{number, vector};
 
@@ -120,6 +120,51 @@ fn gauss6_states_match_the_closed_form() {
         }
     }
 }
+/// `free_body_pi` takes the moments in any order: every relabelling of two bodies (the HLW
+/// body `I = (2, 1, 2/3)` of the work-precision study among them, at its `t = 100`) against a
+/// tight Gauss6 run on the body as given (h = 1e-3: ~1e-15 per unit time), so a wrong time
+/// direction for the odd relabellings cannot pass.
+#[test]
+fn the_closed_form_in_any_axis_order_matches_gauss6() {
+    let bodies = [
+        (
+            [2.0, 1.0, 2.0 / 3.0],
+            [1.1f64.cos(), 0.0, 1.1f64.sin()],
+            100.0,
+        ),
+        ([0.5, 0.8, 1.7], [-0.3, 0.9, -0.4], 10.0),
+    ];
+    let permutations = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
+    for (inertia, pi0, t_end) in bodies {
+        for perm in permutations {
+            let i = perm.map(|k| inertia[k]);
+            let p0 = perm.map(|k| pi0[k]);
+            let body = RigidBody {
+                i1: i[0],
+                i2: i[1],
+                i3: i[2],
+            };
+            let traj = Simulation::new(&body, SVector::<f64, 3>::from(p0))
+                .method(Method::Gauss6)
+                .dt(1e-3)
+                .t_end(t_end)
+                .record_every(usize::MAX)
+                .run()
+                .unwrap();
+            let exact = SVector::<f64, 3>::from(free_body_pi(i, p0, t_end));
+            let err = (traj.last() - exact).amax();
+            assert!(err < 1e-13, "I = {i:?}, Pi0 = {p0:?}, t = {t_end}: {err:e}");
+        }
+    }
+}
+
 /// The shared measurement at h = 0.01, ignoring returns in the first half time unit.
 fn measured_period(body: &RigidBody, p0: SVector<f64, 3>, t_max: f64) -> f64 {
     ep_tests::elliptic::measured_period(body, p0, 0.01, t_max, 0.5)

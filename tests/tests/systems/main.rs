@@ -25,6 +25,7 @@ mod group_invariants_on_group;
 mod group_several_fields;
 mod group_stays_on_group;
 mod integrals;
+mod library_self_checks;
 mod long_time;
 mod macro_alloc;
 mod macro_equivalence;

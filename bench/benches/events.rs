@@ -2,7 +2,7 @@
 //! once per step, never changing sign) against the same run without, side by side. Free rigid
 //! body (the cheapest right-hand side, so the relative overhead is the largest), HLW body.
 //!
-//! `cargo bench -p ep-core --bench events -- --warm-up-time 1 --measurement-time 3`
+//! `cargo bench -p ep-bench --bench events -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ep_core::nalgebra::SVector;
