@@ -224,11 +224,7 @@ impl ExactSum {
         let scale = 32 * low as i32 - 1074;
         let half = scale / 2;
         let magnitude = (wide as f64) * power_of_two(half) * power_of_two(scale - half);
-        if negative {
-            -magnitude
-        } else {
-            magnitude
-        }
+        if negative { -magnitude } else { magnitude }
     }
 
     /// A text form that [`decode`](Self::decode) reads back exactly: `flags;index=limb,...`
@@ -246,7 +242,7 @@ impl ExactSum {
             .limbs
             .iter()
             .enumerate()
-            .filter(|(_, &l)| l != 0)
+            .filter(|&(_, &l)| l != 0)
             .map(|(i, l)| format!("{i}={l}"))
             .collect();
         format!("{flags};{}", limbs.join(","))

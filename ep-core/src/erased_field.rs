@@ -9,8 +9,8 @@
 //! small beside the evaluation itself (the README's integrator benchmark measures it); the
 //! arithmetic, and so every result, is the same bit for bit.
 
-use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
 use crate::SystemInfo;
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
 
 /// `&F` as a sized value, so that it coerces to `&dyn VectorFieldOf<D>` even when `F` itself is
 /// a trait object (`dyn VectorField<N>`, as the command line's registry holds its systems).

@@ -21,7 +21,9 @@ pub enum Error {
     /// The state became NaN or infinite (overflow) during the run. A system whose
     /// velocity is solved numerically returns NaN where `mu = dl/dxi` has no solution (its
     /// `rhs` cannot return an error), so the message names that cause too.
-    #[error("the state became non-finite at t = {t} (step {step}): the step overflowed, or the right-hand side is not finite there (for a system whose velocity has no closed form: no velocity solves mu = dl/dxi at that state; ep_core::legendre::invert says why)")]
+    #[error(
+        "the state became non-finite at t = {t} (step {step}): the step overflowed, or the right-hand side is not finite there (for a system whose velocity has no closed form: no velocity solves mu = dl/dxi at that state; ep_core::legendre::invert says why)"
+    )]
     NonFiniteState {
         /// Time at the start of the failing step.
         t: f64,
@@ -146,7 +148,9 @@ pub enum Error {
 
     /// The declared gauge of a first-order system does not fix the velocity at this state: the
     /// constraint `K(a) xi = b(a)` with the gauge rows leaves directions free.
-    #[error("the gauge does not fix the velocity at this state: {free_directions} direction(s) of xi are left free")]
+    #[error(
+        "the gauge does not fix the velocity at this state: {free_directions} direction(s) of xi are left free"
+    )]
     GaugeDoesNotFixVelocity {
         /// How many directions remain undetermined.
         free_directions: usize,
@@ -154,7 +158,9 @@ pub enum Error {
     /// The Legendre map `mu = dl/dxi` of a non-quadratic Lagrangian could not be inverted at
     /// this state: damped Newton from every start of [`crate::legendre::invert`] failed (no
     /// velocity has this momentum, or it lies where the Hessian is singular).
-    #[error("the Legendre map mu = dl/dxi could not be inverted at this state (best residual {residual:e})")]
+    #[error(
+        "the Legendre map mu = dl/dxi could not be inverted at this state (best residual {residual:e})"
+    )]
     LegendreInversion {
         /// The smallest max-norm residual `|dl/dxi - mu|` any start reached.
         residual: f64,
@@ -163,7 +169,9 @@ pub enum Error {
     /// The constraint `K(a) xi = b(a)` of a first-order system has no solution at this state:
     /// with the gauge fixed, the equations left over do not hold (`b` is not in the range of
     /// `K`), so there is no velocity, not even a gauge-dependent one.
-    #[error("the constraint K(a) xi = b(a) has no solution at this state (residual {residual:e} of a unit row)")]
+    #[error(
+        "the constraint K(a) xi = b(a) has no solution at this state (residual {residual:e} of a unit row)"
+    )]
     InconsistentConstraint {
         /// The largest residual of the left-over equations, relative to unit-scaled rows.
         residual: f64,

@@ -22,11 +22,11 @@
 
 use nalgebra::Const;
 
+use crate::Error;
 use crate::dense::StepPolynomial;
 use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector};
 use crate::integrators::observer::{StepObserver, Stop};
 use crate::trajectory::EventHitOf;
-use crate::Error;
 
 /// Which sign changes of an event function count.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -245,10 +245,10 @@ where
         }
         // Time order within the step (the steps themselves come in order).
         self.hits[first_new..].sort_by(|a, b| a.t.total_cmp(&b.t));
-        if let Some(p) = poly {
-            if let Some(store) = &mut self.dense {
-                store.push(p);
-            }
+        if let Some(p) = poly
+            && let Some(store) = &mut self.dense
+        {
+            store.push(p);
         }
         Ok(stop.map(|t_stop| {
             // Hits after the terminal one did not happen.
@@ -310,11 +310,7 @@ fn crossing(g: impl Fn(f64) -> f64, a: f64, ga: f64, b: f64, gb: f64) -> f64 {
             kept = 1;
         }
     }
-    if g(a).abs() <= g(b).abs() {
-        a
-    } else {
-        b
-    }
+    if g(a).abs() <= g(b).abs() { a } else { b }
 }
 
 #[cfg(test)]

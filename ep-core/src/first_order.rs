@@ -22,7 +22,7 @@ use std::ops::Deref;
 
 use crate::dim::product;
 use crate::{Error, SystemInfo, VectorField, VectorFieldOf};
-use elimination::{equilibrated, GaugedElimination, RANK_TOLERANCE};
+use elimination::{GaugedElimination, RANK_TOLERANCE, equilibrated};
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SMatrix, SVector, U1};
 
@@ -451,7 +451,7 @@ where
                         n_dim,
                         n_dim,
                         f64::NAN,
-                    ))
+                    ));
                 }
             };
         let (constraint_a, advection_a, advection_xi) = self.system.partials_of(&a, &xi)?;

@@ -16,8 +16,8 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::integrators::lu::Lu;
 use crate::Error;
+use crate::integrators::lu::Lu;
 
 /// Newton iterations allowed per start.
 pub const MAX_ITERATIONS: usize = 100;

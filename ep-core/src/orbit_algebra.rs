@@ -14,7 +14,7 @@
 
 use nalgebra::Vector3;
 
-use crate::dim::{zeros, zeros_square, DefaultAllocator, Dim, DimAlloc, OMatrix, OVector};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, zeros, zeros_square};
 
 use crate::groups::so3;
 use crate::groups::{expm, norm1};

@@ -51,6 +51,6 @@ mod lifting;
 
 pub use from_metadata::{adjoint_matrices, momentum_part, spatial_momentum};
 pub use lifting::{
-    body_vertical, orthogonality_error, spatial_angular_momentum, vertical_angular_momentum,
-    Reconstruction, Scheme,
+    Reconstruction, Scheme, body_vertical, orthogonality_error, spatial_angular_momentum,
+    vertical_angular_momentum,
 };

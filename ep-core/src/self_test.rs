@@ -23,7 +23,7 @@
 //! to build on.
 
 use crate::groups::expm;
-use crate::system_info::{bracket, SystemInfo};
+use crate::system_info::{SystemInfo, bracket};
 use crate::{
     ControlParamJacobian, ControlSystem, EulerPoincare, Method, ParamJacobian, Simulation,
 };
@@ -130,7 +130,10 @@ where
                 if !close(jac[(i, k)], fd[i], 1e-6, 1e-6) {
                     return Err(format!(
                         "sample {sample}: Jacobian entry d{}/d{} = {} but central differences give {}",
-                        info.state[i], info.state[k], jac[(i, k)], fd[i]
+                        info.state[i],
+                        info.state[k],
+                        jac[(i, k)],
+                        fd[i]
                     ));
                 }
             }
@@ -242,7 +245,8 @@ where
                 if !close(exact[(i, k)], fd[i], 1e-6, 1e-6) {
                     return Err(format!(
                         "sample {sample}: parameter Jacobian entry d(rhs {i})/d{name} = {} but central differences give {}",
-                        exact[(i, k)], fd[i]
+                        exact[(i, k)],
+                        fd[i]
                     ));
                 }
             }

@@ -5,20 +5,20 @@ use std::time::Instant;
 
 use nalgebra::Const;
 
-use crate::dim::{dim_of, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf, dim_of};
 use crate::erased_field::ErasedField;
 use crate::events::{EventOf, EventWatcher};
 use crate::integrators::collocation::Collocation;
-use crate::integrators::commutator_free::{ProductOfExponentials, CFREE4, CROUCH_GROSSMAN3};
+use crate::integrators::commutator_free::{CFREE4, CROUCH_GROSSMAN3, ProductOfExponentials};
 use crate::integrators::gauss_tableau::GaussTableau;
 use crate::integrators::lie_poisson_variational::LiePoissonVariational;
 use crate::integrators::lie_poisson_variational4::LiePoissonVariational4;
-use crate::integrators::newton::{NewtonSettings, DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE};
+use crate::integrators::newton::{DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE, NewtonSettings};
 use crate::integrators::observer::{StepObserver, Unobserved};
 use crate::integrators::rk4::Rk4;
 use crate::integrators::rkmk::Rkmk4;
 use crate::integrators::rkmk_adaptive;
-use crate::integrators::{dop853, dopri5, fixed, RunConfig};
+use crate::integrators::{RunConfig, dop853, dopri5, fixed};
 use crate::trajectory::TrajectoryOf;
 use crate::{Error, Method, Stats};
 

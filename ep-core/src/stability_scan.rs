@@ -13,7 +13,7 @@
 use nalgebra::SMatrix;
 
 use crate::error::Error;
-use crate::stability::{loss_of_stability_jacobian, Spectrum, Transition};
+use crate::stability::{Spectrum, Transition, loss_of_stability_jacobian};
 
 /// The fewest sample points [`stability_changes_jacobian`] accepts: the two ends alone would
 /// be the single bisection it replaces.

@@ -25,11 +25,7 @@ const CONSISTENCY_TOLERANCE: f64 = 1e-8;
 /// instructions per entry, which shows in a loop that runs at every evaluation).
 #[inline(always)]
 fn larger(m: f64, v: f64) -> f64 {
-    if v > m {
-        v
-    } else {
-        m
-    }
+    if v > m { v } else { m }
 }
 
 /// Scale each row of K (column-major, `d × d`) and b to unit max-norm, so that rows whose

@@ -255,10 +255,12 @@ mod tests {
         let x = SMatrix::<f64, 3, 2>::new(1.0, -1.0, 2.0, 0.5, -3.0, 4.0);
         let got = solve(&m, &(m * x)).unwrap();
         assert!((got - x).abs().max() < 1e-14);
-        assert!(solve(
-            &SMatrix::<f64, 2, 2>::new(1.0, 2.0, 2.0, 4.0),
-            &SMatrix::<f64, 2, 1>::new(1.0, 1.0)
-        )
-        .is_none());
+        assert!(
+            solve(
+                &SMatrix::<f64, 2, 2>::new(1.0, 2.0, 2.0, 4.0),
+                &SMatrix::<f64, 2, 1>::new(1.0, 1.0)
+            )
+            .is_none()
+        );
     }
 }

@@ -11,11 +11,11 @@
 //! comes back with a NaN error, which every controller rejects with its largest reduction, so
 //! an adaptive run reports the floor rather than a non-finite state.
 
+use super::RunConfig;
 use super::compensated::Compensated;
 use super::controller::{self, Decision, Tolerances};
 use super::finite::all_finite;
 use super::observer::StepObserver;
-use super::RunConfig;
 use crate::dense::StepPolynomial;
 use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
 use crate::trajectory::{Recorder, TrajectoryOf};

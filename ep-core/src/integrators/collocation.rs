@@ -25,10 +25,10 @@ use nalgebra::Complex;
 use super::gauss_tableau::GaussTableau;
 use super::lu::Lu;
 use super::newton::{self, Monitor, NewtonSettings, Verdict};
-use super::{hermite_dense, FixedStepper};
+use super::{FixedStepper, hermite_dense};
 use crate::dense::StepPolynomial;
 use crate::dim::VectorFieldOf;
-use crate::dim::{zeros, zeros_square, DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, U1};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, U1, zeros, zeros_square};
 use crate::{Error, Stats};
 
 /// The Gauss–Legendre stepper with `S` stages for states of dimension `D`, with every buffer
@@ -139,21 +139,13 @@ where
         m = if a > m { a } else { m };
         nan |= a.is_nan();
     }
-    if nan {
-        f64::NAN
-    } else {
-        m
-    }
+    if nan { f64::NAN } else { m }
 }
 
 /// `max(a, b)` that keeps a NaN from either side (`f64::max` drops it).
 #[inline(always)]
 fn nan_max(a: f64, b: f64) -> f64 {
-    if b > a || b.is_nan() {
-        b
-    } else {
-        a
-    }
+    if b > a || b.is_nan() { b } else { a }
 }
 
 #[cold]

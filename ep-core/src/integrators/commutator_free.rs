@@ -30,9 +30,9 @@
 //! [`Method::Cfree4`]: crate::Method::Cfree4
 //! [`Method::CrouchGrossman3`]: crate::Method::CrouchGrossman3
 
-use super::lie_mode::{Increment, LieMode};
 use super::FixedStepper;
-use crate::dim::{dim_of, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use super::lie_mode::{Increment, LieMode};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf, dim_of};
 use crate::{Error, Stats};
 
 /// A product-of-exponentials method with `S` stages: the nodes, each stage's exponentials (the

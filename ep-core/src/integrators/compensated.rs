@@ -9,7 +9,7 @@
 //! Rust never reassociates floating-point arithmetic, so the compensation is not optimized away.
 
 use super::finite::all_finite;
-use crate::dim::{zeros, DefaultAllocator, Dim, DimAlloc, OVector};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, zeros};
 
 /// A state carried together with the rounding error of its last update.
 #[derive(Debug, Clone, PartialEq)]

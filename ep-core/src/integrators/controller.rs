@@ -2,8 +2,8 @@
 //! his I controller of DOP853, and his initial-step heuristic (Hairer, Nørsett & Wanner I,
 //! sec. II.4, and the DOPRI5 and DOP853 codes).
 
-use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
 use crate::Stats;
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
 
 /// `sqrt(mean((err_i / (atol + rtol * max(|x0_i|, |x1_i|)))^2))`: 1 means "exactly at tolerance".
 #[inline]

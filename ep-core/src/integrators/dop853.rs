@@ -24,6 +24,7 @@
 //! the components (no temporaries), and the state update is compensated (Kahan) like every other
 //! method's (its cost: docs/measurements.md, "Integrators").
 
+use super::RunConfig;
 use super::adaptive::{self, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{Decision, Dop853Controller, Tolerances};
@@ -31,9 +32,8 @@ use super::dop853_tableau::{A, A14, A15, A16, B, BHH, C, DENSE_C, DENSE_D, E5};
 use super::finite::all_finite;
 use super::observer::StepObserver;
 use super::stages::{stage_input, weighted};
-use super::RunConfig;
 use crate::dense::StepPolynomial;
-use crate::dim::{zeros, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf, zeros};
 use crate::trajectory::TrajectoryOf;
 use crate::{Error, Stats};
 

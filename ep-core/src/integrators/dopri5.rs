@@ -11,14 +11,14 @@
 //! norm doubles as the finiteness check of the stages (what that saves a step:
 //! docs/measurements.md, "Integrators").
 
+use super::RunConfig;
 use super::adaptive::{self, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{self, Decision, PiController, Tolerances};
 use super::observer::StepObserver;
 use super::stages::{stage_input, weighted};
-use super::RunConfig;
 use crate::dense::StepPolynomial;
-use crate::dim::{zeros, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf, zeros};
 use crate::trajectory::TrajectoryOf;
 use crate::{Error, Stats};
 
@@ -131,11 +131,7 @@ where
             self.sum[i] = h * weighted!(i; E1, k1; E3, k3; E4, k4; E5, k5; E6, k6; E7, k7);
         }
         let norm = controller::error_norm(&self.sum, x0, x1.value(), tol.rtol, tol.atol);
-        if x1.is_finite() {
-            norm
-        } else {
-            f64::NAN
-        }
+        if x1.is_finite() { norm } else { f64::NAN }
     }
 
     /// Stages 2..=6 of a step from `(t, x0)` (`k1 = f(t, x0)` given), into `k[0..5]` (`k2`
@@ -289,9 +285,9 @@ mod tests {
     use std::cell::Cell;
 
     use super::*;
-    use crate::integrators::finite::all_finite;
     use crate::FnField;
     use crate::VectorField;
+    use crate::integrators::finite::all_finite;
     use nalgebra::SVector;
 
     /// A nonlinear, non-autonomous field, so that every stage input and time matters.

@@ -269,11 +269,12 @@ mod tests {
         let bc: f64 = (0..S).map(|i| tab.b[i] * tab.c[i]).sum();
         assert!((bc - 0.5).abs() < 1e-15);
         // Extrapolating with r = 0 lands on the previous step's end point: E(0) = 0.
-        assert!(tab
-            .extrapolation(0.0)
-            .iter()
-            .flatten()
-            .all(|v| v.abs() < 1e-13));
+        assert!(
+            tab.extrapolation(0.0)
+                .iter()
+                .flatten()
+                .all(|v| v.abs() < 1e-13)
+        );
     }
 
     #[test]

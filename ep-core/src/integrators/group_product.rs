@@ -19,7 +19,7 @@
 
 use nalgebra::SMatrix;
 
-use crate::dim::{zeros, DefaultAllocator, Dim, DimAlloc, OVector};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, zeros};
 
 use crate::groups::expm;
 use crate::{Error, SystemInfo};
@@ -129,11 +129,7 @@ impl GroupProduct {
         DefaultAllocator: DimAlloc<D>,
     {
         OVector::<f64, D>::from_fn_generic(z.shape_generic().0, nalgebra::U1, |k, _| {
-            if k < self.n {
-                z[k]
-            } else {
-                0.0
-            }
+            if k < self.n { z[k] } else { 0.0 }
         })
     }
 

@@ -12,7 +12,7 @@
 //! The rate of an increment at a state is `h z(x)` (orbit) or `(h f_y(x), h xi(x))` (group).
 
 use super::group_product::GroupProduct;
-use crate::dim::{dim_of, zeros, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf, dim_of, zeros};
 use crate::orbit_algebra::{GroupBlock, OrbitAlgebra};
 use crate::{Error, Stats};
 

@@ -43,11 +43,11 @@
 //!
 //! [`Method::LiePoissonVariational`]: crate::Method::LiePoissonVariational
 
+use super::FixedStepper;
 use super::lu::Lu;
 use super::newton::{self, Monitor, NewtonSettings, Verdict};
-use super::FixedStepper;
-use crate::dim::{dim_of, DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
-use crate::orbit_algebra::{taylor_action, OrbitAlgebra};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf, dim_of};
+use crate::orbit_algebra::{OrbitAlgebra, taylor_action};
 use crate::{Error, Stats};
 
 /// The stepper with its run's algebra and Newton settings.
@@ -187,11 +187,7 @@ where
     ) -> Option<OVector<f64, D>> {
         let n = self.n;
         let key = OVector::<f64, D>::from_fn_generic(dim_of(x), nalgebra::U1, |i, _| {
-            if i < n {
-                0.0
-            } else {
-                x[i]
-            }
+            if i < n { 0.0 } else { x[i] }
         });
         let b = match self.kick {
             Some((ref at, ref b)) if *at == key => b.clone(),
@@ -199,11 +195,7 @@ where
                 stats.evaluations += 1;
                 let z = field.field_algebra_generator(t, x)?;
                 let b = OVector::<f64, D>::from_fn_generic(dim_of(x), nalgebra::U1, |i, _| {
-                    if i < n {
-                        0.0
-                    } else {
-                        z[i]
-                    }
+                    if i < n { 0.0 } else { z[i] }
                 });
                 self.kick = Some((key, b.clone()));
                 b
@@ -281,11 +273,7 @@ where
             let z = field.field_algebra_generator(t, m).ok_or_else(non_finite)?;
             Ok(if advected {
                 OVector::<f64, D>::from_fn_generic(dim_of(&z), nalgebra::U1, |i, _| {
-                    if i < n {
-                        z[i]
-                    } else {
-                        0.0
-                    }
+                    if i < n { z[i] } else { 0.0 }
                 })
             } else {
                 z
@@ -343,7 +331,7 @@ where
                         h,
                         residual,
                         iterations: iteration,
-                    })
+                    });
                 }
             }
         }

@@ -15,9 +15,9 @@
 //!
 //! [`Method::LiePoissonVariational4`]: crate::Method::LiePoissonVariational4
 
+use super::FixedStepper;
 use super::lie_poisson_variational::LiePoissonVariational;
 use super::newton::NewtonSettings;
-use super::FixedStepper;
 use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
 use crate::{Error, Stats};
 

@@ -12,8 +12,8 @@
 //! round-off floor, and anything else (growth, a non-finite value, the iteration cap) is an
 //! error. A slightly inaccurate step is never silently accepted.
 
-use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
 use crate::Stats;
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf};
 
 /// Settings of the Newton iteration on the stage equations.
 #[derive(Debug, Clone, Copy, PartialEq)]

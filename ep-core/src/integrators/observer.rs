@@ -4,9 +4,9 @@
 //! [`Unobserved`], whose `ACTIVE = false` removes every trace of the observation from the
 //! monomorphized step loop (no copy of the previous state, no interpolant, no call).
 
+use crate::Error;
 use crate::dense::StepPolynomial;
 use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector};
-use crate::Error;
 
 /// Where an observer stops the run: the time and the state of a terminal event.
 pub(crate) type Stop<D> = Option<(f64, OVector<f64, D>)>;

@@ -5,7 +5,7 @@
 //! against, and because for short, smooth runs it is the fastest accurate choice.
 
 use super::FixedStepper;
-use crate::dim::{zeros, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf, zeros};
 use crate::{Error, Stats};
 
 const SIXTH: f64 = 1.0 / 6.0;

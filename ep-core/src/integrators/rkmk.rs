@@ -21,9 +21,9 @@
 //!
 //! [`Method::Rkmk4`]: crate::Method::Rkmk4
 
-use super::group_product::GroupProduct;
-use super::lie_mode::{no_generator, LieMode};
 use super::FixedStepper;
+use super::group_product::GroupProduct;
+use super::lie_mode::{LieMode, no_generator};
 use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
 use crate::orbit_algebra::OrbitAlgebra;
 use crate::{Error, Stats};
@@ -137,11 +137,7 @@ where
             field.derivative_into(s, at, &mut f);
             let y =
                 OVector::<f64, D>::from_fn_generic(at.shape_generic().0, nalgebra::U1, |k, _| {
-                    if k < offset {
-                        h * f[k]
-                    } else {
-                        0.0
-                    }
+                    if k < offset { h * f[k] } else { 0.0 }
                 });
             let xi = group.algebra_part(&Self::generator(field, s, at, stats)?) * h;
             Ok((y, xi))
@@ -191,8 +187,8 @@ where
 mod tests {
     use super::*;
     use crate::integrators::rk4::Rk4;
-    use crate::orbit_algebra::tests::{SO3_INFO, SO3_MATRICES};
     use crate::orbit_algebra::GroupBlock;
+    use crate::orbit_algebra::tests::{SO3_INFO, SO3_MATRICES};
     use crate::{LiePoisson, SystemInfo};
     use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 

@@ -24,6 +24,7 @@
 //! [`Method::Rkmk45`]: crate::Method::Rkmk45
 //! [`Method::Rkmk853`]: crate::Method::Rkmk853
 
+use super::RunConfig;
 use super::adaptive::{self, EmbeddedPair, Step};
 use super::compensated::Compensated;
 use super::controller::{self, Decision, Dop853Controller, PiController, Tolerances};
@@ -31,9 +32,8 @@ use super::dop853_tableau as d8;
 use super::lie_mode::{Increment, LieMode};
 use super::observer::StepObserver;
 use super::rkmk_tableau::{dopri5 as d5, stages};
-use super::RunConfig;
 use crate::dense::StepPolynomial;
-use crate::dim::{dim_of, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf, dim_of};
 use crate::trajectory::TrajectoryOf;
 use crate::{Error, Stats};
 
@@ -481,8 +481,8 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::orbit_algebra::tests::SO3_INFO;
     use crate::VectorField;
+    use crate::orbit_algebra::tests::SO3_INFO;
     use crate::{LiePoisson, Method, Simulation, SystemInfo};
     use nalgebra::{Const, SMatrix, SVector};
 

@@ -24,8 +24,8 @@
 
 use super::dopri5 as dp;
 use super::lie_mode::{Increment, LieMode};
-use crate::dim::{dim_of, DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf};
 use crate::Stats;
+use crate::dim::{DefaultAllocator, Dim, DimAlloc, OVector, VectorFieldOf, dim_of};
 
 /// Stages `range` of an RKMK step from `(t, x)` with step `h`, written into `k` (the stages
 /// before `range.start` given): `None` when a stage state is not finite or the field stops

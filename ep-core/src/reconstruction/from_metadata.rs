@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, Matrix4, SMatrix, SVector, Vector3};
 
 use super::lifting::Reconstruction;
-use crate::{groups, Error, EulerPoincare};
+use crate::{Error, EulerPoincare, groups};
 
 /// The adjoint representation `ad(e_i)`, `(ad e_i)_{kj} = c_ij^k`, of a `K`-dimensional algebra
 /// from its nonzero structure constants `(i, j, k, c_ij^k)` (the format of

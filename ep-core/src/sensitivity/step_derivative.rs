@@ -20,12 +20,12 @@
 // Index loops mirror the block elimination (M_ij -= L M_kj reads row k while writing row i).
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::allocator::Allocator;
 use nalgebra::Const;
+use nalgebra::allocator::Allocator;
 
 use super::tableaus::Tableau;
 use crate::dim::{
-    product, zeros_square, DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf,
+    DefaultAllocator, Dim, DimAlloc, OMatrix, OVector, VectorFieldOf, product, zeros_square,
 };
 use crate::integrators::newton;
 use crate::{Error, Stats};

@@ -2,10 +2,10 @@
 //! matrix `A`, the weights `b` and the nodes `c`. Each is taken from the integrator's own
 //! constants, so the derivative is that of the map the integrator computes.
 
-use crate::integrators::gauss_tableau::GaussTableau;
-use crate::integrators::{dop853_tableau, dopri5};
 use crate::Error;
 use crate::Method;
+use crate::integrators::gauss_tableau::GaussTableau;
+use crate::integrators::{dop853_tableau, dopri5};
 
 /// A Runge–Kutta tableau, explicit (`A` strictly lower triangular) or collocation (full `A`).
 pub(crate) struct Tableau {
@@ -105,7 +105,7 @@ pub(crate) fn of(method: Method) -> Result<Tableau, Error> {
                 "sensitivities follow the derivative of a Runge-Kutta map in the state's coordinates; \
                  this method steps by exponentials of the algebra's action, whose derivative is not \
                  implemented: use gauss6 (or any other method) for sensitivities",
-            ))
+            ));
         }
     })
 }

@@ -24,17 +24,17 @@
 //! function in the Lagrangian; `|P| ~ m - alpha Phi` only approximately), unlike `p^2 = -M^2` of
 //! the seed's form: the "mass redefinition" the seed credits its preferred Lagrangian with.
 
-use ep_core::nalgebra::{SVector, Vector3, Vector4};
 use ep_core::Error;
+use ep_core::nalgebra::{SVector, Vector3, Vector4};
 
 use super::charged::{
-    check_parameters, momentum_direction, momentum_state, spin_of, unpack, CHARGED_STATE,
+    CHARGED_STATE, check_parameters, momentum_direction, momentum_state, spin_of, unpack,
 };
-use super::fields::{self, field_at, ExternalField};
+use super::fields::{self, ExternalField, field_at};
 use super::observe::SpinObservables;
 use super::real::Real;
 use super::tensor::{
-    antisym_parts, contract, lower, lower_first, mat_mul, mat_vec, mdot, solve4, wedge, ETA, M4, V4,
+    ETA, M4, V4, antisym_parts, contract, lower, lower_first, mat_mul, mat_vec, mdot, solve4, wedge,
 };
 
 /// Size of the state `(z, P, s = S / lambda)`, laid out as for
@@ -120,11 +120,7 @@ impl<F: ExternalField> AlternativeSpinningParticle<F> {
         let a: M4<T> = std::array::from_fn(|r| {
             std::array::from_fn(|c| {
                 let v = s_eta_f[r][c].scale(e * lam);
-                if r == c {
-                    v - p2
-                } else {
-                    v
-                }
+                if r == c { v - p2 } else { v }
             })
         });
         let tp = mat_vec(&torque, &lower(&p));

@@ -20,14 +20,14 @@
 //! (beta . E) beta + beta x B)`, the pinned `omega_edm = -(eta q / 2m) (E/c + beta x B)` where
 //! `beta . E = 0` (on the ring's design orbit).
 
-use ep_core::nalgebra::{SVector, Vector3, Vector4};
 use ep_core::Error;
+use ep_core::nalgebra::{SVector, Vector3, Vector4};
 
 use super::charged::check_parameters;
-use super::fields::{self, tensor_at, ExternalField};
+use super::fields::{self, ExternalField, tensor_at};
 use super::observe::SpinObservables;
 use super::real::Real;
-use super::tensor::{boost_to, dual_tensor, mat_vec, mdot, V4};
+use super::tensor::{V4, boost_to, dual_tensor, mat_vec, mdot};
 
 /// Size of the state `(z^0..z^3, u^0..u^3, W^0..W^3)`.
 pub const BMT_STATE: usize = 12;

@@ -4,15 +4,15 @@
 //! See the [module docs](super) for the derivation and for why [`Equations::Corrected`] differs
 //! from the seed's boxed equations ([`Equations::SeedTypeset`], kept only to show that it fails).
 
-use ep_core::nalgebra::{SVector, Vector3, Vector4};
 use ep_core::Error;
+use ep_core::nalgebra::{SVector, Vector3, Vector4};
 
-use super::fields::{self, field_at, ExternalField};
+use super::fields::{self, ExternalField, field_at};
 use super::observe::SpinObservables;
 use super::real::Real;
 use super::tensor::{
-    add4, antisym, antisym_parts, boost_to, contract, four_velocity, from_vector, lower,
-    lower_first, mat_mul, mat_vec, mdot, scale4, solve4, spin_vector, to_matrix, wedge, M4, V4,
+    M4, V4, add4, antisym, antisym_parts, boost_to, contract, four_velocity, from_vector, lower,
+    lower_first, mat_mul, mat_vec, mdot, scale4, solve4, spin_vector, to_matrix, wedge,
 };
 
 /// Size of the state `(z^0..z^3, p^0..p^3, s^23, s^31, s^12, s^01, s^02, s^03)`.
@@ -186,11 +186,7 @@ impl<F: ExternalField> ChargedSpinningParticle<F> {
         let a: M4<T> = std::array::from_fn(|r| {
             std::array::from_fn(|c| {
                 let v = s_eta_f[r][c].scale(qf * lam);
-                if r == c {
-                    v - p2
-                } else {
-                    v
-                }
+                if r == c { v - p2 } else { v }
             })
         });
         let tp = mat_vec(&torque, &lower(&p));

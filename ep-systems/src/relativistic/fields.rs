@@ -5,11 +5,11 @@
 //! d_nu A_mu` with `A^mu = (phi, A)`, so `F^0_i = F^i_0 = E_i` and `F^i_j = eps_ijk B_k`. Then
 //! the Lorentz force is `m du^mu/dtau = e F^mu_nu u^nu`, i.e. `dp/dt = e (E + v x B)`.
 
-use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
 use ep_core::Error;
+use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
 
 use super::real::Real;
-use super::tensor::{zero44, M4, V4};
+use super::tensor::{M4, V4, zero44};
 
 /// An external field: `F^mu_nu(z)`, its gradient `d_sigma F^mu_nu(z)` and (for exact
 /// Jacobians) its second derivatives.

@@ -13,13 +13,13 @@
 //! [`run`] is what `ep g2` calls; `model = reduced` is not available from this module yet and
 //! is an error.
 
-use crate::relativistic::spinning::{field_tensor, ReducedChargedParticle, ReducedFlow};
+use crate::relativistic::spinning::{ReducedChargedParticle, ReducedFlow, field_tensor};
 use ep_core::nalgebra::Matrix4;
 use std::fmt;
 use std::str::FromStr;
 
-use ep_core::nalgebra::{Vector3, Vector4};
 use ep_core::Error;
+use ep_core::nalgebra::{Vector3, Vector4};
 
 use super::bmt::Bmt;
 use super::charged::ChargedSpinningParticle;
@@ -28,7 +28,7 @@ use super::constants::{
     SPEED_OF_LIGHT,
 };
 use super::fields::UniformField;
-use super::observe::{measure_precession, PrecessionMeasurement, RunPlan};
+use super::observe::{PrecessionMeasurement, RunPlan, measure_precession};
 
 /// The particle: rest energy, charge in units of `e`, magnetic anomaly `a = (g - 2)/2`.
 #[derive(Debug, Clone, PartialEq)]

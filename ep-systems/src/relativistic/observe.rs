@@ -12,7 +12,7 @@ use ep_core::nalgebra::{SMatrix, SVector, Vector3};
 use ep_core::{Error, Method, Simulation, VectorField};
 
 use super::real::{self, Real};
-use super::tensor::{rest_frame_spin, V4};
+use super::tensor::{V4, rest_frame_spin};
 
 /// What the precession measurement needs from a model, generic over the scalar so that exact
 /// time derivatives come from dual numbers.

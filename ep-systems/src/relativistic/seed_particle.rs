@@ -24,9 +24,9 @@
 //! flow is `FirstOrderFlow<_, 20, 10, 0, 20>` ([`SeedFlow`]). Each field family is its own
 //! struct, its parameters the field's.
 
+use ep_core::FirstOrderFlow;
 use ep_core::nalgebra::{Matrix4, SVector, Vector4};
 use ep_core::prelude::*;
-use ep_core::FirstOrderFlow;
 
 /// The flow of a derived seed particle: state = the group entries.
 ///

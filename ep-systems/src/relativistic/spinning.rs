@@ -20,9 +20,9 @@
 //! `S = lambda Lambda (e1 ∧ e2) Lambda^T` are conserved separately, `S^{mu nu} p_nu = 0`, and
 //! so is the total angular momentum `z ∧ p + S`, exactly as the seed finds.
 
+use ep_core::FirstOrderFlow;
 use ep_core::nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 use ep_core::prelude::*;
-use ep_core::FirstOrderFlow;
 
 /// The free spinning particle of mass `m` and spin `lambda` (`S^{12} = +lambda` in the rest
 /// frame), declared from the seed's `L_0` on the built-in `poincare` algebra.

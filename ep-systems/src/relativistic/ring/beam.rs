@@ -18,11 +18,11 @@
 //! the rates and moments are sums over the survivors. With discrete quadrupole stations the
 //! phase space is matched to the lattice's Twiss functions at the start.
 
-use ep_core::ensemble::{run_ensemble, ExactSum, Reduction, Shard, SplitMix64};
 use ep_core::Error;
+use ep_core::ensemble::{ExactSum, Reduction, Shard, SplitMix64, run_ensemble};
 
 use super::estimates::{electric_correction, pitch_correction};
-use super::measure::{track_particle, RingConfig, RingUnits};
+use super::measure::{RingConfig, RingUnits, track_particle};
 use super::optics::PlaneOptics;
 use super::particle::BeamParticle;
 
@@ -168,7 +168,7 @@ impl BeamSums {
             .losses_by_turn
             .iter()
             .enumerate()
-            .filter(|(_, &n)| n > 0)
+            .filter(|&(_, &n)| n > 0)
             .map(|(turn, n)| format!("{turn}={n}"))
             .collect();
         format!(

@@ -15,7 +15,7 @@ use ep_core::{Error, VectorField};
 use super::seed_particle::SeedParticleRing;
 use crate::relativistic::observe::SpinObservables;
 use crate::relativistic::real::Real;
-use crate::relativistic::seed_particle::{group_state_of_spacetime, SeedFlow};
+use crate::relativistic::seed_particle::{SeedFlow, group_state_of_spacetime};
 use crate::relativistic::tensor::V4;
 
 use super::rotating::SpatialVectors;

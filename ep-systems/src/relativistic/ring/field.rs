@@ -13,10 +13,10 @@
 //! axis `r = 0`, far outside any orbit, where it returns non-finite numbers and the integrator
 //! stops with [`ep_core::Error::NonFiniteState`].
 
-use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
 use ep_core::Error;
+use ep_core::nalgebra::{Matrix4, Vector3, Vector4};
 
-use crate::relativistic::fields::{field_tensor, ExternalField};
+use crate::relativistic::fields::{ExternalField, field_tensor};
 
 /// The pinned ring field: uniform `B0` along `+y`, quadrupole of strength `kappa` about the
 /// circle `r = R0` in the `x-z` plane.

@@ -12,14 +12,14 @@ use super::seed_particle::SeedParticleRing;
 use crate::relativistic::bmt::Bmt;
 use crate::relativistic::charged::ChargedSpinningParticle;
 use crate::relativistic::constants::{ELEMENTARY_CHARGE, HBAR, SPEED_OF_LIGHT};
-use crate::relativistic::g2::{fastest_rate, G2Model, Particle};
+use crate::relativistic::g2::{G2Model, Particle, fastest_rate};
 
 use super::derived::SeedColumns;
 use super::estimates::{electric_correction, pitch_correction};
 use super::lattice::Ring;
-use super::optics::{Lattice, DEFAULT_QUADS, DEFAULT_QUAD_COVERAGE};
+use super::optics::{DEFAULT_QUAD_COVERAGE, DEFAULT_QUADS, Lattice};
 use super::particle::BeamParticle;
-use super::track::{track_lattice, Loss, TrackPlan, Tracked, SAMPLES_PER_TURN};
+use super::track::{Loss, SAMPLES_PER_TURN, TrackPlan, Tracked, track_lattice};
 
 /// The pinned default vertical field, tesla.
 pub const DEFAULT_FIELD_TESLA: f64 = 1.4513;
@@ -154,10 +154,10 @@ impl RingUnits {
                 "must be finite and > 0 (tesla)",
             ));
         }
-        if let Some(r) = config.aperture_m {
-            if !(r.is_finite() && r > 0.0) {
-                return Err(Error::invalid("aperture", r, "must be finite and > 0 (m)"));
-            }
+        if let Some(r) = config.aperture_m
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(Error::invalid("aperture", r, "must be finite and > 0 (m)"));
         }
         if !config.edm.is_finite() {
             return Err(Error::invalid("edm", config.edm, "must be finite"));

@@ -47,25 +47,25 @@ mod track;
 mod window;
 
 pub use beam::{
-    beam_result, merge_partials, run_beam_particles, run_beam_shard, BeamConfig, BeamPartial,
-    BeamResult, BeamSums,
+    BeamConfig, BeamPartial, BeamResult, BeamSums, beam_result, merge_partials, run_beam_particles,
+    run_beam_shard,
 };
-pub use derived::{to_columns, to_rows, SeedColumns};
+pub use derived::{SeedColumns, to_columns, to_rows};
 pub use estimates::{electric_correction, pitch_correction};
 pub use field::RingField;
 pub use lattice::Ring;
 pub use measure::{
-    run, track_particle, RingConfig, RingResult, RingUnits, DEFAULT_BMT_STEPS_PER_TURN,
-    DEFAULT_FIELD_INDEX, DEFAULT_FIELD_TESLA, DEFAULT_METHOD, DEFAULT_RTOL, DEFAULT_TURNS,
-    SEED_LATTICE_RTOL,
+    DEFAULT_BMT_STEPS_PER_TURN, DEFAULT_FIELD_INDEX, DEFAULT_FIELD_TESLA, DEFAULT_METHOD,
+    DEFAULT_RTOL, DEFAULT_TURNS, RingConfig, RingResult, RingUnits, SEED_LATTICE_RTOL, run,
+    track_particle,
 };
-pub use optics::{Lattice, PlaneOptics, DEFAULT_QUADS, DEFAULT_QUAD_COVERAGE};
+pub use optics::{DEFAULT_QUAD_COVERAGE, DEFAULT_QUADS, Lattice, PlaneOptics};
 pub use particle::{BeamParticle, Launch};
-pub use resumable::{continue_beam_shard, BeamProgress};
+pub use resumable::{BeamProgress, continue_beam_shard};
 pub use rotating::{RotatingFrame, SpatialVectors};
 pub use seed_particle::SeedParticleRing;
 pub use track::{
-    track, track_lattice, Loss, TrackPlan, Tracked, APERTURE_CHECKS_PER_TURN, MAX_TRACK_STEPS,
-    SAMPLES_PER_TURN, TURNS_PER_SEGMENT,
+    APERTURE_CHECKS_PER_TURN, Loss, MAX_TRACK_STEPS, SAMPLES_PER_TURN, TURNS_PER_SEGMENT,
+    TrackPlan, Tracked, track, track_lattice,
 };
 pub use window::{CrossingCounter, WindowedMean};

@@ -14,8 +14,8 @@
 //! station 0, the potential there the station's, and the closed orbit that of the lattice
 //! ([`Ring::closed_orbit_at_start`]: an offset and a slope).
 
-use ep_core::nalgebra::{Vector3, Vector4};
 use ep_core::Error;
+use ep_core::nalgebra::{Vector3, Vector4};
 
 use super::lattice::Ring;
 

@@ -6,10 +6,10 @@
 //! each particle depends only on the seed and its index, a run stopped and continued any number
 //! of times ends with the same sums, bit for bit, as one that never stopped.
 
-use ep_core::ensemble::{Reduction, Shard};
 use ep_core::Error;
+use ep_core::ensemble::{Reduction, Shard};
 
-use super::beam::{run_beam_particles, BeamConfig, BeamSums};
+use super::beam::{BeamConfig, BeamSums, run_beam_particles};
 
 /// How far a shard's run has got: particles `[start of the shard, next)` are done and summed.
 #[derive(Debug, Clone, PartialEq)]

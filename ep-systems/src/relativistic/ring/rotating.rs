@@ -16,8 +16,8 @@
 //! the betatron motion, whose amplitude is a small fraction of the state. This is an exact
 //! change of variables, not an approximation: [`RotatingFrame::to_lab`] maps back.
 
-use ep_core::nalgebra::{SMatrix, SVector};
 use ep_core::VectorField;
+use ep_core::nalgebra::{SMatrix, SVector};
 
 /// Where a model's spatial 3-vectors `(x, y, z)` start in its state: each turns as a vector
 /// under rotations (polar or axial alike).

@@ -38,7 +38,7 @@ use ep_core::nalgebra::{SVector, Vector3};
 use ep_core::{Error, Event, Method, Simulation, Stats, Trajectory, VectorField};
 
 use crate::relativistic::observe::{
-    instantaneous_rates, LabTimeField, SpinObservables, PRECESSION_NEWTON_TOLERANCE,
+    LabTimeField, PRECESSION_NEWTON_TOLERANCE, SpinObservables, instantaneous_rates,
 };
 use crate::relativistic::tensor::rest_frame_spin;
 
@@ -104,10 +104,10 @@ impl TrackPlan {
                 "must be >= 4",
             ));
         }
-        if let Some(r) = self.aperture {
-            if !(r.is_finite() && r > 0.0) {
-                return Err(Error::invalid("aperture", r, "must be finite and > 0"));
-            }
+        if let Some(r) = self.aperture
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(Error::invalid("aperture", r, "must be finite and > 0"));
         }
         let per_turn = self.steps_per_turn.max(self.samples_per_turn) as f64;
         let total = per_turn * self.turns as f64;

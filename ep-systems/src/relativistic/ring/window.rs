@@ -88,15 +88,16 @@ impl CrossingCounter {
         let v = value - self.level;
         self.low = self.low.min(value);
         self.high = self.high.max(value);
-        if let Some((tp, vp)) = self.previous {
-            if vp < 0.0 && v >= 0.0 {
-                let tc = tp + (t - tp) * (-vp) / (v - vp);
-                if self.crossings == 0 {
-                    self.first = tc;
-                }
-                self.last = tc;
-                self.crossings += 1;
+        if let Some((tp, vp)) = self.previous
+            && vp < 0.0
+            && v >= 0.0
+        {
+            let tc = tp + (t - tp) * (-vp) / (v - vp);
+            if self.crossings == 0 {
+                self.first = tc;
             }
+            self.last = tc;
+            self.crossings += 1;
         }
         self.previous = Some((t, v));
     }
