@@ -425,3 +425,35 @@ fn the_lock_file_gives_ep_systems_ep_core_alone() {
     };
     assert_eq!(deps, ["ep-core"], "ep-systems' entry in Cargo.lock");
 }
+
+/// criterion (with what it pulls in: regex, serde's derive, a C compiler for `alloca`) is
+/// about a minute of building. `cargo test --workspace` compiles a package's dev-dependencies
+/// for its test targets, so only ep-bench, whose library and binaries are not test targets,
+/// may name it; a benchmark elsewhere belongs in `bench/benches/`.
+#[test]
+fn only_the_bench_package_depends_on_criterion() {
+    let mut holders = Vec::new();
+    for (path, text) in manifests() {
+        let entries = table_entries(&text, |h| {
+            h.ends_with("dependencies") && h != "workspace.dependencies"
+        });
+        if entries.iter().any(|(name, _)| name == "criterion") {
+            holders.push(
+                path.strip_prefix(workspace_root())
+                    .unwrap()
+                    .display()
+                    .to_string(),
+            );
+        }
+    }
+    assert_eq!(holders, ["bench/Cargo.toml"]);
+    let bench = read(&workspace_root().join("bench/Cargo.toml"));
+    let lib = &bench[bench
+        .find("[lib]")
+        .expect("bench/Cargo.toml has a [lib] table")..];
+    let lib = &lib[..lib[1..].find("\n[").map_or(lib.len(), |i| i + 1)];
+    assert!(
+        lib.contains("test = false"),
+        "ep-bench's library must not be a test target: {lib}"
+    );
+}
