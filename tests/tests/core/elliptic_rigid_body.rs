@@ -29,6 +29,28 @@ fn is_above_separatrix(i: [f64; 3], p: [f64; 3]) -> bool {
     m2 > e2 * i[1]
 }
 
+/// A Gauss6 run of the body `inertia` from `p0`, recording every `record_every`-th step.
+fn gauss6(
+    inertia: [f64; 3],
+    p0: [f64; 3],
+    h: f64,
+    t_end: f64,
+    record_every: usize,
+) -> Trajectory<3> {
+    let body = RigidBody {
+        i1: inertia[0],
+        i2: inertia[1],
+        i3: inertia[2],
+    };
+    Simulation::new(&body, SVector::<f64, 3>::from(p0))
+        .method(Method::Gauss6)
+        .dt(h)
+        .t_end(t_end)
+        .record_every(record_every)
+        .run()
+        .unwrap()
+}
+
 #[test]
 fn closed_form_matches_the_reference_samples_and_period() {
     let i = vector("/rigid_body/inertia");
@@ -95,17 +117,7 @@ fn closed_form_solves_eulers_equations() {
 fn gauss6_states_match_the_closed_form() {
     for (i, p0) in cases() {
         let exact = FreeBodySolution::new(i, p0);
-        let body = RigidBody {
-            i1: i[0],
-            i2: i[1],
-            i3: i[2],
-        };
-        let traj = Simulation::new(&body, SVector::<f64, 3>::from(p0))
-            .method(Method::Gauss6)
-            .dt(0.01)
-            .t_end(20.0)
-            .run()
-            .unwrap();
+        let traj = gauss6(i, p0, 0.01, 20.0, 1);
         for (k, t) in [
             (100, 1.0),
             (250, 2.5),
@@ -146,18 +158,7 @@ fn the_closed_form_in_any_axis_order_matches_gauss6() {
         for perm in permutations {
             let i = perm.map(|k| inertia[k]);
             let p0 = perm.map(|k| pi0[k]);
-            let body = RigidBody {
-                i1: i[0],
-                i2: i[1],
-                i3: i[2],
-            };
-            let traj = Simulation::new(&body, SVector::<f64, 3>::from(p0))
-                .method(Method::Gauss6)
-                .dt(1e-3)
-                .t_end(t_end)
-                .record_every(usize::MAX)
-                .run()
-                .unwrap();
+            let traj = gauss6(i, p0, 1e-3, t_end, usize::MAX);
             let exact = SVector::<f64, 3>::from(free_body_pi(i, p0, t_end));
             let err = (traj.last() - exact).amax();
             assert!(err < 1e-13, "I = {i:?}, Pi0 = {p0:?}, t = {t_end}: {err:e}");

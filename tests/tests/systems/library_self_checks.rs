@@ -39,34 +39,28 @@ self_check!(kirchhoff_se3, KirchhoffSe3, 6, 6, [i1, i2, i3, m1, m2, m3]);
 /// central differences of their own right-hand sides.
 #[test]
 fn oracle_jacobians_match_central_differences() {
-    use ep_core::nalgebra::SVector;
+    use ep_core::nalgebra::{SMatrix, SVector};
     use ep_core::LiePoisson;
+    use ep_tests::differences::central_jacobian;
     use ep_tests::oracles::{HeavyTop, RigidBody};
+    fn compare<S: LiePoisson<N>, const N: usize>(name: &str, system: &S, x: SVector<f64, N>) {
+        let exact: SMatrix<f64, N, N> = system.jacobian(&x);
+        let differences = central_jacobian(system, &x, 1e-6);
+        let worst = (exact - differences).amax();
+        assert!(
+            worst < 1e-8,
+            "{name}: Jacobian against differences {worst:e}"
+        );
+    }
     let top = HeavyTop::reference();
-    let x = SVector::<f64, 6>::new(0.4, -0.3, 2.0, 0.1, 0.2, 0.97);
-    let j = top.jacobian(&x);
-    for k in 0..6 {
-        let mut e = SVector::<f64, 6>::zeros();
-        e[k] = 1e-6;
-        let fd = (top.rhs(&(x + e)) - top.rhs(&(x - e))) / 2e-6;
-        for i in 0..6 {
-            assert!(
-                (fd[i] - j[(i, k)]).abs() < 1e-8,
-                "d f{i}/d x{k}: {} vs {}",
-                fd[i],
-                j[(i, k)]
-            );
-        }
-    }
-    let body = RigidBody::hlw();
-    let p = RigidBody::hlw_initial_state();
-    let j = body.jacobian(&p);
-    for k in 0..3 {
-        let mut e = SVector::<f64, 3>::zeros();
-        e[k] = 1e-6;
-        let fd = (body.rhs(&(p + e)) - body.rhs(&(p - e))) / 2e-6;
-        for i in 0..3 {
-            assert!((fd[i] - j[(i, k)]).abs() < 1e-8);
-        }
-    }
+    compare(
+        "heavy top",
+        &top,
+        SVector::<f64, 6>::new(0.4, -0.3, 2.0, 0.1, 0.2, 0.97),
+    );
+    compare(
+        "rigid body",
+        &RigidBody::hlw(),
+        RigidBody::hlw_initial_state(),
+    );
 }
