@@ -102,6 +102,18 @@ pub fn random_state_on_group<const N: usize>(
     x
 }
 
+/// What the generated self-test of a system without `external(..)` runs: [`check_all`] at 16
+/// random states and [`check_param_jacobian`] at 4, from fixed seeds. Tests that check a
+/// declaration by hand (one compiled without its test module) call this, so they check exactly
+/// what the generated module would.
+pub fn check_generated<S, const N: usize, const P: usize>(system: &mut S) -> Result<(), String>
+where
+    S: EulerPoincare<N> + ParamJacobian<N, P>,
+{
+    check_all(system, 0x00c0_ffee, 16)?;
+    check_param_jacobian::<S, N, P>(system, 0x00c0_ffee, 4)
+}
+
 /// Run every check on `system` at `samples` random states. `Err` describes the first failure.
 pub fn check_all<S, const N: usize>(system: &S, seed: u64, samples: usize) -> Result<(), String>
 where

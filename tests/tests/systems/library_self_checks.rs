@@ -1,13 +1,13 @@
-//! The checks `#[euler_poincare]`'s generated self-test runs (`ep_core::self_test`: the
-//! Jacobian and the parameter Jacobian against central differences, the ad* identity, the
+//! The checks `#[euler_poincare]`'s generated self-test runs (`ep_core::self_test::check_generated`:
+//! the Jacobian and the parameter Jacobian against central differences, the ad* identity, the
 //! Legendre map, the energy identity, conservation along a short Gauss6 run), applied here to
-//! the declarations of the tests crate's own library, the way the generated module would.
+//! the declarations of the tests crate's own library through the same function.
 //!
 //! The library's unit-test target is switched off (`tests/Cargo.toml`): compiling the whole
 //! library a second time as a test harness only to run these cost the suite half a minute of
 //! building. Same seeds and parameter draws as the generated test.
 
-use ep_core::self_test::{check_all, check_param_jacobian, SplitMix};
+use ep_core::self_test::{check_generated, SplitMix};
 use ep_tests::lie_algebras::{Sl3Body, So4Body, So5Body};
 use ep_tests::orthogonal::{KirchhoffSe3, ManakovSo4, ManakovSo5};
 
@@ -18,10 +18,7 @@ macro_rules! self_check {
         fn $test() {
             let mut rng = SplitMix::new(0x5eed_0f_e9);
             let mut system = $ty { $($field: rng.uniform(0.5, 2.0)),+ };
-            if let Err(why) = check_all::<$ty, $n>(&system, 0x00c0_ffee, 16) {
-                panic!("{}: {why}", stringify!($ty));
-            }
-            if let Err(why) = check_param_jacobian::<$ty, $n, $p>(&mut system, 0x00c0_ffee, 4) {
+            if let Err(why) = check_generated::<$ty, $n, $p>(&mut system) {
                 panic!("{}: {why}", stringify!($ty));
             }
         }

@@ -20,22 +20,16 @@ pub fn module(decl: &CheckedSystem, big_n: usize) -> TokenStream {
         Span::call_site(),
     );
     let fields = &decl.fields;
-    // With `external(..)` the functions may depend on the fields in ways the derivation cannot
-    // see (their values come from the struct at run time), so the parameter Jacobian holds
-    // only the explicit dependence and is not compared with differences of the rhs.
     let bl = proc_macro2::Literal::usize_unsuffixed(big_n);
     let pl = proc_macro2::Literal::usize_unsuffixed(fields.len());
     let message = format!("self-test of the code #[euler_poincare] generated for `{name}` failed");
-    let param_check = if decl.externals.is_empty() {
-        quote! {
-            if let ::core::result::Result::Err(why) =
-                ::ep_core::self_test::check_param_jacobian::<#name, #bl, #pl>(&mut system, 0x00c0_ffee, 4)
-            {
-                ::core::panic!("{}: {}", #message, why);
-            }
-        }
+    // With `external(..)` the functions may depend on the fields in ways the derivation cannot
+    // see (their values come from the struct at run time), so the parameter Jacobian holds
+    // only the explicit dependence and is not compared with differences of the rhs.
+    let checks = if decl.externals.is_empty() {
+        quote! { ::ep_core::self_test::check_generated::<#name, #bl, #pl>(&mut system) }
     } else {
-        TokenStream::new()
+        quote! { ::ep_core::self_test::check_all::<#name, #bl>(&system, 0x00c0_ffee, 16) }
     };
     quote! {
         #[cfg(test)]
@@ -52,12 +46,9 @@ pub fn module(decl: &CheckedSystem, big_n: usize) -> TokenStream {
             fn generated_equations_are_consistent() {
                 let mut rng = ::ep_core::self_test::SplitMix::new(0x5eed_0f_e9);
                 let mut system = #name { #(#fields: rng.uniform(0.5, 2.0)),* };
-                if let ::core::result::Result::Err(why) =
-                    ::ep_core::self_test::check_all::<#name, #bl>(&system, 0x00c0_ffee, 16)
-                {
+                if let ::core::result::Result::Err(why) = #checks {
                     ::core::panic!("{}: {}", #message, why);
                 }
-                #param_check
             }
         }
     }
